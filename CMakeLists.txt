@@ -1,0 +1,92 @@
+cmake_minimum_required(VERSION 3.22)
+project(saco VERSION 0.1.0 DESCRIPTION "Safe, smooth global path planning on grid maps"
+        LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(SACO_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(SACO_TOP_LEVEL ON)
+endif()
+
+option(SACO_BUILD_APP "Build the saco command-line tool" ON)
+option(SACO_BUILD_TESTS "Build the tests" ${SACO_TOP_LEVEL})
+option(SACO_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ${SACO_TOP_LEVEL})
+option(SACO_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(GNUInstallDirs)
+include(cmake/SacoWarnings.cmake)
+
+find_package(Threads REQUIRED)
+
+# --- saco::core: grid, motion model, inflation, planners, smoothing, metrics. Standard library only.
+file(GLOB SACO_CORE_SOURCES CONFIGURE_DEPENDS
+     src/core/*.cpp src/map/*.cpp src/planners/*.cpp src/planners/aco/*.cpp
+     src/smoothing/*.cpp src/metrics/*.cpp)
+add_library(saco_core ${SACO_CORE_SOURCES})
+add_library(saco::core ALIAS saco_core)
+target_include_directories(saco_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(saco_core PUBLIC cxx_std_20)
+target_link_libraries(saco_core PUBLIC Threads::Threads)
+saco_set_warnings(saco_core)
+set_target_properties(saco_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+
+# --- saco::io: map formats, scene files, JSON, pictures, experiment runner.
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(cairo REQUIRED IMPORTED_TARGET cairo)
+file(GLOB SACO_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp src/experiment/*.cpp)
+add_library(saco_io ${SACO_IO_SOURCES})
+add_library(saco::io ALIAS saco_io)
+target_link_libraries(saco_io PUBLIC saco_core nlohmann_json::nlohmann_json
+                              PRIVATE PNG::PNG PkgConfig::cairo)
+saco_set_warnings(saco_io)
+target_compile_definitions(saco_io PRIVATE SACO_VERSION="${PROJECT_VERSION}")
+set_target_properties(saco_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
+
+if(SACO_BUILD_APP)
+  find_package(CLI11 REQUIRED)
+  file(GLOB SACO_APP_SOURCES CONFIGURE_DEPENDS apps/saco/*.cpp)
+  add_executable(saco ${SACO_APP_SOURCES})
+  target_link_libraries(saco PRIVATE saco::io CLI11::CLI11)
+  target_compile_definitions(saco PRIVATE SACO_VERSION="${PROJECT_VERSION}")
+  saco_set_warnings(saco)
+  install(TARGETS saco RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# --- install + export: find_package(saco) gives saco::core and saco::io.
+include(CMakePackageConfigHelpers)
+install(TARGETS saco_core saco_io EXPORT sacoTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/saco DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT sacoTargets NAMESPACE saco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saco)
+configure_package_config_file(cmake/sacoConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/sacoConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saco)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/sacoConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/sacoConfig.cmake ${PROJECT_BINARY_DIR}/sacoConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saco)
+
+if(SACO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SACO_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: micro-benchmarks not built")
+  endif()
+endif()

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "saco/core/cell.hpp"
+
+namespace saco {
+
+/// Default cap on the number of cells of a map read from a file (checked before allocating).
+inline constexpr std::int64_t kDefaultMaxCells = std::int64_t{1} << 26;  // 8192 x 8192
+/// Hard cap: cell indices must fit in CellIndex.
+inline constexpr std::int64_t kHardMaxCells = (std::int64_t{1} << 31) - 1;
+
+/// Throws LimitError when a width x height map is empty, negative or above max_cells.
+void check_grid_size(std::int64_t width, std::int64_t height,
+                     std::int64_t max_cells = kDefaultMaxCells);
+
+/// An occupancy grid: a copyable value type of width x height cells, each free or blocked.
+class Grid {
+public:
+    Grid() = default;
+    /// All cells free. Throws LimitError above kHardMaxCells or for non-positive sizes.
+    Grid(std::int32_t width, std::int32_t height);
+
+    std::int32_t width() const { return width_; }
+    std::int32_t height() const { return height_; }
+    std::int64_t size() const { return static_cast<std::int64_t>(width_) * height_; }
+
+    bool in_bounds(Cell c) const { return c.x >= 0 && c.y >= 0 && c.x < width_ && c.y < height_; }
+    /// False outside the map.
+    bool is_free(Cell c) const { return in_bounds(c) && blocked_[index(c)] == 0; }
+    /// True outside the map.
+    bool is_blocked(Cell c) const { return !is_free(c); }
+    void set_blocked(Cell c, bool blocked = true) {
+        blocked_[index(c)] = blocked ? 1 : 0;
+    }
+
+    CellIndex index(Cell c) const { return c.y * width_ + c.x; }
+    Cell cell(CellIndex i) const { return {i % width_, i / width_}; }
+
+    /// One byte per cell, row-major, 1 = blocked.
+    const std::vector<std::uint8_t>& data() const { return blocked_; }
+    std::int64_t blocked_count() const;
+
+    friend bool operator==(const Grid&, const Grid&) = default;
+
+private:
+    std::int32_t width_ = 0;
+    std::int32_t height_ = 0;
+    std::vector<std::uint8_t> blocked_;
+};
+
+}  // namespace saco

@@ -1,0 +1,48 @@
+#pragma once
+// Path metrics, computed outside the planners and the same way for all of them (Eqs. 6-9).
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "saco/core/cell.hpp"
+#include "saco/core/problem.hpp"
+#include "saco/map/distance_field.hpp"
+
+namespace saco {
+
+struct PathMetrics {
+    double length = 0.0;         ///< Eqs. 6-7: sum of segment lengths, cells
+    int inflection_points = 0;   ///< vertices where the direction changes (theta_i > 0)
+    double turn_deg = 0.0;       ///< Eq. 9: sum of the turning angles theta_i, degrees
+    double max_turn_deg = 0.0;   ///< largest theta_i, degrees
+    std::optional<double> min_clearance;  ///< smallest distance-field value along the path
+};
+
+/// Turning angles below this (degrees) are straight continuation, not an inflection point.
+inline constexpr double kStraightToleranceDeg = 1e-6;
+
+/// Eq. 8: the angle (degrees, 0..180) between segments a->b and b->c; 0 if either is empty.
+double turn_angle_deg(Point a, Point b, Point c);
+
+/// Metrics of a polyline. Repeated points are skipped. `field` may be null (no clearance).
+/// Clearance of a polyline is sampled every 0.1 cell along each segment, using the field value
+/// of the cell that contains the sample.
+PathMetrics compute_metrics(std::span<const Point> points, const DistanceField* field = nullptr);
+PathMetrics compute_metrics(std::span<const Cell> cells, const DistanceField* field = nullptr);
+
+std::vector<Point> to_points(std::span<const Cell> cells);
+
+/// Result of a grid path check: ok, or the first violation.
+struct PathCheck {
+    bool ok = true;
+    std::string problem;
+};
+
+/// A valid grid path starts at the start, ends at the goal, visits only free cells, and makes
+/// only steps that the problem's motion model allows (adjacency, connectivity, corner rule).
+/// It also reports a turn above the problem's max_turn_deg.
+PathCheck check_path(const Problem& problem, std::span<const Cell> path);
+
+}  // namespace saco

@@ -1,0 +1,39 @@
+#pragma once
+// Grid best-first search: Dijkstra and the A* family (octile, Manhattan, Euclidean, Chebyshev).
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "saco/planners/planner.hpp"
+
+namespace saco {
+
+enum class Heuristic {
+    Zero,       ///< Dijkstra
+    Octile,     ///< exact on an empty 8-connected grid (Manhattan with 4-connectivity)
+    Manhattan,  ///< |dx| + |dy|: inadmissible with diagonal moves, may return longer paths
+    Euclidean,
+    Chebyshev,  ///< max(|dx|, |dy|)
+};
+
+/// Best-first grid search with an explicit tie-break (lower f, then higher g, then the lower
+/// cell index), so paths never depend on heap internals. Closed nodes are not reopened: with an
+/// admissible, consistent heuristic (all but Manhattan on 8-connected grids) the path is optimal.
+class GridSearch final : public Planner {
+public:
+    GridSearch(std::string name, Heuristic heuristic, double weight = 1.0);
+    ~GridSearch() override;
+    std::string_view name() const override { return name_; }
+    PlanResult plan(const Problem& problem, const PlanContext& context) override;
+
+private:
+    struct Workspace;
+    std::string name_;
+    Heuristic heuristic_;
+    double weight_;
+    std::unique_ptr<Workspace> ws_;
+};
+
+}  // namespace saco

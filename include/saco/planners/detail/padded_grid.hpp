@@ -1,0 +1,54 @@
+#pragma once
+// Internal: a copy of the grid with a one-cell blocked border, so neighbour lookups need no bounds
+// checks, plus precomputed index offsets of the eight directions.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "saco/core/grid.hpp"
+#include "saco/core/motion.hpp"
+
+namespace saco::detail {
+
+class PaddedGrid {
+public:
+    void assign(const Grid& grid);
+
+    std::int32_t pitch() const { return pitch_; }
+    std::int32_t size() const { return static_cast<std::int32_t>(free_.size()); }
+    std::int32_t index(Cell c) const { return (c.y + 1) * pitch_ + (c.x + 1); }
+    Cell cell(std::int32_t i) const { return {i % pitch_ - 1, i / pitch_ - 1}; }
+    bool free(std::int32_t i) const { return free_[static_cast<std::size_t>(i)] != 0; }
+    std::int32_t offset(int dir) const { return offset_[static_cast<std::size_t>(dir)]; }
+
+    /// Bit d set when the step from padded index i in direction d is legal under `motion`.
+    std::uint8_t moves(std::int32_t i, const MotionModel& motion) const {
+        std::uint8_t mask = 0;
+        for (int d = 0; d < kNumDirections; d += 2) {
+            if (free(i + offset_[d])) mask |= static_cast<std::uint8_t>(1u << d);
+        }
+        if (motion.connectivity == Connectivity::Four) return mask;
+        for (int d = 1; d < kNumDirections; d += 2) {
+            if (!free(i + offset_[d])) continue;
+            // Side cells of diagonal d are the straight directions d - 1 and d + 1.
+            const bool a = (mask >> (d - 1)) & 1u;
+            const bool b = (mask >> ((d + 1) & 7)) & 1u;
+            bool ok = true;
+            switch (motion.corner) {
+                case CornerRule::NoCornerCutting: ok = a && b; break;
+                case CornerRule::AllowIfOneSideFree: ok = a || b; break;
+                case CornerRule::Allow: ok = true; break;
+            }
+            if (ok) mask |= static_cast<std::uint8_t>(1u << d);
+        }
+        return mask;
+    }
+
+private:
+    std::int32_t pitch_ = 0;
+    std::array<std::int32_t, 8> offset_{};
+    std::vector<std::uint8_t> free_;
+};
+
+}  // namespace saco::detail

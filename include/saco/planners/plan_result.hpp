@@ -1,0 +1,65 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "saco/core/cell.hpp"
+
+namespace saco {
+
+enum class PlanStatus {
+    Solved,        ///< a path from start to goal
+    NoPath,        ///< proven: the goal is unreachable (complete planners only)
+    NotFound,      ///< no path found within the limits (stochastic planners, expired budgets)
+    InvalidStart,  ///< start outside the map or blocked
+    InvalidGoal,   ///< goal outside the map or blocked
+};
+
+enum class StopReason {
+    Completed,       ///< the search ran to its natural end
+    IterationLimit,  ///< T iterations done
+    Stagnation,      ///< best unchanged for K iterations
+    TimeBudget,
+    Cancelled,
+};
+
+std::string_view to_string(PlanStatus status);
+std::string_view to_string(StopReason reason);
+
+struct SearchStats {
+    double runtime_ms = 0.0;
+    std::uint64_t expansions = 0;  ///< nodes expanded (graph search) or cells entered (ants)
+    std::uint64_t generated = 0;   ///< successors pushed to the open list
+    std::uint64_t iterations = 0;  ///< colony iterations (0 for graph search)
+    std::uint64_t ant_steps = 0;   ///< moves made by all ants
+    std::uint64_t dead_end_ants = 0;
+    std::optional<std::uint64_t> best_found_at_iteration;
+};
+
+/// One point of the convergence trace of an iterative planner.
+struct TracePoint {
+    std::uint64_t iteration = 0;
+    double best_fitness = 0.0;  ///< best of this iteration
+    double mean_fitness = 0.0;
+    double best_so_far_fitness = 0.0;
+    std::optional<double> best_length;  ///< best path length of this iteration, if any ant succeeded
+    std::uint32_t successful_ants = 0;
+};
+
+/// What every planner returns. Metrics are not here: they are computed outside the planners,
+/// the same way for all of them (saco/metrics/path_metrics.hpp).
+struct PlanResult {
+    PlanStatus status = PlanStatus::NotFound;
+    StopReason stop_reason = StopReason::Completed;
+    std::vector<Cell> path;  ///< grid path start..goal, empty unless Solved
+    double cost = 0.0;       ///< the planner's own objective value for `path`
+    SearchStats stats;
+    std::vector<TracePoint> trace;
+    std::uint64_t seed = 0;
+
+    bool solved() const { return status == PlanStatus::Solved; }
+};
+
+}  // namespace saco

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "saco/core/problem.hpp"
+#include "saco/planners/plan_result.hpp"
+#include "saco/planners/stop_condition.hpp"
+
+namespace saco {
+
+/// Run settings that vary from run to run of one configured planner.
+struct PlanContext {
+    std::uint64_t seed = 1;
+    int threads = 1;  ///< worker threads for planners that parallelise; results never depend on it
+    const StopCondition* stop = nullptr;  ///< null = no time budget, no cancellation
+};
+
+/// The one interface of every planner. A planner object may keep scratch memory between calls
+/// (so repeated queries on one map allocate nothing), hence plan() is not const and one object
+/// must not be used from two threads at once.
+class Planner {
+public:
+    virtual ~Planner() = default;
+    virtual std::string_view name() const = 0;
+    virtual PlanResult plan(const Problem& problem, const PlanContext& context) = 0;
+};
+
+/// InvalidStart / InvalidGoal when the endpoint is outside the map or blocked, Solved otherwise.
+PlanStatus check_endpoints(const Problem& problem);
+
+}  // namespace saco

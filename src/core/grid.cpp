@@ -1,0 +1,35 @@
+#include "saco/core/grid.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "saco/core/error.hpp"
+
+namespace saco {
+
+void check_grid_size(std::int64_t width, std::int64_t height, std::int64_t max_cells) {
+    if (width <= 0 || height <= 0) {
+        throw LimitError("map size " + std::to_string(width) + "x" + std::to_string(height) +
+                         " is empty or negative");
+    }
+    const std::int64_t cap = std::min(max_cells, kHardMaxCells);
+    // Compare without overflow: width * height > cap  <=>  width > cap / height (rounded).
+    if (width > cap || height > cap || width > cap / height) {
+        throw LimitError("map size " + std::to_string(width) + "x" + std::to_string(height) +
+                         " exceeds the limit of " + std::to_string(cap) +
+                         " cells (raise it with --max-cells)");
+    }
+}
+
+Grid::Grid(std::int32_t width, std::int32_t height) {
+    check_grid_size(width, height, kHardMaxCells);
+    width_ = width;
+    height_ = height;
+    blocked_.assign(static_cast<std::size_t>(size()), 0);
+}
+
+std::int64_t Grid::blocked_count() const {
+    return std::count(blocked_.begin(), blocked_.end(), std::uint8_t{1});
+}
+
+}  // namespace saco

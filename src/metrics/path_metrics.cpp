@@ -1,0 +1,105 @@
+#include "saco/metrics/path_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "saco/core/motion.hpp"
+
+namespace saco {
+namespace {
+
+std::optional<double> clearance_at(const DistanceField& field, Point p) {
+    const Cell c{static_cast<std::int32_t>(std::floor(p.x + 0.5)),
+                 static_cast<std::int32_t>(std::floor(p.y + 0.5))};
+    return field.at(c);
+}
+
+void take_min(std::optional<double>& acc, std::optional<double> v) {
+    if (v && (!acc || *v < *acc)) acc = v;
+}
+
+}  // namespace
+
+double turn_angle_deg(Point a, Point b, Point c) {
+    const double ux = b.x - a.x, uy = b.y - a.y;
+    const double vx = c.x - b.x, vy = c.y - b.y;
+    const double nu = std::hypot(ux, uy), nv = std::hypot(vx, vy);
+    if (nu == 0.0 || nv == 0.0) return 0.0;
+    // Eq. 8; atan2 of cross and dot is the same angle, numerically exact near 0 and 180.
+    const double cross = ux * vy - uy * vx;
+    const double dot = ux * vx + uy * vy;
+    return std::atan2(std::abs(cross), dot) * 180.0 / kPi;
+}
+
+std::vector<Point> to_points(std::span<const Cell> cells) {
+    std::vector<Point> pts;
+    pts.reserve(cells.size());
+    for (Cell c : cells) pts.push_back(centre(c));
+    return pts;
+}
+
+PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* field) {
+    std::vector<Point> pts;
+    pts.reserve(input.size());
+    for (Point p : input) {
+        if (pts.empty() || !(pts.back() == p)) pts.push_back(p);
+    }
+    PathMetrics m;
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+        m.length += std::hypot(pts[i].x - pts[i - 1].x, pts[i].y - pts[i - 1].y);  // Eqs. 6-7
+    }
+    for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
+        const double theta = turn_angle_deg(pts[i - 1], pts[i], pts[i + 1]);  // Eq. 8
+        if (theta > kStraightToleranceDeg) {
+            ++m.inflection_points;
+            m.turn_deg += theta;  // Eq. 9
+            m.max_turn_deg = std::max(m.max_turn_deg, theta);
+        }
+    }
+    if (field != nullptr && field->has_obstacles() && !pts.empty()) {
+        take_min(m.min_clearance, clearance_at(*field, pts.front()));
+        for (std::size_t i = 1; i < pts.size(); ++i) {
+            const double len = std::hypot(pts[i].x - pts[i - 1].x, pts[i].y - pts[i - 1].y);
+            const int samples = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
+            for (int s = 1; s <= samples; ++s) {
+                const double t = static_cast<double>(s) / samples;
+                take_min(m.min_clearance,
+                         clearance_at(*field, {pts[i - 1].x + t * (pts[i].x - pts[i - 1].x),
+                                               pts[i - 1].y + t * (pts[i].y - pts[i - 1].y)}));
+            }
+        }
+    }
+    return m;
+}
+
+PathMetrics compute_metrics(std::span<const Cell> cells, const DistanceField* field) {
+    const auto pts = to_points(cells);
+    return compute_metrics(std::span<const Point>(pts), field);
+}
+
+PathCheck check_path(const Problem& problem, std::span<const Cell> path) {
+    const auto fail = [](std::string why) { return PathCheck{false, std::move(why)}; };
+    if (path.empty()) return fail("path is empty");
+    if (!(path.front() == problem.start)) return fail("path does not begin at the start");
+    if (!(path.back() == problem.goal)) return fail("path does not end at the goal");
+    if (!problem.grid.is_free(path.front())) return fail("start cell is not free");
+    int prev_dir = -1;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+        const int dir = direction_between(path[i - 1], path[i]);
+        const std::string where = "step " + std::to_string(i) + " " + to_string(path[i - 1]) +
+                                  "->" + to_string(path[i]);
+        if (dir < 0) return fail(where + " is not a move to an adjacent cell");
+        if (!problem.grid.is_free(path[i])) return fail(where + " enters a blocked cell");
+        if (!problem.motion.can_step(problem.grid, path[i - 1], dir)) {
+            return fail(where + " breaks the motion model (connectivity or corner rule)");
+        }
+        if (prev_dir >= 0 &&
+            turn_units(prev_dir, dir) * 45.0 > problem.constraints.max_turn_deg + 1e-9) {
+            return fail(where + " turns more than max_turn_deg");
+        }
+        prev_dir = dir;
+    }
+    return {};
+}
+
+}  // namespace saco

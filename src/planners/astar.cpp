@@ -1,0 +1,162 @@
+#include "saco/planners/astar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "saco/planners/detail/padded_grid.hpp"
+
+namespace saco {
+
+namespace {
+
+constexpr std::uint32_t kPollEvery = 4096;  // expansions between stop-condition polls
+
+struct OpenEntry {
+    double f;
+    double g;
+    std::int32_t node;
+};
+
+// Min-heap order: lower f, then higher g (= lower h: deeper nodes first), then lower index: a
+// total order, so the expansion order never depends on the heap's internals.
+struct Later {
+    bool operator()(const OpenEntry& a, const OpenEntry& b) const {
+        if (a.f != b.f) return a.f > b.f;
+        if (a.g != b.g) return a.g < b.g;
+        return a.node > b.node;
+    }
+};
+
+double heuristic_value(Heuristic kind, Connectivity conn, int dx, int dy) {
+    const double ax = std::abs(dx);
+    const double ay = std::abs(dy);
+    switch (kind) {
+        case Heuristic::Zero: return 0.0;
+        case Heuristic::Octile:
+            if (conn == Connectivity::Four) return ax + ay;
+            return std::max(ax, ay) + (kSqrt2 - 1.0) * std::min(ax, ay);
+        case Heuristic::Manhattan: return ax + ay;
+        case Heuristic::Euclidean: return std::sqrt(ax * ax + ay * ay);
+        case Heuristic::Chebyshev: return std::max(ax, ay);
+    }
+    return 0.0;
+}
+
+}  // namespace
+
+struct GridSearch::Workspace {
+    detail::PaddedGrid grid;
+    std::vector<double> g;
+    std::vector<std::int32_t> parent;
+    std::vector<std::uint32_t> stamp;  // 2*gen: seen this search; 2*gen+1: closed
+    std::vector<OpenEntry> open;
+    std::uint32_t gen = 0;
+
+    void prepare(const Grid& map) {
+        grid.assign(map);
+        const auto n = static_cast<std::size_t>(grid.size());
+        if (stamp.size() != n || gen >= 0x7ffffff0u) {
+            g.assign(n, 0.0);
+            parent.assign(n, -1);
+            stamp.assign(n, 0);
+            gen = 0;
+        }
+        ++gen;
+        open.clear();
+    }
+};
+
+GridSearch::GridSearch(std::string name, Heuristic heuristic, double weight)
+    : name_(std::move(name)), heuristic_(heuristic), weight_(weight) {}
+
+GridSearch::~GridSearch() = default;
+
+PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) {
+    const double t0 = steady_seconds();
+    PlanResult result;
+    result.seed = context.seed;
+    result.status = check_endpoints(problem);
+    if (result.status != PlanStatus::Solved) return result;
+
+    if (!ws_) ws_ = std::make_unique<Workspace>();
+    Workspace& ws = *ws_;
+    ws.prepare(problem.grid);
+    const detail::PaddedGrid& pg = ws.grid;
+    const MotionModel motion = problem.motion;
+    const Cell goal_cell = problem.goal;
+    const std::int32_t start = pg.index(problem.start);
+    const std::int32_t goal = pg.index(goal_cell);
+    const std::int32_t pitch = pg.pitch();
+    const std::uint32_t seen = 2 * ws.gen;
+    const std::uint32_t closed = seen + 1;
+    const auto h_of = [&](std::int32_t node) {
+        const int x = node % pitch - 1;
+        const int y = node / pitch - 1;
+        return weight_ *
+               heuristic_value(heuristic_, motion.connectivity, x - goal_cell.x, y - goal_cell.y);
+    };
+
+    ws.g[start] = 0.0;
+    ws.parent[start] = -1;
+    ws.stamp[start] = seen;
+    const double h0 = h_of(start);
+    ws.open.push_back({h0, 0.0, start});
+    result.stats.generated = 1;
+
+    bool found = false;
+    std::uint32_t until_poll = kPollEvery;
+    while (!ws.open.empty()) {
+        std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
+        const OpenEntry top = ws.open.back();
+        ws.open.pop_back();
+        const std::int32_t u = top.node;
+        if (ws.stamp[u] == closed || top.g > ws.g[u]) continue;  // stale duplicate
+        ws.stamp[u] = closed;
+        ++result.stats.expansions;
+        if (u == goal) {
+            found = true;
+            break;
+        }
+        if (--until_poll == 0) {
+            until_poll = kPollEvery;
+            if (context.stop != nullptr && context.stop->reached()) {
+                result.stop_reason = context.stop->cancelled() ? StopReason::Cancelled
+                                                               : StopReason::TimeBudget;
+                break;
+            }
+        }
+        const double gu = ws.g[u];
+        const unsigned mask = pg.moves(u, motion);
+        for (int d = 0; d < kNumDirections; ++d) {
+            if (((mask >> d) & 1u) == 0) continue;
+            const std::int32_t v = u + pg.offset(d);
+            const double gv = gu + step_length(d);
+            const std::uint32_t sv = ws.stamp[v];
+            if (sv == closed) continue;
+            if (sv == seen && gv >= ws.g[v]) continue;
+            ws.stamp[v] = seen;
+            ws.g[v] = gv;
+            ws.parent[v] = u;
+            const double hv = h_of(v);
+            ws.open.push_back({gv + hv, gv, v});
+            std::push_heap(ws.open.begin(), ws.open.end(), Later{});
+            ++result.stats.generated;
+        }
+    }
+
+    if (found) {
+        result.status = PlanStatus::Solved;
+        result.cost = ws.g[goal];
+        for (std::int32_t n = goal; n != -1; n = ws.parent[n]) result.path.push_back(pg.cell(n));
+        std::reverse(result.path.begin(), result.path.end());
+    } else if (result.stop_reason == StopReason::Completed) {
+        result.status = PlanStatus::NoPath;
+    } else {
+        result.status = PlanStatus::NotFound;
+    }
+    result.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
+    return result;
+}
+
+}  // namespace saco

@@ -1,0 +1,37 @@
+#include "saco/planners/stop_condition.hpp"
+
+#include <cmath>
+
+#include "saco/core/error.hpp"
+
+namespace saco {
+
+double steady_seconds() {
+    using namespace std::chrono;
+    return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+StopCondition::StopCondition() { arm(); }
+
+StopCondition& StopCondition::set_time_budget(double seconds) {
+    if (std::isnan(seconds) || seconds < 0) throw ConfigError("time budget must be >= 0 seconds");
+    budget_s_ = seconds;
+    return *this;
+}
+
+StopCondition& StopCondition::set_cancel_flag(const std::atomic<bool>* flag) {
+    cancel_ = flag;
+    return *this;
+}
+
+StopCondition& StopCondition::set_clock(Clock clock) {
+    clock_ = std::move(clock);
+    arm();
+    return *this;
+}
+
+void StopCondition::arm() { start_s_ = now(); }
+
+double StopCondition::now() const { return clock_ ? clock_() : steady_seconds(); }
+
+}  // namespace saco

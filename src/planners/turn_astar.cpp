@@ -1,0 +1,191 @@
+#include "saco/planners/turn_astar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <vector>
+
+#include "saco/planners/detail/padded_grid.hpp"
+
+namespace saco {
+
+namespace {
+
+constexpr std::uint32_t kPollEvery = 4096;
+constexpr int kNoHeading = 8;  // the start state has no heading yet
+constexpr int kHeadings = 9;
+
+struct OpenEntry {
+    double f;
+    double g;
+    std::int64_t state;
+};
+
+struct Later {
+    bool operator()(const OpenEntry& a, const OpenEntry& b) const {
+        if (a.f != b.f) return a.f > b.f;
+        if (a.g != b.g) return a.g < b.g;
+        return a.state > b.state;
+    }
+};
+
+// True when the goal lies on the ray from (x, y) along direction d (including the cell itself).
+bool on_ray(int dx, int dy, int d) {
+    // (dx, dy) = goal - cell. Need t >= 0 with (dx, dy) = t * (kDx[d], kDy[d]).
+    const int ux = kDx[d], uy = kDy[d];
+    if (ux == 0 && dx != 0) return false;
+    if (uy == 0 && dy != 0) return false;
+    const int tx = ux != 0 ? dx * ux : -1;
+    const int ty = uy != 0 ? dy * uy : -1;
+    if (ux != 0 && uy != 0) return tx >= 0 && tx == ty;
+    return ux != 0 ? tx >= 0 : ty >= 0;
+}
+
+}  // namespace
+
+double turn_objective(std::span<const Cell> path, const TurnCostWeights& w) {
+    double cost = 0.0;
+    int prev = -1;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+        const int d = direction_between(path[i - 1], path[i]);
+        if (d < 0) {  // not a grid walk: measure the segment, turns at their true angle
+            cost += std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
+            prev = -1;
+            continue;
+        }
+        cost += step_length(d);
+        if (prev >= 0) {
+            const int units = turn_units(prev, d);
+            if (units > 0) cost += w.w_turn * units * (kPi / 4.0) + w.w_count;
+        }
+        prev = d;
+    }
+    return cost;
+}
+
+struct TurnAStar::Workspace {
+    detail::PaddedGrid grid;
+    std::vector<double> g;
+    std::vector<std::int64_t> parent;
+    std::vector<std::uint32_t> stamp;
+    std::vector<OpenEntry> open;
+    std::uint32_t gen = 0;
+
+    void prepare(const Grid& map) {
+        grid.assign(map);
+        const auto n = static_cast<std::size_t>(grid.size()) * kHeadings;
+        if (stamp.size() != n || gen >= 0x7ffffff0u) {
+            g.assign(n, 0.0);
+            parent.assign(n, -1);
+            stamp.assign(n, 0);
+            gen = 0;
+        }
+        ++gen;
+        open.clear();
+    }
+};
+
+TurnAStar::TurnAStar(TurnCostWeights weights) : weights_(weights) {}
+TurnAStar::~TurnAStar() = default;
+
+PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
+    const double t0 = steady_seconds();
+    PlanResult result;
+    result.seed = context.seed;
+    result.status = check_endpoints(problem);
+    if (result.status != PlanStatus::Solved) return result;
+    if (!ws_) ws_ = std::make_unique<Workspace>();
+    Workspace& ws = *ws_;
+    ws.prepare(problem.grid);
+    const detail::PaddedGrid& pg = ws.grid;
+    const MotionModel motion = problem.motion;
+    const Cell gc = problem.goal;
+    const std::int32_t pitch = pg.pitch();
+    const std::int32_t goal = pg.index(gc);
+    const std::uint32_t seen = 2 * ws.gen;
+    const std::uint32_t closed = seen + 1;
+    // Largest allowed turn in 45-degree units; reversals (4) are never useful.
+    const int max_units =
+        std::min(3, static_cast<int>(std::floor(problem.constraints.max_turn_deg / 45.0 + 1e-9)));
+    double turn_cost[5];
+    for (int u = 0; u <= 4; ++u) {
+        turn_cost[u] = u == 0 ? 0.0 : weights_.w_turn * u * (kPi / 4.0) + weights_.w_count;
+    }
+    const double min_turn = turn_cost[1];
+    const bool four = motion.connectivity == Connectivity::Four;
+    const auto h_of = [&](std::int32_t node, int heading) {
+        const int dx = gc.x - (node % pitch - 1);
+        const int dy = gc.y - (node / pitch - 1);
+        const double ax = std::abs(dx), ay = std::abs(dy);
+        double h = four ? ax + ay : std::max(ax, ay) + (kSqrt2 - 1.0) * std::min(ax, ay);
+        if (heading != kNoHeading && !on_ray(dx, dy, heading)) h += min_turn;
+        return h;
+    };
+    const auto state_of = [](std::int32_t node, int heading) {
+        return static_cast<std::int64_t>(node) * kHeadings + heading;
+    };
+
+    const std::int64_t s0 = state_of(pg.index(problem.start), kNoHeading);
+    ws.g[s0] = 0.0;
+    ws.parent[s0] = -1;
+    ws.stamp[s0] = seen;
+    ws.open.push_back({h_of(pg.index(problem.start), kNoHeading), 0.0, s0});
+    result.stats.generated = 1;
+    std::int64_t found = -1;
+    std::uint32_t until_poll = kPollEvery;
+    while (!ws.open.empty()) {
+        std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
+        const OpenEntry top = ws.open.back();
+        ws.open.pop_back();
+        const std::int64_t s = top.state;
+        if (ws.stamp[s] == closed || top.g > ws.g[s]) continue;
+        ws.stamp[s] = closed;
+        ++result.stats.expansions;
+        const auto u = static_cast<std::int32_t>(s / kHeadings);
+        const int heading = static_cast<int>(s % kHeadings);
+        if (u == goal) {
+            found = s;
+            break;
+        }
+        if (--until_poll == 0) {
+            until_poll = kPollEvery;
+            if (context.stop != nullptr && context.stop->reached()) {
+                result.stop_reason = context.stop->cancelled() ? StopReason::Cancelled
+                                                               : StopReason::TimeBudget;
+                break;
+            }
+        }
+        const unsigned mask = pg.moves(u, motion);
+        for (int d = 0; d < kNumDirections; ++d) {
+            if (((mask >> d) & 1u) == 0) continue;
+            const int units = heading == kNoHeading ? 0 : turn_units(heading, d);
+            if (units > max_units) continue;
+            const std::int32_t v = u + pg.offset(d);
+            const std::int64_t t = state_of(v, d);
+            const double gv = ws.g[s] + step_length(d) + turn_cost[units];
+            const std::uint32_t st = ws.stamp[t];
+            if (st == closed || (st == seen && gv >= ws.g[t])) continue;
+            ws.stamp[t] = seen;
+            ws.g[t] = gv;
+            ws.parent[t] = s;
+            ws.open.push_back({gv + h_of(v, d), gv, t});
+            std::push_heap(ws.open.begin(), ws.open.end(), Later{});
+            ++result.stats.generated;
+        }
+    }
+    if (found >= 0) {
+        result.status = PlanStatus::Solved;
+        result.cost = ws.g[found];
+        for (std::int64_t s = found; s != -1; s = ws.parent[s]) {
+            result.path.push_back(pg.cell(static_cast<std::int32_t>(s / kHeadings)));
+        }
+        std::reverse(result.path.begin(), result.path.end());
+    } else {
+        result.status =
+            result.stop_reason == StopReason::Completed ? PlanStatus::NoPath : PlanStatus::NotFound;
+    }
+    result.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
+    return result;
+}
+
+}  // namespace saco

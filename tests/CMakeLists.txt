@@ -1,0 +1,47 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(SACO_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# Shared test helpers (random maps, data paths).
+add_library(saco_test_support STATIC support/test_support.cpp)
+target_include_directories(saco_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(saco_test_support PUBLIC saco::io GTest::gtest)
+target_compile_definitions(saco_test_support PUBLIC
+  SACO_TEST_DATA_DIR="${SACO_TEST_DATA_DIR}"
+  SACO_MAPS_DIR="${PROJECT_SOURCE_DIR}/data/maps"
+  SACO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SACO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# saco_test(<label> <name> sources...): one executable per test file, discovered per case.
+function(saco_test label name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE saco_test_support GTest::gtest_main)
+  saco_set_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB SACO_UNIT_TESTS CONFIGURE_DEPENDS unit/*_test.cpp)
+foreach(src ${SACO_UNIT_TESTS})
+  get_filename_component(n ${src} NAME_WE)
+  saco_test(unit ${n} ${src})
+endforeach()
+foreach(kind contract golden property)
+  file(GLOB srcs CONFIGURE_DEPENDS ${kind}/*_test.cpp)
+  foreach(src ${srcs})
+    get_filename_component(n ${src} NAME_WE)
+    saco_test(${kind} ${kind}_${n} ${src})
+  endforeach()
+endforeach()
+
+if(SACO_BUILD_APP)
+  file(GLOB SACO_CLI_TESTS CONFIGURE_DEPENDS cli/*_test.cpp)
+  foreach(src ${SACO_CLI_TESTS})
+    get_filename_component(n ${src} NAME_WE)
+    saco_test(cli cli_${n} ${src})
+    target_compile_definitions(cli_${n} PRIVATE SACO_EXE="$<TARGET_FILE:saco>")
+    add_dependencies(cli_${n} saco)
+  endforeach()
+endif()
+
+add_subdirectory(package)
