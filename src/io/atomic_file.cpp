@@ -8,6 +8,7 @@
 #include <random>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "saco/core/error.hpp"
@@ -33,6 +34,10 @@ AtomicOutput::AtomicOutput(std::string target) : target_(std::move(target)) {
         throw IoError("cannot write '" + target_ + "': " + std::strerror(errno) + " (folder '" +
                       folder_of(target_) + "')");
     }
+    // mkstemp creates the file 0600; give the result the permissions a plain open would.
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    ::fchmod(fd, 0666 & ~mask);
     ::close(fd);
     temp_ = pattern;
 }
