@@ -1,6 +1,6 @@
 file(GLOB SACO_MICRO_BENCH CONFIGURE_DEPENDS micro/*.cpp)
 if(SACO_MICRO_BENCH)
   add_executable(saco_micro_bench ${SACO_MICRO_BENCH})
-  target_link_libraries(saco_micro_bench PRIVATE saco::io benchmark::benchmark)
+  target_link_libraries(saco_micro_bench PRIVATE saco::io benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(saco_micro_bench PRIVATE SACO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

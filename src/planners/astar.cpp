@@ -105,7 +105,7 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
     result.stats.generated = 1;
 
     bool found = false;
-    std::uint32_t until_poll = kPollEvery;
+    std::uint32_t until_poll = 1;  // poll at once: an expired budget stops before work
     while (!ws.open.empty()) {
         std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
         const OpenEntry top = ws.open.back();
@@ -145,7 +145,12 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
         }
     }
 
-    if (found) {
+    const bool optimal = weight_ <= 1.0 && !(heuristic_ == Heuristic::Manhattan &&
+                                             motion.connectivity == Connectivity::Eight);
+    if (found && ws.g[goal] > problem.constraints.max_length + 1e-9) {
+        // Eq. 4: over the range limit. A shortest path proves that no feasible path exists.
+        result.status = optimal ? PlanStatus::NoPath : PlanStatus::NotFound;
+    } else if (found) {
         result.status = PlanStatus::Solved;
         result.cost = ws.g[goal];
         for (std::int32_t n = goal; n != -1; n = ws.parent[n]) result.path.push_back(pg.cell(n));

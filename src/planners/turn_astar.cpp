@@ -132,7 +132,7 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     ws.open.push_back({h_of(pg.index(problem.start), kNoHeading), 0.0, s0});
     result.stats.generated = 1;
     std::int64_t found = -1;
-    std::uint32_t until_poll = kPollEvery;
+    std::uint32_t until_poll = 1;  // poll at once: an expired budget stops before work
     while (!ws.open.empty()) {
         std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
         const OpenEntry top = ws.open.back();
@@ -175,11 +175,20 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     }
     if (found >= 0) {
         result.status = PlanStatus::Solved;
-        result.cost = ws.g[found];
         for (std::int64_t s = found; s != -1; s = ws.parent[s]) {
             result.path.push_back(pg.cell(static_cast<std::int32_t>(s / kHeadings)));
         }
         std::reverse(result.path.begin(), result.path.end());
+        double length = 0.0;
+        for (std::size_t i = 1; i < result.path.size(); ++i) {
+            length += step_length(direction_between(result.path[i - 1], result.path[i]));
+        }
+        if (length > problem.constraints.max_length + 1e-9) {
+            // Eq. 4: the smoothest path is too long; a shorter, less smooth one may exist.
+            result.status = PlanStatus::NotFound;
+            result.path.clear();
+        }
+        result.cost = ws.g[found];
     } else {
         result.status =
             result.stop_reason == StopReason::Completed ? PlanStatus::NoPath : PlanStatus::NotFound;

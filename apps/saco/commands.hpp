@@ -1,0 +1,18 @@
+#pragma once
+// The saco command line: a thin shell over the library. Each subcommand registers its options
+// and a callback that sets the process exit code.
+
+#include <CLI/CLI.hpp>
+
+namespace saco::cli {
+
+/// Exit codes (documented in README and `saco --help`).
+inline constexpr int kExitFound = 0;   ///< path found / command succeeded
+inline constexpr int kExitError = 1;   ///< bad input or configuration (one `error:` line)
+inline constexpr int kExitNoPath = 2;  ///< no path exists, or none was found within the limits
+
+void add_plan_command(CLI::App& app, int& exit_code);
+void add_scen_command(CLI::App& app, int& exit_code);
+void add_planners_command(CLI::App& app, int& exit_code);
+
+}  // namespace saco::cli

@@ -1,0 +1,100 @@
+#include "options.hpp"
+
+#include <cmath>
+
+#include "saco/core/error.hpp"
+
+namespace saco::cli {
+
+void MapOptions::add_to(CLI::App& cmd) {
+    cmd.add_option("--format", format,
+                   "map format: auto, matrix, movingai, ros, pgm, png (auto detects by extension "
+                   "and content; .json is a scene of obstacles)")
+        ->capture_default_str();
+    cmd.add_option("--unknown", unknown, "ROS unknown cells: blocked or free")
+        ->check(CLI::IsMember({"blocked", "free"}))
+        ->capture_default_str();
+    cmd.add_option("--max-cells", max_cells, "refuse maps with more cells than this")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd.add_option("--inflate", inflate,
+                   "inflate obstacles by this margin in cells (second expansion; 0.5 = the "
+                   "paper's l/2)")
+        ->capture_default_str();
+    cmd.add_option("--inflation-rule", inflation_rule,
+                   "overlap: block cells whose square comes within the margin (the paper's rule); "
+                   "centre: block cells whose centre does")
+        ->check(CLI::IsMember({"overlap", "centre"}))
+        ->capture_default_str();
+}
+
+PlanningMapOptions MapOptions::resolve() const {
+    if (!std::isfinite(inflate) || inflate < 0.0) {
+        throw ConfigError("--inflate must be a finite margin >= 0 cells");
+    }
+    PlanningMapOptions o;
+    o.read.format = parse_map_format(format);
+    o.read.unknown_is_blocked = unknown == "blocked";
+    o.read.max_cells = max_cells;
+    o.inflate = inflate;
+    o.rule = inflation_rule == "centre" ? InflationRule::Centre : InflationRule::Overlap;
+    return o;
+}
+
+void MotionOptions::add_to(CLI::App& cmd) {
+    cmd.add_option("--connectivity", connectivity, "4 or 8 neighbours")
+        ->check(CLI::IsMember({4, 8}))
+        ->capture_default_str();
+    cmd.add_option("--corner", corner,
+                   "diagonal moves past obstacle corners: no-corner-cutting, "
+                   "allow-if-one-side-free, allow")
+        ->capture_default_str();
+    cmd.add_option("--max-turn", max_turn_deg,
+                   "largest turn between consecutive moves, degrees (Eq. 5; 180 = none)")
+        ->capture_default_str();
+    cmd.add_option("--max-length", max_length, "range limit L_max in cells (Eq. 4; 0 = none)")
+        ->capture_default_str();
+}
+
+MotionModel MotionOptions::motion() const {
+    return {connectivity == 4 ? Connectivity::Four : Connectivity::Eight,
+            parse_corner_rule(corner)};
+}
+
+Constraints MotionOptions::constraints() const {
+    if (!std::isfinite(max_turn_deg) || max_turn_deg < 0.0 || max_turn_deg > 180.0) {
+        throw ConfigError("--max-turn must be in [0, 180] degrees");
+    }
+    if (!std::isfinite(max_length) || max_length < 0.0) {
+        throw ConfigError("--max-length must be a finite length >= 0 (0 = no limit)");
+    }
+    Constraints c;
+    c.max_turn_deg = max_turn_deg;
+    if (max_length > 0.0) c.max_length = max_length;
+    return c;
+}
+
+void PlannerOptions::add_to(CLI::App& cmd, const std::string& default_planner) {
+    planner = default_planner;
+    cmd.add_option("--planner", planner, "planner name (see 'saco planners')")
+        ->capture_default_str();
+    cmd.add_option("--param", params,
+                   "planner parameter KEY=VALUE, repeatable (see 'saco planners')")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd.add_option("--seed", seed, "random seed (echoed in every output)")->capture_default_str();
+    cmd.add_option("--threads", threads, "worker threads; results do not depend on it")
+        ->check(CLI::Range(1, 256))
+        ->capture_default_str();
+    cmd.add_option("--time-budget", time_budget, "stop planning after this many seconds (0 = none)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+}
+
+ParamOverrides PlannerOptions::overrides() const {
+    ParamOverrides out;
+    for (const auto& p : params) out.push_back(split_param(p));
+    return out;
+}
+
+}  // namespace saco::cli

@@ -1,0 +1,49 @@
+#pragma once
+// Options shared by the subcommands that plan: map reading, inflation, motion model, planner.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "saco/core/params.hpp"
+#include "saco/core/problem.hpp"
+#include "saco/io/planning_map.hpp"
+
+namespace saco::cli {
+
+struct MapOptions {
+    std::string format = "auto";
+    std::string unknown = "blocked";
+    long long max_cells = kDefaultMaxCells;
+    double inflate = 0.0;
+    std::string inflation_rule = "overlap";
+
+    void add_to(CLI::App& cmd);
+    PlanningMapOptions resolve() const;
+};
+
+struct MotionOptions {
+    int connectivity = 8;
+    std::string corner = "no-corner-cutting";
+    double max_turn_deg = 180.0;
+    double max_length = 0.0;  // 0 = no range limit
+
+    void add_to(CLI::App& cmd);
+    MotionModel motion() const;
+    Constraints constraints() const;
+};
+
+struct PlannerOptions {
+    std::string planner;
+    std::vector<std::string> params;
+    std::uint64_t seed = 1;
+    int threads = 1;
+    double time_budget = 0.0;  // 0 = none
+
+    void add_to(CLI::App& cmd, const std::string& default_planner);
+    ParamOverrides overrides() const;
+};
+
+}  // namespace saco::cli

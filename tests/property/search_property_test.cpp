@@ -1,0 +1,110 @@
+// Random-map properties of the deterministic planners.
+
+#include <gtest/gtest.h>
+
+#include "saco/metrics/path_metrics.hpp"
+#include "saco/planners/registry.hpp"
+#include "saco/planners/turn_astar.hpp"
+#include "support/test_support.hpp"
+
+namespace saco {
+namespace {
+
+struct Case {
+    Connectivity conn;
+    CornerRule corner;
+};
+
+class SearchProperties : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SearchProperties, AStarFamilyAgreesWithDijkstraAndPathsAreValid) {
+    auto dijkstra = make_planner("dijkstra");
+    auto astar = make_planner("astar");
+    auto euclid = make_planner("astar-euclidean");
+    auto cheb = make_planner("astar-chebyshev");
+    auto manhattan = make_planner("astar-manhattan");
+    int solved = 0;
+    for (std::uint64_t seed = 1; seed <= 150; ++seed) {
+        const int w = 8 + static_cast<int>(seed % 40);
+        const int h = 8 + static_cast<int>((seed * 7) % 30);
+        const Grid g = test::random_grid(w, h, 0.1 + 0.3 * static_cast<double>(seed % 5) / 4, seed);
+        const Problem p{g, {0, 0}, {w - 1, h - 1}, MotionModel{GetParam().conn, GetParam().corner}};
+        const auto ref = dijkstra->plan(p, {});
+        for (Planner* planner : {astar.get(), euclid.get(), cheb.get(), manhattan.get()}) {
+            const auto r = planner->plan(p, {});
+            ASSERT_EQ(r.status, ref.status) << planner->name() << " seed " << seed;
+            if (!r.solved()) continue;
+            const auto check = check_path(p, r.path);
+            ASSERT_TRUE(check.ok) << planner->name() << " seed " << seed << ": " << check.problem;
+            const double len = compute_metrics(std::span<const Cell>(r.path)).length;
+            EXPECT_NEAR(len, r.cost, 1e-9);
+            if (planner == manhattan.get()) {
+                EXPECT_GE(len, ref.cost - 1e-9);  // inadmissible: never shorter than optimal
+            } else {
+                EXPECT_NEAR(len, ref.cost, 1e-9) << planner->name() << " seed " << seed;
+            }
+        }
+        if (ref.solved()) {
+            ++solved;
+            EXPECT_TRUE(check_path(p, ref.path).ok);
+        } else {
+            EXPECT_EQ(ref.status, PlanStatus::NoPath);
+        }
+    }
+    EXPECT_GT(solved, 50);  // the property is exercised on many solvable maps
+}
+
+TEST_P(SearchProperties, TurnAStarIsNeverWorseOnItsObjective) {
+    auto astar = make_planner("astar");
+    for (const TurnCostWeights w : {TurnCostWeights{1.0, 0.0}, TurnCostWeights{0.3, 0.5},
+                                    TurnCostWeights{0.0, 0.0}}) {
+        TurnAStar turn(w);
+        for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+            const int n = 10 + static_cast<int>(seed % 20);
+            const Grid g = test::random_grid(n, n, 0.25, seed * 31);
+            const Problem p{g, {0, 0}, {n - 1, n - 1},
+                            MotionModel{GetParam().conn, GetParam().corner}};
+            const auto ra = astar->plan(p, {});
+            const auto rt = turn.plan(p, {});
+            ASSERT_EQ(ra.solved(), rt.solved()) << "seed " << seed;
+            if (!ra.solved()) continue;
+            ASSERT_TRUE(check_path(p, rt.path).ok) << check_path(p, rt.path).problem;
+            EXPECT_NEAR(turn_objective(rt.path, w), rt.cost, 1e-9);
+            EXPECT_LE(rt.cost, turn_objective(ra.path, w) + 1e-9) << "seed " << seed;
+            if (w.w_turn == 0.0 && w.w_count == 0.0) EXPECT_NEAR(rt.cost, ra.cost, 1e-9);
+        }
+    }
+}
+
+TEST_P(SearchProperties, TurnAStarHonoursMaxTurn) {
+    TurnAStar turn({1.0, 0.0});
+    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+        const Grid g = test::random_grid(20, 20, 0.2, seed * 13);
+        for (double max_turn : {45.0, 90.0}) {
+            Problem p{g, {0, 0}, {19, 19}, MotionModel{GetParam().conn, GetParam().corner}};
+            p.constraints.max_turn_deg = max_turn;
+            const auto r = turn.plan(p, {});
+            if (r.solved()) {
+                EXPECT_TRUE(check_path(p, r.path).ok) << check_path(p, r.path).problem;
+                EXPECT_LE(compute_metrics(std::span<const Cell>(r.path)).max_turn_deg,
+                          max_turn + 1e-9);
+            }
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Motion, SearchProperties,
+    ::testing::Values(Case{Connectivity::Eight, CornerRule::NoCornerCutting},
+                      Case{Connectivity::Eight, CornerRule::AllowIfOneSideFree},
+                      Case{Connectivity::Eight, CornerRule::Allow},
+                      Case{Connectivity::Four, CornerRule::NoCornerCutting}),
+    [](const auto& info) {
+        return std::string(info.param.conn == Connectivity::Four ? "four_" : "eight_") +
+               std::string(info.param.corner == CornerRule::NoCornerCutting ? "no_corner_cutting"
+                           : info.param.corner == CornerRule::Allow          ? "allow"
+                                                                             : "one_side");
+    });
+
+}  // namespace
+}  // namespace saco

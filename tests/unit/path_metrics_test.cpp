@@ -1,0 +1,106 @@
+#include "saco/metrics/path_metrics.hpp"
+
+#include <gtest/gtest.h>
+
+#include "support/test_support.hpp"
+
+namespace saco {
+namespace {
+
+TEST(TurnAngle, Eq8OnGridMoves) {
+    EXPECT_NEAR(turn_angle_deg({0, 0}, {1, 0}, {2, 0}), 0.0, 1e-12);
+    EXPECT_NEAR(turn_angle_deg({0, 0}, {1, 0}, {2, 1}), 45.0, 1e-12);
+    EXPECT_NEAR(turn_angle_deg({0, 0}, {1, 0}, {1, 1}), 90.0, 1e-12);
+    EXPECT_NEAR(turn_angle_deg({0, 0}, {1, 0}, {0, 1}), 135.0, 1e-12);
+    EXPECT_NEAR(turn_angle_deg({0, 0}, {1, 0}, {0, 0}), 180.0, 1e-12);
+    EXPECT_EQ(turn_angle_deg({0, 0}, {0, 0}, {1, 0}), 0.0);  // empty segment: no turn
+}
+
+TEST(PathMetrics, LengthTurnsAndInflections) {
+    // Right 2, diagonal down-right 1, down 1: turns 45 then 45.
+    const std::vector<Cell> path = {{0, 0}, {1, 0}, {2, 0}, {3, 1}, {3, 2}};
+    const PathMetrics m = compute_metrics(std::span<const Cell>(path));
+    EXPECT_NEAR(m.length, 3.0 + kSqrt2, 1e-12);
+    EXPECT_EQ(m.inflection_points, 2);
+    EXPECT_NEAR(m.turn_deg, 90.0, 1e-9);
+    EXPECT_NEAR(m.max_turn_deg, 45.0, 1e-9);
+    EXPECT_FALSE(m.min_clearance.has_value());
+}
+
+TEST(PathMetrics, CollinearWaypointsAreNotInflections) {
+    const std::vector<Point> pts = {{0, 0}, {2, 2}, {2, 2}, {5, 5}, {5, 9}};
+    const PathMetrics m = compute_metrics(std::span<const Point>(pts));
+    EXPECT_EQ(m.inflection_points, 1);
+    EXPECT_NEAR(m.length, 5 * kSqrt2 + 4, 1e-12);
+}
+
+TEST(PathMetrics, EmptyAndSingleCellPaths) {
+    EXPECT_EQ(compute_metrics(std::span<const Cell>()).length, 0.0);
+    const std::vector<Cell> one = {{3, 3}};
+    const PathMetrics m = compute_metrics(std::span<const Cell>(one));
+    EXPECT_EQ(m.length, 0.0);
+    EXPECT_EQ(m.inflection_points, 0);
+}
+
+TEST(PathMetrics, MinClearanceFromTheDistanceField) {
+    const Grid g = test::grid_from_rows({
+        ".....",
+        ".....",
+        "....#",
+    });
+    const DistanceField field(g);
+    const std::vector<Cell> path = {{0, 0}, {1, 0}, {2, 1}, {3, 1}};
+    const PathMetrics m = compute_metrics(std::span<const Cell>(path), &field);
+    ASSERT_TRUE(m.min_clearance.has_value());
+    EXPECT_NEAR(*m.min_clearance, kSqrt2, 1e-12);  // (3,1) is diagonal to the obstacle (4,2)
+}
+
+TEST(DistanceField, ExactEuclideanDistances) {
+    const Grid g = test::random_grid(23, 17, 0.05, 11);
+    const DistanceField field(g);
+    for (int y = 0; y < g.height(); ++y) {
+        for (int x = 0; x < g.width(); ++x) {
+            long long best = -1;
+            for (int v = 0; v < g.height(); ++v) {
+                for (int u = 0; u < g.width(); ++u) {
+                    if (!g.is_blocked({u, v})) continue;
+                    const long long d = 1LL * (u - x) * (u - x) + 1LL * (v - y) * (v - y);
+                    if (best < 0 || d < best) best = d;
+                }
+            }
+            ASSERT_EQ(field.squared_at({x, y}), best) << x << "," << y;
+        }
+    }
+}
+
+TEST(DistanceField, NoObstaclesMeansNoDistance) {
+    const Grid g(4, 4);
+    const DistanceField field(g);
+    EXPECT_FALSE(field.has_obstacles());
+    EXPECT_FALSE(field.at({1, 1}).has_value());
+}
+
+TEST(CheckPath, ReportsTheFirstViolation) {
+    const Grid g = test::grid_from_rows({
+        "...",
+        ".#.",
+        "...",
+    });
+    const Problem p{g, {0, 0}, {2, 2}};
+    EXPECT_TRUE(check_path(p, std::vector<Cell>{{0, 0}, {1, 0}, {2, 0}, {2, 1}, {2, 2}}).ok);
+    EXPECT_FALSE(check_path(p, std::vector<Cell>{{0, 0}, {1, 1}, {2, 2}}).ok);  // blocked
+    EXPECT_FALSE(check_path(p, std::vector<Cell>{{0, 0}, {2, 0}, {2, 2}}).ok);  // jumps
+    EXPECT_FALSE(check_path(p, std::vector<Cell>{{1, 0}, {2, 0}, {2, 1}, {2, 2}}).ok);
+    EXPECT_FALSE(check_path(p, std::vector<Cell>{}).ok);
+    // Diagonal past the obstacle's corner: refused without corner cutting, allowed with it.
+    const std::vector<Cell> cut = {{0, 0}, {1, 0}, {2, 1}, {2, 2}};
+    EXPECT_FALSE(check_path(p, cut).ok);
+    const Problem allow{g, {0, 0}, {2, 2}, MotionModel{Connectivity::Eight, CornerRule::Allow}};
+    EXPECT_TRUE(check_path(allow, cut).ok);
+    const Problem four{g, {0, 0}, {2, 2}, MotionModel{Connectivity::Four}};
+    EXPECT_TRUE(check_path(four, std::vector<Cell>{{0, 0}, {1, 0}, {2, 0}, {2, 1}, {2, 2}}).ok);
+    EXPECT_FALSE(check_path(four, std::vector<Cell>{{0, 0}, {0, 1}, {1, 2}, {2, 2}}).ok);
+}
+
+}  // namespace
+}  // namespace saco
