@@ -141,8 +141,8 @@ int run_plan(const PlanArgs& a) {
         map.grid, Cell{0, 0}, "start");
     const Cell goal = resolve_endpoint(
         a.goal_opt->count() ? std::optional<std::string>(a.goal) : std::nullopt,
-        a.goal_index_opt->count() ? std::optional<long long>(a.goal_index) : std::nullopt,
-        map.grid, Cell{map.grid.width() - 1, map.grid.height() - 1}, "goal");
+        a.goal_index_opt->count() ? std::optional<long long>(a.goal_index) : std::nullopt, map.grid,
+        Cell{map.grid.width() - 1, map.grid.height() - 1}, "goal");
     const Problem problem{map.grid, start, goal, motion, constraints};
 
     auto planner = info.make(params);
@@ -206,8 +206,8 @@ void add_plan_command(CLI::App& app, int& exit_code) {
         ->required();
     args->start_opt =
         cmd->add_option("--start", args->start, "start cell X,Y (0-based column,row; default 0,0)");
-    args->goal_opt = cmd->add_option("--goal", args->goal,
-                                     "goal cell X,Y (default: the bottom-right cell)");
+    args->goal_opt =
+        cmd->add_option("--goal", args->goal, "goal cell X,Y (default: the bottom-right cell)");
     args->start_index_opt = cmd->add_option("--start-index", args->start_index,
                                             "start as the paper's 1-based row-major index");
     args->goal_index_opt = cmd->add_option("--goal-index", args->goal_index,

@@ -76,13 +76,11 @@ int run_scen(const ScenArgs& a) {
         ctx.stop = &stop;
         const PlanResult r = planner->plan(problem, ctx);
         times.push_back(r.stats.runtime_ms);
-        // Half a unit of the last digit the file prints (MovingAI's 2011 files print 6 digits).
-        const double tolerance = 0.5 * std::pow(10.0, -p.optimal_decimals) + 1e-9;
         const char* verdict = "failed";
         double length = 0.0;
         if (r.solved()) {
             length = compute_metrics(std::span<const Cell>(r.path)).length;
-            if (std::abs(length - p.optimal_length) <= tolerance) {
+            if (scen_length_matches(length, p)) {
                 verdict = "optimal";
                 ++optimal;
             } else {
@@ -93,10 +91,11 @@ int run_scen(const ScenArgs& a) {
             ++failed;
         }
         if (!a.quiet) {
-            std::printf("%zu\tbucket %d\t%d,%d -> %d,%d\toptimal %.*f\tlength %.*f\t%s\t%.3f ms\t%s\n",
-                        i + 1, p.bucket, p.start.x, p.start.y, p.goal.x, p.goal.y,
-                        p.optimal_decimals, p.optimal_length, p.optimal_decimals, length,
-                        std::string(to_string(r.status)).c_str(), r.stats.runtime_ms, verdict);
+            std::printf(
+                "%zu\tbucket %d\t%d,%d -> %d,%d\toptimal %.*f\tlength %.*f\t%s\t%.3f ms\t%s\n",
+                i + 1, p.bucket, p.start.x, p.start.y, p.goal.x, p.goal.y, p.optimal_decimals,
+                p.optimal_length, p.optimal_decimals, length,
+                std::string(to_string(r.status)).c_str(), r.stats.runtime_ms, verdict);
         }
     }
     const double mean =
@@ -104,8 +103,8 @@ int run_scen(const ScenArgs& a) {
     std::printf(
         "summary\tplanner %s\tseed %llu\tproblems %zu\toptimal %lld\tsuboptimal %lld\tfailed "
         "%lld\tmean %.4f ms\tmedian %.4f ms\n",
-        info.name.c_str(), static_cast<unsigned long long>(a.planner_options.seed),
-        problems.size(), optimal, suboptimal, failed, mean, median(times));
+        info.name.c_str(), static_cast<unsigned long long>(a.planner_options.seed), problems.size(),
+        optimal, suboptimal, failed, mean, median(times));
     std::fflush(stdout);
     if (a.check_optimal && (suboptimal > 0 || failed > 0)) {
         if (info.optimal) {

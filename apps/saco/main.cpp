@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
 #include "saco/core/error.hpp"
@@ -19,6 +20,11 @@ int main(int argc, char** argv) {
     add_scen_command(app, exit_code);
     add_planners_command(app, exit_code);
     try {
+        const std::string first = argc > 1 ? argv[1] : "-";
+        if (first[0] != '-' && first != "plan" && first != "scen" && first != "planners") {
+            throw saco::ConfigError(std::string("unknown command '") + argv[1] +
+                                    "' (valid: plan, scen, planners)");
+        }
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version

@@ -47,7 +47,9 @@ void run_scenario(benchmark::State& state, const char* planner_name, const char*
         static_cast<double>(problems), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void SearchAStarArena2(benchmark::State& state) { run_scenario(state, "astar", "arena2.map.scen", 1); }
+void SearchAStarArena2(benchmark::State& state) {
+    run_scenario(state, "astar", "arena2.map.scen", 1);
+}
 void SearchDijkstraArena2(benchmark::State& state) {
     run_scenario(state, "dijkstra", "arena2.map.scen", 1);
 }
@@ -68,5 +70,3 @@ BENCHMARK(SearchAStarMaze512)->Unit(benchmark::kMillisecond);
 BENCHMARK(SearchTurnAStarMaze512)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-

@@ -17,16 +17,19 @@ int direction_between(Cell a, Cell b) {
 
 std::string_view to_string(CornerRule rule) {
     switch (rule) {
-        case CornerRule::NoCornerCutting: return "no-corner-cutting";
-        case CornerRule::AllowIfOneSideFree: return "allow-if-one-side-free";
-        case CornerRule::Allow: return "allow";
+        case CornerRule::NoCornerCutting:
+            return "no-corner-cutting";
+        case CornerRule::AllowIfOneSideFree:
+            return "allow-if-one-side-free";
+        case CornerRule::Allow:
+            return "allow";
     }
     return "?";
 }
 
 CornerRule parse_corner_rule(std::string_view text) {
-    for (auto rule : {CornerRule::NoCornerCutting, CornerRule::AllowIfOneSideFree,
-                      CornerRule::Allow}) {
+    for (auto rule :
+         {CornerRule::NoCornerCutting, CornerRule::AllowIfOneSideFree, CornerRule::Allow}) {
         if (text == to_string(rule)) return rule;
     }
     throw ConfigError("unknown corner rule '" + std::string(text) +

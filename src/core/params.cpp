@@ -43,13 +43,15 @@ bool parse_double(std::string_view text, double& out) {
 
 std::string ParamSpec::range_text() const {
     switch (type) {
-        case ParamType::Bool: return "0|1";
+        case ParamType::Bool:
+            return "0|1";
         case ParamType::Choice: {
             std::string text;
             for (const auto& c : choices) text += (text.empty() ? "" : "|") + c;
             return text;
         }
-        default: break;
+        default:
+            break;
     }
     const auto bound = [this](double v) {
         if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
@@ -66,7 +68,8 @@ std::string ParamSpec::default_text() const {
 
 double ParamValues::real(std::string_view key) const {
     const auto it = values_.find(key);
-    if (it == values_.end()) throw ConfigError("internal: parameter '" + std::string(key) + "' not set");
+    if (it == values_.end())
+        throw ConfigError("internal: parameter '" + std::string(key) + "' not set");
     return it->second;
 }
 
@@ -114,8 +117,7 @@ ParamValues resolve_params(std::string_view owner, const std::vector<ParamSpec>&
                 v = text == "true" ? 1.0 : 0.0;
             } else if (!parse_double(text, v) || !std::isfinite(v)) {
                 throw ConfigError("invalid value '" + text + "' for parameter '" + key + "' of " +
-                                  who + ": not a finite number (range " + spec->range_text() +
-                                  ")");
+                                  who + ": not a finite number (range " + spec->range_text() + ")");
             }
             if ((spec->type == ParamType::Int || spec->type == ParamType::Bool) &&
                 v != std::floor(v)) {

@@ -47,10 +47,18 @@ json params_json(const ParamValues& params) {
     for (const auto& spec : params.specs()) {
         const double v = params.real(spec.key);
         switch (spec.type) {
-            case ParamType::Int: out[spec.key] = static_cast<long long>(v); break;
-            case ParamType::Bool: out[spec.key] = v != 0.0; break;
-            case ParamType::Choice: out[spec.key] = params.choice(spec.key); break;
-            case ParamType::Real: out[spec.key] = json_number(v); break;
+            case ParamType::Int:
+                out[spec.key] = static_cast<long long>(v);
+                break;
+            case ParamType::Bool:
+                out[spec.key] = v != 0.0;
+                break;
+            case ParamType::Choice:
+                out[spec.key] = params.choice(spec.key);
+                break;
+            case ParamType::Real:
+                out[spec.key] = json_number(v);
+                break;
         }
     }
     return out;

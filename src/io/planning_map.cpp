@@ -37,8 +37,8 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
         map.original = std::move(loaded.grid);
         map.format = std::string(to_string(loaded.format));
     }
-    map.grid = options.inflate > 0.0 ? inflate(map.original, options.inflate, options.rule)
-                                     : map.original;
+    map.grid =
+        options.inflate > 0.0 ? inflate(map.original, options.inflate, options.rule) : map.original;
     map.clearance = DistanceField(map.original);
     return map;
 }
@@ -47,8 +47,8 @@ Cell parse_cell(std::string_view text, std::string_view what) {
     const auto comma = text.find(',');
     long long x = 0, y = 0;
     if (comma == std::string_view::npos || !parse_int(text.substr(0, comma), x) ||
-        !parse_int(text.substr(comma + 1), y) || x < INT32_MIN || x > INT32_MAX ||
-        y < INT32_MIN || y > INT32_MAX) {
+        !parse_int(text.substr(comma + 1), y) || x < INT32_MIN || x > INT32_MAX || y < INT32_MIN ||
+        y > INT32_MAX) {
         throw ConfigError(std::string(what) + " '" + std::string(text) +
                           "' is not of the form X,Y (0-based column,row)");
     }
@@ -56,10 +56,11 @@ Cell parse_cell(std::string_view text, std::string_view what) {
 }
 
 Cell resolve_endpoint(const std::optional<std::string>& cell_text,
-                      const std::optional<long long>& paper_index, const Grid& grid,
-                      Cell fallback, std::string_view what) {
+                      const std::optional<long long>& paper_index, const Grid& grid, Cell fallback,
+                      std::string_view what) {
     if (cell_text && paper_index) {
-        throw ConfigError("give the " + std::string(what) + " either as X,Y or as an index, not both");
+        throw ConfigError("give the " + std::string(what) +
+                          " either as X,Y or as an index, not both");
     }
     if (cell_text) return parse_cell(*cell_text, what);
     if (paper_index) {

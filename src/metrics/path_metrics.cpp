@@ -86,8 +86,8 @@ PathCheck check_path(const Problem& problem, std::span<const Cell> path) {
     int prev_dir = -1;
     for (std::size_t i = 1; i < path.size(); ++i) {
         const int dir = direction_between(path[i - 1], path[i]);
-        const std::string where = "step " + std::to_string(i) + " " + to_string(path[i - 1]) +
-                                  "->" + to_string(path[i]);
+        const std::string where =
+            "step " + std::to_string(i) + " " + to_string(path[i - 1]) + "->" + to_string(path[i]);
         if (dir < 0) return fail(where + " is not a move to an adjacent cell");
         if (!problem.grid.is_free(path[i])) return fail(where + " enters a blocked cell");
         if (!problem.motion.can_step(problem.grid, path[i - 1], dir)) {

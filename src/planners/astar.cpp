@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "saco/planners/detail/padded_grid.hpp"
+#include "saco/planners/turn_astar.hpp"
 
 namespace saco {
 
@@ -32,13 +33,17 @@ double heuristic_value(Heuristic kind, Connectivity conn, int dx, int dy) {
     const double ax = std::abs(dx);
     const double ay = std::abs(dy);
     switch (kind) {
-        case Heuristic::Zero: return 0.0;
+        case Heuristic::Zero:
+            return 0.0;
         case Heuristic::Octile:
             if (conn == Connectivity::Four) return ax + ay;
             return std::max(ax, ay) + (kSqrt2 - 1.0) * std::min(ax, ay);
-        case Heuristic::Manhattan: return ax + ay;
-        case Heuristic::Euclidean: return std::sqrt(ax * ax + ay * ay);
-        case Heuristic::Chebyshev: return std::max(ax, ay);
+        case Heuristic::Manhattan:
+            return ax + ay;
+        case Heuristic::Euclidean:
+            return std::sqrt(ax * ax + ay * ay);
+        case Heuristic::Chebyshev:
+            return std::max(ax, ay);
     }
     return 0.0;
 }
@@ -79,6 +84,12 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
     result.status = check_endpoints(problem);
     if (result.status != PlanStatus::Solved) return result;
 
+    const double sharpest = problem.motion.connectivity == Connectivity::Four ? 90.0 : 135.0;
+    if (problem.constraints.max_turn_deg < sharpest - 1e-9) {
+        // Cell-space search cannot see headings; zero turn weights make this a shortest path.
+        if (!heading_search_) heading_search_ = std::make_unique<TurnAStar>(TurnCostWeights{0, 0});
+        return heading_search_->plan(problem, context);
+    }
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
     ws.prepare(problem.grid);
@@ -121,8 +132,8 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
         if (--until_poll == 0) {
             until_poll = kPollEvery;
             if (context.stop != nullptr && context.stop->reached()) {
-                result.stop_reason = context.stop->cancelled() ? StopReason::Cancelled
-                                                               : StopReason::TimeBudget;
+                result.stop_reason =
+                    context.stop->cancelled() ? StopReason::Cancelled : StopReason::TimeBudget;
                 break;
             }
         }

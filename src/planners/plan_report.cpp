@@ -11,7 +11,8 @@ PlanReport run_planner(Planner& planner, const Problem& problem, const PlanConte
     report.metrics = compute_metrics(std::span<const Cell>(report.result.path), clearance);
     if (smoothing != SmoothMode::None) {
         report.waypoints = smooth(problem, report.result.path, smoothing);
-        report.smoothed_metrics = compute_metrics(std::span<const Point>(report.waypoints), clearance);
+        report.smoothed_metrics =
+            compute_metrics(std::span<const Point>(report.waypoints), clearance);
     }
     return report;
 }

@@ -22,8 +22,8 @@ std::vector<PlannerInfo> build_registry() {
     std::vector<PlannerInfo> r;
     r.push_back(grid_search("dijkstra", "Dijkstra's algorithm: uniform-cost search, optimal",
                             Heuristic::Zero, true));
-    r.push_back(grid_search("astar", "A* with the octile heuristic: optimal", Heuristic::Octile,
-                            true));
+    r.push_back(
+        grid_search("astar", "A* with the octile heuristic: optimal", Heuristic::Octile, true));
     r.push_back(grid_search("astar-manhattan",
                             "A* with the Manhattan heuristic (the paper's A*M): inadmissible with "
                             "diagonal moves, may return longer paths",

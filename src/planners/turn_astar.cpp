@@ -150,8 +150,8 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
         if (--until_poll == 0) {
             until_poll = kPollEvery;
             if (context.stop != nullptr && context.stop->reached()) {
-                result.stop_reason = context.stop->cancelled() ? StopReason::Cancelled
-                                                               : StopReason::TimeBudget;
+                result.stop_reason =
+                    context.stop->cancelled() ? StopReason::Cancelled : StopReason::TimeBudget;
                 break;
             }
         }

@@ -12,7 +12,7 @@ namespace saco {
 namespace {
 
 class PlannerContract : public ::testing::TestWithParam<std::string> {
-protected:
+  protected:
     std::unique_ptr<Planner> make() const { return make_planner(GetParam()); }
     const PlannerInfo& info() const { return find_planner(GetParam()); }
 };
@@ -43,8 +43,8 @@ TEST_P(PlannerContract, FindsAValidPath) {
 
 TEST_P(PlannerContract, HonoursFourConnectivityAndCornerRule) {
     for (auto conn : {Connectivity::Four, Connectivity::Eight}) {
-        for (auto corner : {CornerRule::NoCornerCutting, CornerRule::AllowIfOneSideFree,
-                            CornerRule::Allow}) {
+        for (auto corner :
+             {CornerRule::NoCornerCutting, CornerRule::AllowIfOneSideFree, CornerRule::Allow}) {
             const Grid g = test::random_grid(16, 16, 0.25, 7);
             const Problem p{g, {0, 0}, {15, 15}, MotionModel{conn, corner}};
             const auto r = make()->plan(p, {});
@@ -76,8 +76,7 @@ TEST_P(PlannerContract, StartEqualsGoal) {
 TEST_P(PlannerContract, RejectsBlockedOrOutsideEndpoints) {
     EXPECT_EQ(make()->plan(Problem{room(), {3, 2}, {9, 9}}, {}).status, PlanStatus::InvalidStart);
     EXPECT_EQ(make()->plan(Problem{room(), {0, 0}, {6, 4}}, {}).status, PlanStatus::InvalidGoal);
-    EXPECT_EQ(make()->plan(Problem{room(), {-1, 0}, {9, 9}}, {}).status,
-              PlanStatus::InvalidStart);
+    EXPECT_EQ(make()->plan(Problem{room(), {-1, 0}, {9, 9}}, {}).status, PlanStatus::InvalidStart);
     EXPECT_EQ(make()->plan(Problem{room(), {0, 0}, {10, 9}}, {}).status, PlanStatus::InvalidGoal);
 }
 

@@ -15,6 +15,7 @@ namespace {
 struct ScenCase {
     std::string scen;
     int stride;  // every stride-th problem (1 = all)
+    friend void PrintTo(const ScenCase& c, std::ostream* os) { *os << c.scen << " /" << c.stride; }
 };
 
 class MovingAIOptimal : public ::testing::TestWithParam<ScenCase> {};
@@ -32,8 +33,9 @@ void check_scenarios(const std::string& planner_name, const ScenCase& c) {
         const auto r = planner->plan(p, {});
         ASSERT_TRUE(r.solved()) << c.scen << ":" << sp.line;
         const double len = compute_metrics(std::span<const Cell>(r.path)).length;
-        const double tol = 0.5 * std::pow(10.0, -sp.optimal_decimals) + 1e-9;
-        ASSERT_NEAR(len, sp.optimal_length, tol) << planner_name << " " << c.scen << ":" << sp.line;
+        ASSERT_TRUE(scen_length_matches(len, sp))
+            << planner_name << " " << c.scen << ":" << sp.line << " length " << len
+            << " optimal " << sp.optimal_length;
         ++checked;
     }
     EXPECT_GT(checked, 0);
@@ -48,19 +50,16 @@ TEST_P(MovingAIOptimal, Dijkstra) {
 
 INSTANTIATE_TEST_SUITE_P(
     Bundled, MovingAIOptimal,
-    ::testing::Values(ScenCase{"random-32-32-10-even-1.scen", 1},
-                      ScenCase{"random-32-32-10-random-1.scen", 1},
-                      ScenCase{"maze-32-32-2-even-1.scen", 1},
-                      ScenCase{"maze-32-32-2-random-1.scen", 1},
-                      ScenCase{"room-32-32-4-even-1.scen", 1},
-                      ScenCase{"room-32-32-4-random-1.scen", 1},
-                      ScenCase{"empty-48-48-even-1.scen", 1},
-                      ScenCase{"empty-48-48-random-1.scen", 1},
-                      ScenCase{"warehouse-10-20-10-2-1-even-1.scen", 1},
-                      ScenCase{"warehouse-10-20-10-2-1-random-1.scen", 1},
-                      ScenCase{"den312d-even-1.scen", 1}, ScenCase{"den312d-random-1.scen", 1},
-                      ScenCase{"den312d.map.scen", 1}, ScenCase{"arena.map.scen", 1},
-                      ScenCase{"arena2.map.scen", 3}, ScenCase{"maze512-1-0.map.scen", 60}),
+    ::testing::Values(
+        ScenCase{"random-32-32-10-even-1.scen", 1}, ScenCase{"random-32-32-10-random-1.scen", 1},
+        ScenCase{"maze-32-32-2-even-1.scen", 1}, ScenCase{"maze-32-32-2-random-1.scen", 1},
+        ScenCase{"room-32-32-4-even-1.scen", 1}, ScenCase{"room-32-32-4-random-1.scen", 1},
+        ScenCase{"empty-48-48-even-1.scen", 1}, ScenCase{"empty-48-48-random-1.scen", 1},
+        ScenCase{"warehouse-10-20-10-2-1-even-1.scen", 1},
+        ScenCase{"warehouse-10-20-10-2-1-random-1.scen", 1}, ScenCase{"den312d-even-1.scen", 1},
+        ScenCase{"den312d-random-1.scen", 1}, ScenCase{"den312d.map.scen", 1},
+        ScenCase{"arena.map.scen", 1}, ScenCase{"arena2.map.scen", 3},
+        ScenCase{"maze512-1-0.map.scen", 60}),
     [](const auto& info) {
         std::string n = info.param.scen;
         for (char& ch : n) {

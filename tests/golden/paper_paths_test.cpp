@@ -50,9 +50,11 @@ TEST(PaperPaths, MetricsReproduceThePublishedFigures) {
         EXPECT_EQ(m.inflection_points, row.entry.at("computed_inflection_points").get<int>());
         EXPECT_NEAR(m.turn_deg, row.entry.at("computed_turn_deg").get<double>(), 1e-9);
         if (row.entry.contains("note")) continue;  // the two rows with a misprint in the paper
-        // The published table figures: length to the 2 printed decimals, inflection points.
+        // The published table figures: length to the 2 printed decimals (the paper rounds most
+        // rows and truncates some: 64.4264 is printed 64.42), and the inflection points.
         const auto& pub = row.entry.at("published");
-        EXPECT_NEAR(m.length, pub.at("length").get<double>(), 0.005 + 1e-9);
+        const double d = m.length - pub.at("length").get<double>();
+        EXPECT_TRUE(std::abs(d) <= 0.005 + 1e-9 || (d >= 0 && d < 0.01)) << m.length;
         EXPECT_EQ(m.inflection_points, pub.at("inflection_points").get<int>());
         ++matching;
     }

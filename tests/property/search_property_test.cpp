@@ -56,14 +56,14 @@ TEST_P(SearchProperties, AStarFamilyAgreesWithDijkstraAndPathsAreValid) {
 
 TEST_P(SearchProperties, TurnAStarIsNeverWorseOnItsObjective) {
     auto astar = make_planner("astar");
-    for (const TurnCostWeights w : {TurnCostWeights{1.0, 0.0}, TurnCostWeights{0.3, 0.5},
-                                    TurnCostWeights{0.0, 0.0}}) {
+    for (const TurnCostWeights w :
+         {TurnCostWeights{1.0, 0.0}, TurnCostWeights{0.3, 0.5}, TurnCostWeights{0.0, 0.0}}) {
         TurnAStar turn(w);
         for (std::uint64_t seed = 1; seed <= 60; ++seed) {
             const int n = 10 + static_cast<int>(seed % 20);
             const Grid g = test::random_grid(n, n, 0.25, seed * 31);
-            const Problem p{g, {0, 0}, {n - 1, n - 1},
-                            MotionModel{GetParam().conn, GetParam().corner}};
+            const Problem p{
+                g, {0, 0}, {n - 1, n - 1}, MotionModel{GetParam().conn, GetParam().corner}};
             const auto ra = astar->plan(p, {});
             const auto rt = turn.plan(p, {});
             ASSERT_EQ(ra.solved(), rt.solved()) << "seed " << seed;
@@ -102,8 +102,8 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) {
         return std::string(info.param.conn == Connectivity::Four ? "four_" : "eight_") +
                std::string(info.param.corner == CornerRule::NoCornerCutting ? "no_corner_cutting"
-                           : info.param.corner == CornerRule::Allow          ? "allow"
-                                                                             : "one_side");
+                           : info.param.corner == CornerRule::Allow         ? "allow"
+                                                                            : "one_side");
     });
 
 }  // namespace

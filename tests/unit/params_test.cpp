@@ -25,7 +25,8 @@ std::string error_of(const ParamOverrides& o) {
 }
 
 TEST(Params, DefaultsAndOverrides) {
-    const auto v = resolve_params("p", kSpecs, {{"ants", "12"}, {"mode", "slow"}, {"pocket", "false"}});
+    const auto v =
+        resolve_params("p", kSpecs, {{"ants", "12"}, {"mode", "slow"}, {"pocket", "false"}});
     EXPECT_EQ(v.integer("ants"), 12);
     EXPECT_EQ(v.real("rho"), 0.5);
     EXPECT_EQ(v.choice("mode"), "slow");

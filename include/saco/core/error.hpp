@@ -11,13 +11,13 @@ namespace saco {
 
 /// Base of every exception saco throws for bad input or configuration.
 class Error : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
 /// A malformed input file. what() reads "file:line: problem" (line 0 = whole file).
 class ParseError : public Error {
-public:
+  public:
     ParseError(std::string file, std::int64_t line, const std::string& problem)
         : Error(line > 0 ? file + ":" + std::to_string(line) + ": " + problem
                          : file + ": " + problem),
@@ -26,26 +26,26 @@ public:
     const std::string& file() const { return file_; }
     std::int64_t line() const { return line_; }
 
-private:
+  private:
     std::string file_;
     std::int64_t line_;
 };
 
 /// An unknown planner or parameter, an out-of-range value, an inconsistent option.
 class ConfigError : public Error {
-public:
+  public:
     using Error::Error;
 };
 
 /// A file that cannot be opened, read or written.
 class IoError : public Error {
-public:
+  public:
     using Error::Error;
 };
 
 /// A request that would exceed a resource limit (map cells, memory); refused before allocating.
 class LimitError : public Error {
-public:
+  public:
     using Error::Error;
 };
 

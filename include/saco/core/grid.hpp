@@ -18,7 +18,7 @@ void check_grid_size(std::int64_t width, std::int64_t height,
 
 /// An occupancy grid: a copyable value type of width x height cells, each free or blocked.
 class Grid {
-public:
+  public:
     Grid() = default;
     /// All cells free. Throws LimitError above kHardMaxCells or for non-positive sizes.
     Grid(std::int32_t width, std::int32_t height);
@@ -32,9 +32,7 @@ public:
     bool is_free(Cell c) const { return in_bounds(c) && blocked_[index(c)] == 0; }
     /// True outside the map.
     bool is_blocked(Cell c) const { return !is_free(c); }
-    void set_blocked(Cell c, bool blocked = true) {
-        blocked_[index(c)] = blocked ? 1 : 0;
-    }
+    void set_blocked(Cell c, bool blocked = true) { blocked_[index(c)] = blocked ? 1 : 0; }
 
     CellIndex index(Cell c) const { return c.y * width_ + c.x; }
     Cell cell(CellIndex i) const { return {i % width_, i / width_}; }
@@ -45,7 +43,7 @@ public:
 
     friend bool operator==(const Grid&, const Grid&) = default;
 
-private:
+  private:
     std::int32_t width_ = 0;
     std::int32_t height_ = 0;
     std::vector<std::uint8_t> blocked_;

@@ -56,9 +56,12 @@ struct MotionModel {
         const bool side_a = grid.is_free({to.x, from.y});
         const bool side_b = grid.is_free({from.x, to.y});
         switch (corner) {
-            case CornerRule::NoCornerCutting: return side_a && side_b;
-            case CornerRule::AllowIfOneSideFree: return side_a || side_b;
-            case CornerRule::Allow: return true;
+            case CornerRule::NoCornerCutting:
+                return side_a && side_b;
+            case CornerRule::AllowIfOneSideFree:
+                return side_a || side_b;
+            case CornerRule::Allow:
+                return true;
         }
         return false;
     }

@@ -32,7 +32,7 @@ using ParamOverrides = std::vector<std::pair<std::string, std::string>>;
 
 /// Resolved parameter values of one planner (every key of its table present).
 class ParamValues {
-public:
+  public:
     ParamValues() = default;
     double real(std::string_view key) const;
     long long integer(std::string_view key) const { return static_cast<long long>(real(key)); }
@@ -43,7 +43,7 @@ public:
     const std::map<std::string, double, std::less<>>& values() const { return values_; }
     const std::vector<ParamSpec>& specs() const { return specs_; }
 
-private:
+  private:
     std::map<std::string, double, std::less<>> values_;
     std::vector<ParamSpec> specs_;
 };

@@ -23,7 +23,7 @@ constexpr std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t a, std::ui
 }
 
 class Rng {
-public:
+  public:
     explicit Rng(std::uint64_t seed = 1) : engine_(seed) {}
     void reseed(std::uint64_t seed) { engine_.seed(seed); }
     std::uint64_t next_u64() { return engine_(); }
@@ -34,7 +34,7 @@ public:
         return static_cast<std::uint64_t>((static_cast<unsigned __int128>(engine_()) * n) >> 64);
     }
 
-private:
+  private:
     std::mt19937_64 engine_;
 };
 

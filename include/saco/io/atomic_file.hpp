@@ -11,7 +11,7 @@ namespace saco {
 /// A temporary file beside `target`; commit() renames it over the target, the destructor
 /// removes it if commit() was not reached. Throws IoError when the folder is not writable.
 class AtomicOutput {
-public:
+  public:
     explicit AtomicOutput(std::string target);
     ~AtomicOutput();
     AtomicOutput(const AtomicOutput&) = delete;
@@ -22,7 +22,7 @@ public:
     /// Renames the temporary file to the target. Throws IoError on failure.
     void commit();
 
-private:
+  private:
     std::string target_;
     std::string temp_;
     bool committed_ = false;

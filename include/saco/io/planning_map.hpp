@@ -21,9 +21,9 @@ struct PlanningMapOptions {
 
 struct PlanningMap {
     std::string file;
-    std::string format;  ///< "matrix", "movingai", "ros", "pgm", "png" or "scene"
-    Grid original;       ///< obstacles as read (scene: after the first expansion)
-    Grid grid;           ///< what planners see: original inflated by the margin
+    std::string format;       ///< "matrix", "movingai", "ros", "pgm", "png" or "scene"
+    Grid original;            ///< obstacles as read (scene: after the first expansion)
+    Grid grid;                ///< what planners see: original inflated by the margin
     DistanceField clearance;  ///< distance to the original obstacles, for min_clearance
     double inflate = 0.0;
 };
@@ -38,8 +38,8 @@ Cell parse_cell(std::string_view text, std::string_view what);
 /// A start or goal given either as a cell or as the paper's 1-based index; out-of-range indices
 /// are ConfigErrors. Without either, `fallback` is used.
 Cell resolve_endpoint(const std::optional<std::string>& cell_text,
-                      const std::optional<long long>& paper_index, const Grid& grid,
-                      Cell fallback, std::string_view what);
+                      const std::optional<long long>& paper_index, const Grid& grid, Cell fallback,
+                      std::string_view what);
 
 /// ConfigError naming the endpoint and the reason when it is outside the map or blocked
 /// (including blocked by inflation); used to report invalid_start / invalid_goal clearly.

@@ -12,7 +12,7 @@ namespace saco {
 /// separable transform, O(cells)). Cells outside the map do not count as obstacles; on a map
 /// without obstacles every distance is absent.
 class DistanceField {
-public:
+  public:
     DistanceField() = default;
     explicit DistanceField(const Grid& grid);
 
@@ -25,7 +25,7 @@ public:
     /// Squared distance, exact integer; -1 when the map has no obstacle.
     long long squared_at(Cell c) const;
 
-private:
+  private:
     std::int32_t width_ = 0;
     std::int32_t height_ = 0;
     bool has_obstacles_ = false;

@@ -13,10 +13,10 @@
 namespace saco {
 
 struct PathMetrics {
-    double length = 0.0;         ///< Eqs. 6-7: sum of segment lengths, cells
-    int inflection_points = 0;   ///< vertices where the direction changes (theta_i > 0)
-    double turn_deg = 0.0;       ///< Eq. 9: sum of the turning angles theta_i, degrees
-    double max_turn_deg = 0.0;   ///< largest theta_i, degrees
+    double length = 0.0;                  ///< Eqs. 6-7: sum of segment lengths, cells
+    int inflection_points = 0;            ///< vertices where the direction changes (theta_i > 0)
+    double turn_deg = 0.0;                ///< Eq. 9: sum of the turning angles theta_i, degrees
+    double max_turn_deg = 0.0;            ///< largest theta_i, degrees
     std::optional<double> min_clearance;  ///< smallest distance-field value along the path
 };
 

@@ -44,7 +44,8 @@ struct TracePoint {
     double best_fitness = 0.0;  ///< best of this iteration
     double mean_fitness = 0.0;
     double best_so_far_fitness = 0.0;
-    std::optional<double> best_length;  ///< best path length of this iteration, if any ant succeeded
+    std::optional<double>
+        best_length;  ///< best path length of this iteration, if any ant succeeded
     std::uint32_t successful_ants = 0;
 };
 

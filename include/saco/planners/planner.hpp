@@ -20,7 +20,7 @@ struct PlanContext {
 /// (so repeated queries on one map allocate nothing), hence plan() is not const and one object
 /// must not be used from two threads at once.
 class Planner {
-public:
+  public:
     virtual ~Planner() = default;
     virtual std::string_view name() const = 0;
     virtual PlanResult plan(const Problem& problem, const PlanContext& context) = 0;

@@ -10,7 +10,7 @@
 namespace saco {
 
 class StopCondition {
-public:
+  public:
     /// Seconds on a monotonic clock; replaceable so tests can drive time deterministically.
     using Clock = std::function<double()>;
 
@@ -34,7 +34,7 @@ public:
 
     static constexpr double kNoBudget = std::numeric_limits<double>::infinity();
 
-private:
+  private:
     double now() const;
 
     Clock clock_;

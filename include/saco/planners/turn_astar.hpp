@@ -23,13 +23,13 @@ double turn_objective(std::span<const Cell> path, const TurnCostWeights& weights
 /// cost of one 45-degree turn when the goal is off the current heading's ray) is consistent,
 /// so the result is optimal for turn_objective.
 class TurnAStar final : public Planner {
-public:
+  public:
     explicit TurnAStar(TurnCostWeights weights);
     ~TurnAStar() override;
     std::string_view name() const override { return "turn-astar"; }
     PlanResult plan(const Problem& problem, const PlanContext& context) override;
 
-private:
+  private:
     struct Workspace;
     TurnCostWeights weights_;
     std::unique_ptr<Workspace> ws_;

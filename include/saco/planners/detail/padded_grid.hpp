@@ -12,7 +12,7 @@
 namespace saco::detail {
 
 class PaddedGrid {
-public:
+  public:
     void assign(const Grid& grid);
 
     std::int32_t pitch() const { return pitch_; }
@@ -36,16 +36,22 @@ public:
             const bool b = (mask >> ((d + 1) & 7)) & 1u;
             bool ok = true;
             switch (motion.corner) {
-                case CornerRule::NoCornerCutting: ok = a && b; break;
-                case CornerRule::AllowIfOneSideFree: ok = a || b; break;
-                case CornerRule::Allow: ok = true; break;
+                case CornerRule::NoCornerCutting:
+                    ok = a && b;
+                    break;
+                case CornerRule::AllowIfOneSideFree:
+                    ok = a || b;
+                    break;
+                case CornerRule::Allow:
+                    ok = true;
+                    break;
             }
             if (ok) mask |= static_cast<std::uint8_t>(1u << d);
         }
         return mask;
     }
 
-private:
+  private:
     std::int32_t pitch_ = 0;
     std::array<std::int32_t, 8> offset_{};
     std::vector<std::uint8_t> free_;

@@ -1,0 +1,23 @@
+#pragma once
+// The paper's 0/1 matrix text format: one map row per line, 0 = free, 1 = blocked.
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <string_view>
+
+#include "saco/core/grid.hpp"
+
+namespace saco {
+
+/// Parses matrix text: cells `0`/`1` separated by spaces, tabs or commas (mixed; one trailing
+/// comma allowed), `#` starts a comment (a whole line or after a row), blank lines are ignored,
+/// CRLF is accepted. `name` prefixes error messages. Throws ParseError (empty, ragged rows, bad
+/// tokens) or LimitError (more than max_cells cells, detected before storing them all).
+Grid parse_matrix(std::string_view text, const std::string& name,
+                  std::int64_t max_cells = kDefaultMaxCells);
+
+/// Writes the grid in matrix format: cells separated by one space, rows ended by '\n'.
+void write_matrix(const Grid& grid, std::ostream& out);
+
+}  // namespace saco

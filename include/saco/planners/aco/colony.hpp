@@ -1,0 +1,69 @@
+#pragma once
+// The colony engine: one canonical ant colony loop shared by aco, iaco and saco.
+//
+//   prepare (once per plan): move masks (motion model, corner rule, Eq. 26 pockets, dead-end
+//     pruning), heuristic tables (Eqs. 13/25, 24, 27), pheromone tau0, reachability check
+//   per iteration k = 1..T:
+//     construct all M ants in parallel (pheromone read-only, one RNG stream per (seed, k, ant))
+//     evaluate fitness (Eqs. 18-19, 22-23 or length), reduce in ant order: iteration best,
+//       best so far
+//     evaporate + deposit (Eqs. 15-17 or 20-21), refresh the tau^alpha eta^beta cache
+//     trace, then stop on T, stagnation K, time budget or cancellation
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include "saco/planners/aco/config.hpp"
+#include "saco/planners/planner.hpp"
+
+namespace saco::aco {
+
+class Colony {
+  public:
+    explicit Colony(ColonyConfig config);
+    ~Colony();
+    Colony(Colony&&) noexcept;
+    Colony& operator=(Colony&&) noexcept;
+
+    const ColonyConfig& config() const { return config_; }
+
+    /// One full run. Outcomes are statuses, never exceptions.
+    PlanResult run(const Problem& problem, const PlanContext& context);
+
+    // --- Inspection hooks (tests, benchmarks). Valid after prepare() or run() on `problem`.
+    /// Builds the tables of run() for `problem` without running ants. The problem's grid must
+    /// outlive later calls of the hooks below.
+    void prepare(const Problem& problem);
+    /// Unnormalised Eq. 12 / 28 weights of the eight moves from `at` when the previous move was
+    /// `prev_dir` (-1 = first move), ignoring the taboo list; 0 for refused moves.
+    std::array<double, 8> transition_weights(Cell at, int prev_dir) const;
+    double pheromone(Cell at, int dir) const;
+    void set_pheromone(Cell at, int dir, double tau);
+    /// Constructs one ant of iteration `iteration` (1-based) with the current pheromone, as
+    /// run() would; returns the number of moves. The path (start..end) goes to *path if given.
+    std::int64_t construct_one(std::uint64_t seed, std::uint64_t iteration, int ant,
+                               std::vector<Cell>* path = nullptr);
+    /// One evaporate + deposit step with the given ant paths (each start..goal), as run() does.
+    void update_pheromone(const std::vector<std::vector<Cell>>& paths);
+
+  private:
+    struct Engine;
+    ColonyConfig config_;
+    std::unique_ptr<Engine> engine_;
+};
+
+/// The Planner wrapper the registry hands out for each variant.
+class ColonyPlanner final : public Planner {
+  public:
+    ColonyPlanner(std::string name, ColonyConfig config);
+    std::string_view name() const override { return name_; }
+    PlanResult plan(const Problem& problem, const PlanContext& context) override;
+    Colony& colony() { return colony_; }
+
+  private:
+    std::string name_;
+    Colony colony_;
+};
+
+}  // namespace saco::aco

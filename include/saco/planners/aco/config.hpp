@@ -1,0 +1,93 @@
+#pragma once
+// Configuration of the colony engine. The three planners (aco, iaco, saco) are one engine with
+// different configs: the transition-rule terms, the pseudo-random schedule, the pheromone rule,
+// the fitness and the pocket rules. Parameter tables live in register.cpp.
+
+#include <cstdint>
+#include <vector>
+
+#include "saco/core/params.hpp"
+
+namespace saco::aco {
+
+/// Probability q0 of the greedy (argmax) move of Ant Colony System's pseudo-random rule.
+enum class Q0Schedule {
+    Constant,  ///< q0 fixed (0 = plain roulette, Eqs. 12 / 28)
+    Iaco,      ///< Table 2 (IACO): q0(k) = base + amp (k - centre T)^2 / T^2, clamped to [0, 1]
+};
+
+enum class PheromoneRule {
+    Classic,   ///< Eqs. 15-17: tau = (1 - rho) tau + dtau
+    Adjusted,  ///< Eqs. 20-21: tau = (1 - rho) tau + rho (dtau + (tau_max - dtau) / tau)
+};
+
+/// Which ants deposit pheromone after an iteration (Eqs. 16 / 20 sum over "the ants").
+enum class Depositors {
+    AllSuccessful,  ///< every ant that reached the goal (the paper's sum over k)
+    IterationBest,  ///< the best ant of the iteration (by fitness)
+    BestSoFar,      ///< the best path found so far (by fitness)
+};
+
+enum class FitnessRule {
+    Length,      ///< classic objective: fitness = path length (lower is better)
+    Normalised,  ///< Eqs. 18-19, 22-23: P + w_L K(PL) + w_theta K(Ptheta), running min/max
+};
+
+struct ColonyConfig {
+    // Colony size and loop (Table 2).
+    int ants = 40;               ///< M
+    int iterations = 60;         ///< T
+    int stagnation = 0;          ///< K: stop when the best is unchanged for K iterations (0 = off)
+    std::int64_t max_steps = 0;  ///< per-ant step limit (0 = only the taboo list bounds it)
+
+    // Transition rule, Eq. 12 / Eq. 28.
+    double alpha = 2.0;    ///< pheromone exponent
+    double beta = 7.0;     ///< distance-heuristic exponent
+    double gamma = 0.0;    ///< turning-heuristic exponent (Eq. 27); 0 = term off
+    double epsilon = 0.0;  ///< safety-heuristic exponent (Eq. 24); 0 = term off
+    /// Eq. 25 (and IACO's eta): eta = 1 / (w_d d_ij + lambda d_je). w_d = 1, lambda = 0 is Eq. 13.
+    double w_d = 1.0;
+    double lambda = 0.0;
+    double r = 1.0;     ///< Eq. 24 heuristic constant (cancels out of Eq. 28; kept for the record)
+    double zeta = 0.5;  ///< Eq. 24 safety degree constant
+
+    Q0Schedule q0_schedule = Q0Schedule::Constant;
+    double q0 = 0.0;          ///< Constant schedule
+    double q0_base = 0.1;     ///< Iaco schedule
+    double q0_amp = 2.0;      ///< Iaco schedule
+    double q0_centre = 0.45;  ///< Iaco schedule
+
+    // Pheromone (Eqs. 15-17, 20-21).
+    PheromoneRule rule = PheromoneRule::Classic;
+    Depositors depositors = Depositors::AllSuccessful;
+    double rho = 0.5;
+    double q = 1.0;  ///< Q of Eq. 17
+    double tau0 = 1.0;
+    double tau_min = 1e-12;  ///< floor (keeps tau positive and away from subnormals)
+    double tau_max = 1e300;  ///< Eq. 21's tau_max; also the ceiling of the Adjusted rule
+
+    // Fitness (Eqs. 18-19, 22-23).
+    FitnessRule fitness = FitnessRule::Length;
+    double w_length = 1.0;   ///< the paper's alpha of Eq. 23
+    double w_turn = 1.0;     ///< the paper's beta of Eq. 23
+    double penalty = 10000;  ///< Eq. 19
+
+    // Dead-end rules (Eq. 26 and its fixed point).
+    bool pocket_rule = false;      ///< Eq. 26's i1..i5 conditions: refuse moves into pockets
+    bool prune_dead_ends = false;  ///< remove cells of degree <= 1 repeatedly (lossless)
+};
+
+/// Throws ConfigError listing every inconsistency (e.g. w_d = lambda = 0).
+void validate(const ColonyConfig& config);
+
+/// Parameter tables of the three planners (key, type, default, range, meaning).
+const std::vector<ParamSpec>& aco_params();
+const std::vector<ParamSpec>& iaco_params();
+const std::vector<ParamSpec>& saco_params();
+
+/// Configs from resolved parameter values (the registry's make functions use these).
+ColonyConfig aco_config(const ParamValues& values);
+ColonyConfig iaco_config(const ParamValues& values);
+ColonyConfig saco_config(const ParamValues& values);
+
+}  // namespace saco::aco

@@ -1,0 +1,72 @@
+#pragma once
+// Path smoothing (the paper's procedure steps 5-6): line-of-sight pruning of the grid path, then
+// an optional smooth curve for the vehicle to track. Points are in continuous grid coordinates:
+// cell (x, y) is the square [x - 0.5, x + 0.5] x [y - 0.5, y + 0.5] centred at (x, y).
+
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "saco/core/cell.hpp"
+#include "saco/core/grid.hpp"
+#include "saco/core/motion.hpp"
+#include "saco/core/problem.hpp"
+
+namespace saco {
+
+/// True when the closed segment a-b crosses only free cells:
+/// - every cell whose open square the segment enters must be free;
+/// - a segment running exactly along a cell border touches the cells on both sides: both must be
+///   free (conservative);
+/// - where the segment passes exactly through a grid corner, the motion model's corner rule
+///   applies to the two cells beside the corner (NoCornerCutting: both free, AllowIfOneSideFree:
+///   one, Allow: none). Under 4-connectivity corners always need both (a 4-connected vehicle
+///   never passes between diagonal cells);
+/// - an endpoint lying exactly on a border or corner is treated as if the segment went on an
+///   infinitesimal distance beyond it (both ends), so a polyline cannot slip through a corner
+///   between two of its own segments.
+/// Points outside the map's open rectangle, or not finite, give false. Exact for endpoints on
+/// cell centres (all arithmetic on half-integers); general points use the same walk in doubles.
+/// Cost: O(cells crossed).
+bool segment_is_free(const Grid& grid, Point a, Point b, const MotionModel& motion);
+
+/// Line-of-sight pruning (greedy string pulling): from each kept waypoint jump to the farthest
+/// later path cell that is visible (segment_is_free) and keep it. Guarantees: the first and last
+/// points are the path's first and last cells (start and goal); the result is never longer and
+/// never has more inflection points than the raw path; every segment is free; no kept vertex
+/// turns by more than problem.constraints.max_turn_deg (Eq. 5) unless the raw path already turned
+/// more at that cell (a shortcut that would need a sharper turn is not taken). Raw path steps
+/// are always accepted, so an invalid raw path degrades to its own vertices.
+std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path);
+
+struct CurveOptions {
+    double sample_step = 0.1;      ///< distance between samples along the curve, cells (> 0)
+    double corner_fraction = 0.5;  ///< share of each adjacent half-segment a corner uses, [0, 1]
+};
+
+/// A G1-continuous curve near the waypoints: each interior corner P is replaced by the quadratic
+/// Bezier from A to B with control point P, where A and B lie corner_fraction of the way from P
+/// to the midpoints of the adjacent segments (so neighbouring corners never overlap). Sampled
+/// every sample_step; every sampled sub-segment of a corner is checked with segment_is_free, and
+/// a colliding corner is retried with smaller fractions (1/2, 1/4, 1/8 of it) and finally kept
+/// as the sharp polyline corner. The straight pieces are parts of the waypoint segments and are
+/// free when those are. Endpoints are unchanged. Throws ConfigError for bad options, LimitError
+/// above 10^8 samples.
+std::vector<Point> smooth_curve(const Problem& problem, std::span<const Point> waypoints,
+                                const CurveOptions& options = {});
+
+enum class SmoothMode {
+    None,   ///< the raw cell centres
+    Prune,  ///< line-of-sight pruning
+    Curve,  ///< pruning, then the sampled curve
+};
+
+std::string_view to_string(SmoothMode mode);
+/// Parses "none", "prune" or "curve"; throws ConfigError listing the valid names.
+SmoothMode parse_smooth_mode(std::string_view text);
+
+/// The path in the requested form (see SmoothMode).
+std::vector<Point> smooth(const Problem& problem, std::span<const Cell> path, SmoothMode mode,
+                          const CurveOptions& options = {});
+
+}  // namespace saco

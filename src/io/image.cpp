@@ -1,0 +1,398 @@
+#include "saco/io/image.hpp"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cmath>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "map_io_detail.hpp"
+#include "saco/core/error.hpp"
+
+namespace saco {
+
+std::string_view to_string(OccupancyMode mode) {
+    switch (mode) {
+        case OccupancyMode::Trinary:
+            return "trinary";
+        case OccupancyMode::Scale:
+            return "scale";
+        case OccupancyMode::Raw:
+            return "raw";
+    }
+    return "trinary";
+}
+
+OccupancyMode parse_occupancy_mode(std::string_view text) {
+    for (const auto m : {OccupancyMode::Trinary, OccupancyMode::Scale, OccupancyMode::Raw}) {
+        if (text == to_string(m)) return m;
+    }
+    throw ConfigError("unknown occupancy mode " + detail::quote(text) +
+                      " (valid: trinary, scale, raw)");
+}
+
+bool pixel_blocked(double value, std::uint32_t maxval, bool opaque, const OccupancyThresholds& t) {
+    const double max = maxval == 0 ? 1.0 : static_cast<double>(maxval);
+    bool unknown = false;
+    if (t.mode == OccupancyMode::Raw) {
+        const double percent = std::round(value * 255.0 / max);
+        if (percent > 100.0) {
+            unknown = true;
+        } else if (percent >= t.occupied_thresh * 100.0) {
+            return true;
+        } else if (percent <= t.free_thresh * 100.0) {
+            return false;
+        } else {
+            unknown = true;
+        }
+    } else {
+        const double p = t.negate ? value / max : (max - value) / max;
+        if (t.mode == OccupancyMode::Scale && !opaque) {
+            unknown = true;
+        } else if (p > t.occupied_thresh) {
+            return true;
+        } else if (p < t.free_thresh) {
+            return false;
+        } else {
+            unknown = true;
+        }
+    }
+    return unknown && t.unknown_is_blocked;
+}
+
+// --- PGM -----------------------------------------------------------------------------------
+
+namespace {
+
+class PgmReader {
+  public:
+    PgmReader(std::string_view bytes, const std::string& name) : b_(bytes), name_(&name) {}
+
+    /// Skips whitespace and `#` comments (to the end of their line).
+    void skip_space() {
+        while (pos_ < b_.size()) {
+            const char c = b_[pos_];
+            if (c == '#') {
+                while (pos_ < b_.size() && b_[pos_] != '\n') ++pos_;
+            } else if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f') {
+                if (c == '\n') ++line_;
+                ++pos_;
+            } else {
+                break;
+            }
+        }
+    }
+
+    /// An unsigned decimal number in 0..max; `what` names it in messages.
+    std::int64_t number(const char* what, std::int64_t max, bool limit_error = false,
+                        const char* max_name = nullptr) {
+        skip_space();
+        if (pos_ >= b_.size())
+            throw ParseError(*name_, line_, std::string("file ends before ") + what);
+        const std::size_t start = pos_;
+        std::int64_t v = 0;
+        bool too_big = false;
+        while (pos_ < b_.size() && b_[pos_] >= '0' && b_[pos_] <= '9') {
+            if (v <= max) v = v * 10 + (b_[pos_] - '0');
+            if (v > max) too_big = true;
+            ++pos_;
+        }
+        if (pos_ == start) {
+            std::size_t end = start;
+            while (end < b_.size() && end - start < 16 && !is_space(b_[end])) ++end;
+            throw ParseError(
+                *name_, line_,
+                std::string("expected ") + what + ", found " +
+                    detail::quote(b_.substr(start, std::max<std::size_t>(end - start, 1))));
+        }
+        if (pos_ < b_.size() && !is_space(b_[pos_]) && b_[pos_] != '#') {
+            throw ParseError(*name_, line_,
+                             std::string(what) + " is followed by " +
+                                 detail::quote(b_.substr(pos_, 1)) + " (expected a space)");
+        }
+        if (too_big) {
+            const std::string text(b_.substr(start, std::min<std::size_t>(pos_ - start, 24)));
+            const std::string problem =
+                std::string(what) + " " + text + (pos_ - start > 24 ? "..." : "") + " exceeds " +
+                (max_name != nullptr ? std::string(max_name) + " " : "") + std::to_string(max);
+            if (limit_error)
+                throw LimitError(*name_ + ":" + std::to_string(line_) + ": " + problem);
+            throw ParseError(*name_, line_, problem);
+        }
+        return v;
+    }
+
+    static bool is_space(char c) {
+        return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+    }
+
+    std::size_t pos() const { return pos_; }
+    void set_pos(std::size_t p) { pos_ = p; }
+    std::int64_t line() const { return line_; }
+    std::string_view bytes() const { return b_; }
+
+  private:
+    std::string_view b_;
+    const std::string* name_;
+    std::size_t pos_ = 0;
+    std::int64_t line_ = 1;
+};
+
+}  // namespace
+
+Grid parse_pgm(std::string_view bytes, const std::string& name, const OccupancyThresholds& t,
+               std::int64_t max_cells) {
+    if (bytes.size() < 2 || bytes[0] != 'P') {
+        throw ParseError(name, 0, "not a PGM image (expected 'P2' or 'P5' at the start)");
+    }
+    const char kind = bytes[1];
+    if (kind != '2' && kind != '5') {
+        throw ParseError(name, 1,
+                         "unsupported image type " + detail::quote(bytes.substr(0, 2)) +
+                             " (only grayscale PGM 'P2' and 'P5')");
+    }
+    PgmReader r(bytes, name);
+    r.set_pos(2);
+    if (r.pos() < bytes.size() && !PgmReader::is_space(bytes[2]) && bytes[2] != '#') {
+        throw ParseError(name, 1, "expected whitespace after " + detail::quote(bytes.substr(0, 2)));
+    }
+    const std::int64_t width = r.number("the width", kHardMaxCells, true);
+    const std::int64_t height = r.number("the height", kHardMaxCells, true);
+    detail::check_size_at(width, height, max_cells, name, r.line());
+    const std::int64_t maxval = r.number("the maxval", 65535);
+    if (maxval < 1) throw ParseError(name, r.line(), "maxval must be in 1..65535, found 0");
+
+    const auto mv = static_cast<std::uint32_t>(maxval);
+    if (kind == '5') {
+        // Exactly one whitespace byte separates the header from the samples.
+        if (r.pos() >= bytes.size()) {
+            throw ParseError(name, 0, "truncated: no pixel data after the header");
+        }
+        if (!PgmReader::is_space(bytes[r.pos()])) {
+            throw ParseError(name, r.line(), "expected one whitespace byte after the maxval");
+        }
+        const std::size_t data = r.pos() + 1;
+        const std::int64_t bps = maxval > 255 ? 2 : 1;
+        const std::int64_t need = width * height * bps;
+        const auto have = static_cast<std::int64_t>(bytes.size() - std::min(data, bytes.size()));
+        if (have < need) {
+            throw ParseError(name, 0,
+                             "truncated: pixel data has " + std::to_string(have) +
+                                 " bytes, expected " + std::to_string(need) + " (" +
+                                 std::to_string(width) + "x" + std::to_string(height) + ")");
+        }
+        Grid grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height));
+        const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + data);
+        for (std::int32_t y = 0; y < grid.height(); ++y) {
+            for (std::int32_t x = 0; x < grid.width(); ++x) {
+                std::uint32_t v = *p++;
+                if (bps == 2) v = (v << 8) | *p++;
+                if (v > mv) {
+                    throw ParseError(name, 0,
+                                     "pixel (" + std::to_string(x) + "," + std::to_string(y) +
+                                         ") has value " + std::to_string(v) + " above maxval " +
+                                         std::to_string(maxval));
+                }
+                if (pixel_blocked(v, mv, true, t)) grid.set_blocked({x, y});
+            }
+        }
+        return grid;
+    }
+    // P2. Pass 1 checks every sample without allocating; pass 2 fills the grid.
+    const std::int64_t pixels = width * height;
+    const PgmReader samples_start = r;
+    for (std::int64_t i = 0; i < pixels; ++i) {
+        r.skip_space();
+        if (r.pos() >= bytes.size()) {
+            throw ParseError(name, r.line(),
+                             "truncated: file ends after " + std::to_string(i) + " of " +
+                                 std::to_string(pixels) + " pixels");
+        }
+        r.number("pixel value", maxval, false, "the maxval");
+    }
+    Grid grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height));
+    r = samples_start;
+    for (std::int32_t y = 0; y < grid.height(); ++y) {
+        for (std::int32_t x = 0; x < grid.width(); ++x) {
+            const auto v = static_cast<std::uint32_t>(r.number("pixel value", maxval));
+            if (pixel_blocked(v, mv, true, t)) grid.set_blocked({x, y});
+        }
+    }
+    return grid;
+}
+
+// --- PNG -----------------------------------------------------------------------------------
+// libpng reports errors by longjmp. The functions that call setjmp below hold no C++ objects
+// with destructors and keep no state in locals across the jump; every C++ object lives in
+// decode_png, which only sees a false return value.
+
+namespace {
+
+struct PngSource {
+    const unsigned char* data = nullptr;
+    std::size_t size = 0;
+    std::size_t pos = 0;
+    char message[256] = {};
+};
+
+void png_read_callback(png_structp png, png_bytep out, png_size_t n) {
+    auto* src = static_cast<PngSource*>(png_get_io_ptr(png));
+    if (n > src->size - src->pos) png_error(png, "truncated file");
+    std::memcpy(out, src->data + src->pos, n);
+    src->pos += n;
+}
+
+[[noreturn]] void png_error_callback(png_structp png, png_const_charp message) {
+    auto* src = static_cast<PngSource*>(png_get_error_ptr(png));
+    std::snprintf(src->message, sizeof src->message, "%s", message ? message : "error");
+    png_longjmp(png, 1);
+}
+
+void png_warning_callback(png_structp, png_const_charp) {}
+
+struct PngHandle {
+    png_structp png = nullptr;
+    png_infop info = nullptr;
+    ~PngHandle() {
+        if (png != nullptr)
+            png_destroy_read_struct(&png, info != nullptr ? &info : nullptr, nullptr);
+    }
+};
+
+struct PngLayout {
+    png_uint_32 width = 0;
+    png_uint_32 height = 0;
+    int channels = 0;   // after the transformations: 1 gray, 2 gray+alpha, 3 RGB, 4 RGBA
+    int bit_depth = 0;  // 8 or 16
+    int passes = 1;
+    std::size_t rowbytes = 0;
+};
+
+bool png_read_header(png_structp png, png_infop info, PngLayout* layout) {
+    if (setjmp(png_jmpbuf(png))) return false;
+    // Let saco's own limit decide (with a LimitError) rather than libpng's 1e6 default.
+    png_set_user_limits(png, 0x7fffffffU, 0x7fffffffU);
+    png_read_info(png, info);
+    layout->width = png_get_image_width(png, info);
+    layout->height = png_get_image_height(png, info);
+    return true;
+}
+
+bool png_setup_transforms(png_structp png, png_infop info, PngLayout* layout) {
+    if (setjmp(png_jmpbuf(png))) return false;
+    png_set_expand(png);  // palette -> RGB, gray < 8 bit -> 8 bit, tRNS -> alpha
+    layout->passes = png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    layout->channels = png_get_channels(png, info);
+    layout->bit_depth = png_get_bit_depth(png, info);
+    layout->rowbytes = png_get_rowbytes(png, info);
+    return true;
+}
+
+/// Receives decoded rows; implemented in C++ but never throws.
+class PngRowSink {
+  public:
+    virtual void row(png_uint_32 y, const unsigned char* data) noexcept = 0;
+
+  protected:
+    ~PngRowSink() = default;
+};
+
+bool png_read_rows(png_structp png, const PngLayout* layout, unsigned char* buffer,
+                   PngRowSink* sink) {
+    if (setjmp(png_jmpbuf(png))) return false;
+    if (layout->passes <= 1) {
+        for (png_uint_32 y = 0; y < layout->height; ++y) {
+            png_read_row(png, buffer, nullptr);
+            sink->row(y, buffer);
+        }
+    } else {
+        for (int pass = 0; pass < layout->passes; ++pass) {
+            for (png_uint_32 y = 0; y < layout->height; ++y) {
+                png_read_row(png, buffer + static_cast<std::size_t>(y) * layout->rowbytes, nullptr);
+            }
+        }
+        for (png_uint_32 y = 0; y < layout->height; ++y) {
+            sink->row(y, buffer + static_cast<std::size_t>(y) * layout->rowbytes);
+        }
+    }
+    png_read_end(png, nullptr);
+    return true;
+}
+
+class GridRowSink final : public PngRowSink {
+  public:
+    GridRowSink(Grid& grid, const PngLayout& layout, const OccupancyThresholds& t)
+        : grid_(grid), layout_(layout), t_(t) {}
+
+    void row(png_uint_32 y, const unsigned char* data) noexcept override {
+        const int c = layout_.channels;
+        const bool has_alpha = c == 2 || c == 4;
+        const int colours = has_alpha ? c - 1 : c;
+        const bool wide = layout_.bit_depth == 16;
+        const std::uint32_t maxval = wide ? 65535 : 255;
+        const std::size_t step = static_cast<std::size_t>(c) * (wide ? 2 : 1);
+        for (png_uint_32 x = 0; x < layout_.width; ++x) {
+            const unsigned char* px = data + static_cast<std::size_t>(x) * step;
+            const auto sample = [&](int k) -> std::uint32_t {
+                return wide ? (std::uint32_t{px[2 * k]} << 8) | px[2 * k + 1] : px[k];
+            };
+            std::uint32_t sum = 0;
+            for (int k = 0; k < colours; ++k) sum += sample(k);
+            const bool opaque = !has_alpha || sample(colours) == maxval;
+            const double value = static_cast<double>(sum) / colours;
+            if (pixel_blocked(value, maxval, opaque, t_)) {
+                grid_.set_blocked({static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)});
+            }
+        }
+    }
+
+  private:
+    Grid& grid_;
+    const PngLayout& layout_;
+    const OccupancyThresholds& t_;
+};
+
+}  // namespace
+
+Grid decode_png(std::string_view bytes, const std::string& name, const OccupancyThresholds& t,
+                std::int64_t max_cells) {
+    if (bytes.size() < 8 ||
+        png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
+        throw ParseError(name, 0, "not a PNG image (bad signature)");
+    }
+    PngSource src;
+    src.data = reinterpret_cast<const unsigned char*>(bytes.data());
+    src.size = bytes.size();
+    PngHandle h;
+    h.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &src, png_error_callback,
+                                   png_warning_callback);
+    if (h.png == nullptr) throw LimitError(name + ": cannot allocate the PNG decoder");
+    h.info = png_create_info_struct(h.png);
+    if (h.info == nullptr) throw LimitError(name + ": cannot allocate the PNG decoder");
+    png_set_read_fn(h.png, &src, png_read_callback);
+
+    PngLayout layout;
+    const auto fail = [&]() -> ParseError {
+        return ParseError(name, 0, std::string("corrupt PNG: ") + src.message);
+    };
+    if (!png_read_header(h.png, h.info, &layout)) throw fail();
+    detail::check_size_at(layout.width, layout.height, max_cells, name, 0);
+    if (!png_setup_transforms(h.png, h.info, &layout)) throw fail();
+    if (layout.channels < 1 || layout.channels > 4 ||
+        (layout.bit_depth != 8 && layout.bit_depth != 16) ||
+        layout.rowbytes < static_cast<std::size_t>(layout.width) * layout.channels) {
+        throw ParseError(name, 0, "unsupported PNG pixel layout");
+    }
+    Grid grid(static_cast<std::int32_t>(layout.width), static_cast<std::int32_t>(layout.height));
+    std::vector<unsigned char> buffer(layout.rowbytes *
+                                      (layout.passes > 1 ? std::size_t{layout.height} : 1));
+    GridRowSink sink(grid, layout, t);
+    if (!png_read_rows(h.png, &layout, buffer.data(), &sink)) throw fail();
+    return grid;
+}
+
+}  // namespace saco

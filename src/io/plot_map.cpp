@@ -1,0 +1,648 @@
+// Map pictures (grid, inflation margin, paths, start and goal) and heat maps over a grid.
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "plot_draw.hpp"
+#include "saco/core/error.hpp"
+#include "saco/io/plot.hpp"
+
+namespace saco {
+
+using namespace plot_detail;
+
+namespace {
+
+constexpr double kPad = 14.0;
+constexpr double kTickLen = 4.0;
+constexpr double kSideGap = 18.0;
+constexpr double kMaxCellPx = 200.0;
+constexpr int kMaxPicturePx = 16384;
+
+double auto_cell_px(std::int32_t cols, std::int32_t rows) {
+    const double longest = std::max(cols, rows);
+    double cp = std::clamp(std::floor(800.0 / longest), 2.0, 40.0);
+    if (longest * cp > 4096.0) cp = 4096.0 / longest;  // maps over 2048 cells a side
+    return cp;
+}
+
+double resolve_cell_px(double requested, const Grid& grid, const char* what) {
+    if (requested == 0.0) return auto_cell_px(grid.width(), grid.height());
+    if (!std::isfinite(requested) || requested < 0.0 || requested > kMaxCellPx) {
+        throw ConfigError(std::string(what) + ": cell_px must be 0 (automatic) or in (0, " +
+                          std::to_string(static_cast<int>(kMaxCellPx)) + "], got " +
+                          std::to_string(requested));
+    }
+    return requested;
+}
+
+/// Where the map, its axes and the side panel (legend or colour bar) go.
+struct Frame {
+    std::int32_t cols = 0;
+    std::int32_t rows = 0;
+    double cp = 1.0;
+    double map_x = 0.0, map_y = 0.0, map_w = 0.0, map_h = 0.0;
+    double side_x = 0.0, side_y = 0.0;
+    int tick_step = 1;
+    bool axes = true;
+    ImageSize size;
+};
+
+Frame layout_frame(cairo_t* m, std::int32_t cols, std::int32_t rows, double cp, bool axes,
+                   const std::string& title, ImageSize side, const char* what) {
+    Frame f;
+    f.cols = cols;
+    f.rows = rows;
+    f.cp = cp;
+    f.axes = axes;
+    f.map_w = cols * cp;
+    f.map_h = rows * cp;
+    set_font(m, kTickSize);
+    const double label_w = text_width(m, std::to_string(std::max(cols, rows) - 1));
+    // Tick every 1, 2, 5, 10, 20, 50 ... cells, at least one label width apart.
+    const double min_spacing = std::max(label_w + 10.0, 24.0);
+    for (int step = 1;; step *= 10) {
+        if (step * cp >= min_spacing) {
+            f.tick_step = step;
+            break;
+        }
+        if (2 * step * cp >= min_spacing) {
+            f.tick_step = 2 * step;
+            break;
+        }
+        if (5 * step * cp >= min_spacing) {
+            f.tick_step = 5 * step;
+            break;
+        }
+        if (step > 100000000) break;
+    }
+    const double title_h = title.empty() ? 0.0 : kTitleSize + 12.0;
+    const double left = kPad + (axes ? kLabelSize + 8.0 + label_w + 3.0 + kTickLen : 0.0);
+    const double bottom = kPad + (axes ? kTickLen + 3.0 + kTickSize + 8.0 + kLabelSize : 0.0);
+    f.map_x = std::round(left);
+    f.map_y = std::round(kPad + title_h);
+    f.side_x = std::round(f.map_x + f.map_w + kSideGap);
+    f.side_y = f.map_y;
+    double width = side.width > 0 ? f.side_x + side.width + kPad : f.map_x + f.map_w + kPad;
+    double height = std::max(f.map_y + f.map_h + bottom, f.side_y + side.height + kPad);
+    set_font(m, kTitleSize, true);
+    width = std::max(width, f.map_x + text_width(m, title) + kPad);
+    f.size = {std::max(64, static_cast<int>(std::ceil(width))),
+              std::max(64, static_cast<int>(std::ceil(height)))};
+    if (f.size.width > kMaxPicturePx || f.size.height > kMaxPicturePx) {
+        throw ConfigError(std::string(what) + ": picture would be " + std::to_string(f.size.width) +
+                          "x" + std::to_string(f.size.height) + " pixels (limit " +
+                          std::to_string(kMaxPicturePx) + "); use a smaller cell_px");
+    }
+    return f;
+}
+
+double cell_x(const Frame& f, double x) { return f.map_x + (x + 0.5) * f.cp; }
+double cell_y(const Frame& f, double y) { return f.map_y + (y + 0.5) * f.cp; }
+
+void draw_title(cairo_t* cr, const Frame& f, const std::string& title) {
+    if (title.empty()) return;
+    set_colour(cr, kInk);
+    set_font(cr, kTitleSize, true);
+    draw_text(cr, title, f.map_x, kPad, 0.0, 0.0);
+}
+
+/// Frame around the map and, when enabled, column and row tick labels with captions.
+void draw_frame(cairo_t* cr, const Frame& f) {
+    cairo_save(cr);
+    cairo_set_line_width(cr, 1.0);
+    set_colour(cr, kInk);
+    cairo_rectangle(cr, f.map_x - 0.5, f.map_y - 0.5, f.map_w + 1.0, f.map_h + 1.0);
+    cairo_stroke(cr);
+    if (f.axes) {
+        set_font(cr, kTickSize);
+        const double bottom = f.map_y + f.map_h + 0.5;
+        for (std::int32_t c = 0; c < f.cols; c += f.tick_step) {
+            const double x = cell_x(f, c);
+            cairo_move_to(cr, x, bottom);
+            cairo_line_to(cr, x, bottom + kTickLen);
+            cairo_stroke(cr);
+            draw_text(cr, std::to_string(c), x, bottom + kTickLen + 3.0, 0.5, 0.0);
+        }
+        const double left = f.map_x - 0.5;
+        for (std::int32_t r = 0; r < f.rows; r += f.tick_step) {
+            const double y = cell_y(f, r);
+            cairo_move_to(cr, left, y);
+            cairo_line_to(cr, left - kTickLen, y);
+            cairo_stroke(cr);
+            draw_text(cr, std::to_string(r), left - kTickLen - 3.0, y, 1.0, 0.5);
+        }
+        set_colour(cr, kMuted);
+        set_font(cr, kLabelSize);
+        draw_text(cr, "x (column)", f.map_x + f.map_w / 2.0,
+                  bottom + kTickLen + 3.0 + kTickSize + 6.0, 0.5, 0.0);
+        draw_text_rotated(cr, "y (row)", kPad, f.map_y + f.map_h / 2.0, 0.5, 0.0,
+                          -3.14159265358979323846 / 2.0);
+    }
+    cairo_restore(cr);
+}
+
+/// Fills every maximal horizontal run of cells with pred(x, y) as one path (one fill call).
+template <typename Pred>
+void fill_runs(cairo_t* cr, const Frame& f, Rgb colour, Pred pred) {
+    cairo_new_path(cr);
+    bool any = false;
+    for (std::int32_t y = 0; y < f.rows; ++y) {
+        std::int32_t x = 0;
+        while (x < f.cols) {
+            if (!pred(x, y)) {
+                ++x;
+                continue;
+            }
+            const std::int32_t x0 = x;
+            while (x < f.cols && pred(x, y)) ++x;
+            cairo_rectangle(cr, f.map_x + x0 * f.cp, f.map_y + y * f.cp, (x - x0) * f.cp, f.cp);
+            any = true;
+        }
+    }
+    if (any) {
+        set_colour(cr, colour);
+        cairo_fill(cr);
+    }
+    cairo_new_path(cr);
+}
+
+void draw_grid_lines(cairo_t* cr, const Frame& f) {
+    cairo_save(cr);
+    cairo_new_path(cr);
+    // Offset by half a pixel so 1-px lines are crisp on integer cell edges.
+    for (std::int32_t c = 1; c < f.cols; ++c) {
+        const double x = std::floor(f.map_x + c * f.cp) + 0.5;
+        cairo_move_to(cr, x, f.map_y);
+        cairo_line_to(cr, x, f.map_y + f.map_h);
+    }
+    for (std::int32_t r = 1; r < f.rows; ++r) {
+        const double y = std::floor(f.map_y + r * f.cp) + 0.5;
+        cairo_move_to(cr, f.map_x, y);
+        cairo_line_to(cr, f.map_x + f.map_w, y);
+    }
+    cairo_set_line_width(cr, 1.0);
+    set_colour(cr, {0.0, 0.0, 0.0}, 0.13);
+    cairo_stroke(cr);
+    cairo_restore(cr);
+}
+
+/// Adds a polyline for the finite points of `points`, broken at non-finite ones.
+/// Returns the isolated points (segments of length one) to be drawn as dots.
+std::vector<Point> add_polyline(cairo_t* cr, const Frame& f, const std::vector<Point>& points) {
+    std::vector<Point> dots;
+    std::size_t run = 0;
+    Point last{};
+    for (std::size_t i = 0; i <= points.size(); ++i) {
+        const bool ok =
+            i < points.size() && std::isfinite(points[i].x) && std::isfinite(points[i].y);
+        if (ok) {
+            const double x = cell_x(f, points[i].x);
+            const double y = cell_y(f, points[i].y);
+            if (run == 0) {
+                cairo_move_to(cr, x, y);
+            } else {
+                cairo_line_to(cr, x, y);
+            }
+            last = {x, y};
+            ++run;
+        } else {
+            if (run == 1) dots.push_back(last);
+            run = 0;
+        }
+    }
+    return dots;
+}
+
+/// "(x, y)" (saco::to_string(Cell) trips a GCC 12 -Wrestrict false positive when inlined here).
+std::string cell_text(Cell c) {
+    std::string s = "(";
+    s += std::to_string(c.x);
+    s += ", ";
+    s += std::to_string(c.y);
+    s += ')';
+    return s;
+}
+
+std::vector<LegendEntry> map_legend(const MapPicture& p, bool any_obstacle, bool any_margin) {
+    std::vector<LegendEntry> entries;
+    for (std::size_t i = 0; i < p.paths.size(); ++i) {
+        const PathLayer& layer = p.paths[i];
+        if (layer.label.empty()) continue;
+        LegendEntry e;
+        e.kind = LegendEntry::Kind::Line;
+        e.label = layer.label;
+        e.colour = layer.colour.value_or(palette_colour(i));
+        e.dashed = layer.dashed;
+        e.markers = layer.markers;
+        entries.push_back(e);
+    }
+    if (p.start) {
+        entries.push_back(
+            {LegendEntry::Kind::Disc, "start " + cell_text(*p.start), kStart, false, false, "S"});
+    }
+    if (p.goal) {
+        entries.push_back(
+            {LegendEntry::Kind::Disc, "goal " + cell_text(*p.goal), kGoal, false, false, "G"});
+    }
+    if (any_obstacle) {
+        entries.push_back({LegendEntry::Kind::Swatch, "obstacle", kObstacle, false, false, ""});
+    }
+    if (any_margin) {
+        entries.push_back(
+            {LegendEntry::Kind::Swatch, "inflation margin", kMargin, false, false, ""});
+    }
+    return entries;
+}
+
+const Grid& checked_grid(const MapPicture& p) {
+    if (p.grid == nullptr || p.grid->width() <= 0 || p.grid->height() <= 0) {
+        throw ConfigError("map picture: no grid given");
+    }
+    if (p.original != nullptr &&
+        (p.original->width() != p.grid->width() || p.original->height() != p.grid->height())) {
+        throw ConfigError("map picture: original grid is " + std::to_string(p.original->width()) +
+                          "x" + std::to_string(p.original->height()) + ", inflated grid is " +
+                          std::to_string(p.grid->width()) + "x" + std::to_string(p.grid->height()));
+    }
+    return *p.grid;
+}
+
+struct MapPlan {
+    Frame frame;
+    std::vector<LegendEntry> legend;
+};
+
+MapPlan plan_map(const MapPicture& p) {
+    const Grid& grid = checked_grid(p);
+    const double cp = resolve_cell_px(p.cell_px, grid, "map picture");
+    const auto& g = grid.data();
+    bool any_obstacle = false;
+    bool any_margin = false;
+    if (p.original == nullptr) {
+        any_obstacle = std::find(g.begin(), g.end(), 1) != g.end();
+    } else {
+        const auto& o = p.original->data();
+        for (std::size_t i = 0; i < g.size(); ++i) {
+            any_obstacle = any_obstacle || o[i] != 0;
+            any_margin = any_margin || (g[i] != 0 && o[i] == 0);
+        }
+    }
+    MapPlan plan;
+    plan.legend = map_legend(p, any_obstacle, any_margin);
+    Measurer m;
+    plan.frame = layout_frame(m.get(), grid.width(), grid.height(), cp, p.axes, p.title,
+                              legend_size(m.get(), plan.legend), "map picture");
+    return plan;
+}
+
+void draw_paths(cairo_t* cr, const Frame& f, const std::vector<PathLayer>& paths) {
+    const std::size_t n = paths.size();
+    const double base = std::clamp(f.cp * 0.2, 2.0, 6.0);
+    auto width_of = [&](std::size_t i) {
+        // Earlier layers slightly wider, so a later layer on top of one stays visible inside it.
+        return n <= 1 ? base
+                      : base * (1.0 +
+                                0.6 * static_cast<double>(n - 1 - i) / static_cast<double>(n - 1));
+    };
+    cairo_save(cr);
+    cairo_rectangle(cr, f.map_x, f.map_y, f.map_w, f.map_h);
+    cairo_clip(cr);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    // White casings first, under every line, to lift paths off dark obstacles.
+    for (std::size_t i = 0; i < n; ++i) {
+        const double w = width_of(i);
+        add_polyline(cr, f, paths[i].points);
+        cairo_set_line_width(cr, w + 2.0 * std::max(1.0, 0.35 * w));
+        set_colour(cr, kWhite, 0.85);
+        if (paths[i].dashed) {
+            const double dash[] = {2.0 * w, 3.0 * w};
+            cairo_set_dash(cr, dash, 2, 0.0);
+        }
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0.0);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        const PathLayer& layer = paths[i];
+        const Rgb colour = layer.colour.value_or(palette_colour(i));
+        const double w = width_of(i);
+        const std::vector<Point> dots = add_polyline(cr, f, layer.points);
+        set_colour(cr, colour);
+        cairo_set_line_width(cr, w);
+        if (layer.dashed) {
+            const double dash[] = {2.0 * w, 3.0 * w};
+            cairo_set_dash(cr, dash, 2, 0.0);
+        }
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0.0);
+        for (const Point& d : dots) {
+            cairo_arc(cr, d.x, d.y, w * 1.2, 0.0, 6.2831853);
+            cairo_fill(cr);
+        }
+        if (layer.markers) {
+            const double r = std::max(2.5, 0.9 * w);
+            cairo_set_line_width(cr, 1.0);
+            for (const Point& q : layer.points) {
+                if (!std::isfinite(q.x) || !std::isfinite(q.y)) continue;
+                cairo_new_path(cr);
+                cairo_arc(cr, cell_x(f, q.x), cell_y(f, q.y), r, 0.0, 6.2831853);
+                set_colour(cr, colour);
+                cairo_fill_preserve(cr);
+                set_colour(cr, kWhite);
+                cairo_stroke(cr);
+            }
+        }
+    }
+    cairo_restore(cr);
+}
+
+void draw_map(cairo_t* cr, const MapPicture& p, const MapPlan& plan) {
+    const Frame& f = plan.frame;
+    const Grid& grid = *p.grid;
+    const auto& g = grid.data();
+    const std::uint8_t* o = p.original != nullptr ? p.original->data().data() : nullptr;
+    const auto w = static_cast<std::size_t>(grid.width());
+    auto at = [w](std::int32_t x, std::int32_t y) {
+        return static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x);
+    };
+    draw_title(cr, f, p.title);
+    cairo_rectangle(cr, f.map_x, f.map_y, f.map_w, f.map_h);
+    set_colour(cr, kWhite);
+    cairo_fill(cr);
+    if (o == nullptr) {
+        fill_runs(cr, f, kObstacle, [&](std::int32_t x, std::int32_t y) { return g[at(x, y)]; });
+    } else {
+        fill_runs(cr, f, kObstacle, [&](std::int32_t x, std::int32_t y) { return o[at(x, y)]; });
+        fill_runs(cr, f, kMargin, [&](std::int32_t x, std::int32_t y) {
+            const std::size_t i = at(x, y);
+            return g[i] != 0 && o[i] == 0;
+        });
+    }
+    if (p.grid_lines && f.cp >= 6.0) draw_grid_lines(cr, f);
+    draw_frame(cr, f);
+    draw_paths(cr, f, p.paths);
+    const double radius = std::clamp(f.cp * 0.42, 7.0, 14.0);
+    if (p.start && grid.in_bounds(*p.start)) {
+        draw_disc(cr, cell_x(f, p.start->x), cell_y(f, p.start->y), radius, kStart, "S");
+    }
+    if (p.goal && grid.in_bounds(*p.goal)) {
+        draw_disc(cr, cell_x(f, p.goal->x), cell_y(f, p.goal->y), radius, kGoal, "G");
+    }
+    draw_legend(cr, plan.legend, f.side_x, f.side_y);
+}
+
+Metadata map_metadata(const MapPicture& p, const std::vector<LegendEntry>& legend) {
+    Metadata meta;
+    meta.title = p.title.empty() ? "map" : p.title;
+    meta.labels.push_back(std::to_string(p.grid->width()) + "x" + std::to_string(p.grid->height()) +
+                          " grid");
+    for (const auto& e : legend) meta.labels.push_back(e.label);
+    return meta;
+}
+
+void write_map(const MapPicture& p, const std::string& path, Format format) {
+    const MapPlan plan = plan_map(p);
+    render(
+        path, format, plan.frame.size, [&](cairo_t* cr) { draw_map(cr, p, plan); },
+        map_metadata(p, plan.legend));
+}
+
+// --- heat map -----------------------------------------------------------------------------------
+
+constexpr double kBarWidth = 18.0;
+
+struct HeatPlan {
+    Frame frame;
+    double lo = 0.0, hi = 1.0;  ///< colour range (log10 values when log_scale)
+    bool any_value = false;
+    bool any_missing = false;
+    bool any_obstacle = false;
+    double bar_h = 0.0;
+    std::vector<double> ticks;  ///< in value units
+    double tick_step = 1.0;
+    std::vector<LegendEntry> legend;
+};
+
+/// The colour coordinate of a value: the value or its log10; NaN when it has no colour.
+double heat_coord(double v, bool log_scale) {
+    if (!std::isfinite(v)) return std::nan("");
+    if (log_scale) return v > 0.0 ? std::log10(v) : std::nan("");
+    return v;
+}
+
+std::string heat_label(const HeatMap& h, const HeatPlan& plan, double t) {
+    return format_tick(t, h.log_scale ? t : plan.tick_step);
+}
+
+ImageSize colour_bar_size(cairo_t* m, const HeatMap& h, const HeatPlan& plan) {
+    set_font(m, kTickSize);
+    double label_w = 0.0;
+    for (double t : plan.ticks) label_w = std::max(label_w, text_width(m, heat_label(h, plan, t)));
+    set_font(m, kLabelSize);
+    const double caption_w = text_width(m, h.value_label);
+    const ImageSize legend = legend_size(m, plan.legend);
+    const double w = std::max(
+        {caption_w, kBarWidth + kTickLen + 4.0 + label_w, static_cast<double>(legend.width)});
+    const double caption_h = h.value_label.empty() ? 0.0 : kLabelSize + 10.0;
+    return {static_cast<int>(std::ceil(w)),
+            static_cast<int>(std::ceil(caption_h + plan.bar_h + 14.0 + legend.height))};
+}
+
+HeatPlan plan_heat(const HeatMap& h) {
+    if (h.grid == nullptr || h.grid->width() <= 0 || h.grid->height() <= 0) {
+        throw ConfigError("heat map: no grid given");
+    }
+    const Grid& grid = *h.grid;
+    if (static_cast<std::int64_t>(h.values.size()) != grid.size()) {
+        throw ConfigError("heat map: " + std::to_string(h.values.size()) + " values for a " +
+                          std::to_string(grid.width()) + "x" + std::to_string(grid.height()) +
+                          " grid (" + std::to_string(grid.size()) + " cells)");
+    }
+    const double cp = resolve_cell_px(h.cell_px, grid, "heat map");
+    HeatPlan plan;
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    const auto& g = grid.data();
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        if (g[i] != 0) {
+            plan.any_obstacle = true;
+            continue;
+        }
+        const double c = heat_coord(h.values[i], h.log_scale);
+        if (std::isnan(c)) {
+            plan.any_missing = true;
+            continue;
+        }
+        plan.any_value = true;
+        lo = std::min(lo, c);
+        hi = std::max(hi, c);
+    }
+    if (plan.any_value) {
+        plan.lo = lo;
+        plan.hi = hi;
+    }
+    // Ticks inside the colour range, in value units.
+    if (plan.any_value) {
+        if (h.log_scale) {
+            plan.ticks = log_ticks(std::pow(10.0, plan.lo), std::pow(10.0, plan.hi));
+            if (plan.ticks.empty()) plan.ticks.push_back(std::pow(10.0, plan.lo));
+        } else if (plan.hi > plan.lo) {
+            const NiceScale s = nice_scale(plan.lo, plan.hi, 6);
+            plan.tick_step = s.step;
+            const double eps = s.step * 1e-9;
+            for (double t : s.ticks) {
+                if (t >= plan.lo - eps && t <= plan.hi + eps) plan.ticks.push_back(t);
+            }
+        } else {
+            plan.ticks.push_back(plan.lo);
+            plan.tick_step = plan.lo == 0.0 ? 1.0 : std::abs(plan.lo) / 10.0;
+        }
+    }
+    if (plan.any_obstacle) {
+        plan.legend.push_back({LegendEntry::Kind::Swatch, "obstacle", kObstacle, false, false, ""});
+    }
+    if (plan.any_missing || !plan.any_value) {
+        plan.legend.push_back({LegendEntry::Kind::Swatch, "no value", kNoValue, false, false, ""});
+    }
+    const double map_h = grid.height() * cp;
+    plan.bar_h = plan.any_value ? std::clamp(map_h * 0.8, 140.0, 360.0) : 0.0;
+    Measurer m;
+    plan.frame = layout_frame(m.get(), grid.width(), grid.height(), cp, true, h.title,
+                              colour_bar_size(m.get(), h, plan), "heat map");
+    return plan;
+}
+
+Rgb heat_colour(const HeatMap& h, const HeatPlan& plan, std::size_t i) {
+    if (h.grid->data()[i] != 0) return kObstacle;
+    const double c = heat_coord(h.values[i], h.log_scale);
+    if (std::isnan(c)) return kNoValue;
+    return viridis(plan.hi > plan.lo ? (c - plan.lo) / (plan.hi - plan.lo) : 0.5);
+}
+
+/// Paints the cells from an image surface: k x k pixels per cell, scaled to the frame.
+/// Pre-scaling keeps SVG viewers (which smooth embedded images) sharp.
+void paint_cells(cairo_t* cr, const HeatMap& h, const HeatPlan& plan) {
+    const Frame& f = plan.frame;
+    int k = std::max(1, static_cast<int>(std::ceil(f.cp)));
+    while (k > 1 && static_cast<double>(f.cols) * k * f.rows * k > 4096.0 * 4096.0) --k;
+    const int iw = f.cols * k;
+    const int ih = f.rows * k;
+    SurfacePtr image(cairo_image_surface_create(CAIRO_FORMAT_RGB24, iw, ih));
+    if (cairo_surface_status(image.get()) != CAIRO_STATUS_SUCCESS) {
+        cairo_set_source_surface(cr, image.get(), 0.0, 0.0);  // puts cr in the error state
+        return;
+    }
+    cairo_surface_flush(image.get());
+    unsigned char* data = cairo_image_surface_get_data(image.get());
+    const int stride = cairo_image_surface_get_stride(image.get());
+    auto byte = [](double v) {
+        return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+    };
+    for (std::int32_t y = 0; y < f.rows; ++y) {
+        for (std::int32_t x = 0; x < f.cols; ++x) {
+            const Rgb c = heat_colour(h, plan, static_cast<std::size_t>(y) * f.cols + x);
+            const std::uint32_t px = (byte(c.r) << 16) | (byte(c.g) << 8) | byte(c.b);
+            for (int dy = 0; dy < k; ++dy) {
+                auto* row = reinterpret_cast<std::uint32_t*>(data + (y * k + dy) * stride);
+                std::fill(row + x * k, row + (x + 1) * k, px);
+            }
+        }
+    }
+    cairo_surface_mark_dirty(image.get());
+    cairo_save(cr);
+    cairo_rectangle(cr, f.map_x, f.map_y, f.map_w, f.map_h);
+    cairo_clip(cr);
+    cairo_translate(cr, f.map_x, f.map_y);
+    cairo_scale(cr, f.cp / k, f.cp / k);
+    cairo_set_source_surface(cr, image.get(), 0.0, 0.0);
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+    cairo_paint(cr);
+    cairo_restore(cr);
+}
+
+void draw_colour_bar(cairo_t* cr, const HeatMap& h, const HeatPlan& plan) {
+    const Frame& f = plan.frame;
+    double y = f.side_y;
+    const double x = f.side_x;
+    if (!h.value_label.empty()) {
+        set_colour(cr, kInk);
+        set_font(cr, kLabelSize);
+        draw_text(cr, h.value_label, x, y, 0.0, 0.0);
+        y += kLabelSize + 10.0;
+    }
+    if (plan.any_value) {
+        // Vertical gradient: high values on top.
+        PatternPtr gradient(cairo_pattern_create_linear(0.0, y + plan.bar_h, 0.0, y));
+        for (int i = 0; i <= 20; ++i) {
+            const double t = i / 20.0;
+            const Rgb c = viridis(plan.hi > plan.lo ? t : 0.5);
+            cairo_pattern_add_color_stop_rgb(gradient.get(), t, c.r, c.g, c.b);
+        }
+        cairo_rectangle(cr, x, y, kBarWidth, plan.bar_h);
+        cairo_set_source(cr, gradient.get());
+        cairo_fill(cr);
+        cairo_rectangle(cr, x - 0.5, y - 0.5, kBarWidth + 1.0, plan.bar_h + 1.0);
+        set_colour(cr, kInk);
+        cairo_set_line_width(cr, 1.0);
+        cairo_stroke(cr);
+        set_font(cr, kTickSize);
+        for (double t : plan.ticks) {
+            const double c = heat_coord(t, h.log_scale);
+            const double frac = plan.hi > plan.lo ? (c - plan.lo) / (plan.hi - plan.lo) : 0.5;
+            const double ty = y + plan.bar_h * (1.0 - frac);
+            cairo_move_to(cr, x + kBarWidth, ty);
+            cairo_line_to(cr, x + kBarWidth + kTickLen, ty);
+            cairo_stroke(cr);
+            draw_text(cr, heat_label(h, plan, t), x + kBarWidth + kTickLen + 3.0, ty, 0.0, 0.5);
+        }
+        y += plan.bar_h + 14.0;
+    }
+    draw_legend(cr, plan.legend, x, y);
+}
+
+void write_heat(const HeatMap& h, const std::string& path, Format format) {
+    const HeatPlan plan = plan_heat(h);
+    Metadata meta;
+    meta.title = h.title.empty() ? "heat map" : h.title;
+    meta.labels.push_back(h.value_label);
+    for (const auto& e : plan.legend) meta.labels.push_back(e.label);
+    render(
+        path, format, plan.frame.size,
+        [&](cairo_t* cr) {
+            draw_title(cr, plan.frame, h.title);
+            paint_cells(cr, h, plan);
+            draw_frame(cr, plan.frame);
+            draw_colour_bar(cr, h, plan);
+        },
+        meta);
+}
+
+}  // namespace
+
+double map_cell_px(const MapPicture& picture) {
+    return resolve_cell_px(picture.cell_px, checked_grid(picture), "map picture");
+}
+
+ImageSize map_picture_size(const MapPicture& picture) { return plan_map(picture).frame.size; }
+
+void write_map_png(const MapPicture& picture, const std::string& path) {
+    write_map(picture, path, Format::Png);
+}
+
+void write_map_svg(const MapPicture& picture, const std::string& path) {
+    write_map(picture, path, Format::Svg);
+}
+
+void write_heat_map_png(const HeatMap& map, const std::string& path) {
+    write_heat(map, path, Format::Png);
+}
+
+void write_heat_map_svg(const HeatMap& map, const std::string& path) {
+    write_heat(map, path, Format::Svg);
+}
+
+}  // namespace saco

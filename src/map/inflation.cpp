@@ -1,0 +1,400 @@
+#include "saco/map/inflation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "saco/core/error.hpp"
+
+namespace saco {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Obstacle coordinates farther than this from the map (in cells) are refused: beyond it the
+/// geometry below loses all precision and the int64 conversions could overflow.
+constexpr double kMaxCoordinateCells = 1e12;
+constexpr double kSnap = 1e-9;
+
+double snap(double v) {
+    const double r = std::nearbyint(v);
+    return std::abs(v - r) <= kSnap ? r : v;
+}
+
+/// Map units -> cell units: u grows east from min_x, v grows south from max_y; cell (c, r) is
+/// the open square (c, c+1) x (r, r+1).
+struct Frame {
+    double min_x, max_y, s;
+    double u(double x) const { return snap((x - min_x) / s); }
+    double v(double y) const { return snap((max_y - y) / s); }
+};
+
+/// Clamps a finite double into [lo, hi] before converting, so the conversion is defined.
+std::int32_t clamp_index(double value, std::int32_t lo, std::int32_t hi) {
+    if (!(value > lo)) return lo;
+    if (!(value < hi)) return hi;
+    return static_cast<std::int32_t>(value);
+}
+
+/// True when the closed segment (u0,v0)-(u1,v1) meets the open square (c,c+1) x (r,r+1)
+/// (Liang-Barsky clipping with strict inequalities).
+bool segment_meets_open_square(double u0, double v0, double u1, double v1, double c, double r) {
+    double lo = -kInf, hi = kInf;
+    const auto clip = [&](double p0, double d, double a, double b) {
+        if (d == 0.0) {
+            if (!(p0 > a && p0 < b)) hi = -kInf;  // parallel and outside (or on the border)
+            return;
+        }
+        double t0 = (a - p0) / d, t1 = (b - p0) / d;
+        if (t0 > t1) std::swap(t0, t1);
+        lo = std::max(lo, t0);
+        hi = std::min(hi, t1);
+    };
+    clip(u0, u1 - u0, c, c + 1.0);
+    clip(v0, v1 - v0, r, r + 1.0);
+    // The open t-interval (lo, hi) must meet the closed [0, 1].
+    return lo < hi && lo < 1.0 && hi > 0.0;
+}
+
+struct Edge {
+    double u0, v0, u1, v1;
+    std::int32_t row_lo, row_hi;  // rows whose open strip (r, r+1) the edge's v-range meets
+};
+
+void rasterize_polygon(const Polygon& poly, const Frame& f, Grid& grid) {
+    const std::int32_t w = grid.width(), h = grid.height();
+    std::vector<Edge> edges;
+    const std::size_t n = poly.vertices.size();
+    edges.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Point a = poly.vertices[i], b = poly.vertices[(i + 1) % n];
+        Edge e{f.u(a.x), f.v(a.y), f.u(b.x), f.v(b.y), 0, 0};
+        const double vmin = std::min(e.v0, e.v1), vmax = std::max(e.v0, e.v1);
+        const double lo = std::floor(vmin), hi = std::ceil(vmax) - 1.0;
+        if (hi < 0.0 || lo > h - 1 || std::max(lo, 0.0) > std::min(hi, h - 1.0)) continue;
+        e.row_lo = clamp_index(lo, 0, h - 1);
+        e.row_hi = clamp_index(hi, 0, h - 1);
+        edges.push_back(e);
+    }
+    if (edges.empty()) return;
+    std::sort(edges.begin(), edges.end(),
+              [](const Edge& a, const Edge& b) { return a.row_lo < b.row_lo; });
+    std::int32_t last_row = 0;
+    for (const Edge& e : edges) last_row = std::max(last_row, e.row_hi);
+
+    std::vector<const Edge*> active;
+    std::vector<double> crossings;
+    std::size_t next = 0;
+    for (std::int32_t r = edges.front().row_lo; r <= last_row; ++r) {
+        while (next < edges.size() && edges[next].row_lo <= r) active.push_back(&edges[next++]);
+        std::erase_if(active, [r](const Edge* e) { return e->row_hi < r; });
+        const double rd = r;
+        // Cells that an edge passes through (boundary of the polygon inside the open square).
+        for (const Edge* e : active) {
+            double umin = std::min(e->u0, e->u1), umax = std::max(e->u0, e->u1);
+            if (e->v0 != e->v1) {
+                double ta = std::clamp((rd - e->v0) / (e->v1 - e->v0), 0.0, 1.0);
+                double tb = std::clamp((rd + 1.0 - e->v0) / (e->v1 - e->v0), 0.0, 1.0);
+                const double ua = e->u0 + ta * (e->u1 - e->u0);
+                const double ub = e->u0 + tb * (e->u1 - e->u0);
+                umin = std::min(ua, ub);
+                umax = std::max(ua, ub);
+            }
+            const std::int32_t c_lo = clamp_index(std::floor(umin) - 1.0, 0, w - 1);
+            const std::int32_t c_hi = clamp_index(std::floor(umax) + 1.0, 0, w - 1);
+            if (std::floor(umax) + 1.0 < 0.0 || std::floor(umin) - 1.0 > w - 1) continue;
+            for (std::int32_t c = c_lo; c <= c_hi; ++c) {
+                if (grid.is_blocked({c, r})) continue;
+                if (segment_meets_open_square(e->u0, e->v0, e->u1, e->v1, c, rd)) {
+                    grid.set_blocked({c, r});
+                }
+            }
+        }
+        // Cells whose centre is inside (even-odd rule on the row's centre line). A centre lying
+        // exactly on an edge was caught above.
+        const double vc = rd + 0.5;
+        crossings.clear();
+        for (const Edge* e : active) {
+            if ((e->v0 > vc) != (e->v1 > vc)) {
+                crossings.push_back(e->u0 + (vc - e->v0) * (e->u1 - e->u0) / (e->v1 - e->v0));
+            }
+        }
+        std::sort(crossings.begin(), crossings.end());
+        for (std::size_t i = 0; i + 1 < crossings.size(); i += 2) {
+            // Centres c + 0.5 strictly between the two crossings.
+            const double first = std::floor(crossings[i] - 0.5) + 1.0;
+            const double last = std::ceil(crossings[i + 1] - 0.5) - 1.0;
+            if (last < 0.0 || first > w - 1 || first > last) continue;
+            const std::int32_t c_hi = clamp_index(last, 0, w - 1);
+            for (std::int32_t c = clamp_index(first, 0, w - 1); c <= c_hi; ++c) {
+                grid.set_blocked({c, r});
+            }
+        }
+    }
+}
+
+void rasterize_circle(const Circle& circle, const Frame& f, Grid& grid) {
+    const std::int32_t w = grid.width(), h = grid.height();
+    const double cu = f.u(circle.centre.x), cv = f.v(circle.centre.y);
+    const double rc = snap(circle.radius / f.s);
+    const double r2 = rc * rc;
+    const double row_lo = std::floor(cv - rc), row_hi = std::ceil(cv + rc) - 1.0;
+    if (row_hi < 0.0 || row_lo > h - 1) return;
+    const std::int32_t r_end = clamp_index(row_hi, 0, h - 1);
+    for (std::int32_t r = clamp_index(row_lo, 0, h - 1); r <= r_end; ++r) {
+        const double dy = std::max({0.0, r - cv, cv - (r + 1.0)});
+        if (dy >= rc) continue;
+        const double half = std::sqrt(r2 - dy * dy);
+        // sqrt is inexact: widen by a cell and decide each candidate exactly.
+        const double c_lo = std::floor(cu - half) - 1.0, c_hi = std::ceil(cu + half);
+        if (c_hi < 0.0 || c_lo > w - 1) continue;
+        const std::int32_t c_end = clamp_index(c_hi, 0, w - 1);
+        for (std::int32_t c = clamp_index(c_lo, 0, w - 1); c <= c_end; ++c) {
+            const double dx = std::max({0.0, c - cu, cu - (c + 1.0)});
+            if (dx * dx + dy * dy < r2) grid.set_blocked({c, r});
+        }
+    }
+}
+
+bool finite(Point p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+
+/// Lower envelope of the parabolas (p - q)^2 + f[q] over the finite f[q] (Felzenszwalb and
+/// Huttenlocher), queried at increasing p.
+class Envelope {
+  public:
+    void build(const std::vector<double>& f) {
+        const int n = static_cast<int>(f.size());
+        v_.resize(n);
+        z_.resize(n + 1);
+        f_ = &f;
+        k_ = -1;
+        for (int q = 0; q < n; ++q) {
+            if (!(f[q] < kInf)) continue;
+            if (k_ < 0) {
+                k_ = 0;
+                v_[0] = q;
+                z_[0] = -kInf;
+                z_[1] = kInf;
+                continue;
+            }
+            double s = intersect(q, v_[k_]);
+            while (s <= z_[k_]) s = intersect(q, v_[--k_]);  // stops at k = 0: z[0] = -inf
+            ++k_;
+            v_[k_] = q;
+            z_[k_] = s;
+            z_[k_ + 1] = kInf;
+        }
+    }
+    bool empty() const { return k_ < 0; }
+
+    /// Sequential queries at non-decreasing p.
+    class Cursor {
+      public:
+        explicit Cursor(const Envelope& e) : e_(e) {}
+        double at(double p) {
+            while (j_ < e_.k_ && e_.z_[j_ + 1] < p) ++j_;
+            const double d = p - e_.v_[j_];
+            return d * d + (*e_.f_)[e_.v_[j_]];
+        }
+
+      private:
+        const Envelope& e_;
+        int j_ = 0;
+    };
+
+  private:
+    double intersect(int q, int p) const {
+        const auto& f = *f_;
+        return ((f[q] + static_cast<double>(q) * q) - (f[p] + static_cast<double>(p) * p)) /
+               (2.0 * (q - p));
+    }
+    const std::vector<double>* f_ = nullptr;
+    std::vector<int> v_;
+    std::vector<double> z_;
+    int k_ = -1;
+};
+
+}  // namespace
+
+std::string_view to_string(InflationRule rule) {
+    switch (rule) {
+        case InflationRule::Overlap:
+            return "overlap";
+        case InflationRule::Centre:
+            return "centre";
+    }
+    return "overlap";
+}
+
+InflationRule parse_inflation_rule(std::string_view text) {
+    if (text == "overlap") return InflationRule::Overlap;
+    if (text == "centre" || text == "center") return InflationRule::Centre;
+    throw ConfigError("unknown inflation rule '" + std::string(text) +
+                      "' (valid: overlap, centre)");
+}
+
+void validate_scene(const Scene& scene) {
+    std::vector<std::string> issues;
+    const bool size_ok = std::isfinite(scene.cell_size) && scene.cell_size > 0.0;
+    if (!size_ok) issues.push_back("cell_size must be finite and > 0");
+    const bool bounds_finite = std::isfinite(scene.min_x) && std::isfinite(scene.min_y) &&
+                               std::isfinite(scene.max_x) && std::isfinite(scene.max_y);
+    if (!bounds_finite) {
+        issues.push_back("bounds must be finite");
+    } else {
+        if (!(scene.max_x > scene.min_x)) issues.push_back("bounds: max_x must be > min_x");
+        if (!(scene.max_y > scene.min_y)) issues.push_back("bounds: max_y must be > min_y");
+    }
+    const bool frame_ok = size_ok && bounds_finite;
+    const Frame f{scene.min_x, scene.max_y, scene.cell_size};
+    // Far coordinates are measured against the map's own extent (in cells).
+    const auto near_map = [&](double x, double y) {
+        const double u = (x - scene.min_x) / scene.cell_size;
+        const double v = (f.max_y - y) / scene.cell_size;
+        return std::abs(u) <= kMaxCoordinateCells && std::abs(v) <= kMaxCoordinateCells;
+    };
+    for (std::size_t i = 0; i < scene.polygons.size(); ++i) {
+        const auto& poly = scene.polygons[i];
+        const std::string where = "polygon " + std::to_string(i);
+        if (poly.vertices.size() < 3) issues.push_back(where + " needs at least 3 vertices");
+        for (Point p : poly.vertices) {
+            if (!finite(p)) {
+                issues.push_back(where + " has a non-finite vertex");
+                break;
+            }
+            if (frame_ok && !near_map(p.x, p.y)) {
+                issues.push_back(where + " has a vertex too far from the map");
+                break;
+            }
+        }
+    }
+    for (std::size_t i = 0; i < scene.circles.size(); ++i) {
+        const auto& c = scene.circles[i];
+        const std::string where = "circle " + std::to_string(i);
+        if (!finite(c.centre)) issues.push_back(where + " has a non-finite centre");
+        if (!(std::isfinite(c.radius) && c.radius > 0.0)) {
+            issues.push_back(where + " radius must be finite and > 0");
+        } else if (frame_ok && finite(c.centre) &&
+                   (!near_map(c.centre.x, c.centre.y) ||
+                    c.radius / scene.cell_size > kMaxCoordinateCells)) {
+            issues.push_back(where + " is too far from the map or too large");
+        }
+    }
+    if (scene.margin && !(std::isfinite(*scene.margin) && *scene.margin >= 0.0)) {
+        issues.push_back("margin must be finite and >= 0");
+    }
+    if (issues.empty()) return;
+    std::string msg = "invalid scene: " + issues.front();
+    for (std::size_t i = 1; i < issues.size(); ++i) msg += "; " + issues[i];
+    throw ConfigError(msg);
+}
+
+GridSize scene_grid_size(const Scene& scene, std::int64_t max_cells) {
+    validate_scene(scene);
+    const double cap = static_cast<double>(std::min(max_cells, kHardMaxCells));
+    const auto cells = [&](double extent, const char* axis) -> std::int64_t {
+        const double q = extent / scene.cell_size;  // may be +inf for huge finite bounds
+        if (!(q <= cap)) {
+            throw LimitError(std::string("scene ") + axis + " of " + std::to_string(q) +
+                             " cells exceeds the limit of " + std::to_string(max_cells) +
+                             " cells (raise it with --max-cells)");
+        }
+        const double r = std::nearbyint(q);
+        const double n = std::abs(q - r) <= kSnap ? r : std::ceil(q);
+        return std::max<std::int64_t>(1, static_cast<std::int64_t>(n));
+    };
+    const std::int64_t w = cells(scene.max_x - scene.min_x, "width");
+    const std::int64_t h = cells(scene.max_y - scene.min_y, "height");
+    check_grid_size(w, h, max_cells);
+    return {static_cast<std::int32_t>(w), static_cast<std::int32_t>(h)};
+}
+
+double scene_margin_cells(const Scene& scene) {
+    return scene.margin ? *scene.margin / scene.cell_size : kDefaultMarginCells;
+}
+
+InflationRule scene_inflation_rule(const Scene& scene) {
+    return scene.inflation.value_or(InflationRule::Overlap);
+}
+
+Grid rasterize(const Scene& scene, std::int64_t max_cells) {
+    const GridSize size = scene_grid_size(scene, max_cells);
+    Grid grid(size.width, size.height);
+    const Frame f{scene.min_x, scene.max_y, scene.cell_size};
+    for (const auto& poly : scene.polygons) rasterize_polygon(poly, f, grid);
+    for (const auto& circle : scene.circles) rasterize_circle(circle, f, grid);
+    return grid;
+}
+
+// Second expansion. The distance between cells at offsets (dx, dy) is sqrt(g(dx)^2 + g(dy)^2)
+// with g(d) = max(0, |d| - off): off = 1 gives the square-to-square distance (Overlap), off = 0.5
+// the centre-to-square distance (Centre). Separable: a column pass finds the nearest obstacle
+// row per column (g is monotone in |d|), a row pass takes min over x' of g(x-x')^2 + f(x').
+// For x' < x, g(x-x')^2 = ((x - off) - x')^2, a parabola rooted at x', and for x' > x it is
+// ((x + off) - x')^2; evaluating the lower envelope of all parabolas at x - off and x + off
+// only overestimates the terms of the wrong side, so
+//   D(x) = min(E(x - off), E(x + off), f(x))
+// is exact. This costs O(cells) whatever the margin, where a window of ceil(margin) + 1 cells
+// would cost O(cells * margin) and stall on huge margins.
+Grid inflate(const Grid& grid, double margin_cells, InflationRule rule) {
+    if (!std::isfinite(margin_cells) || margin_cells < 0.0) {
+        throw ConfigError("inflation margin must be finite and >= 0 (got " +
+                          std::to_string(margin_cells) + ")");
+    }
+    Grid out = grid;
+    const std::int32_t w = grid.width(), h = grid.height();
+    if (margin_cells == 0.0 || w == 0 || h == 0) return out;
+    const double off = rule == InflationRule::Overlap ? 1.0 : 0.5;
+    const auto g = [off](double d) { return std::max(0.0, d - off); };
+
+    // Column pass: distance in rows to the nearest obstacle in the same column (-1 = none).
+    std::vector<std::int32_t> near(static_cast<std::size_t>(grid.size()), -1);
+    for (std::int32_t x = 0; x < w; ++x) {
+        std::int32_t last = -1;
+        for (std::int32_t y = 0; y < h; ++y) {
+            if (grid.is_blocked({x, y})) last = y;
+            if (last >= 0) near[grid.index({x, y})] = y - last;
+        }
+        last = -1;
+        for (std::int32_t y = h - 1; y >= 0; --y) {
+            if (grid.is_blocked({x, y})) last = y;
+            auto& d = near[grid.index({x, y})];
+            if (last >= 0 && (d < 0 || last - y < d)) d = last - y;
+        }
+    }
+
+    // Overlap: blocked when D < m^2. Centre: blocked when D <= (m + 1e-9)^2.
+    const double limit = rule == InflationRule::Overlap
+                             ? margin_cells * margin_cells
+                             : (margin_cells + 1e-9) * (margin_cells + 1e-9);
+    const auto close = [&](double d) {
+        return std::isfinite(d) && (rule == InflationRule::Overlap ? d < limit : d <= limit);
+    };
+    std::vector<double> f(static_cast<std::size_t>(w));
+    Envelope env;
+    for (std::int32_t y = 0; y < h; ++y) {
+        for (std::int32_t x = 0; x < w; ++x) {
+            const std::int32_t d = near[grid.index({x, y})];
+            const double gd = d < 0 ? kInf : g(d);
+            f[x] = d < 0 ? kInf : gd * gd;
+        }
+        env.build(f);
+        if (env.empty()) continue;
+        Envelope::Cursor left(env), right(env);
+        for (std::int32_t x = 0; x < w; ++x) {
+            const double dist = std::min({left.at(x - off), right.at(x + off), f[x]});
+            if (close(dist)) out.set_blocked({x, y});
+        }
+    }
+    return out;
+}
+
+Environment model_environment(const Scene& scene, double margin_cells, InflationRule rule,
+                              std::int64_t max_cells) {
+    Environment env;
+    env.original = rasterize(scene, max_cells);
+    env.inflated = inflate(env.original, margin_cells, rule);
+    return env;
+}
+
+}  // namespace saco

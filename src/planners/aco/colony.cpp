@@ -1,0 +1,784 @@
+#include "saco/planners/aco/colony.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <cmath>
+#include <condition_variable>
+#include <limits>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "saco/core/error.hpp"
+#include "saco/core/rng.hpp"
+#include "saco/planners/aco/heuristics.hpp"
+#include "saco/planners/detail/padded_grid.hpp"
+
+namespace saco::aco {
+
+namespace {
+
+constexpr int kMaxThreads = 64;
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
+// A fixed set of workers created once per run(). run(count, job) runs job(task, thread) for
+// task = 0..count-1; tasks are claimed one at a time from a ticket that carries the dispatch
+// generation, so the caller (thread 0) works too and never waits for a worker that was not
+// scheduled in time: it waits only for tasks already claimed. A late worker finds a stale
+// generation and goes back to waiting. Workers spin briefly before sleeping, because an
+// iteration on the paper's maps takes only ~100 us.
+class WorkerPool {
+  public:
+    explicit WorkerPool(int threads) : n_(threads) {
+        for (int t = 1; t < n_; ++t) workers_.emplace_back([this, t] { loop(t); });
+    }
+    ~WorkerPool() {
+        quit_.store(true);
+        dispatch_.fetch_add(1);
+        { std::lock_guard<std::mutex> lock(mutex_); }
+        wake_.notify_all();
+        for (auto& w : workers_) w.join();
+    }
+    WorkerPool(const WorkerPool&) = delete;
+    WorkerPool& operator=(const WorkerPool&) = delete;
+
+    int size() const { return n_; }
+
+    template <class Job>
+    void run(std::uint32_t count, Job& job) {
+        if (n_ == 1) {
+            for (std::uint32_t i = 0; i < count; ++i) job(i, 0);
+            return;
+        }
+        generation_ = (generation_ + 1) & kGenMask;
+        job_ = &job;
+        call_ = [](void* j, std::uint32_t task, int t) { (*static_cast<Job*>(j))(task, t); };
+        done_.store(0, std::memory_order_relaxed);
+        ticket_.store(generation_ << 40 | std::uint64_t{count} << 20, std::memory_order_release);
+        dispatch_.fetch_add(1);  // seq_cst: ordered before the read of sleeping_ below
+        if (sleeping_.load() > 0) {
+            { std::lock_guard<std::mutex> lock(mutex_); }
+            wake_.notify_all();
+        }
+        work(generation_, 0);
+        for (int spins = 0; done_.load(std::memory_order_acquire) != count; ++spins) {
+            if (spins < 1024) {
+                cpu_relax();
+            } else {
+                std::this_thread::yield();
+            }
+        }
+    }
+
+  private:
+    // The ticket alone decides: a task is claimed by a successful CAS on an open ticket of this
+    // generation, so job_ and call_ are read only while the caller waits for that task.
+    void work(std::uint64_t gen, int t) {
+        std::uint64_t cur = ticket_.load(std::memory_order_acquire);
+        for (;;) {
+            const std::uint64_t task = cur & kField;
+            if ((cur >> 40) != gen || task >= ((cur >> 20) & kField)) return;
+            if (!ticket_.compare_exchange_weak(cur, cur + 1, std::memory_order_acq_rel,
+                                               std::memory_order_acquire))
+                continue;
+            call_(job_, static_cast<std::uint32_t>(task), t);
+            done_.fetch_add(1, std::memory_order_acq_rel);
+            cur = ticket_.load(std::memory_order_acquire);
+        }
+    }
+
+    void loop(int t) {
+        std::uint64_t seen = 0;
+        for (;;) {
+            const double t0 = steady_seconds();
+            for (int spins = 1; dispatch_.load(std::memory_order_acquire) == seen; ++spins) {
+                cpu_relax();
+                if ((spins & 63) == 0 && steady_seconds() - t0 > 50e-6) break;
+            }
+            if (dispatch_.load(std::memory_order_acquire) == seen) {
+                std::unique_lock<std::mutex> lock(mutex_);
+                sleeping_.fetch_add(1);
+                wake_.wait(lock, [&] { return dispatch_.load() != seen; });
+                sleeping_.fetch_sub(1);
+            }
+            seen = dispatch_.load(std::memory_order_acquire);
+            if (quit_.load()) return;
+            // The ticket's generation tells whether this dispatch is still open.
+            const std::uint64_t gen = ticket_.load(std::memory_order_acquire) >> 40;
+            work(gen, t);
+        }
+    }
+
+    static constexpr std::uint64_t kField = (1u << 20) - 1;  // task index and count: 20 bits
+    static constexpr std::uint64_t kGenMask = (1u << 24) - 1;
+
+    int n_;
+    std::vector<std::thread> workers_;
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    std::uint64_t generation_ = 0;  // written by the caller only
+    std::atomic<std::uint64_t> dispatch_{0};
+    std::atomic<std::uint64_t> ticket_{0};  // generation << 40 | count << 20 | next task
+    std::atomic<std::uint32_t> done_{0};
+    std::atomic<int> sleeping_{0};
+    std::atomic<bool> quit_{false};
+    // Published by the release store of ticket_, read by workers after claiming a task.
+    void* job_ = nullptr;
+    void (*call_)(void*, std::uint32_t, int) = nullptr;
+};
+
+// Per-ant random stream: xoshiro256** seeded by splitmix64 from derive_seed(seed, iteration,
+// ant). Seeding mt19937_64 per ant (saco::Rng) costs more than a whole ant walk on the paper's
+// maps; xoshiro is fully specified too, so a seed still means the same numbers everywhere.
+class AntRng {
+  public:
+    explicit AntRng(std::uint64_t seed) {
+        for (auto& w : s_) {
+            seed += 0x9e3779b97f4a7c15ULL;
+            w = mix64(seed);
+        }
+    }
+    std::uint64_t next() {
+        const std::uint64_t result = std::rotl(s_[1] * 5, 7) * 9;
+        const std::uint64_t t = s_[1] << 17;
+        s_[2] ^= s_[0];
+        s_[3] ^= s_[1];
+        s_[1] ^= s_[2];
+        s_[0] ^= s_[3];
+        s_[2] ^= t;
+        s_[3] = std::rotl(s_[3], 45);
+        return result;
+    }
+    /// Uniform in [0, 1) with 53 random bits.
+    double uniform01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+    /// Uniform in [0, n) (Lemire's multiply-shift).
+    std::uint64_t below(std::uint64_t n) {
+        __extension__ using U128 = unsigned __int128;
+        return static_cast<std::uint64_t>((static_cast<U128>(next()) * n) >> 64);
+    }
+
+  private:
+    std::uint64_t s_[4];
+};
+
+// One cache line at least per ant: ants of one iteration are written by different threads.
+struct alignas(64) Ant {
+    std::vector<std::int32_t> cells;  // padded indices, start first
+    std::vector<std::uint8_t> dirs;   // dirs[i] = move from cells[i] to cells[i + 1]
+    double length = 0.0;
+    int turn_units = 0;  // total turning / 45 degrees (Eq. 9)
+    std::int64_t steps = 0;
+    bool reached = false;
+    bool dead_end = false;
+    double fitness = 0.0;
+};
+
+struct Scratch {
+    std::vector<std::uint32_t> stamp;  // visited stamps: the taboo list without clearing
+    std::uint32_t mark = 0;
+};
+
+}  // namespace
+
+struct Colony::Engine {
+    explicit Engine(const ColonyConfig& c) : cfg(c) {}
+
+    ColonyConfig cfg;
+    detail::PaddedGrid pg;
+    std::int32_t start = 0;
+    std::int32_t goal = 0;
+    bool reachable = false;
+    int max_turn_units = 4;
+    double max_length = std::numeric_limits<double>::infinity();
+    std::int64_t max_steps = std::numeric_limits<std::int64_t>::max();
+    std::array<std::int32_t, 8> off{};
+
+    std::vector<std::uint8_t> mask;    // allowed moves per cell (motion, pockets, pruning)
+    std::vector<std::int32_t> active;  // cells with at least one allowed move
+    std::vector<double> eta_pow;       // eta^beta per (cell, dir): Eq. 13 or Eq. 25
+    std::vector<double> tau;           // pheromone per directed edge (cell, dir)
+    std::vector<double> weight;        // cached tau^alpha * eta^beta per edge
+    std::vector<double> dtau;          // deposits of the current update, zeroed by the sweep
+    double factor[2][5][9] = {};       // [has previous move][turn units][candidates]:
+                                       // mu^gamma (Eq. 27) * phi^epsilon (Eq. 24)
+    std::vector<Scratch> scratch;
+    std::vector<Ant> ants;
+
+    double tau_pow(double t) const {
+        const double a = cfg.alpha;
+        if (a == 1.0) return t;
+        if (a == 2.0) return t * t;
+        if (a == 3.0) return t * t * t;
+        if (a == 0.0) return 1.0;
+        return det_pow(t, a);
+    }
+
+    void prepare(const Problem& problem, int threads);
+    void construct(std::uint64_t seed, std::uint64_t iteration, int ant_index, Scratch& s, Ant& ant,
+                   double q0) const;
+    void deposit_path(const Ant& ant);
+    void sweep(std::size_t begin, std::size_t end);
+};
+
+// --- Preparation: everything the inner loop looks up, computed once per plan() call. ---------
+
+void Colony::Engine::prepare(const Problem& problem, int threads) {
+    pg.assign(problem.grid);
+    const auto n = static_cast<std::size_t>(pg.size());
+    start = pg.index(problem.start);
+    goal = pg.index(problem.goal);
+    for (int d = 0; d < 8; ++d) off[d] = pg.offset(d);
+    max_turn_units = std::clamp(
+        static_cast<int>(std::floor(problem.constraints.max_turn_deg / 45.0 + 1e-9)), 0, 4);
+    max_length = problem.constraints.max_length;
+    max_steps = cfg.max_steps > 0 ? cfg.max_steps : std::numeric_limits<std::int64_t>::max();
+
+    mask.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (pg.free(static_cast<std::int32_t>(i)))
+            mask[i] = pg.moves(static_cast<std::int32_t>(i), problem.motion);
+    }
+
+    // Reachability (BFS on the plain move graph): lets run() report NoPath, which a stochastic
+    // search could not prove on its own.
+    {
+        std::vector<std::int32_t> queue;
+        std::vector<std::uint8_t> seen(n, 0);
+        queue.reserve(n);
+        queue.push_back(start);
+        seen[start] = 1;
+        reachable = false;
+        for (std::size_t h = 0; h < queue.size(); ++h) {
+            const std::int32_t u = queue[h];
+            if (u == goal) {
+                reachable = true;
+                break;
+            }
+            for (unsigned m = mask[u]; m != 0; m &= m - 1) {
+                const std::int32_t v = u + off[std::countr_zero(m)];
+                if (!seen[v]) {
+                    seen[v] = 1;
+                    queue.push_back(v);
+                }
+            }
+        }
+    }
+
+    // Eq. 26's pocket conditions on the grid (G = 1 blocked): a straight move into j is refused
+    // when j's other three side neighbours i1..i3 are blocked; a diagonal move into j when both
+    // cells continuing its components from j (i4, i5) are blocked. The goal is never refused.
+    if (cfg.pocket_rule) {
+        std::vector<std::uint8_t> refused(n, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto u = static_cast<std::int32_t>(i);
+            for (unsigned m = mask[i]; m != 0; m &= m - 1) {
+                const int d = std::countr_zero(m);
+                const std::int32_t j = u + off[d];
+                if (j == goal) continue;
+                bool pocket;
+                if (!is_diagonal(d)) {
+                    pocket = !pg.free(j + off[d]) && !pg.free(j + off[(d + 2) & 7]) &&
+                             !pg.free(j + off[(d + 6) & 7]);
+                } else {
+                    pocket = !pg.free(j + off[d - 1]) && !pg.free(j + off[(d + 1) & 7]);
+                }
+                if (pocket) refused[i] |= static_cast<std::uint8_t>(1u << d);
+            }
+        }
+        for (std::size_t i = 0; i < n; ++i) mask[i] &= static_cast<std::uint8_t>(~refused[i]);
+    }
+
+    // Eq. 26's straight rule taken to its fixed point: a cell (not start or goal) with at most
+    // one neighbour can be on no simple start-goal path, so remove it and repeat. Lossless; on
+    // a perfect maze it leaves only the solution corridor. Pockets refused above stay refused.
+    if (cfg.prune_dead_ends) {
+        std::vector<std::uint8_t> links(n, 0);  // symmetric adjacency before pocket refusals
+        for (std::size_t i = 0; i < n; ++i) {
+            if (pg.free(static_cast<std::int32_t>(i)))
+                links[i] = pg.moves(static_cast<std::int32_t>(i), problem.motion);
+        }
+        std::vector<std::uint8_t> removed(n, 0);
+        std::vector<std::int32_t> stack;
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto u = static_cast<std::int32_t>(i);
+            if (links[i] != 0 && u != start && u != goal && std::popcount(links[i]) <= 1)
+                stack.push_back(u);
+        }
+        while (!stack.empty()) {
+            const std::int32_t u = stack.back();
+            stack.pop_back();
+            if (removed[u]) continue;
+            removed[u] = 1;
+            for (unsigned m = links[u]; m != 0; m &= m - 1) {
+                const int d = std::countr_zero(m);
+                const std::int32_t v = u + off[d];
+                const auto back = static_cast<std::uint8_t>(1u << ((d + 4) & 7));
+                links[v] &= static_cast<std::uint8_t>(~back);
+                mask[v] &= static_cast<std::uint8_t>(~back);
+                if (v != start && v != goal && !removed[v] && std::popcount(links[v]) <= 1)
+                    stack.push_back(v);
+            }
+            links[u] = 0;
+            mask[u] = 0;
+        }
+    }
+
+    active.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (mask[i] != 0) active.push_back(static_cast<std::int32_t>(i));
+    }
+
+    // eta^beta per edge: Eq. 13 (w_d = 1, lambda = 0) or Eq. 25 (d_je = Euclidean distance from
+    // the candidate to the goal).
+    const Cell g = problem.goal;
+    eta_pow.assign(n * 8, 0.0);
+    for (const std::int32_t u : active) {
+        for (unsigned m = mask[u]; m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            const Cell cj = pg.cell(u + off[d]);
+            const double dx = cj.x - g.x;
+            const double dy = cj.y - g.y;
+            const double d_je = std::sqrt(dx * dx + dy * dy);
+            // Guard: w_d = 0 would make the move onto the goal infinitely attractive.
+            const double denom = std::max(cfg.w_d * step_length(d) + cfg.lambda * d_je, 1e-6);
+            eta_pow[static_cast<std::size_t>(u) * 8 + d] = det_pow(1.0 / denom, cfg.beta);
+        }
+    }
+
+    tau.assign(n * 8, cfg.tau0);
+    weight.assign(n * 8, 0.0);
+    const double tau0_pow = tau_pow(cfg.tau0);
+    for (std::size_t e = 0; e < n * 8; ++e) weight[e] = tau0_pow * eta_pow[e];
+    dtau.assign(n * 8, 0.0);
+
+    // mu^gamma * phi^epsilon for every (turn, candidate count): Eqs. 27 and 24. The first move
+    // has no previous direction: both terms are neutral (1) there.
+    for (int u = 0; u < 5; ++u) {
+        for (int c = 0; c < 9; ++c) {
+            factor[0][u][c] = 1.0;
+            const double mu = det_pow(mu_turn(u), cfg.gamma);
+            const double phi =
+                c == 0 ? 0.0 : det_pow(phi_safety(u == 0, c, cfg.r, cfg.zeta), cfg.epsilon);
+            factor[1][u][c] = mu * phi;
+        }
+    }
+
+    scratch.resize(static_cast<std::size_t>(threads));
+    for (auto& s : scratch) {
+        s.stamp.assign(n, 0);
+        s.mark = 0;
+    }
+    // Longest simple path: the start plus every cell some allowed move enters.
+    std::vector<std::uint8_t> entered(n, 0);
+    std::size_t bound = 1;
+    for (const std::int32_t u : active) {
+        for (unsigned m = mask[u]; m != 0; m &= m - 1) {
+            const std::int32_t v = u + off[std::countr_zero(m)];
+            if (!entered[v]) {
+                entered[v] = 1;
+                ++bound;
+            }
+        }
+    }
+    if (cfg.max_steps > 0) bound = std::min<std::size_t>(bound, cfg.max_steps + 1);
+    ants.resize(static_cast<std::size_t>(cfg.ants));
+    for (auto& a : ants) {
+        a.cells.resize(bound + 1);
+        a.dirs.resize(bound + 1);
+    }
+}
+
+// --- Ant construction: the inner loop. Table lookups, multiply-adds and one roulette. --------
+
+void Colony::Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_index,
+                               Scratch& s, Ant& ant, double q0) const {
+    AntRng rng(derive_seed(seed, iteration, static_cast<std::uint64_t>(ant_index)));
+    if (++s.mark == 0) {  // stamp wrap-around: clear once every 2^32 ants
+        std::fill(s.stamp.begin(), s.stamp.end(), 0u);
+        s.mark = 1;
+    }
+    const std::uint32_t mark = s.mark;
+    std::uint32_t* stamp = s.stamp.data();
+    const std::uint8_t* masks = mask.data();
+    const double* w_edge = weight.data();
+
+    // Buffers are sized in prepare() to the longest simple path, so the walk writes through raw
+    // pointers and the counters stay in registers.
+    std::int32_t* cells = ant.cells.data();
+    std::uint8_t* moves = ant.dirs.data();
+    double length = 0.0;
+    int turned = 0;
+    std::int64_t steps = 0;
+    bool reached = false;
+    bool dead_end = false;
+
+    std::int32_t cur = start;
+    int prev = -1;
+    stamp[cur] = mark;
+    cells[0] = cur;
+    for (;;) {
+        if (cur == goal) {
+            reached = true;
+            break;
+        }
+        if (steps >= max_steps) break;
+        int dirs[8];
+        int turns[8];
+        int n = 0;
+        for (unsigned m = masks[cur]; m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            if (stamp[cur + off[d]] == mark) continue;  // taboo list
+            const int t = prev < 0 ? 0 : turn_units(prev, d);
+            if (t > max_turn_units) continue;  // Eq. 5: theta_i <= theta_max
+            dirs[n] = d;
+            turns[n] = t;
+            ++n;
+        }
+        if (n == 0) {  // dead end: the ant stops here (Eqs. 18-19 penalise it)
+            dead_end = true;
+            break;
+        }
+        int pick = 0;
+        if (n > 1) {
+            // Eq. 12 / Eq. 28: weight = tau^alpha eta^beta (cached per edge) * mu^gamma phi^eps.
+            const double(*f)[9] = factor[prev < 0 ? 0 : 1];
+            const double* row = w_edge + static_cast<std::size_t>(cur) * 8;
+            double w[8];
+            double total = 0.0;
+            for (int k = 0; k < n; ++k) {
+                w[k] = row[dirs[k]] * f[turns[k]][n];
+                total += w[k];
+            }
+            if (!(total > 0.0) || !(total < std::numeric_limits<double>::infinity())) {
+                pick = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
+            } else if (q0 > 0.0 && rng.uniform01() < q0) {
+                // ACS pseudo-random proportional rule: take the best candidate (first on ties).
+                for (int k = 1; k < n; ++k) {
+                    if (w[k] > w[pick]) pick = k;
+                }
+            } else {
+                const double target = rng.uniform01() * total;
+                double acc = 0.0;
+                pick = -1;
+                for (int k = 0; k < n; ++k) {
+                    acc += w[k];
+                    if (target < acc) {
+                        pick = k;
+                        break;
+                    }
+                }
+                if (pick < 0) {  // rounding: the target fell past the last partial sum
+                    pick = n - 1;
+                    while (pick > 0 && w[pick] <= 0.0) --pick;
+                }
+            }
+        }
+        const int d = dirs[pick];
+        moves[steps] = static_cast<std::uint8_t>(d);
+        turned += turns[pick];
+        length += step_length(d);
+        cur += off[d];
+        stamp[cur] = mark;
+        ++steps;
+        cells[steps] = cur;
+        prev = d;
+        if (length > max_length) break;  // Eq. 4: over the range limit, failed
+    }
+    ant.length = length;
+    ant.turn_units = turned;
+    ant.steps = steps;
+    ant.reached = reached;
+    ant.dead_end = dead_end;
+}
+
+// --- Pheromone update (Eqs. 15-17 / 20-21) ---------------------------------------------------
+
+void Colony::Engine::deposit_path(const Ant& ant) {
+    const double amount = deposit(cfg.q, ant.length);  // Eq. 17
+    for (std::int64_t i = 0; i < ant.steps; ++i) {
+        dtau[static_cast<std::size_t>(ant.cells[i]) * 8 + ant.dirs[i]] += amount;  // Eq. 16
+    }
+}
+
+void Colony::Engine::sweep(std::size_t begin, std::size_t end) {
+    const double rho = cfg.rho;
+    const double lo = cfg.tau_min;
+    const double hi = cfg.tau_max;
+    const bool adjusted = cfg.rule == PheromoneRule::Adjusted;
+    for (std::size_t a = begin; a < end; ++a) {
+        const std::size_t base = static_cast<std::size_t>(active[a]) * 8;
+        for (std::size_t e = base; e < base + 8; ++e) {
+            const double t = adjusted ? adjusted_update(tau[e], dtau[e], rho, lo, hi)
+                                      : std::min(hi, classic_update(tau[e], dtau[e], rho, lo));
+            tau[e] = t;
+            dtau[e] = 0.0;
+            weight[e] = tau_pow(t) * eta_pow[e];
+        }
+    }
+}
+
+// --- Colony -----------------------------------------------------------------------------------
+
+Colony::Colony(ColonyConfig config) : config_(config) { validate(config_); }
+Colony::~Colony() = default;
+Colony::Colony(Colony&&) noexcept = default;
+Colony& Colony::operator=(Colony&&) noexcept = default;
+
+void Colony::prepare(const Problem& problem) {
+    if (!engine_) engine_ = std::make_unique<Engine>(config_);
+    engine_->prepare(problem, 1);
+}
+
+std::array<double, 8> Colony::transition_weights(Cell at, int prev_dir) const {
+    std::array<double, 8> w{};
+    if (!engine_) return w;
+    const Engine& e = *engine_;
+    const std::int32_t u = e.pg.index(at);
+    int n = 0;
+    for (int d = 0; d < 8; ++d) {
+        if (((e.mask[u] >> d) & 1u) &&
+            (prev_dir < 0 || turn_units(prev_dir, d) <= e.max_turn_units))
+            ++n;
+    }
+    for (int d = 0; d < 8; ++d) {
+        if (!((e.mask[u] >> d) & 1u)) continue;
+        const int t = prev_dir < 0 ? 0 : turn_units(prev_dir, d);
+        if (t > e.max_turn_units) continue;
+        w[d] = e.weight[static_cast<std::size_t>(u) * 8 + d] * e.factor[prev_dir < 0 ? 0 : 1][t][n];
+    }
+    return w;
+}
+
+double Colony::pheromone(Cell at, int dir) const {
+    return engine_->tau[static_cast<std::size_t>(engine_->pg.index(at)) * 8 + dir];
+}
+
+void Colony::set_pheromone(Cell at, int dir, double value) {
+    Engine& e = *engine_;
+    const std::size_t k = static_cast<std::size_t>(e.pg.index(at)) * 8 + dir;
+    e.tau[k] = value;
+    e.weight[k] = e.tau_pow(value) * e.eta_pow[k];
+}
+
+std::int64_t Colony::construct_one(std::uint64_t seed, std::uint64_t iteration, int ant,
+                                   std::vector<Cell>* path) {
+    Engine& e = *engine_;
+    double q0 = config_.q0;
+    if (config_.q0_schedule == Q0Schedule::Iaco)
+        q0 = q0_iaco(static_cast<double>(iteration), config_.iterations, config_.q0_base,
+                     config_.q0_amp, config_.q0_centre);
+    Ant& a = e.ants[0];
+    e.construct(seed, iteration, ant, e.scratch[0], a, q0);
+    if (path != nullptr) {
+        path->clear();
+        for (std::int64_t i = 0; i <= a.steps; ++i) path->push_back(e.pg.cell(a.cells[i]));
+    }
+    return a.steps;
+}
+
+void Colony::update_pheromone(const std::vector<std::vector<Cell>>& paths) {
+    Engine& e = *engine_;
+    Ant a;
+    for (const auto& p : paths) {
+        a.cells.clear();
+        a.dirs.clear();
+        a.length = 0.0;
+        for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+            const int d = direction_between(p[i], p[i + 1]);
+            if (d < 0) throw ConfigError("update_pheromone: path is not an 8-connected walk");
+            a.cells.push_back(e.pg.index(p[i]));
+            a.dirs.push_back(static_cast<std::uint8_t>(d));
+            a.length += step_length(d);
+        }
+        a.steps = static_cast<std::int64_t>(a.dirs.size());
+        e.deposit_path(a);
+    }
+    e.sweep(0, e.active.size());
+}
+
+PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
+    const double t0 = steady_seconds();
+    PlanResult result;
+    result.seed = context.seed;
+    const auto finish = [&](PlanResult& r) -> PlanResult {
+        r.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
+        r.stats.expansions = r.stats.ant_steps;
+        return std::move(r);
+    };
+    result.status = check_endpoints(problem);
+    if (result.status != PlanStatus::Solved) return finish(result);
+    if (problem.start == problem.goal) {
+        result.path = {problem.start};
+        return finish(result);
+    }
+
+    const ColonyConfig& cfg = config_;
+    const int threads = std::clamp(context.threads, 1, std::min(kMaxThreads, cfg.ants));
+    if (!engine_) engine_ = std::make_unique<Engine>(config_);
+    Engine& e = *engine_;
+    e.prepare(problem, threads);
+    if (!e.reachable) {
+        result.status = PlanStatus::NoPath;
+        return finish(result);
+    }
+    result.status = PlanStatus::NotFound;
+
+    const StopCondition* stop = context.stop;
+    const auto stopped = [&]() -> bool { return stop != nullptr && stop->reached(); };
+    const auto stop_reason = [&]() {
+        return stop->cancelled() ? StopReason::Cancelled : StopReason::TimeBudget;
+    };
+    if (stopped()) {
+        result.stop_reason = stop_reason();
+        return finish(result);
+    }
+
+    WorkerPool pool(threads);
+    const bool normalised = cfg.fitness == FitnessRule::Normalised;
+    const FitnessWeights fw{cfg.w_length, cfg.w_turn, cfg.penalty};
+    FitnessBounds bounds;
+    const auto fitness_of = [&](double length, double turn_deg) {
+        return normalised ? paper_fitness(true, length, turn_deg, bounds, fw) : length;
+    };
+
+    Ant best;  // best so far (cells, dirs, length, turning)
+    bool have_best = false;
+    std::uint64_t best_at = 0;
+    result.trace.reserve(static_cast<std::size_t>(cfg.iterations));
+
+    std::atomic<bool> abort{false};
+    double q0 = cfg.q0;
+    std::uint64_t k = 0;
+    const std::uint64_t seed = context.seed;
+
+    // One task per ant: its result depends only on (seed, k, ant) and the read-only pheromone,
+    // never on the thread that runs it.
+    auto construct_job = [&](std::uint32_t a, int t) {
+        if (abort.load(std::memory_order_relaxed)) return;
+        e.construct(seed, k, static_cast<int>(a), e.scratch[static_cast<std::size_t>(t)], e.ants[a],
+                    q0);
+        // Only the calling thread polls: a user clock need not be thread-safe.
+        if (t == 0 && stopped()) abort.store(true, std::memory_order_relaxed);
+    };
+    constexpr std::size_t kSweepChunk = 4096;  // cells per sweep task
+    auto sweep_job = [&](std::uint32_t chunk, int) {
+        const std::size_t begin = chunk * kSweepChunk;
+        e.sweep(begin, std::min(e.active.size(), begin + kSweepChunk));
+    };
+
+    result.stop_reason = StopReason::IterationLimit;
+    for (k = 1; k <= static_cast<std::uint64_t>(cfg.iterations); ++k) {
+        if (cfg.q0_schedule == Q0Schedule::Iaco)
+            q0 = q0_iaco(static_cast<double>(k), cfg.iterations, cfg.q0_base, cfg.q0_amp,
+                         cfg.q0_centre);
+        pool.run(static_cast<std::uint32_t>(cfg.ants), construct_job);
+        if (abort.load(std::memory_order_relaxed)) {  // the unfinished iteration is discarded
+            result.stop_reason = stop_reason();
+            break;
+        }
+
+        // Reduce in ant order: identical for any thread count.
+        std::uint32_t successes = 0;
+        for (const Ant& a : e.ants) {
+            result.stats.ant_steps += static_cast<std::uint64_t>(a.steps);
+            if (a.dead_end) ++result.stats.dead_end_ants;
+            if (a.reached) {
+                ++successes;
+                if (normalised) bounds.add(a.length, 45.0 * a.turn_units);
+            }
+        }
+        int iter_best = -1;
+        double fit_sum = 0.0;
+        for (std::size_t i = 0; i < e.ants.size(); ++i) {
+            Ant& a = e.ants[i];
+            // Eqs. 18-19: an ant that missed the goal gets the penalty.
+            a.fitness = a.reached ? fitness_of(a.length, 45.0 * a.turn_units) : cfg.penalty;
+            if (!a.reached) continue;
+            fit_sum += a.fitness;
+            if (iter_best < 0 || a.fitness < e.ants[static_cast<std::size_t>(iter_best)].fitness)
+                iter_best = static_cast<int>(i);
+        }
+        // The normalisation moves with the bounds: re-evaluate the best so far before comparing.
+        double best_fit = have_best ? fitness_of(best.length, 45.0 * best.turn_units) : cfg.penalty;
+        if (iter_best >= 0) {
+            const Ant& ib = e.ants[static_cast<std::size_t>(iter_best)];
+            if (!have_best || ib.fitness < best_fit) {
+                best.cells.assign(ib.cells.begin(), ib.cells.begin() + ib.steps + 1);
+                best.dirs.assign(ib.dirs.begin(), ib.dirs.begin() + ib.steps);
+                best.steps = ib.steps;
+                best.length = ib.length;
+                best.turn_units = ib.turn_units;
+                best_fit = ib.fitness;
+                have_best = true;
+                best_at = k;
+            }
+        }
+
+        // Evaporate and deposit.
+        switch (cfg.depositors) {
+            case Depositors::AllSuccessful:
+                for (const Ant& a : e.ants) {
+                    if (a.reached) e.deposit_path(a);
+                }
+                break;
+            case Depositors::IterationBest:
+                if (iter_best >= 0) e.deposit_path(e.ants[static_cast<std::size_t>(iter_best)]);
+                break;
+            case Depositors::BestSoFar:
+                if (have_best) e.deposit_path(best);
+                break;
+        }
+        // The sweep is cheap next to the ants unless the map is large: only then split it.
+        if (e.active.size() >= 2 * kSweepChunk) {
+            pool.run(static_cast<std::uint32_t>((e.active.size() + kSweepChunk - 1) / kSweepChunk),
+                     sweep_job);
+        } else {
+            e.sweep(0, e.active.size());
+        }
+
+        TracePoint tp;
+        tp.iteration = k;
+        tp.successful_ants = successes;
+        tp.best_fitness =
+            iter_best >= 0 ? e.ants[static_cast<std::size_t>(iter_best)].fitness : cfg.penalty;
+        tp.mean_fitness = successes > 0 ? fit_sum / successes : cfg.penalty;
+        tp.best_so_far_fitness = best_fit;
+        if (iter_best >= 0) tp.best_length = e.ants[static_cast<std::size_t>(iter_best)].length;
+        result.trace.push_back(tp);
+        result.stats.iterations = k;
+
+        if (cfg.stagnation > 0 && have_best &&
+            k - best_at >= static_cast<std::uint64_t>(cfg.stagnation)) {
+            result.stop_reason = StopReason::Stagnation;
+            break;
+        }
+        if (stopped()) {
+            result.stop_reason = stop_reason();
+            break;
+        }
+    }
+
+    if (have_best) {
+        result.status = PlanStatus::Solved;
+        result.path.reserve(best.cells.size());
+        for (const std::int32_t c : best.cells) result.path.push_back(e.pg.cell(c));
+        result.cost = fitness_of(best.length, 45.0 * best.turn_units);
+        result.stats.best_found_at_iteration = best_at;
+    }
+    return finish(result);
+}
+
+ColonyPlanner::ColonyPlanner(std::string name, ColonyConfig config)
+    : name_(std::move(name)), colony_(config) {}
+
+PlanResult ColonyPlanner::plan(const Problem& problem, const PlanContext& context) {
+    return colony_.run(problem, context);
+}
+
+}  // namespace saco::aco

@@ -1,0 +1,208 @@
+// The command-line contract: exit codes, one-line errors, JSON schema, no half-written outputs.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "support/test_support.hpp"
+
+namespace saco {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+    int code = -1;
+    std::string out;
+    std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+class Cli : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("saco_cli_" + std::to_string(::getpid()) + "_" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    CliRun saco(const std::string& args) const {
+        const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+        const std::string cmd = std::string(SACO_EXE) + " " + args + " >" + out.string() + " 2>" +
+                                err.string() + " </dev/null";
+        const int status = std::system(cmd.c_str());
+        CliRun r;
+        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        r.out = slurp(out);
+        r.err = slurp(err);
+        fs::remove(out);
+        fs::remove(err);
+        return r;
+    }
+    std::string file(const std::string& name, const std::string& text) const {
+        const fs::path p = dir_ / name;
+        std::ofstream(p, std::ios::binary) << text;
+        return p.string();
+    }
+    std::string path(const std::string& name) const { return (dir_ / name).string(); }
+    static std::string map(const std::string& rel) { return test::map_path(rel); }
+    // No file other than the inputs was left in the folder.
+    std::vector<std::string> leftovers(const std::set<std::string>& inputs = {}) const {
+        std::vector<std::string> left;
+        for (const auto& e : fs::directory_iterator(dir_)) {
+            const auto name = e.path().filename().string();
+            if (!inputs.count(name)) left.push_back(name);
+        }
+        return left;
+    }
+
+    fs::path dir_;
+};
+
+void expect_one_error_line(const CliRun& r, const std::string& fragment) {
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << "stderr: " << r.err;
+}
+
+TEST_F(Cli, HelpAndPlanners) {
+    const CliRun help = saco("--help");
+    EXPECT_EQ(help.code, 0);
+    EXPECT_NE(help.out.find("plan"), std::string::npos);
+    EXPECT_NE(help.out.find("Exit codes"), std::string::npos);
+    const CliRun list = saco("planners");
+    EXPECT_EQ(list.code, 0);
+    for (const char* name : {"dijkstra", "astar-manhattan", "turn-astar", "w_turn"}) {
+        EXPECT_NE(list.out.find(name), std::string::npos) << name;
+    }
+}
+
+TEST_F(Cli, PlanPrintsASummary) {
+    const CliRun r = saco("plan " + map("classic/classic10.txt") + " --planner astar");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("status solved"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("seed 1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("inflection points"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, JsonResultFollowsTheSchema) {
+    const CliRun r = saco("plan " + map("paper/paper20_recon.txt") +
+                       " --planner astar --start-index 1 --goal-index 400 --seed 9 --json -");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto doc = nlohmann::json::parse(r.out);
+    EXPECT_EQ(doc.at("schema_version"), 1);
+    EXPECT_EQ(doc.at("planner"), "astar");
+    EXPECT_EQ(doc.at("seed"), 9);
+    EXPECT_EQ(doc.at("status"), "solved");
+    EXPECT_EQ(doc.at("map").at("width"), 20);
+    EXPECT_EQ(doc.at("start"), nlohmann::json::array({0, 0}));
+    EXPECT_EQ(doc.at("goal"), nlohmann::json::array({19, 19}));
+    EXPECT_EQ(doc.at("path").front(), nlohmann::json::array({0, 0}));
+    EXPECT_NEAR(doc.at("metrics").at("length").get<double>(), 28.6274, 1e-4);  // the optimum
+    for (const char* key : {"inflection_points", "turn_deg", "max_turn_deg", "min_clearance"}) {
+        EXPECT_TRUE(doc.at("metrics").contains(key)) << key;
+    }
+    for (const char* key :
+         {"runtime_ms", "expansions", "iterations", "ant_steps", "best_found_at_iteration"}) {
+        EXPECT_TRUE(doc.at("stats").contains(key)) << key;
+    }
+    for (const char* key : {"waypoints", "smoothed_metrics", "trace"}) {
+        EXPECT_TRUE(doc.contains(key)) << key;
+    }
+    EXPECT_EQ(r.out.find("NaN"), std::string::npos);
+    EXPECT_EQ(r.out.find("Infinity"), std::string::npos);
+}
+
+TEST_F(Cli, WritesJsonAndPictures) {
+    const CliRun r = saco("plan " + map("classic/classic20.txt") + " --planner turn-astar --json " +
+                       path("r.json") + " --png " + path("r.png") + " --svg " + path("r.svg"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(slurp(path("r.json"))).at("status"), "solved");
+    EXPECT_EQ(slurp(path("r.png")).substr(1, 3), "PNG");
+    EXPECT_NE(slurp(path("r.svg")).find("<svg"), std::string::npos);
+}
+
+TEST_F(Cli, NoPathExitsWithTwo) {
+    const std::string m = file("wall.txt", "0 1 0\n0 1 0\n0 1 0\n");
+    const CliRun r = saco("plan " + m + " --planner astar --json " + path("r.json"));
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(slurp(path("r.json"))).at("status"), "no_path");
+}
+
+TEST_F(Cli, BadInputsGiveOneErrorLine) {
+    const std::string ok = file("ok.txt", "0 0 0\n0 1 0\n0 0 0\n");
+    expect_one_error_line(saco("plan " + path("missing.txt")), "missing.txt");
+    expect_one_error_line(saco("plan " + file("empty.txt", "")), "empty.txt");
+    expect_one_error_line(saco("plan " + file("ragged.txt", "0 0 0\n0 0\n0 0 0\n")),
+                          "ragged.txt:2");
+    expect_one_error_line(saco("plan " + file("bad.map", "type octile\nheigth 3\nwidth 3\nmap\n")),
+                          "bad.map:2");
+    expect_one_error_line(
+        saco("plan " + file("short.map", "type octile\nheight 3\nwidth 3\nmap\n...\n...\n")),
+        "short.map");
+    expect_one_error_line(
+        saco("plan " + file("huge.map", "type octile\nheight 100000\nwidth 100000\nmap\n")),
+        "exceeds");
+    expect_one_error_line(saco("plan " + ok + " --start 5,0"), "outside the map");
+    expect_one_error_line(saco("plan " + ok + " --goal 1,1"), "on an obstacle");
+    expect_one_error_line(saco("plan " + ok + " --start-index 10"), "outside the map");
+    expect_one_error_line(saco("plan " + ok + " --start 1"), "X,Y");
+    expect_one_error_line(saco("plan " + ok + " --planner bogus"), "astar");
+    expect_one_error_line(saco("plan " + ok + " --planner turn-astar --param bogus=1"),
+                          "valid: w_turn, w_count");
+    expect_one_error_line(saco("plan " + ok + " --planner turn-astar --param w_turn=-2"),
+                          "out of range");
+    expect_one_error_line(saco("plan " + ok + " --planner turn-astar --param w_turn"), "KEY=VALUE");
+    expect_one_error_line(saco("plan " + ok + " --corner sideways"), "corner rule");
+    expect_one_error_line(saco("plan " + ok + " --connectivity 6"), "connectivity");
+    expect_one_error_line(saco("plan " + ok + " --smooth wobbly"), "wobbly");
+    expect_one_error_line(saco("plan " + ok + " --inflate -1"), "inflate");
+    expect_one_error_line(saco("plan"), "map");
+    expect_one_error_line(saco("frobnicate"), "frobnicate");
+}
+
+TEST_F(Cli, NothingIsWrittenOnFailure) {
+    const std::string ok = file("ok.txt", "0 0 0\n0 1 0\n0 0 0\n");
+    // The picture's folder does not exist: refused before planning, the JSON is not written.
+    const CliRun r = saco("plan " + ok + " --planner astar --json " + path("r.json") + " --png " +
+                       path("no/such/dir/r.png"));
+    expect_one_error_line(r, "no/such/dir/r.png");
+    EXPECT_EQ(leftovers({"ok.txt"}), std::vector<std::string>{});
+    // An invalid goal: an error, and no result file either.
+    const CliRun g = saco("plan " + ok + " --goal 1,1 --json " + path("g.json"));
+    expect_one_error_line(g, "goal");
+    EXPECT_EQ(leftovers({"ok.txt"}), std::vector<std::string>{});
+}
+
+TEST_F(Cli, ScenCheckOptimal) {
+    const CliRun r =
+        saco("scen " + map("movingai/maze-32-32-2-even-1.scen") + " --check-optimal --quiet");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("problems 230\toptimal 230\tsuboptimal 0\tfailed 0"), std::string::npos)
+        << r.out;
+    // A planner that is not optimal is reported, not failed.
+    const CliRun m = saco("scen " + map("movingai/arena.map.scen") +
+                       " --planner astar-manhattan --check-optimal --quiet");
+    EXPECT_EQ(m.code, 0) << m.err;
+    expect_one_error_line(saco("scen " + file("x.scen", "version 1\n0 x.map 3 3 0 0 q 1 1\n")),
+                          "x.scen:2");
+}
+
+}  // namespace
+}  // namespace saco

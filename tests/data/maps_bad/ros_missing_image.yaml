@@ -1,0 +1,3 @@
+# no image key
+resolution: 0.05
+origin: [0, 0, 0]

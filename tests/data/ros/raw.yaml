@@ -1,0 +1,6 @@
+image: raw.pgm
+mode: raw
+resolution: 1.0
+origin: [0, 0, 0]
+occupied_thresh: 0.65
+free_thresh: 0.196

@@ -1,0 +1,348 @@
+// The colony planners end to end: statuses, determinism (same seed, any thread count), seeded
+// golden results and statistics over fixed seeds against the paper's figures and the optimum.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "saco/metrics/path_metrics.hpp"
+#include "saco/planners/aco/heuristics.hpp"
+#include "saco/planners/registry.hpp"
+#include "support/test_support.hpp"
+
+namespace saco {
+namespace {
+
+// Matrix maps (0 free, 1 blocked, '#' comments): a tiny local reader (the io parsers live in
+// saco::io and are tested there).
+Grid read_matrix(const std::string& relative) {
+    std::ifstream in(test::map_path(relative));
+    std::vector<std::vector<int>> rows;
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream is(line);
+        std::vector<int> row;
+        for (int v; is >> v;) row.push_back(v);
+        if (!row.empty()) rows.push_back(row);
+    }
+    EXPECT_FALSE(rows.empty()) << relative;
+    Grid g(static_cast<std::int32_t>(rows[0].size()), static_cast<std::int32_t>(rows.size()));
+    for (std::size_t y = 0; y < rows.size(); ++y)
+        for (std::size_t x = 0; x < rows[y].size(); ++x)
+            if (rows[y][x] != 0) g.set_blocked({static_cast<int>(x), static_cast<int>(y)});
+    return g;
+}
+
+Grid read_movingai(const std::string& relative) {
+    std::ifstream in(test::map_path(relative));
+    std::string line;
+    int w = 0, h = 0;
+    while (std::getline(in, line) && line != "map") {
+        std::istringstream is(line);
+        std::string key;
+        is >> key;
+        if (key == "height") is >> h;
+        if (key == "width") is >> w;
+    }
+    Grid g(w, h);
+    for (int y = 0; y < h && std::getline(in, line); ++y)
+        for (int x = 0; x < w; ++x)
+            if (line[x] != '.' && line[x] != 'G' && line[x] != 'S') g.set_blocked({x, y});
+    return g;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+Problem corners(const Grid& g) { return Problem{g, {0, 0}, {g.width() - 1, g.height() - 1}}; }
+
+ParamOverrides paper_config(int n) {
+    if (n == 30) return {{"ants", "100"}, {"iterations", "150"}};
+    if (n == 40) return {{"ants", "100"}, {"iterations", "400"}};
+    return {};
+}
+
+struct Summary {
+    int solved = 0;
+    std::vector<double> length, inflections, turn_deg;
+};
+
+Summary run_seeds(const std::string& planner, const Problem& p, const ParamOverrides& o,
+                  int seeds) {
+    Summary s;
+    auto pl = make_planner(planner, o);
+    for (int seed = 1; seed <= seeds; ++seed) {
+        PlanContext c;
+        c.seed = static_cast<std::uint64_t>(seed);
+        const PlanResult r = pl->plan(p, c);
+        if (!r.solved()) continue;
+        EXPECT_TRUE(check_path(p, r.path).ok) << planner << ": " << check_path(p, r.path).problem;
+        ++s.solved;
+        const PathMetrics m = compute_metrics(std::span<const Cell>(r.path));
+        s.length.push_back(m.length);
+        s.inflections.push_back(m.inflection_points);
+        s.turn_deg.push_back(m.turn_deg);
+    }
+    return s;
+}
+
+void expect_same(const PlanResult& a, const PlanResult& b) {
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.stop_reason, b.stop_reason);
+    EXPECT_EQ(a.path, b.path);
+    EXPECT_EQ(a.cost, b.cost);
+    EXPECT_EQ(a.stats.ant_steps, b.stats.ant_steps);
+    EXPECT_EQ(a.stats.iterations, b.stats.iterations);
+    EXPECT_EQ(a.stats.dead_end_ants, b.stats.dead_end_ants);
+    EXPECT_EQ(a.stats.best_found_at_iteration, b.stats.best_found_at_iteration);
+    ASSERT_EQ(a.trace.size(), b.trace.size());
+    for (std::size_t i = 0; i < a.trace.size(); ++i) {
+        EXPECT_EQ(a.trace[i].best_fitness, b.trace[i].best_fitness);
+        EXPECT_EQ(a.trace[i].mean_fitness, b.trace[i].mean_fitness);
+        EXPECT_EQ(a.trace[i].best_so_far_fitness, b.trace[i].best_so_far_fitness);
+        EXPECT_EQ(a.trace[i].successful_ants, b.trace[i].successful_ants);
+    }
+}
+
+const char* const kColony[] = {"aco", "iaco", "saco"};
+
+TEST(Colony, RegisteredWithTheirTables) {
+    for (const char* name : kColony) {
+        const PlannerInfo& info = find_planner(name);
+        EXPECT_TRUE(info.stochastic);
+        EXPECT_FALSE(info.optimal);
+        const auto has = [&](const char* key) {
+            return std::any_of(info.params.begin(), info.params.end(),
+                               [&](const ParamSpec& s) { return s.key == key; });
+        };
+        for (const char* key : {"ants", "iterations", "alpha", "beta", "rho", "q", "stagnation"})
+            EXPECT_TRUE(has(key)) << name << " " << key;
+    }
+    EXPECT_NE(make_planner("saco")->name(), "aco");
+}
+
+TEST(Colony, Statuses) {
+    const Grid g = test::grid_from_rows({"..#..", "..#..", "..#.."});
+    for (const char* name : kColony) {
+        auto pl = make_planner(name);
+        EXPECT_EQ(pl->plan(Problem{g, {0, 0}, {4, 0}}, {}).status, PlanStatus::NoPath) << name;
+        EXPECT_EQ(pl->plan(Problem{g, {2, 0}, {0, 0}}, {}).status, PlanStatus::InvalidStart);
+        EXPECT_EQ(pl->plan(Problem{g, {0, 0}, {9, 9}}, {}).status, PlanStatus::InvalidGoal);
+        const PlanResult same = pl->plan(Problem{g, {1, 1}, {1, 1}}, {});
+        EXPECT_TRUE(same.solved());
+        EXPECT_EQ(same.path, (std::vector<Cell>{{1, 1}}));
+    }
+}
+
+TEST(Colony, RangeLimitEq4IsReportedAsNotFound) {
+    const Grid g = read_matrix("paper/paper20_recon.txt");
+    Problem p = corners(g);
+    p.constraints.max_length = 20.0;  // the optimum is 28.63
+    const PlanResult r = make_planner("saco")->plan(p, {});
+    EXPECT_EQ(r.status, PlanStatus::NotFound);
+    EXPECT_TRUE(r.path.empty());
+}
+
+TEST(Colony, TurnLimitEq5HoldsOnEveryPath) {
+    const Grid g = read_matrix("classic/classic20.txt");
+    Problem p = corners(g);
+    p.constraints.max_turn_deg = 90.0;
+    for (const char* name : kColony) {
+        const PlanResult r = make_planner(name)->plan(p, {});
+        ASSERT_TRUE(r.solved()) << name;
+        EXPECT_TRUE(check_path(p, r.path).ok) << name;
+        EXPECT_LE(compute_metrics(std::span<const Cell>(r.path)).max_turn_deg, 90.0 + 1e-9);
+    }
+}
+
+TEST(Colony, StopsOnStagnationAndCancellation) {
+    const Grid g = read_matrix("paper/paper20_recon.txt");
+    const Problem p = corners(g);
+    const PlanResult r = make_planner("saco", {{"stagnation", "5"}})->plan(p, {});
+    ASSERT_TRUE(r.solved());
+    EXPECT_EQ(r.stop_reason, StopReason::Stagnation);
+    EXPECT_EQ(r.stats.iterations, *r.stats.best_found_at_iteration + 5);
+    EXPECT_EQ(r.trace.size(), r.stats.iterations);
+
+    std::atomic<bool> cancel{true};
+    StopCondition stop;
+    stop.set_cancel_flag(&cancel);
+    PlanContext c;
+    c.stop = &stop;
+    const PlanResult cancelled = make_planner("aco")->plan(p, c);
+    EXPECT_EQ(cancelled.stop_reason, StopReason::Cancelled);
+    EXPECT_EQ(cancelled.status, PlanStatus::NotFound);
+}
+
+TEST(Colony, StatsAndTraceAreConsistent) {
+    const Grid g = read_matrix("paper/paper20_recon.txt");
+    const PlanResult r = make_planner("saco")->plan(corners(g), {});
+    ASSERT_TRUE(r.solved());
+    EXPECT_EQ(r.stop_reason, StopReason::IterationLimit);
+    EXPECT_EQ(r.stats.iterations, 60u);
+    ASSERT_EQ(r.trace.size(), 60u);
+    EXPECT_EQ(r.stats.expansions, r.stats.ant_steps);
+    EXPECT_GT(r.stats.ant_steps, 40u * 60u * 20u);
+    std::uint64_t succ = 0;
+    for (std::size_t i = 0; i < r.trace.size(); ++i) {
+        EXPECT_EQ(r.trace[i].iteration, i + 1);
+        EXPECT_LE(r.trace[i].best_fitness, r.trace[i].mean_fitness + 1e-12);
+        succ += r.trace[i].successful_ants;
+    }
+    EXPECT_EQ(succ + r.stats.dead_end_ants, 40u * 60u);  // no step or range limit here
+    const std::uint64_t at = *r.stats.best_found_at_iteration;
+    ASSERT_GE(at, 1u);
+    EXPECT_EQ(r.trace[at - 1].best_length, compute_metrics(std::span<const Cell>(r.path)).length);
+}
+
+TEST(Colony, SameSeedSameResultAtAnyThreadCount) {
+    const Grid g = read_matrix("paper/paper20_recon.txt");
+    const Problem p = corners(g);
+    for (const char* name : kColony) {
+        auto pl = make_planner(name);
+        PlanContext c;
+        c.seed = 42;
+        const PlanResult one = pl->plan(p, c);
+        const PlanResult again = pl->plan(p, c);
+        expect_same(one, again);
+        for (int threads : {2, 3}) {
+            c.threads = threads;
+            expect_same(one, pl->plan(p, c));
+        }
+        c.threads = 1;
+        c.seed = 43;
+        EXPECT_NE(one.stats.ant_steps, pl->plan(p, c).stats.ant_steps) << name;
+    }
+}
+
+TEST(Colony, SeededGoldenResults) {
+    // Snapshots: a change of any of these numbers is a change of behaviour (or of the RNG).
+    const Grid g = read_matrix("paper/paper20_recon.txt");
+    const Problem p = corners(g);
+    struct Golden {
+        const char* planner;
+        double length;
+        std::uint64_t ant_steps;
+    };
+    for (const Golden& gold :
+         {Golden{"aco", 55.414213562373092, 93180}, Golden{"iaco", 38.0, 92812},
+          Golden{"saco", 29.213203435596434, 62671}}) {
+        PlanContext c;
+        c.seed = 1;
+        const PlanResult r = make_planner(gold.planner)->plan(p, c);
+        ASSERT_TRUE(r.solved()) << gold.planner;
+        EXPECT_NEAR(compute_metrics(std::span<const Cell>(r.path)).length, gold.length, 1e-9)
+            << gold.planner;
+        EXPECT_EQ(r.stats.ant_steps, gold.ant_steps) << gold.planner;
+    }
+}
+
+// The paper's Tables 4, 6, 8 (published SACO figures) on the reconstructed maps, 20 seeds.
+TEST(ColonyStatistics, SacoMatchesThePaperOnItsMaps) {
+    const struct {
+        int n;
+        double length;
+        double inflections;
+    } table[] = {{20, 28.63, 5}, {30, 43.94, 12}, {40, 58.08, 10}};
+    for (const auto& row : table) {
+        const Grid g = read_matrix("paper/paper" + std::to_string(row.n) + "_recon.txt");
+        const Summary s = run_seeds("saco", corners(g), paper_config(row.n), 20);
+        EXPECT_EQ(s.solved, 20) << row.n;
+        EXPECT_LE(median(s.length), row.length + 1e-6) << row.n;
+        EXPECT_LE(median(s.inflections), row.inflections) << row.n;
+    }
+}
+
+TEST(ColonyStatistics, SacoBeatsAcoAndIacoOnThePaperFitness) {
+    const Grid g = read_matrix("paper/paper20_recon.txt");
+    const Problem p = corners(g);
+    const Summary all[] = {run_seeds("aco", p, {}, 20), run_seeds("iaco", p, {}, 20),
+                           run_seeds("saco", p, {}, 20)};
+    // Eq. 23 over one set of bounds: every path of the three planners.
+    aco::FitnessBounds bounds;
+    for (const Summary& s : all)
+        for (std::size_t i = 0; i < s.length.size(); ++i) bounds.add(s.length[i], s.turn_deg[i]);
+    std::vector<double> med;
+    for (const Summary& s : all) {
+        EXPECT_EQ(s.solved, 20);
+        std::vector<double> fit;
+        for (std::size_t i = 0; i < s.length.size(); ++i)
+            fit.push_back(aco::paper_fitness(true, s.length[i], s.turn_deg[i], bounds, {}));
+        med.push_back(median(fit));
+    }
+    EXPECT_LT(med[2], med[0]);
+    EXPECT_LT(med[2], med[1]);
+}
+
+TEST(ColonyStatistics, SacoNearTheOptimumOnSmallMaps) {
+    const Grid g = read_matrix("classic/classic10.txt");
+    const Problem p = corners(g);
+    const double optimum = make_planner("astar")->plan(p, {}).cost;
+    const Summary s = run_seeds("saco", p, {}, 20);
+    EXPECT_EQ(s.solved, 20);
+    EXPECT_LE(median(s.length), 1.05 * optimum);
+}
+
+TEST(ColonyStatistics, SacoSolvesALongMazeProblem) {
+    // maze512-1-0.map.scen, bucket 1196: 1-wide corridors, optimum about 4786.
+    const Grid g = read_movingai("movingai/maze512-1-0.map");
+    const Problem p{g, {314, 21}, {22, 13}};
+    const double optimum = make_planner("astar")->plan(p, {}).cost;
+    PlanContext c;
+    c.threads = 2;
+    const PlanResult r = make_planner("saco")->plan(p, c);
+    ASSERT_TRUE(r.solved());
+    EXPECT_TRUE(check_path(p, r.path).ok);
+    EXPECT_LE(compute_metrics(std::span<const Cell>(r.path)).length, 1.10 * optimum);
+}
+
+// The experiment behind saco's defaults that the paper does not give (docs/planners/saco.md).
+// Not run by default; reproduce with
+//   aco_colony_test --gtest_also_run_disabled_tests --gtest_filter='*DefaultsExperiment*'
+// Optional: SACO_TUNING="zeta=0.3 lambda=2;zeta=0.5" (configs separated by ';').
+TEST(ColonyStatistics, DISABLED_DefaultsExperiment) {
+    std::vector<std::string> configs = {"zeta=0.5 lambda=1",
+                                        "zeta=0.3 lambda=1",
+                                        "zeta=0.2 lambda=1",
+                                        "zeta=0.3 lambda=2",
+                                        "zeta=0.3 lambda=3",
+                                        "zeta=0.35 lambda=2",
+                                        "zeta=0.3 lambda=2 deposit=iteration-best",
+                                        "zeta=0.3 lambda=2 tau_max=2 tau0=1.4142",
+                                        "zeta=0.3 lambda=2 w_length=2"};
+    if (const char* env = std::getenv("SACO_TUNING")) {
+        configs.clear();
+        std::stringstream ss(env);
+        for (std::string item; std::getline(ss, item, ';');) configs.push_back(item);
+    }
+    for (const std::string& config : configs) {
+        ParamOverrides base;
+        std::istringstream is(config);
+        for (std::string kv; is >> kv;) base.push_back(split_param(kv));
+        std::string line = "[" + config + "]";
+        for (int n : {20, 30, 40}) {
+            const Grid g = read_matrix("paper/paper" + std::to_string(n) + "_recon.txt");
+            ParamOverrides o = paper_config(n);
+            o.insert(o.end(), base.begin(), base.end());
+            const Summary s = run_seeds("saco", corners(g), o, 20);
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "  %dx%d: solved %d/20 median length %.3f turns %.1f", n,
+                          n, s.solved, s.solved ? median(s.length) : -1.0,
+                          s.solved ? median(s.inflections) : -1.0);
+            line += buf;
+        }
+        std::printf("%s\n", line.c_str());
+    }
+}
+
+}  // namespace
+}  // namespace saco

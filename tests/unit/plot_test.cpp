@@ -1,0 +1,446 @@
+#include "saco/io/plot.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "saco/core/error.hpp"
+#include "support/test_support.hpp"
+
+namespace saco {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A fresh empty folder per test, removed afterwards.
+class PlotTest : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path() /
+               ("saco_plot_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    std::string file(const std::string& name) const { return (dir_ / name).string(); }
+    std::vector<std::string> listing() const {
+        std::vector<std::string> names;
+        for (const auto& e : fs::directory_iterator(dir_)) {
+            names.push_back(e.path().filename().string());
+        }
+        return names;
+    }
+
+    fs::path dir_;
+};
+
+std::string read_all(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Width and height from a PNG's IHDR chunk; {0, 0} when the bytes are not a PNG.
+ImageSize png_size(const std::string& path) {
+    const std::string b = read_all(path);
+    static const std::string kSignature = "\x89PNG\r\n\x1a\n";
+    if (b.size() < 24 || b.compare(0, 8, kSignature) != 0 || b.compare(12, 4, "IHDR") != 0) {
+        return {0, 0};
+    }
+    auto be32 = [&](std::size_t at) {
+        std::uint32_t v = 0;
+        for (std::size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(b[at + i]);
+        return static_cast<int>(v);
+    };
+    return {be32(16), be32(20)};
+}
+
+MapPicture sample_picture(const Grid& grid) {
+    MapPicture p;
+    p.grid = &grid;
+    p.start = Cell{0, 0};
+    p.goal = Cell{grid.width() - 1, grid.height() - 1};
+    p.title = "saco  seed 1  length 13.07";
+    p.paths.push_back(
+        {"ACO path", {{0, 0}, {1, 1}, {2, 1}, {4, 3}, {4, 4}}, std::nullopt, false, false});
+    p.paths.push_back({"SACO smoothed", {{0, 0}, {4, 4}}, Rgb{0.8, 0.1, 0.1}, true, true});
+    return p;
+}
+
+const Grid& small_grid() {
+    static const Grid g = test::grid_from_rows({
+        ".....",
+        "..#..",
+        "..#..",
+        "..#..",
+        ".....",
+    });
+    return g;
+}
+
+LineChart sample_chart() {
+    LineChart c;
+    c.title = "Fitness per iteration";
+    c.x_label = "iteration";
+    c.y_label = "best fitness";
+    for (int s = 0; s < 3; ++s) {
+        Series series;
+        series.label = std::string("planner-") + static_cast<char>('a' + s);
+        for (int i = 1; i <= 60; ++i) {
+            series.x.push_back(i);
+            series.y.push_back(30.0 + s + 10.0 * std::exp(-i / 8.0));
+        }
+        c.series.push_back(series);
+    }
+    return c;
+}
+
+// --- building blocks ----------------------------------------------------------------------------
+
+TEST(NiceScale, PicksOneTwoFiveSteps) {
+    const NiceScale a = nice_scale(0.0, 10.0, 6);
+    EXPECT_DOUBLE_EQ(a.step, 2.0);
+    EXPECT_DOUBLE_EQ(a.lo, 0.0);
+    EXPECT_DOUBLE_EQ(a.hi, 10.0);
+    EXPECT_EQ(a.ticks, (std::vector<double>{0, 2, 4, 6, 8, 10}));
+
+    const NiceScale b = nice_scale(28.3, 44.6, 6);
+    EXPECT_DOUBLE_EQ(b.step, 5.0);
+    EXPECT_LE(b.lo, 28.3);
+    EXPECT_GE(b.hi, 44.6);
+    EXPECT_DOUBLE_EQ(b.lo, 25.0);
+    EXPECT_DOUBLE_EQ(b.hi, 45.0);
+
+    const NiceScale c = nice_scale(0.001, 0.0042, 5);
+    EXPECT_NEAR(c.step, 0.001, 1e-15);
+    for (double t : c.ticks) EXPECT_NEAR(t / c.step, std::round(t / c.step), 1e-9);
+}
+
+TEST(NiceScale, HandlesDegenerateRanges) {
+    for (double v : {0.0, 5.0, -3.0, 1e9}) {
+        const NiceScale s = nice_scale(v, v);
+        EXPECT_LT(s.lo, s.hi) << v;
+        EXPECT_LE(s.lo, v);
+        EXPECT_GE(s.hi, v);
+        EXPECT_GE(s.ticks.size(), 2u);
+    }
+    const NiceScale n = nice_scale(kNaN, kInf);
+    EXPECT_DOUBLE_EQ(n.lo, 0.0);
+    EXPECT_DOUBLE_EQ(n.hi, 1.0);
+    const NiceScale r = nice_scale(10.0, 0.0);  // reversed
+    EXPECT_DOUBLE_EQ(r.lo, 0.0);
+    EXPECT_DOUBLE_EQ(r.hi, 10.0);
+}
+
+TEST(BoxStats, UsesType7QuartilesAndTukeyWhiskers) {
+    const std::vector<double> sorted = {1, 2, 3, 4};
+    EXPECT_DOUBLE_EQ(quantile_type7(sorted, 0.25), 1.75);  // R: quantile(1:4, 0.25)
+    EXPECT_DOUBLE_EQ(quantile_type7(sorted, 0.5), 2.5);
+    EXPECT_DOUBLE_EQ(quantile_type7(sorted, 0.75), 3.25);
+    EXPECT_DOUBLE_EQ(quantile_type7(sorted, 0.0), 1.0);
+    EXPECT_DOUBLE_EQ(quantile_type7(sorted, 1.0), 4.0);
+    EXPECT_TRUE(std::isnan(quantile_type7({}, 0.5)));
+
+    // 1..9 plus an outlier at 100; NaN and Inf ignored.
+    const BoxStats s = box_stats({5, 3, 9, 1, 7, 100, 2, 8, 4, 6, kNaN, kInf});
+    EXPECT_EQ(s.n, 10u);
+    EXPECT_DOUBLE_EQ(s.median, 5.5);
+    EXPECT_DOUBLE_EQ(s.q1, 3.25);
+    EXPECT_DOUBLE_EQ(s.q3, 7.75);
+    EXPECT_DOUBLE_EQ(s.whisker_lo, 1.0);
+    EXPECT_DOUBLE_EQ(s.whisker_hi, 9.0);
+    EXPECT_EQ(s.outliers, std::vector<double>{100.0});
+    EXPECT_DOUBLE_EQ(s.min, 1.0);
+    EXPECT_DOUBLE_EQ(s.max, 100.0);
+
+    const BoxStats one = box_stats({4.0});
+    EXPECT_EQ(one.n, 1u);
+    EXPECT_DOUBLE_EQ(one.q1, 4.0);
+    EXPECT_DOUBLE_EQ(one.q3, 4.0);
+    EXPECT_TRUE(one.outliers.empty());
+
+    const BoxStats none = box_stats({kNaN});
+    EXPECT_EQ(none.n, 0u);
+    EXPECT_TRUE(std::isnan(none.median));
+}
+
+TEST(Palette, IsOkabeItoAndCycles) {
+    EXPECT_EQ(palette_colour(0), palette_colour(8));
+    for (std::size_t i = 0; i < 8; ++i) {
+        for (std::size_t j = i + 1; j < 8; ++j) EXPECT_NE(palette_colour(i), palette_colour(j));
+    }
+}
+
+// --- map pictures -------------------------------------------------------------------------------
+
+TEST_F(PlotTest, MapPngHasSignatureAndPredictedSize) {
+    const MapPicture p = sample_picture(small_grid());
+    const std::string out = file("map.png");
+    write_map_png(p, out);
+    const ImageSize size = png_size(out);
+    EXPECT_EQ(size, map_picture_size(p));
+    EXPECT_DOUBLE_EQ(map_cell_px(p), 40.0);  // 5 cells: clamped at 40 px
+    EXPECT_GE(size.width, 5 * 40);
+    EXPECT_GE(size.height, 5 * 40);
+    EXPECT_EQ(listing(), std::vector<std::string>{"map.png"});  // no temporary left
+}
+
+TEST_F(PlotTest, MapCellSizeIsHonouredAndAutomaticForLargeMaps) {
+    MapPicture p = sample_picture(small_grid());
+    p.cell_px = 12;
+    p.axes = false;
+    EXPECT_DOUBLE_EQ(map_cell_px(p), 12.0);
+    write_map_png(p, file("m.png"));
+    EXPECT_EQ(png_size(file("m.png")), map_picture_size(p));
+
+    const Grid wide(100, 20);
+    MapPicture q;
+    q.grid = &wide;
+    EXPECT_DOUBLE_EQ(map_cell_px(q), 8.0);  // 800 px on the long side
+    const Grid big(512, 512);
+    q.grid = &big;
+    EXPECT_DOUBLE_EQ(map_cell_px(q), 2.0);  // clamped at 2
+}
+
+TEST_F(PlotTest, MapSvgCarriesTitleAndLegendLabels) {
+    const Grid inflated = test::grid_from_rows({
+        ".###.",
+        ".###.",
+        ".###.",
+        ".....",
+        ".....",
+    });
+    MapPicture p = sample_picture(inflated);
+    p.original = &small_grid();
+    const std::string out = file("map.svg");
+    write_map_svg(p, out);
+    const std::string svg = read_all(out);
+    EXPECT_NE(svg.find("<svg"), std::string::npos);
+    EXPECT_NE(svg.find("</svg>"), std::string::npos);
+    EXPECT_NE(svg.find("<title>saco  seed 1  length 13.07</title>"), std::string::npos);
+    for (const char* label : {"ACO path", "SACO smoothed", "start (0, 0)", "goal (4, 4)",
+                              "obstacle", "inflation margin"}) {
+        EXPECT_NE(svg.find(label), std::string::npos) << label;
+    }
+}
+
+TEST_F(PlotTest, SvgEscapesMarkupInLabels) {
+    MapPicture p = sample_picture(small_grid());
+    p.title = "a < b & \"c\"";
+    p.paths[0].label = "<script>";
+    write_map_svg(p, file("x.svg"));
+    const std::string svg = read_all(file("x.svg"));
+    EXPECT_NE(svg.find("a &lt; b &amp; &quot;c&quot;"), std::string::npos);
+    EXPECT_EQ(svg.find("<script>"), std::string::npos);
+    EXPECT_NE(svg.find("&lt;script&gt;"), std::string::npos);
+}
+
+TEST_F(PlotTest, LargeMapRenders) {
+    const Grid g = test::random_grid(512, 512, 0.3, 7);
+    MapPicture p;
+    p.grid = &g;
+    p.start = Cell{0, 0};
+    p.goal = Cell{511, 511};
+    p.title = "512 x 512";
+    std::vector<Point> diagonal;
+    for (int i = 0; i < 512; ++i) diagonal.push_back({double(i), double(i)});
+    p.paths.push_back({"diagonal", diagonal, std::nullopt, true, false});
+    write_map_png(p, file("big.png"));
+    const ImageSize size = png_size(file("big.png"));
+    EXPECT_EQ(size, map_picture_size(p));
+    EXPECT_GE(size.width, 1024);
+    write_map_svg(p, file("big.svg"));
+    EXPECT_NE(read_all(file("big.svg")).find("<svg"), std::string::npos);
+}
+
+TEST_F(PlotTest, DegenerateMapInputsDoNotThrow) {
+    const Grid one(1, 1);
+    MapPicture p;
+    p.grid = &one;
+    EXPECT_NO_THROW(write_map_png(p, file("one.png")));
+    EXPECT_GT(png_size(file("one.png")).width, 0);
+
+    MapPicture q = sample_picture(small_grid());
+    q.paths.push_back({"empty", {}, std::nullopt, true, true});
+    q.paths.push_back({"single", {{2, 2}}, std::nullopt, true, false});
+    q.paths.push_back({"broken", {{0, 0}, {kNaN, 1}, {3, 3}, {4, kInf}}, std::nullopt, true, true});
+    q.paths.push_back({"", {{0, 4}, {4, 0}}, std::nullopt, false, false});  // unlisted
+    q.start = Cell{-3, 50};                                                 // off the map
+    q.title.clear();
+    EXPECT_NO_THROW(write_map_png(q, file("q.png")));
+    EXPECT_NO_THROW(write_map_svg(q, file("q.svg")));
+    for (int i = 0; i < 12; ++i) q.paths.push_back({"extra", {{0, 0}, {4, 4}}, {}, false, false});
+    EXPECT_NO_THROW(write_map_png(q, file("many.png")));
+}
+
+TEST_F(PlotTest, BadMapOptionsThrowConfigErrorAndWriteNothing) {
+    MapPicture p;
+    EXPECT_THROW(write_map_png(p, file("a.png")), ConfigError);  // no grid
+    const Grid other(3, 3);
+    p = sample_picture(small_grid());
+    p.original = &other;
+    EXPECT_THROW(write_map_png(p, file("a.png")), ConfigError);  // size mismatch
+    p = sample_picture(small_grid());
+    for (double bad : {-1.0, kNaN, kInf, 1000.0}) {
+        p.cell_px = bad;
+        EXPECT_THROW(write_map_svg(p, file("a.svg")), ConfigError) << bad;
+    }
+    const Grid huge(2000, 10);
+    p = MapPicture{};
+    p.grid = &huge;
+    p.cell_px = 40;  // 80000 px wide
+    EXPECT_THROW(write_map_png(p, file("a.png")), ConfigError);
+    EXPECT_TRUE(listing().empty());
+}
+
+TEST_F(PlotTest, MissingFolderThrowsIoErrorNamingThePath) {
+    const std::string out = file("no/such/folder/map.png");
+    const MapPicture p = sample_picture(small_grid());
+    try {
+        write_map_png(p, out);
+        FAIL() << "expected IoError";
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find(out), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(write_map_svg(p, file("missing/map.svg")), IoError);
+    EXPECT_THROW(write_line_chart_png(sample_chart(), file("missing/c.png")), IoError);
+    EXPECT_THROW(write_box_plot_svg(BoxPlot{}, file("missing/b.svg")), IoError);
+    HeatMap h{&small_grid(), std::vector<double>(25, 1.0), "heat", "", false, 0.0};
+    EXPECT_THROW(write_heat_map_png(h, file("missing/h.png")), IoError);
+    EXPECT_TRUE(listing().empty());
+}
+
+TEST_F(PlotTest, OverwritesAnExistingFile) {
+    const std::string out = file("map.png");
+    std::ofstream(out) << "old contents";
+    write_map_png(sample_picture(small_grid()), out);
+    EXPECT_GT(png_size(out).width, 0);
+    EXPECT_EQ(listing(), std::vector<std::string>{"map.png"});
+}
+
+// --- charts -------------------------------------------------------------------------------------
+
+TEST_F(PlotTest, LineChartPngHasRequestedSize) {
+    write_line_chart_png(sample_chart(), file("c.png"));
+    EXPECT_EQ(png_size(file("c.png")), (ImageSize{900, 560}));
+    write_line_chart_png(sample_chart(), file("d.png"), 640, 400);
+    EXPECT_EQ(png_size(file("d.png")), (ImageSize{640, 400}));
+}
+
+TEST_F(PlotTest, LineChartSvgCarriesLabels) {
+    LineChart c = sample_chart();
+    c.log_y = true;
+    write_line_chart_svg(c, file("c.svg"));
+    const std::string svg = read_all(file("c.svg"));
+    EXPECT_NE(svg.find("<svg"), std::string::npos);
+    for (const char* label :
+         {"Fitness per iteration", "iteration", "best fitness", "planner-a", "planner-c"}) {
+        EXPECT_NE(svg.find(label), std::string::npos) << label;
+    }
+}
+
+TEST_F(PlotTest, DegenerateLineChartsDoNotThrow) {
+    std::vector<LineChart> charts(5);
+    charts[1].series = {{"empty", {}, {}, {}}};
+    charts[2].series = {{"one point", {5}, {3}, {}}, {"flat", {1, 2, 3}, {7, 7, 7}, {}}};
+    charts[3].series = {{"nan and inf", {1, 2, kNaN, 4, 5}, {kInf, 3, 3, kNaN, 3.5}, {}},
+                        {"mismatched", {1, 2, 3}, {1}, {}},
+                        {"all nan", {kNaN}, {kNaN}, {}}};
+    charts[4] = sample_chart();
+    charts[4].log_y = true;
+    charts[4].series.push_back({"non-positive", {1, 2, 3}, {0, -1, -5}, {}});
+    for (std::size_t i = 0; i < charts.size(); ++i) {
+        EXPECT_NO_THROW(write_line_chart_png(charts[i], file("c.png"))) << i;
+        EXPECT_NO_THROW(write_line_chart_svg(charts[i], file("c.svg"))) << i;
+        LineChart log = charts[i];
+        log.log_y = true;
+        EXPECT_NO_THROW(write_line_chart_png(log, file("l.png"))) << i;
+    }
+}
+
+TEST_F(PlotTest, ChartSizeOutOfRangeIsAConfigError) {
+    EXPECT_THROW(write_line_chart_png(sample_chart(), file("c.png"), 10, 10), ConfigError);
+    EXPECT_THROW(write_box_plot_png(BoxPlot{}, file("b.png"), 900, 100000), ConfigError);
+    EXPECT_TRUE(listing().empty());
+}
+
+TEST_F(PlotTest, BoxPlotWritesPngAndSvg) {
+    BoxPlot b;
+    b.title = "Path length over 30 runs";
+    b.y_label = "length (cells)";
+    b.groups = {{"aco", {30, 31, 32, 33, 40}},
+                {"saco", {28, 28.5, 29}},
+                {"single", {5}},
+                {"empty", {}},
+                {"nan", {kNaN, kInf}}};
+    write_box_plot_png(b, file("b.png"), 700, 450);
+    EXPECT_EQ(png_size(file("b.png")), (ImageSize{700, 450}));
+    write_box_plot_svg(b, file("b.svg"));
+    const std::string svg = read_all(file("b.svg"));
+    for (const char* label : {"<svg", "Path length over 30 runs", "aco", "saco", "single"}) {
+        EXPECT_NE(svg.find(label), std::string::npos) << label;
+    }
+    // Many groups with long labels (rotated) and no groups at all.
+    BoxPlot many;
+    for (int i = 0; i < 30; ++i)
+        many.groups.push_back({"a rather long label " + std::to_string(i), {1.0 * i}});
+    EXPECT_NO_THROW(write_box_plot_png(many, file("many.png")));
+    EXPECT_NO_THROW(write_box_plot_png(BoxPlot{}, file("none.png")));
+}
+
+TEST_F(PlotTest, HeatMapRendersAndChecksItsInput) {
+    const Grid& g = small_grid();
+    HeatMap h;
+    h.grid = &g;
+    h.title = "pheromone";
+    h.value_label = "tau";
+    for (int i = 0; i < 25; ++i) h.values.push_back(0.1 * i);
+    write_heat_map_png(h, file("h.png"));
+    const ImageSize size = png_size(file("h.png"));
+    EXPECT_GE(size.width, 5 * 40);
+    EXPECT_GE(size.height, 5 * 40);
+    write_heat_map_svg(h, file("h.svg"));
+    const std::string svg = read_all(file("h.svg"));
+    EXPECT_NE(svg.find("<title>pheromone</title>"), std::string::npos);
+    EXPECT_NE(svg.find("obstacle"), std::string::npos);
+
+    h.log_scale = true;  // value 0 has no log: drawn as "no value"
+    EXPECT_NO_THROW(write_heat_map_png(h, file("log.png")));
+    h.values.assign(25, 3.0);  // all equal
+    EXPECT_NO_THROW(write_heat_map_png(h, file("flat.png")));
+    h.values.assign(25, kNaN);  // nothing to colour
+    EXPECT_NO_THROW(write_heat_map_png(h, file("nan.png")));
+
+    h.values.resize(24);
+    EXPECT_THROW(write_heat_map_png(h, file("bad.png")), ConfigError);
+    h.grid = nullptr;
+    EXPECT_THROW(write_heat_map_png(h, file("bad.png")), ConfigError);
+    EXPECT_FALSE(fs::exists(file("bad.png")));
+}
+
+TEST_F(PlotTest, LargeHeatMapRenders) {
+    const Grid g = test::random_grid(512, 512, 0.2, 3);
+    HeatMap h;
+    h.grid = &g;
+    for (int y = 0; y < 512; ++y) {
+        for (int x = 0; x < 512; ++x) h.values.push_back(std::sin(x * 0.05) * std::cos(y * 0.03));
+    }
+    write_heat_map_png(h, file("h.png"));
+    EXPECT_GE(png_size(file("h.png")).width, 1024);
+}
+
+}  // namespace
+}  // namespace saco
