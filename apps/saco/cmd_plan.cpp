@@ -48,7 +48,7 @@ void print_summary(const PlanArgs& a, const PlanningMap& map, const Problem& pro
                    const PlanReport& report) {
     const PlanResult& r = report.result;
     const int w = map.grid.width();
-    std::printf("saco %s: seed %llu, map %s (%dx%d, %s", a.planner_options.planner.c_str(),
+    std::printf("planner %s, seed %llu, map %s (%dx%d, %s", a.planner_options.planner.c_str(),
                 static_cast<unsigned long long>(a.planner_options.seed), map.file.c_str(), w,
                 map.grid.height(), map.format.c_str());
     if (map.inflate > 0) std::printf(", inflated by %g", map.inflate);

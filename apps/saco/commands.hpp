@@ -14,5 +14,6 @@ inline constexpr int kExitNoPath = 2;  ///< no path exists, or none was found wi
 void add_plan_command(CLI::App& app, int& exit_code);
 void add_scen_command(CLI::App& app, int& exit_code);
 void add_planners_command(CLI::App& app, int& exit_code);
+void add_bench_command(CLI::App& app, int& exit_code);
 
 }  // namespace saco::cli

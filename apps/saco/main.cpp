@@ -19,11 +19,13 @@ int main(int argc, char** argv) {
     add_plan_command(app, exit_code);
     add_scen_command(app, exit_code);
     add_planners_command(app, exit_code);
+    add_bench_command(app, exit_code);
     try {
         const std::string first = argc > 1 ? argv[1] : "-";
-        if (first[0] != '-' && first != "plan" && first != "scen" && first != "planners") {
+        if (first[0] != '-' && first != "plan" && first != "scen" && first != "planners" &&
+            first != "bench") {
             throw saco::ConfigError(std::string("unknown command '") + argv[1] +
-                                    "' (valid: plan, scen, planners)");
+                                    "' (valid: plan, scen, planners, bench)");
         }
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
