@@ -17,11 +17,10 @@ void MapOptions::add_to(CLI::App& cmd) {
     cmd.add_option("--max-cells", max_cells, "refuse maps with more cells than this")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
-    cmd.add_option("--inflate", inflate,
+    inflate_opt = cmd.add_option("--inflate", inflate,
                    "inflate obstacles by this margin in cells (second expansion; 0.5 = the "
-                   "paper's l/2)")
-        ->capture_default_str();
-    cmd.add_option("--inflation-rule", inflation_rule,
+                   "paper's l/2; default: a scene's own margin, else 0)");
+    rule_opt = cmd.add_option("--inflation-rule", inflation_rule,
                    "overlap: block cells whose square comes within the margin (the paper's rule); "
                    "centre: block cells whose centre does")
         ->check(CLI::IsMember({"overlap", "centre"}))
@@ -36,8 +35,8 @@ PlanningMapOptions MapOptions::resolve() const {
     o.read.format = parse_map_format(format);
     o.read.unknown_is_blocked = unknown == "blocked";
     o.read.max_cells = max_cells;
-    o.inflate = inflate;
-    o.rule = inflation_rule == "centre" ? InflationRule::Centre : InflationRule::Overlap;
+    if (inflate_opt->count() > 0) o.inflate = inflate;
+    if (rule_opt->count() > 0) o.rule = parse_inflation_rule(inflation_rule);
     return o;
 }
 

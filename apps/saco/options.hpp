@@ -19,6 +19,8 @@ struct MapOptions {
     long long max_cells = kDefaultMaxCells;
     double inflate = 0.0;
     std::string inflation_rule = "overlap";
+    CLI::Option* inflate_opt = nullptr;
+    CLI::Option* rule_opt = nullptr;
 
     void add_to(CLI::App& cmd);
     PlanningMapOptions resolve() const;

@@ -27,18 +27,20 @@ bool parse_int(std::string_view text, long long& out) {
 PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions& options) {
     PlanningMap map;
     map.file = path;
-    map.inflate = options.inflate;
+    map.inflate = options.inflate.value_or(0.0);
+    InflationRule rule = options.rule.value_or(InflationRule::Overlap);
     if (ends_with(path, ".json")) {
         const Scene scene = read_scene(path, options.read.max_cells);
         map.original = rasterize(scene, options.read.max_cells);
         map.format = "scene";
+        if (!options.inflate) map.inflate = scene.margin ? scene_margin_cells(scene) : 0.0;
+        if (!options.rule) rule = scene_inflation_rule(scene);
     } else {
         LoadedMap loaded = read_map(path, options.read);
         map.original = std::move(loaded.grid);
         map.format = std::string(to_string(loaded.format));
     }
-    map.grid =
-        options.inflate > 0.0 ? inflate(map.original, options.inflate, options.rule) : map.original;
+    map.grid = map.inflate > 0.0 ? inflate(map.original, map.inflate, rule) : map.original;
     map.clearance = DistanceField(map.original);
     return map;
 }

@@ -29,25 +29,6 @@ struct Later {
     }
 };
 
-double heuristic_value(Heuristic kind, Connectivity conn, int dx, int dy) {
-    const double ax = std::abs(dx);
-    const double ay = std::abs(dy);
-    switch (kind) {
-        case Heuristic::Zero:
-            return 0.0;
-        case Heuristic::Octile:
-            if (conn == Connectivity::Four) return ax + ay;
-            return std::max(ax, ay) + (kSqrt2 - 1.0) * std::min(ax, ay);
-        case Heuristic::Manhattan:
-            return ax + ay;
-        case Heuristic::Euclidean:
-            return std::sqrt(ax * ax + ay * ay);
-        case Heuristic::Chebyshev:
-            return std::max(ax, ay);
-    }
-    return 0.0;
-}
-
 }  // namespace
 
 struct GridSearch::Workspace {
@@ -55,7 +36,8 @@ struct GridSearch::Workspace {
     std::vector<double> g;
     std::vector<std::int32_t> parent;
     std::vector<std::uint32_t> stamp;  // 2*gen: seen this search; 2*gen+1: closed
-    std::vector<OpenEntry> open;
+    std::vector<OpenEntry> open;       // binary heap
+    std::vector<OpenEntry> level;      // successors with the heap's minimum f, expanded first
     std::uint32_t gen = 0;
 
     void prepare(const Grid& map) {
@@ -69,8 +51,101 @@ struct GridSearch::Workspace {
         }
         ++gen;
         open.clear();
+        level.clear();
     }
 };
+
+namespace {
+
+// Equal-f successors within this of the heap's minimum skip the heap. Path lengths a + b sqrt 2
+// that differ at all differ by far more, so optimality is kept.
+constexpr double kLevelEpsilon = 1e-9;
+
+struct SearchOutcome {
+    bool found = false;
+    StopReason stop = StopReason::Completed;
+};
+
+// The search loop, instantiated per heuristic so the heuristic inlines. `h(dx, dy)` takes the
+// offset to the goal in cells.
+template <class H>
+SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
+                         const PlanContext& context, SearchStats& stats, H h) {
+    const detail::PaddedGrid& pg = ws.grid;
+    const MotionModel motion = problem.motion;
+    const std::int32_t pitch = pg.pitch();
+    const std::int32_t start = pg.index(problem.start);
+    const std::int32_t goal = pg.index(problem.goal);
+    const std::int32_t gx = problem.goal.x + 1;  // padded coordinates
+    const std::int32_t gy = problem.goal.y + 1;
+    const std::uint32_t seen = 2 * ws.gen;
+    const std::uint32_t closed = seen + 1;
+
+    ws.g[start] = 0.0;
+    ws.parent[start] = -1;
+    ws.stamp[start] = seen;
+    ws.open.push_back({h(problem.start.x + 1 - gx, problem.start.y + 1 - gy), 0.0, start});
+    stats.generated = 1;
+
+    SearchOutcome out;
+    double f_level = 0.0;
+    std::uint32_t until_poll = 1;  // poll at once: an expired budget stops before any work
+    while (true) {
+        OpenEntry top;
+        if (!ws.level.empty()) {
+            top = ws.level.back();
+            ws.level.pop_back();
+        } else if (!ws.open.empty()) {
+            std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
+            top = ws.open.back();
+            ws.open.pop_back();
+            f_level = top.f;
+        } else {
+            break;
+        }
+        const std::int32_t u = top.node;
+        if (ws.stamp[u] == closed || top.g > ws.g[u]) continue;  // stale duplicate
+        ws.stamp[u] = closed;
+        ++stats.expansions;
+        if (u == goal) {
+            out.found = true;
+            break;
+        }
+        if (--until_poll == 0) {
+            until_poll = kPollEvery;
+            if (context.stop != nullptr && context.stop->reached()) {
+                out.stop = context.stop->cancelled() ? StopReason::Cancelled : StopReason::TimeBudget;
+                break;
+            }
+        }
+        const double gu = ws.g[u];
+        const std::int32_t ux = u % pitch;
+        const std::int32_t uy = u / pitch;
+        const unsigned mask = pg.moves(u, motion);
+        for (int d = 0; d < kNumDirections; ++d) {
+            if (((mask >> d) & 1u) == 0) continue;
+            const std::int32_t v = u + pg.offset(d);
+            const double gv = gu + step_length(d);
+            const std::uint32_t sv = ws.stamp[v];
+            if (sv == closed) continue;
+            if (sv == seen && gv >= ws.g[v]) continue;
+            ws.stamp[v] = seen;
+            ws.g[v] = gv;
+            ws.parent[v] = u;
+            const double fv = gv + h(ux + kDx[d] - gx, uy + kDy[d] - gy);
+            ++stats.generated;
+            if (fv <= f_level + kLevelEpsilon) {
+                ws.level.push_back({fv, gv, v});
+            } else {
+                ws.open.push_back({fv, gv, v});
+                std::push_heap(ws.open.begin(), ws.open.end(), Later{});
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace
 
 GridSearch::GridSearch(std::string name, Heuristic heuristic, double weight)
     : name_(std::move(name)), heuristic_(heuristic), weight_(weight) {}
@@ -83,7 +158,6 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
     result.seed = context.seed;
     result.status = check_endpoints(problem);
     if (result.status != PlanStatus::Solved) return result;
-
     const double sharpest = problem.motion.connectivity == Connectivity::Four ? 90.0 : 135.0;
     if (problem.constraints.max_turn_deg < sharpest - 1e-9) {
         // Cell-space search cannot see headings; zero turn weights make this a shortest path.
@@ -93,68 +167,44 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
     ws.prepare(problem.grid);
-    const detail::PaddedGrid& pg = ws.grid;
     const MotionModel motion = problem.motion;
-    const Cell goal_cell = problem.goal;
-    const std::int32_t start = pg.index(problem.start);
-    const std::int32_t goal = pg.index(goal_cell);
-    const std::int32_t pitch = pg.pitch();
-    const std::uint32_t seen = 2 * ws.gen;
-    const std::uint32_t closed = seen + 1;
-    const auto h_of = [&](std::int32_t node) {
-        const int x = node % pitch - 1;
-        const int y = node / pitch - 1;
-        return weight_ *
-               heuristic_value(heuristic_, motion.connectivity, x - goal_cell.x, y - goal_cell.y);
-    };
-
-    ws.g[start] = 0.0;
-    ws.parent[start] = -1;
-    ws.stamp[start] = seen;
-    const double h0 = h_of(start);
-    ws.open.push_back({h0, 0.0, start});
-    result.stats.generated = 1;
-
-    bool found = false;
-    std::uint32_t until_poll = 1;  // poll at once: an expired budget stops before work
-    while (!ws.open.empty()) {
-        std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
-        const OpenEntry top = ws.open.back();
-        ws.open.pop_back();
-        const std::int32_t u = top.node;
-        if (ws.stamp[u] == closed || top.g > ws.g[u]) continue;  // stale duplicate
-        ws.stamp[u] = closed;
-        ++result.stats.expansions;
-        if (u == goal) {
-            found = true;
+    const double w = weight_;
+    const bool four = motion.connectivity == Connectivity::Four;
+    const auto absd = [](int v) { return static_cast<double>(v < 0 ? -v : v); };
+    SearchOutcome out;
+    switch (heuristic_) {
+        case Heuristic::Zero:
+            out = best_first(ws, problem, context, result.stats, [](int, int) { return 0.0; });
             break;
-        }
-        if (--until_poll == 0) {
-            until_poll = kPollEvery;
-            if (context.stop != nullptr && context.stop->reached()) {
-                result.stop_reason =
-                    context.stop->cancelled() ? StopReason::Cancelled : StopReason::TimeBudget;
-                break;
+        case Heuristic::Octile:
+            if (four) {
+                out = best_first(ws, problem, context, result.stats,
+                                 [&](int dx, int dy) { return w * (absd(dx) + absd(dy)); });
+            } else {
+                out = best_first(ws, problem, context, result.stats, [&](int dx, int dy) {
+                    const double ax = absd(dx), ay = absd(dy);
+                    return w * (ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax);
+                });
             }
-        }
-        const double gu = ws.g[u];
-        const unsigned mask = pg.moves(u, motion);
-        for (int d = 0; d < kNumDirections; ++d) {
-            if (((mask >> d) & 1u) == 0) continue;
-            const std::int32_t v = u + pg.offset(d);
-            const double gv = gu + step_length(d);
-            const std::uint32_t sv = ws.stamp[v];
-            if (sv == closed) continue;
-            if (sv == seen && gv >= ws.g[v]) continue;
-            ws.stamp[v] = seen;
-            ws.g[v] = gv;
-            ws.parent[v] = u;
-            const double hv = h_of(v);
-            ws.open.push_back({gv + hv, gv, v});
-            std::push_heap(ws.open.begin(), ws.open.end(), Later{});
-            ++result.stats.generated;
-        }
+            break;
+        case Heuristic::Manhattan:
+            out = best_first(ws, problem, context, result.stats,
+                             [&](int dx, int dy) { return w * (absd(dx) + absd(dy)); });
+            break;
+        case Heuristic::Euclidean:
+            out = best_first(ws, problem, context, result.stats, [&](int dx, int dy) {
+                return w * std::sqrt(absd(dx) * absd(dx) + absd(dy) * absd(dy));
+            });
+            break;
+        case Heuristic::Chebyshev:
+            out = best_first(ws, problem, context, result.stats,
+                             [&](int dx, int dy) { return w * std::max(absd(dx), absd(dy)); });
+            break;
     }
+    result.stop_reason = out.stop;
+    const bool found = out.found;
+    const detail::PaddedGrid& pg = ws.grid;
+    const std::int32_t goal = pg.index(problem.goal);
 
     const bool optimal = weight_ <= 1.0 && !(heuristic_ == Heuristic::Manhattan &&
                                              motion.connectivity == Connectivity::Eight);

@@ -15,8 +15,10 @@ namespace saco {
 
 struct PlanningMapOptions {
     MapReadOptions read;
-    double inflate = 0.0;  ///< second-expansion margin, cells (0 = none)
-    InflationRule rule = InflationRule::Overlap;
+    /// Second-expansion margin in cells (0 = none). Unset: a scene's own margin, else none.
+    std::optional<double> inflate;
+    /// Unset: a scene's own rule, else Overlap.
+    std::optional<InflationRule> rule;
 };
 
 struct PlanningMap {

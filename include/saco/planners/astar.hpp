@@ -30,8 +30,9 @@ class GridSearch final : public Planner {
     std::string_view name() const override { return name_; }
     PlanResult plan(const Problem& problem, const PlanContext& context) override;
 
+    struct Workspace;  ///< scratch memory kept between calls (defined in astar.cpp)
+
   private:
-    struct Workspace;
     std::string name_;
     Heuristic heuristic_;
     double weight_;

@@ -27,12 +27,14 @@ inline void cpu_relax() {
 #endif
 }
 
-// A fixed set of workers created once per run(). run(count, job) runs job(task, thread) for
-// task = 0..count-1; tasks are claimed one at a time from a ticket that carries the dispatch
-// generation, so the caller (thread 0) works too and never waits for a worker that was not
-// scheduled in time: it waits only for tasks already claimed. A late worker finds a stale
-// generation and goes back to waiting. Workers spin briefly before sleeping, because an
-// iteration on the paper's maps takes only ~100 us.
+// A fixed set of workers created once per run() (so once per plan() call, not per iteration).
+// run(count, job) runs job(task, thread) for task = 0..count-1; the callers hand out contiguous
+// blocks of ants (or of cells) as tasks, a few per thread, so an iteration costs a handful of
+// atomic operations. Tasks are claimed from a ticket that carries the dispatch generation: the
+// caller (thread 0) works too and waits only for tasks already claimed, never for a worker that
+// was not scheduled in time (a late worker finds a stale generation and goes back to waiting).
+// Between dispatches workers spin (pause, then yield) for up to kSpinSeconds before they sleep:
+// an iteration on the paper's maps takes ~50-100 us, and a futex wake-up costs as much.
 class WorkerPool {
   public:
     explicit WorkerPool(int threads) : n_(threads) {
@@ -52,7 +54,7 @@ class WorkerPool {
 
     template <class Job>
     void run(std::uint32_t count, Job& job) {
-        if (n_ == 1) {
+        if (n_ == 1 || count <= 1) {
             for (std::uint32_t i = 0; i < count; ++i) job(i, 0);
             return;
         }
@@ -66,9 +68,9 @@ class WorkerPool {
             { std::lock_guard<std::mutex> lock(mutex_); }
             wake_.notify_all();
         }
-        work(generation_, 0);
-        for (int spins = 0; done_.load(std::memory_order_acquire) != count; ++spins) {
-            if (spins < 1024) {
+        const std::uint32_t mine = work(generation_, 0);
+        for (int spins = 0; done_.load(std::memory_order_acquire) + mine != count; ++spins) {
+            if (spins < 4096) {
                 cpu_relax();
             } else {
                 std::this_thread::yield();
@@ -78,19 +80,23 @@ class WorkerPool {
 
   private:
     // The ticket alone decides: a task is claimed by a successful CAS on an open ticket of this
-    // generation, so job_ and call_ are read only while the caller waits for that task.
-    void work(std::uint64_t gen, int t) {
+    // generation, so job_ and call_ are read only while the caller waits for that task. Returns
+    // the number of tasks this thread ran; workers publish theirs in done_.
+    std::uint32_t work(std::uint64_t gen, int t) {
+        std::uint32_t ran = 0;
         std::uint64_t cur = ticket_.load(std::memory_order_acquire);
         for (;;) {
             const std::uint64_t task = cur & kField;
-            if ((cur >> 40) != gen || task >= ((cur >> 20) & kField)) return;
+            if ((cur >> 40) != gen || task >= ((cur >> 20) & kField)) break;
             if (!ticket_.compare_exchange_weak(cur, cur + 1, std::memory_order_acq_rel,
                                                std::memory_order_acquire))
                 continue;
             call_(job_, static_cast<std::uint32_t>(task), t);
-            done_.fetch_add(1, std::memory_order_acq_rel);
+            ++ran;
             cur = ticket_.load(std::memory_order_acquire);
         }
+        if (t != 0 && ran > 0) done_.fetch_add(ran, std::memory_order_acq_rel);
+        return ran;
     }
 
     void loop(int t) {
@@ -98,8 +104,12 @@ class WorkerPool {
         for (;;) {
             const double t0 = steady_seconds();
             for (int spins = 1; dispatch_.load(std::memory_order_acquire) == seen; ++spins) {
-                cpu_relax();
-                if ((spins & 63) == 0 && steady_seconds() - t0 > 50e-6) break;
+                if (spins < 2048) {
+                    cpu_relax();
+                } else {
+                    std::this_thread::yield();
+                }
+                if ((spins & 63) == 0 && steady_seconds() - t0 > kSpinSeconds) break;
             }
             if (dispatch_.load(std::memory_order_acquire) == seen) {
                 std::unique_lock<std::mutex> lock(mutex_);
@@ -117,16 +127,19 @@ class WorkerPool {
 
     static constexpr std::uint64_t kField = (1u << 20) - 1;  // task index and count: 20 bits
     static constexpr std::uint64_t kGenMask = (1u << 24) - 1;
+    static constexpr double kSpinSeconds = 2e-3;
 
     int n_;
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_;
     std::uint64_t generation_ = 0;  // written by the caller only
-    std::atomic<std::uint64_t> dispatch_{0};
-    std::atomic<std::uint64_t> ticket_{0};  // generation << 40 | count << 20 | next task
-    std::atomic<std::uint32_t> done_{0};
-    std::atomic<int> sleeping_{0};
+    // The caller writes the ticket, the workers claim from it and count into done_: separate
+    // cache lines, so claiming does not invalidate the line the caller polls.
+    alignas(64) std::atomic<std::uint64_t> dispatch_{0};
+    alignas(64) std::atomic<std::uint64_t> ticket_{0};  // generation << 40 | count << 20 | next
+    alignas(64) std::atomic<std::uint32_t> done_{0};
+    alignas(64) std::atomic<int> sleeping_{0};
     std::atomic<bool> quit_{false};
     // Published by the release store of ticket_, read by workers after claiming a task.
     void* job_ = nullptr;
@@ -172,14 +185,16 @@ struct alignas(64) Ant {
     std::vector<std::int32_t> cells;  // padded indices, start first
     std::vector<std::uint8_t> dirs;   // dirs[i] = move from cells[i] to cells[i + 1]
     double length = 0.0;
-    int turn_units = 0;  // total turning / 45 degrees (Eq. 9)
-    std::int64_t steps = 0;
+    int turn_units = 0;       // total turning / 45 degrees (Eq. 9)
+    std::int64_t steps = 0;   // moves of the path (cells.size() - 1)
+    std::int64_t walked = 0;  // moves made, steps back included (the work of the ant)
     bool reached = false;
     bool dead_end = false;
     double fitness = 0.0;
 };
 
-struct Scratch {
+// Per thread; aligned so that one thread's mark never shares a cache line with another's.
+struct alignas(64) Scratch {
     std::vector<std::uint32_t> stamp;  // visited stamps: the taboo list without clearing
     std::uint32_t mark = 0;
 };
@@ -197,6 +212,7 @@ struct Colony::Engine {
     int max_turn_units = 4;
     double max_length = std::numeric_limits<double>::infinity();
     std::int64_t max_steps = std::numeric_limits<std::int64_t>::max();
+    double q_eff = 1.0;  // Q of Eq. 17, times d* when deposit_scale = Octile
     std::array<std::int32_t, 8> off{};
 
     std::vector<std::uint8_t> mask;    // allowed moves per cell (motion, pockets, pruning)
@@ -237,6 +253,12 @@ void Colony::Engine::prepare(const Problem& problem, int threads) {
     max_turn_units = std::clamp(
         static_cast<int>(std::floor(problem.constraints.max_turn_deg / 45.0 + 1e-9)), 0, 4);
     max_length = problem.constraints.max_length;
+    {
+        const double dx = std::abs(problem.goal.x - problem.start.x);
+        const double dy = std::abs(problem.goal.y - problem.start.y);
+        const double octile = std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy);
+        q_eff = cfg.deposit_scale == DepositScale::Octile ? cfg.q * std::max(octile, 1.0) : cfg.q;
+    }
     max_steps = cfg.max_steps > 0 ? cfg.max_steps : std::numeric_limits<std::int64_t>::max();
 
     mask.assign(n, 0);
@@ -415,8 +437,11 @@ void Colony::Engine::construct(std::uint64_t seed, std::uint64_t iteration, int 
     double length = 0.0;
     int turned = 0;
     std::int64_t steps = 0;
+    std::int64_t walked = 0;
+    bool backtracked = false;
     bool reached = false;
     bool dead_end = false;
+    const bool backtrack = cfg.backtrack;
 
     std::int32_t cur = start;
     int prev = -1;
@@ -427,7 +452,7 @@ void Colony::Engine::construct(std::uint64_t seed, std::uint64_t iteration, int 
             reached = true;
             break;
         }
-        if (steps >= max_steps) break;
+        if (walked >= max_steps) break;
         int dirs[8];
         int turns[8];
         int n = 0;
@@ -440,9 +465,22 @@ void Colony::Engine::construct(std::uint64_t seed, std::uint64_t iteration, int 
             turns[n] = t;
             ++n;
         }
-        if (n == 0) {  // dead end: the ant stops here (Eqs. 18-19 penalise it)
-            dead_end = true;
-            break;
+        if (n == 0) {
+            if (!backtrack || steps == 0) {  // dead end: the ant stops (Eqs. 18-19 penalise it)
+                dead_end = true;
+                break;
+            }
+            // Backtracking: step back to the previous cell. The cell left stays on the taboo
+            // list, so the ant never re-enters the dead end and the path stays simple.
+            --steps;
+            const int back = moves[steps];
+            length -= step_length(back);
+            cur = cells[steps];
+            prev = steps > 0 ? moves[steps - 1] : -1;
+            if (prev >= 0) turned -= turn_units(prev, back);
+            ++walked;
+            backtracked = true;
+            continue;
         }
         int pick = 0;
         if (n > 1) {
@@ -486,13 +524,19 @@ void Colony::Engine::construct(std::uint64_t seed, std::uint64_t iteration, int 
         cur += off[d];
         stamp[cur] = mark;
         ++steps;
+        ++walked;
         cells[steps] = cur;
         prev = d;
         if (length > max_length) break;  // Eq. 4: over the range limit, failed
     }
+    if (backtracked) {  // the same sum, in path order, as a walk without steps back would give
+        length = 0.0;
+        for (std::int64_t i = 0; i < steps; ++i) length += step_length(moves[i]);
+    }
     ant.length = length;
     ant.turn_units = turned;
     ant.steps = steps;
+    ant.walked = walked;
     ant.reached = reached;
     ant.dead_end = dead_end;
 }
@@ -500,7 +544,7 @@ void Colony::Engine::construct(std::uint64_t seed, std::uint64_t iteration, int 
 // --- Pheromone update (Eqs. 15-17 / 20-21) ---------------------------------------------------
 
 void Colony::Engine::deposit_path(const Ant& ant) {
-    const double amount = deposit(cfg.q, ant.length);  // Eq. 17
+    const double amount = deposit(q_eff, ant.length);  // Eq. 17
     for (std::int64_t i = 0; i < ant.steps; ++i) {
         dtau[static_cast<std::size_t>(ant.cells[i]) * 8 + ant.dirs[i]] += amount;  // Eq. 16
     }
@@ -579,7 +623,7 @@ std::int64_t Colony::construct_one(std::uint64_t seed, std::uint64_t iteration, 
         path->clear();
         for (std::int64_t i = 0; i <= a.steps; ++i) path->push_back(e.pg.cell(a.cells[i]));
     }
-    return a.steps;
+    return a.walked;
 }
 
 void Colony::update_pheromone(const std::vector<std::vector<Cell>>& paths) {
@@ -657,19 +701,36 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
     std::uint64_t k = 0;
     const std::uint64_t seed = context.seed;
 
-    // One task per ant: its result depends only on (seed, k, ant) and the read-only pheromone,
-    // never on the thread that runs it.
-    auto construct_job = [&](std::uint32_t a, int t) {
-        if (abort.load(std::memory_order_relaxed)) return;
-        e.construct(seed, k, static_cast<int>(a), e.scratch[static_cast<std::size_t>(t)], e.ants[a],
-                    q0);
-        // Only the calling thread polls: a user clock need not be thread-safe.
-        if (t == 0 && stopped()) abort.store(true, std::memory_order_relaxed);
+    // Tasks are contiguous blocks of ants, kBlocksPerThread per thread (a few, so that a thread
+    // the OS delays costs little). An ant's result depends only on (seed, k, ant) and the
+    // read-only pheromone, never on the thread that runs it or on the split.
+    constexpr std::uint32_t kBlocksPerThread = 4;
+    const auto ants = static_cast<std::uint32_t>(cfg.ants);
+    const std::uint32_t ant_blocks =
+        threads == 1 ? 1 : std::min(ants, kBlocksPerThread * static_cast<std::uint32_t>(threads));
+    auto construct_job = [&](std::uint32_t b, int t) {
+        Scratch& s = e.scratch[static_cast<std::size_t>(t)];
+        const std::uint32_t end =
+            static_cast<std::uint32_t>(std::uint64_t{ants} * (b + 1) / ant_blocks);
+        for (auto a = static_cast<std::uint32_t>(std::uint64_t{ants} * b / ant_blocks); a < end;
+             ++a) {
+            if (abort.load(std::memory_order_relaxed)) return;
+            e.construct(seed, k, static_cast<int>(a), s, e.ants[a], q0);
+            // Only the calling thread polls: a user clock need not be thread-safe.
+            if (t == 0 && stopped()) abort.store(true, std::memory_order_relaxed);
+        }
     };
-    constexpr std::size_t kSweepChunk = 4096;  // cells per sweep task
-    auto sweep_job = [&](std::uint32_t chunk, int) {
-        const std::size_t begin = chunk * kSweepChunk;
-        e.sweep(begin, std::min(e.active.size(), begin + kSweepChunk));
+    // The sweep (evaporation + deposit + cache refresh) in contiguous blocks of active cells; on
+    // the paper's maps it is a tenth of an iteration, so it is split too when threads > 1.
+    constexpr std::size_t kMinSweepBlock = 256;  // cells
+    const std::size_t cells = e.active.size();
+    const auto sweep_blocks = static_cast<std::uint32_t>(
+        threads == 1
+            ? 1
+            : std::clamp<std::size_t>(cells / kMinSweepBlock, 1,
+                                      kBlocksPerThread * static_cast<std::size_t>(threads)));
+    auto sweep_job = [&](std::uint32_t b, int) {
+        e.sweep(cells * b / sweep_blocks, cells * (b + 1) / sweep_blocks);
     };
 
     result.stop_reason = StopReason::IterationLimit;
@@ -677,7 +738,7 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         if (cfg.q0_schedule == Q0Schedule::Iaco)
             q0 = q0_iaco(static_cast<double>(k), cfg.iterations, cfg.q0_base, cfg.q0_amp,
                          cfg.q0_centre);
-        pool.run(static_cast<std::uint32_t>(cfg.ants), construct_job);
+        pool.run(ant_blocks, construct_job);
         if (abort.load(std::memory_order_relaxed)) {  // the unfinished iteration is discarded
             result.stop_reason = stop_reason();
             break;
@@ -686,7 +747,7 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         // Reduce in ant order: identical for any thread count.
         std::uint32_t successes = 0;
         for (const Ant& a : e.ants) {
-            result.stats.ant_steps += static_cast<std::uint64_t>(a.steps);
+            result.stats.ant_steps += static_cast<std::uint64_t>(a.walked);
             if (a.dead_end) ++result.stats.dead_end_ants;
             if (a.reached) {
                 ++successes;
@@ -734,13 +795,7 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
                 if (have_best) e.deposit_path(best);
                 break;
         }
-        // The sweep is cheap next to the ants unless the map is large: only then split it.
-        if (e.active.size() >= 2 * kSweepChunk) {
-            pool.run(static_cast<std::uint32_t>((e.active.size() + kSweepChunk - 1) / kSweepChunk),
-                     sweep_job);
-        } else {
-            e.sweep(0, e.active.size());
-        }
+        pool.run(sweep_blocks, sweep_job);
 
         TracePoint tp;
         tp.iteration = k;

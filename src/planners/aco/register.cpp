@@ -108,30 +108,41 @@ const std::vector<ParamSpec>& saco_params() {
         s.push_back(real("w_d", 1, 0, kBig, "varpi: weight of d_ij in Eq. 25"));
         s.push_back(real("lambda", 2, 0, kBig, "weight of d_je (distance to the goal) in Eq. 25"));
         s.push_back(real("r", 1, 1e-12, kBig, "heuristic constant of Eq. 24 (cancels in Eq. 28)"));
-        s.push_back(real("zeta", 0.3, 0, 1, "safety degree constant of Eq. 24"));
+        s.push_back(real("zeta", 0.2, 0, 1, "safety degree constant of Eq. 24"));
         s.push_back(
             real("w_length", 1, 0, kBig, "weight of K(PL) in the fitness (Eq. 23's alpha)"));
         s.push_back(
-            real("w_turn", 1, 0, kBig, "weight of K(Ptheta) in the fitness (Eq. 23's beta)"));
+            real("w_turn", 0.1, 0, kBig, "weight of K(Ptheta) in the fitness (Eq. 23's beta)"));
         s.push_back(real("penalty", 10000, 0, 1e300,
                          "fitness penalty of an ant that missed the goal (Eq. 19)"));
         s.push_back(
-            real("q0", 0, 0, 1, "probability of the greedy move (0 = roulette only, Eq. 28)"));
+            real("q0", 0.3, 0, 1, "probability of the greedy move (0 = roulette only, Eq. 28)"));
         s.push_back(
             flag("pocket", true, "Eq. 26's pocket rule: refuse moves into dead-end pockets"));
         s.push_back(
             flag("prune", true, "remove dead-end cells repeatedly before the search (lossless)"));
+        s.push_back(flag("backtrack", true,
+                         "an ant at a dead end steps back (the cell stays taboo) instead of "
+                         "failing"));
         s.push_back({"deposit",
                      ParamType::Choice,
-                     0,
+                     1,
                      0,
                      2,
                      "ants that deposit (Eq. 20's sum): all successful, the iteration best or the "
                      "best so far",
                      {"all", "iteration-best", "best-so-far"}});
-        s.push_back({"update",
+        s.push_back({"q_scale",
                      ParamType::Choice,
                      0,
+                     0,
+                     1,
+                     "scale of Eq. 17's deposit: Q / L_k as written (one) or Q d* / L_k with d* "
+                     "the octile start-goal distance (octile)",
+                     {"one", "octile"}});
+        s.push_back({"update",
+                     ParamType::Choice,
+                     1,
                      0,
                      1,
                      "pheromone rule: the paper's adjusted rule (Eqs. 20-21) or the classic one "
@@ -178,10 +189,12 @@ ColonyConfig saco_config(const ParamValues& p) {
     c.q0 = p.real("q0");
     c.pocket_rule = p.flag("pocket");
     c.prune_dead_ends = p.flag("prune");
+    c.backtrack = p.flag("backtrack");
     const std::string& dep = p.choice("deposit");
     c.depositors = dep == "all"              ? Depositors::AllSuccessful
                    : dep == "iteration-best" ? Depositors::IterationBest
                                              : Depositors::BestSoFar;
+    c.deposit_scale = p.choice("q_scale") == "octile" ? DepositScale::Octile : DepositScale::Unit;
     c.rule = p.choice("update") == "adjusted" ? PheromoneRule::Adjusted : PheromoneRule::Classic;
     c.fitness = FitnessRule::Normalised;
     validate(c);

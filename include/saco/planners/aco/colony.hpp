@@ -41,7 +41,8 @@ class Colony {
     double pheromone(Cell at, int dir) const;
     void set_pheromone(Cell at, int dir, double tau);
     /// Constructs one ant of iteration `iteration` (1-based) with the current pheromone, as
-    /// run() would; returns the number of moves. The path (start..end) goes to *path if given.
+    /// run() would; returns the number of moves made (steps back included). The path
+    /// (start..end) goes to *path if given.
     std::int64_t construct_one(std::uint64_t seed, std::uint64_t iteration, int ant,
                                std::vector<Cell>* path = nullptr);
     /// One evaporate + deposit step with the given ant paths (each start..goal), as run() does.

@@ -28,6 +28,13 @@ enum class Depositors {
     BestSoFar,      ///< the best path found so far (by fitness)
 };
 
+/// Scale of Eq. 17's deposit Q / L_k. With Q = 1 a deposit is ~1 / (map size): under Eqs. 20-21
+/// (which keep tau in [sqrt(tau_max), tau_max] once dtau <= tau_max) it then barely moves tau.
+enum class DepositScale {
+    Unit,    ///< dtau = Q / L_k, Eq. 17 as written
+    Octile,  ///< dtau = Q d* / L_k, d* = octile distance start-goal: about Q for a good path
+};
+
 enum class FitnessRule {
     Length,      ///< classic objective: fitness = path length (lower is better)
     Normalised,  ///< Eqs. 18-19, 22-23: P + w_L K(PL) + w_theta K(Ptheta), running min/max
@@ -62,6 +69,7 @@ struct ColonyConfig {
     Depositors depositors = Depositors::AllSuccessful;
     double rho = 0.5;
     double q = 1.0;  ///< Q of Eq. 17
+    DepositScale deposit_scale = DepositScale::Unit;
     double tau0 = 1.0;
     double tau_min = 1e-12;  ///< floor (keeps tau positive and away from subnormals)
     double tau_max = 1e300;  ///< Eq. 21's tau_max; also the ceiling of the Adjusted rule
@@ -75,6 +83,9 @@ struct ColonyConfig {
     // Dead-end rules (Eq. 26 and its fixed point).
     bool pocket_rule = false;      ///< Eq. 26's i1..i5 conditions: refuse moves into pockets
     bool prune_dead_ends = false;  ///< remove cells of degree <= 1 repeatedly (lossless)
+    /// An ant at a dead end steps back along its path (the cell left stays taboo) instead of
+    /// stopping; it fails only when it is back at the start with no move left.
+    bool backtrack = false;
 };
 
 /// Throws ConfigError listing every inconsistency (e.g. w_d = lambda = 0).

@@ -1,0 +1,115 @@
+#pragma once
+// Experiment requests for `saco bench`: planners with parameters (and parameter sweeps), maps
+// with problems, seeds, budget and smoothing, read from a JSON file and validated as a whole
+// before any run starts. The format is documented in docs/bench.md.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "saco/core/params.hpp"
+#include "saco/core/problem.hpp"
+#include "saco/io/planning_map.hpp"
+#include "saco/planners/aco/heuristics.hpp"
+#include "saco/smoothing/smoothing.hpp"
+
+namespace saco::experiment {
+
+inline constexpr int kRequestSchemaVersion = 1;
+
+/// One configured planner of the experiment (a sweep expands into several).
+struct PlannerConfig {
+    std::string label;    ///< unique within the request; the key of its runs
+    std::string planner;  ///< registry name
+    ParamOverrides overrides;
+    ParamValues params;  ///< resolved against the planner's table
+    bool stochastic = false;
+    bool colony = false;  ///< aco, iaco, saco: has a convergence trace and a pheromone field
+};
+
+/// One start/goal query on a map.
+struct ProblemSpec {
+    std::string id;  ///< unique within its map: the key of its runs
+    Cell start;
+    Cell goal;
+    std::optional<double> optimal_length;  ///< from a .scen file
+    int bucket = -1;                       ///< .scen bucket, -1 otherwise
+};
+
+struct MapSpec {
+    std::string label;       ///< unique within the request
+    std::string file;        ///< as resolved (relative paths: against the request's folder)
+    std::string file_given;  ///< as written in the request
+    PlanningMapOptions options;
+    std::vector<ProblemSpec> problems;
+    std::shared_ptr<const PlanningMap> map;  ///< loaded and inflated while validating
+};
+
+struct OutputOptions {
+    bool pictures = true;
+    bool png = true;
+    bool svg = true;
+    bool heat_map = false;  ///< pheromone field of each colony planner's representative run
+    bool ompl = true;       ///< OMPL benchmark logs (Planner Arena)
+    std::string picture_run = "best";  ///< "best" or "median": which run a map picture shows
+    int max_path_pictures = 3;         ///< per map: path pictures of the first N problems
+};
+
+/// Published figures of the paper for one planner label, shown beside saco's numbers.
+struct PublishedRow {
+    std::string label;
+    std::optional<double> length, inflection_points, turn_deg, runtime_s, iterations, fitness;
+};
+
+struct Published {
+    std::string source;  ///< e.g. "Table 4"
+    std::string map;     ///< map label the rows belong to (empty = every map)
+    std::string note;
+    std::vector<PublishedRow> rows;
+};
+
+struct Request {
+    std::string file;  ///< the request file ("" when parsed from text)
+    std::string name;
+    std::string description;
+    std::vector<PlannerConfig> planners;
+    std::vector<MapSpec> maps;
+    MotionModel motion;
+    Constraints constraints;
+    std::vector<std::uint64_t> seeds;
+    int threads = 0;           ///< worker threads over runs; 0 = all cores
+    int planner_threads = 1;   ///< PlanContext::threads of each run
+    double time_budget = 0.0;  ///< seconds per run; 0 = none
+    SmoothMode smoothing = SmoothMode::Prune;
+    std::optional<std::string> reference;  ///< label whose improvements over the others are quoted
+    std::string sort_by;                   ///< "" (request order), "fitness", "length"
+    aco::FitnessWeights weights;           ///< Eq. 23 weights for the cross-planner fitness
+    OutputOptions outputs;
+    std::vector<Published> published;
+    nlohmann::json echo;  ///< the request as read, for the header record
+};
+
+/// Parses and validates a request. `file` names it in errors (ParseError file:line for JSON
+/// syntax) and anchors relative map and scenario paths. Loads every map and checks every
+/// problem, planner, parameter and seed: throws ConfigError, ParseError, IoError or LimitError
+/// naming the mistake, so nothing runs unless the whole request is sound.
+Request parse_request(std::string_view text, const std::string& file);
+/// Reads the file and parses it (parse_request).
+Request read_request(const std::string& path);
+
+/// The runs of a request in their canonical order: planner, map, problem, seed.
+struct RunSpec {
+    std::size_t index = 0;  ///< position in the canonical order
+    std::size_t planner = 0;
+    std::size_t map = 0;
+    std::size_t problem = 0;
+    std::uint64_t seed = 0;
+};
+std::vector<RunSpec> expand_runs(const Request& request);
+
+}  // namespace saco::experiment

@@ -1,0 +1,203 @@
+// `saco bench`: the output folder of an experiment, and requests refused before any run.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/test_support.hpp"
+
+namespace saco {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+    int code = -1;
+    std::string out;
+    std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+class Bench : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("saco_bench_" + std::to_string(::getpid()) + "_" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    CliRun saco(const std::string& args) const {
+        const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+        const std::string cmd = std::string(SACO_EXE) + " " + args + " >" + out.string() + " 2>" +
+                                err.string() + " </dev/null";
+        const int status = std::system(cmd.c_str());
+        CliRun r;
+        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        r.out = slurp(out);
+        r.err = slurp(err);
+        fs::remove(out);
+        fs::remove(err);
+        return r;
+    }
+    std::string file(const std::string& name, const std::string& text) const {
+        const fs::path p = dir_ / name;
+        std::ofstream(p, std::ios::binary) << text;
+        return p.string();
+    }
+    fs::path dir_;
+};
+
+std::string request(const std::string& planners, const std::string& map,
+                    const std::string& extra = "") {
+    return R"({"name": "small", "planners": )" + planners + R"(, "maps": [{"file": ")" + map +
+           R"(", "label": "c10"}], "seeds": [1, 2, 3])" + extra + "}";
+}
+
+void expect_refused(const CliRun& r, const std::string& fragment) {
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+}
+
+TEST_F(Bench, WritesRunsSummaryTablesPicturesAndOmplLogs) {
+    const std::string req = file(
+        "r.json",
+        request(R"([{"planner": "saco", "label": "SACO", "params": {"ants": 8, "iterations": 8}},
+                    {"planner": "astar", "label": "A*"}])",
+                test::map_path("classic/classic10.txt"), R"(, "outputs": {"heat_map": true})"));
+    const fs::path out = dir_ / "out";
+    const CliRun r = saco("bench " + req + " --out " + out.string() + " --threads 2");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;  // no progress bar: stderr is not a terminal
+    EXPECT_NE(r.out.find("| SACO | 3/3 |"), std::string::npos) << r.out;
+
+    // runs.jsonl: a header record, then one self-contained line per run.
+    std::istringstream lines(slurp(out / "runs.jsonl"));
+    std::string line;
+    ASSERT_TRUE(std::getline(lines, line));
+    const auto header = nlohmann::json::parse(line);
+    EXPECT_EQ(header.at("record"), "header");
+    for (const char* key : {"saco_version", "git_commit", "compiler", "cpu", "start_time",
+                            "request", "threads", "runs"}) {
+        EXPECT_TRUE(header.contains(key)) << key;
+    }
+    EXPECT_EQ(header.at("runs"), 6);
+    std::set<std::string> keys;
+    int runs = 0;
+    while (std::getline(lines, line)) {
+        const auto run = nlohmann::json::parse(line);
+        ++runs;
+        EXPECT_EQ(run.at("record"), "run");
+        EXPECT_EQ(run.at("status"), "solved");
+        keys.insert(run.at("key").dump());
+        for (const char* key : {"metrics", "smoothed_metrics", "stats", "trace", "path", "seed"}) {
+            EXPECT_TRUE(run.contains(key)) << key;
+        }
+    }
+    EXPECT_EQ(runs, 6);
+    EXPECT_EQ(keys.size(), 6u);
+    EXPECT_FALSE(fs::exists(out / "runs.jsonl.part"));
+
+    const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+    EXPECT_EQ(summary.at("groups").size(), 2u);
+    EXPECT_EQ(summary.at("groups")[0].at("metrics").at("length").at("n"), 3);
+    EXPECT_NE(slurp(out / "summary.md").find("Improvement of SACO"), std::string::npos);
+    EXPECT_EQ(slurp(out / "summary.csv").rfind("planner,", 0), 0u);
+    EXPECT_NE(slurp(out / "ompl" / "c10.log").find("2 planners"), std::string::npos);
+    for (const char* pic : {"paths_c10", "convergence_c10", "box_length_c10", "box_runtime_c10",
+                            "pheromone_c10_SACO"}) {
+        EXPECT_EQ(slurp(out / (std::string(pic) + ".png")).substr(1, 3), "PNG") << pic;
+        const std::string svg = slurp(out / (std::string(pic) + ".svg"));
+        EXPECT_NE(svg.find("<svg"), std::string::npos) << pic;
+        EXPECT_NE(svg.find("</svg>"), std::string::npos) << pic;
+    }
+    // The legend of the path picture names every planner.
+    const std::string paths_svg = slurp(out / "paths_c10.svg");
+    EXPECT_NE(paths_svg.find("SACO"), std::string::npos);
+    EXPECT_NE(paths_svg.find("A*"), std::string::npos);
+}
+
+TEST_F(Bench, SameRequestSameRunsAtAnyThreadCount) {
+    const std::string req =
+        file("r.json", request(R"([{"planner": "aco", "params": {"ants": 6, "iterations": 6}}])",
+                               test::map_path("classic/classic10.txt")));
+    ASSERT_EQ(
+        saco("bench " + req + " --out " + (dir_ / "a").string() + " --threads 1 --quiet").code, 0);
+    ASSERT_EQ(
+        saco("bench " + req + " --out " + (dir_ / "b").string() + " --threads 2 --quiet").code, 0);
+    const auto paths = [](const fs::path& f) {
+        std::map<std::string, std::string> by_key;
+        std::istringstream lines(slurp(f));
+        std::string line;
+        std::getline(lines, line);
+        while (std::getline(lines, line)) {
+            const auto run = nlohmann::json::parse(line);
+            by_key[run.at("key").dump()] = run.at("path").dump() + run.at("status").dump();
+        }
+        return by_key;
+    };
+    EXPECT_EQ(paths(dir_ / "a" / "runs.jsonl"), paths(dir_ / "b" / "runs.jsonl"));
+}
+
+TEST_F(Bench, MistakesAreRefusedBeforeAnyRun) {
+    const std::string map = test::map_path("classic/classic10.txt");
+    const fs::path out = dir_ / "out";
+    expect_refused(
+        saco("bench " + file("a.json", request(R"(["astra"])", map)) + " --out " + out.string()),
+        "unknown planner 'astra'");
+    expect_refused(saco("bench " + file("b.json", request(R"(["astar"])", "/no/such/map.txt")) +
+                        " --out " + out.string()),
+                   "/no/such/map.txt");
+    expect_refused(
+        saco("bench " +
+             file("c.json", request(R"(["astar"])", map, R"(, "seeds": {"base": 1, "count": 0})")) +
+             " --out " + out.string()),
+        "seeds.count");
+    expect_refused(
+        saco("bench " + file("d.json", "{\n\"planners\": [\"astar\"\n") + " --out " + out.string()),
+        "d.json:3: invalid JSON");
+    expect_refused(
+        saco("bench " +
+             file("e.json", request(R"([{"planner": "saco", "params": {"ants": 0}}])", map)) +
+             " --out " + out.string()),
+        "ants");
+    expect_refused(saco("bench " + (dir_ / "missing.json").string() + " --out " + out.string()),
+                   "missing.json");
+    // Nothing ran, nothing was written.
+    EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Bench, DryRunCountsRuns) {
+    const std::string req = file(
+        "r.json", request(R"(["astar", "dijkstra"])", test::map_path("classic/classic10.txt")));
+    const CliRun r = saco("bench " + req + " --dry-run");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("= 6 runs"), std::string::npos) << r.out;
+}
+
+TEST_F(Bench, PresetsAreValid) {
+    for (const auto& e : fs::directory_iterator(fs::path(SACO_SOURCE_DIR) / "bench/experiments")) {
+        if (e.path().extension() != ".json") continue;
+        const CliRun r = saco("bench " + e.path().string() + " --dry-run");
+        EXPECT_EQ(r.code, 0) << e.path() << ": " << r.err;
+    }
+}
+
+}  // namespace
+}  // namespace saco

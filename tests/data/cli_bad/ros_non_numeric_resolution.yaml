@@ -1,0 +1,3 @@
+image: ../ros/pattern_p2.pgm
+resolution: abc
+origin: [0.0, 0.0, 0.0]
