@@ -1,77 +1,22 @@
 // The command-line contract: exit codes, one-line errors, JSON schema, no half-written outputs.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <set>
-#include <sstream>
 
+#include "support/cli_support.hpp"
 #include "support/test_support.hpp"
 
 namespace saco {
 namespace {
 
-namespace fs = std::filesystem;
+using test::CliRun;
+using test::slurp;
 
-struct CliRun {
-    int code = -1;
-    std::string out;
-    std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-class Cli : public ::testing::Test {
+class Cli : public test::CliTest {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("saco_cli_" + std::to_string(::getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-
-    CliRun saco(const std::string& args) const {
-        const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-        const std::string cmd = std::string(SACO_EXE) + " " + args + " >" + out.string() + " 2>" +
-                                err.string() + " </dev/null";
-        const int status = std::system(cmd.c_str());
-        CliRun r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = slurp(out);
-        r.err = slurp(err);
-        fs::remove(out);
-        fs::remove(err);
-        return r;
-    }
-    std::string file(const std::string& name, const std::string& text) const {
-        const fs::path p = dir_ / name;
-        std::ofstream(p, std::ios::binary) << text;
-        return p.string();
-    }
-    std::string path(const std::string& name) const { return (dir_ / name).string(); }
     static std::string map(const std::string& rel) { return test::map_path(rel); }
-    // No file other than the inputs was left in the folder.
-    std::vector<std::string> leftovers(const std::set<std::string>& inputs = {}) const {
-        std::vector<std::string> left;
-        for (const auto& e : fs::directory_iterator(dir_)) {
-            const auto name = e.path().filename().string();
-            if (!inputs.count(name)) left.push_back(name);
-        }
-        return left;
-    }
-
-    fs::path dir_;
 };
 
 void expect_one_error_line(const CliRun& r, const std::string& fragment) {
@@ -103,7 +48,7 @@ TEST_F(Cli, PlanPrintsASummary) {
 
 TEST_F(Cli, JsonResultFollowsTheSchema) {
     const CliRun r = saco("plan " + map("paper/paper20_recon.txt") +
-                       " --planner astar --start-index 1 --goal-index 400 --seed 9 --json -");
+                          " --planner astar --start-index 1 --goal-index 400 --seed 9 --json -");
     ASSERT_EQ(r.code, 0) << r.err;
     const auto doc = nlohmann::json::parse(r.out);
     EXPECT_EQ(doc.at("schema_version"), 1);
@@ -131,7 +76,7 @@ TEST_F(Cli, JsonResultFollowsTheSchema) {
 
 TEST_F(Cli, WritesJsonAndPictures) {
     const CliRun r = saco("plan " + map("classic/classic20.txt") + " --planner turn-astar --json " +
-                       path("r.json") + " --png " + path("r.png") + " --svg " + path("r.svg"));
+                          path("r.json") + " --png " + path("r.png") + " --svg " + path("r.svg"));
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(nlohmann::json::parse(slurp(path("r.json"))).at("status"), "solved");
     EXPECT_EQ(slurp(path("r.png")).substr(1, 3), "PNG");
@@ -181,7 +126,7 @@ TEST_F(Cli, NothingIsWrittenOnFailure) {
     const std::string ok = file("ok.txt", "0 0 0\n0 1 0\n0 0 0\n");
     // The picture's folder does not exist: refused before planning, the JSON is not written.
     const CliRun r = saco("plan " + ok + " --planner astar --json " + path("r.json") + " --png " +
-                       path("no/such/dir/r.png"));
+                          path("no/such/dir/r.png"));
     expect_one_error_line(r, "no/such/dir/r.png");
     EXPECT_EQ(leftovers({"ok.txt"}), std::vector<std::string>{});
     // An invalid goal: an error, and no result file either.
@@ -198,7 +143,7 @@ TEST_F(Cli, ScenCheckOptimal) {
         << r.out;
     // A planner that is not optimal is reported, not failed.
     const CliRun m = saco("scen " + map("movingai/arena.map.scen") +
-                       " --planner astar-manhattan --check-optimal --quiet");
+                          " --planner astar-manhattan --check-optimal --quiet");
     EXPECT_EQ(m.code, 0) << m.err;
     expect_one_error_line(saco("scen " + file("x.scen", "version 1\n0 x.map 3 3 0 0 q 1 1\n")),
                           "x.scen:2");
