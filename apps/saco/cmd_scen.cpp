@@ -1,16 +1,10 @@
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <map>
 #include <memory>
-#include <numeric>
-#include <vector>
 
 #include "commands.hpp"
 #include "options.hpp"
 #include "saco/core/error.hpp"
-#include "saco/io/map_io.hpp"
-#include "saco/metrics/path_metrics.hpp"
+#include "saco/experiment/scenario.hpp"
 #include "saco/planners/registry.hpp"
 
 namespace saco::cli {
@@ -28,88 +22,41 @@ struct ScenArgs {
     long long max_cells = kDefaultMaxCells;
 };
 
-double median(std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 int run_scen(const ScenArgs& a) {
     const PlannerInfo& info = find_planner(a.planner_options.planner);
     const ParamValues params =
         resolve_params(info.name, info.params, a.planner_options.overrides());
-    const MotionModel motion = a.motion_options.motion();
-    const Constraints constraints = a.motion_options.constraints();
-    std::vector<ScenProblem> problems = read_scen(a.scen);
-    if (a.bucket >= 0) {
-        std::erase_if(problems, [&](const ScenProblem& p) { return p.bucket != a.bucket; });
-    }
-    if (a.limit > 0 && static_cast<long long>(problems.size()) > a.limit) {
-        problems.resize(static_cast<std::size_t>(a.limit));
-    }
-    MapReadOptions read;
-    read.max_cells = a.max_cells;
-    std::map<std::string, Grid> maps;  // one scenario file may name several maps
+    experiment::ScenOptions options;
+    options.map_override = a.map;
+    if (a.bucket >= 0) options.bucket = static_cast<int>(a.bucket);
+    options.limit = static_cast<std::size_t>(a.limit);
+    options.read.max_cells = a.max_cells;
+    options.motion = a.motion_options.motion();
+    options.constraints = a.motion_options.constraints();
+    options.context.seed = a.planner_options.seed;
+    options.context.threads = a.planner_options.threads;
+    options.time_budget = a.planner_options.time_budget;
     auto planner = info.make(params);
-    std::vector<double> times;
-    long long optimal = 0, suboptimal = 0, failed = 0;
-    for (std::size_t i = 0; i < problems.size(); ++i) {
-        const ScenProblem& p = problems[i];
-        const std::string map_path = a.map.empty() ? resolve_scen_map(a.scen, p.map) : a.map;
-        auto it = maps.find(map_path);
-        if (it == maps.end()) it = maps.emplace(map_path, read_map(map_path, read).grid).first;
-        const Grid& grid = it->second;
-        if (grid.width() != p.map_width || grid.height() != p.map_height) {
-            throw ParseError(a.scen, p.line,
-                             "problem names a " + std::to_string(p.map_width) + "x" +
-                                 std::to_string(p.map_height) + " map but '" + map_path + "' is " +
-                                 std::to_string(grid.width()) + "x" +
-                                 std::to_string(grid.height()));
-        }
-        const Problem problem{grid, p.start, p.goal, motion, constraints};
-        StopCondition stop;
-        if (a.planner_options.time_budget > 0) stop.set_time_budget(a.planner_options.time_budget);
-        PlanContext ctx;
-        ctx.seed = a.planner_options.seed;
-        ctx.threads = a.planner_options.threads;
-        ctx.stop = &stop;
-        const PlanResult r = planner->plan(problem, ctx);
-        times.push_back(r.stats.runtime_ms);
-        const char* verdict = "failed";
-        double length = 0.0;
-        if (r.solved()) {
-            length = compute_metrics(std::span<const Cell>(r.path)).length;
-            if (scen_length_matches(length, p)) {
-                verdict = "optimal";
-                ++optimal;
-            } else {
-                verdict = "suboptimal";
-                ++suboptimal;
-            }
-        } else {
-            ++failed;
-        }
-        if (!a.quiet) {
-            std::printf(
-                "%zu\tbucket %d\t%d,%d -> %d,%d\toptimal %.*f\tlength %.*f\t%s\t%.3f ms\t%s\n",
-                i + 1, p.bucket, p.start.x, p.start.y, p.goal.x, p.goal.y, p.optimal_decimals,
-                p.optimal_length, p.optimal_decimals, length,
-                std::string(to_string(r.status)).c_str(), r.stats.runtime_ms, verdict);
-        }
-    }
-    const double mean =
-        times.empty() ? 0.0 : std::accumulate(times.begin(), times.end(), 0.0) / times.size();
+    const auto print = [&a](const experiment::ScenOutcome& o) {
+        if (a.quiet) return;
+        const ScenProblem& p = o.problem;
+        std::printf("%zu\tbucket %d\t%d,%d -> %d,%d\toptimal %.*f\tlength %.*f\t%s\t%.3f ms\t%s\n",
+                    o.index, p.bucket, p.start.x, p.start.y, p.goal.x, p.goal.y, p.optimal_decimals,
+                    p.optimal_length, p.optimal_decimals, o.length.value_or(0.0),
+                    std::string(to_string(o.status)).c_str(), o.runtime_ms,
+                    std::string(to_string(o.verdict)).c_str());
+    };
+    const experiment::ScenSummary s = experiment::run_scenario(a.scen, *planner, options, print);
     std::printf(
-        "summary\tplanner %s\tseed %llu\tproblems %zu\toptimal %lld\tsuboptimal %lld\tfailed "
-        "%lld\tmean %.4f ms\tmedian %.4f ms\n",
-        info.name.c_str(), static_cast<unsigned long long>(a.planner_options.seed), problems.size(),
-        optimal, suboptimal, failed, mean, median(times));
+        "summary\tplanner %s\tseed %llu\tproblems %zu\toptimal %zu\tsuboptimal %zu\tfailed "
+        "%zu\tmean %.4f ms\tmedian %.4f ms\n",
+        info.name.c_str(), static_cast<unsigned long long>(a.planner_options.seed), s.problems,
+        s.optimal, s.suboptimal, s.failed, s.mean_ms, s.median_ms);
     std::fflush(stdout);
-    if (a.check_optimal && (suboptimal > 0 || failed > 0)) {
+    if (a.check_optimal && (s.suboptimal > 0 || s.failed > 0)) {
         if (info.optimal) {
-            throw Error(info.name + ": " + std::to_string(suboptimal + failed) + " of " +
-                        std::to_string(problems.size()) + " problems not solved optimally");
+            throw Error(info.name + ": " + std::to_string(s.suboptimal + s.failed) + " of " +
+                        std::to_string(s.problems) + " problems not solved optimally");
         }
         std::fprintf(stderr,
                      "note: %s is not an optimal planner; --check-optimal only reports it\n",
