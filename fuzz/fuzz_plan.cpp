@@ -4,7 +4,8 @@
 // - a Solved path passes check_path (endpoints, free cells, moves, corner rule, turn limit) and
 //   respects max_length;
 // - Dijkstra is the reference: when it finds no path no planner may find one, and the planners
-//   the registry marks optimal return a path of Dijkstra's length.
+//   the registry marks optimal return a path of Dijkstra's length (or its status). A Dijkstra
+//   path longer than max_length is NotFound, and then no planner may find one either.
 //
 // Input layout: 8 header bytes, then the map as text rows (as in a matrix or MovingAI file):
 //   [0] planner  [1] bits 0: 4/8-connected, 1-2: corner rule, 3-5: turn limit, 6: length limit
@@ -108,7 +109,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                "valid endpoint refused");
 
     const PlanResult reference = run(find_planner("dijkstra"), problem, 1);
-    FUZZ_CHECK(reference.status == PlanStatus::Solved || reference.status == PlanStatus::NoPath,
+    // With a length limit a too-long shortest path is NotFound ("not within the limits").
+    FUZZ_CHECK(reference.status == PlanStatus::Solved || reference.status == PlanStatus::NoPath ||
+                   (reference.status == PlanStatus::NotFound &&
+                    std::isfinite(constraints.max_length)),
                "dijkstra neither solved nor proved no path");
     if (result.status == PlanStatus::Solved) {
         const PathCheck check = check_path(problem, result.path);

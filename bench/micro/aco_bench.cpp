@@ -40,10 +40,11 @@ const Grid& paper_map(int n) {
     return g;
 }
 
+// Full T: the stagnation stop (saco's default K = 50) off.
 ParamOverrides paper_params(int n) {
-    if (n == 20) return {{"ants", "40"}, {"iterations", "60"}};
-    if (n == 30) return {{"ants", "100"}, {"iterations", "150"}};
-    return {{"ants", "100"}, {"iterations", "400"}};
+    if (n == 20) return {{"ants", "40"}, {"iterations", "60"}, {"stagnation", "0"}};
+    if (n == 30) return {{"ants", "100"}, {"iterations", "150"}, {"stagnation", "0"}};
+    return {{"ants", "100"}, {"iterations", "400"}, {"stagnation", "0"}};
 }
 
 aco::ColonyConfig saco_defaults() {
@@ -75,7 +76,8 @@ BENCHMARK(BM_AntWalk);
 // the per-plan preparation of the tables).
 void BM_OneIteration(benchmark::State& state) {
     const Grid& g = paper_map(40);
-    auto planner = make_planner("saco", {{"ants", "100"}, {"iterations", "1"}});
+    auto planner =
+        make_planner("saco", {{"ants", "100"}, {"iterations", "1"}, {"stagnation", "0"}});
     const Problem p{g, {0, 0}, {g.width() - 1, g.height() - 1}};
     double steps = 0;
     for (auto _ : state) {
@@ -111,6 +113,7 @@ void BM_PaperConfig(benchmark::State& state) {
 BENCHMARK(BM_PaperConfig)
     ->ArgNames({"map", "planner", "threads"})
     ->ArgsProduct({{20, 30, 40}, {0, 1, 2}, {1}})
+    ->Args({30, 2, 2})
     ->Args({40, 2, 2})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
@@ -119,10 +122,11 @@ BENCHMARK(BM_PaperConfig)
 void BM_PaperConfigStagnation(benchmark::State& state) {
     const Grid& g = paper_map(40);
     auto params = paper_params(40);
-    params.push_back({"stagnation", std::to_string(state.range(0))});
+    params.back().second = std::to_string(state.range(0));  // stagnation
     auto planner = make_planner("saco", params);
     const Problem p{g, {0, 0}, {g.width() - 1, g.height() - 1}};
     PlanContext c;
+    c.threads = static_cast<int>(state.range(1));
     double steps = 0, iterations = 0;
     std::uint64_t seed = 1;
     for (auto _ : state) {
@@ -136,8 +140,9 @@ void BM_PaperConfigStagnation(benchmark::State& state) {
     set_step_counters(state, steps);
 }
 BENCHMARK(BM_PaperConfigStagnation)
-    ->ArgName("K")
-    ->Arg(50)
+    ->ArgNames({"K", "threads"})
+    ->Args({50, 1})
+    ->Args({50, 2})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -68,7 +68,7 @@ Problem corners(const Grid& g) { return Problem{g, {0, 0}, {g.width() - 1, g.hei
 ParamOverrides paper_config(int n) {
     if (n == 30) return {{"ants", "100"}, {"iterations", "150"}};
     if (n == 40) return {{"ants", "100"}, {"iterations", "400"}};
-    return {};
+    return {{"ants", "40"}, {"iterations", "60"}};
 }
 
 struct Summary {
@@ -114,6 +114,13 @@ void expect_same(const PlanResult& a, const PlanResult& b) {
 }
 
 const char* const kColony[] = {"aco", "iaco", "saco"};
+
+// saco as the paper writes it (Eqs. 20-21 with Q = 1, all successful ants deposit, ants stop at
+// dead ends, pure Eq. 28 roulette) with the previous engineer's zeta and equal fitness weights:
+// docs/planners/saco.md, "The paper-literal configuration".
+const char* const kPaperLiteral =
+    "update=adjusted deposit=all backtrack=0 q0=0 zeta=0.3 w_turn=1 stagnation=0 iterations=60 "
+    "lambda=2";
 
 TEST(Colony, RegisteredWithTheirTables) {
     for (const char* name : kColony) {
@@ -185,7 +192,8 @@ TEST(Colony, StopsOnStagnationAndCancellation) {
 
 TEST(Colony, StatsAndTraceAreConsistent) {
     const Grid g = read_matrix("paper/paper20_recon.txt");
-    const PlanResult r = make_planner("saco")->plan(corners(g), {});
+    const PlanResult r =
+        make_planner("saco", {{"stagnation", "0"}, {"iterations", "60"}})->plan(corners(g), {});
     ASSERT_TRUE(r.solved());
     EXPECT_EQ(r.stop_reason, StopReason::IterationLimit);
     EXPECT_EQ(r.stats.iterations, 60u);
@@ -224,25 +232,46 @@ TEST(Colony, SameSeedSameResultAtAnyThreadCount) {
     }
 }
 
+TEST(Colony, BacktrackingRunsAreThreadCountIndependent) {
+    // Backtracking ants walk very different distances, so the blocks of ants are unbalanced:
+    // still the same results at 1, 2, 3 and 5 threads.
+    const Grid g = read_movingai("movingai/maze-32-32-2.map");
+    const Problem p{g, {19, 15}, {7, 10}};  // the last problem of maze-32-32-2-even-1.scen
+    auto pl = make_planner("saco");
+    PlanContext c;
+    c.seed = 9;
+    const PlanResult one = pl->plan(p, c);
+    ASSERT_TRUE(one.solved());
+    for (int threads : {2, 3, 5}) {
+        c.threads = threads;
+        expect_same(one, pl->plan(p, c));
+    }
+}
+
 TEST(Colony, SeededGoldenResults) {
     // Snapshots: a change of any of these numbers is a change of behaviour (or of the RNG).
     const Grid g = read_matrix("paper/paper20_recon.txt");
     const Problem p = corners(g);
     struct Golden {
         const char* planner;
+        const char* params;
         double length;
         std::uint64_t ant_steps;
     };
     for (const Golden& gold :
-         {Golden{"aco", 55.414213562373092, 93180}, Golden{"iaco", 38.0, 92812},
-          Golden{"saco", 29.213203435596434, 62671}}) {
+         {Golden{"aco", "", 55.414213562373092, 93180}, Golden{"iaco", "", 38.0, 92812},
+          Golden{"saco", "", 28.627416997969529, 53586},
+          Golden{"saco", kPaperLiteral, 29.213203435596434, 62671}}) {
         PlanContext c;
         c.seed = 1;
-        const PlanResult r = make_planner(gold.planner)->plan(p, c);
+        ParamOverrides o;
+        std::istringstream is(gold.params);
+        for (std::string kv; is >> kv;) o.push_back(split_param(kv));
+        const PlanResult r = make_planner(gold.planner, o)->plan(p, c);
         ASSERT_TRUE(r.solved()) << gold.planner;
         EXPECT_NEAR(compute_metrics(std::span<const Cell>(r.path)).length, gold.length, 1e-9)
-            << gold.planner;
-        EXPECT_EQ(r.stats.ant_steps, gold.ant_steps) << gold.planner;
+            << gold.planner << " " << gold.params;
+        EXPECT_EQ(r.stats.ant_steps, gold.ant_steps) << gold.planner << " " << gold.params;
     }
 }
 
@@ -265,8 +294,9 @@ TEST(ColonyStatistics, SacoMatchesThePaperOnItsMaps) {
 TEST(ColonyStatistics, SacoBeatsAcoAndIacoOnThePaperFitness) {
     const Grid g = read_matrix("paper/paper20_recon.txt");
     const Problem p = corners(g);
-    const Summary all[] = {run_seeds("aco", p, {}, 20), run_seeds("iaco", p, {}, 20),
-                           run_seeds("saco", p, {}, 20)};
+    const Summary all[] = {run_seeds("aco", p, paper_config(20), 20),
+                           run_seeds("iaco", p, paper_config(20), 20),
+                           run_seeds("saco", p, paper_config(20), 20)};
     // Eq. 23 over one set of bounds: every path of the three planners.
     aco::FitnessBounds bounds;
     for (const Summary& s : all)

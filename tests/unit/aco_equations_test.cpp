@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <vector>
 
 #include "saco/core/error.hpp"
 #include "saco/planners/aco/colony.hpp"
@@ -180,6 +182,57 @@ TEST(AcoEquations, AdjustedPheromoneUpdateOfOnePath) {
     // Two ants of length 2: dtau = 1; tau' = 0.5 * 2 + 0.5 * (1 + (4 - 1) / 2) = 2.25.
     EXPECT_DOUBLE_EQ(colony.pheromone({0, 0}, 0), 2.25);
     EXPECT_DOUBLE_EQ(colony.pheromone({0, 0}, 2), 2.0);
+}
+
+TEST(AcoEquations, OctileDepositScaleEq17) {
+    // q_scale = octile: dtau = Q d* / L, d* = octile distance start-goal = 2 here.
+    ColonyConfig c;
+    c.deposit_scale = DepositScale::Octile;
+    const Grid g = test::grid_from_rows({"...", "..."});
+    Colony colony(c);  // tau0 = 1, rho = 0.5, Q = 1
+    colony.prepare(Problem{g, {0, 0}, {2, 0}});
+    colony.update_pheromone({{{0, 0}, {1, 0}, {2, 0}}});  // L = 2: deposit 1 per edge
+    EXPECT_DOUBLE_EQ(colony.pheromone({0, 0}, 0), 1.5);
+    EXPECT_DOUBLE_EQ(colony.pheromone({0, 0}, 2), 0.5);
+}
+
+TEST(AcoEquations, BacktrackingAntsLeaveDeadEnds) {
+    // A 2-wide dead end (x = 0..1, y = 2..3) beside the start; the way on is east along row 0
+    // and down the right column. Ants without backtracking that enter the dead end fail; with
+    // backtracking every ant reaches the goal on a simple path (no cell twice).
+    const Grid g = test::grid_from_rows({
+        "......",
+        "..###.",
+        "..###.",
+        "..###.",
+        "######",
+    });
+    const Problem p{g, {0, 0}, {5, 3}};
+    ColonyConfig c;
+    c.beta = 0;  // no goal pull: a plain random walk enters the dead end often
+    int failed_without = 0;
+    for (const bool backtrack : {false, true}) {
+        c.backtrack = backtrack;
+        Colony colony(c);
+        colony.prepare(p);
+        for (int ant = 0; ant < 200; ++ant) {
+            std::vector<Cell> path;
+            const std::int64_t moves = colony.construct_one(7, 1, ant, &path);
+            ASSERT_FALSE(path.empty());
+            EXPECT_GE(moves, static_cast<std::int64_t>(path.size()) - 1);
+            std::vector<Cell> sorted = path;
+            std::sort(sorted.begin(), sorted.end(),
+                      [](Cell a, Cell b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+            EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end());
+            const bool reached = path.back() == p.goal;
+            if (backtrack) {
+                EXPECT_TRUE(reached) << ant;
+            } else if (!reached) {
+                ++failed_without;
+            }
+        }
+    }
+    EXPECT_GT(failed_without, 0);
 }
 
 TEST(AcoEquations, PocketRuleEq26) {

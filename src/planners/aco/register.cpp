@@ -1,6 +1,7 @@
 // Parameter tables and registration of the colony planners (aco, iaco, saco). Keys follow the
-// paper's symbols; defaults are Table 2's, plus documented choices where the paper is silent
-// (docs/planners/{aco,iaco,saco}.md).
+// paper's symbols; defaults are Table 2's, plus documented choices where the paper is silent or
+// where its literal rule missed the quality targets (docs/planners/{aco,iaco,saco}.md,
+// docs/aco-experiments.md).
 
 #include <cmath>
 #include <string>
@@ -27,17 +28,18 @@ ParamSpec flag(std::string key, bool def, std::string what) {
 }
 
 // Table 2's common columns and the engine's loop controls.
-std::vector<ParamSpec> common_params(double tau0, double tau_min) {
+std::vector<ParamSpec> common_params(double tau0, double tau_min, double stagnation = 0,
+                                     double iterations = 60) {
     return {
         integer("ants", 40, 1, 100000, "M: ants per iteration (Table 2)"),
-        integer("iterations", 60, 1, 10000000, "T: iteration limit (Table 2)"),
+        integer("iterations", iterations, 1, 10000000, "T: iteration limit (Table 2)"),
         real("alpha", 2, 0, 20, "pheromone exponent (Eq. 12 / 28)"),
         real("beta", 7, 0, 30, "distance-heuristic exponent (Eq. 12 / 28)"),
         real("rho", 0.5, 0, 1, "evaporation coefficient (Eq. 15 / 20)"),
         real("q", 1, 1e-12, kBig, "Q: pheromone reinforcement (Eq. 17)"),
         real("tau0", tau0, 1e-12, kBig, "initial pheromone on every edge"),
         real("tau_min", tau_min, 1e-300, kBig, "pheromone floor (keeps tau positive)"),
-        integer("stagnation", 0, 0, 10000000,
+        integer("stagnation", stagnation, 0, 10000000,
                 "K: stop when the best is unchanged for K iterations (0 = off)"),
         integer("max_steps", 0, 0, 1e12, "per-ant step limit (0 = bounded by the taboo list)"),
     };
@@ -100,13 +102,13 @@ const std::vector<ParamSpec>& iaco_params() {
 
 const std::vector<ParamSpec>& saco_params() {
     static const std::vector<ParamSpec> specs = [] {
-        auto s = common_params(2.0, 1e-3);
+        auto s = common_params(2.0, 1e-3, 50, 400);
         s.push_back(real("epsilon", 2, 0, 20, "safety-heuristic exponent (Eq. 28, Table 1: 2)"));
         s.push_back(real("gamma", 3, 0, 20, "turning-heuristic exponent (Eq. 28, Table 1: 3)"));
         s.push_back(
             real("tau_max", 4, 1e-12, kBig, "tau_max of Eq. 21, also the pheromone ceiling"));
         s.push_back(real("w_d", 1, 0, kBig, "varpi: weight of d_ij in Eq. 25"));
-        s.push_back(real("lambda", 2, 0, kBig, "weight of d_je (distance to the goal) in Eq. 25"));
+        s.push_back(real("lambda", 4, 0, kBig, "weight of d_je (distance to the goal) in Eq. 25"));
         s.push_back(real("r", 1, 1e-12, kBig, "heuristic constant of Eq. 24 (cancels in Eq. 28)"));
         s.push_back(real("zeta", 0.2, 0, 1, "safety degree constant of Eq. 24"));
         s.push_back(
@@ -226,8 +228,9 @@ void register_colony_planners(std::vector<PlannerInfo>& registry) {
         "2 (k - 0.45 T)^2 / T^2, eta = 1/(omega1 d_ij + omega2 d_je)",
         aco::iaco_params(), &aco::iaco_config);
     add("saco",
-        "the paper's smooth ACO (Eqs. 18-28): goal, turning and safety heuristics, adjusted "
-        "pheromone update, normalised length + turning fitness",
+        "the paper's smooth ACO (Eqs. 18-28): goal, turning and safety heuristics, normalised "
+        "length + turning fitness, backtracking ants; classic pheromone update by default, the "
+        "paper's adjusted one (Eqs. 20-21) with update=adjusted",
         aco::saco_params(), &aco::saco_config);
 }
 
