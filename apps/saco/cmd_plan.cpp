@@ -222,7 +222,10 @@ void add_plan_command(CLI::App& app, int& exit_code) {
     cmd->add_option("--png", args->png_file, "draw the map and the path into a PNG file");
     cmd->add_option("--svg", args->svg_file, "draw the map and the path into an SVG file");
     cmd->add_flag("--indices", args->print_indices, "print the path as the paper's cell indices");
-    cmd->callback([args, &exit_code] { exit_code = run_plan(*args); });
+    cmd->callback([args, &exit_code] {
+        args->planner_options.resolve();
+        exit_code = run_plan(*args);
+    });
 }
 
 }  // namespace saco::cli

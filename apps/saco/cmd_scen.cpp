@@ -77,14 +77,17 @@ void add_scen_command(CLI::App& app, int& exit_code) {
     cmd->add_flag("--check-optimal", args->check_optimal,
                   "exit 1 when an optimal planner misses a scenario's optimal length");
     cmd->add_option("--limit", args->limit, "run only the first N problems")
-        ->check(CLI::NonNegativeNumber);
+        ->check(finite_number(false));
     cmd->add_option("--bucket", args->bucket, "run only the problems of this bucket");
     cmd->add_flag("--quiet", args->quiet, "print only the summary line");
     cmd->add_option("--max-cells", args->max_cells, "refuse maps with more cells than this")
-        ->check(CLI::PositiveNumber);
+        ->check(finite_number(true));
     args->planner_options.add_to(*cmd, "astar");
     args->motion_options.add_to(*cmd);
-    cmd->callback([args, &exit_code] { exit_code = run_scen(*args); });
+    cmd->callback([args, &exit_code] {
+        args->planner_options.resolve();
+        exit_code = run_scen(*args);
+    });
 }
 
 }  // namespace saco::cli

@@ -1,10 +1,43 @@
 #include "options.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <string>
 
 #include "saco/core/error.hpp"
 
 namespace saco::cli {
+
+CLI::Validator finite_number(bool positive) {
+    return CLI::Validator(
+        [positive](std::string& text) -> std::string {
+            double v = 0.0;
+            try {
+                std::size_t used = 0;
+                v = std::stod(text, &used);
+                if (used != text.size()) return "'" + text + "' is not a number";
+            } catch (const std::exception&) {
+                return "'" + text + "' is not a number";
+            }
+            if (!std::isfinite(v)) return "'" + text + "' is not a finite number";
+            if (positive ? !(v > 0.0) : v < 0.0) {
+                return "'" + text + "' must be " + (positive ? "> 0" : ">= 0");
+            }
+            return {};
+        },
+        positive ? "NUMBER > 0" : "NUMBER >= 0");
+}
+
+std::uint64_t parse_seed(const std::string& text) {
+    std::uint64_t v = 0;
+    const char* first = text.data();
+    const char* last = first + text.size();
+    const auto [ptr, ec] = std::from_chars(first, last, v);
+    if (text.empty() || ec != std::errc() || ptr != last) {
+        throw ConfigError("--seed '" + text + "' is not an integer in [0, 18446744073709551615]");
+    }
+    return v;
+}
 
 void MapOptions::add_to(CLI::App& cmd) {
     cmd.add_option("--format", format,
@@ -15,16 +48,19 @@ void MapOptions::add_to(CLI::App& cmd) {
         ->check(CLI::IsMember({"blocked", "free"}))
         ->capture_default_str();
     cmd.add_option("--max-cells", max_cells, "refuse maps with more cells than this")
-        ->check(CLI::PositiveNumber)
+        ->check(finite_number(true))
         ->capture_default_str();
-    inflate_opt = cmd.add_option("--inflate", inflate,
-                   "inflate obstacles by this margin in cells (second expansion; 0.5 = the "
-                   "paper's l/2; default: a scene's own margin, else 0)");
-    rule_opt = cmd.add_option("--inflation-rule", inflation_rule,
-                   "overlap: block cells whose square comes within the margin (the paper's rule); "
-                   "centre: block cells whose centre does")
-        ->check(CLI::IsMember({"overlap", "centre"}))
-        ->capture_default_str();
+    inflate_opt =
+        cmd.add_option("--inflate", inflate,
+                       "inflate obstacles by this margin in cells (second expansion; 0.5 = the "
+                       "paper's l/2; default: a scene's own margin, else 0)");
+    rule_opt =
+        cmd.add_option(
+               "--inflation-rule", inflation_rule,
+               "overlap: block cells whose square comes within the margin (the paper's rule); "
+               "centre: block cells whose centre does")
+            ->check(CLI::IsMember({"overlap", "centre"}))
+            ->capture_default_str();
 }
 
 PlanningMapOptions MapOptions::resolve() const {
@@ -81,14 +117,17 @@ void PlannerOptions::add_to(CLI::App& cmd, const std::string& default_planner) {
                    "planner parameter KEY=VALUE, repeatable (see 'saco planners')")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    cmd.add_option("--seed", seed, "random seed (echoed in every output)")->capture_default_str();
+    cmd.add_option("--seed", seed_text, "random seed, 0..2^64-1 (echoed in every output)")
+        ->capture_default_str();
     cmd.add_option("--threads", threads, "worker threads; results do not depend on it")
         ->check(CLI::Range(1, 256))
         ->capture_default_str();
     cmd.add_option("--time-budget", time_budget, "stop planning after this many seconds (0 = none)")
-        ->check(CLI::NonNegativeNumber)
+        ->check(finite_number(false))
         ->capture_default_str();
 }
+
+void PlannerOptions::resolve() { seed = parse_seed(seed_text); }
 
 ParamOverrides PlannerOptions::overrides() const {
     ParamOverrides out;

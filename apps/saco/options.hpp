@@ -13,6 +13,12 @@
 
 namespace saco::cli {
 
+/// Validators with one-line messages: a finite number >= 0 (> 0 when `positive`).
+CLI::Validator finite_number(bool positive);
+
+/// Parses a seed: a decimal integer in [0, 2^64 - 1]. Throws ConfigError otherwise.
+std::uint64_t parse_seed(const std::string& text);
+
 struct MapOptions {
     std::string format = "auto";
     std::string unknown = "blocked";
@@ -40,12 +46,15 @@ struct MotionOptions {
 struct PlannerOptions {
     std::string planner;
     std::vector<std::string> params;
-    std::uint64_t seed = 1;
+    std::string seed_text = "1";
+    std::uint64_t seed = 1;  ///< set by resolve()
     int threads = 1;
     double time_budget = 0.0;  // 0 = none
 
     void add_to(CLI::App& cmd, const std::string& default_planner);
     ParamOverrides overrides() const;
+    /// Checks the values CLI11 cannot (seed range); call before using `seed`.
+    void resolve();
 };
 
 }  // namespace saco::cli

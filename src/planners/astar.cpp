@@ -13,9 +13,11 @@ namespace {
 
 constexpr std::uint32_t kPollEvery = 4096;  // expansions between stop-condition polls
 
+// 16 bytes, so heap moves stay cheap. g is only a tie-break here (rounded to float); the exact g
+// lives in the workspace.
 struct OpenEntry {
     double f;
-    double g;
+    float g;
     std::int32_t node;
 };
 
@@ -40,8 +42,8 @@ struct GridSearch::Workspace {
     std::vector<OpenEntry> level;      // successors with the heap's minimum f, expanded first
     std::uint32_t gen = 0;
 
-    void prepare(const Grid& map) {
-        grid.assign(map);
+    void prepare(const Grid& map, const MotionModel& motion) {
+        grid.assign_cached(map, motion);
         const auto n = static_cast<std::size_t>(grid.size());
         if (stamp.size() != n || gen >= 0x7ffffff0u) {
             g.assign(n, 0.0);
@@ -84,7 +86,7 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
     ws.g[start] = 0.0;
     ws.parent[start] = -1;
     ws.stamp[start] = seen;
-    ws.open.push_back({h(problem.start.x + 1 - gx, problem.start.y + 1 - gy), 0.0, start});
+    ws.open.push_back({h(problem.start.x + 1 - gx, problem.start.y + 1 - gy), 0.0f, start});
     stats.generated = 1;
 
     SearchOutcome out;
@@ -104,7 +106,8 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
             break;
         }
         const std::int32_t u = top.node;
-        if (ws.stamp[u] == closed || top.g > ws.g[u]) continue;  // stale duplicate
+        // A node's best entry has the lowest f of its entries and pops first; later ones are stale.
+        if (ws.stamp[u] == closed) continue;
         ws.stamp[u] = closed;
         ++stats.expansions;
         if (u == goal) {
@@ -121,7 +124,7 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
         const double gu = ws.g[u];
         const std::int32_t ux = u % pitch;
         const std::int32_t uy = u / pitch;
-        const unsigned mask = pg.moves(u, motion);
+        const unsigned mask = pg.cached_moves(u);
         for (int d = 0; d < kNumDirections; ++d) {
             if (((mask >> d) & 1u) == 0) continue;
             const std::int32_t v = u + pg.offset(d);
@@ -135,9 +138,9 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
             const double fv = gv + h(ux + kDx[d] - gx, uy + kDy[d] - gy);
             ++stats.generated;
             if (fv <= f_level + kLevelEpsilon) {
-                ws.level.push_back({fv, gv, v});
+                ws.level.push_back({fv, static_cast<float>(gv), v});
             } else {
-                ws.open.push_back({fv, gv, v});
+                ws.open.push_back({fv, static_cast<float>(gv), v});
                 std::push_heap(ws.open.begin(), ws.open.end(), Later{});
             }
         }
@@ -166,7 +169,7 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
     }
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
-    ws.prepare(problem.grid);
+    ws.prepare(problem.grid, problem.motion);
     const MotionModel motion = problem.motion;
     const double w = weight_;
     const bool four = motion.connectivity == Connectivity::Four;

@@ -25,4 +25,17 @@ void PaddedGrid::assign(const Grid& grid) {
     for (int d = 0; d < kNumDirections; ++d) offset_[d] = kDy[d] * pitch_ + kDx[d];
 }
 
+void PaddedGrid::assign_cached(const Grid& grid, const MotionModel& motion) {
+    // A byte compare of the source costs far less than rebuilding the tables.
+    if (source_width_ == grid.width() && source_motion_ == motion && source_ == grid.data()) return;
+    assign(grid);
+    masks_.resize(free_.size());
+    for (std::int32_t i = 0; i < size(); ++i) {
+        masks_[static_cast<std::size_t>(i)] = free(i) ? moves(i, motion) : std::uint8_t{0};
+    }
+    source_ = grid.data();
+    source_width_ = grid.width();
+    source_motion_ = motion;
+}
+
 }  // namespace saco::detail

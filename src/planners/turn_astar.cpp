@@ -71,8 +71,8 @@ struct TurnAStar::Workspace {
     std::vector<OpenEntry> open;
     std::uint32_t gen = 0;
 
-    void prepare(const Grid& map) {
-        grid.assign(map);
+    void prepare(const Grid& map, const MotionModel& motion) {
+        grid.assign_cached(map, motion);
         const auto n = static_cast<std::size_t>(grid.size()) * kHeadings;
         if (stamp.size() != n || gen >= 0x7ffffff0u) {
             g.assign(n, 0.0);
@@ -96,7 +96,7 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     if (result.status != PlanStatus::Solved) return result;
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
-    ws.prepare(problem.grid);
+    ws.prepare(problem.grid, problem.motion);
     const detail::PaddedGrid& pg = ws.grid;
     const MotionModel motion = problem.motion;
     const Cell gc = problem.goal;
@@ -155,7 +155,7 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
                 break;
             }
         }
-        const unsigned mask = pg.moves(u, motion);
+        const unsigned mask = pg.cached_moves(u);
         for (int d = 0; d < kNumDirections; ++d) {
             if (((mask >> d) & 1u) == 0) continue;
             const int units = heading == kNoHeading ? 0 : turn_units(heading, d);

@@ -51,8 +51,18 @@ class PaddedGrid {
         return mask;
     }
 
-  private:
+      /// Makes this the padded copy of `grid` with the move masks of `motion` precomputed, reusing
+    /// the previous tables when grid and motion are unchanged (repeated queries on one map).
+    void assign_cached(const Grid& grid, const MotionModel& motion);
+    /// The precomputed moves() of padded index i (after assign_cached).
+    std::uint8_t cached_moves(std::int32_t i) const { return masks_[static_cast<std::size_t>(i)]; }
+
+private:
     std::int32_t pitch_ = 0;
+    std::vector<std::uint8_t> masks_;
+    std::vector<std::uint8_t> source_;  // the grid the tables were built from
+    std::int32_t source_width_ = -1;
+    MotionModel source_motion_{};
     std::array<std::int32_t, 8> offset_{};
     std::vector<std::uint8_t> free_;
 };
