@@ -4,6 +4,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "saco/io/map_io.hpp"
+
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -17,26 +19,14 @@ namespace {
 
 using namespace saco;
 
-// A tiny matrix-map reader (0 free, 1 blocked, '#' comments), to stay independent of saco::io.
 const Grid& paper_map(int n) {
     static Grid maps[3];
     Grid& g = maps[n / 10 - 2];
-    if (g.size() > 0) return g;
-    std::ifstream in(std::string(SACO_SOURCE_DIR) + "/data/maps/paper/paper" + std::to_string(n) +
-                     "_recon.txt");
-    std::vector<std::vector<int>> rows;
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#') continue;
-        std::istringstream is(line);
-        std::vector<int> row;
-        for (int v; is >> v;) row.push_back(v);
-        if (!row.empty()) rows.push_back(row);
+    if (g.size() == 0) {
+        g = read_map(std::string(SACO_SOURCE_DIR) + "/data/maps/paper/paper" + std::to_string(n) +
+                     "_recon.txt")
+                .grid;
     }
-    g = Grid(static_cast<std::int32_t>(rows.at(0).size()), static_cast<std::int32_t>(rows.size()));
-    for (std::size_t y = 0; y < rows.size(); ++y)
-        for (std::size_t x = 0; x < rows[y].size(); ++x)
-            if (rows[y][x] != 0) g.set_blocked({static_cast<int>(x), static_cast<int>(y)});
     return g;
 }
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "saco/io/map_io.hpp"
 #include "saco/metrics/path_metrics.hpp"
 #include "saco/planners/aco/heuristics.hpp"
 #include "saco/planners/registry.hpp"
@@ -18,26 +19,7 @@
 namespace saco {
 namespace {
 
-// Matrix maps (0 free, 1 blocked, '#' comments): a tiny local reader (the io parsers live in
-// saco::io and are tested there).
-Grid read_matrix(const std::string& relative) {
-    std::ifstream in(test::map_path(relative));
-    std::vector<std::vector<int>> rows;
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#') continue;
-        std::istringstream is(line);
-        std::vector<int> row;
-        for (int v; is >> v;) row.push_back(v);
-        if (!row.empty()) rows.push_back(row);
-    }
-    EXPECT_FALSE(rows.empty()) << relative;
-    Grid g(static_cast<std::int32_t>(rows[0].size()), static_cast<std::int32_t>(rows.size()));
-    for (std::size_t y = 0; y < rows.size(); ++y)
-        for (std::size_t x = 0; x < rows[y].size(); ++x)
-            if (rows[y][x] != 0) g.set_blocked({static_cast<int>(x), static_cast<int>(y)});
-    return g;
-}
+Grid read_matrix(const std::string& relative) { return read_map(test::map_path(relative)).grid; }
 
 Grid read_movingai(const std::string& relative) {
     std::ifstream in(test::map_path(relative));
