@@ -95,8 +95,9 @@ What agrees with the paper:
   its median path is the shortest of the three colony planners, with a fraction of their
   inflection points and turning, and after smoothing all three get close but SACO stays
   shortest. On the 20x20 reconstruction SACO's median is exactly the paper's 28.63 with 5
-  inflection points (the optimum length; the paper's SACO row), on the 40x40 it is within about
-  1% of the paper's 58.08 with fewer turns than its 10.
+  inflection points (the optimum length; the paper's SACO row); on the 30x30 and 40x40 its
+  median is the optimum of the reconstructions (42.77, 56.91), shorter than the paper's 43.94
+  and 58.08, with fewer turns than its 12 and 10.
 - **Against A\* (Fig. 12)** SACO's path has fewer turning points than A\* with the Manhattan,
   Euclidean and Chebyshev heuristics and is shorter than A\*M's, as the paper says, and on the
   10x10 map it ties `turn-astar`, the exact optimum for length plus turning.
