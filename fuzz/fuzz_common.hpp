@@ -12,13 +12,13 @@
 #include "saco/core/error.hpp"
 
 /// Post-condition check that stays on in every build (libFuzzer reports the abort).
-#define FUZZ_CHECK(cond, msg)                                                          \
-    do {                                                                               \
-        if (!(cond)) {                                                                 \
-            std::fprintf(stderr, "FUZZ_CHECK failed: %s (%s) at %s:%d\n", #cond, msg, \
-                         __FILE__, __LINE__);                                          \
-            std::abort();                                                              \
-        }                                                                              \
+#define FUZZ_CHECK(cond, msg)                                                                   \
+    do {                                                                                        \
+        if (!(cond)) {                                                                          \
+            std::fprintf(stderr, "FUZZ_CHECK failed: %s (%s) at %s:%d\n", #cond, msg, __FILE__, \
+                         __LINE__);                                                             \
+            std::abort();                                                                       \
+        }                                                                                       \
     } while (0)
 
 namespace saco::fuzz {

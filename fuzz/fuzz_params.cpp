@@ -31,9 +31,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             const double v = values.real(spec.key);
             FUZZ_CHECK(std::isfinite(v), "non-finite value accepted");
             if (spec.type == ParamType::Choice) {
-                FUZZ_CHECK(v >= 0 && v < static_cast<double>(spec.choices.size()) &&
-                               v == std::floor(v),
-                           "bad choice index");
+                FUZZ_CHECK(
+                    v >= 0 && v < static_cast<double>(spec.choices.size()) && v == std::floor(v),
+                    "bad choice index");
                 (void)values.choice(spec.key);
             } else {
                 FUZZ_CHECK(v >= spec.min && v <= spec.max, "out-of-range value accepted");

@@ -12,8 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     t.mode = static_cast<OccupancyMode>((data[0] >> 1) % 3);
     t.unknown_is_blocked = (data[0] & 8) != 0;
     fuzz::expect_only_saco_errors([&] {
-        const Grid g = parse_pgm(fuzz::as_text(data + 1, size - 1), "fuzz.pgm", t,
-                                 fuzz::kFuzzMaxCells);
+        const Grid g =
+            parse_pgm(fuzz::as_text(data + 1, size - 1), "fuzz.pgm", t, fuzz::kFuzzMaxCells);
         FUZZ_CHECK(g.width() > 0 && g.height() > 0, "empty image accepted");
         FUZZ_CHECK(g.size() <= fuzz::kFuzzMaxCells, "max_cells not enforced");
     });

@@ -38,8 +38,7 @@ saco::Grid decode_grid(const std::uint8_t* data, std::size_t size) {
         }
         if (c == ' ' || c == ',' || c == '\t' || c == '\r') continue;
         if (rows.back().size() == kMaxSide) continue;
-        rows.back().push_back(c == '1' || c == '@' || c == 'O' || c == 'T' || c == 'W' ||
-                              c == '#');
+        rows.back().push_back(c == '1' || c == '@' || c == 'O' || c == 'T' || c == 'W' || c == '#');
     }
     while (rows.size() > 1 && rows.back().empty()) rows.pop_back();
     std::size_t width = 1;
@@ -104,16 +103,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         FUZZ_CHECK(result.status == PlanStatus::InvalidGoal, "blocked/outside goal not refused");
         return 0;
     }
-    FUZZ_CHECK(result.status != PlanStatus::InvalidStart &&
-                   result.status != PlanStatus::InvalidGoal,
-               "valid endpoint refused");
+    FUZZ_CHECK(
+        result.status != PlanStatus::InvalidStart && result.status != PlanStatus::InvalidGoal,
+        "valid endpoint refused");
 
     const PlanResult reference = run(find_planner("dijkstra"), problem, 1);
     // With a length limit a too-long shortest path is NotFound ("not within the limits").
-    FUZZ_CHECK(reference.status == PlanStatus::Solved || reference.status == PlanStatus::NoPath ||
-                   (reference.status == PlanStatus::NotFound &&
-                    std::isfinite(constraints.max_length)),
-               "dijkstra neither solved nor proved no path");
+    FUZZ_CHECK(
+        reference.status == PlanStatus::Solved || reference.status == PlanStatus::NoPath ||
+            (reference.status == PlanStatus::NotFound && std::isfinite(constraints.max_length)),
+        "dijkstra neither solved nor proved no path");
     if (result.status == PlanStatus::Solved) {
         const PathCheck check = check_path(problem, result.path);
         if (!check.ok) std::fprintf(stderr, "%s: %s\n", info.name.c_str(), check.problem.c_str());

@@ -15,9 +15,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             FUZZ_CHECK(p.start.x >= 0 && p.start.y >= 0 && p.start.x < p.map_width &&
                            p.start.y < p.map_height,
                        "start outside the map accepted");
-            FUZZ_CHECK(p.goal.x >= 0 && p.goal.y >= 0 && p.goal.x < p.map_width &&
-                           p.goal.y < p.map_height,
-                       "goal outside the map accepted");
+            FUZZ_CHECK(
+                p.goal.x >= 0 && p.goal.y >= 0 && p.goal.x < p.map_width && p.goal.y < p.map_height,
+                "goal outside the map accepted");
             FUZZ_CHECK(std::isfinite(p.optimal_length) && p.optimal_length >= 0.0,
                        "bad optimal length accepted");
             FUZZ_CHECK(p.line > 0, "no line number");

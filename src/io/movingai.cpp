@@ -1,5 +1,5 @@
-#include <cmath>
 #include "saco/io/movingai.hpp"
+#include <cmath>
 
 #include <algorithm>
 #include <filesystem>

@@ -117,7 +117,8 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
         if (--until_poll == 0) {
             until_poll = kPollEvery;
             if (context.stop != nullptr && context.stop->reached()) {
-                out.stop = context.stop->cancelled() ? StopReason::Cancelled : StopReason::TimeBudget;
+                out.stop =
+                    context.stop->cancelled() ? StopReason::Cancelled : StopReason::TimeBudget;
                 break;
             }
         }

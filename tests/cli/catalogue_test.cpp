@@ -12,8 +12,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstring>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -107,7 +107,7 @@ std::string slurp(const fs::path& p) {
 }
 
 struct SacoRun {
-    int code = -1;        // exit status, or -1 when killed by a signal or timed out
+    int code = -1;  // exit status, or -1 when killed by a signal or timed out
     int signal = 0;
     bool timed_out = false;
     std::string out, err;
@@ -172,8 +172,8 @@ class Catalogue : public ::testing::TestWithParam<Row> {
 
 TEST_P(Catalogue, ExitCodeAndMessage) {
     const Row& row = GetParam();
-    ASSERT_NE(row.exit_code, -100) << table_path() << ":" << row.line
-                                   << ": expected 5 tab-separated columns";
+    ASSERT_NE(row.exit_code, -100)
+        << table_path() << ":" << row.line << ": expected 5 tab-separated columns";
     ASSERT_TRUE(row.exit_code == 0 || row.exit_code == 1 || row.exit_code == 2) << row.id;
     if (row.requires_ == "known-bug") {
         GTEST_SKIP() << "known bug, see docs/hardening.md (catalogue: " << row.id << ")";

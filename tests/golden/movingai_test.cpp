@@ -34,8 +34,8 @@ void check_scenarios(const std::string& planner_name, const ScenCase& c) {
         ASSERT_TRUE(r.solved()) << c.scen << ":" << sp.line;
         const double len = compute_metrics(std::span<const Cell>(r.path)).length;
         ASSERT_TRUE(scen_length_matches(len, sp))
-            << planner_name << " " << c.scen << ":" << sp.line << " length " << len
-            << " optimal " << sp.optimal_length;
+            << planner_name << " " << c.scen << ":" << sp.line << " length " << len << " optimal "
+            << sp.optimal_length;
         ++checked;
     }
     EXPECT_GT(checked, 0);

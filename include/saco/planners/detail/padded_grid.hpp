@@ -51,13 +51,13 @@ class PaddedGrid {
         return mask;
     }
 
-      /// Makes this the padded copy of `grid` with the move masks of `motion` precomputed, reusing
+    /// Makes this the padded copy of `grid` with the move masks of `motion` precomputed, reusing
     /// the previous tables when grid and motion are unchanged (repeated queries on one map).
     void assign_cached(const Grid& grid, const MotionModel& motion);
     /// The precomputed moves() of padded index i (after assign_cached).
     std::uint8_t cached_moves(std::int32_t i) const { return masks_[static_cast<std::size_t>(i)]; }
 
-private:
+  private:
     std::int32_t pitch_ = 0;
     std::vector<std::uint8_t> masks_;
     std::vector<std::uint8_t> source_;  // the grid the tables were built from
