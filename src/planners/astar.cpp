@@ -1,9 +1,11 @@
 #include "saco/planners/astar.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdlib>
 
+#include "saco/planners/detail/bucket_queue.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
 #include "saco/planners/turn_astar.hpp"
 
@@ -13,21 +15,33 @@ namespace {
 
 constexpr std::uint32_t kPollEvery = 4096;  // expansions between stop-condition polls
 
-// 16 bytes, so heap moves stay cheap. g is only a tie-break here (rounded to float); the exact g
+// 16 bytes, so queue moves stay cheap. g is only a tie-break here (as float bits); the exact g
 // lives in the workspace.
 struct OpenEntry {
     double f;
-    float g;
-    std::int32_t node;
+    std::uint64_t tie;  // (~bits of float g) << 32 | node: higher g, then lower index, pops first
+
+    OpenEntry() = default;
+    OpenEntry(double f_, double g, std::int32_t node)
+        : f(f_),
+          tie(std::uint64_t{~std::bit_cast<std::uint32_t>(static_cast<float>(g))} << 32 |
+              static_cast<std::uint32_t>(node)) {}
+    std::int32_t node() const { return static_cast<std::int32_t>(tie & 0xffffffffu); }
 };
 
-// Min-heap order: lower f, then higher g (= lower h: deeper nodes first), then lower index: a
-// total order, so the expansion order never depends on the heap's internals.
+// Min-queue order: lower f, then higher g (= lower h: deeper nodes first), then lower index: a
+// total order, so the expansion order never depends on the queue's internals. f and g are >= 0,
+// so their IEEE bits order like their values and one wide unsigned comparison does it all.
 struct Later {
     bool operator()(const OpenEntry& a, const OpenEntry& b) const {
+#ifdef __SIZEOF_INT128__
+        __extension__ typedef unsigned __int128 U;
+        return (U{std::bit_cast<std::uint64_t>(a.f)} << 64 | a.tie) >
+               (U{std::bit_cast<std::uint64_t>(b.f)} << 64 | b.tie);
+#else
         if (a.f != b.f) return a.f > b.f;
-        if (a.g != b.g) return a.g < b.g;
-        return a.node > b.node;
+        return a.tie > b.tie;
+#endif
     }
 };
 
@@ -38,8 +52,8 @@ struct GridSearch::Workspace {
     std::vector<double> g;
     std::vector<std::int32_t> parent;
     std::vector<std::uint32_t> stamp;  // 2*gen: seen this search; 2*gen+1: closed
-    std::vector<OpenEntry> open;       // binary heap
-    std::vector<OpenEntry> level;      // successors with the heap's minimum f, expanded first
+    detail::BucketQueue<OpenEntry, Later> open;
+    std::vector<OpenEntry> level;  // successors with the heap's minimum f, expanded first
     std::uint32_t gen = 0;
 
     void prepare(const Grid& map, const MotionModel& motion) {
@@ -74,7 +88,6 @@ template <class H>
 SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
                          const PlanContext& context, SearchStats& stats, H h) {
     const detail::PaddedGrid& pg = ws.grid;
-    const MotionModel motion = problem.motion;
     const std::int32_t pitch = pg.pitch();
     const std::int32_t start = pg.index(problem.start);
     const std::int32_t goal = pg.index(problem.goal);
@@ -86,7 +99,7 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
     ws.g[start] = 0.0;
     ws.parent[start] = -1;
     ws.stamp[start] = seen;
-    ws.open.push_back({h(problem.start.x + 1 - gx, problem.start.y + 1 - gy), 0.0f, start});
+    ws.open.push({h(problem.start.x + 1 - gx, problem.start.y + 1 - gy), 0.0, start});
     stats.generated = 1;
 
     SearchOutcome out;
@@ -98,14 +111,12 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
             top = ws.level.back();
             ws.level.pop_back();
         } else if (!ws.open.empty()) {
-            std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
-            top = ws.open.back();
-            ws.open.pop_back();
+            top = ws.open.pop();
             f_level = top.f;
         } else {
             break;
         }
-        const std::int32_t u = top.node;
+        const std::int32_t u = top.node();
         // A node's best entry has the lowest f of its entries and pops first; later ones are stale.
         if (ws.stamp[u] == closed) continue;
         ws.stamp[u] = closed;
@@ -139,10 +150,9 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
             const double fv = gv + h(ux + kDx[d] - gx, uy + kDy[d] - gy);
             ++stats.generated;
             if (fv <= f_level + kLevelEpsilon) {
-                ws.level.push_back({fv, static_cast<float>(gv), v});
+                ws.level.emplace_back(fv, gv, v);
             } else {
-                ws.open.push_back({fv, static_cast<float>(gv), v});
-                std::push_heap(ws.open.begin(), ws.open.end(), Later{});
+                ws.open.push({fv, gv, v});
             }
         }
     }
