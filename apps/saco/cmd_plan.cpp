@@ -151,6 +151,7 @@ int run_plan(const PlanArgs& a) {
     PlanContext context;
     context.seed = a.planner_options.seed;
     context.threads = a.planner_options.threads;
+    context.limits = a.planner_options.limits();
     context.stop = &stop;
     stop.arm();
     const PlanReport report = run_planner(*planner, problem, context, smooth_mode, &map.clearance);

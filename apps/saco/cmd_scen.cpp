@@ -35,6 +35,7 @@ int run_scen(const ScenArgs& a) {
     options.constraints = a.motion_options.constraints();
     options.context.seed = a.planner_options.seed;
     options.context.threads = a.planner_options.threads;
+    options.context.limits = a.planner_options.limits();
     options.time_budget = a.planner_options.time_budget;
     auto planner = info.make(params);
     const auto print = [&a](const experiment::ScenOutcome& o) {

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "saco/core/error.hpp"
@@ -125,6 +126,24 @@ void PlannerOptions::add_to(CLI::App& cmd, const std::string& default_planner) {
     cmd.add_option("--time-budget", time_budget, "stop planning after this many seconds (0 = none)")
         ->check(finite_number(false))
         ->capture_default_str();
+    cmd.add_option("--max-memory", max_memory_mib,
+                   "refuse plans whose working memory is estimated above this many MiB")
+        ->check(finite_number(true))
+        ->capture_default_str();
+    cmd.add_option("--max-work", max_work,
+                   "colony planners: refuse ants x iterations x cells above this")
+        ->check(finite_number(true))
+        ->capture_default_str();
+}
+
+ResourceLimits PlannerOptions::limits() const {
+    ResourceLimits l;
+    // Above 2^62 bytes the limit is no limit; the cast stays defined.
+    l.max_memory_bytes = max_memory_mib >= 0x1p42
+                             ? std::numeric_limits<std::int64_t>::max()
+                             : static_cast<std::int64_t>(max_memory_mib * 1024.0 * 1024.0);
+    l.max_work = max_work;
+    return l;
 }
 
 void PlannerOptions::resolve() { seed = parse_seed(seed_text); }

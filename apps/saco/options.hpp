@@ -10,6 +10,7 @@
 #include "saco/core/params.hpp"
 #include "saco/core/problem.hpp"
 #include "saco/io/planning_map.hpp"
+#include "saco/planners/planner.hpp"
 
 namespace saco::cli {
 
@@ -50,8 +51,11 @@ struct PlannerOptions {
     std::uint64_t seed = 1;  ///< set by resolve()
     int threads = 1;
     double time_budget = 0.0;  // 0 = none
+    double max_memory_mib = static_cast<double>(kDefaultMaxPlannerMemory >> 20);
+    double max_work = kDefaultMaxWork;
 
     void add_to(CLI::App& cmd, const std::string& default_planner);
+    ResourceLimits limits() const;
     ParamOverrides overrides() const;
     /// Checks the values CLI11 cannot (seed range); call before using `seed`.
     void resolve();

@@ -86,7 +86,8 @@ ScenSummary run_scenario(const std::string& scen_path, Planner& planner, const S
         if (on_outcome) on_outcome(out);
     }
     if (!times.empty()) {
-        summary.mean_ms = std::accumulate(times.begin(), times.end(), 0.0) / times.size();
+        summary.mean_ms =
+            std::accumulate(times.begin(), times.end(), 0.0) / static_cast<double>(times.size());
         std::sort(times.begin(), times.end());
         const std::size_t n = times.size();
         summary.median_ms = n % 2 == 1 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);

@@ -178,6 +178,9 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
         if (!heading_search_) heading_search_ = std::make_unique<TurnAStar>(TurnCostWeights{0, 0});
         return heading_search_->plan(problem, context);
     }
+    // g, parent, stamp and the padded grid's cell and move bytes, per padded cell.
+    const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
+    check_memory(name_, padded * (sizeof(double) + 4 + 4 + 2), context.limits);
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
     ws.prepare(problem.grid, problem.motion);

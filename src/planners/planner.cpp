@@ -1,5 +1,10 @@
 #include "saco/planners/planner.hpp"
 
+#include <cstdio>
+#include <string>
+
+#include "saco/core/error.hpp"
+
 namespace saco {
 
 std::string_view to_string(PlanStatus status) {
@@ -38,6 +43,16 @@ PlanStatus check_endpoints(const Problem& problem) {
     if (!problem.grid.is_free(problem.start)) return PlanStatus::InvalidStart;
     if (!problem.grid.is_free(problem.goal)) return PlanStatus::InvalidGoal;
     return PlanStatus::Solved;
+}
+
+void check_memory(std::string_view planner, double bytes, const ResourceLimits& limits) {
+    if (bytes <= static_cast<double>(limits.max_memory_bytes)) return;
+    constexpr double kMiB = 1024.0 * 1024.0;
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  ": needs about %.3g MiB of working memory, over the limit of %.3g MiB",
+                  bytes / kMiB, static_cast<double>(limits.max_memory_bytes) / kMiB);
+    throw LimitError(std::string(planner) + text + " (raise the max_memory limit)");
 }
 
 }  // namespace saco

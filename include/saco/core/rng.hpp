@@ -31,7 +31,8 @@ class Rng {
     double uniform01() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
     /// Uniform integer in [0, n), n > 0 (Lemire's multiply-shift, slight bias below 2^-64 n).
     std::uint64_t below(std::uint64_t n) {
-        return static_cast<std::uint64_t>((static_cast<unsigned __int128>(engine_()) * n) >> 64);
+        __extension__ using U128 = unsigned __int128;
+        return static_cast<std::uint64_t>((static_cast<U128>(engine_()) * n) >> 64);
     }
 
   private:

@@ -9,11 +9,24 @@
 
 namespace saco {
 
+/// Working memory a planner may take for one plan() call, estimated before it allocates.
+inline constexpr std::int64_t kDefaultMaxPlannerMemory = std::int64_t{4} << 30;  // 4 GiB
+/// Colony planners: the cap on ants x iterations x map cells (an upper bound on their work).
+inline constexpr double kDefaultMaxWork = 1e12;
+
+/// Caps every planner checks before it allocates or starts; exceeding one is a LimitError that
+/// names the figures, never an exhausted machine.
+struct ResourceLimits {
+    std::int64_t max_memory_bytes = kDefaultMaxPlannerMemory;
+    double max_work = kDefaultMaxWork;
+};
+
 /// Run settings that vary from run to run of one configured planner.
 struct PlanContext {
     std::uint64_t seed = 1;
     int threads = 1;  ///< worker threads for planners that parallelise; results never depend on it
     const StopCondition* stop = nullptr;  ///< null = no time budget, no cancellation
+    ResourceLimits limits;
 };
 
 /// The one interface of every planner. A planner object may keep scratch memory between calls
@@ -28,5 +41,8 @@ class Planner {
 
 /// InvalidStart / InvalidGoal when the endpoint is outside the map or blocked, Solved otherwise.
 PlanStatus check_endpoints(const Problem& problem);
+
+/// LimitError when `bytes` (a planner's estimate of its working memory) exceeds the limit.
+void check_memory(std::string_view planner, double bytes, const ResourceLimits& limits);
 
 }  // namespace saco

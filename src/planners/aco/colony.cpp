@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -694,7 +695,8 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
     Ant best;  // best so far (cells, dirs, length, turning)
     bool have_best = false;
     std::uint64_t best_at = 0;
-    result.trace.reserve(static_cast<std::size_t>(cfg.iterations));
+    // Grows with the run: a stagnation stop usually ends it long before T.
+    result.trace.reserve(static_cast<std::size_t>(std::min(cfg.iterations, 4096)));
 
     std::atomic<bool> abort{false};
     double q0 = cfg.q0;
@@ -832,7 +834,32 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
 ColonyPlanner::ColonyPlanner(std::string name, ColonyConfig config)
     : name_(std::move(name)), colony_(config) {}
 
+void check_resources(std::string_view planner, const ColonyConfig& config, const Grid& grid,
+                     int threads, const ResourceLimits& limits) {
+    const double cells = static_cast<double>(grid.width()) * grid.height();
+    const double work = static_cast<double>(config.ants) * config.iterations * cells;
+    if (work > limits.max_work) {
+        char text[200];
+        std::snprintf(text, sizeof text,
+                      ": ants x iterations x cells = %d x %d x %.0f = %.3g exceeds the work limit "
+                      "%.3g (raise the max_work limit)",
+                      config.ants, config.iterations, cells, work, limits.max_work);
+        throw LimitError(std::string(planner) + text);
+    }
+    const double padded = (grid.width() + 2.0) * (grid.height() + 2.0);
+    const double path_cells =
+        std::min(cells + 2.0,
+                 config.max_steps > 0 ? static_cast<double>(config.max_steps) + 2.0 : cells + 2.0);
+    const int t = std::clamp(threads, 1, std::min(kMaxThreads, config.ants));
+    const double bytes =
+        padded * (1 + 4 * 8 * sizeof(double) + 4 + 3 + 4.0 * t)  // masks, per-edge tables, BFS
+        + config.ants * (sizeof(Ant) + path_cells * 5.0)         // one path buffer per ant
+        + static_cast<double>(config.iterations) * sizeof(TracePoint);
+    check_memory(planner, bytes, limits);
+}
+
 PlanResult ColonyPlanner::plan(const Problem& problem, const PlanContext& context) {
+    check_resources(name_, colony_.config(), problem.grid, context.threads, context.limits);
     return colony_.run(problem, context);
 }
 

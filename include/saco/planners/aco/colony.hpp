@@ -13,6 +13,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "saco/planners/aco/config.hpp"
 #include "saco/planners/planner.hpp"
@@ -54,7 +55,15 @@ class Colony {
     std::unique_ptr<Engine> engine_;
 };
 
-/// The Planner wrapper the registry hands out for each variant.
+/// LimitError when a run of `config` on `grid` with `threads` would exceed `limits`: the work
+/// bound ants x iterations x cells over max_work, or the estimated working memory (per-edge
+/// tables, one path buffer per ant, the trace) over max_memory_bytes. Checked by
+/// ColonyPlanner::plan() before anything is allocated.
+void check_resources(std::string_view planner, const ColonyConfig& config, const Grid& grid,
+                     int threads, const ResourceLimits& limits);
+
+/// The Planner wrapper the registry hands out for each variant. Requests over the context's
+/// resource limits are LimitErrors (check_resources); every other outcome is a status.
 class ColonyPlanner final : public Planner {
   public:
     ColonyPlanner(std::string name, ColonyConfig config);
