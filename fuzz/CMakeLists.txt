@@ -1,4 +1,5 @@
-# libFuzzer targets, one per input parser plus one that plans on fuzzed maps (SACO_FUZZ=ON).
+# libFuzzer targets, one per input parser (maps, scenarios, scenes, parameters, bench requests)
+# plus one that plans on fuzzed maps (SACO_FUZZ=ON).
 # Use the `fuzz` preset: it builds the whole project with clang and
 # -fsanitize=fuzzer-no-link,address,undefined, so saco_core and saco_io are instrumented too;
 # the targets here add -fsanitize=fuzzer (libFuzzer's main). scripts/fuzz.sh builds and runs them.
@@ -11,7 +12,7 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
                   "Use `cmake --preset fuzz`.")
 endif()
 
-set(SACO_FUZZ_TARGETS matrix movingai_map scen ros_yaml pgm png scene params plan)
+set(SACO_FUZZ_TARGETS matrix movingai_map scen ros_yaml pgm png scene params plan bench_request)
 foreach(t ${SACO_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE saco::io)
@@ -19,6 +20,8 @@ foreach(t ${SACO_FUZZ_TARGETS})
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   saco_set_warnings(fuzz_${t})
 endforeach()
+# The bench request target serves the bundled maps to its stub loader (read-only, by file name).
+target_compile_definitions(fuzz_bench_request PRIVATE SACO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_custom_target(saco_fuzz_all)
 foreach(t ${SACO_FUZZ_TARGETS})
   add_dependencies(saco_fuzz_all fuzz_${t})

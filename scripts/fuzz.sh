@@ -2,16 +2,17 @@
 # Builds the libFuzzer targets (preset `fuzz`: clang, ASan + UBSan, build/fuzz) and runs each for
 # SECONDS (default 30). Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets: without fuzz_)
 # Environment: FUZZ_JOBS=N runs N targets at a time (default 1); FUZZ_BUILD_ONLY=1 only builds.
-# Seeds are generated into build/fuzz/seeds/<target> from data/maps and tests/data; the corpus
-# each run grows is kept in build/fuzz/corpus/<target> (reused by later runs), crash inputs go to
-# build/fuzz/artifacts/<target>/, logs to build/fuzz/logs/<target>.log. Exits 1 if any target
-# reports a crash, leak, timeout, out-of-memory or sanitizer finding.
+# Seeds are generated into build/fuzz/seeds/<target> from data/maps, tests/data and the bench
+# presets (bench/experiments); the corpus each run grows is kept in build/fuzz/corpus/<target>
+# (reused by later runs), crash inputs go to build/fuzz/artifacts/<target>/, logs to
+# build/fuzz/logs/<target>.log. Exits 1 if any target reports a crash, leak, timeout,
+# out-of-memory or sanitizer finding.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 seconds=${1:-30}
 [ $# -gt 0 ] && shift
-all_targets=(matrix movingai_map scen ros_yaml pgm png scene params plan)
+all_targets=(matrix movingai_map scen ros_yaml pgm png scene params plan bench_request)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 jobs=${FUZZ_JOBS:-1}
@@ -78,6 +79,7 @@ make_seeds() {
         prefixed png $b $D/ros/*.png $D/maps_bad/*.png
     done
     seed scene $D/scenes/*.json $D/cli_bad/*.json
+    seed bench_request bench/experiments/*.json $D/bench/*.json
     mkdir -p "$out/seeds/params"
     printf '\x00' >"$out/seeds/params/dijkstra"
     printf '\x05w_turn=1\nw_count=0.5' >"$out/seeds/params/turn-astar"

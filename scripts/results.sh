@@ -24,6 +24,9 @@ declare -A SECONDS_OF
 total_start=$(date +%s.%N)
 for p in "${PRESETS[@]}"; do
     t0=$(date +%s.%N)
+    # The figures are timed whole: an earlier interrupted run is started again, not resumed
+    # (saco bench refuses to overwrite an interrupted bench's runs otherwise).
+    rm -f "$OUT/$p/runs.jsonl.part"
     "$SACO" bench "bench/experiments/$p.json" --out "$OUT/$p" --quiet
     t1=$(date +%s.%N)
     SECONDS_OF[$p]=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }')

@@ -1,7 +1,11 @@
-// `saco bench REQUEST.json --out DIR`: a thin shell over saco/experiment.
+// `saco bench REQUEST.json --out DIR` and `saco bench --resume DIR`: a thin shell over
+// saco/experiment, plus the SIGINT / SIGTERM handling that stops a bench cleanly.
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -18,6 +22,7 @@ namespace {
 struct BenchArgs {
     std::string request;
     std::string out;
+    std::string resume;
     int threads = 0;
     bool no_pictures = false;
     bool dry_run = false;
@@ -51,9 +56,43 @@ class ProgressBar {
     double last_ = -1.0;
 };
 
+// Interruption: the handler only stores into lock-free atomics (async-signal-safe). The bench
+// polls the flag: no new run starts and runs in progress are cancelled through their
+// StopCondition. SA_RESETHAND restores the default action, so a second signal ends the process
+// at once (the runs log still holds only whole lines, and --resume rewrites the rest).
+std::atomic<bool> g_interrupted{false};
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_interrupt(int sig) {
+    g_signal.store(sig, std::memory_order_relaxed);
+    g_interrupted.store(true, std::memory_order_relaxed);
+}
+
+void catch_interrupts() {
+    struct sigaction sa {};
+    sa.sa_handler = on_interrupt;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND | SA_RESTART;
+    ::sigaction(SIGINT, &sa, nullptr);
+    ::sigaction(SIGTERM, &sa, nullptr);
+}
+
+const char* signal_name(int sig) {
+    return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
+}
+
 int run_bench_command(const BenchArgs& a) {
+    const bool resume = !a.resume.empty();
+    if (!resume && a.request.empty()) {
+        throw ConfigError("bench needs a REQUEST file (or --resume DIR)");
+    }
     // Everything is validated (planners, params, maps, problems, seeds) before any run starts.
-    const experiment::Request request = experiment::read_request(a.request);
+    // A resumed bench reads the copy of its request kept in DIR unless REQUEST is given (then
+    // the bench refuses it unless it is the same request).
+    const experiment::Request request = resume && a.request.empty()
+                                            ? experiment::read_bench_request(a.resume)
+                                            : experiment::read_request(a.request);
     const auto runs = experiment::expand_runs(request);
     const int threads = experiment::effective_threads(request, runs.size(), a.threads);
     if (a.dry_run) {
@@ -66,23 +105,40 @@ int run_bench_command(const BenchArgs& a) {
             request.seeds.size(), runs.size(), threads);
         return kExitFound;
     }
-    if (a.out.empty()) throw ConfigError("bench needs --out DIR (or --dry-run)");
-    ProgressBar bar(!a.quiet && ::isatty(STDERR_FILENO));
+    const std::string dir = resume ? a.resume : a.out;
+    if (dir.empty()) throw ConfigError("bench needs --out DIR (or --dry-run)");
+    const bool show_bar = !a.quiet && ::isatty(STDERR_FILENO);
+    ProgressBar bar(show_bar);
     experiment::BenchOptions options;
-    options.out_dir = a.out;
+    options.out_dir = dir;
     options.threads = a.threads;
     options.pictures = !a.no_pictures;
+    options.resume = resume;
+    options.cancel = &g_interrupted;
     options.on_progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
+    catch_interrupts();
     const experiment::BenchResult result = experiment::run_bench(request, options);
+    if (!result.warning.empty()) std::fprintf(stderr, "warning: %s\n", result.warning.c_str());
     if (!a.quiet) {
         std::ostringstream md;
         experiment::write_summary_markdown(request, result.summary, md);
         std::cout << md.str();
-        std::printf("%zu runs in %.2f s on %d threads; wrote %zu files into %s\n",
-                    result.records.size(), result.wall_seconds, result.threads, result.files.size(),
-                    a.out.c_str());
+        std::printf("%zu runs in %.2f s on %d threads", result.records.size() - result.resumed_runs,
+                    result.wall_seconds, result.threads);
+        if (result.resumed_runs) std::printf(" (%zu found done)", result.resumed_runs);
+        std::printf("; wrote %zu files into %s\n", result.files.size(), dir.c_str());
+        std::fflush(stdout);
     }
-    return kExitFound;
+    if (result.complete()) return kExitFound;
+    // Interrupted: what completed is on disk and summarised; exit as a shell does for a signal.
+    const int sig = g_signal.load(std::memory_order_relaxed);
+    if (show_bar) std::fputc('\n', stderr);
+    std::fprintf(stderr,
+                 "interrupted by %s: %zu of %zu runs done, kept in %s; continue with 'saco bench "
+                 "--resume %s'\n",
+                 signal_name(sig), result.records.size(), result.planned_runs, dir.c_str(),
+                 dir.c_str());
+    return kExitSignalBase + (sig > 0 ? sig : SIGINT);
 }
 
 }  // namespace
@@ -93,15 +149,24 @@ void add_bench_command(CLI::App& app, int& exit_code) {
         "bench",
         "run an experiment request (planners x maps x problems x seeds) and write runs, "
         "summary tables and pictures (see docs/bench.md)");
-    cmd->add_option("request", args->request, "the request file (JSON)")->required();
-    cmd->add_option("--out", args->out, "output folder (created if missing)");
+    cmd->add_option("request", args->request,
+                    "the request file (JSON); with --resume, optional: checked against the "
+                    "bench's own");
+    auto* out = cmd->add_option("--out", args->out, "output folder (created if missing)");
+    auto* resume =
+        cmd->add_option("--resume", args->resume,
+                        "continue the interrupted bench in DIR (its request is the copy kept "
+                        "there): completed runs are kept, the others run, then the outputs are "
+                        "written as for an uninterrupted bench");
+    resume->option_text("DIR")->excludes(out);
     cmd->add_option("--threads", args->threads,
                     "worker threads over runs (default: the request's, else all cores); results "
                     "do not depend on it")
         ->check(CLI::Range(1, 256));
     cmd->add_flag("--no-pictures", args->no_pictures, "write no pictures");
     cmd->add_flag("--dry-run", args->dry_run,
-                  "validate the request and print how many runs it has, run nothing");
+                  "validate the request and print how many runs it has, run nothing")
+        ->excludes(resume);
     cmd->add_flag("--quiet", args->quiet, "no progress bar, no summary on stdout");
     cmd->callback([args, &exit_code] { exit_code = run_bench_command(*args); });
 }

@@ -10,6 +10,9 @@ namespace saco::cli {
 inline constexpr int kExitFound = 0;   ///< path found / command succeeded
 inline constexpr int kExitError = 1;   ///< bad input or configuration (one `error:` line)
 inline constexpr int kExitNoPath = 2;  ///< no path exists, or none was found within the limits
+/// `saco bench` stopped by a signal: 128 + its number (130 SIGINT, 143 SIGTERM), as a shell
+/// reports a command killed by it; the completed runs are kept for --resume.
+inline constexpr int kExitSignalBase = 128;
 
 void add_plan_command(CLI::App& app, int& exit_code);
 void add_scen_command(CLI::App& app, int& exit_code);

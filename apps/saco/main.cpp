@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.footer(
         "Exit codes: 0 path found (or command done), 2 no path exists or none found within the "
-        "limits, 1 error (one 'error: ...' line on stderr).");
+        "limits, 1 error (one 'error: ...' line on stderr); saco bench: 130 / 143 interrupted "
+        "by SIGINT / SIGTERM (completed runs kept: saco bench --resume DIR).");
     int exit_code = kExitFound;
     add_plan_command(app, exit_code);
     add_scen_command(app, exit_code);

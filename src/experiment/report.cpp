@@ -9,9 +9,16 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
+#include <string_view>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "saco/core/error.hpp"
+#include "saco/experiment/run_log.hpp"
 #include "saco/io/atomic_file.hpp"
+#include "saco/io/map_io.hpp"
 #include "saco/io/plot.hpp"
 #include "saco/metrics/path_metrics.hpp"
 #include "saco/planners/stop_condition.hpp"
@@ -21,6 +28,56 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::int64_t kMaxRunLogBytes = std::int64_t{1} << 36;
+constexpr std::int64_t kMaxRequestBytes = 16 << 20;
+
+/// A file of lines, each handed to write(2) whole as soon as it is given (no user-space
+/// buffer), so the kernel has every completed line and a kill can cut at most the last one.
+class LineFile {
+  public:
+    LineFile(std::string path, bool append) : path_(std::move(path)) {
+        fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC),
+                     0666);
+        if (fd_ < 0) throw IoError("cannot write '" + path_ + "': " + std::strerror(errno));
+    }
+    ~LineFile() {
+        if (fd_ >= 0) ::close(fd_);
+    }
+    LineFile(const LineFile&) = delete;
+    LineFile& operator=(const LineFile&) = delete;
+
+    void write_line(std::string line) {
+        line += '\n';
+        write_text(line);
+    }
+    void write_text(std::string_view text) {
+        while (!text.empty()) {
+            const ssize_t n = ::write(fd_, text.data(), text.size());
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) fail(n < 0 ? errno : EIO);
+            text.remove_prefix(static_cast<std::size_t>(n));
+        }
+    }
+    /// Syncs and closes, so the lines are on disk before the file is renamed.
+    void close() {
+        if (fd_ < 0) return;
+        const int fd = fd_;
+        fd_ = -1;
+        if (::fsync(fd) != 0) {
+            const int err = errno;
+            ::close(fd);
+            fail(err);
+        }
+        if (::close(fd) != 0) fail(errno);
+    }
+
+  private:
+    [[noreturn]] void fail(int err) const {
+        throw IoError("cannot write '" + path_ + "': " + std::strerror(err));
+    }
+    std::string path_;
+    int fd_ = -1;
+};
 
 std::string join(const std::string& dir, const std::string& name) {
     return (fs::path(dir) / name).string();
@@ -230,46 +287,152 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
 
 BenchResult run_bench(const Request& request, const BenchOptions& options) {
     BenchResult result;
-    std::error_code ec;
-    fs::create_directories(options.out_dir, ec);
-    if (ec || !fs::is_directory(options.out_dir)) {
-        throw IoError("cannot create the output folder '" + options.out_dir +
-                      "': " + (ec ? ec.message() : std::string("not a folder")));
-    }
-    const std::vector<RunSpec> runs = expand_runs(request);
-    result.threads = effective_threads(request, runs.size(), options.threads);
-    const nlohmann::json header = header_json(request, runs.size(), result.threads, utc_now());
-    const std::string header_file = join(options.out_dir, "header.json");
-    write_text_file(header_file, [&](std::ostream& o) { o << header.dump(1) << "\n"; });
-    result.files.push_back(header_file);
-
-    // runs.jsonl: streamed (one flushed line per completed run) to a .part file, renamed into
-    // place once every run is in. An interrupted experiment leaves the .part with whole lines.
-    const std::string runs_file = join(options.out_dir, "runs.jsonl");
+    const std::string& dir = options.out_dir;
+    const std::string runs_file = join(dir, "runs.jsonl");
     const std::string part_file = runs_file + ".part";
-    std::ofstream part(part_file, std::ios::binary | std::ios::trunc);
-    if (!part) {
-        throw IoError("cannot write '" + part_file + "': " + std::strerror(errno));
+    const std::vector<RunSpec> runs = expand_runs(request);
+    result.planned_runs = runs.size();
+    result.threads = effective_threads(request, runs.size(), options.threads);
+
+    // Completed runs by canonical index; a resumed bench fills some from the folder's log.
+    std::vector<std::optional<RunRecord>> done(runs.size());
+    nlohmann::json header;
+    RunLog log;
+    std::string log_file;  // the log a resumed bench read
+    std::string log_text;
+    if (options.resume) {
+        if (!fs::is_directory(dir)) {
+            throw ConfigError("cannot resume '" + dir + "': no such folder");
+        }
+        log_file = fs::exists(part_file) ? part_file : runs_file;
+        const std::string header_file = join(dir, "header.json");
+        if (!fs::exists(log_file)) {
+            if (!fs::exists(header_file)) {
+                throw ConfigError("'" + dir +
+                                  "' holds no bench to resume (no runs.jsonl.part or runs.jsonl)");
+            }
+            // Stopped before its runs log was created: nothing ran, start it afresh.
+            check_run_log_header(
+                request, runs.size(),
+                nlohmann::json::parse(read_file_limited(header_file, kMaxRequestBytes), nullptr,
+                                      false),
+                header_file);
+        } else {
+            log_text = read_file_limited(log_file, kMaxRunLogBytes);
+            log = parse_run_log(log_text, log_file);
+        }
+        if (!log.header.is_null()) {
+            check_run_log_header(request, runs.size(), log.header, log_file);
+            header = log.header;
+            const RunKeyIndex index(request, runs);
+            for (std::size_t k = 0; k < log.runs.size(); ++k) {
+                const auto where = [&](const std::string& what) {
+                    return ParseError(log_file, log.run_lines[k], what);
+                };
+                const nlohmann::json& line = log.runs[k];
+                const auto i = index.find(line.value("key", nlohmann::json()));
+                if (!i)
+                    throw where("names no run of the request: " +
+                                line.value("key", nlohmann::json()).dump());
+                if (done[*i]) throw where("the run " + line["key"].dump() + " is listed twice");
+                try {
+                    done[*i] = run_from_json(request, runs[*i], line);
+                } catch (const ConfigError& e) {
+                    throw where(e.what());
+                }
+                ++result.resumed_runs;
+            }
+            const nlohmann::json now = header_json(request, runs.size(), result.threads, utc_now());
+            if (now.value("saco_version", nlohmann::json()) !=
+                    header.value("saco_version", nlohmann::json()) ||
+                now.value("git_commit", nlohmann::json()) !=
+                    header.value("git_commit", nlohmann::json())) {
+                result.warning = "the bench in '" + dir + "' was started by another saco build (" +
+                                 header.value("saco_version", nlohmann::json()).dump() +
+                                 ", commit " + header.value("git_commit", nlohmann::json()).dump() +
+                                 "): the runs left may not match the completed ones";
+            }
+        }
+        // A log cut off before its header line holds no run: start it again.
+    } else {
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        if (ec || !fs::is_directory(dir)) {
+            throw IoError("cannot create the output folder '" + dir +
+                          "': " + (ec ? ec.message() : std::string("not a folder")));
+        }
+        if (fs::exists(part_file)) {
+            throw ConfigError("'" + dir +
+                              "' holds an interrupted bench (runs.jsonl.part): continue it with "
+                              "'saco bench --resume " +
+                              dir + "', or remove the folder to start again");
+        }
     }
-    part << header.dump() << "\n";
-    part.flush();
+    const bool fresh_log = header.is_null();
+    if (fresh_log) {
+        header = header_json(request, runs.size(), result.threads, utc_now());
+        const std::string header_file = join(dir, "header.json");
+        write_text_file(header_file, [&](std::ostream& o) { o << header.dump(1) << "\n"; });
+        result.files.push_back(header_file);
+        // The request as written, read back by `saco bench --resume DIR`.
+        const std::string request_copy = join(dir, "request.json");
+        write_text_file(request_copy, [&](std::ostream& o) {
+            if (request.text.empty()) {
+                o << request.echo.dump(1) << "\n";
+            } else {
+                o << request.text;
+            }
+        });
+        result.files.push_back(request_copy);
+    }
+
+    std::vector<RunSpec> pending;
+    for (const RunSpec& r : runs) {
+        if (!done[r.index]) pending.push_back(r);
+    }
+    // runs.jsonl.part: the header record and the completed runs, one whole line each, written
+    // as each run completes, so at any moment the file holds every completed run (a kill can
+    // only cut the line being written, which a resume drops). A resumed log is first cut back to
+    // its complete lines, by a rewrite renamed into place.
+    std::optional<LineFile> part;
+    if (fresh_log) {
+        part.emplace(part_file, false);
+        part->write_line(header.dump());
+    } else if (!pending.empty() || log_file == part_file) {
+        if (log_file != part_file || log.dropped_partial_line) {
+            AtomicOutput out(part_file);
+            LineFile cut(out.temp_path(), false);
+            cut.write_text(std::string_view(log_text).substr(0, log.complete_bytes));
+            cut.close();
+            out.commit();
+        }
+        part.emplace(part_file, true);
+    }
     RunnerOptions ro;
     ro.threads = options.threads;
     ro.cancel = options.cancel;
-    ro.on_progress = options.on_progress;
-    bool write_failed = false;
+    const std::size_t resumed = result.resumed_runs;
+    if (options.on_progress) {
+        ro.on_progress = [&](std::size_t d, std::size_t) {
+            options.on_progress(resumed + d, runs.size());
+        };
+    }
     ro.on_run = [&](const RunRecord& rec) {
-        part << run_json(request, rec).dump() << "\n";
-        part.flush();
-        write_failed = write_failed || !part;
+        const nlohmann::json line = run_json(request, rec);
+        part->write_line(line.dump());
+        // Summaries are computed from the runs as the log has them, so a resumed bench,
+        // which reads them back, summarises exactly the same values.
+        done[rec.spec.index] = run_from_json(request, rec.spec, line);
     };
     const double t0 = steady_seconds();
-    result.records = run_experiment(request, runs, ro);
+    if (!pending.empty()) run_experiment(request, pending, ro);
     result.wall_seconds = steady_seconds() - t0;
-    part.close();
-    if (write_failed || !part) throw IoError("cannot write '" + part_file + "': write failed");
-    if (result.records.size() == runs.size()) {
-        if (std::rename(part_file.c_str(), runs_file.c_str()) != 0) {
+    for (auto& d : done) {
+        if (d) result.records.push_back(std::move(*d));
+    }
+    if (part) part->close();
+    if (result.complete()) {
+        if (part && std::rename(part_file.c_str(), runs_file.c_str()) != 0) {
             throw IoError("cannot write '" + runs_file + "': " + std::strerror(errno));
         }
         result.files.push_back(runs_file);
@@ -281,7 +444,7 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     nlohmann::json sj = summary_json(request, result.summary);
     sj["header"] = header;
     sj["wall_seconds"] = result.wall_seconds;
-    sj["completed_runs"] = result.records.size();
+    sj["resumed_runs"] = result.resumed_runs;
     const std::string sfile = join(options.out_dir, "summary.json");
     write_text_file(sfile, [&](std::ostream& o) { o << sj.dump(1) << "\n"; });
     const std::string mdfile = join(options.out_dir, "summary.md");
@@ -292,8 +455,11 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
                     [&](std::ostream& o) { write_summary_csv(request, result.summary, o); });
     result.files.insert(result.files.end(), {sfile, mdfile, csvfile});
 
+    // An interrupted bench stops at its summaries: the pictures and logs wait for all the runs.
+    if (!result.complete()) return result;
     if (request.outputs.ompl) {
         const std::string odir = join(options.out_dir, "ompl");
+        std::error_code ec;
         fs::create_directories(odir, ec);
         if (ec) throw IoError("cannot create '" + odir + "': " + ec.message());
         for (std::size_t m = 0; m < request.maps.size(); ++m) {
@@ -316,6 +482,56 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
         result.files.insert(result.files.end(), pics.begin(), pics.end());
     }
     return result;
+}
+
+Request read_bench_request(const std::string& dir) {
+    if (!fs::is_directory(dir)) throw ConfigError("cannot resume '" + dir + "': no such folder");
+    const std::string copy = join(dir, "request.json");
+    std::string header_source;
+    for (const char* name : {"header.json", "runs.jsonl.part", "runs.jsonl"}) {
+        if (fs::exists(join(dir, name))) {
+            header_source = join(dir, name);
+            break;
+        }
+    }
+    if (header_source.empty()) {
+        throw ConfigError("'" + dir +
+                          "' holds no bench to resume (no header.json, runs.jsonl.part or "
+                          "runs.jsonl)");
+    }
+    if (!fs::exists(copy)) {
+        throw ConfigError("'" + dir +
+                          "' has no copy of its request (request.json): resume it with 'saco "
+                          "bench REQUEST --resume " +
+                          dir + "'");
+    }
+    nlohmann::json header;
+    if (header_source.ends_with("header.json")) {
+        header = nlohmann::json::parse(read_file_limited(header_source, kMaxRequestBytes), nullptr,
+                                       false);
+    } else {
+        // Only the first line is needed; the log may be large.
+        std::ifstream in(header_source, std::ios::binary);
+        std::string first;
+        std::getline(in, first);
+        header = nlohmann::json::parse(first, nullptr, false);
+    }
+    if (!header.is_object() || !header.contains("request_file") ||
+        !header["request_file"].is_string()) {
+        throw ConfigError(header_source + ": no header record naming the request");
+    }
+    const std::string request_file = header["request_file"].get<std::string>();
+    RequestFiles files;
+    const nlohmann::json wd = header.value("working_dir", nlohmann::json());
+    if (wd.is_string()) files.working_dir = wd.get<std::string>();
+    const std::string text = read_file_limited(copy, kMaxRequestBytes);
+    try {
+        return parse_request(text, request_file, files);
+    } catch (const Error& e) {
+        throw ConfigError(copy + " (the copy of " +
+                          (request_file.empty() ? std::string("the request") : request_file) +
+                          "): " + e.what());
+    }
 }
 
 }  // namespace saco::experiment

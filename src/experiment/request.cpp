@@ -121,6 +121,14 @@ std::string resolve_path(const std::string& given, const std::string& request_fi
     return base.empty() ? given : (base / given).lexically_normal().string();
 }
 
+/// Where a resolved path is opened from: relative paths from RequestFiles::working_dir.
+std::string open_path(const std::string& resolved, const RequestFiles& files) {
+    if (files.working_dir.empty() || resolved.empty() || fs::path(resolved).is_absolute()) {
+        return resolved;
+    }
+    return (fs::path(files.working_dir) / resolved).lexically_normal().string();
+}
+
 // --- planners ------------------------------------------------------------------------------------
 
 void parse_planners(const Json& list, Request& req, Errors& errors) {
@@ -171,6 +179,19 @@ void parse_planners(const Json& list, Request& req, Errors& errors) {
         }
         // Sweep: the cartesian product of the listed values, in the order written.
         std::vector<std::pair<ParamOverrides, std::string>> variants{{base, ""}};
+        if (p.contains("sweep") && p["sweep"].is_object()) {
+            // Refuse an oversized product before building any of it (n lists of k values
+            // would otherwise take k^n steps and as much memory).
+            double product = 1.0;
+            for (auto it = p["sweep"].begin(); it != p["sweep"].end(); ++it) {
+                if (it.value().is_array()) product *= double(it.value().size());
+            }
+            if (double(req.planners.size()) + product > double(kMaxPlannerConfigs)) {
+                errors.add(where + ".sweep: the request would have more than " +
+                           std::to_string(kMaxPlannerConfigs) + " planner configurations");
+                continue;
+            }
+        }
         if (p.contains("sweep")) {
             const Json& sweep = p["sweep"];
             if (!sweep.is_object() || sweep.empty()) {
@@ -266,7 +287,7 @@ void check_endpoints(const MapSpec& m, const ProblemSpec& p, const std::string& 
 }
 
 void parse_problems(const Json& list, MapSpec& m, const std::string& map_where,
-                    const std::string& request_file, Errors& errors) {
+                    const std::string& request_file, const RequestFiles& files, Errors& errors) {
     const Grid& grid = m.map->grid;
     std::set<std::string> ids;
     const auto add = [&](ProblemSpec p, const std::string& where) {
@@ -331,7 +352,8 @@ void parse_problems(const Json& list, MapSpec& m, const std::string& map_where,
             const std::string scen = resolve_path(*scen_given, request_file);
             std::vector<ScenProblem> problems;
             try {
-                problems = read_scen(scen);
+                const std::string opened = open_path(scen, files);
+                problems = files.read_scen ? files.read_scen(opened) : read_scen(opened);
             } catch (const Error& err) {
                 errors.add(where + ": " + err.what());
                 continue;
@@ -398,7 +420,7 @@ void parse_problems(const Json& list, MapSpec& m, const std::string& map_where,
     }
 }
 
-void parse_maps(const Json& list, Request& req, Errors& errors) {
+void parse_maps(const Json& list, Request& req, const RequestFiles& files, Errors& errors) {
     if (!list.is_array() || list.empty()) {
         errors.add("maps must be a non-empty list of {\"file\": PATH, \"problems\": [...]}");
         return;
@@ -460,13 +482,16 @@ void parse_maps(const Json& list, Request& req, Errors& errors) {
             continue;
         }
         try {
-            m.map = std::make_shared<const PlanningMap>(load_planning_map(m.file, m.options));
+            const std::string opened = open_path(m.file, files);
+            m.map = std::make_shared<const PlanningMap>(files.load_map
+                                                            ? files.load_map(opened, m.options)
+                                                            : load_planning_map(opened, m.options));
         } catch (const Error& err) {
             errors.add(where + ": " + err.what());
             continue;
         }
         parse_problems(e.contains("problems") ? e["problems"] : Json::array({"corners"}), m, where,
-                       req.file, errors);
+                       req.file, files, errors);
         req.maps.push_back(std::move(m));
     }
 }
@@ -651,7 +676,7 @@ std::size_t json_line(std::string_view text, std::size_t byte) {
 
 }  // namespace
 
-Request parse_request(std::string_view text, const std::string& file) {
+Request parse_request(std::string_view text, const std::string& file, const RequestFiles& files) {
     const std::string name = file.empty() ? "request" : file;
     Json doc;
     try {
@@ -663,12 +688,29 @@ Request parse_request(std::string_view text, const std::string& file) {
         const std::string detail = colon == std::string::npos ? what : what.substr(colon + 2);
         throw ParseError(name, static_cast<std::int64_t>(json_line(text, e.byte)),
                          "invalid JSON: " + detail);
+    } catch (const nlohmann::json::exception& e) {
+        // A number out of double's range: "[json.exception.out_of_range.406] number overflow
+        // parsing '1e999'". No position comes with it: the line is that of the number's text.
+        std::string what = e.what();
+        const auto bracket = what.find("] ");
+        if (bracket != std::string::npos) what = what.substr(bracket + 2);
+        std::int64_t line = 0;
+        const auto q = what.find('\'');
+        const auto q2 = q == std::string::npos ? q : what.find('\'', q + 1);
+        if (q2 != std::string::npos && q2 > q + 1) {
+            const auto at = text.find(what.substr(q + 1, q2 - q - 1));
+            if (at != std::string_view::npos) {
+                line = static_cast<std::int64_t>(json_line(text, at + 1));
+            }
+        }
+        throw ParseError(name, line, "invalid JSON: " + what);
     }
     if (!doc.is_object()) throw ParseError(name, 0, "a request must be a JSON object");
 
     Request req;
     req.file = file;
     req.echo = nlohmann::json::parse(doc.dump());
+    req.text = std::string(text);
     Errors errors;
     check_keys(doc, "request",
                {"schema_version", "name", "description", "planners", "maps", "seeds", "threads",
@@ -691,7 +733,7 @@ Request parse_request(std::string_view text, const std::string& file) {
         errors.add("missing \"planners\": a list of {\"planner\": NAME, \"params\": {...}}");
     }
     if (doc.contains("maps")) {
-        parse_maps(doc["maps"], req, errors);
+        parse_maps(doc["maps"], req, files, errors);
     } else {
         errors.add("missing \"maps\": a list of {\"file\": PATH, \"problems\": [...]}");
     }

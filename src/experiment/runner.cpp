@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -27,11 +28,13 @@ Problem make_problem(const Request& request, const MapSpec& map, const ProblemSp
     return Problem{map.map->grid, p.start, p.goal, request.motion, request.constraints};
 }
 
-PlanReport execute(const Request& request, const RunSpec& spec, Planner& planner) {
+PlanReport execute(const Request& request, const RunSpec& spec, Planner& planner,
+                   const std::atomic<bool>* cancel = nullptr) {
     const MapSpec& map = request.maps[spec.map];
     const Problem problem = make_problem(request, map, map.problems[spec.problem]);
     StopCondition stop;
     if (request.time_budget > 0) stop.set_time_budget(request.time_budget);
+    stop.set_cancel_flag(cancel);
     PlanContext ctx;
     ctx.seed = spec.seed;
     ctx.threads = request.planner_threads;
@@ -146,11 +149,14 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
     std::size_t done = 0;
     std::exception_ptr failure;
 
+    const auto cancelled = [&] {
+        return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
+    };
     const auto worker = [&] {
         // Planner objects owned by this worker, created on first use.
         std::vector<std::unique_ptr<Planner>> planners(request.planners.size());
         for (;;) {
-            if (options.cancel && options.cancel->load(std::memory_order_relaxed)) return;
+            if (cancelled()) return;
             const std::size_t i = next.fetch_add(1);
             if (i >= runs.size()) return;
             const RunSpec& spec = runs[i];
@@ -160,8 +166,12 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
                     const PlannerConfig& cfg = request.planners[spec.planner];
                     planner = find_planner(cfg.planner).make(cfg.params);
                 }
-                RunRecord rec{spec, execute(request, spec, *planner)};
+                RunRecord rec{spec, execute(request, spec, *planner, options.cancel)};
                 std::lock_guard lock(report_mutex);
+                // A run that ends once the flag is up may have been cut short by it: it is
+                // dropped, never recorded as completed (runs are deterministic, so running it
+                // again later gives what it would have given).
+                if (cancelled()) return;
                 slots[i] = std::move(rec);
                 ++done;
                 if (options.on_run) options.on_run(*slots[i]);
@@ -300,6 +310,9 @@ json header_json(const Request& request, std::size_t runs, int threads,
     h["runs"] = runs;
     h["name"] = request.name;
     h["request_file"] = request.file;
+    std::error_code ec;
+    const auto cwd = std::filesystem::current_path(ec);
+    h["working_dir"] = ec ? json(nullptr) : json(cwd.string());
     h["request"] = request.echo;
     return h;
 }

@@ -219,8 +219,18 @@ const GroupSummary* Summary::find(std::size_t planner, std::size_t map) const {
     return nullptr;
 }
 
+std::string Summary::interrupted_note() const {
+    if (complete()) return "";
+    return "interrupted: " + std::to_string(completed_runs) + " of " +
+           std::to_string(planned_runs) + " runs";
+}
+
 Summary summarise(const Request& request, const std::vector<RunRecord>& records) {
     Summary sum;
+    sum.completed_runs = records.size();
+    std::size_t problems = 0;
+    for (const auto& m : request.maps) problems += m.problems.size();
+    sum.planned_runs = request.planners.size() * problems * request.seeds.size();
     // Eq. 22 bounds per (map, problem) over every solved run of every planner.
     std::map<std::pair<std::size_t, std::size_t>, aco::FitnessBounds> bounds;
     for (const auto& r : records) {
@@ -305,6 +315,10 @@ json summary_json(const Request& request, const Summary& summary) {
     doc["name"] = request.name;
     doc["description"] = request.description;
     doc["seeds"] = request.seeds.size();
+    doc["planned_runs"] = summary.planned_runs;
+    doc["completed_runs"] = summary.completed_runs;
+    doc["complete"] = summary.complete();
+    doc["interrupted"] = summary.complete() ? json(nullptr) : json(summary.interrupted_note());
     doc["smoothing"] = std::string(to_string(request.smoothing));
     doc["fitness"] = {
         {"w_length", json_number(request.weights.w_length)},
@@ -370,6 +384,11 @@ json summary_json(const Request& request, const Summary& summary) {
 
 void write_summary_markdown(const Request& req, const Summary& sum, std::ostream& out) {
     out << "## " << req.name << "\n\n";
+    if (!sum.complete()) {
+        out << "**Interrupted: " << sum.completed_runs << " of " << sum.planned_runs
+            << " runs completed.** The tables cover only those; `saco bench --resume DIR` runs "
+               "the rest.\n\n";
+    }
     if (!req.description.empty()) out << req.description << "\n\n";
     out << req.seeds.size() << " seed" << (req.seeds.size() == 1 ? "" : "s") << " per planner and "
         << "problem; smoothing `" << to_string(req.smoothing)

@@ -137,6 +137,20 @@ TEST_F(Bench, MistakesAreRefusedBeforeAnyRun) {
         "ants");
     expect_refused(saco("bench " + (dir_ / "missing.json").string() + " --out " + out.string()),
                    "missing.json");
+    // Found by fuzz_bench_request: a number beyond double's range is a ParseError with its line.
+    expect_refused(
+        saco("bench " + file("f.json", "{\n\"seeds\": [1,\n 1e999]}") + " --out " + out.string()),
+        "f.json:3: invalid JSON: number overflow parsing '1e999'");
+    // A sweep's product is refused before any of it is built (7^6 configurations here).
+    std::string sweep;
+    for (const char* key : {"alpha", "beta", "rho", "q", "tau0", "epsilon"}) {
+        sweep += std::string(sweep.empty() ? "" : ", ") + "\"" + key + "\": [1, 2, 3, 4, 5, 6, 7]";
+    }
+    expect_refused(
+        saco("bench " +
+             file("g.json", request(R"([{"planner": "saco", "sweep": {)" + sweep + "}}]", map)) +
+             " --out " + out.string()),
+        "more than 10000 planner configurations");
     // Nothing ran, nothing was written.
     EXPECT_FALSE(fs::exists(out));
 }

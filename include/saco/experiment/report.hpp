@@ -15,22 +15,49 @@ struct BenchOptions {
     std::string out_dir;
     int threads = 0;       ///< 0 = the request's
     bool pictures = true;  ///< false overrides the request's outputs.pictures
+    /// Called with (runs done, runs planned), counting the runs a resumed bench found done.
     std::function<void(std::size_t, std::size_t)> on_progress;
+    /// Interruption (RunnerOptions::cancel): no new run starts, runs in progress are cancelled
+    /// and dropped; what completed is kept and summarised.
     const std::atomic<bool>* cancel = nullptr;
+    /// Continue the bench in out_dir: its completed runs are kept, only the others run.
+    bool resume = false;
 };
 
 struct BenchResult {
-    std::vector<RunRecord> records;
+    std::vector<RunRecord> records;  ///< every completed run (resumed ones too), canonical order
     Summary summary;
     std::vector<std::string> files;  ///< every file written, in order
-    double wall_seconds = 0.0;
+    double wall_seconds = 0.0;       ///< of this session
     int threads = 1;
+    std::size_t planned_runs = 0;
+    std::size_t resumed_runs = 0;  ///< runs found completed in the folder (resume)
+    /// Set when a resumed bench was started by another saco build (version or git commit).
+    std::string warning;
+    bool complete() const { return records.size() == planned_runs; }
 };
 
-/// Runs the experiment and writes DIR/header.json, DIR/runs.jsonl (header record + one line per
-/// run, streamed to runs.jsonl.part and renamed when complete), DIR/summary.{json,md,csv},
-/// pictures and OMPL logs. Throws IoError when DIR cannot be created or written.
+/// Runs the experiment and writes into DIR: header.json; request.json (the request as written,
+/// kept for --resume); runs.jsonl.part (the header record, then one line per run, each written
+/// whole and flushed as its run completes), renamed to runs.jsonl once every run is in;
+/// summary.{json,md,csv}; pictures and OMPL logs. Every file but the runs log is written to a
+/// temporary name and renamed.
+///
+/// Interrupted (options.cancel): the completed runs stay in runs.jsonl.part, the summaries
+/// cover them and say "interrupted: N of M runs"; no pictures or OMPL logs are written.
+/// A fresh bench refuses a folder holding an interrupted one (ConfigError).
+///
+/// Resumed (options.resume): reads DIR's runs log (runs.jsonl.part, else runs.jsonl), drops a
+/// trailing partial line, checks its header against `request` (check_run_log_header), keeps its
+/// runs and runs the rest; the outputs are those of an uninterrupted bench (same records, same
+/// order). Throws ConfigError or ParseError when DIR holds no bench of this request, IoError
+/// when DIR cannot be created or written.
 BenchResult run_bench(const Request& request, const BenchOptions& options);
+
+/// The request of the bench in `dir`, for `saco bench --resume DIR`: its request.json read as
+/// the request file it copies (relative paths from the folder the bench was started in, so the
+/// request is the same as in the first session). Throws ConfigError when `dir` holds no bench.
+Request read_bench_request(const std::string& dir);
 
 /// The pictures of one experiment (called by run_bench; exposed for tests). Returns the files.
 std::vector<std::string> write_pictures(const Request& request,

@@ -4,6 +4,7 @@
 // before any run starts. The format is documented in docs/bench.md.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include "saco/core/params.hpp"
 #include "saco/core/problem.hpp"
+#include "saco/io/movingai.hpp"
 #include "saco/io/planning_map.hpp"
 #include "saco/planners/aco/heuristics.hpp"
 #include "saco/smoothing/smoothing.hpp"
@@ -92,15 +94,35 @@ struct Request {
     OutputOptions outputs;
     std::vector<Published> published;
     nlohmann::json echo;  ///< the request as read, for the header record
+    std::string text;     ///< the request as written: the copy a bench folder keeps for --resume
+};
+
+/// How parse_request opens the files a request names (maps, scenario files). The defaults read
+/// the file system; the fuzz target replaces the loaders so a fuzzed request opens no file.
+struct RequestFiles {
+    /// The folder relative paths are opened from ("" = the current one). Paths are still
+    /// resolved against the request's folder and reported as written: a resumed bench opens
+    /// the maps from the folder it was started in and its outputs name them as the first session
+    /// did.
+    std::string working_dir;
+    std::function<PlanningMap(const std::string& path, const PlanningMapOptions& options)>
+        load_map;  ///< default: load_planning_map
+    std::function<std::vector<ScenProblem>(const std::string& path)>
+        read_scen;  ///< default: read_scen
 };
 
 /// Parses and validates a request. `file` names it in errors (ParseError file:line for JSON
 /// syntax) and anchors relative map and scenario paths. Loads every map and checks every
 /// problem, planner, parameter and seed: throws ConfigError, ParseError, IoError or LimitError
 /// naming the mistake, so nothing runs unless the whole request is sound.
-Request parse_request(std::string_view text, const std::string& file);
+Request parse_request(std::string_view text, const std::string& file,
+                      const RequestFiles& files = {});
 /// Reads the file and parses it (parse_request).
 Request read_request(const std::string& path);
+
+/// Planner configurations a request may expand to (a sweep is refused as soon as it would pass
+/// this, before its configurations are built).
+inline constexpr std::size_t kMaxPlannerConfigs = 10'000;
 
 /// The runs of a request in their canonical order: planner, map, problem, seed.
 struct RunSpec {

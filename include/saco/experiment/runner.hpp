@@ -29,14 +29,18 @@ struct RunnerOptions {
     std::function<void(const RunRecord&)> on_run;
     /// Called after each completed run with (done, total); serialised like on_run.
     std::function<void(std::size_t, std::size_t)> on_progress;
-    const std::atomic<bool>* cancel = nullptr;  ///< stops taking new runs once true
+    /// Once true: no new run starts, runs in progress are stopped through their StopCondition's
+    /// cancel flag, and a run that ends after the flag went up is dropped (not returned, no
+    /// on_run), so every record is of a run that completed undisturbed.
+    const std::atomic<bool>* cancel = nullptr;
 };
 
 /// Worker threads a request will use: min(runs, requested or hardware cores), at least 1.
 int effective_threads(const Request& request, std::size_t runs, int override_threads = 0);
 
-/// Runs every run of `runs` and returns the records in the order of `runs`. Runs not started
-/// because of cancellation are absent (the returned vector only holds completed runs, in order).
+/// Runs every run of `runs` and returns the records in the order of `runs`. Runs not started or
+/// dropped because of cancellation are absent (the returned vector only holds completed runs, in
+/// order).
 std::vector<RunRecord> run_experiment(const Request& request, const std::vector<RunSpec>& runs,
                                       const RunnerOptions& options = {});
 
@@ -49,7 +53,8 @@ RunRecord run_one(const Request& request, const RunSpec& spec,
 /// The self-contained JSON line of one run: keyed by (planner label, map, problem id, seed).
 nlohmann::json run_json(const Request& request, const RunRecord& record);
 
-/// Build, machine and request description: the header record of runs.jsonl and header.json.
+/// Build, machine and request description: the header record of runs.jsonl and header.json
+/// (with the request file as given and the folder the bench started in, so it can be resumed).
 /// `start_time` is an ISO 8601 UTC time stamp.
 nlohmann::json header_json(const Request& request, std::size_t runs, int threads,
                            const std::string& start_time);

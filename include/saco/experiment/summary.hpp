@@ -57,11 +57,17 @@ struct Summary {
     std::vector<GroupSummary> groups;  ///< planner-major, request order
     /// Eq. 23 fitness of each record (same order as the records), NaN when unsolved.
     std::vector<double> fitness;
+    std::size_t planned_runs = 0;    ///< runs the request expands to
+    std::size_t completed_runs = 0;  ///< runs summarised (fewer than planned: interrupted)
     const GroupSummary* find(std::size_t planner, std::size_t map) const;
+    bool complete() const { return completed_runs >= planned_runs; }
+    /// "interrupted: 37 of 120 runs" for an incomplete summary, "" for a complete one.
+    std::string interrupted_note() const;
 };
 
 /// Eq. 23 across planners: for each (map, problem), the min-max bounds of raw length and total
 /// turning are taken over all solved runs of every planner, and each run is scored with them.
+/// `records` may be a subset of the request's runs (an interrupted bench): the summary says so.
 Summary summarise(const Request& request, const std::vector<RunRecord>& records);
 
 /// The percentage by which `ref` is lower than `other`: (other - ref) / other * 100, the form of
