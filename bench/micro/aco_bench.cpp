@@ -30,7 +30,7 @@ const Grid& paper_map(int n) {
     return g;
 }
 
-// Full T: the stagnation stop (saco's default K = 50) off.
+// Full T: the stagnation stop (saco's default K = 150) off.
 ParamOverrides paper_params(int n) {
     if (n == 20) return {{"ants", "40"}, {"iterations", "60"}, {"stagnation", "0"}};
     if (n == 30) return {{"ants", "100"}, {"iterations", "150"}, {"stagnation", "0"}};
@@ -132,7 +132,8 @@ void BM_PaperConfigStagnation(benchmark::State& state) {
 BENCHMARK(BM_PaperConfigStagnation)
     ->ArgNames({"K", "threads"})
     ->Args({50, 1})
-    ->Args({50, 2})
+    ->Args({150, 1})
+    ->Args({150, 2})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -242,7 +242,7 @@ TEST(Colony, SeededGoldenResults) {
     };
     for (const Golden& gold :
          {Golden{"aco", "", 55.414213562373092, 93180}, Golden{"iaco", "", 38.0, 92812},
-          Golden{"saco", "", 28.627416997969529, 53586},
+          Golden{"saco", "", 28.627416997969529, 141637},
           Golden{"saco", kPaperLiteral, 29.213203435596434, 62671}}) {
         PlanContext c;
         c.seed = 1;

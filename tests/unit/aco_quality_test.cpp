@@ -243,9 +243,8 @@ std::vector<MapFigures> per_map(const std::string& planner, const Suite& s, cons
 void expect_targets(const std::vector<MapFigures>& figures, int seeds) {
     for (const MapFigures& f : figures) {
         EXPECT_EQ(f.min_solved, seeds) << f.map;
-        // Known shortfall (docs/aco-experiments.md): room-32-32-4 is 5.9% over the optimum with
-        // the defaults; guarded at 7% so that it cannot get worse unnoticed.
-        EXPECT_LE(f.length_ratio, f.map == "room-32-32-4.map" ? 1.07 : 1.05) << f.map;
+        // room-32-32-4 is the tightest (1.048 with the defaults, docs/aco-experiments.md).
+        EXPECT_LE(f.length_ratio, 1.05) << f.map;
         EXPECT_LE(f.turn_ratio, 1.10) << f.map;
     }
 }

@@ -181,23 +181,42 @@ class AntRng {
     std::uint64_t s_[4];
 };
 
-// One cache line at least per ant: ants of one iteration are written by different threads.
-struct alignas(64) Ant {
-    std::vector<std::int32_t> cells;  // padded indices, start first
-    std::vector<std::uint8_t> dirs;   // dirs[i] = move from cells[i] to cells[i + 1]
+// What the caller reads of an ant, written only by the thread that walked it: 32 bytes, two to
+// a cache line, since every line crosses from that core to the caller each iteration. The path
+// itself lives in the walking thread's arena (Scratch) and stays in that core's cache; only the
+// depositors' paths cross. Steps and walked fit 32 bits: grids stay below 2^31 cells and an
+// ant leaves each cell at most twice.
+struct alignas(32) Ant {
     double length = 0.0;
-    int turn_units = 0;       // total turning / 45 degrees (Eq. 9)
-    std::int64_t steps = 0;   // moves of the path (cells.size() - 1)
-    std::int64_t walked = 0;  // moves made, steps back included (the work of the ant)
+    std::uint64_t offset = 0;     // where in the arena the path starts
+    std::uint32_t steps = 0;      // moves of the path (cells - 1)
+    std::uint32_t walked = 0;     // moves made, steps back included (the work of the ant)
+    std::int32_t turn_units = 0;  // total turning / 45 degrees (Eq. 9)
+    std::uint16_t arena = 0;      // thread whose Scratch holds the path
     bool reached = false;
     bool dead_end = false;
-    double fitness = 0.0;
 };
+static_assert(sizeof(Ant) == 32);
 
 // Per thread; aligned so that one thread's mark never shares a cache line with another's.
 struct alignas(64) Scratch {
     std::vector<std::uint32_t> stamp;  // visited stamps: the taboo list without clearing
     std::uint32_t mark = 0;
+    // The paths of the ants this thread walked in `iteration`, back to back: cells (padded
+    // indices, start first) and dirs (dirs[i] = move from cells[i] to cells[i + 1]).
+    std::vector<std::int32_t> cells;
+    std::vector<std::uint8_t> dirs;
+    std::size_t used = 0;
+    std::uint64_t iteration = ~std::uint64_t{0};
+};
+
+// The best path so far, owned by the caller.
+struct BestPath {
+    std::vector<std::int32_t> cells;
+    std::vector<std::uint8_t> dirs;
+    std::int64_t steps = 0;
+    double length = 0.0;
+    int turn_units = 0;
 };
 
 }  // namespace
@@ -226,6 +245,8 @@ struct Colony::Engine {
                                        // mu^gamma (Eq. 27) * phi^epsilon (Eq. 24)
     std::vector<Scratch> scratch;
     std::vector<Ant> ants;
+    std::vector<double> fitness;    // per ant, written by the caller's reduction only
+    std::size_t path_capacity = 1;  // cells of the longest simple path, + 1
 
     double tau_pow(double t) const {
         const double a = cfg.alpha;
@@ -237,9 +258,16 @@ struct Colony::Engine {
     }
 
     void prepare(const Problem& problem, int threads);
-    void construct(std::uint64_t seed, std::uint64_t iteration, int ant_index, Scratch& s, Ant& ant,
-                   double q0) const;
-    void deposit_path(const Ant& ant);
+    void construct(std::uint64_t seed, std::uint64_t iteration, int ant_index, int thread, Ant& ant,
+                   double q0);
+    const std::int32_t* cells_of(const Ant& a) const {
+        return scratch[a.arena].cells.data() + a.offset;
+    }
+    const std::uint8_t* dirs_of(const Ant& a) const {
+        return scratch[a.arena].dirs.data() + a.offset;
+    }
+    void deposit_path(const std::int32_t* cells, const std::uint8_t* dirs, std::int64_t steps,
+                      double length);
     void sweep(std::size_t begin, std::size_t end);
 };
 
@@ -396,6 +424,8 @@ void Colony::Engine::prepare(const Problem& problem, int threads) {
     for (auto& s : scratch) {
         s.stamp.assign(n, 0);
         s.mark = 0;
+        s.used = 0;
+        s.iteration = ~std::uint64_t{0};
     }
     // Longest simple path: the start plus every cell some allowed move enters.
     std::vector<std::uint8_t> entered(n, 0);
@@ -410,17 +440,27 @@ void Colony::Engine::prepare(const Problem& problem, int threads) {
         }
     }
     if (cfg.max_steps > 0) bound = std::min<std::size_t>(bound, cfg.max_steps + 1);
-    ants.resize(static_cast<std::size_t>(cfg.ants));
-    for (auto& a : ants) {
-        a.cells.resize(bound + 1);
-        a.dirs.resize(bound + 1);
-    }
+    path_capacity = bound + 1;
+    ants.assign(static_cast<std::size_t>(cfg.ants), Ant{});
+    fitness.assign(static_cast<std::size_t>(cfg.ants), 0.0);
 }
 
 // --- Ant construction: the inner loop. Table lookups, multiply-adds and one roulette. --------
 
 void Colony::Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_index,
-                               Scratch& s, Ant& ant, double q0) const {
+                               int thread, Ant& ant, double q0) {
+    Scratch& s = scratch[static_cast<std::size_t>(thread)];
+    if (s.iteration != iteration) {  // this thread's first ant of the iteration
+        s.iteration = iteration;
+        s.used = 0;
+    }
+    // Room for the longest simple path after the paths already in the arena (grown rarely:
+    // the arena settles at what one thread's ants walk in an iteration).
+    if (s.cells.size() < s.used + path_capacity) {
+        const std::size_t size = std::max(s.used + path_capacity, 2 * s.cells.size());
+        s.cells.resize(size);
+        s.dirs.resize(size);
+    }
     AntRng rng(derive_seed(seed, iteration, static_cast<std::uint64_t>(ant_index)));
     if (++s.mark == 0) {  // stamp wrap-around: clear once every 2^32 ants
         std::fill(s.stamp.begin(), s.stamp.end(), 0u);
@@ -431,10 +471,10 @@ void Colony::Engine::construct(std::uint64_t seed, std::uint64_t iteration, int 
     const std::uint8_t* masks = mask.data();
     const double* w_edge = weight.data();
 
-    // Buffers are sized in prepare() to the longest simple path, so the walk writes through raw
-    // pointers and the counters stay in registers.
-    std::int32_t* cells = ant.cells.data();
-    std::uint8_t* moves = ant.dirs.data();
+    // The arena has room for the longest simple path, so the walk writes through raw pointers
+    // and the counters stay in registers.
+    std::int32_t* cells = s.cells.data() + s.used;
+    std::uint8_t* moves = s.dirs.data() + s.used;
     double length = 0.0;
     int turned = 0;
     std::int64_t steps = 0;
@@ -534,20 +574,24 @@ void Colony::Engine::construct(std::uint64_t seed, std::uint64_t iteration, int 
         length = 0.0;
         for (std::int64_t i = 0; i < steps; ++i) length += step_length(moves[i]);
     }
+    ant.arena = static_cast<std::uint16_t>(thread);
+    ant.offset = s.used;
+    s.used += static_cast<std::size_t>(steps) + 1;
     ant.length = length;
     ant.turn_units = turned;
-    ant.steps = steps;
-    ant.walked = walked;
+    ant.steps = static_cast<std::uint32_t>(steps);
+    ant.walked = static_cast<std::uint32_t>(walked);
     ant.reached = reached;
     ant.dead_end = dead_end;
 }
 
 // --- Pheromone update (Eqs. 15-17 / 20-21) ---------------------------------------------------
 
-void Colony::Engine::deposit_path(const Ant& ant) {
-    const double amount = deposit(q_eff, ant.length);  // Eq. 17
-    for (std::int64_t i = 0; i < ant.steps; ++i) {
-        dtau[static_cast<std::size_t>(ant.cells[i]) * 8 + ant.dirs[i]] += amount;  // Eq. 16
+void Colony::Engine::deposit_path(const std::int32_t* cells, const std::uint8_t* dirs,
+                                  std::int64_t steps, double length) {
+    const double amount = deposit(q_eff, length);  // Eq. 17
+    for (std::int64_t i = 0; i < steps; ++i) {
+        dtau[static_cast<std::size_t>(cells[i]) * 8 + dirs[i]] += amount;  // Eq. 16
     }
 }
 
@@ -561,9 +605,13 @@ void Colony::Engine::sweep(std::size_t begin, std::size_t end) {
         for (std::size_t e = base; e < base + 8; ++e) {
             const double t = adjusted ? adjusted_update(tau[e], dtau[e], rho, lo, hi)
                                       : std::min(hi, classic_update(tau[e], dtau[e], rho, lo));
-            tau[e] = t;
-            dtau[e] = 0.0;
-            weight[e] = tau_pow(t) * eta_pow[e];
+            // Only changed edges are written: most edges sit at the floor tau_min, and a line
+            // written here is a cache miss for the ants another core walks next iteration.
+            if (t != tau[e]) {
+                tau[e] = t;
+                weight[e] = tau_pow(t) * eta_pow[e];
+            }
+            if (dtau[e] != 0.0) dtau[e] = 0.0;
         }
     }
 }
@@ -619,30 +667,32 @@ std::int64_t Colony::construct_one(std::uint64_t seed, std::uint64_t iteration, 
         q0 = q0_iaco(static_cast<double>(iteration), config_.iterations, config_.q0_base,
                      config_.q0_amp, config_.q0_centre);
     Ant& a = e.ants[0];
-    e.construct(seed, iteration, ant, e.scratch[0], a, q0);
+    e.scratch[0].iteration = ~std::uint64_t{0};  // a fresh arena for each call
+    e.construct(seed, iteration, ant, 0, a, q0);
     if (path != nullptr) {
         path->clear();
-        for (std::int64_t i = 0; i <= a.steps; ++i) path->push_back(e.pg.cell(a.cells[i]));
+        const std::int32_t* cells = e.cells_of(a);
+        for (std::int64_t i = 0; i <= a.steps; ++i) path->push_back(e.pg.cell(cells[i]));
     }
     return a.walked;
 }
 
 void Colony::update_pheromone(const std::vector<std::vector<Cell>>& paths) {
     Engine& e = *engine_;
-    Ant a;
+    std::vector<std::int32_t> cells;
+    std::vector<std::uint8_t> dirs;
     for (const auto& p : paths) {
-        a.cells.clear();
-        a.dirs.clear();
-        a.length = 0.0;
+        cells.clear();
+        dirs.clear();
+        double length = 0.0;
         for (std::size_t i = 0; i + 1 < p.size(); ++i) {
             const int d = direction_between(p[i], p[i + 1]);
             if (d < 0) throw ConfigError("update_pheromone: path is not an 8-connected walk");
-            a.cells.push_back(e.pg.index(p[i]));
-            a.dirs.push_back(static_cast<std::uint8_t>(d));
-            a.length += step_length(d);
+            cells.push_back(e.pg.index(p[i]));
+            dirs.push_back(static_cast<std::uint8_t>(d));
+            length += step_length(d);
         }
-        a.steps = static_cast<std::int64_t>(a.dirs.size());
-        e.deposit_path(a);
+        e.deposit_path(cells.data(), dirs.data(), static_cast<std::int64_t>(dirs.size()), length);
     }
     e.sweep(0, e.active.size());
 }
@@ -692,7 +742,7 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         return normalised ? paper_fitness(true, length, turn_deg, bounds, fw) : length;
     };
 
-    Ant best;  // best so far (cells, dirs, length, turning)
+    BestPath best;
     bool have_best = false;
     std::uint64_t best_at = 0;
     // Grows with the run: a stagnation stop usually ends it long before T.
@@ -711,20 +761,22 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
     const std::uint32_t ant_blocks =
         threads == 1 ? 1 : std::min(ants, kBlocksPerThread * static_cast<std::uint32_t>(threads));
     auto construct_job = [&](std::uint32_t b, int t) {
-        Scratch& s = e.scratch[static_cast<std::size_t>(t)];
         const std::uint32_t end =
             static_cast<std::uint32_t>(std::uint64_t{ants} * (b + 1) / ant_blocks);
         for (auto a = static_cast<std::uint32_t>(std::uint64_t{ants} * b / ant_blocks); a < end;
              ++a) {
             if (abort.load(std::memory_order_relaxed)) return;
-            e.construct(seed, k, static_cast<int>(a), s, e.ants[a], q0);
+            e.construct(seed, k, static_cast<int>(a), t, e.ants[a], q0);
             // Only the calling thread polls: a user clock need not be thread-safe.
             if (t == 0 && stopped()) abort.store(true, std::memory_order_relaxed);
         }
     };
-    // The sweep (evaporation + deposit + cache refresh) in contiguous blocks of active cells; on
-    // the paper's maps it is a tenth of an iteration, so it is split too when threads > 1.
-    constexpr std::size_t kMinSweepBlock = 256;  // cells
+    // The sweep (evaporation + deposit + cache refresh) in contiguous blocks of active cells. It
+    // rewrites every edge's pheromone and weight, so a block swept by one core is a cache miss
+    // for the ants of the other: small maps (tables in one core's L2) sweep on the calling
+    // thread, which measured faster on 40x40 with two threads (0.41-0.46 s against 0.47-0.49 s,
+    // M 100, T 4000); large maps split it.
+    constexpr std::size_t kMinSweepBlock = 8192;  // cells
     const std::size_t cells = e.active.size();
     const auto sweep_blocks = static_cast<std::uint32_t>(
         threads == 1
@@ -759,25 +811,27 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         int iter_best = -1;
         double fit_sum = 0.0;
         for (std::size_t i = 0; i < e.ants.size(); ++i) {
-            Ant& a = e.ants[i];
+            const Ant& a = e.ants[i];
             // Eqs. 18-19: an ant that missed the goal gets the penalty.
-            a.fitness = a.reached ? fitness_of(a.length, 45.0 * a.turn_units) : cfg.penalty;
+            const double f = a.reached ? fitness_of(a.length, 45.0 * a.turn_units) : cfg.penalty;
+            e.fitness[i] = f;
             if (!a.reached) continue;
-            fit_sum += a.fitness;
-            if (iter_best < 0 || a.fitness < e.ants[static_cast<std::size_t>(iter_best)].fitness)
+            fit_sum += f;
+            if (iter_best < 0 || f < e.fitness[static_cast<std::size_t>(iter_best)])
                 iter_best = static_cast<int>(i);
         }
         // The normalisation moves with the bounds: re-evaluate the best so far before comparing.
         double best_fit = have_best ? fitness_of(best.length, 45.0 * best.turn_units) : cfg.penalty;
         if (iter_best >= 0) {
             const Ant& ib = e.ants[static_cast<std::size_t>(iter_best)];
-            if (!have_best || ib.fitness < best_fit) {
-                best.cells.assign(ib.cells.begin(), ib.cells.begin() + ib.steps + 1);
-                best.dirs.assign(ib.dirs.begin(), ib.dirs.begin() + ib.steps);
+            const double ib_fit = e.fitness[static_cast<std::size_t>(iter_best)];
+            if (!have_best || ib_fit < best_fit) {
+                best.cells.assign(e.cells_of(ib), e.cells_of(ib) + ib.steps + 1);
+                best.dirs.assign(e.dirs_of(ib), e.dirs_of(ib) + ib.steps);
                 best.steps = ib.steps;
                 best.length = ib.length;
                 best.turn_units = ib.turn_units;
-                best_fit = ib.fitness;
+                best_fit = ib_fit;
                 have_best = true;
                 best_at = k;
             }
@@ -787,14 +841,18 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         switch (cfg.depositors) {
             case Depositors::AllSuccessful:
                 for (const Ant& a : e.ants) {
-                    if (a.reached) e.deposit_path(a);
+                    if (a.reached) e.deposit_path(e.cells_of(a), e.dirs_of(a), a.steps, a.length);
                 }
                 break;
             case Depositors::IterationBest:
-                if (iter_best >= 0) e.deposit_path(e.ants[static_cast<std::size_t>(iter_best)]);
+                if (iter_best >= 0) {
+                    const Ant& a = e.ants[static_cast<std::size_t>(iter_best)];
+                    e.deposit_path(e.cells_of(a), e.dirs_of(a), a.steps, a.length);
+                }
                 break;
             case Depositors::BestSoFar:
-                if (have_best) e.deposit_path(best);
+                if (have_best)
+                    e.deposit_path(best.cells.data(), best.dirs.data(), best.steps, best.length);
                 break;
         }
         pool.run(sweep_blocks, sweep_job);
@@ -803,7 +861,7 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         tp.iteration = k;
         tp.successful_ants = successes;
         tp.best_fitness =
-            iter_best >= 0 ? e.ants[static_cast<std::size_t>(iter_best)].fitness : cfg.penalty;
+            iter_best >= 0 ? e.fitness[static_cast<std::size_t>(iter_best)] : cfg.penalty;
         tp.mean_fitness = successes > 0 ? fit_sum / successes : cfg.penalty;
         tp.best_so_far_fitness = best_fit;
         if (iter_best >= 0) tp.best_length = e.ants[static_cast<std::size_t>(iter_best)].length;

@@ -102,7 +102,7 @@ const std::vector<ParamSpec>& iaco_params() {
 
 const std::vector<ParamSpec>& saco_params() {
     static const std::vector<ParamSpec> specs = [] {
-        auto s = common_params(2.0, 1e-3, 50, 400);
+        auto s = common_params(2.0, 1e-3, 150, 400);
         s.push_back(real("epsilon", 2, 0, 20, "safety-heuristic exponent (Eq. 28, Table 1: 2)"));
         s.push_back(real("gamma", 3, 0, 20, "turning-heuristic exponent (Eq. 28, Table 1: 3)"));
         s.push_back(
