@@ -34,11 +34,14 @@ inline void cpu_relax() {
 // atomic operations. Tasks are claimed from a ticket that carries the dispatch generation: the
 // caller (thread 0) works too and waits only for tasks already claimed, never for a worker that
 // was not scheduled in time (a late worker finds a stale generation and goes back to waiting).
-// Between dispatches workers spin (pause, then yield) for up to kSpinSeconds before they sleep:
-// an iteration on the paper's maps takes ~50-100 us, and a futex wake-up costs as much.
+// Between dispatches workers spin (pause; yield only when there are more threads than cores) for up
+// to kSpinSeconds before they sleep: an iteration on the paper's maps takes ~50-100 us, and a futex
+// wake-up costs as much.
 class WorkerPool {
   public:
-    explicit WorkerPool(int threads) : n_(threads) {
+    explicit WorkerPool(int threads)
+        : n_(threads),
+          oversubscribed_(static_cast<unsigned>(threads) > std::thread::hardware_concurrency()) {
         for (int t = 1; t < n_; ++t) workers_.emplace_back([this, t] { loop(t); });
     }
     ~WorkerPool() {
@@ -71,15 +74,23 @@ class WorkerPool {
         }
         const std::uint32_t mine = work(generation_, 0);
         for (int spins = 0; done_.load(std::memory_order_acquire) + mine != count; ++spins) {
-            if (spins < 4096) {
-                cpu_relax();
-            } else {
-                std::this_thread::yield();
-            }
+            pause(spins, 4096);
         }
     }
 
   private:
+    // One wait step. Yielding hands the core to any runnable process, even a niced one, for a
+    // whole time slice (measured: a background job made two threads 35% slower on 40x40), so
+    // a pool that fits the cores only pauses; one with more threads than cores yields after
+    // `patience` spins, so a descheduled thread gets the core it waits for.
+    void pause(int spins, int patience) const {
+        if (oversubscribed_ && spins >= patience) {
+            std::this_thread::yield();
+        } else {
+            cpu_relax();
+        }
+    }
+
     // The ticket alone decides: a task is claimed by a successful CAS on an open ticket of this
     // generation, so job_ and call_ are read only while the caller waits for that task. Returns
     // the number of tasks this thread ran; workers publish theirs in done_.
@@ -105,11 +116,7 @@ class WorkerPool {
         for (;;) {
             const double t0 = steady_seconds();
             for (int spins = 1; dispatch_.load(std::memory_order_acquire) == seen; ++spins) {
-                if (spins < 2048) {
-                    cpu_relax();
-                } else {
-                    std::this_thread::yield();
-                }
+                pause(spins, 2048);
                 if ((spins & 63) == 0 && steady_seconds() - t0 > kSpinSeconds) break;
             }
             if (dispatch_.load(std::memory_order_acquire) == seen) {
@@ -131,6 +138,7 @@ class WorkerPool {
     static constexpr double kSpinSeconds = 2e-3;
 
     int n_;
+    bool oversubscribed_;
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_;
