@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (preset `fuzz`: clang, ASan + UBSan, build/fuzz) and runs each for
 # SECONDS (default 30). Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets: without fuzz_)
-# Environment: FUZZ_JOBS=N runs N targets at a time (default 1); FUZZ_BUILD_ONLY=1 only builds.
+# Environment: FUZZ_JOBS=N runs N targets at a time (default 1); FUZZ_BUILD_ONLY=1 only builds;
+# FUZZ_TIMEOUT=S is the per-input limit (default 10 s; raise it when the fuzzers share a loaded
+# machine at low priority, where a starved process can exceed 10 s of wall time on any input).
 # Seeds are generated into build/fuzz/seeds/<target> from data/maps, tests/data and the bench
 # presets (bench/experiments); the corpus each run grows is kept in build/fuzz/corpus/<target>
 # (reused by later runs), crash inputs go to build/fuzz/artifacts/<target>/, logs to
@@ -117,7 +119,7 @@ run_one() {
     [ -f fuzz/dict/$t.dict ] && dict=(-dict="fuzz/dict/$t.dict")
     local start=$SECONDS rc=0
     "$out/fuzz/fuzz_$t" "$out/corpus/$t" "$out/seeds/$t" "${dict[@]}" \
-        -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+        -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 -max_len=65536 \
         -print_final_stats=1 -artifact_prefix="$out/artifacts/$t/" >"$log" 2>&1 || rc=$?
     local secs=$((SECONDS - start))
     local execs cov ft corpus
