@@ -28,8 +28,6 @@
 #include "support/cli_support.hpp"
 #include "support/test_support.hpp"
 
-extern char** environ;
-
 namespace saco {
 namespace {
 
@@ -51,20 +49,8 @@ Child spawn_saco(const std::vector<std::string>& args, const fs::path& cwd,
     Child c;
     c.out = capture / "child.stdout";
     c.err = capture / "child.stderr";
-    std::vector<std::string> argv_s{SACO_EXE};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 1, c.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, c.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int rc = posix_spawn(&c.pid, SACO_EXE, &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) c.pid = -1;
+    c.pid = test::spawn_saco(args, c.out, c.err, cwd);
+    if (c.pid < 0) c.pid = -1;
     return c;
 }
 

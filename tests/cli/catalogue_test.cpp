@@ -21,9 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include "support/cli_support.hpp"
 #include "support/test_support.hpp"
-
-extern char** environ;
 
 namespace saco {
 namespace {
@@ -99,12 +98,7 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
     return s;
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using test::slurp;
 
 struct SacoRun {
     int code = -1;  // exit status, or -1 when killed by a signal or timed out
@@ -116,22 +110,10 @@ struct SacoRun {
 /// Runs SACO_EXE with `args` (no shell), stdout/stderr captured in `capture_dir`.
 SacoRun run_saco(const std::vector<std::string>& args, const fs::path& capture_dir) {
     const fs::path out = capture_dir / "stdout.txt", err = capture_dir / "stderr.txt";
-    std::vector<std::string> argv_s{SACO_EXE};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid = 0;
     SacoRun r;
-    const int rc = posix_spawn(&pid, SACO_EXE, &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) {
-        r.err = "posix_spawn failed: " + std::string(std::strerror(rc));
+    const pid_t pid = test::spawn_saco(args, out, err);
+    if (pid < 0) {
+        r.err = "posix_spawn failed: " + std::string(std::strerror(-pid));
         return r;
     }
     // A generous limit (sanitizer builds are slow); a hang is a failure, not a stuck suite.

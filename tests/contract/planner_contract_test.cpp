@@ -85,7 +85,9 @@ TEST_P(PlannerContract, DisconnectedMapIsAResultNotACrash) {
     const auto r = make()->plan(Problem{g, {0, 0}, {6, 2}}, {});
     EXPECT_TRUE(r.status == PlanStatus::NoPath || r.status == PlanStatus::NotFound);
     EXPECT_TRUE(r.path.empty());
-    if (!info().stochastic) EXPECT_EQ(r.status, PlanStatus::NoPath);
+    if (!info().stochastic) {
+        EXPECT_EQ(r.status, PlanStatus::NoPath);
+    }
 }
 
 TEST_P(PlannerContract, ExpiredBudgetStopsAtOnce) {
@@ -125,20 +127,8 @@ TEST_P(PlannerContract, SameSeedSameResult) {
     EXPECT_EQ(a.seed, 42u);
 }
 
-std::vector<std::string> planner_names() {
-    std::vector<std::string> names;
-    for (const auto& info : planner_registry()) names.push_back(info.name);
-    return names;
-}
-
-INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract, ::testing::ValuesIn(planner_names()),
-                         [](const auto& info) {
-                             std::string n = info.param;
-                             for (char& c : n) {
-                                 if (c == '-') c = '_';
-                             }
-                             return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract, ::testing::ValuesIn(test::planner_names()),
+                         test::PlannerTestName{});
 
 }  // namespace
 }  // namespace saco

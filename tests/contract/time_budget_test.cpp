@@ -58,7 +58,9 @@ TEST_P(TimeBudget, StopsAtTheFirstPollPastTheBudgetAndReadsTheClockNoMore) {
 
     EXPECT_EQ(r.stop_reason, StopReason::TimeBudget);
     // A search cut short has no path; a colony returns the best it found so far, if any.
-    if (!info.stochastic) EXPECT_EQ(r.status, PlanStatus::NotFound);
+    if (!info.stochastic) {
+        EXPECT_EQ(r.status, PlanStatus::NotFound);
+    }
     // Polls 1..budget, the last one sees the budget spent; no read (and no work) after it.
     EXPECT_EQ(clock.reads, 1 + budget);
     if (info.stochastic) {
@@ -91,20 +93,8 @@ TEST_P(TimeBudget, AGenerousBudgetChangesNothing) {
     EXPECT_EQ(a.stats.iterations, b.stats.iterations);
 }
 
-std::vector<std::string> planner_names() {
-    std::vector<std::string> names;
-    for (const auto& info : planner_registry()) names.push_back(info.name);
-    return names;
-}
-
-INSTANTIATE_TEST_SUITE_P(AllPlanners, TimeBudget, ::testing::ValuesIn(planner_names()),
-                         [](const auto& info) {
-                             std::string n = info.param;
-                             for (char& c : n) {
-                                 if (c == '-') c = '_';
-                             }
-                             return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllPlanners, TimeBudget, ::testing::ValuesIn(test::planner_names()),
+                         test::PlannerTestName{});
 
 // --- resource limits --------------------------------------------------------------------------
 
@@ -134,8 +124,8 @@ TEST(ResourceLimits, ColonyWorkBoundIsAntsTimesIterationsTimesCells) {
 TEST(ResourceLimits, MemoryEstimateIsCheckedBeforeAllocating) {
     // 100 000 ants on a 512 x 512 maze would need a path buffer of ~1.3 MB each: ~125 GiB.
     const PlannerInfo& info = find_planner("saco");
-    auto planner = info.make(
-        resolve_params("saco", info.params, {{"ants", "100000"}, {"iterations", "1"}}));
+    auto planner =
+        info.make(resolve_params("saco", info.params, {{"ants", "100000"}, {"iterations", "1"}}));
     const Problem p{maze(), {1, 1}, {501, 501}};
     EXPECT_THROW(planner->plan(p, {}), LimitError);
 

@@ -60,8 +60,8 @@ INSTANTIATE_TEST_SUITE_P(
         ScenCase{"den312d-random-1.scen", 1}, ScenCase{"den312d.map.scen", 1},
         ScenCase{"arena.map.scen", 1}, ScenCase{"arena2.map.scen", 3},
         ScenCase{"maze512-1-0.map.scen", 60}),
-    [](const auto& info) {
-        std::string n = info.param.scen;
+    [](const auto& param_info) {
+        std::string n = param_info.param.scen;
         for (char& ch : n) {
             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
         }

@@ -2,7 +2,9 @@
 // Running the saco executable from CLI tests: a fresh scratch folder per test, the command's exit
 // code, stdout and stderr. Header-only: SACO_EXE is defined per CLI test target.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,7 +16,30 @@
 #include <string>
 #include <vector>
 
+extern char** environ;
+
 namespace saco::test {
+
+/// Starts `saco ARGS` without a shell: no standard input, stdout and stderr into the given
+/// files, in folder `cwd` when it is not empty. Returns the child's pid, or -errno.
+inline pid_t spawn_saco(const std::vector<std::string>& args, const std::filesystem::path& out,
+                        const std::filesystem::path& err, const std::filesystem::path& cwd = {}) {
+    std::vector<std::string> argv_s{SACO_EXE};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, SACO_EXE, &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    return rc == 0 ? pid : -rc;
+}
 
 struct CliRun {
     int code = -1;  ///< exit code, -1 when killed by a signal

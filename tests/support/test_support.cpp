@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "saco/core/rng.hpp"
+#include "saco/planners/registry.hpp"
 
 namespace saco::test {
 
@@ -37,6 +38,12 @@ Grid grid_from_rows(const std::vector<std::string>& rows) {
         }
     }
     return g;
+}
+
+std::vector<std::string> planner_names() {
+    std::vector<std::string> names;
+    for (const auto& info : planner_registry()) names.push_back(info.name);
+    return names;
 }
 
 }  // namespace saco::test

@@ -20,4 +20,19 @@ Grid random_grid(std::int32_t width, std::int32_t height, double density, std::u
 /// A grid from rows of '.' (free) and '#' (blocked).
 Grid grid_from_rows(const std::vector<std::string>& rows);
 
+/// The names of every registered planner, for suites instantiated over all of them.
+std::vector<std::string> planner_names();
+
+/// A planner name as a test name ("turn-astar" -> "turn_astar"); for INSTANTIATE_TEST_SUITE_P.
+struct PlannerTestName {
+    template <class ParamInfo>
+    std::string operator()(const ParamInfo& info) const {
+        std::string n = info.param;
+        for (char& c : n) {
+            if (c == '-') c = '_';
+        }
+        return n;
+    }
+};
+
 }  // namespace saco::test
