@@ -919,7 +919,7 @@ void check_resources(std::string_view planner, const ColonyConfig& config, const
     const int t = std::clamp(threads, 1, std::min(kMaxThreads, config.ants));
     const double bytes =
         padded * (1 + 4 * 8 * sizeof(double) + 4 + 3 + 4.0 * t)  // masks, per-edge tables, BFS
-        + config.ants * (sizeof(Ant) + path_cells * 5.0)         // one path buffer per ant
+        + config.ants * (sizeof(Ant) + path_cells * 5.0)         // the paths of an iteration
         + static_cast<double>(config.iterations) * sizeof(TracePoint);
     check_memory(planner, bytes, limits);
 }
