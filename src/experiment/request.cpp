@@ -34,9 +34,13 @@ std::string value_text(const Json& v) {
     return v.dump();
 }
 
-/// Checks that `obj` has only keys from `allowed`; reports each unknown key.
+/// Checks that `obj` is an object with only keys from `allowed`; reports each unknown key.
 void check_keys(const Json& obj, const std::string& where,
                 std::initializer_list<const char*> allowed, Errors& errors) {
+    if (!obj.is_object()) {  // found by fuzz_bench_request: key() throws on other types
+        errors.add(where + " must be an object, not " + type_name(obj));
+        return;
+    }
     for (auto it = obj.begin(); it != obj.end(); ++it) {
         bool ok = false;
         std::string valid;

@@ -141,6 +141,12 @@ TEST_F(Bench, MistakesAreRefusedBeforeAnyRun) {
     expect_refused(
         saco("bench " + file("f.json", "{\n\"seeds\": [1,\n 1e999]}") + " --out " + out.string()),
         "f.json:3: invalid JSON: number overflow parsing '1e999'");
+    // Found by fuzz_bench_request: a section that is not an object (it used to escape as
+    // nlohmann's invalid_iterator).
+    expect_refused(
+        saco("bench " + file("h.json", request(R"(["astar"])", map, R"(, "fitness": [1, 2])")) +
+             " --out " + out.string()),
+        "fitness must be an object, not array");
     // A sweep's product is refused before any of it is built (7^6 configurations here).
     std::string sweep;
     for (const char* key : {"alpha", "beta", "rho", "q", "tau0", "epsilon"}) {
