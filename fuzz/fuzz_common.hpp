@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "saco/core/error.hpp"
+#include "saco/io/image.hpp"
 
 /// Post-condition check that stays on in every build (libFuzzer reports the abort).
 #define FUZZ_CHECK(cond, msg)                                                                   \
@@ -39,6 +40,15 @@ void expect_only_saco_errors(F&& f) {
     } catch (const saco::Error& e) {
         FUZZ_CHECK(e.what() != nullptr && e.what()[0] != '\0', "empty error message");
     }
+}
+
+/// The image targets' settings byte: bit 0 negate, bits 1-2 the mode, bit 3 unknown = blocked.
+inline OccupancyThresholds thresholds_from_byte(std::uint8_t b) {
+    OccupancyThresholds t;
+    t.negate = (b & 1) != 0;
+    t.mode = static_cast<OccupancyMode>((b >> 1) % 3);
+    t.unknown_is_blocked = (b & 8) != 0;
+    return t;
 }
 
 }  // namespace saco::fuzz

@@ -7,10 +7,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace saco;
     if (size < 1) return 0;
-    OccupancyThresholds t;
-    t.negate = (data[0] & 1) != 0;
-    t.mode = static_cast<OccupancyMode>((data[0] >> 1) % 3);
-    t.unknown_is_blocked = (data[0] & 8) != 0;
+    const OccupancyThresholds t = fuzz::thresholds_from_byte(data[0]);
     fuzz::expect_only_saco_errors([&] {
         const Grid g =
             decode_png(fuzz::as_text(data + 1, size - 1), "fuzz.png", t, fuzz::kFuzzMaxCells);
