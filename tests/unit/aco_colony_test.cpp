@@ -230,6 +230,24 @@ TEST(Colony, BacktrackingRunsAreThreadCountIndependent) {
     }
 }
 
+TEST(Colony, SplitSweepIsThreadCountIndependent) {
+    // 256x256 cells: over 2^19 live edges at first, so the sweep is split into blocks across
+    // the threads (and compacted back), unlike on the paper's maps.
+    Grid g(256, 256);
+    for (int y = 20; y < 236; ++y) g.set_blocked({128, y});
+    const Problem p = corners(g);
+    for (const char* name : {"aco", "saco"}) {
+        auto pl = make_planner(name, {{"ants", "6"}, {"iterations", "30"}, {"stagnation", "0"}});
+        PlanContext c;
+        c.seed = 5;
+        const PlanResult one = pl->plan(p, c);
+        for (int threads : {2, 3}) {
+            c.threads = threads;
+            expect_same(one, pl->plan(p, c));
+        }
+    }
+}
+
 TEST(Colony, SeededGoldenResults) {
     // Snapshots: a change of any of these numbers is a change of behaviour (or of the RNG).
     const Grid g = read_matrix("paper/paper20_recon.txt");

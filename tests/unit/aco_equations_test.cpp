@@ -184,6 +184,29 @@ TEST(AcoEquations, AdjustedPheromoneUpdateOfOnePath) {
     EXPECT_DOUBLE_EQ(colony.pheromone({0, 0}, 2), 2.0);
 }
 
+// The sweep visits only edges that can still change; one at the floor must come back to life
+// with a deposit, and an edge set by hand must evaporate like any other.
+TEST(AcoEquations, EdgesAtTheFloorReturnWithADeposit) {
+    ColonyConfig c;  // classic rule, rho = 0.5, Q = 1
+    c.tau0 = 1.0;
+    c.tau_min = 0.25;
+    const Grid g = test::grid_from_rows({"...", "..."});
+    Colony colony(c);
+    colony.prepare(Problem{g, {0, 0}, {2, 0}});
+    for (int i = 0; i < 4; ++i) colony.update_pheromone({});  // 1 -> 0.5 -> 0.25 (floor)
+    EXPECT_DOUBLE_EQ(colony.pheromone({0, 0}, 0), 0.25);
+    colony.update_pheromone({{{0, 0}, {1, 0}, {2, 0}}});  // L = 2: +0.5
+    EXPECT_DOUBLE_EQ(colony.pheromone({0, 0}, 0), 0.625);
+    EXPECT_DOUBLE_EQ(colony.pheromone({0, 0}, 2), 0.25);
+    colony.update_pheromone({});
+    EXPECT_DOUBLE_EQ(colony.pheromone({0, 0}, 0), 0.3125);  // evaporates again
+    colony.set_pheromone({0, 0}, 2, 2.0);
+    colony.update_pheromone({});
+    EXPECT_DOUBLE_EQ(colony.pheromone({0, 0}, 2), 1.0);
+    const auto w = colony.transition_weights({0, 0}, -1);
+    EXPECT_GT(w[2], w[0]);  // the cached weight follows tau (alpha = 2: 1 against 0.098)
+}
+
 TEST(AcoEquations, OctileDepositScaleEq17) {
     // q_scale = octile: dtau = Q d* / L, d* = octile distance start-goal = 2 here.
     ColonyConfig c;

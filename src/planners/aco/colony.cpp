@@ -29,9 +29,12 @@ inline void cpu_relax() {
 }
 
 // A fixed set of workers created once per run() (so once per plan() call, not per iteration).
-// run(count, job) runs job(task, thread) for task = 0..count-1; the callers hand out contiguous
-// blocks of ants (or of cells) as tasks, a few per thread, so an iteration costs a handful of
-// atomic operations. Tasks are claimed from a ticket that carries the dispatch generation: the
+// run(count, job) runs job(begin, end, thread) over ranges that cover 0..count-1 once. Ranges
+// are claimed guided-style: a claim takes 1/(2 x threads) of what is left, so the first claims
+// are large (few atomic operations per iteration) and the last ones are single items (a core
+// that finishes early waits for at most one ant, not for a block of a dozen: with 100 ants in
+// 8 fixed blocks the tail cost ~10% of a 40x40 iteration). Tasks are claimed from a ticket that
+// carries the dispatch generation: the
 // caller (thread 0) works too and waits only for tasks already claimed, never for a worker that
 // was not scheduled in time (a late worker finds a stale generation and goes back to waiting).
 // Between dispatches workers spin (pause; yield only when there are more threads than cores) for up
@@ -59,12 +62,14 @@ class WorkerPool {
     template <class Job>
     void run(std::uint32_t count, Job& job) {
         if (n_ == 1 || count <= 1) {
-            for (std::uint32_t i = 0; i < count; ++i) job(i, 0);
+            if (count > 0) job(0, count, 0);
             return;
         }
         generation_ = (generation_ + 1) & kGenMask;
         job_ = &job;
-        call_ = [](void* j, std::uint32_t task, int t) { (*static_cast<Job*>(j))(task, t); };
+        call_ = [](void* j, std::uint32_t begin, std::uint32_t end, int t) {
+            (*static_cast<Job*>(j))(begin, end, t);
+        };
         done_.store(0, std::memory_order_relaxed);
         ticket_.store(generation_ << 40 | std::uint64_t{count} << 20, std::memory_order_release);
         dispatch_.fetch_add(1);  // seq_cst: ordered before the read of sleeping_ below
@@ -91,20 +96,24 @@ class WorkerPool {
         }
     }
 
-    // The ticket alone decides: a task is claimed by a successful CAS on an open ticket of this
-    // generation, so job_ and call_ are read only while the caller waits for that task. Returns
-    // the number of tasks this thread ran; workers publish theirs in done_.
+    // The ticket alone decides: a range is claimed by a successful CAS on an open ticket of this
+    // generation, so job_ and call_ are read only while the caller waits for that range. Returns
+    // the number of items this thread ran; workers publish theirs in done_.
     std::uint32_t work(std::uint64_t gen, int t) {
         std::uint32_t ran = 0;
         std::uint64_t cur = ticket_.load(std::memory_order_acquire);
+        const auto share = static_cast<std::uint64_t>(2 * n_);
         for (;;) {
-            const std::uint64_t task = cur & kField;
-            if ((cur >> 40) != gen || task >= ((cur >> 20) & kField)) break;
-            if (!ticket_.compare_exchange_weak(cur, cur + 1, std::memory_order_acq_rel,
+            const std::uint64_t begin = cur & kField;
+            const std::uint64_t count = (cur >> 20) & kField;
+            if ((cur >> 40) != gen || begin >= count) break;
+            const std::uint64_t take = std::max<std::uint64_t>(1, (count - begin) / share);
+            if (!ticket_.compare_exchange_weak(cur, cur + take, std::memory_order_acq_rel,
                                                std::memory_order_acquire))
                 continue;
-            call_(job_, static_cast<std::uint32_t>(task), t);
-            ++ran;
+            call_(job_, static_cast<std::uint32_t>(begin), static_cast<std::uint32_t>(begin + take),
+                  t);
+            ran += static_cast<std::uint32_t>(take);
             cur = ticket_.load(std::memory_order_acquire);
         }
         if (t != 0 && ran > 0) done_.fetch_add(ran, std::memory_order_acq_rel);
@@ -152,7 +161,7 @@ class WorkerPool {
     std::atomic<bool> quit_{false};
     // Published by the release store of ticket_, read by workers after claiming a task.
     void* job_ = nullptr;
-    void (*call_)(void*, std::uint32_t, int) = nullptr;
+    void (*call_)(void*, std::uint32_t, std::uint32_t, int) = nullptr;
 };
 
 // Per-ant random stream: xoshiro256** seeded by splitmix64 from derive_seed(seed, iteration,
@@ -249,8 +258,16 @@ struct Colony::Engine {
     std::vector<double> tau;           // pheromone per directed edge (cell, dir)
     std::vector<double> weight;        // cached tau^alpha * eta^beta per edge
     std::vector<double> dtau;          // deposits of the current update, zeroed by the sweep
-    double factor[2][5][9] = {};       // [has previous move][turn units][candidates]:
-                                       // mu^gamma (Eq. 27) * phi^epsilon (Eq. 24)
+    // The edges the sweep visits: an edge whose update left it unchanged and that received no
+    // deposit is at a fixed point of Eqs. 15 / 20 (the update is a function of tau and dtau
+    // alone), so it leaves the list until a deposit brings it back. After the first iterations
+    // most edges sit at the floor tau_min, and the sweep costs what the paths deposit, not what
+    // the map holds: the same values as a sweep of every edge, in less time.
+    std::vector<std::uint32_t> live;
+    std::vector<std::uint8_t> is_live;     // per edge: on `live`
+    std::vector<std::uint32_t> live_kept;  // per sweep block: live edges it kept
+    double factor[2][5][9] = {};           // [has previous move][turn units][candidates]:
+                                           // mu^gamma (Eq. 27) * phi^epsilon (Eq. 24)
     std::vector<Scratch> scratch;
     std::vector<Ant> ants;
     std::vector<double> fitness;    // per ant, written by the caller's reduction only
@@ -276,7 +293,20 @@ struct Colony::Engine {
     }
     void deposit_path(const std::int32_t* cells, const std::uint8_t* dirs, std::int64_t steps,
                       double length);
-    void sweep(std::size_t begin, std::size_t end);
+    void make_live(std::size_t edge) {
+        if (!is_live[edge]) {
+            is_live[edge] = 1;
+            live.push_back(static_cast<std::uint32_t>(edge));
+        }
+    }
+    // Updates the live edges [begin, end) and compacts the ones still live to the front of the
+    // range; returns how many it kept. join_live() closes the gaps between blocks.
+    std::uint32_t sweep(std::size_t begin, std::size_t end);
+    void join_live(std::uint32_t blocks);
+    void sweep_all() {
+        live_kept.assign(1, sweep(0, live.size()));
+        join_live(1);
+    }
 };
 
 // --- Preparation: everything the inner loop looks up, computed once per plan() call. ---------
@@ -284,6 +314,8 @@ struct Colony::Engine {
 void Colony::Engine::prepare(const Problem& problem, int threads) {
     pg.assign(problem.grid);
     const auto n = static_cast<std::size_t>(pg.size());
+    if (n > std::numeric_limits<std::uint32_t>::max() / 8)  // live edges are 32-bit indices
+        throw LimitError("colony: the map has more than 2^29 cells");
     start = pg.index(problem.start);
     goal = pg.index(problem.goal);
     for (int d = 0; d < 8; ++d) off[d] = pg.offset(d);
@@ -415,6 +447,13 @@ void Colony::Engine::prepare(const Problem& problem, int threads) {
     const double tau0_pow = tau_pow(cfg.tau0);
     for (std::size_t e = 0; e < n * 8; ++e) weight[e] = tau0_pow * eta_pow[e];
     dtau.assign(n * 8, 0.0);
+    // Every slot of an active cell starts live (at tau0, the sweep evaporates it).
+    is_live.assign(n * 8, 0);
+    live.clear();
+    live.reserve(active.size() * 8);
+    for (const std::int32_t u : active) {
+        for (int d = 0; d < 8; ++d) make_live(static_cast<std::size_t>(u) * 8 + d);
+    }
 
     // mu^gamma * phi^epsilon for every (turn, candidate count): Eqs. 27 and 24. The first move
     // has no previous direction: both terms are neutral (1) there.
@@ -599,29 +638,50 @@ void Colony::Engine::deposit_path(const std::int32_t* cells, const std::uint8_t*
                                   std::int64_t steps, double length) {
     const double amount = deposit(q_eff, length);  // Eq. 17
     for (std::int64_t i = 0; i < steps; ++i) {
-        dtau[static_cast<std::size_t>(cells[i]) * 8 + dirs[i]] += amount;  // Eq. 16
+        const std::size_t edge = static_cast<std::size_t>(cells[i]) * 8 + dirs[i];
+        dtau[edge] += amount;  // Eq. 16
+        make_live(edge);
     }
 }
 
-void Colony::Engine::sweep(std::size_t begin, std::size_t end) {
+std::uint32_t Colony::Engine::sweep(std::size_t begin, std::size_t end) {
     const double rho = cfg.rho;
     const double lo = cfg.tau_min;
     const double hi = cfg.tau_max;
     const bool adjusted = cfg.rule == PheromoneRule::Adjusted;
-    for (std::size_t a = begin; a < end; ++a) {
-        const std::size_t base = static_cast<std::size_t>(active[a]) * 8;
-        for (std::size_t e = base; e < base + 8; ++e) {
-            const double t = adjusted ? adjusted_update(tau[e], dtau[e], rho, lo, hi)
-                                      : std::min(hi, classic_update(tau[e], dtau[e], rho, lo));
-            // Only changed edges are written: most edges sit at the floor tau_min, and a line
-            // written here is a cache miss for the ants another core walks next iteration.
-            if (t != tau[e]) {
-                tau[e] = t;
-                weight[e] = tau_pow(t) * eta_pow[e];
-            }
-            if (dtau[e] != 0.0) dtau[e] = 0.0;
+    std::uint32_t* edges = live.data();
+    std::size_t kept = begin;
+    for (std::size_t i = begin; i < end; ++i) {
+        const std::uint32_t e = edges[i];
+        const double old = tau[e];
+        const double d = dtau[e];
+        const double t = adjusted ? adjusted_update(old, d, rho, lo, hi)
+                                  : std::min(hi, classic_update(old, d, rho, lo));
+        if (t != old) {
+            tau[e] = t;
+            weight[e] = tau_pow(t) * eta_pow[e];
+        }
+        if (d != 0.0) dtau[e] = 0.0;
+        if (t != old || d != 0.0) {
+            edges[kept++] = e;
+        } else {
+            is_live[e] = 0;  // a fixed point: stays unchanged until a deposit
         }
     }
+    return static_cast<std::uint32_t>(kept - begin);
+}
+
+void Colony::Engine::join_live(std::uint32_t blocks) {
+    const std::size_t size = live.size();
+    std::size_t to = live_kept[0];
+    for (std::uint32_t b = 1; b < blocks; ++b) {
+        const std::size_t from = size * b / blocks;
+        std::copy(live.begin() + static_cast<std::ptrdiff_t>(from),
+                  live.begin() + static_cast<std::ptrdiff_t>(from + live_kept[b]),
+                  live.begin() + static_cast<std::ptrdiff_t>(to));
+        to += live_kept[b];
+    }
+    live.resize(to);
 }
 
 // --- Colony -----------------------------------------------------------------------------------
@@ -665,6 +725,7 @@ void Colony::set_pheromone(Cell at, int dir, double value) {
     const std::size_t k = static_cast<std::size_t>(e.pg.index(at)) * 8 + dir;
     e.tau[k] = value;
     e.weight[k] = e.tau_pow(value) * e.eta_pow[k];
+    e.make_live(k);
 }
 
 std::int64_t Colony::construct_one(std::uint64_t seed, std::uint64_t iteration, int ant,
@@ -702,7 +763,7 @@ void Colony::update_pheromone(const std::vector<std::vector<Cell>>& paths) {
         }
         e.deposit_path(cells.data(), dirs.data(), static_cast<std::int64_t>(dirs.size()), length);
     }
-    e.sweep(0, e.active.size());
+    e.sweep_all();
 }
 
 PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
@@ -761,38 +822,28 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
     std::uint64_t k = 0;
     const std::uint64_t seed = context.seed;
 
-    // Tasks are contiguous blocks of ants, kBlocksPerThread per thread (a few, so that a thread
-    // the OS delays costs little). An ant's result depends only on (seed, k, ant) and the
-    // read-only pheromone, never on the thread that runs it or on the split.
-    constexpr std::uint32_t kBlocksPerThread = 4;
+    // Ants are claimed in shrinking ranges (WorkerPool). An ant's result depends only on
+    // (seed, k, ant) and the read-only pheromone, never on the thread that runs it or on the split.
     const auto ants = static_cast<std::uint32_t>(cfg.ants);
-    const std::uint32_t ant_blocks =
-        threads == 1 ? 1 : std::min(ants, kBlocksPerThread * static_cast<std::uint32_t>(threads));
-    auto construct_job = [&](std::uint32_t b, int t) {
-        const std::uint32_t end =
-            static_cast<std::uint32_t>(std::uint64_t{ants} * (b + 1) / ant_blocks);
-        for (auto a = static_cast<std::uint32_t>(std::uint64_t{ants} * b / ant_blocks); a < end;
-             ++a) {
+    auto construct_job = [&](std::uint32_t begin, std::uint32_t end, int t) {
+        for (std::uint32_t a = begin; a < end; ++a) {
             if (abort.load(std::memory_order_relaxed)) return;
             e.construct(seed, k, static_cast<int>(a), t, e.ants[a], q0);
             // Only the calling thread polls: a user clock need not be thread-safe.
             if (t == 0 && stopped()) abort.store(true, std::memory_order_relaxed);
         }
     };
-    // The sweep (evaporation + deposit + cache refresh) in contiguous blocks of active cells. It
-    // rewrites every edge's pheromone and weight, so a block swept by one core is a cache miss
-    // for the ants of the other: small maps (tables in one core's L2) sweep on the calling
-    // thread, which measured faster on 40x40 with two threads (0.41-0.46 s against 0.47-0.49 s,
-    // M 100, T 4000); large maps split it.
-    constexpr std::size_t kMinSweepBlock = 8192;  // cells
-    const std::size_t cells = e.active.size();
-    const auto sweep_blocks = static_cast<std::uint32_t>(
-        threads == 1
-            ? 1
-            : std::clamp<std::size_t>(cells / kMinSweepBlock, 1,
-                                      kBlocksPerThread * static_cast<std::size_t>(threads)));
-    auto sweep_job = [&](std::uint32_t b, int) {
-        e.sweep(cells * b / sweep_blocks, cells * (b + 1) / sweep_blocks);
+    // The sweep (evaporation + deposit + cache refresh) of the live edges, in contiguous blocks.
+    // A row swept by one core is a cache miss for the ants of the other, so short lists (the
+    // tables of a small map fit one core's L2) are swept by the calling thread alone: on 40x40
+    // that measured faster with two threads (0.41-0.46 s against 0.47-0.49 s, M 100, T 4000).
+    constexpr std::size_t kMinSweepBlock = 65536;  // live edges
+    constexpr std::size_t kSweepBlocksPerThread = 8;
+    std::uint32_t sweep_blocks = 1;
+    auto sweep_job = [&](std::uint32_t begin, std::uint32_t end, int) {
+        const std::size_t size = e.live.size();
+        for (std::uint32_t b = begin; b < end; ++b)
+            e.live_kept[b] = e.sweep(size * b / sweep_blocks, size * (b + 1) / sweep_blocks);
     };
 
     result.stop_reason = StopReason::IterationLimit;
@@ -800,7 +851,7 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         if (cfg.q0_schedule == Q0Schedule::Iaco)
             q0 = q0_iaco(static_cast<double>(k), cfg.iterations, cfg.q0_base, cfg.q0_amp,
                          cfg.q0_centre);
-        pool.run(ant_blocks, construct_job);
+        pool.run(ants, construct_job);
         if (abort.load(std::memory_order_relaxed)) {  // the unfinished iteration is discarded
             result.stop_reason = stop_reason();
             break;
@@ -863,7 +914,14 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
                     e.deposit_path(best.cells.data(), best.dirs.data(), best.steps, best.length);
                 break;
         }
+        sweep_blocks = static_cast<std::uint32_t>(
+            threads == 1 ? 1
+                         : std::clamp<std::size_t>(
+                               e.live.size() / kMinSweepBlock, 1,
+                               kSweepBlocksPerThread * static_cast<std::size_t>(threads)));
+        e.live_kept.resize(sweep_blocks);
         pool.run(sweep_blocks, sweep_job);
+        e.join_live(sweep_blocks);
 
         TracePoint tp;
         tp.iteration = k;
@@ -917,9 +975,13 @@ void check_resources(std::string_view planner, const ColonyConfig& config, const
         std::min(cells + 2.0,
                  config.max_steps > 0 ? static_cast<double>(config.max_steps) + 2.0 : cells + 2.0);
     const int t = std::clamp(threads, 1, std::min(kMaxThreads, config.ants));
+    if (padded * 8 > static_cast<double>(std::numeric_limits<std::uint32_t>::max()))
+        throw LimitError(std::string(planner) +
+                         ": the map has more than 2^29 cells, over what the colony engine indexes");
     const double bytes =
-        padded * (1 + 4 * 8 * sizeof(double) + 4 + 3 + 4.0 * t)  // masks, per-edge tables, BFS
-        + config.ants * (sizeof(Ant) + path_cells * 5.0)         // the paths of an iteration
+        padded * (1 + 4 * 8 * sizeof(double) + 8 * 5 + 4 + 3 + 4.0 * t)  // masks, per-edge tables
+                                                                         // and live list, BFS
+        + config.ants * (sizeof(Ant) + path_cells * 5.0)  // the paths of an iteration
         + static_cast<double>(config.iterations) * sizeof(TracePoint);
     check_memory(planner, bytes, limits);
 }
