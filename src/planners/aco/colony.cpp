@@ -33,13 +33,19 @@ inline void cpu_relax() {
 // are claimed guided-style: a claim takes 1/(2 x threads) of what is left, so the first claims
 // are large (few atomic operations per iteration) and the last ones are single items (a core
 // that finishes early waits for at most one ant, not for a block of a dozen: with 100 ants in
-// 8 fixed blocks the tail cost ~10% of a 40x40 iteration). Tasks are claimed from a ticket that
-// carries the dispatch generation: the
-// caller (thread 0) works too and waits only for tasks already claimed, never for a worker that
-// was not scheduled in time (a late worker finds a stale generation and goes back to waiting).
-// Between dispatches workers spin (pause; yield only when there are more threads than cores) for up
-// to kSpinSeconds before they sleep: an iteration on the paper's maps takes ~50-100 us, and a futex
-// wake-up costs as much.
+// 8 fixed blocks the tail cost ~10% of a 40x40 iteration). Ranges are claimed from a ticket
+// that carries the dispatch generation: the caller (thread 0) works too and waits only for
+// ranges already claimed, never for a worker that was not scheduled in time (a late worker finds
+// a stale generation and goes back to waiting).
+// Waits spin (pause) while they are short, as they are when each thread has a core: the gap
+// between dispatches on the paper's maps is a few microseconds, an iteration ~70 us, and a futex
+// wake-up costs as much. A wait over kCallerSpinSeconds means a thread is not running, usually
+// because the scheduler put both on one core after another process ran: the caller then sleeps
+// until its workers finish, and an idle worker yields between spins and sleeps after
+// kSpinSeconds, so that neither keeps the other off a shared core for a whole time slice.
+// Measured on 40x40 (M 100, T 4000, two threads): with a 30 ms process started beside the run,
+// 455-490 ms against 540-590 ms for plain spinning; with a niced background job, 341-344 ms
+// against 362-448 ms; undisturbed, the same.
 class WorkerPool {
   public:
     explicit WorkerPool(int threads)
@@ -77,17 +83,28 @@ class WorkerPool {
             { std::lock_guard<std::mutex> lock(mutex_); }
             wake_.notify_all();
         }
-        const std::uint32_t mine = work(generation_, 0);
-        for (int spins = 0; done_.load(std::memory_order_acquire) + mine != count; ++spins) {
+        const std::uint32_t need = count - work(generation_, 0);
+        const double t0 = steady_seconds();
+        for (int spins = 1; done_.load(std::memory_order_acquire) != need; ++spins) {
             pause(spins, 4096);
+            if ((spins & 63) == 0 && steady_seconds() - t0 > kCallerSpinSeconds) {
+                // A worker holds a range but does not run: it shares this core or its core was
+                // taken. Spinning would keep it off a shared core for a whole time slice.
+                std::unique_lock<std::mutex> lock(mutex_);
+                caller_waiting_.store(true);
+                finished_.wait(lock, [&] { return done_.load() == need; });
+                caller_waiting_.store(false);
+                break;
+            }
         }
     }
 
   private:
-    // One wait step. Yielding hands the core to any runnable process, even a niced one, for a
-    // whole time slice (measured: a background job made two threads 35% slower on 40x40), so
-    // a pool that fits the cores only pauses; one with more threads than cores yields after
-    // `patience` spins, so a descheduled thread gets the core it waits for.
+    // One short-wait step. Yielding hands the core to any runnable process, even a niced one,
+    // for a whole time slice (measured: yielding in short waits made two threads 35% slower on
+    // 40x40 beside a background job), so a pool that fits the cores only pauses; one with more
+    // threads than cores yields after `patience` spins, so a descheduled thread gets the core it
+    // waits for.
     void pause(int spins, int patience) const {
         if (oversubscribed_ && spins >= patience) {
             std::this_thread::yield();
@@ -116,7 +133,13 @@ class WorkerPool {
             ran += static_cast<std::uint32_t>(take);
             cur = ticket_.load(std::memory_order_acquire);
         }
-        if (t != 0 && ran > 0) done_.fetch_add(ran, std::memory_order_acq_rel);
+        if (t != 0 && ran > 0) {
+            done_.fetch_add(ran);  // seq_cst: ordered before the read of caller_waiting_
+            if (caller_waiting_.load()) {
+                { std::lock_guard<std::mutex> lock(mutex_); }
+                finished_.notify_one();
+            }
+        }
         return ran;
     }
 
@@ -126,7 +149,11 @@ class WorkerPool {
             const double t0 = steady_seconds();
             for (int spins = 1; dispatch_.load(std::memory_order_acquire) == seen; ++spins) {
                 pause(spins, 2048);
-                if ((spins & 63) == 0 && steady_seconds() - t0 > kSpinSeconds) break;
+                if ((spins & 63) == 0) {
+                    const double waited = steady_seconds() - t0;
+                    if (waited > kSpinSeconds) break;
+                    if (waited > kCallerSpinSeconds) std::this_thread::yield();
+                }
             }
             if (dispatch_.load(std::memory_order_acquire) == seen) {
                 std::unique_lock<std::mutex> lock(mutex_);
@@ -145,19 +172,24 @@ class WorkerPool {
     static constexpr std::uint64_t kField = (1u << 20) - 1;  // task index and count: 20 bits
     static constexpr std::uint64_t kGenMask = (1u << 24) - 1;
     static constexpr double kSpinSeconds = 2e-3;
+    // The caller's wait at the end of a dispatch is normally the tail of one ant (1-5 us on
+    // the paper's maps); far longer means the worker is not running.
+    static constexpr double kCallerSpinSeconds = 100e-6;
 
     int n_;
     bool oversubscribed_;
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_;
-    std::uint64_t generation_ = 0;  // written by the caller only
+    std::condition_variable finished_;  // the caller's sleep at the end of a dispatch
+    std::uint64_t generation_ = 0;      // written by the caller only
     // The caller writes the ticket, the workers claim from it and count into done_: separate
     // cache lines, so claiming does not invalidate the line the caller polls.
     alignas(64) std::atomic<std::uint64_t> dispatch_{0};
     alignas(64) std::atomic<std::uint64_t> ticket_{0};  // generation << 40 | count << 20 | next
     alignas(64) std::atomic<std::uint32_t> done_{0};
     alignas(64) std::atomic<int> sleeping_{0};
+    std::atomic<bool> caller_waiting_{false};
     std::atomic<bool> quit_{false};
     // Published by the release store of ticket_, read by workers after claiming a task.
     void* job_ = nullptr;
