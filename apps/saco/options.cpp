@@ -2,7 +2,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <limits>
 #include <string>
 
 #include "saco/core/error.hpp"
@@ -138,10 +137,7 @@ void PlannerOptions::add_to(CLI::App& cmd, const std::string& default_planner) {
 
 ResourceLimits PlannerOptions::limits() const {
     ResourceLimits l;
-    // Above 2^62 bytes the limit is no limit; the cast stays defined.
-    l.max_memory_bytes = max_memory_mib >= 0x1p42
-                             ? std::numeric_limits<std::int64_t>::max()
-                             : static_cast<std::int64_t>(max_memory_mib * 1024.0 * 1024.0);
+    l.max_memory_bytes = memory_limit_bytes(max_memory_mib);
     l.max_work = max_work;
     return l;
 }

@@ -678,6 +678,28 @@ std::size_t json_line(std::string_view text, std::size_t byte) {
     return line;
 }
 
+/// Every planner configuration on every map within the request's resource limits, so that a
+/// bench is refused before its first run rather than stopped in the middle. The estimates
+/// depend on the map and the configuration, not on the problem: the first one stands for all.
+void check_limits(const Request& req, Errors& errors) {
+    PlanContext ctx;
+    ctx.threads = req.planner_threads;
+    ctx.limits = req.limits;
+    for (const auto& cfg : req.planners) {
+        const auto planner = find_planner(cfg.planner).make(cfg.params);
+        for (const auto& m : req.maps) {
+            if (m.problems.empty()) continue;
+            const Problem p{m.map->grid, m.problems[0].start, m.problems[0].goal, req.motion,
+                            req.constraints};
+            try {
+                planner->check_limits(p, ctx);
+            } catch (const LimitError& e) {
+                errors.add("planner '" + cfg.label + "' on map '" + m.label + "': " + e.what());
+            }
+        }
+    }
+}
+
 }  // namespace
 
 Request parse_request(std::string_view text, const std::string& file, const RequestFiles& files) {
@@ -718,8 +740,8 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
     Errors errors;
     check_keys(doc, "request",
                {"schema_version", "name", "description", "planners", "maps", "seeds", "threads",
-                "planner_threads", "time_budget", "smoothing", "motion", "reference", "sort_by",
-                "fitness", "outputs", "published"},
+                "planner_threads", "time_budget", "max_memory", "max_work", "smoothing", "motion",
+                "reference", "sort_by", "fitness", "outputs", "published"},
                errors);
     if (const auto v = get_integer(doc, "schema_version", "request", errors)) {
         if (*v != kRequestSchemaVersion) {
@@ -757,6 +779,14 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
     if (const auto b = get_number(doc, "time_budget", "request", errors)) {
         if (*b < 0) errors.add("time_budget must be >= 0 seconds (0 = none)");
         req.time_budget = *b;
+    }
+    if (const auto m = get_number(doc, "max_memory", "request", errors)) {
+        if (!(*m > 0)) errors.add("max_memory must be > 0 MiB");
+        req.limits.max_memory_bytes = memory_limit_bytes(*m);
+    }
+    if (const auto w = get_number(doc, "max_work", "request", errors)) {
+        if (!(*w > 0)) errors.add("max_work must be > 0");
+        req.limits.max_work = *w;
     }
     if (const auto s = get_string(doc, "smoothing", "request", errors)) {
         try {
@@ -810,6 +840,7 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
                        " runs (limit " + std::to_string(kMaxRuns) + ")");
         }
     }
+    if (errors.list.empty()) check_limits(req, errors);
     if (!errors.list.empty()) {
         std::string all;
         for (const auto& e : errors.list) all += (all.empty() ? "" : "; ") + e;

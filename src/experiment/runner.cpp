@@ -38,6 +38,7 @@ PlanReport execute(const Request& request, const RunSpec& spec, Planner& planner
     PlanContext ctx;
     ctx.seed = spec.seed;
     ctx.threads = request.planner_threads;
+    ctx.limits = request.limits;
     ctx.stop = &stop;
     stop.arm();
     return run_planner(planner, problem, ctx, request.smoothing, &map.map->clearance);

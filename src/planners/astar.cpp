@@ -166,21 +166,36 @@ GridSearch::GridSearch(std::string name, Heuristic heuristic, double weight)
 
 GridSearch::~GridSearch() = default;
 
+namespace {
+// A turn limit (Eq. 5) below the sharpest turn of the motion model needs (cell, heading) states.
+bool needs_headings(const Problem& problem) {
+    const double sharpest = problem.motion.connectivity == Connectivity::Four ? 90.0 : 135.0;
+    return problem.constraints.max_turn_deg < sharpest - 1e-9;
+}
+}  // namespace
+
+void GridSearch::check_limits(const Problem& problem, const PlanContext& context) const {
+    if (needs_headings(problem)) {
+        TurnAStar(TurnCostWeights{0, 0}).check_limits(problem, context);
+        return;
+    }
+    // g, parent, stamp and the padded grid's cell and move bytes, per padded cell.
+    const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
+    check_memory(name_, padded * (sizeof(double) + 4 + 4 + 2), context.limits);
+}
+
 PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) {
     const double t0 = steady_seconds();
     PlanResult result;
     result.seed = context.seed;
     result.status = check_endpoints(problem);
     if (result.status != PlanStatus::Solved) return result;
-    const double sharpest = problem.motion.connectivity == Connectivity::Four ? 90.0 : 135.0;
-    if (problem.constraints.max_turn_deg < sharpest - 1e-9) {
+    if (needs_headings(problem)) {
         // Cell-space search cannot see headings; zero turn weights make this a shortest path.
         if (!heading_search_) heading_search_ = std::make_unique<TurnAStar>(TurnCostWeights{0, 0});
         return heading_search_->plan(problem, context);
     }
-    // g, parent, stamp and the padded grid's cell and move bytes, per padded cell.
-    const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
-    check_memory(name_, padded * (sizeof(double) + 4 + 4 + 2), context.limits);
+    check_limits(problem, context);
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
     ws.prepare(problem.grid, problem.motion);

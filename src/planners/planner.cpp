@@ -1,6 +1,7 @@
 #include "saco/planners/planner.hpp"
 
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "saco/core/error.hpp"
@@ -43,6 +44,12 @@ PlanStatus check_endpoints(const Problem& problem) {
     if (!problem.grid.is_free(problem.start)) return PlanStatus::InvalidStart;
     if (!problem.grid.is_free(problem.goal)) return PlanStatus::InvalidGoal;
     return PlanStatus::Solved;
+}
+
+std::int64_t memory_limit_bytes(double mib) {
+    // Above 2^62 bytes the limit is no limit; the cast stays defined.
+    return mib >= 0x1p42 ? std::numeric_limits<std::int64_t>::max()
+                         : static_cast<std::int64_t>(mib * 1024.0 * 1024.0);
 }
 
 void check_memory(std::string_view planner, double bytes, const ResourceLimits& limits) {

@@ -88,15 +88,19 @@ struct TurnAStar::Workspace {
 TurnAStar::TurnAStar(TurnCostWeights weights) : weights_(weights) {}
 TurnAStar::~TurnAStar() = default;
 
+void TurnAStar::check_limits(const Problem& problem, const PlanContext& context) const {
+    // g, parent and stamp per (padded cell, heading), plus the padded grid's bytes.
+    const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
+    check_memory(name(), padded * (kHeadings * (sizeof(double) + 8 + 4) + 2), context.limits);
+}
+
 PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     const double t0 = steady_seconds();
     PlanResult result;
     result.seed = context.seed;
     result.status = check_endpoints(problem);
     if (result.status != PlanStatus::Solved) return result;
-    // g, parent and stamp per (padded cell, heading), plus the padded grid's bytes.
-    const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
-    check_memory(name(), padded * (kHeadings * (sizeof(double) + 8 + 4) + 2), context.limits);
+    check_limits(problem, context);
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
     ws.prepare(problem.grid, problem.motion);

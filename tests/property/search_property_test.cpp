@@ -71,7 +71,9 @@ TEST_P(SearchProperties, TurnAStarIsNeverWorseOnItsObjective) {
             ASSERT_TRUE(check_path(p, rt.path).ok) << check_path(p, rt.path).problem;
             EXPECT_NEAR(turn_objective(rt.path, w), rt.cost, 1e-9);
             EXPECT_LE(rt.cost, turn_objective(ra.path, w) + 1e-9) << "seed " << seed;
-            if (w.w_turn == 0.0 && w.w_count == 0.0) EXPECT_NEAR(rt.cost, ra.cost, 1e-9);
+            if (w.w_turn == 0.0 && w.w_count == 0.0) {
+                EXPECT_NEAR(rt.cost, ra.cost, 1e-9);
+            }
         }
     }
 }
@@ -93,18 +95,20 @@ TEST_P(SearchProperties, TurnAStarHonoursMaxTurn) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Motion, SearchProperties,
-    ::testing::Values(Case{Connectivity::Eight, CornerRule::NoCornerCutting},
-                      Case{Connectivity::Eight, CornerRule::AllowIfOneSideFree},
-                      Case{Connectivity::Eight, CornerRule::Allow},
-                      Case{Connectivity::Four, CornerRule::NoCornerCutting}),
-    [](const auto& info) {
-        return std::string(info.param.conn == Connectivity::Four ? "four_" : "eight_") +
-               std::string(info.param.corner == CornerRule::NoCornerCutting ? "no_corner_cutting"
-                           : info.param.corner == CornerRule::Allow         ? "allow"
-                                                                            : "one_side");
-    });
+INSTANTIATE_TEST_SUITE_P(Motion, SearchProperties,
+                         ::testing::Values(Case{Connectivity::Eight, CornerRule::NoCornerCutting},
+                                           Case{Connectivity::Eight,
+                                                CornerRule::AllowIfOneSideFree},
+                                           Case{Connectivity::Eight, CornerRule::Allow},
+                                           Case{Connectivity::Four, CornerRule::NoCornerCutting}),
+                         [](const ::testing::TestParamInfo<Case>& param_info) {
+                             const Case& c = param_info.param;
+                             return std::string(c.conn == Connectivity::Four ? "four_" : "eight_") +
+                                    std::string(c.corner == CornerRule::NoCornerCutting
+                                                    ? "no_corner_cutting"
+                                                : c.corner == CornerRule::Allow ? "allow"
+                                                                                : "one_side");
+                         });
 
 }  // namespace
 }  // namespace saco

@@ -181,5 +181,30 @@ TEST(ExperimentRequest, AllViolationsAreListedTogether) {
     EXPECT_NE(e.find("threads"), std::string::npos) << e;
 }
 
+TEST(ExperimentRequest, ResourceLimitsAreCheckedBeforeAnyRun) {
+    const Request r = parse_request(
+        request_text(R"(["astar"])", R"(, "max_memory": 2, "max_work": 5e9)"), "req.json");
+    EXPECT_EQ(r.limits.max_memory_bytes, 2 << 20);
+    EXPECT_EQ(r.limits.max_work, 5e9);
+    EXPECT_EQ(parse_request(request_text(), "req.json").limits.max_work, kDefaultMaxWork);
+
+    // 40 ants x 1000 iterations x 400 cells = 1.6e7 > 1e7: the saco configuration is refused by
+    // name, the A* one passes.
+    const std::string work = error_of(request_text(
+        R"(["astar", {"planner": "saco", "label": "S", "params": {"ants": 40, "iterations": 1000}}])",
+        R"(, "max_work": 1e7)"));
+    EXPECT_NE(work.find("planner 'S' on map 'm20'"), std::string::npos) << work;
+    EXPECT_NE(work.find("work limit"), std::string::npos) << work;
+    EXPECT_EQ(work.find("'astar'"), std::string::npos) << work;
+    // Any planner's working memory: A* on 20x20 needs ~9 KB.
+    const std::string memory = error_of(request_text(R"(["astar"])", R"(, "max_memory": 0.001)"));
+    EXPECT_NE(memory.find("planner 'astar' on map 'm20'"), std::string::npos) << memory;
+    EXPECT_NE(memory.find("MiB"), std::string::npos) << memory;
+    EXPECT_NE(error_of(request_text(R"(["astar"])", R"(, "max_memory": 0)")).find("max_memory"),
+              std::string::npos);
+    EXPECT_NE(error_of(request_text(R"(["astar"])", R"(, "max_work": -1)")).find("max_work"),
+              std::string::npos);
+}
+
 }  // namespace
 }  // namespace saco::experiment

@@ -18,6 +18,7 @@
 #include "saco/io/movingai.hpp"
 #include "saco/io/planning_map.hpp"
 #include "saco/planners/aco/heuristics.hpp"
+#include "saco/planners/planner.hpp"
 #include "saco/smoothing/smoothing.hpp"
 
 namespace saco::experiment {
@@ -87,6 +88,7 @@ struct Request {
     int threads = 0;           ///< worker threads over runs; 0 = all cores
     int planner_threads = 1;   ///< PlanContext::threads of each run
     double time_budget = 0.0;  ///< seconds per run; 0 = none
+    ResourceLimits limits;     ///< every run's; checked for each planner and map when parsed
     SmoothMode smoothing = SmoothMode::Prune;
     std::optional<std::string> reference;  ///< label whose improvements over the others are quoted
     std::string sort_by;                   ///< "" (request order), "fitness", "length"

@@ -29,6 +29,7 @@ class GridSearch final : public Planner {
     ~GridSearch() override;
     std::string_view name() const override { return name_; }
     PlanResult plan(const Problem& problem, const PlanContext& context) override;
+    void check_limits(const Problem& problem, const PlanContext& context) const override;
 
     struct Workspace;  ///< scratch memory kept between calls (defined in astar.cpp)
 

@@ -37,7 +37,15 @@ class Planner {
     virtual ~Planner() = default;
     virtual std::string_view name() const = 0;
     virtual PlanResult plan(const Problem& problem, const PlanContext& context) = 0;
+    /// LimitError when plan(problem, context) would exceed context.limits (its working-memory
+    /// estimate, and for colony planners their work), so a caller can refuse a batch of runs
+    /// before the first one starts. plan() makes the same check before it allocates.
+    virtual void check_limits(const Problem& problem, const PlanContext& context) const = 0;
 };
+
+/// A memory limit given in MiB (the CLI's --max-memory, a request's max_memory) in bytes; from
+/// 2^42 MiB on, no limit.
+std::int64_t memory_limit_bytes(double mib);
 
 /// InvalidStart / InvalidGoal when the endpoint is outside the map or blocked, Solved otherwise.
 PlanStatus check_endpoints(const Problem& problem);

@@ -1018,8 +1018,12 @@ void check_resources(std::string_view planner, const ColonyConfig& config, const
     check_memory(planner, bytes, limits);
 }
 
-PlanResult ColonyPlanner::plan(const Problem& problem, const PlanContext& context) {
+void ColonyPlanner::check_limits(const Problem& problem, const PlanContext& context) const {
     check_resources(name_, colony_.config(), problem.grid, context.threads, context.limits);
+}
+
+PlanResult ColonyPlanner::plan(const Problem& problem, const PlanContext& context) {
+    check_limits(problem, context);
     return colony_.run(problem, context);
 }
 

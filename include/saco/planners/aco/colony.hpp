@@ -69,6 +69,7 @@ class ColonyPlanner final : public Planner {
     ColonyPlanner(std::string name, ColonyConfig config);
     std::string_view name() const override { return name_; }
     PlanResult plan(const Problem& problem, const PlanContext& context) override;
+    void check_limits(const Problem& problem, const PlanContext& context) const override;
     Colony& colony() { return colony_; }
 
   private:
