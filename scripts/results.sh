@@ -116,13 +116,14 @@ What does not agree, and why as far as can be told:
   no pull towards the goal) wanders; the paper's ACO and IACO rows match its own printed paths,
   which look like best runs on an unpublished, more open map. saco's *best* runs of ACO/IACO are
   closer to the paper's figures than its medians.
-- **Runtime.** The paper reports SACO 35-53% faster than ACO and IACO. In saco the result is
-  mixed: the three share one engine and SACO evaluates more heuristic terms per step (Eqs. 24,
-  27), so it is faster than a planner only where that planner's ants take longer walks (e.g.
-  than ACO on 30x30 and IACO on 40x40) and slower where the other's ants die early (ACO on
-  40x40, where most ACO runs find no path at all). Runtimes on this shared 2-core machine are
-  also noisy (see the quartiles). Against A\* every colony planner is three orders of magnitude
-  slower (A\* < 0.1 ms). The paper's runtime claims are not reproduced as such.
+- **Runtime.** The paper reports SACO 35-53% faster than ACO and IACO. saco's medians (run of
+  2026-12-14) agree in five of the six comparisons: SACO about 20-45% faster than ACO and IACO on
+  20x20 and 30x30 and than IACO on 40x40. It is slower than ACO on 40x40, where 13 of 20 ACO runs
+  find no path: their ants die early, which makes those runs cheap. The three share one engine;
+  SACO evaluates more heuristic terms per step (Eqs. 24, 27) and wins by walking shorter paths.
+  Runtimes on this shared 2-core machine are noisy (see the quartiles; an earlier run of this
+  page beside a background job measured ten times these). Against A\* every colony planner is
+  two to three orders of magnitude slower (10x10: A\* 0.002 ms, SACO 0.9 ms).
 - **Iteration of convergence.** The paper's SACO converges at iteration 12 / 20 / 40; saco's
   median best-found iteration is later on the larger maps because SACO keeps shaving the last
   diagonal off the path late in the run (the convergence curves show the median best length is
