@@ -3,7 +3,6 @@
 // Huttenlocher's 1-D squared distance transform), shared by obstacle inflation and the clearance
 // field. Private to saco_core.
 
-#include <cmath>
 #include <limits>
 #include <vector>
 

@@ -6,10 +6,8 @@
 // Timing: a bench is signalled once its runs log holds a few runs (polled); nothing asserts on
 // wall-clock time. The request has many short runs so runs are always left when the signal lands.
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 

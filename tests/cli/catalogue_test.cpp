@@ -2,10 +2,8 @@
 // checks its exit code, its one `error: ...` line (or its stdout for exit 0 and 2) and that no
 // output file is left behind. One test per row, named after the row's id.
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
