@@ -69,6 +69,7 @@ void print_summary(const PlanArgs& a, const PlanningMap& map, const Problem& pro
         std::printf(", %llu expansions", static_cast<unsigned long long>(r.stats.expansions));
     }
     std::printf("\n");
+    if (!r.diagnosis.empty()) std::printf("why: %s\n", r.diagnosis.c_str());
     if (report.metrics) std::printf("path: %s\n", format_metrics(*report.metrics).c_str());
     if (report.smoothed_metrics) {
         std::printf("smoothed (%s, %zu waypoints): %s\n",

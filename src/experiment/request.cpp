@@ -9,6 +9,7 @@
 #include "saco/core/error.hpp"
 #include "saco/io/map_io.hpp"
 #include "saco/io/movingai.hpp"
+#include "saco/map/far_apart.hpp"
 #include "saco/planners/registry.hpp"
 
 namespace saco::experiment {
@@ -291,7 +292,8 @@ void check_endpoints(const MapSpec& m, const ProblemSpec& p, const std::string& 
 }
 
 void parse_problems(const Json& list, MapSpec& m, const std::string& map_where,
-                    const std::string& request_file, const RequestFiles& files, Errors& errors) {
+                    const std::string& request_file, const RequestFiles& files,
+                    const MotionModel& motion, Errors& errors) {
     const Grid& grid = m.map->grid;
     std::set<std::string> ids;
     const auto add = [&](ProblemSpec p, const std::string& where) {
@@ -329,9 +331,41 @@ void parse_problems(const Json& list, MapSpec& m, const std::string& map_where,
         }
         check_keys(e, where,
                    {"id", "start", "goal", "start_index", "goal_index", "scen", "bucket", "buckets",
-                    "limit"},
+                    "limit", "far_apart", "seed", "min_fraction"},
                    errors);
         const auto id = get_string(e, "id", where, errors);
+        if (e.contains("far_apart")) {
+            // Seeded problems between far-apart cells, with exact optimal lengths.
+            const auto count = get_integer(e, "far_apart", where, errors);
+            const auto seed = get_integer(e, "seed", where, errors);
+            const auto fraction = get_number(e, "min_fraction", where, errors);
+            if (!count) continue;
+            if (*count < 1 || *count > 10000) {
+                errors.add(where + ".far_apart must be in [1, 10000]");
+                continue;
+            }
+            if (seed && *seed < 0) errors.add(where + ".seed must be >= 0");
+            if (fraction && !(*fraction > 0.0 && *fraction <= 1.0))
+                errors.add(where + ".min_fraction must be in (0, 1]");
+            const auto sampled = far_apart_problems(
+                grid, motion, static_cast<int>(*count),
+                static_cast<std::uint64_t>(seed && *seed >= 0 ? *seed : 1),
+                fraction && *fraction > 0.0 && *fraction <= 1.0 ? *fraction : 0.7);
+            if (sampled.empty()) {
+                errors.add(where + ": the map has no two connected free cells to sample from");
+                continue;
+            }
+            const std::string stem = id ? *id : "far";
+            for (std::size_t k = 0; k < sampled.size(); ++k) {
+                ProblemSpec p;
+                p.id = stem + ":" + std::to_string(k + 1);
+                p.start = sampled[k].start;
+                p.goal = sampled[k].goal;
+                p.optimal_length = sampled[k].optimal_length;
+                add(std::move(p), where + " (far_apart problem " + std::to_string(k + 1) + ")");
+            }
+            continue;
+        }
         if (e.contains("scen")) {
             const auto scen_given = get_string(e, "scen", where, errors);
             if (!scen_given) continue;
@@ -495,7 +529,7 @@ void parse_maps(const Json& list, Request& req, const RequestFiles& files, Error
             continue;
         }
         parse_problems(e.contains("problems") ? e["problems"] : Json::array({"corners"}), m, where,
-                       req.file, files, errors);
+                       req.file, files, req.motion, errors);
         req.maps.push_back(std::move(m));
     }
 }

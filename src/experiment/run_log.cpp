@@ -195,6 +195,11 @@ RunRecord run_from_json(const Request& request, const RunSpec& spec, const json&
         r.cost = r.solved() ? number(line, "cost") : 0.0;
         const json& st = line.at("stats");
         r.stats.runtime_ms = number(st, "runtime_ms");
+        // Logs written before these figures existed lack them.
+        if (st.contains("setup_ms")) r.stats.setup_ms = number(st, "setup_ms");
+        if (st.contains("region_cells")) r.stats.region_cells = count(st, "region_cells");
+        if (line.contains("diagnosis") && line.at("diagnosis").is_string())
+            r.diagnosis = line.at("diagnosis").get<std::string>();
         r.stats.expansions = count(st, "expansions");
         r.stats.generated = count(st, "generated");
         r.stats.iterations = count(st, "iterations");

@@ -258,6 +258,7 @@ json run_json(const Request& request, const RunRecord& record) {
     j["seed"] = s.seed;
     j["status"] = std::string(to_string(r.status));
     j["stop_reason"] = std::string(to_string(r.stop_reason));
+    j["diagnosis"] = r.diagnosis.empty() ? json(nullptr) : json(r.diagnosis);
     j["metrics"] = rep.metrics ? to_json(*rep.metrics) : json(nullptr);
     j["smoothing"] = std::string(to_string(rep.smoothing));
     j["smoothed_metrics"] = rep.smoothed_metrics ? to_json(*rep.smoothed_metrics) : json(nullptr);

@@ -24,6 +24,8 @@ json to_json(const PathMetrics& m) {
 
 json to_json(const SearchStats& s) {
     return {{"runtime_ms", json_number(s.runtime_ms)},
+            {"setup_ms", json_number(s.setup_ms)},
+            {"region_cells", s.region_cells},
             {"expansions", s.expansions},
             {"generated", s.generated},
             {"iterations", s.iterations},
@@ -88,6 +90,7 @@ json plan_json(const RunDescription& run, const Problem& problem, const PlanRepo
     doc["goal"] = to_json(problem.goal);
     doc["status"] = std::string(to_string(r.status));
     doc["stop_reason"] = std::string(to_string(r.stop_reason));
+    doc["diagnosis"] = r.diagnosis.empty() ? json(nullptr) : json(r.diagnosis);
     doc["path"] = std::move(path);
     doc["metrics"] = report.metrics ? to_json(*report.metrics) : json(nullptr);
     doc["cost"] = r.solved() ? json_number(r.cost) : json(nullptr);

@@ -29,13 +29,43 @@ void PaddedGrid::assign_cached(const Grid& grid, const MotionModel& motion) {
     // A byte compare of the source costs far less than rebuilding the tables.
     if (source_width_ == grid.width() && source_motion_ == motion && source_ == grid.data()) return;
     assign(grid);
-    masks_.resize(free_.size());
-    for (std::int32_t i = 0; i < size(); ++i) {
-        masks_[static_cast<std::size_t>(i)] = free(i) ? moves(i, motion) : std::uint8_t{0};
-    }
+    compute_moves(motion, masks_);
     source_ = grid.data();
     source_width_ = grid.width();
     source_motion_ = motion;
+}
+
+void PaddedGrid::compute_moves(const MotionModel& motion, std::vector<std::uint8_t>& out) const {
+    out.assign(free_.size(), 0);
+    const std::size_t pitch = static_cast<std::size_t>(pitch_);
+    const std::size_t rows = free_.size() / pitch;
+    const std::uint8_t* f = free_.data();
+    const bool eight = motion.connectivity == Connectivity::Eight;
+    const CornerRule rule = motion.corner;
+    // Directions: 0 E, 1 SE, 2 S, 3 SW, 4 W, 5 NW, 6 N, 7 NE (motion.hpp); y grows southwards.
+    for (std::size_t y = 1; y + 1 < rows; ++y) {
+        const std::uint8_t* c = f + y * pitch;
+        const std::uint8_t* up = c - pitch;
+        const std::uint8_t* dn = c + pitch;
+        std::uint8_t* o = out.data() + y * pitch;
+        for (std::size_t x = 1; x + 1 < pitch; ++x) {
+            const unsigned e = c[x + 1], s = dn[x], w = c[x - 1], n = up[x];
+            unsigned m = e | s << 2 | w << 4 | n << 6;
+            if (eight) {
+                const unsigned se = dn[x + 1], sw = dn[x - 1], nw = up[x - 1], ne = up[x + 1];
+                unsigned a1, a3, a5, a7;  // side conditions of the four diagonals
+                if (rule == CornerRule::NoCornerCutting) {
+                    a1 = e & s, a3 = s & w, a5 = w & n, a7 = n & e;
+                } else if (rule == CornerRule::AllowIfOneSideFree) {
+                    a1 = e | s, a3 = s | w, a5 = w | n, a7 = n | e;
+                } else {
+                    a1 = a3 = a5 = a7 = 1;
+                }
+                m |= (se & a1) << 1 | (sw & a3) << 3 | (nw & a5) << 5 | (ne & a7) << 7;
+            }
+            o[x] = static_cast<std::uint8_t>(c[x] ? m : 0u);
+        }
+    }
 }
 
 }  // namespace saco::detail

@@ -131,6 +131,7 @@ std::map<std::string, json> runs_by_key(const fs::path& file, std::size_t* lines
         EXPECT_NE(j.value("stop_reason", ""), "cancelled") << file << ":" << i + 1;
         json det = j;
         det["stats"].erase("runtime_ms");
+        det["stats"].erase("setup_ms");
         EXPECT_TRUE(by_key.emplace(j.at("key").dump(), det).second)
             << file << ":" << i + 1 << ": run listed twice: " << j.at("key").dump();
     }

@@ -102,7 +102,7 @@ const char* const kColony[] = {"aco", "iaco", "saco"};
 // docs/planners/saco.md, "The paper-literal configuration".
 const char* const kPaperLiteral =
     "update=adjusted deposit=all backtrack=0 q0=0 zeta=0.3 w_turn=1 stagnation=0 iterations=60 "
-    "lambda=2";
+    "lambda=2 goal=euclid goal_form=absolute corridor=-1";
 
 TEST(Colony, RegisteredWithTheirTables) {
     for (const char* name : kColony) {
@@ -260,7 +260,7 @@ TEST(Colony, SeededGoldenResults) {
     };
     for (const Golden& gold :
          {Golden{"aco", "", 55.414213562373092, 93180}, Golden{"iaco", "", 38.0, 92812},
-          Golden{"saco", "", 28.627416997969529, 141637},
+          Golden{"saco", "", 28.627416997969529, 132882},
           Golden{"saco", kPaperLiteral, 29.213203435596434, 62671}}) {
         PlanContext c;
         c.seed = 1;

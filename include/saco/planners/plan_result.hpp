@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -30,10 +31,12 @@ std::string_view to_string(StopReason reason);
 
 struct SearchStats {
     double runtime_ms = 0.0;
-    std::uint64_t expansions = 0;  ///< nodes expanded (graph search) or cells entered (ants)
-    std::uint64_t generated = 0;   ///< successors pushed to the open list
-    std::uint64_t iterations = 0;  ///< colony iterations (0 for graph search)
-    std::uint64_t ant_steps = 0;   ///< moves made by all ants
+    double setup_ms = 0.0;  ///< part of runtime_ms spent on per-query tables before the search
+    std::uint64_t region_cells = 0;  ///< cells the search may use (colony: the corridor), 0 = n/a
+    std::uint64_t expansions = 0;    ///< nodes expanded (graph search) or cells entered (ants)
+    std::uint64_t generated = 0;     ///< successors pushed to the open list
+    std::uint64_t iterations = 0;    ///< colony iterations (0 for graph search)
+    std::uint64_t ant_steps = 0;     ///< moves made by all ants
     std::uint64_t dead_end_ants = 0;
     std::optional<std::uint64_t> best_found_at_iteration;
 };
@@ -59,6 +62,8 @@ struct PlanResult {
     SearchStats stats;
     std::vector<TracePoint> trace;
     std::uint64_t seed = 0;
+    /// When no path was found: why, and what would help (empty otherwise).
+    std::string diagnosis;
 
     bool solved() const { return status == PlanStatus::Solved; }
 };

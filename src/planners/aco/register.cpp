@@ -45,6 +45,49 @@ std::vector<ParamSpec> common_params(double tau0, double tau_min, double stagnat
     };
 }
 
+ParamSpec choice(std::string key, double def, std::string what, std::vector<std::string> names) {
+    return {std::move(key),  ParamType::Choice, def, 0, static_cast<double>(names.size() - 1),
+            std::move(what), std::move(names)};
+}
+
+// The engine's features, the same keys on every colony planner; the defaults passed in are the
+// planner's own (off for the paper-literal aco and iaco).
+struct EngineDefaults {
+    bool backtrack = false;
+    bool prune = false;
+    int goal = 0;       // 0 euclid, 1 field
+    int goal_form = 0;  // 0 absolute, 1 detour
+    double corridor = -1;
+};
+
+void add_engine_params(std::vector<ParamSpec>& s, const EngineDefaults& d) {
+    s.push_back(flag("backtrack", d.backtrack,
+                     "an ant at a dead end steps back (the cell stays taboo) instead of failing"));
+    s.push_back(
+        flag("prune", d.prune, "remove dead-end cells repeatedly before the search (lossless)"));
+    s.push_back(choice("goal", d.goal,
+                       "d_je of Eq. 25: the straight line to the goal (euclid, as printed) or the "
+                       "exact cost-to-go around obstacles (field: one backward Dijkstra)",
+                       {"euclid", "field"}));
+    s.push_back(choice("goal_form", d.goal_form,
+                       "Eq. 25 as printed (absolute: w_d d_ij + lambda d_je) or with d_je replaced "
+                       "by the move's detour d_ij + d_je - d_ie (detour: scale-free, 0 on a "
+                       "shortest path)",
+                       {"absolute", "detour"}));
+    s.push_back(
+        real("corridor", d.corridor, -1, 1e9,
+             "delta: walk only on cells with d_start + d_goal <= (1 + delta) d*, every cell "
+             "of every path within (1 + delta) of the optimum (< 0 = off)"));
+}
+
+void read_engine(const ParamValues& p, ColonyConfig& c) {
+    c.backtrack = p.flag("backtrack");
+    c.prune_dead_ends = p.flag("prune");
+    c.goal_distance = p.choice("goal") == "field" ? GoalDistance::Field : GoalDistance::Euclidean;
+    c.goal_form = p.choice("goal_form") == "detour" ? GoalForm::Detour : GoalForm::Absolute;
+    c.corridor = p.real("corridor");
+}
+
 void read_common(const ParamValues& p, ColonyConfig& c) {
     c.ants = static_cast<int>(p.integer("ants"));
     c.iterations = static_cast<int>(p.integer("iterations"));
@@ -80,7 +123,13 @@ void validate(const ColonyConfig& c) {
 }
 
 const std::vector<ParamSpec>& aco_params() {
-    static const std::vector<ParamSpec> specs = common_params(1.0, 1e-12);
+    static const std::vector<ParamSpec> specs = [] {
+        auto s = common_params(1.0, 1e-12);
+        s.push_back(real("lambda", 0, 0, kBig,
+                         "weight of d_je in eta = 1/(d_ij + lambda d_je) (0 = Eq. 13 as printed)"));
+        add_engine_params(s, {});
+        return s;
+    }();
     return specs;
 }
 
@@ -95,6 +144,7 @@ const std::vector<ParamSpec>& iaco_params() {
         s.push_back(real("q0_amp", 2, -kBig, kBig, "amplitude of the q0(k) schedule (Table 2: 2)"));
         s.push_back(
             real("q0_centre", 0.45, -kBig, kBig, "centre of the q0(k) schedule, fraction of T"));
+        add_engine_params(s, {});
         return s;
     }();
     return specs;
@@ -121,11 +171,6 @@ const std::vector<ParamSpec>& saco_params() {
             real("q0", 0.3, 0, 1, "probability of the greedy move (0 = roulette only, Eq. 28)"));
         s.push_back(
             flag("pocket", true, "Eq. 26's pocket rule: refuse moves into dead-end pockets"));
-        s.push_back(
-            flag("prune", true, "remove dead-end cells repeatedly before the search (lossless)"));
-        s.push_back(flag("backtrack", true,
-                         "an ant at a dead end steps back (the cell stays taboo) instead of "
-                         "failing"));
         s.push_back({"deposit",
                      ParamType::Choice,
                      1,
@@ -150,6 +195,7 @@ const std::vector<ParamSpec>& saco_params() {
                      "pheromone rule: the paper's adjusted rule (Eqs. 20-21) or the classic one "
                      "(Eq. 15)",
                      {"adjusted", "classic"}});
+        add_engine_params(s, EngineDefaults{true, true, 1, 1, 0.05});
         return s;
     }();
     return specs;
@@ -158,6 +204,8 @@ const std::vector<ParamSpec>& saco_params() {
 ColonyConfig aco_config(const ParamValues& p) {
     ColonyConfig c;
     read_common(p, c);
+    c.lambda = p.real("lambda");
+    read_engine(p, c);
     validate(c);
     return c;
 }
@@ -171,6 +219,7 @@ ColonyConfig iaco_config(const ParamValues& p) {
     c.q0_base = p.real("q0_base");
     c.q0_amp = p.real("q0_amp");
     c.q0_centre = p.real("q0_centre");
+    read_engine(p, c);
     validate(c);
     return c;
 }
@@ -190,8 +239,7 @@ ColonyConfig saco_config(const ParamValues& p) {
     c.penalty = p.real("penalty");
     c.q0 = p.real("q0");
     c.pocket_rule = p.flag("pocket");
-    c.prune_dead_ends = p.flag("prune");
-    c.backtrack = p.flag("backtrack");
+    read_engine(p, c);
     const std::string& dep = p.choice("deposit");
     c.depositors = dep == "all"              ? Depositors::AllSuccessful
                    : dep == "iteration-best" ? Depositors::IterationBest

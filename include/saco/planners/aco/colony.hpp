@@ -2,7 +2,8 @@
 // The colony engine: one canonical ant colony loop shared by aco, iaco and saco.
 //
 //   prepare (once per plan): move masks (motion model, corner rule, Eq. 26 pockets, dead-end
-//     pruning), heuristic tables (Eqs. 13/25, 24, 27), pheromone tau0, reachability check
+//     pruning), guidance (cost-to-go field, corridor), heuristic tables (Eqs. 13/25, 24, 27),
+//     pheromone tau0, reachability check
 //   per iteration k = 1..T:
 //     construct all M ants in parallel (pheromone read-only, one RNG stream per (seed, k, ant))
 //     evaluate fitness (Eqs. 18-19, 22-23 or length), reduce in ant order: iteration best,
@@ -19,6 +20,10 @@
 #include "saco/planners/planner.hpp"
 
 namespace saco::aco {
+
+namespace detail {
+struct Engine;
+}
 
 class Colony {
   public:
@@ -50,15 +55,20 @@ class Colony {
     void update_pheromone(const std::vector<std::vector<Cell>>& paths);
 
   private:
-    struct Engine;
+    std::string diagnose(const PlanResult& result, std::uint64_t over_length,
+                         std::uint64_t step_limited) const;
     ColonyConfig config_;
-    std::unique_ptr<Engine> engine_;
+    std::unique_ptr<detail::Engine> engine_;
 };
 
 /// LimitError when a run of `config` on `grid` with `threads` would exceed `limits`: the work
 /// bound ants x iterations x cells over max_work, or the estimated working memory (per-edge
 /// tables, one path buffer per ant, the trace) over max_memory_bytes. Checked by
 /// ColonyPlanner::plan() before anything is allocated.
+/// An upper bound of the working memory of one run of `config` on `grid` with `threads` threads,
+/// in bytes (the tables of engine.hpp; docs/performance.md lists the bytes per cell).
+double colony_memory_bytes(const ColonyConfig& config, const Grid& grid, int threads);
+
 void check_resources(std::string_view planner, const ColonyConfig& config, const Grid& grid,
                      int threads, const ResourceLimits& limits);
 

@@ -35,6 +35,21 @@ enum class DepositScale {
     Octile,  ///< dtau = Q d* / L_k, d* = octile distance start-goal: about Q for a good path
 };
 
+/// What Eq. 25's d_je, the candidate's distance to the goal, measures.
+enum class GoalDistance {
+    Euclidean,  ///< the straight line (Eq. 25 as printed)
+    Field,      ///< the exact cost-to-go around the obstacles: one backward Dijkstra from the goal
+};
+
+/// How Eq. 25 uses d_je. On a large map the printed form stops steering: d_je of the candidates
+/// of one cell differ by at most sqrt 2, a vanishing fraction of d_je itself, so eta is nearly
+/// the same for every move and the ants wander. The detour form measures what a move costs
+/// beyond the best possible progress, whatever the distance left.
+enum class GoalForm {
+    Absolute,  ///< eta = 1 / (w_d d_ij + lambda d_je)  (Eq. 25 as printed)
+    Detour,    ///< eta = 1 / (w_d d_ij + lambda (d_ij + d_je - d_ie)): 0 detour on a shortest path
+};
+
 enum class FitnessRule {
     Length,      ///< classic objective: fitness = path length (lower is better)
     Normalised,  ///< Eqs. 18-19, 22-23: P + w_L K(PL) + w_theta K(Ptheta), running min/max
@@ -86,6 +101,15 @@ struct ColonyConfig {
     /// An ant at a dead end steps back along its path (the cell left stays taboo) instead of
     /// stopping; it fails only when it is back at the start with no move left.
     bool backtrack = false;
+
+    // Guidance at scale (engine features; the paper-literal planners keep them off).
+    GoalDistance goal_distance = GoalDistance::Euclidean;
+    GoalForm goal_form = GoalForm::Absolute;
+    /// delta >= 0: the ants walk only on cells c with d_start(c) + d_goal(c) <= (1 + delta) d*,
+    /// the cells that can lie on a path within (1 + delta) of the optimum d* (lossless for every
+    /// such path). < 0: off. Needs two Dijkstra fields; ignored under a turn limit (Eq. 5), whose
+    /// feasible paths may be longer.
+    double corridor = -1.0;
 };
 
 /// Throws ConfigError listing every inconsistency (e.g. w_d = lambda = 0).

@@ -51,6 +51,10 @@ class PaddedGrid {
         return mask;
     }
 
+    /// moves(i, motion) for every padded index i (0 for blocked cells), into out; branch-free
+    /// over whole rows, several times faster than calling moves() per cell.
+    void compute_moves(const MotionModel& motion, std::vector<std::uint8_t>& out) const;
+
     /// Makes this the padded copy of `grid` with the move masks of `motion` precomputed, reusing
     /// the previous tables when grid and motion are unchanged (repeated queries on one map).
     void assign_cached(const Grid& grid, const MotionModel& motion);

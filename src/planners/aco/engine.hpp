@@ -1,0 +1,172 @@
+#pragma once
+// Internal: the state of one colony run and the rooms that work on it. One file per part:
+//
+//   moves.cpp      the move graph: motion model, Eq. 26's pocket rule, dead-end pruning
+//   guidance.cpp   the goal-directed fields and the corridor, the rows of the edge tables, the
+//                  heuristic eta (Eqs. 13 / 25) and the turn and safety factors (Eqs. 27 / 24)
+//   construct.cpp  one ant's walk: the transition rule (Eqs. 12 / 28) with Eqs. 4-5
+//   pheromone.cpp  deposit and update (Eqs. 15-17 / 20-21), the tables the ants read
+//   colony.cpp     the loop: construct, reduce, fitness (Eqs. 18-19, 22-23), update, stop
+//
+// Tables live on "rows": one row per cell that has a legal move, eight edges per row. Cells
+// outside the corridor or without moves have no row, so a map's size costs a few bytes per
+// cell and the colony's tables grow with the region the ants can use.
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "saco/core/problem.hpp"
+#include "saco/planners/aco/config.hpp"
+#include "saco/planners/detail/padded_grid.hpp"
+
+namespace saco::aco::detail {
+
+// What the caller reads of an ant, written only by the thread that walked it: 32 bytes, two to
+// a cache line, since every line crosses from that core to the caller each iteration. The path
+// itself lives in the walking thread's arena (Scratch) and stays in that core's cache; only the
+// depositors' paths cross. Steps and walked fit 32 bits: grids stay below 2^31 cells and an
+// ant leaves each cell at most twice.
+struct alignas(32) Ant {
+    double length = 0.0;
+    std::uint64_t offset = 0;     // where in the arena the path starts
+    std::uint32_t steps = 0;      // moves of the path (cells - 1)
+    std::uint32_t walked = 0;     // moves made, steps back included (the work of the ant)
+    std::int32_t turn_units = 0;  // total turning / 45 degrees (Eq. 9)
+    std::uint16_t arena = 0;      // thread whose Scratch holds the path
+    bool reached = false;
+    bool dead_end = false;
+};
+static_assert(sizeof(Ant) == 32);
+
+// Per thread; aligned so that one thread's mark never shares a cache line with another's.
+struct alignas(64) Scratch {
+    std::vector<std::uint32_t> stamp;  // visited stamps: the taboo list without clearing
+    std::uint32_t mark = 0;
+    // The paths of the ants this thread walked in `iteration`, back to back: cells (padded
+    // indices, start first) and dirs (dirs[i] = move from cells[i] to cells[i + 1]).
+    std::vector<std::int32_t> cells;
+    std::vector<std::uint8_t> dirs;
+    std::size_t used = 0;
+    std::uint64_t iteration = ~std::uint64_t{0};
+};
+
+// The best path so far, owned by the caller.
+struct BestPath {
+    std::vector<std::int32_t> cells;
+    std::vector<std::uint8_t> dirs;
+    std::int64_t steps = 0;
+    double length = 0.0;
+    int turn_units = 0;
+};
+
+struct Engine {
+    explicit Engine(const ColonyConfig& c) : cfg(c) {}
+
+    ColonyConfig cfg;
+    saco::detail::PaddedGrid pg;
+    Cell goal_cell{};
+    std::int32_t start = 0;
+    std::int32_t goal = 0;
+    bool reachable = false;
+    int max_turn_units = 4;
+    double max_length = std::numeric_limits<double>::infinity();
+    std::int64_t max_steps = std::numeric_limits<std::int64_t>::max();
+    double q_eff = 1.0;  // Q of Eq. 17, times d* when deposit_scale = Octile
+    std::array<std::int32_t, 8> off{};
+
+    // --- moves.cpp: allowed moves per padded cell (motion, corridor, pockets, pruning).
+    std::vector<std::uint8_t> mask;
+    void prepare_moves(const Problem& problem);
+    void refuse_pockets();
+    void prune_dead_ends(std::vector<std::uint8_t> links);
+    bool reachable_by_bfs() const;
+
+    // --- guidance.cpp
+    std::vector<float> to_goal;     // exact cost-to-go per padded cell (empty: not needed)
+    std::vector<float> from_start;  // exact distance from the start (corridor only)
+    double optimum = -1.0;          // d*, when a field was computed
+    bool corridor_on = false;
+    std::int64_t corridor_cells = 0;
+    std::vector<std::int32_t> row_of;    // padded cell -> row, -1 = no legal move
+    std::vector<std::int32_t> row_cell;  // row -> padded cell
+    std::size_t path_capacity = 1;       // cells of the longest simple path, + 1
+    double factor[2][5][9] = {};         // [has previous move][turn units][candidates]:
+                                         // mu^gamma (Eq. 27) * phi^epsilon (Eq. 24)
+    bool needs_field() const;
+    void compute_fields(const Problem& problem);
+    void restrict_to_corridor();
+    void build_rows();
+    void build_factors();
+    /// eta^beta of the move from padded cell u in direction d (Eq. 13 / Eq. 25 and its forms).
+    double eta_pow(std::int32_t u, int d) const;
+    double goal_distance_of(std::int32_t c) const;  // d_je / d_ie: field or straight line
+    void prepare_eta();
+    static constexpr int kNoIntegerBeta = 1000;
+    bool eta_field = false;
+    bool eta_detour = false;
+    int beta_int = kNoIntegerBeta;
+
+    // --- pheromone.cpp. An edge without an explicit value has the background pheromone tau_bg:
+    // every edge starts at tau0 and, until its first deposit, follows the same update as all the
+    // others, so one number holds them all. A row gets explicit values at its first deposit.
+    // The ants read `weight`, per row tau^alpha eta^beta scaled by the row's largest value (a
+    // factor common to a cell's moves cancels in Eqs. 12 / 28 and in the greedy choice): on a
+    // background row that is eta^beta alone, since tau_bg^alpha is common too.
+    std::vector<float> weight;  // row x 8
+    double tau_bg = 1.0;
+    std::vector<std::int32_t> explicit_of;   // row -> explicit index, -1 = background
+    std::vector<std::int32_t> explicit_row;  // explicit index -> row
+    std::vector<double> tau;                 // explicit x 8
+    std::vector<double> dtau;                // explicit x 8: deposits of the current update
+    // The explicit rows the sweep visits: a row whose update left every edge unchanged and that
+    // received no deposit is at a fixed point of Eqs. 15 / 20 (the update is a function of tau
+    // and dtau alone), so it leaves the list until a deposit brings it back.
+    std::vector<std::uint32_t> live;
+    std::vector<std::uint8_t> is_live;     // per explicit row
+    std::vector<std::uint32_t> live_kept;  // per sweep block: live rows it kept
+    void reset_pheromone();
+    double tau_pow(double t) const;
+    double update_rule(double t, double d) const;  // Eq. 15 or Eq. 20, with its guards
+    std::int32_t materialise(std::int32_t row);
+    void refresh_weights(std::int32_t ex);
+    void make_live(std::int32_t ex) {
+        if (!is_live[static_cast<std::size_t>(ex)]) {
+            is_live[static_cast<std::size_t>(ex)] = 1;
+            live.push_back(static_cast<std::uint32_t>(ex));
+        }
+    }
+    double pheromone_at(std::int32_t u, int d) const;
+    void set_pheromone_at(std::int32_t u, int d, double value);
+    void deposit_path(const std::int32_t* cells, const std::uint8_t* dirs, std::int64_t steps,
+                      double length);
+    // Updates the live rows [begin, end) and compacts the ones still live to the front of the
+    // range; returns how many it kept. finish_sweep() closes the gaps between blocks and moves
+    // the background on.
+    std::uint32_t sweep(std::size_t begin, std::size_t end);
+    void finish_sweep(std::uint32_t blocks);
+    void sweep_all() {
+        live_kept.assign(1, sweep(0, live.size()));
+        finish_sweep(1);
+    }
+
+    // --- construct.cpp
+    std::vector<Scratch> scratch;
+    std::vector<Ant> ants;
+    std::vector<double> fitness;  // per ant, written by the caller's reduction only
+    void prepare_scratch(int threads);
+    void construct(std::uint64_t seed, std::uint64_t iteration, int ant_index, int thread, Ant& ant,
+                   double q0);
+    const std::int32_t* cells_of(const Ant& a) const {
+        return scratch[a.arena].cells.data() + a.offset;
+    }
+    const std::uint8_t* dirs_of(const Ant& a) const {
+        return scratch[a.arena].dirs.data() + a.offset;
+    }
+
+    /// Everything the inner loop looks up, computed once per plan() call.
+    void prepare(const Problem& problem, int threads);
+};
+
+}  // namespace saco::aco::detail

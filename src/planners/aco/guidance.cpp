@@ -1,0 +1,198 @@
+// Guidance: the goal-directed term of the transition rule and the region the ants may use.
+//
+//   Eq. 13  eta = 1 / d_ij                                   (aco: w_d = 1, lambda = 0)
+//   Eq. 25  eta = 1 / (w_d d_ij + lambda d_je)               (saco; iaco's omega1, omega2)
+//           d_je = the straight line to the goal (as printed) or the exact cost-to-go
+//           (goal_distance = field), used as printed or as the move's detour (goal_form)
+//   Eq. 24  phi = zeta r (straight on) or (1 - zeta) r / L_j
+//   Eq. 27  mu = exp(1 - theta / pi)
+//
+// The corridor keeps the cells c with d_start(c) + d_goal(c) <= (1 + delta) d*: every path
+// within (1 + delta) of the optimum uses only such cells, so it loses none of them.
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "engine.hpp"
+#include "saco/core/error.hpp"
+#include "saco/planners/aco/heuristics.hpp"
+#include "saco/planners/detail/bucket_dijkstra.hpp"
+
+namespace saco::aco::detail {
+
+bool Engine::needs_field() const {
+    return cfg.goal_distance == GoalDistance::Field && cfg.lambda > 0.0;
+}
+
+void Engine::compute_fields(const Problem& problem) {
+    (void)problem;
+    const auto n = static_cast<std::size_t>(pg.size());
+    to_goal.clear();
+    from_start.clear();
+    optimum = -1.0;
+    corridor_on = cfg.corridor >= 0.0 && max_turn_units >= 3;  // no turn limit (Eq. 5)
+    corridor_cells = 0;
+    if (!corridor_on && !needs_field()) return;
+    // The plain move graph is symmetric under every corner rule: distances to the goal are
+    // distances from it.
+    const auto moves = [this](std::int32_t u) { return mask[static_cast<std::size_t>(u)]; };
+    saco::detail::BucketDijkstra<float> search;
+    if (corridor_on) {
+        search.run(to_goal, n, goal, moves, off, search.kRadiusNone, start, cfg.corridor);
+    } else {
+        search.run(to_goal, n, goal, moves, off);
+    }
+    const float ds = to_goal[static_cast<std::size_t>(start)];
+    reachable = std::isfinite(ds);
+    if (!reachable) return;
+    optimum = ds;
+    if (!corridor_on) return;
+    const double radius = optimum * (1.0 + cfg.corridor);
+    search.run(from_start, n, start, moves, off, radius);
+    restrict_to_corridor();
+    if (!needs_field()) std::vector<float>().swap(to_goal);  // the corridor alone needed it
+}
+
+void Engine::restrict_to_corridor() {
+    const auto n = static_cast<std::size_t>(pg.size());
+    // Float labels: a cell of a shortest path may sum a hair over d*.
+    const double limit = optimum * (1.0 + cfg.corridor) * (1.0 + 1e-6) + 1e-3;
+    std::vector<std::uint8_t> inside(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (mask[i] != 0 && static_cast<double>(from_start[i]) + to_goal[i] <= limit) inside[i] = 1;
+    }
+    inside[static_cast<std::size_t>(start)] = 1;
+    inside[static_cast<std::size_t>(goal)] = 1;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!inside[i]) {
+            mask[i] = 0;
+            continue;
+        }
+        ++corridor_cells;
+        for (unsigned m = mask[i]; m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            if (!inside[i + static_cast<std::size_t>(off[static_cast<std::size_t>(d)])])
+                mask[i] &= static_cast<std::uint8_t>(~(1u << d));
+        }
+    }
+    // from_start has done its work; to_goal stays for eta.
+    std::vector<float>().swap(from_start);
+}
+
+void Engine::prepare_eta() {
+    eta_field = !to_goal.empty() && cfg.goal_distance == GoalDistance::Field;
+    eta_detour = cfg.goal_form == GoalForm::Detour;
+    beta_int = cfg.beta == std::floor(cfg.beta) && std::fabs(cfg.beta) <= 64.0
+                   ? static_cast<int>(cfg.beta)
+                   : kNoIntegerBeta;
+}
+
+double Engine::goal_distance_of(std::int32_t c) const {
+    if (eta_field) return to_goal[static_cast<std::size_t>(c)];
+    const Cell cc = pg.cell(c);
+    const double dx = cc.x - goal_cell.x;
+    const double dy = cc.y - goal_cell.y;
+    return std::sqrt(dx * dx + dy * dy);
+}
+
+double Engine::eta_pow(std::int32_t u, int d) const {
+    const double d_ij = step_length(d);
+    double term = 0.0;
+    if (cfg.lambda > 0.0) {
+        const double d_je = goal_distance_of(u + off[static_cast<std::size_t>(d)]);
+        if (!std::isfinite(d_je)) return 0.0;  // the goal is unreachable from j
+        // The detour d_ij + d_je - d_ie >= 0 for both distances (triangle inequality); float
+        // labels may undershoot by a hair.
+        term = eta_detour ? std::max(0.0, d_ij + d_je - goal_distance_of(u)) : d_je;
+    }
+    // Guard: w_d = 0 would make a zero-detour move (or the move onto the goal) infinitely
+    // attractive.
+    const double x = 1.0 / std::max(cfg.w_d * d_ij + cfg.lambda * term, 1e-6);
+    if (beta_int == kNoIntegerBeta) return det_pow(x, cfg.beta);
+    // det_pow's repeated squaring, inline: the same products in the same order.
+    double result = 1.0;
+    double base = x;
+    for (int n = beta_int < 0 ? -beta_int : beta_int; n > 0; n >>= 1) {
+        if (n & 1) result *= base;
+        base *= base;
+    }
+    return beta_int < 0 ? 1.0 / result : result;
+}
+
+void Engine::build_rows() {
+    const auto n = static_cast<std::size_t>(pg.size());
+    row_of.assign(n, -1);
+    row_cell.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (mask[i] != 0) {
+            row_of[i] = static_cast<std::int32_t>(row_cell.size());
+            row_cell.push_back(static_cast<std::int32_t>(i));
+        }
+    }
+    // Longest simple path: the start plus every cell some allowed move enters.
+    std::vector<std::uint8_t> entered(n, 0);
+    std::size_t bound = 1;
+    for (const std::int32_t u : row_cell) {
+        for (unsigned m = mask[static_cast<std::size_t>(u)]; m != 0; m &= m - 1) {
+            const auto v =
+                static_cast<std::size_t>(u + off[static_cast<std::size_t>(std::countr_zero(m))]);
+            if (!entered[v]) {
+                entered[v] = 1;
+                ++bound;
+            }
+        }
+    }
+    if (cfg.max_steps > 0) bound = std::min<std::size_t>(bound, cfg.max_steps + 1);
+    path_capacity = bound + 1;
+}
+
+// mu^gamma * phi^epsilon for every (turn, candidate count): Eqs. 27 and 24. The first move has
+// no previous direction: both terms are neutral (1) there.
+void Engine::build_factors() {
+    for (int u = 0; u < 5; ++u) {
+        for (int c = 0; c < 9; ++c) {
+            factor[0][u][c] = 1.0;
+            const double mu = det_pow(mu_turn(u), cfg.gamma);
+            const double phi =
+                c == 0 ? 0.0 : det_pow(phi_safety(u == 0, c, cfg.r, cfg.zeta), cfg.epsilon);
+            factor[1][u][c] = mu * phi;
+        }
+    }
+}
+
+void Engine::prepare(const Problem& problem, int threads) {
+    pg.assign(problem.grid);
+    const auto n = static_cast<std::size_t>(pg.size());
+    if (n > std::numeric_limits<std::uint32_t>::max() / 8)
+        throw LimitError("colony: the map has more than 2^29 cells");
+    start = pg.index(problem.start);
+    goal = pg.index(problem.goal);
+    goal_cell = problem.goal;
+    for (int d = 0; d < 8; ++d) off[static_cast<std::size_t>(d)] = pg.offset(d);
+    max_turn_units = std::clamp(
+        static_cast<int>(std::floor(problem.constraints.max_turn_deg / 45.0 + 1e-9)), 0, 4);
+    max_length = problem.constraints.max_length;
+    {
+        const double dx = std::abs(problem.goal.x - problem.start.x);
+        const double dy = std::abs(problem.goal.y - problem.start.y);
+        const double octile = std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy);
+        q_eff = cfg.deposit_scale == DepositScale::Octile ? cfg.q * std::max(octile, 1.0) : cfg.q;
+    }
+    max_steps = cfg.max_steps > 0 ? cfg.max_steps : std::numeric_limits<std::int64_t>::max();
+
+    prepare_moves(problem);
+    compute_fields(problem);
+    if (to_goal.empty()) reachable = reachable_by_bfs();
+    std::vector<std::uint8_t> links;
+    if (cfg.prune_dead_ends) links = mask;  // symmetric: before the pocket rule
+    if (cfg.pocket_rule) refuse_pockets();
+    if (cfg.prune_dead_ends) prune_dead_ends(std::move(links));
+    build_rows();
+    build_factors();
+    prepare_eta();
+    reset_pheromone();
+    prepare_scratch(threads);
+}
+
+}  // namespace saco::aco::detail

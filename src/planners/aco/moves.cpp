@@ -1,0 +1,96 @@
+// The colony's move graph: the motion model's moves per cell, narrowed by Eq. 26's pocket rule
+// and by dead-end pruning. Each narrowing keeps every simple start-goal path the ants may use.
+
+#include <bit>
+#include <vector>
+
+#include "engine.hpp"
+
+namespace saco::aco::detail {
+
+void Engine::prepare_moves(const Problem& problem) { pg.compute_moves(problem.motion, mask); }
+
+// Reachability on the plain move graph, when no Dijkstra field answers it: lets run() report
+// NoPath, which a stochastic search could not prove on its own.
+bool Engine::reachable_by_bfs() const {
+    const auto n = static_cast<std::size_t>(pg.size());
+    std::vector<std::int32_t> queue;
+    std::vector<std::uint8_t> seen(n, 0);
+    queue.push_back(start);
+    seen[static_cast<std::size_t>(start)] = 1;
+    for (std::size_t h = 0; h < queue.size(); ++h) {
+        const std::int32_t u = queue[h];
+        if (u == goal) return true;
+        for (unsigned m = mask[static_cast<std::size_t>(u)]; m != 0; m &= m - 1) {
+            const std::int32_t v = u + off[static_cast<std::size_t>(std::countr_zero(m))];
+            if (!seen[static_cast<std::size_t>(v)]) {
+                seen[static_cast<std::size_t>(v)] = 1;
+                queue.push_back(v);
+            }
+        }
+    }
+    return false;
+}
+
+// Eq. 26's pocket conditions on the grid (G = 1 blocked): a straight move into j is refused
+// when j's other three side neighbours i1..i3 are blocked; a diagonal move into j when both
+// cells continuing its components from j (i4, i5) are blocked. The goal is never refused.
+void Engine::refuse_pockets() {
+    const auto n = static_cast<std::size_t>(pg.size());
+    std::vector<std::uint8_t> refused(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto u = static_cast<std::int32_t>(i);
+        for (unsigned m = mask[i]; m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            const std::int32_t j = u + off[static_cast<std::size_t>(d)];
+            if (j == goal) continue;
+            bool pocket;
+            if (!is_diagonal(d)) {
+                pocket = !pg.free(j + off[d]) && !pg.free(j + off[(d + 2) & 7]) &&
+                         !pg.free(j + off[(d + 6) & 7]);
+            } else {
+                pocket = !pg.free(j + off[d - 1]) && !pg.free(j + off[(d + 1) & 7]);
+            }
+            if (pocket) refused[i] |= static_cast<std::uint8_t>(1u << d);
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i) mask[i] &= static_cast<std::uint8_t>(~refused[i]);
+}
+
+// Eq. 26's straight rule taken to its fixed point: a cell (not start or goal) with at most one
+// neighbour can be on no simple start-goal path, so remove it and repeat. Lossless; on a perfect
+// maze it leaves only the solution corridor. Pockets refused earlier stay refused. Runs on the
+// graph as narrowed by the corridor (whose edge makes new dead ends: removing them is lossless
+// too).
+void Engine::prune_dead_ends(std::vector<std::uint8_t> links) {
+    // links: the symmetric move graph before pocket refusals (motion model and corridor).
+    const auto n = static_cast<std::size_t>(pg.size());
+    std::vector<std::uint8_t> removed(n, 0);
+    std::vector<std::int32_t> stack;
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto u = static_cast<std::int32_t>(i);
+        if (links[i] != 0 && u != start && u != goal && std::popcount(links[i]) <= 1)
+            stack.push_back(u);
+    }
+    while (!stack.empty()) {
+        const std::int32_t u = stack.back();
+        stack.pop_back();
+        const auto su = static_cast<std::size_t>(u);
+        if (removed[su]) continue;
+        removed[su] = 1;
+        for (unsigned m = links[su]; m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            const auto v = static_cast<std::size_t>(u + off[static_cast<std::size_t>(d)]);
+            const auto back = static_cast<std::uint8_t>(1u << ((d + 4) & 7));
+            links[v] &= static_cast<std::uint8_t>(~back);
+            mask[v] &= static_cast<std::uint8_t>(~back);
+            const auto sv = static_cast<std::int32_t>(v);
+            if (sv != start && sv != goal && !removed[v] && std::popcount(links[v]) <= 1)
+                stack.push_back(sv);
+        }
+        links[su] = 0;
+        mask[su] = 0;
+    }
+}
+
+}  // namespace saco::aco::detail

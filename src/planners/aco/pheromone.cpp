@@ -1,0 +1,158 @@
+// Pheromone: deposit (Eqs. 16-17) and update (Eq. 15, or Eqs. 20-21), and the weight table
+// tau^alpha eta^beta (Eqs. 12 / 28) that the ants read.
+
+#include <algorithm>
+#include <bit>
+
+#include "engine.hpp"
+#include "saco/planners/aco/heuristics.hpp"
+
+namespace saco::aco::detail {
+
+double Engine::tau_pow(double t) const {
+    const double a = cfg.alpha;
+    if (a == 1.0) return t;
+    if (a == 2.0) return t * t;
+    if (a == 3.0) return t * t * t;
+    if (a == 0.0) return 1.0;
+    return det_pow(t, a);
+}
+
+// Eq. 15 capped at tau_max, or Eqs. 20-21 clamped to [tau_min, tau_max] (heuristics.hpp).
+double Engine::update_rule(double t, double d) const {
+    return cfg.rule == PheromoneRule::Adjusted
+               ? adjusted_update(t, d, cfg.rho, cfg.tau_min, cfg.tau_max)
+               : std::min(cfg.tau_max, classic_update(t, d, cfg.rho, cfg.tau_min));
+}
+
+void Engine::reset_pheromone() {
+    const std::size_t rows = row_cell.size();
+    tau_bg = cfg.tau0;
+    weight.assign(rows * 8, 0.0f);
+    for (std::size_t r = 0; r < rows; ++r) {
+        const std::int32_t u = row_cell[r];
+        double e[8] = {};
+        double top = 0.0;
+        for (unsigned m = mask[static_cast<std::size_t>(u)]; m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            e[d] = eta_pow(u, d);
+            top = std::max(top, e[d]);
+        }
+        if (top > 0.0) {
+            for (int d = 0; d < 8; ++d) weight[r * 8 + d] = static_cast<float>(e[d] / top);
+        }
+    }
+    explicit_of.assign(rows, -1);
+    explicit_row.clear();
+    tau.clear();
+    dtau.clear();
+    live.clear();
+    is_live.clear();
+}
+
+std::int32_t Engine::materialise(std::int32_t row) {
+    const auto ex = static_cast<std::int32_t>(explicit_row.size());
+    explicit_row.push_back(row);
+    explicit_of[static_cast<std::size_t>(row)] = ex;
+    tau.insert(tau.end(), 8, tau_bg);
+    dtau.insert(dtau.end(), 8, 0.0);
+    is_live.push_back(0);
+    return ex;
+}
+
+void Engine::refresh_weights(std::int32_t ex) {
+    const auto base = static_cast<std::size_t>(ex) * 8;
+    const auto row = static_cast<std::size_t>(explicit_row[static_cast<std::size_t>(ex)]);
+    const std::int32_t u = row_cell[row];
+    // eta^beta is recomputed rather than stored: only rows whose pheromone changed come here.
+    double raw[8] = {};
+    double top = 0.0;
+    for (unsigned m = mask[static_cast<std::size_t>(u)]; m != 0; m &= m - 1) {
+        const int d = std::countr_zero(m);
+        raw[d] = tau_pow(tau[base + d]) * eta_pow(u, d);
+        top = std::max(top, raw[d]);
+    }
+    float* w = weight.data() + row * 8;
+    for (int d = 0; d < 8; ++d) w[d] = top > 0.0 ? static_cast<float>(raw[d] / top) : 0.0f;
+}
+
+double Engine::pheromone_at(std::int32_t u, int d) const {
+    const std::int32_t row = row_of[static_cast<std::size_t>(u)];
+    if (row < 0) return tau_bg;
+    const std::int32_t ex = explicit_of[static_cast<std::size_t>(row)];
+    return ex < 0 ? tau_bg : tau[static_cast<std::size_t>(ex) * 8 + d];
+}
+
+void Engine::set_pheromone_at(std::int32_t u, int d, double value) {
+    const std::int32_t row = row_of[static_cast<std::size_t>(u)];
+    if (row < 0) return;  // a cell without moves has no edges
+    std::int32_t ex = explicit_of[static_cast<std::size_t>(row)];
+    if (ex < 0) ex = materialise(row);
+    tau[static_cast<std::size_t>(ex) * 8 + d] = value;
+    refresh_weights(ex);
+    make_live(ex);
+}
+
+// Eqs. 16-17: each depositing ant adds Q / L_k to every edge of its path.
+void Engine::deposit_path(const std::int32_t* cells, const std::uint8_t* dirs, std::int64_t steps,
+                          double length) {
+    const double amount = deposit(q_eff, length);
+    for (std::int64_t i = 0; i < steps; ++i) {
+        const std::int32_t row = row_of[static_cast<std::size_t>(cells[i])];
+        std::int32_t ex = explicit_of[static_cast<std::size_t>(row)];
+        if (ex < 0) ex = materialise(row);
+        dtau[static_cast<std::size_t>(ex) * 8 + dirs[i]] += amount;
+        make_live(ex);
+    }
+}
+
+std::uint32_t Engine::sweep(std::size_t begin, std::size_t end) {
+    std::uint32_t* rows = live.data();
+    std::size_t kept = begin;
+    for (std::size_t i = begin; i < end; ++i) {
+        const std::uint32_t ex = rows[i];
+        const std::size_t base = static_cast<std::size_t>(ex) * 8;
+        const std::int32_t cell = row_cell[static_cast<std::size_t>(explicit_row[ex])];
+        const unsigned moves = mask[static_cast<std::size_t>(cell)];
+        bool changed = false;
+        bool deposited = false;
+        for (unsigned m = moves; m != 0; m &= m - 1) {
+            const std::size_t k = base + static_cast<std::size_t>(std::countr_zero(m));
+            const double old = tau[k];
+            const double d = dtau[k];
+            const double t = update_rule(old, d);
+            if (t != old) {
+                tau[k] = t;
+                changed = true;
+            }
+            if (d != 0.0) {
+                dtau[k] = 0.0;
+                deposited = true;
+            }
+        }
+        if (changed) refresh_weights(static_cast<std::int32_t>(ex));
+        if (changed || deposited) {
+            rows[kept++] = ex;
+        } else {
+            is_live[ex] = 0;  // a fixed point: stays unchanged until a deposit
+        }
+    }
+    return static_cast<std::uint32_t>(kept - begin);
+}
+
+void Engine::finish_sweep(std::uint32_t blocks) {
+    const std::size_t size = live.size();
+    std::size_t to = live_kept[0];
+    for (std::uint32_t b = 1; b < blocks; ++b) {
+        const std::size_t from = size * b / blocks;
+        std::copy(live.begin() + static_cast<std::ptrdiff_t>(from),
+                  live.begin() + static_cast<std::ptrdiff_t>(from + live_kept[b]),
+                  live.begin() + static_cast<std::ptrdiff_t>(to));
+        to += live_kept[b];
+    }
+    live.resize(to);
+    // Every edge without an explicit value took the same update with no deposit.
+    tau_bg = update_rule(tau_bg, 0.0);
+}
+
+}  // namespace saco::aco::detail

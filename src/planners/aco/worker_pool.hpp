@@ -1,0 +1,191 @@
+#pragma once
+// The colony's worker pool: a fixed set of threads for one plan() call that run a job over
+// ranges of items (the ants of an iteration, the blocks of a pheromone sweep).
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "saco/planners/stop_condition.hpp"
+
+namespace saco::aco::detail {
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
+// A fixed set of workers created once per run() (so once per plan() call, not per iteration).
+// run(count, job) runs job(begin, end, thread) over ranges that cover 0..count-1 once. Ranges
+// are claimed guided-style: a claim takes 1/(2 x threads) of what is left, so the first claims
+// are large (few atomic operations per iteration) and the last ones are single items (a core
+// that finishes early waits for at most one ant, not for a block of a dozen: with 100 ants in
+// 8 fixed blocks the tail cost ~10% of a 40x40 iteration). Ranges are claimed from a ticket
+// that carries the dispatch generation: the caller (thread 0) works too and waits only for
+// ranges already claimed, never for a worker that was not scheduled in time (a late worker finds
+// a stale generation and goes back to waiting).
+// Waits spin (pause) while they are short, as they are when each thread has a core: the gap
+// between dispatches on the paper's maps is a few microseconds, an iteration ~70 us, and a futex
+// wake-up costs as much. A wait over kCallerSpinSeconds means a thread is not running, usually
+// because the scheduler put both on one core after another process ran: the caller then sleeps
+// until its workers finish, and an idle worker yields between spins and sleeps after
+// kSpinSeconds, so that neither keeps the other off a shared core for a whole time slice.
+// Measured on 40x40 (M 100, T 4000, two threads): with a 30 ms process started beside the run,
+// 455-490 ms against 540-590 ms for plain spinning; with a niced background job, 341-344 ms
+// against 362-448 ms; undisturbed, the same.
+class WorkerPool {
+  public:
+    explicit WorkerPool(int threads)
+        : n_(threads),
+          oversubscribed_(static_cast<unsigned>(threads) > std::thread::hardware_concurrency()) {
+        for (int t = 1; t < n_; ++t) workers_.emplace_back([this, t] { loop(t); });
+    }
+    ~WorkerPool() {
+        quit_.store(true);
+        dispatch_.fetch_add(1);
+        { std::lock_guard<std::mutex> lock(mutex_); }
+        wake_.notify_all();
+        for (auto& w : workers_) w.join();
+    }
+    WorkerPool(const WorkerPool&) = delete;
+    WorkerPool& operator=(const WorkerPool&) = delete;
+
+    int size() const { return n_; }
+
+    template <class Job>
+    void run(std::uint32_t count, Job& job) {
+        if (n_ == 1 || count <= 1) {
+            if (count > 0) job(0, count, 0);
+            return;
+        }
+        generation_ = (generation_ + 1) & kGenMask;
+        job_ = &job;
+        call_ = [](void* j, std::uint32_t begin, std::uint32_t end, int t) {
+            (*static_cast<Job*>(j))(begin, end, t);
+        };
+        done_.store(0, std::memory_order_relaxed);
+        ticket_.store(generation_ << 40 | std::uint64_t{count} << 20, std::memory_order_release);
+        dispatch_.fetch_add(1);  // seq_cst: ordered before the read of sleeping_ below
+        if (sleeping_.load() > 0) {
+            { std::lock_guard<std::mutex> lock(mutex_); }
+            wake_.notify_all();
+        }
+        const std::uint32_t need = count - work(generation_, 0);
+        const double t0 = steady_seconds();
+        for (int spins = 1; done_.load(std::memory_order_acquire) != need; ++spins) {
+            pause(spins, 4096);
+            if ((spins & 63) == 0 && steady_seconds() - t0 > kCallerSpinSeconds) {
+                // A worker holds a range but does not run: it shares this core or its core was
+                // taken. Spinning would keep it off a shared core for a whole time slice.
+                std::unique_lock<std::mutex> lock(mutex_);
+                caller_waiting_.store(true);
+                finished_.wait(lock, [&] { return done_.load() == need; });
+                caller_waiting_.store(false);
+                break;
+            }
+        }
+    }
+
+  private:
+    // One short-wait step. Yielding hands the core to any runnable process, even a niced one,
+    // for a whole time slice (measured: yielding in short waits made two threads 35% slower on
+    // 40x40 beside a background job), so a pool that fits the cores only pauses; one with more
+    // threads than cores yields after `patience` spins, so a descheduled thread gets the core it
+    // waits for.
+    void pause(int spins, int patience) const {
+        if (oversubscribed_ && spins >= patience) {
+            std::this_thread::yield();
+        } else {
+            cpu_relax();
+        }
+    }
+
+    // The ticket alone decides: a range is claimed by a successful CAS on an open ticket of this
+    // generation, so job_ and call_ are read only while the caller waits for that range. Returns
+    // the number of items this thread ran; workers publish theirs in done_.
+    std::uint32_t work(std::uint64_t gen, int t) {
+        std::uint32_t ran = 0;
+        std::uint64_t cur = ticket_.load(std::memory_order_acquire);
+        const auto share = static_cast<std::uint64_t>(2 * n_);
+        for (;;) {
+            const std::uint64_t begin = cur & kField;
+            const std::uint64_t count = (cur >> 20) & kField;
+            if ((cur >> 40) != gen || begin >= count) break;
+            const std::uint64_t take = std::max<std::uint64_t>(1, (count - begin) / share);
+            if (!ticket_.compare_exchange_weak(cur, cur + take, std::memory_order_acq_rel,
+                                               std::memory_order_acquire))
+                continue;
+            call_(job_, static_cast<std::uint32_t>(begin), static_cast<std::uint32_t>(begin + take),
+                  t);
+            ran += static_cast<std::uint32_t>(take);
+            cur = ticket_.load(std::memory_order_acquire);
+        }
+        if (t != 0 && ran > 0) {
+            done_.fetch_add(ran);  // seq_cst: ordered before the read of caller_waiting_
+            if (caller_waiting_.load()) {
+                { std::lock_guard<std::mutex> lock(mutex_); }
+                finished_.notify_one();
+            }
+        }
+        return ran;
+    }
+
+    void loop(int t) {
+        std::uint64_t seen = 0;
+        for (;;) {
+            const double t0 = steady_seconds();
+            for (int spins = 1; dispatch_.load(std::memory_order_acquire) == seen; ++spins) {
+                pause(spins, 2048);
+                if ((spins & 63) == 0) {
+                    const double waited = steady_seconds() - t0;
+                    if (waited > kSpinSeconds) break;
+                    if (waited > kCallerSpinSeconds) std::this_thread::yield();
+                }
+            }
+            if (dispatch_.load(std::memory_order_acquire) == seen) {
+                std::unique_lock<std::mutex> lock(mutex_);
+                sleeping_.fetch_add(1);
+                wake_.wait(lock, [&] { return dispatch_.load() != seen; });
+                sleeping_.fetch_sub(1);
+            }
+            seen = dispatch_.load(std::memory_order_acquire);
+            if (quit_.load()) return;
+            // The ticket's generation tells whether this dispatch is still open.
+            const std::uint64_t gen = ticket_.load(std::memory_order_acquire) >> 40;
+            work(gen, t);
+        }
+    }
+
+    static constexpr std::uint64_t kField = (1u << 20) - 1;  // task index and count: 20 bits
+    static constexpr std::uint64_t kGenMask = (1u << 24) - 1;
+    static constexpr double kSpinSeconds = 2e-3;
+    // The caller's wait at the end of a dispatch is normally the tail of one ant (1-5 us on
+    // the paper's maps); far longer means the worker is not running.
+    static constexpr double kCallerSpinSeconds = 100e-6;
+
+    int n_;
+    bool oversubscribed_;
+    std::vector<std::thread> workers_;
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    std::condition_variable finished_;  // the caller's sleep at the end of a dispatch
+    std::uint64_t generation_ = 0;      // written by the caller only
+    // The caller writes the ticket, the workers claim from it and count into done_: separate
+    // cache lines, so claiming does not invalidate the line the caller polls.
+    alignas(64) std::atomic<std::uint64_t> dispatch_{0};
+    alignas(64) std::atomic<std::uint64_t> ticket_{0};  // generation << 40 | count << 20 | next
+    alignas(64) std::atomic<std::uint32_t> done_{0};
+    alignas(64) std::atomic<int> sleeping_{0};
+    std::atomic<bool> caller_waiting_{false};
+    std::atomic<bool> quit_{false};
+    // Published by the release store of ticket_, read by workers after claiming a task.
+    void* job_ = nullptr;
+    void (*call_)(void*, std::uint32_t, std::uint32_t, int) = nullptr;
+};
+
+}  // namespace saco::aco::detail
