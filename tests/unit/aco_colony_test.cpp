@@ -259,8 +259,8 @@ TEST(Colony, SeededGoldenResults) {
         std::uint64_t ant_steps;
     };
     for (const Golden& gold :
-         {Golden{"aco", "", 55.414213562373092, 93180}, Golden{"iaco", "", 38.0, 92812},
-          Golden{"saco", "", 28.627416997969529, 132882},
+         {Golden{"aco", "", 55.414213562373092, 93180}, Golden{"iaco", "", 42.0, 118512},
+          Golden{"saco", "", 28.627416997969529, 44881},
           Golden{"saco", kPaperLiteral, 29.213203435596434, 62671}}) {
         PlanContext c;
         c.seed = 1;

@@ -125,6 +125,10 @@ TEST(BundledMaps, MovingAIMapsMatchTheirHeaders) {
         {"movingai/empty-48-48.map", 48, 48},
         {"movingai/maze-32-32-2.map", 32, 32},
         {"movingai/maze512-1-0.map", 512, 512},
+        {"movingai/hrt201d.map", 297, 272},
+        {"movingai/Berlin_0_512.map", 512, 512},
+        {"movingai/16room_000.map", 512, 512},
+        {"movingai/random512-20-0.map", 512, 512},
         {"movingai/random-32-32-10.map", 32, 32},
         {"movingai/room-32-32-4.map", 32, 32},
         {"movingai/warehouse-10-20-10-2-1.map", 161, 63},
@@ -139,10 +143,16 @@ TEST(BundledMaps, MovingAIMapsMatchTheirHeaders) {
         EXPECT_EQ(m.grid.height(), c.height) << c.file;
         // Independent count of blocked characters after the `map` line.
         const std::string text = slurp(path);
-        const std::size_t body = text.find("\nmap\n");
+        // Berlin_0_512 has CRLF line ends.
+        std::size_t body = text.find("\nmap\n");
+        std::size_t skip = 5;
+        if (body == std::string::npos) {
+            body = text.find("\nmap\r\n");
+            skip = 6;
+        }
         ASSERT_NE(body, std::string::npos) << c.file;
         std::int64_t blocked = 0;
-        for (std::size_t i = body + 5; i < text.size(); ++i) {
+        for (std::size_t i = body + skip; i < text.size(); ++i) {
             const char ch = text[i];
             blocked += ch == '@' || ch == 'O' || ch == 'T' || ch == 'W';
         }
@@ -201,7 +211,7 @@ TEST(BundledScenarios, EveryScenParsesAndFitsItsMap) {
             EXPECT_GE(p.optimal_decimals, 0);
         }
     }
-    EXPECT_EQ(files, 16);
+    EXPECT_EQ(files, 20);
 }
 
 TEST(BundledScenarios, FirstProblemOfArena2) {

@@ -3,6 +3,7 @@
 // (Eq. 5), the range limit (Eq. 4), the taboo list, and steps back out of dead ends.
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <limits>
 
@@ -11,6 +12,21 @@
 #include "saco/core/rng.hpp"
 
 namespace saco::aco::detail {
+
+namespace {
+
+// The eight neighbours of a cell on the taboo list, as direction bits, without branches (a
+// blocked neighbour's stamp is never an ant's mark, and its move is not in the mask anyway).
+// Eight scalar loads: a wide load over the 3x3 block would cover the cells written in the last
+// steps and wait for their stores (measured: 20% slower on 40x40 despite fewer instructions).
+inline unsigned taboo_bits(const std::uint32_t* stamp, std::int32_t cur,
+                           const std::array<std::int32_t, 8>& off, std::uint32_t mark) {
+    unsigned taboo = 0;
+    for (int d = 0; d < 8; ++d) taboo |= static_cast<unsigned>(stamp[cur + off[d]] == mark) << d;
+    return taboo;
+}
+
+}  // namespace
 
 void Engine::prepare_scratch(int threads) {
     const auto n = static_cast<std::size_t>(pg.size());
@@ -64,8 +80,12 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
     bool dead_end = false;
     const bool backtrack = cfg.backtrack;
 
+    // Turn units from the previous move (row 8: no previous move) and the moves Eq. 5 allows.
+    const std::uint8_t(*turn)[8] = turn_table;
+    const std::uint8_t* turn_ok = turn_allowed;
+
     std::int32_t cur = start;
-    int prev = -1;
+    int prev = 8;
     stamp[cur] = mark;
     cells[0] = cur;
     for (;;) {
@@ -74,19 +94,10 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
             break;
         }
         if (walked >= max_steps) break;
-        int dirs[8];
-        int turns[8];
-        int n = 0;
-        for (unsigned m = masks[cur]; m != 0; m &= m - 1) {
-            const int d = std::countr_zero(m);
-            if (stamp[cur + off[d]] == mark) continue;  // taboo list
-            const int t = prev < 0 ? 0 : turn_units(prev, d);
-            if (t > max_turn_units) continue;  // Eq. 5: theta_i <= theta_max
-            dirs[n] = d;
-            turns[n] = t;
-            ++n;
-        }
-        if (n == 0) {
+        // Candidates: legal moves into cells not on the taboo list, within the turn limit.
+        const unsigned taboo = taboo_bits(stamp, cur, off, mark);
+        const unsigned cand = masks[cur] & turn_ok[prev] & ~taboo;
+        if (cand == 0) {
             if (!backtrack || steps == 0) {  // dead end: the ant stops (Eqs. 18-19 penalise it)
                 dead_end = true;
                 break;
@@ -97,50 +108,63 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
             const int back = moves[steps];
             length -= step_length(back);
             cur = cells[steps];
-            prev = steps > 0 ? moves[steps - 1] : -1;
-            if (prev >= 0) turned -= turn_units(prev, back);
+            prev = steps > 0 ? moves[steps - 1] : 8;
+            if (prev != 8) turned -= turn[prev][back];
             ++walked;
             backtracked = true;
             continue;
         }
-        int pick = 0;
-        if (n > 1) {
-            // Eq. 12 / Eq. 28: weight = tau^alpha eta^beta (cached per edge) * mu^gamma phi^eps.
-            const double(*f)[9] = factor[prev < 0 ? 0 : 1];
+        int d;
+        if ((cand & (cand - 1)) == 0) {
+            d = std::countr_zero(cand);  // one candidate: no choice to draw
+        } else {
+            // Eq. 12 / Eq. 28: weight = tau^alpha eta^beta (the row) * mu^gamma phi^epsilon.
+            const int n = std::popcount(cand);
+            const double* f = &factor[prev == 8 ? 0 : 1][0][n];  // f[9 * t]: turn t, n candidates
             const float* row = w_edge + static_cast<std::size_t>(rows[cur]) * 8;
+            int dirs[8];
             double w[8];
             double total = 0.0;
-            for (int k = 0; k < n; ++k) {
-                w[k] = static_cast<double>(row[dirs[k]]) * f[turns[k]][n];
+            int k = 0;
+            for (unsigned m = cand; m != 0; m &= m - 1, ++k) {
+                const int c = std::countr_zero(m);
+                dirs[k] = c;
+                w[k] = static_cast<double>(row[c]) * f[9 * turn[prev][c]];
                 total += w[k];
             }
+            int pick = 0;
             if (!(total > 0.0) || !(total < std::numeric_limits<double>::infinity())) {
                 pick = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
-            } else if (q0 > 0.0 && rng.uniform01() < q0) {
-                // ACS pseudo-random proportional rule: take the best candidate (first on ties).
-                for (int k = 1; k < n; ++k) {
-                    if (w[k] > w[pick]) pick = k;
-                }
             } else {
-                const double target = rng.uniform01() * total;
-                double acc = 0.0;
-                pick = -1;
-                for (int k = 0; k < n; ++k) {
-                    acc += w[k];
-                    if (target < acc) {
-                        pick = k;
-                        break;
+                // One uniform serves both draws: below q0 it takes Ant Colony System's greedy
+                // move (the best candidate, first on ties); above, (u - q0) / (1 - q0) is again
+                // uniform on [0, 1) and spins the roulette.
+                const double u = rng.uniform01();
+                if (u < q0) {
+                    for (int i = 1; i < n; ++i) {
+                        if (w[i] > w[pick]) pick = i;
+                    }
+                } else {
+                    const double target = (q0 > 0.0 ? (u - q0) / (1.0 - q0) : u) * total;
+                    double acc = 0.0;
+                    pick = -1;
+                    for (int i = 0; i < n; ++i) {
+                        acc += w[i];
+                        if (target < acc) {
+                            pick = i;
+                            break;
+                        }
+                    }
+                    if (pick < 0) {  // rounding: the target fell past the last partial sum
+                        pick = n - 1;
+                        while (pick > 0 && w[pick] <= 0.0) --pick;
                     }
                 }
-                if (pick < 0) {  // rounding: the target fell past the last partial sum
-                    pick = n - 1;
-                    while (pick > 0 && w[pick] <= 0.0) --pick;
-                }
             }
+            d = dirs[pick];
         }
-        const int d = dirs[pick];
         moves[steps] = static_cast<std::uint8_t>(d);
-        turned += turns[pick];
+        turned += turn[prev][d];
         length += step_length(d);
         cur += off[d];
         stamp[cur] = mark;

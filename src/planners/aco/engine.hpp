@@ -12,6 +12,7 @@
 // outside the corridor or without moves have no row, so a map's size costs a few bytes per
 // cell and the colony's tables grow with the region the ants can use.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -19,6 +20,7 @@
 
 #include "saco/core/problem.hpp"
 #include "saco/planners/aco/config.hpp"
+#include "saco/planners/aco/heuristics.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
 
 namespace saco::aco::detail {
@@ -89,11 +91,15 @@ struct Engine {
     double optimum = -1.0;          // d*, when a field was computed
     bool corridor_on = false;
     std::int64_t corridor_cells = 0;
+    double corridor_limit = 0.0;  // (1 + delta) d*, with room for float labels
+    std::int64_t free_cells = 0;
     std::vector<std::int32_t> row_of;    // padded cell -> row, -1 = no legal move
     std::vector<std::int32_t> row_cell;  // row -> padded cell
     std::size_t path_capacity = 1;       // cells of the longest simple path, + 1
     double factor[2][5][9] = {};         // [has previous move][turn units][candidates]:
                                          // mu^gamma (Eq. 27) * phi^epsilon (Eq. 24)
+    std::uint8_t turn_table[9][8] = {};  // [previous move, 8 = none][move]: 45-degree units
+    std::uint8_t turn_allowed[9] = {};   // [previous move]: moves within Eq. 5's turn limit
     bool needs_field() const;
     void compute_fields(const Problem& problem);
     void restrict_to_corridor();
@@ -101,6 +107,55 @@ struct Engine {
     void build_factors();
     /// eta^beta of the move from padded cell u in direction d (Eq. 13 / Eq. 25 and its forms).
     double eta_pow(std::int32_t u, int d) const;
+    /// eta_pow of every legal move of u into out[d] (other entries untouched).
+    void eta_row(std::int32_t u, double* out) const;
+    /// Eq. 25's eta^beta from d_ij, d_je and (detour form) d_ie: 1 / (w_d d_ij + lambda term),
+    /// term = d_je as printed, or the detour d_ij + d_je - d_ie >= 0. 0 when d_je is infinite
+    /// (the goal is unreachable from j).
+    double eta_of(double d_ij, double d_je, double d_ie) const {
+        return eta_base_pow(eta_base(d_ij, d_je, d_ie), [this](double x) { return beta_pow(x); });
+    }
+    /// 1 / (w_d d_ij + lambda term), or 0 when d_je is infinite.
+    double eta_base(double d_ij, double d_je, double d_ie) const {
+        double term = 0.0;
+        if (cfg.lambda > 0.0) {
+            if (!(d_je < std::numeric_limits<double>::infinity())) return 0.0;
+            // Triangle inequality: the detour is >= 0 for both distances; float labels may
+            // undershoot by a hair.
+            term = eta_detour ? std::max(0.0, d_ij + d_je - d_ie) : d_je;
+        }
+        // Guard: w_d = 0 would make a zero-detour move (or the move onto the goal) infinitely
+        // attractive.
+        return 1.0 / std::max(cfg.w_d * d_ij + cfg.lambda * term, 1e-6);
+    }
+    template <class Pow>
+    static double eta_base_pow(double x, Pow&& pow) {
+        return x == 0.0 ? 0.0 : pow(x);
+    }
+    /// x^beta as det_pow computes it (repeated squaring for integral beta: the same products in
+    /// the same order, so the value is the same on every machine).
+    double beta_pow(double x) const {
+        if (beta_int == kNoIntegerBeta) return det_pow(x, cfg.beta);
+        double result = 1.0;
+        double base = x;
+        for (int n = beta_int < 0 ? -beta_int : beta_int; n > 0; n >>= 1) {
+            if (n & 1) result *= base;
+            base *= base;
+        }
+        return beta_int < 0 ? 1.0 / result : result;
+    }
+    template <int N>
+    static double pow_n(double x) {
+        double result = 1.0;
+        double base = x;
+        for (int n = N; n > 0; n >>= 1) {
+            if (n & 1) result *= base;
+            base *= base;
+        }
+        return result;
+    }
+    template <class Pow>
+    void eta_row_with(std::int32_t u, double* out, Pow&& pow) const;
     double goal_distance_of(std::int32_t c) const;  // d_je / d_ie: field or straight line
     void prepare_eta();
     static constexpr int kNoIntegerBeta = 1000;

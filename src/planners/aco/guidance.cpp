@@ -21,6 +21,8 @@
 
 namespace saco::aco::detail {
 
+using BucketFloat = saco::detail::BucketDijkstra<float>;
+
 bool Engine::needs_field() const {
     return cfg.goal_distance == GoalDistance::Field && cfg.lambda > 0.0;
 }
@@ -48,33 +50,39 @@ void Engine::compute_fields(const Problem& problem) {
     if (!reachable) return;
     optimum = ds;
     if (!corridor_on) return;
-    const double radius = optimum * (1.0 + cfg.corridor);
-    search.run(from_start, n, start, moves, off, radius);
+    // Only cells with d_start + d_goal <= (1 + delta) d* are searched from the start: the
+    // corridor costs what it holds, not what the map holds. Float labels: a cell of a shortest
+    // path may sum a hair over d*.
+    corridor_limit = optimum * (1.0 + cfg.corridor) * (1.0 + 1e-6) + 1e-3;
+    const float* g = to_goal.data();
+    const double limit = corridor_limit;
+    search.run(from_start, n, start, moves, off, search.kRadiusNone, -1, 0.0,
+               [g, limit](std::int32_t v, float label) {
+                   return static_cast<double>(label) + g[v] <= limit;
+               });
     restrict_to_corridor();
     if (!needs_field()) std::vector<float>().swap(to_goal);  // the corridor alone needed it
 }
 
 void Engine::restrict_to_corridor() {
+    // The cells the pruned search from the start reached are the corridor (start and goal among
+    // them). Cells outside lose their moves, cells inside the moves that leave it.
     const auto n = static_cast<std::size_t>(pg.size());
-    // Float labels: a cell of a shortest path may sum a hair over d*.
-    const double limit = optimum * (1.0 + cfg.corridor) * (1.0 + 1e-6) + 1e-3;
-    std::vector<std::uint8_t> inside(n, 0);
+    const float* fs = from_start.data();
     for (std::size_t i = 0; i < n; ++i) {
-        if (mask[i] != 0 && static_cast<double>(from_start[i]) + to_goal[i] <= limit) inside[i] = 1;
+        if (mask[i] != 0 && !(fs[i] < BucketFloat::kInf)) mask[i] = 0;
     }
-    inside[static_cast<std::size_t>(start)] = 1;
-    inside[static_cast<std::size_t>(goal)] = 1;
     for (std::size_t i = 0; i < n; ++i) {
-        if (!inside[i]) {
-            mask[i] = 0;
-            continue;
-        }
+        if (mask[i] == 0) continue;
         ++corridor_cells;
+        unsigned keep = mask[i];
         for (unsigned m = mask[i]; m != 0; m &= m - 1) {
             const int d = std::countr_zero(m);
-            if (!inside[i + static_cast<std::size_t>(off[static_cast<std::size_t>(d)])])
-                mask[i] &= static_cast<std::uint8_t>(~(1u << d));
+            if (!(fs[i + static_cast<std::size_t>(off[static_cast<std::size_t>(d)])] <
+                  BucketFloat::kInf))
+                keep &= ~(1u << d);
         }
+        mask[i] = static_cast<std::uint8_t>(keep);
     }
     // from_start has done its work; to_goal stays for eta.
     std::vector<float>().swap(from_start);
@@ -97,27 +105,65 @@ double Engine::goal_distance_of(std::int32_t c) const {
 }
 
 double Engine::eta_pow(std::int32_t u, int d) const {
-    const double d_ij = step_length(d);
-    double term = 0.0;
-    if (cfg.lambda > 0.0) {
-        const double d_je = goal_distance_of(u + off[static_cast<std::size_t>(d)]);
-        if (!std::isfinite(d_je)) return 0.0;  // the goal is unreachable from j
-        // The detour d_ij + d_je - d_ie >= 0 for both distances (triangle inequality); float
-        // labels may undershoot by a hair.
-        term = eta_detour ? std::max(0.0, d_ij + d_je - goal_distance_of(u)) : d_je;
+    if (!(cfg.lambda > 0.0)) return eta_of(step_length(d), 0.0, 0.0);
+    return eta_of(step_length(d), goal_distance_of(u + off[static_cast<std::size_t>(d)]),
+                  eta_detour ? goal_distance_of(u) : 0.0);
+}
+
+template <class Pow>
+void Engine::eta_row_with(std::int32_t u, double* out, Pow&& pow) const {
+    const unsigned moves = mask[static_cast<std::size_t>(u)];
+    if (!(cfg.lambda > 0.0)) {
+        for (unsigned m = moves; m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            out[d] = eta_base_pow(eta_base(step_length(d), 0.0, 0.0), pow);
+        }
+        return;
     }
-    // Guard: w_d = 0 would make a zero-detour move (or the move onto the goal) infinitely
-    // attractive.
-    const double x = 1.0 / std::max(cfg.w_d * d_ij + cfg.lambda * term, 1e-6);
-    if (beta_int == kNoIntegerBeta) return det_pow(x, cfg.beta);
-    // det_pow's repeated squaring, inline: the same products in the same order.
-    double result = 1.0;
-    double base = x;
-    for (int n = beta_int < 0 ? -beta_int : beta_int; n > 0; n >>= 1) {
-        if (n & 1) result *= base;
-        base *= base;
+    if (eta_field) {
+        const float* g = to_goal.data();
+        const double d_ie = g[u];
+        for (unsigned m = moves; m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            out[d] = eta_base_pow(
+                eta_base(step_length(d), g[u + off[static_cast<std::size_t>(d)]], d_ie), pow);
+        }
+        return;
     }
-    return beta_int < 0 ? 1.0 / result : result;
+    const Cell c = pg.cell(u);
+    const double ux = c.x - goal_cell.x;
+    const double uy = c.y - goal_cell.y;
+    const double d_ie = eta_detour ? std::sqrt(ux * ux + uy * uy) : 0.0;
+    for (unsigned m = moves; m != 0; m &= m - 1) {
+        const int d = std::countr_zero(m);
+        const double dx = ux + kDx[static_cast<std::size_t>(d)];
+        const double dy = uy + kDy[static_cast<std::size_t>(d)];
+        out[d] = eta_base_pow(eta_base(step_length(d), std::sqrt(dx * dx + dy * dy), d_ie), pow);
+    }
+}
+
+// The exponent is fixed for a run: the common integral ones get their products unrolled.
+void Engine::eta_row(std::int32_t u, double* out) const {
+    switch (beta_int) {
+        case 1:
+            return eta_row_with(u, out, [](double x) { return pow_n<1>(x); });
+        case 2:
+            return eta_row_with(u, out, [](double x) { return pow_n<2>(x); });
+        case 3:
+            return eta_row_with(u, out, [](double x) { return pow_n<3>(x); });
+        case 4:
+            return eta_row_with(u, out, [](double x) { return pow_n<4>(x); });
+        case 5:
+            return eta_row_with(u, out, [](double x) { return pow_n<5>(x); });
+        case 6:
+            return eta_row_with(u, out, [](double x) { return pow_n<6>(x); });
+        case 7:
+            return eta_row_with(u, out, [](double x) { return pow_n<7>(x); });
+        case 8:
+            return eta_row_with(u, out, [](double x) { return pow_n<8>(x); });
+        default:
+            return eta_row_with(u, out, [this](double x) { return beta_pow(x); });
+    }
 }
 
 void Engine::build_rows() {
@@ -130,19 +176,9 @@ void Engine::build_rows() {
             row_cell.push_back(static_cast<std::int32_t>(i));
         }
     }
-    // Longest simple path: the start plus every cell some allowed move enters.
-    std::vector<std::uint8_t> entered(n, 0);
-    std::size_t bound = 1;
-    for (const std::int32_t u : row_cell) {
-        for (unsigned m = mask[static_cast<std::size_t>(u)]; m != 0; m &= m - 1) {
-            const auto v =
-                static_cast<std::size_t>(u + off[static_cast<std::size_t>(std::countr_zero(m))]);
-            if (!entered[v]) {
-                entered[v] = 1;
-                ++bound;
-            }
-        }
-    }
+    // Longest simple path: at most every cell the ants may enter (the corridor's, or every free
+    // cell), plus one.
+    std::size_t bound = static_cast<std::size_t>(corridor_on ? corridor_cells : free_cells);
     if (cfg.max_steps > 0) bound = std::min<std::size_t>(bound, cfg.max_steps + 1);
     path_capacity = bound + 1;
 }
@@ -150,6 +186,14 @@ void Engine::build_rows() {
 // mu^gamma * phi^epsilon for every (turn, candidate count): Eqs. 27 and 24. The first move has
 // no previous direction: both terms are neutral (1) there.
 void Engine::build_factors() {
+    for (int p = 0; p < 9; ++p) {
+        turn_allowed[p] = 0;
+        for (int d = 0; d < 8; ++d) {
+            const int t = p == 8 ? 0 : turn_units(p, d);
+            turn_table[p][d] = static_cast<std::uint8_t>(t);
+            if (t <= max_turn_units) turn_allowed[p] |= static_cast<std::uint8_t>(1u << d);
+        }
+    }
     for (int u = 0; u < 5; ++u) {
         for (int c = 0; c < 9; ++c) {
             factor[0][u][c] = 1.0;
@@ -169,6 +213,7 @@ void Engine::prepare(const Problem& problem, int threads) {
     start = pg.index(problem.start);
     goal = pg.index(problem.goal);
     goal_cell = problem.goal;
+    free_cells = problem.grid.size() - problem.grid.blocked_count();
     for (int d = 0; d < 8; ++d) off[static_cast<std::size_t>(d)] = pg.offset(d);
     max_turn_units = std::clamp(
         static_cast<int>(std::floor(problem.constraints.max_turn_deg / 45.0 + 1e-9)), 0, 4);

@@ -35,8 +35,26 @@ bool Engine::reachable_by_bfs() const {
 // Eq. 26's pocket conditions on the grid (G = 1 blocked): a straight move into j is refused
 // when j's other three side neighbours i1..i3 are blocked; a diagonal move into j when both
 // cells continuing its components from j (i4, i5) are blocked. The goal is never refused.
+// Under no-corner-cutting (the paper's rule) every move out of such a j leads back to i or to a
+// cell i can enter directly, so the refusal loses no path. Under the other corner rules j may
+// have diagonal exits that i cannot take: the move is refused only when that loss cannot
+// happen (every exit of j other than i is a legal move from i).
 void Engine::refuse_pockets() {
     const auto n = static_cast<std::size_t>(pg.size());
+    // Direction of the step off[d] + off[e] (two unit moves), or -1 when it is no single move.
+    int combined[8][8];
+    for (int d = 0; d < 8; ++d) {
+        for (int e = 0; e < 8; ++e) {
+            combined[d][e] = -1;
+            const int dx = kDx[static_cast<std::size_t>(d)] + kDx[static_cast<std::size_t>(e)];
+            const int dy = kDy[static_cast<std::size_t>(d)] + kDy[static_cast<std::size_t>(e)];
+            for (int f = 0; f < 8; ++f) {
+                if (kDx[static_cast<std::size_t>(f)] == dx &&
+                    kDy[static_cast<std::size_t>(f)] == dy)
+                    combined[d][e] = f;
+            }
+        }
+    }
     std::vector<std::uint8_t> refused(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
         const auto u = static_cast<std::int32_t>(i);
@@ -50,6 +68,14 @@ void Engine::refuse_pockets() {
                          !pg.free(j + off[(d + 6) & 7]);
             } else {
                 pocket = !pg.free(j + off[d - 1]) && !pg.free(j + off[(d + 1) & 7]);
+            }
+            if (!pocket) continue;
+            const int back = (d + 4) & 7;
+            for (unsigned x = mask[static_cast<std::size_t>(j)]; x != 0 && pocket; x &= x - 1) {
+                const int e = std::countr_zero(x);
+                if (e == back) continue;
+                const int f = combined[d][e];
+                pocket = f >= 0 && ((mask[i] >> f) & 1u);
             }
             if (pocket) refused[i] |= static_cast<std::uint8_t>(1u << d);
         }

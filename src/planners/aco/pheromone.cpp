@@ -30,14 +30,10 @@ void Engine::reset_pheromone() {
     tau_bg = cfg.tau0;
     weight.assign(rows * 8, 0.0f);
     for (std::size_t r = 0; r < rows; ++r) {
-        const std::int32_t u = row_cell[r];
         double e[8] = {};
+        eta_row(row_cell[r], e);
         double top = 0.0;
-        for (unsigned m = mask[static_cast<std::size_t>(u)]; m != 0; m &= m - 1) {
-            const int d = std::countr_zero(m);
-            e[d] = eta_pow(u, d);
-            top = std::max(top, e[d]);
-        }
+        for (int d = 0; d < 8; ++d) top = std::max(top, e[d]);
         if (top > 0.0) {
             for (int d = 0; d < 8; ++d) weight[r * 8 + d] = static_cast<float>(e[d] / top);
         }
@@ -66,10 +62,11 @@ void Engine::refresh_weights(std::int32_t ex) {
     const std::int32_t u = row_cell[row];
     // eta^beta is recomputed rather than stored: only rows whose pheromone changed come here.
     double raw[8] = {};
+    eta_row(u, raw);
     double top = 0.0;
     for (unsigned m = mask[static_cast<std::size_t>(u)]; m != 0; m &= m - 1) {
         const int d = std::countr_zero(m);
-        raw[d] = tau_pow(tau[base + d]) * eta_pow(u, d);
+        raw[d] *= tau_pow(tau[base + d]);
         top = std::max(top, raw[d]);
     }
     float* w = weight.data() + row * 8;

@@ -152,15 +152,15 @@ const std::vector<ParamSpec>& iaco_params() {
 
 const std::vector<ParamSpec>& saco_params() {
     static const std::vector<ParamSpec> specs = [] {
-        auto s = common_params(2.0, 1e-3, 150, 400);
+        auto s = common_params(2.0, 1e-3, 50, 400);
         s.push_back(real("epsilon", 2, 0, 20, "safety-heuristic exponent (Eq. 28, Table 1: 2)"));
         s.push_back(real("gamma", 3, 0, 20, "turning-heuristic exponent (Eq. 28, Table 1: 3)"));
         s.push_back(
             real("tau_max", 4, 1e-12, kBig, "tau_max of Eq. 21, also the pheromone ceiling"));
         s.push_back(real("w_d", 1, 0, kBig, "varpi: weight of d_ij in Eq. 25"));
-        s.push_back(real("lambda", 4, 0, kBig, "weight of d_je (distance to the goal) in Eq. 25"));
+        s.push_back(real("lambda", 12, 0, kBig, "weight of d_je (distance to the goal) in Eq. 25"));
         s.push_back(real("r", 1, 1e-12, kBig, "heuristic constant of Eq. 24 (cancels in Eq. 28)"));
-        s.push_back(real("zeta", 0.2, 0, 1, "safety degree constant of Eq. 24"));
+        s.push_back(real("zeta", 0.8, 0, 1, "safety degree constant of Eq. 24"));
         s.push_back(
             real("w_length", 1, 0, kBig, "weight of K(PL) in the fitness (Eq. 23's alpha)"));
         s.push_back(

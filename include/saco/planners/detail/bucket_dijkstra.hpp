@@ -29,10 +29,14 @@ class BucketDijkstra {
     /// When `target` >= 0, the search stops `slack` x dist(target) beyond the target's label
     /// (radius = (1 + slack) dist(target)), so a corridor of near-optimal cells is complete.
     /// Returns the number of cells settled.
-    template <class Moves>
+    /// `keep(v, label)` may refuse a label: the cell is then not reached through that move. With
+    /// keep(v, g) = g + h(v) <= L for a lower bound h of the distance from v to some cell, the
+    /// search reaches exactly the cells that can lie on a path of length <= L through it, each
+    /// with its exact label (every cell of a shortest path to such a cell passes the test too).
+    template <class Moves, class Keep = bool (*)(std::int32_t, T)>
     std::int64_t run(std::vector<T>& dist, std::size_t n, std::int32_t source, Moves&& moves,
                      const std::array<std::int32_t, 8>& off, double radius = kRadiusNone,
-                     std::int32_t target = -1, double slack = 0.0) {
+                     std::int32_t target = -1, double slack = 0.0, Keep keep = &keep_all) {
         dist.assign(n, kInf);
         for (auto& b : bucket_) b.clear();
         dist[static_cast<std::size_t>(source)] = T(0);
@@ -44,6 +48,9 @@ class BucketDijkstra {
         for (; pending > 0; ++k) {
             if (static_cast<double>(k) > radius) break;
             std::vector<std::int32_t>& now = bucket_[static_cast<std::size_t>(k % 3)];
+            std::vector<std::int32_t>& next = bucket_[static_cast<std::size_t>((k + 1) % 3)];
+            std::vector<std::int32_t>& after = bucket_[static_cast<std::size_t>((k + 2) % 3)];
+            const T split = static_cast<T>(k + 2);  // labels below go to bucket k + 1
             pending -= static_cast<std::int64_t>(now.size());
             // Moves from bucket k land in k + 1 or k + 2, never in `now`: it does not grow here.
             for (const std::int32_t u : now) {
@@ -58,10 +65,9 @@ class BucketDijkstra {
                     const int d = std::countr_zero(m);
                     const auto v = static_cast<std::size_t>(u + off[static_cast<std::size_t>(d)]);
                     const T dv = du + kStep[d & 1];
-                    if (dv < dist[v]) {
+                    if (dv < dist[v] && keep(static_cast<std::int32_t>(v), dv)) {
                         dist[v] = dv;
-                        bucket_[static_cast<std::size_t>(static_cast<std::int64_t>(dv) % 3)]
-                            .push_back(static_cast<std::int32_t>(v));
+                        (dv < split ? next : after).push_back(static_cast<std::int32_t>(v));
                         ++pending;
                     }
                 }
@@ -86,6 +92,7 @@ class BucketDijkstra {
     static constexpr double kRadiusNone = std::numeric_limits<double>::max();
 
   private:
+    static bool keep_all(std::int32_t, T) { return true; }
     std::array<std::vector<std::int32_t>, 3> bucket_;
 };
 
