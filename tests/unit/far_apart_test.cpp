@@ -39,10 +39,10 @@ TEST(ShortestDistances, EqualAStarOnRandomMapsUnderEveryMotionModel) {
                     const PlanResult r = astar->plan(Problem{g, {0, 0}, c, motion}, {});
                     const double got = d[static_cast<std::size_t>(y) * g.width() + x];
                     if (r.solved()) {
-                        EXPECT_NEAR(got, r.cost, 1e-9) << seed << " " << to_string(c);
+                        EXPECT_NEAR(got, r.cost, 1e-9) << seed << " " << c.x << "," << c.y;
                         ++compared;
                     } else {
-                        EXPECT_TRUE(std::isinf(got)) << seed << " " << to_string(c);
+                        EXPECT_TRUE(std::isinf(got)) << seed << " " << c.x << "," << c.y;
                     }
                 }
             }
