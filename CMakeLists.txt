@@ -49,9 +49,24 @@ file(GLOB SACO_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp src/experiment/*.cpp)
 add_library(saco_io ${SACO_IO_SOURCES})
 add_library(saco::io ALIAS saco_io)
 target_link_libraries(saco_io PUBLIC saco_core nlohmann_json::nlohmann_json
-                              PRIVATE PNG::PNG PkgConfig::cairo)
+                              PRIVATE PNG::PNG ${CMAKE_DL_LIBS})
 saco_set_warnings(saco_io)
 target_compile_definitions(saco_io PRIVATE SACO_VERSION="${PROJECT_VERSION}")
+
+# --- the picture module: the cairo drawing code, loaded by saco::io on the first picture, so
+# that a program that draws nothing does not load cairo and its libraries (src/io/plot_api.hpp).
+file(GLOB SACO_PLOT_SOURCES CONFIGURE_DEPENDS src/plot/*.cpp)
+add_library(saco_plot MODULE ${SACO_PLOT_SOURCES} src/io/plot.cpp src/io/atomic_file.cpp)
+target_link_libraries(saco_plot PRIVATE saco_core PkgConfig::cairo)
+target_link_options(saco_plot PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+set_target_properties(saco_plot PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+saco_set_warnings(saco_plot)
+add_dependencies(saco_io saco_plot)
+target_compile_definitions(saco_io PRIVATE
+  SACO_PLOT_BUILD_PATH="$<TARGET_FILE:saco_plot>"
+  SACO_PLOT_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/$<TARGET_FILE_NAME:saco_plot>"
+  SACO_PLOT_FILE_NAME="$<TARGET_FILE_NAME:saco_plot>")
+install(TARGETS saco_plot LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set_target_properties(saco_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 
 if(SACO_BUILD_APP)

@@ -15,16 +15,31 @@ namespace saco::aco::detail {
 
 namespace {
 
-// The eight neighbours of a cell on the taboo list, as direction bits, without branches (a
-// blocked neighbour's stamp is never an ant's mark, and its move is not in the mask anyway).
-// Eight scalar loads: a wide load over the 3x3 block would cover the cells written in the last
-// steps and wait for their stores (measured: 20% slower on 40x40 despite fewer instructions).
-inline unsigned taboo_bits(const std::uint32_t* stamp, std::int32_t cur,
-                           const std::array<std::int32_t, 8>& off, std::uint32_t mark) {
-    unsigned taboo = 0;
-    for (int d = 0; d < 8; ++d) taboo |= static_cast<unsigned>(stamp[cur + off[d]] == mark) << d;
-    return taboo;
+// The eight neighbours of a cell on the taboo list, as direction bits (motion.hpp: 0 E, 1 SE,
+// 2 S, 3 SW, 4 W, 5 NW, 6 N, 7 NE; y grows southwards), without branches: a blocked neighbour's
+// stamp is never an ant's mark, and its move is not in the mask anyway. Eight scalar loads at
+// fixed displacements from the rows above and below: a wide load over the 3x3 block would
+// cover the cells written in the last steps and wait for their stores (measured: 20% slower on
+// 40x40 despite fewer instructions).
+inline unsigned taboo_bits(const std::uint32_t* stamp, std::int32_t cur, std::int32_t pitch,
+                           std::uint32_t mark) {
+    const std::uint32_t* c = stamp + cur;
+    const std::uint32_t* up = c - pitch;
+    const std::uint32_t* dn = c + pitch;
+    return static_cast<unsigned>(c[1] == mark) | static_cast<unsigned>(dn[1] == mark) << 1 |
+           static_cast<unsigned>(dn[0] == mark) << 2 | static_cast<unsigned>(dn[-1] == mark) << 3 |
+           static_cast<unsigned>(c[-1] == mark) << 4 | static_cast<unsigned>(up[-1] == mark) << 5 |
+           static_cast<unsigned>(up[0] == mark) << 6 | static_cast<unsigned>(up[1] == mark) << 7;
 }
+
+// Bits set in a byte (std::popcount is a library call without -mpopcnt).
+constexpr std::array<std::uint8_t, 256> kBits = [] {
+    std::array<std::uint8_t, 256> t{};
+    for (int i = 0; i < 256; ++i)
+        t[static_cast<std::size_t>(i)] =
+            static_cast<std::uint8_t>(std::popcount(static_cast<unsigned>(i)));
+    return t;
+}();
 
 }  // namespace
 
@@ -83,6 +98,9 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
     // Turn units from the previous move (row 8: no previous move) and the moves Eq. 5 allows.
     const std::uint8_t(*turn)[8] = turn_table;
     const std::uint8_t* turn_ok = turn_allowed;
+    std::int32_t o[8];
+    for (int d = 0; d < 8; ++d) o[d] = off[static_cast<std::size_t>(d)];
+    const std::int32_t pitch = pg.pitch();
 
     std::int32_t cur = start;
     int prev = 8;
@@ -95,7 +113,7 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
         }
         if (walked >= max_steps) break;
         // Candidates: legal moves into cells not on the taboo list, within the turn limit.
-        const unsigned taboo = taboo_bits(stamp, cur, off, mark);
+        const unsigned taboo = taboo_bits(stamp, cur, pitch, mark);
         const unsigned cand = masks[cur] & turn_ok[prev] & ~taboo;
         if (cand == 0) {
             if (!backtrack || steps == 0) {  // dead end: the ant stops (Eqs. 18-19 penalise it)
@@ -119,8 +137,8 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
             d = std::countr_zero(cand);  // one candidate: no choice to draw
         } else {
             // Eq. 12 / Eq. 28: weight = tau^alpha eta^beta (the row) * mu^gamma phi^epsilon.
-            const int n = std::popcount(cand);
-            const double* f = &factor[prev == 8 ? 0 : 1][0][n];  // f[9 * t]: turn t, n candidates
+            const int n = kBits[cand];
+            const double* f = move_factor[n][prev];  // mu^gamma phi^epsilon of each move
             const float* row = w_edge + static_cast<std::size_t>(rows[cur]) * 8;
             int dirs[8];
             double w[8];
@@ -129,7 +147,7 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
             for (unsigned m = cand; m != 0; m &= m - 1, ++k) {
                 const int c = std::countr_zero(m);
                 dirs[k] = c;
-                w[k] = static_cast<double>(row[c]) * f[9 * turn[prev][c]];
+                w[k] = static_cast<double>(row[c]) * f[c];
                 total += w[k];
             }
             int pick = 0;
@@ -166,7 +184,7 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
         moves[steps] = static_cast<std::uint8_t>(d);
         turned += turn[prev][d];
         length += step_length(d);
-        cur += off[d];
+        cur += o[d];
         stamp[cur] = mark;
         ++steps;
         ++walked;

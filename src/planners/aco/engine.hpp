@@ -99,6 +99,7 @@ struct Engine {
     double factor[2][5][9] = {};         // [has previous move][turn units][candidates]:
                                          // mu^gamma (Eq. 27) * phi^epsilon (Eq. 24)
     std::uint8_t turn_table[9][8] = {};  // [previous move, 8 = none][move]: 45-degree units
+    double move_factor[9][9][8] = {};    // [candidates][previous move][move]: factor[][turn][n]
     std::uint8_t turn_allowed[9] = {};   // [previous move]: moves within Eq. 5's turn limit
     bool needs_field() const;
     void compute_fields(const Problem& problem);

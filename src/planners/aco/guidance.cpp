@@ -203,6 +203,12 @@ void Engine::build_factors() {
             factor[1][u][c] = mu * phi;
         }
     }
+    for (int c = 0; c < 9; ++c) {
+        for (int p = 0; p < 9; ++p) {
+            for (int d = 0; d < 8; ++d)
+                move_factor[c][p][d] = factor[p == 8 ? 0 : 1][turn_table[p][d]][c];
+        }
+    }
 }
 
 void Engine::prepare(const Problem& problem, int threads) {

@@ -623,6 +623,8 @@ void write_heat(const HeatMap& h, const std::string& path, Format format) {
 
 }  // namespace
 
+namespace plot_module {
+
 double map_cell_px(const MapPicture& picture) {
     return resolve_cell_px(picture.cell_px, checked_grid(picture), "map picture");
 }
@@ -644,5 +646,7 @@ void write_heat_map_png(const HeatMap& map, const std::string& path) {
 void write_heat_map_svg(const HeatMap& map, const std::string& path) {
     write_heat(map, path, Format::Svg);
 }
+
+}  // namespace plot_module
 
 }  // namespace saco

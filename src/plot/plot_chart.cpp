@@ -472,6 +472,8 @@ void write_box_plot(const BoxPlot& plot, const std::string& path, int width, int
 
 }  // namespace
 
+namespace plot_module {
+
 void write_line_chart_png(const LineChart& chart, const std::string& path, int width, int height) {
     write_line_chart(chart, path, width, height, Format::Png);
 }
@@ -487,5 +489,7 @@ void write_box_plot_png(const BoxPlot& plot, const std::string& path, int width,
 void write_box_plot_svg(const BoxPlot& plot, const std::string& path, int width, int height) {
     write_box_plot(plot, path, width, height, Format::Svg);
 }
+
+}  // namespace plot_module
 
 }  // namespace saco

@@ -1,0 +1,116 @@
+// saco::io's picture functions: forwarders to the picture module (libsaco_plot.so), loaded on
+// the first call. Where the module is looked for, in order: $SACO_PLOT_LIBRARY; beside the
+// running program and in its ../lib (the build tree and an installed tree); the build tree's
+// and the install prefix's copies; the dynamic loader's own search.
+
+#include <dlfcn.h>
+
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "plot_api.hpp"
+#include "saco/core/error.hpp"
+#include "saco/io/plot.hpp"
+
+namespace saco {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> candidates() {
+    std::vector<std::string> out;
+    if (const char* env = std::getenv("SACO_PLOT_LIBRARY"); env != nullptr && *env != '\0')
+        out.emplace_back(env);
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        out.push_back((exe.parent_path() / SACO_PLOT_FILE_NAME).string());
+        out.push_back((exe.parent_path() / ".." / "lib" / SACO_PLOT_FILE_NAME).string());
+    }
+    out.emplace_back(SACO_PLOT_BUILD_PATH);
+    out.emplace_back(SACO_PLOT_INSTALL_PATH);
+    out.emplace_back(SACO_PLOT_FILE_NAME);  // LD_LIBRARY_PATH, the loader's cache
+    return out;
+}
+
+struct Loaded {
+    const plot_detail::PlotApi* api = nullptr;
+    std::string error;
+};
+
+const Loaded& load() {
+    static Loaded loaded;
+    static std::once_flag once;
+    std::call_once(once, [] {
+        std::string tried;
+        for (const std::string& path : candidates()) {
+            const bool bare = path.find('/') == std::string::npos;
+            if (!bare && !fs::exists(path)) continue;
+            void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+            if (handle == nullptr) {
+                const char* why = dlerror();
+                tried += "; " + path + ": " + (why != nullptr ? why : "cannot load");
+                continue;
+            }
+            using Entry = const plot_detail::PlotApi* (*)();
+            const auto entry = reinterpret_cast<Entry>(dlsym(handle, SACO_PLOT_API_SYMBOL));
+            const plot_detail::PlotApi* api = entry != nullptr ? entry() : nullptr;
+            if (api == nullptr || api->version != plot_detail::kPlotApiVersion) {
+                tried += "; " + path + ": not saco's picture module of this version";
+                dlclose(handle);
+                continue;
+            }
+            loaded.api = api;  // stays loaded for the life of the process
+            return;
+        }
+        std::string& e = loaded.error;
+        e = "pictures need saco's picture module ";
+        e += SACO_PLOT_FILE_NAME;
+        e += " (with cairo), which was not found";
+        e += tried.empty() ? std::string(" beside the program or in ") + SACO_PLOT_INSTALL_PATH
+                           : tried;
+        e += "; set SACO_PLOT_LIBRARY to its path";
+    });
+    return loaded;
+}
+
+const plot_detail::PlotApi& api() {
+    const Loaded& l = load();
+    if (l.api == nullptr) throw IoError(l.error);
+    return *l.api;
+}
+
+}  // namespace
+
+ImageSize map_picture_size(const MapPicture& picture) { return api().map_picture_size(picture); }
+double map_cell_px(const MapPicture& picture) { return api().map_cell_px(picture); }
+void write_map_png(const MapPicture& picture, const std::string& path) {
+    api().write_map_png(picture, path);
+}
+void write_map_svg(const MapPicture& picture, const std::string& path) {
+    api().write_map_svg(picture, path);
+}
+void write_line_chart_png(const LineChart& chart, const std::string& path, int width, int height) {
+    api().write_line_chart_png(chart, path, width, height);
+}
+void write_line_chart_svg(const LineChart& chart, const std::string& path, int width, int height) {
+    api().write_line_chart_svg(chart, path, width, height);
+}
+void write_box_plot_png(const BoxPlot& plot, const std::string& path, int width, int height) {
+    api().write_box_plot_png(plot, path, width, height);
+}
+void write_box_plot_svg(const BoxPlot& plot, const std::string& path, int width, int height) {
+    api().write_box_plot_svg(plot, path, width, height);
+}
+void write_heat_map_png(const HeatMap& map, const std::string& path) {
+    api().write_heat_map_png(map, path);
+}
+void write_heat_map_svg(const HeatMap& map, const std::string& path) {
+    api().write_heat_map_svg(map, path);
+}
+
+}  // namespace saco
