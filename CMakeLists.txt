@@ -76,6 +76,13 @@ if(SACO_BUILD_APP)
   target_link_libraries(saco PRIVATE saco::io CLI11::CLI11)
   target_compile_definitions(saco PRIVATE SACO_VERSION="${PROJECT_VERSION}")
   saco_set_warnings(saco)
+  # The C++ runtime linked in: 1.5 ms less start-up per query (docs/performance.md). Not under
+  # the sanitizers, whose runtimes expect the shared one.
+  option(SACO_STATIC_CXX_RUNTIME "Link libstdc++ and libgcc into the saco executable" ON)
+  if(SACO_STATIC_CXX_RUNTIME AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize"
+     AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_link_options(saco PRIVATE -static-libstdc++ -static-libgcc)
+  endif()
   install(TARGETS saco RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -2,7 +2,8 @@
 // Internal: the table of drawing functions the picture module (libsaco_plot.so, src/plot/)
 // hands to saco::io. Pictures need cairo and its twenty libraries; keeping them in a module
 // loaded on the first picture spares every other command their start-up (docs/performance.md).
-// The module is built with the same compiler as saco::io, so the table passes C++ types.
+// The module is built with the same compiler and headers as saco::io, so the table passes C++
+// types by reference (read only); results and errors come back in plain buffers.
 
 #include <string>
 
@@ -10,23 +11,30 @@
 
 namespace saco::plot_detail {
 
-inline constexpr int kPlotApiVersion = 1;
+inline constexpr int kPlotApiVersion = 2;
+
+/// What a call of the table reports: no exception crosses the module boundary (the module and
+/// the program may each carry their own C++ runtime: saco links it statically), so the module
+/// catches, and the program rethrows from the kind and the message.
+enum class PlotStatus : int { Ok = 0, ConfigError = 1, IoError = 2, Other = 3 };
+
+struct PlotError {
+    char message[1024];
+};
 
 struct PlotApi {
     int version = kPlotApiVersion;
-    ImageSize (*map_picture_size)(const MapPicture&);
-    double (*map_cell_px)(const MapPicture&);
-    void (*write_map_png)(const MapPicture&, const std::string&);
-    void (*write_map_svg)(const MapPicture&, const std::string&);
-    void (*write_line_chart_png)(const LineChart&, const std::string&, int, int);
-    void (*write_line_chart_svg)(const LineChart&, const std::string&, int, int);
-    void (*write_box_plot_png)(const BoxPlot&, const std::string&, int, int);
-    void (*write_box_plot_svg)(const BoxPlot&, const std::string&, int, int);
-    void (*write_heat_map_png)(const HeatMap&, const std::string&);
-    void (*write_heat_map_svg)(const HeatMap&, const std::string&);
+    PlotStatus (*map_picture_size)(const MapPicture&, ImageSize*, PlotError*);
+    PlotStatus (*map_cell_px)(const MapPicture&, double*, PlotError*);
+    PlotStatus (*write_map)(const MapPicture&, const std::string&, bool svg, PlotError*);
+    PlotStatus (*write_line_chart)(const LineChart&, const std::string&, int, int, bool svg,
+                                   PlotError*);
+    PlotStatus (*write_box_plot)(const BoxPlot&, const std::string&, int, int, bool svg,
+                                 PlotError*);
+    PlotStatus (*write_heat_map)(const HeatMap&, const std::string&, bool svg, PlotError*);
 };
 
 }  // namespace saco::plot_detail
 
 /// The module's one exported symbol.
-#define SACO_PLOT_API_SYMBOL "saco_plot_api_v1"
+#define SACO_PLOT_API_SYMBOL "saco_plot_api_v2"

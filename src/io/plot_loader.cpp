@@ -84,33 +84,66 @@ const plot_detail::PlotApi& api() {
     return *l.api;
 }
 
+// Rethrows what the module reported, as the exception it caught.
+void check(plot_detail::PlotStatus status, const plot_detail::PlotError& error) {
+    switch (status) {
+        case plot_detail::PlotStatus::Ok:
+            return;
+        case plot_detail::PlotStatus::ConfigError:
+            throw ConfigError(error.message);
+        case plot_detail::PlotStatus::IoError:
+            throw IoError(error.message);
+        case plot_detail::PlotStatus::Other:
+            break;
+    }
+    throw IoError(std::string("picture module: ") + error.message);
+}
+
 }  // namespace
 
-ImageSize map_picture_size(const MapPicture& picture) { return api().map_picture_size(picture); }
-double map_cell_px(const MapPicture& picture) { return api().map_cell_px(picture); }
+ImageSize map_picture_size(const MapPicture& picture) {
+    ImageSize out;
+    plot_detail::PlotError e{};
+    check(api().map_picture_size(picture, &out, &e), e);
+    return out;
+}
+double map_cell_px(const MapPicture& picture) {
+    double out = 0.0;
+    plot_detail::PlotError e{};
+    check(api().map_cell_px(picture, &out, &e), e);
+    return out;
+}
 void write_map_png(const MapPicture& picture, const std::string& path) {
-    api().write_map_png(picture, path);
+    plot_detail::PlotError e{};
+    check(api().write_map(picture, path, false, &e), e);
 }
 void write_map_svg(const MapPicture& picture, const std::string& path) {
-    api().write_map_svg(picture, path);
+    plot_detail::PlotError e{};
+    check(api().write_map(picture, path, true, &e), e);
 }
 void write_line_chart_png(const LineChart& chart, const std::string& path, int width, int height) {
-    api().write_line_chart_png(chart, path, width, height);
+    plot_detail::PlotError e{};
+    check(api().write_line_chart(chart, path, width, height, false, &e), e);
 }
 void write_line_chart_svg(const LineChart& chart, const std::string& path, int width, int height) {
-    api().write_line_chart_svg(chart, path, width, height);
+    plot_detail::PlotError e{};
+    check(api().write_line_chart(chart, path, width, height, true, &e), e);
 }
 void write_box_plot_png(const BoxPlot& plot, const std::string& path, int width, int height) {
-    api().write_box_plot_png(plot, path, width, height);
+    plot_detail::PlotError e{};
+    check(api().write_box_plot(plot, path, width, height, false, &e), e);
 }
 void write_box_plot_svg(const BoxPlot& plot, const std::string& path, int width, int height) {
-    api().write_box_plot_svg(plot, path, width, height);
+    plot_detail::PlotError e{};
+    check(api().write_box_plot(plot, path, width, height, true, &e), e);
 }
 void write_heat_map_png(const HeatMap& map, const std::string& path) {
-    api().write_heat_map_png(map, path);
+    plot_detail::PlotError e{};
+    check(api().write_heat_map(map, path, false, &e), e);
 }
 void write_heat_map_svg(const HeatMap& map, const std::string& path) {
-    api().write_heat_map_svg(map, path);
+    plot_detail::PlotError e{};
+    check(api().write_heat_map(map, path, true, &e), e);
 }
 
 }  // namespace saco

@@ -1,10 +1,15 @@
 // The picture module's entry point: the table of its drawing functions (src/io/plot_api.hpp).
 // Everything else in the module has hidden visibility, so its code never binds to a same-named
-// function of the program that loads it.
+// function of the program that loads it; no exception leaves the module.
+
+#include <cstdio>
+#include <exception>
 
 #include "../io/plot_api.hpp"
+#include "saco/core/error.hpp"
 
 namespace saco::plot_module {
+
 ImageSize map_picture_size(const MapPicture& picture);
 double map_cell_px(const MapPicture& picture);
 void write_map_png(const MapPicture& picture, const std::string& path);
@@ -15,23 +20,77 @@ void write_box_plot_png(const BoxPlot& plot, const std::string& path, int width,
 void write_box_plot_svg(const BoxPlot& plot, const std::string& path, int width, int height);
 void write_heat_map_png(const HeatMap& map, const std::string& path);
 void write_heat_map_svg(const HeatMap& map, const std::string& path);
+
+namespace {
+
+using plot_detail::PlotError;
+using plot_detail::PlotStatus;
+
+template <class Fn>
+PlotStatus guarded(PlotError* error, Fn&& fn) {
+    const auto fail = [&](PlotStatus status, const char* what) {
+        std::snprintf(error->message, sizeof error->message, "%s", what);
+        return status;
+    };
+    try {
+        fn();
+        return PlotStatus::Ok;
+    } catch (const ConfigError& e) {
+        return fail(PlotStatus::ConfigError, e.what());
+    } catch (const IoError& e) {
+        return fail(PlotStatus::IoError, e.what());
+    } catch (const std::exception& e) {
+        return fail(PlotStatus::Other, e.what());
+    } catch (...) {
+        return fail(PlotStatus::Other, "unknown error in the picture module");
+    }
+}
+
+PlotStatus size_of(const MapPicture& p, ImageSize* out, PlotError* e) {
+    return guarded(e, [&] { *out = plot_module::map_picture_size(p); });
+}
+PlotStatus cell_px_of(const MapPicture& p, double* out, PlotError* e) {
+    return guarded(e, [&] { *out = plot_module::map_cell_px(p); });
+}
+PlotStatus map(const MapPicture& p, const std::string& path, bool svg, PlotError* e) {
+    return guarded(e, [&] {
+        svg ? plot_module::write_map_svg(p, path) : plot_module::write_map_png(p, path);
+    });
+}
+PlotStatus line_chart(const LineChart& c, const std::string& path, int w, int h, bool svg,
+                      PlotError* e) {
+    return guarded(e, [&] {
+        svg ? plot_module::write_line_chart_svg(c, path, w, h)
+            : plot_module::write_line_chart_png(c, path, w, h);
+    });
+}
+PlotStatus box_plot(const BoxPlot& b, const std::string& path, int w, int h, bool svg,
+                    PlotError* e) {
+    return guarded(e, [&] {
+        svg ? plot_module::write_box_plot_svg(b, path, w, h)
+            : plot_module::write_box_plot_png(b, path, w, h);
+    });
+}
+PlotStatus heat_map(const HeatMap& m, const std::string& path, bool svg, PlotError* e) {
+    return guarded(e, [&] {
+        svg ? plot_module::write_heat_map_svg(m, path) : plot_module::write_heat_map_png(m, path);
+    });
+}
+
+}  // namespace
 }  // namespace saco::plot_module
 
 extern "C" __attribute__((visibility("default"))) const saco::plot_detail::PlotApi*
-saco_plot_api_v1() {
+saco_plot_api_v2() {
     using namespace saco::plot_module;
     static const saco::plot_detail::PlotApi api{
         saco::plot_detail::kPlotApiVersion,
-        &map_picture_size,
-        &map_cell_px,
-        &write_map_png,
-        &write_map_svg,
-        &write_line_chart_png,
-        &write_line_chart_svg,
-        &write_box_plot_png,
-        &write_box_plot_svg,
-        &write_heat_map_png,
-        &write_heat_map_svg,
+        &size_of,
+        &cell_px_of,
+        &map,
+        &line_chart,
+        &box_plot,
+        &heat_map,
     };
     return &api;
 }

@@ -136,50 +136,50 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
         if ((cand & (cand - 1)) == 0) {
             d = std::countr_zero(cand);  // one candidate: no choice to draw
         } else {
-            // Eq. 12 / Eq. 28: weight = tau^alpha eta^beta (the row) * mu^gamma phi^epsilon.
+            // Eq. 12 / Eq. 28: weight = tau^alpha eta^beta (the row) * mu^gamma phi^epsilon,
+            // over all eight directions at once (0 where there is no candidate): the sums and
+            // the partial sums of the roulette are those of the candidates alone, in the same
+            // order, since adding 0 changes no sum.
             const int n = kBits[cand];
             const double* f = move_factor[n][prev];  // mu^gamma phi^epsilon of each move
             const float* row = w_edge + static_cast<std::size_t>(rows[cur]) * 8;
-            int dirs[8];
             double w[8];
+            for (int c = 0; c < 8; ++c)
+                w[c] = ((cand >> c) & 1u) ? static_cast<double>(row[c]) * f[c] : 0.0;
             double total = 0.0;
-            int k = 0;
-            for (unsigned m = cand; m != 0; m &= m - 1, ++k) {
-                const int c = std::countr_zero(m);
-                dirs[k] = c;
-                w[k] = static_cast<double>(row[c]) * f[c];
-                total += w[k];
-            }
-            int pick = 0;
+            for (int c = 0; c < 8; ++c) total += w[c];
             if (!(total > 0.0) || !(total < std::numeric_limits<double>::infinity())) {
-                pick = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
+                // No usable weight: a uniform pick among the candidates.
+                unsigned m = cand;
+                for (auto k = rng.below(static_cast<std::uint64_t>(n)); k > 0; --k) m &= m - 1;
+                d = std::countr_zero(m) & 7;  // m != 0: k < n
             } else {
                 // One uniform serves both draws: below q0 it takes Ant Colony System's greedy
                 // move (the best candidate, first on ties); above, (u - q0) / (1 - q0) is again
                 // uniform on [0, 1) and spins the roulette.
                 const double u = rng.uniform01();
                 if (u < q0) {
-                    for (int i = 1; i < n; ++i) {
-                        if (w[i] > w[pick]) pick = i;
+                    d = 0;
+                    for (int c = 1; c < 8; ++c) {
+                        if (w[c] > w[d]) d = c;
                     }
                 } else {
                     const double target = (q0 > 0.0 ? (u - q0) / (1.0 - q0) : u) * total;
                     double acc = 0.0;
-                    pick = -1;
-                    for (int i = 0; i < n; ++i) {
-                        acc += w[i];
+                    d = -1;
+                    for (int c = 0; c < 8; ++c) {
+                        acc += w[c];
                         if (target < acc) {
-                            pick = i;
+                            d = c;
                             break;
                         }
                     }
-                    if (pick < 0) {  // rounding: the target fell past the last partial sum
-                        pick = n - 1;
-                        while (pick > 0 && w[pick] <= 0.0) --pick;
+                    if (d < 0) {  // rounding: the target fell past the last partial sum
+                        d = 7;
+                        while (d > 0 && w[d] <= 0.0) --d;
                     }
                 }
             }
-            d = dirs[pick];
         }
         moves[steps] = static_cast<std::uint8_t>(d);
         turned += turn[prev][d];
