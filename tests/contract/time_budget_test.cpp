@@ -122,12 +122,12 @@ TEST(ResourceLimits, ColonyWorkBoundIsAntsTimesIterationsTimesCells) {
 }
 
 TEST(ResourceLimits, MemoryEstimateIsCheckedBeforeAllocating) {
-    // 100 000 ants on a 512 x 512 maze would need a path buffer of ~1.3 MB each: ~125 GiB.
-    const PlannerInfo& info = find_planner("saco");
-    auto planner =
-        info.make(resolve_params("saco", info.params, {{"ants", "100000"}, {"iterations", "1"}}));
+    // The colony's tables on a 512 x 512 maze (a few bytes per cell) are over 1 MiB: refused
+    // before anything is allocated.
     const Problem p{maze(), {1, 1}, {501, 501}};
-    EXPECT_THROW(planner->plan(p, {}), LimitError);
+    PlanContext one_mib;
+    one_mib.limits.max_memory_bytes = 1 << 20;
+    EXPECT_THROW(make_planner("saco")->plan(p, one_mib), LimitError);
 
     // The search planners' tables are checked the same way.
     PlanContext tight;
@@ -136,6 +136,30 @@ TEST(ResourceLimits, MemoryEstimateIsCheckedBeforeAllocating) {
         EXPECT_THROW(make_planner(name)->plan(p, tight), LimitError) << name;
         EXPECT_EQ(make_planner(name)->plan(p, {}).status, PlanStatus::Solved) << name;
     }
+}
+
+TEST(ResourceLimits, WhatTheSearchGrowsIsCheckedAsItGrows) {
+    // The paper's ACO with backtracking wanders on an open map: 500 ants a walk of thousands of
+    // moves each, far more than the 1 MiB left above the tables. The run ends with a LimitError
+    // that says so.
+    const Grid g(200, 200);
+    const Problem p{g, {0, 0}, {199, 199}};
+    const PlannerInfo& info = find_planner("aco");
+    const auto params = resolve_params("aco", info.params,
+                                       {{"ants", "500"}, {"iterations", "2"}, {"backtrack", "1"}});
+    const aco::ColonyConfig cfg = aco::aco_config(params);
+    PlanContext c;
+    c.limits.max_memory_bytes =
+        static_cast<std::int64_t>(aco::colony_memory_bytes(cfg, g, 1)) + (1 << 20);
+    try {
+        info.make(params)->plan(p, c);
+        ADD_FAILURE() << "no LimitError";
+    } catch (const LimitError& e) {
+        EXPECT_NE(std::string(e.what()).find("grew past the memory limit"), std::string::npos)
+            << e.what();
+    }
+    // The same run within the default limit completes.
+    EXPECT_EQ(info.make(params)->plan(p, {}).stop_reason, StopReason::IterationLimit);
 }
 
 TEST(ResourceLimits, PaperConfigurationsPassTheDefaults) {

@@ -194,14 +194,18 @@ TEST(AcoGuidance, MemoryEstimateFollowsTheTables) {
     engine.goal_distance = GoalDistance::Field;
     engine.lambda = 4;
     engine.corridor = 0.05;
+    const double padded = 1002.0 * 1002.0;
     const double base = colony_memory_bytes(paper, g, 1);
-    // Per free cell: at most one row (40 bytes) and one explicit row (133 bytes); per padded
-    // cell a few bytes and a taboo stamp per thread; each ant's path room: 5 bytes per cell.
-    EXPECT_GT(base, 1e6 * (40 + 133));
-    EXPECT_LT(base, 1e6 * (40 + 133 + 40) + 40 * 5.0 * 1e6 + 1e6);
-    EXPECT_NEAR(colony_memory_bytes(paper, g, 3) - base, 2 * 4.0 * 1002 * 1002, 1.0);
-    EXPECT_GT(colony_memory_bytes(engine, g, 1), base);  // the fields and their buckets
-    EXPECT_THROW(check_resources("saco", engine, g, 1, ResourceLimits{64 << 20, 1e12}), LimitError);
+    // Per padded cell: free byte, mask, row index, one stamp (4), a BFS (5); per free cell one
+    // row (40); one longest path (1 byte per cell); per ant 40 bytes; the trace.
+    const double expected = padded * (1 + 1 + 4 + 4 + 5) + 1e6 * 40 + (1e6 + 2) + 40 * 40;
+    EXPECT_NEAR(base, expected, 60 * sizeof(TracePoint) + 1.0);
+    EXPECT_NEAR(colony_memory_bytes(paper, g, 3) - base, 2 * 4.0 * padded + 2 * (1e6 + 2), 1.0);
+    // The fields (4 bytes each) and their buckets (4 bytes a cell, two searches) instead of
+    // the BFS's 5 bytes.
+    EXPECT_NEAR(colony_memory_bytes(engine, g, 1) - base, padded * (4 + 4 + 8 - 5), 1.0);
+    EXPECT_THROW(check_resources("saco", engine, g, 1, ResourceLimits{16 << 20, 1e12}), LimitError);
+    EXPECT_NO_THROW(check_resources("saco", engine, g, 1, ResourceLimits{128 << 20, 1e12}));
 }
 
 }  // namespace

@@ -30,7 +30,9 @@ constexpr int kMaxThreads = 64;
 
 // --- Colony -----------------------------------------------------------------------------------
 
-Colony::Colony(ColonyConfig config) : config_(config) { validate(config_); }
+Colony::Colony(ColonyConfig config, std::string name) : config_(config), name_(std::move(name)) {
+    validate(config_);
+}
 Colony::~Colony() = default;
 Colony::Colony(Colony&&) noexcept = default;
 Colony& Colony::operator=(Colony&&) noexcept = default;
@@ -82,28 +84,26 @@ std::int64_t Colony::construct_one(std::uint64_t seed, std::uint64_t iteration, 
     e.construct(seed, iteration, ant, 0, a, q0);
     if (path != nullptr) {
         path->clear();
-        const std::int32_t* cells = e.cells_of(a);
-        for (std::int64_t i = 0; i <= a.steps; ++i) path->push_back(e.pg.cell(cells[i]));
+        *path = e.path_cells(e.dirs_of(a), a.steps);
     }
     return a.walked;
 }
 
 void Colony::update_pheromone(const std::vector<std::vector<Cell>>& paths) {
     Engine& e = *engine_;
-    std::vector<std::int32_t> cells;
     std::vector<std::uint8_t> dirs;
     for (const auto& p : paths) {
-        cells.clear();
+        if (p.empty()) continue;
         dirs.clear();
         double length = 0.0;
         for (std::size_t i = 0; i + 1 < p.size(); ++i) {
             const int d = direction_between(p[i], p[i + 1]);
             if (d < 0) throw ConfigError("update_pheromone: path is not an 8-connected walk");
-            cells.push_back(e.pg.index(p[i]));
             dirs.push_back(static_cast<std::uint8_t>(d));
             length += step_length(d);
         }
-        e.deposit_path(cells.data(), dirs.data(), static_cast<std::int64_t>(dirs.size()), length);
+        e.deposit_path(e.pg.index(p.front()), dirs.data(), static_cast<std::int64_t>(dirs.size()),
+                       length);
     }
     e.sweep_all();
 }
@@ -191,6 +191,8 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
     }
 
     WorkerPool pool(threads);
+    const double fixed_bytes = colony_memory_bytes(cfg, problem.grid, threads);
+    const double growth_budget = static_cast<double>(context.limits.max_memory_bytes) - fixed_bytes;
     const bool normalised = cfg.fitness == FitnessRule::Normalised;
     const FitnessWeights fw{cfg.w_length, cfg.w_turn, cfg.penalty};
     FitnessBounds bounds;
@@ -281,7 +283,6 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
             const Ant& ib = e.ants[static_cast<std::size_t>(iter_best)];
             const double ib_fit = e.fitness[static_cast<std::size_t>(iter_best)];
             if (!have_best || ib_fit < best_fit) {
-                best.cells.assign(e.cells_of(ib), e.cells_of(ib) + ib.steps + 1);
                 best.dirs.assign(e.dirs_of(ib), e.dirs_of(ib) + ib.steps);
                 best.steps = ib.steps;
                 best.length = ib.length;
@@ -296,18 +297,17 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         switch (cfg.depositors) {
             case Depositors::AllSuccessful:
                 for (const Ant& a : e.ants) {
-                    if (a.reached) e.deposit_path(e.cells_of(a), e.dirs_of(a), a.steps, a.length);
+                    if (a.reached) e.deposit_path(e.start, e.dirs_of(a), a.steps, a.length);
                 }
                 break;
             case Depositors::IterationBest:
                 if (iter_best >= 0) {
                     const Ant& a = e.ants[static_cast<std::size_t>(iter_best)];
-                    e.deposit_path(e.cells_of(a), e.dirs_of(a), a.steps, a.length);
+                    e.deposit_path(e.start, e.dirs_of(a), a.steps, a.length);
                 }
                 break;
             case Depositors::BestSoFar:
-                if (have_best)
-                    e.deposit_path(best.cells.data(), best.dirs.data(), best.steps, best.length);
+                if (have_best) e.deposit_path(e.start, best.dirs.data(), best.steps, best.length);
                 break;
         }
         sweep_blocks = static_cast<std::uint32_t>(
@@ -318,6 +318,18 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         e.live_kept.resize(sweep_blocks);
         pool.run(sweep_blocks, sweep_job);
         e.finish_sweep(sweep_blocks);
+        // What the search grew (pheromone rows, paths) counts against the memory limit too: a
+        // run over it ends with a LimitError, at most one iteration's growth past the limit.
+        if (const double grown = e.growth_bytes(); grown > growth_budget) {
+            char text[300];
+            std::snprintf(text, sizeof text,
+                          ": the search grew past the memory limit in iteration %llu (%.1f MiB "
+                          "of pheromone rows and ant paths on %.1f MiB of tables; raise the "
+                          "max_memory limit, or bound the ants with max_steps)",
+                          static_cast<unsigned long long>(k), grown / 1048576.0,
+                          fixed_bytes / 1048576.0);
+            throw LimitError(name_ + text);
+        }
 
         TracePoint tp;
         tp.iteration = k;
@@ -343,8 +355,7 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
 
     if (have_best) {
         result.status = PlanStatus::Solved;
-        result.path.reserve(best.cells.size());
-        for (const std::int32_t c : best.cells) result.path.push_back(e.pg.cell(c));
+        result.path = e.path_cells(best.dirs.data(), best.steps);
         result.cost = fitness_of(best.length, 45.0 * best.turn_units);
         result.stats.best_found_at_iteration = best_at;
     } else {
@@ -354,35 +365,34 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
 }
 
 ColonyPlanner::ColonyPlanner(std::string name, ColonyConfig config)
-    : name_(std::move(name)), colony_(config) {}
+    : name_(name), colony_(config, std::move(name)) {}
 
-// An upper bound of one run's working memory, from the tables as engine.hpp lays them out.
-// Per padded cell: the free byte and move mask, the row index, one taboo stamp per thread, and
-// the preparation's largest set of temporaries (a BFS, or the Dijkstra fields with their
-// buckets; pocket refusals; pruning). Per free cell, at most: one row (8 float weights, its
-// cell, its explicit index) and one explicit row (8 tau and 8 deposits as doubles, its row and
-// live flag), which only cells that received a deposit get. Per ant: its record and room for
-// a path as long as the longest simple path; the trace.
+// The memory one run takes before its first ant, from the tables as engine.hpp lays them out
+// (docs/performance.md lists them per cell). Per padded cell: the free byte, the move mask, the
+// row index, one taboo stamp per thread, and the preparation's temporaries (a BFS, or the two
+// Dijkstra fields and their buckets; pruning; pocket refusals). Per free cell at most one row:
+// 8 float weights, its cell, its explicit index (a corridor holds fewer). Per thread the arena's
+// room for one longest path (1 byte a move); per ant its record and fitness; the trace.
+// What grows with the search (explicit rows, the ants' paths) is checked as it grows
+// (growth_bytes, Colony::run).
 double colony_memory_bytes(const ColonyConfig& config, const Grid& grid, int threads) {
     const double cells = static_cast<double>(grid.width()) * grid.height();
     const double free_cells = cells - static_cast<double>(grid.blocked_count());
     const double padded = (grid.width() + 2.0) * (grid.height() + 2.0);
     const bool field = config.corridor >= 0.0 ||
                        (config.goal_distance == GoalDistance::Field && config.lambda > 0.0);
-    const double dijkstra = 4.0 + (config.corridor >= 0.0 ? 4.0 + 1.0 : 0.0)  // fields, inside
+    const double dijkstra = 4.0 + (config.corridor >= 0.0 ? 4.0 : 0.0)  // the fields
                             + saco::detail::BucketDijkstra<float>::kBytesPerCell * 2.0;
     const double bfs = 1.0 + 4.0;
     const double prune = config.prune_dead_ends ? 1.0 + 1.0 + 4.0 : 0.0;
     const double per_padded = 1.0 + 1.0 + 4.0 + 4.0 * threads + (field ? dijkstra : bfs) +
-                              (config.pocket_rule ? 1.0 : 0.0) + prune + 1.0;
-    const double per_row = 8 * sizeof(float) + 4 + 4;
-    const double per_explicit = 8 * 2 * sizeof(double) + 4 + 1;
+                              (config.pocket_rule ? 1.0 : 0.0) + prune;
     const double path_cells =
         std::min(free_cells + 2.0,
                  config.max_steps > 0 ? static_cast<double>(config.max_steps) + 2.0 : cells + 2.0);
-    return padded * per_padded + free_cells * (per_row + per_explicit) +
-           config.ants * (sizeof(Ant) + sizeof(double) + path_cells * 5.0) +
-           static_cast<double>(config.iterations) * sizeof(TracePoint);
+    return padded * per_padded + free_cells * detail::kRowBytes + threads * path_cells +
+           config.ants * (sizeof(Ant) + sizeof(double)) +
+           static_cast<double>(std::min(config.iterations, 4096)) * sizeof(TracePoint);
 }
 
 void check_resources(std::string_view planner, const ColonyConfig& config, const Grid& grid,

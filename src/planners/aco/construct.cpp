@@ -66,9 +66,8 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
     }
     // Room for the longest simple path after the paths already in the arena (grown rarely:
     // the arena settles at what one thread's ants walk in an iteration).
-    if (s.cells.size() < s.used + path_capacity) {
-        const std::size_t size = std::max(s.used + path_capacity, 2 * s.cells.size());
-        s.cells.resize(size);
+    if (s.dirs.size() < s.used + path_capacity) {
+        const std::size_t size = std::max(s.used + path_capacity, 2 * s.dirs.size());
         s.dirs.resize(size);
     }
     AntRng rng(derive_seed(seed, iteration, static_cast<std::uint64_t>(ant_index)));
@@ -84,7 +83,6 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
 
     // The arena has room for the longest simple path, so the walk writes through raw pointers
     // and the counters stay in registers.
-    std::int32_t* cells = s.cells.data() + s.used;
     std::uint8_t* moves = s.dirs.data() + s.used;
     double length = 0.0;
     int turned = 0;
@@ -105,7 +103,6 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
     std::int32_t cur = start;
     int prev = 8;
     stamp[cur] = mark;
-    cells[0] = cur;
     for (;;) {
         if (cur == goal) {
             reached = true;
@@ -125,7 +122,7 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
             --steps;
             const int back = moves[steps];
             length -= step_length(back);
-            cur = cells[steps];
+            cur -= o[back];
             prev = steps > 0 ? moves[steps - 1] : 8;
             if (prev != 8) turned -= turn[prev][back];
             ++walked;
@@ -188,7 +185,6 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
         stamp[cur] = mark;
         ++steps;
         ++walked;
-        cells[steps] = cur;
         prev = d;
         if (length > max_length) break;  // Eq. 4: over the range limit, failed
     }
@@ -198,7 +194,7 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
     }
     ant.arena = static_cast<std::uint16_t>(thread);
     ant.offset = s.used;
-    s.used += static_cast<std::size_t>(steps) + 1;
+    s.used += static_cast<std::size_t>(steps);
     ant.length = length;
     ant.turn_units = turned;
     ant.steps = static_cast<std::uint32_t>(steps);

@@ -46,9 +46,8 @@ static_assert(sizeof(Ant) == 32);
 struct alignas(64) Scratch {
     std::vector<std::uint32_t> stamp;  // visited stamps: the taboo list without clearing
     std::uint32_t mark = 0;
-    // The paths of the ants this thread walked in `iteration`, back to back: cells (padded
-    // indices, start first) and dirs (dirs[i] = move from cells[i] to cells[i + 1]).
-    std::vector<std::int32_t> cells;
+    // The paths of the ants this thread walked in `iteration`, back to back, as moves (one byte
+    // a step: every path starts at the start cell, so the moves give the cells).
     std::vector<std::uint8_t> dirs;
     std::size_t used = 0;
     std::uint64_t iteration = ~std::uint64_t{0};
@@ -56,12 +55,16 @@ struct alignas(64) Scratch {
 
 // The best path so far, owned by the caller.
 struct BestPath {
-    std::vector<std::int32_t> cells;
-    std::vector<std::uint8_t> dirs;
+    std::vector<std::uint8_t> dirs;  // moves from the start
     std::int64_t steps = 0;
     double length = 0.0;
     int turn_units = 0;
 };
+
+/// Bytes per row (8 float weights, its cell, its explicit index) and per explicit row (8 tau
+/// and 8 deposits as doubles, its row, its live flag).
+inline constexpr double kRowBytes = 8 * sizeof(float) + 4 + 4;
+inline constexpr double kExplicitRowBytes = 8 * 2 * sizeof(double) + 4 + 1;
 
 struct Engine {
     explicit Engine(const ColonyConfig& c) : cfg(c) {}
@@ -195,8 +198,11 @@ struct Engine {
     }
     double pheromone_at(std::int32_t u, int d) const;
     void set_pheromone_at(std::int32_t u, int d, double value);
-    void deposit_path(const std::int32_t* cells, const std::uint8_t* dirs, std::int64_t steps,
+    /// Eqs. 16-17 on the path from padded cell `from` along dirs[0..steps).
+    void deposit_path(std::int32_t from, const std::uint8_t* dirs, std::int64_t steps,
                       double length);
+    /// The cells of the path start, dirs[0..steps).
+    std::vector<Cell> path_cells(const std::uint8_t* dirs, std::int64_t steps) const;
     // Updates the live rows [begin, end) and compacts the ones still live to the front of the
     // range; returns how many it kept. finish_sweep() closes the gaps between blocks and moves
     // the background on.
@@ -214,15 +220,21 @@ struct Engine {
     void prepare_scratch(int threads);
     void construct(std::uint64_t seed, std::uint64_t iteration, int ant_index, int thread, Ant& ant,
                    double q0);
-    const std::int32_t* cells_of(const Ant& a) const {
-        return scratch[a.arena].cells.data() + a.offset;
-    }
     const std::uint8_t* dirs_of(const Ant& a) const {
         return scratch[a.arena].dirs.data() + a.offset;
     }
 
     /// Everything the inner loop looks up, computed once per plan() call.
     void prepare(const Problem& problem, int threads);
+    /// Memory taken since the first ant: explicit rows and the arenas beyond one longest path.
+    double growth_bytes() const {
+        double bytes = static_cast<double>(explicit_row.size()) * kExplicitRowBytes;
+        for (const Scratch& s : scratch) {
+            bytes += std::max(
+                0.0, static_cast<double>(s.dirs.capacity()) - static_cast<double>(path_capacity));
+        }
+        return bytes;
+    }
 };
 
 }  // namespace saco::aco::detail

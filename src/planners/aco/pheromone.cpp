@@ -91,15 +91,17 @@ void Engine::set_pheromone_at(std::int32_t u, int d, double value) {
 }
 
 // Eqs. 16-17: each depositing ant adds Q / L_k to every edge of its path.
-void Engine::deposit_path(const std::int32_t* cells, const std::uint8_t* dirs, std::int64_t steps,
+void Engine::deposit_path(std::int32_t from, const std::uint8_t* dirs, std::int64_t steps,
                           double length) {
     const double amount = deposit(q_eff, length);
+    std::int32_t cell = from;
     for (std::int64_t i = 0; i < steps; ++i) {
-        const std::int32_t row = row_of[static_cast<std::size_t>(cells[i])];
+        const std::int32_t row = row_of[static_cast<std::size_t>(cell)];
         std::int32_t ex = explicit_of[static_cast<std::size_t>(row)];
         if (ex < 0) ex = materialise(row);
         dtau[static_cast<std::size_t>(ex) * 8 + dirs[i]] += amount;
         make_live(ex);
+        cell += off[dirs[i]];
     }
 }
 
@@ -150,6 +152,18 @@ void Engine::finish_sweep(std::uint32_t blocks) {
     live.resize(to);
     // Every edge without an explicit value took the same update with no deposit.
     tau_bg = update_rule(tau_bg, 0.0);
+}
+
+std::vector<Cell> Engine::path_cells(const std::uint8_t* dirs, std::int64_t steps) const {
+    std::vector<Cell> out;
+    out.reserve(static_cast<std::size_t>(steps) + 1);
+    std::int32_t cell = start;
+    out.push_back(pg.cell(cell));
+    for (std::int64_t i = 0; i < steps; ++i) {
+        cell += off[dirs[i]];
+        out.push_back(pg.cell(cell));
+    }
+    return out;
 }
 
 }  // namespace saco::aco::detail

@@ -27,7 +27,8 @@ struct Engine;
 
 class Colony {
   public:
-    explicit Colony(ColonyConfig config);
+    /// `name` prefixes the LimitErrors of a run (the planner's name).
+    explicit Colony(ColonyConfig config, std::string name = "colony");
     ~Colony();
     Colony(Colony&&) noexcept;
     Colony& operator=(Colony&&) noexcept;
@@ -58,6 +59,7 @@ class Colony {
     std::string diagnose(const PlanResult& result, std::uint64_t over_length,
                          std::uint64_t step_limited) const;
     ColonyConfig config_;
+    std::string name_;
     std::unique_ptr<detail::Engine> engine_;
 };
 
