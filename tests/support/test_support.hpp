@@ -1,6 +1,8 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,14 @@ Grid random_grid(std::int32_t width, std::int32_t height, double density, std::u
 
 /// A grid from rows of '.' (free) and '#' (blocked).
 Grid grid_from_rows(const std::vector<std::string>& rows);
+
+/// Unnormalised move weights (Colony::transition_weights) as probabilities.
+inline std::array<double, 8> probabilities(const std::array<double, 8>& w) {
+    const double total = std::accumulate(w.begin(), w.end(), 0.0);
+    std::array<double, 8> p{};
+    for (std::size_t d = 0; d < 8; ++d) p[d] = w[d] / total;
+    return p;
+}
 
 /// The names of every registered planner, for suites instantiated over all of them.
 std::vector<std::string> planner_names();

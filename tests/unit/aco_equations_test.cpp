@@ -18,12 +18,7 @@
 namespace saco::aco {
 namespace {
 
-std::array<double, 8> probabilities(const std::array<double, 8>& w) {
-    const double total = std::accumulate(w.begin(), w.end(), 0.0);
-    std::array<double, 8> p{};
-    for (int d = 0; d < 8; ++d) p[d] = w[d] / total;
-    return p;
-}
+using test::probabilities;
 
 TEST(AcoEquations, DeterministicPowerIsExactForIntegers) {
     EXPECT_EQ(det_pow(1.5, 7), 1.5 * 1.5 * 1.5 * 1.5 * 1.5 * 1.5 * 1.5);

@@ -57,18 +57,30 @@ TEST(ShortestDistances, BlockedSourceReachesNothing) {
     for (const double v : d) EXPECT_TRUE(std::isinf(v));
 }
 
+// A padded grid with its move masks and direction offsets, as the planners search it.
+struct Searchable {
+    detail::PaddedGrid pg;
+    std::vector<std::uint8_t> masks;
+    std::array<std::int32_t, 8> off{};
+    explicit Searchable(const Grid& g) {
+        pg.assign(g);
+        pg.compute_moves({}, masks);
+        for (int d = 0; d < 8; ++d) off[static_cast<std::size_t>(d)] = pg.offset(d);
+    }
+    auto moves() const {
+        return [this](std::int32_t u) { return masks[static_cast<std::size_t>(u)]; };
+    }
+};
+
 // The corridor search: pruned by g + h <= L with the exact distance to the goal as h, it reaches
 // exactly the cells with d_start + d_goal <= L, each with its exact label.
 TEST(BucketDijkstra, PrunedSearchIsExactOnTheCorridor) {
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-        const Grid g = test::random_grid(31, 29, 0.25, seed);
-        detail::PaddedGrid pg;
-        pg.assign(g);
-        std::vector<std::uint8_t> masks;
-        pg.compute_moves({}, masks);
-        std::array<std::int32_t, 8> off{};
-        for (int d = 0; d < 8; ++d) off[static_cast<std::size_t>(d)] = pg.offset(d);
-        const auto moves = [&](std::int32_t u) { return masks[static_cast<std::size_t>(u)]; };
+        const Searchable sg(test::random_grid(31, 29, 0.25, seed));
+        const auto& pg = sg.pg;
+        const auto& masks = sg.masks;
+        const auto& off = sg.off;
+        const auto moves = sg.moves();
         detail::BucketDijkstra<double> search;
         std::vector<double> from_goal, from_start, full_start, pruned;
         const std::int32_t s = pg.index({0, 0}), t = pg.index({30, 28});
@@ -92,20 +104,13 @@ TEST(BucketDijkstra, PrunedSearchIsExactOnTheCorridor) {
 }
 
 TEST(BucketDijkstra, RadiusFromTheTargetKeepsOnlySettledLabels) {
-    const Grid g(40, 5);
-    detail::PaddedGrid pg;
-    pg.assign(g);
-    std::vector<std::uint8_t> masks;
-    pg.compute_moves({}, masks);
-    std::array<std::int32_t, 8> off{};
-    for (int d = 0; d < 8; ++d) off[static_cast<std::size_t>(d)] = pg.offset(d);
+    const Searchable sg(Grid(40, 5));
+    const auto& pg = sg.pg;
     detail::BucketDijkstra<float> search;
     std::vector<float> dist;
     // Target 10 cells away, slack 0.5: labels up to 15 are kept, farther ones are +inf.
-    search.run(
-        dist, masks.size(), pg.index({0, 2}),
-        [&](std::int32_t u) { return masks[static_cast<std::size_t>(u)]; }, off, search.kRadiusNone,
-        pg.index({10, 2}), 0.5);
+    search.run(dist, sg.masks.size(), pg.index({0, 2}), sg.moves(), sg.off, search.kRadiusNone,
+               pg.index({10, 2}), 0.5);
     EXPECT_FLOAT_EQ(dist[static_cast<std::size_t>(pg.index({10, 2}))], 10.0f);
     EXPECT_FLOAT_EQ(dist[static_cast<std::size_t>(pg.index({15, 2}))], 15.0f);
     EXPECT_TRUE(std::isinf(dist[static_cast<std::size_t>(pg.index({17, 2}))]));
