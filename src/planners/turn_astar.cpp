@@ -89,9 +89,11 @@ TurnAStar::TurnAStar(TurnCostWeights weights) : weights_(weights) {}
 TurnAStar::~TurnAStar() = default;
 
 void TurnAStar::check_limits(const Problem& problem, const PlanContext& context) const {
-    // g, parent and stamp per (padded cell, heading), plus the padded grid's bytes.
+    // g, parent and stamp per (padded cell, heading), plus the padded grid's bytes, and the open
+    // list at one entry per cell (not per state: the frontier is a thin band of states).
     const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
-    check_memory(name(), padded * (kHeadings * (sizeof(double) + 8 + 4) + 2), context.limits);
+    check_memory(name(), padded * (kHeadings * (sizeof(double) + 8 + 4) + 2 + sizeof(OpenEntry)),
+                 context.limits);
 }
 
 PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
