@@ -235,6 +235,11 @@ void Engine::prepare(const Problem& problem, int threads) {
     prepare_moves(problem);
     compute_fields(problem);
     if (to_goal.empty()) reachable = reachable_by_bfs();
+    if (!reachable) {  // NoPath: no tables for ants that will not walk
+        row_of.assign(static_cast<std::size_t>(pg.size()), -1);
+        row_cell.clear();
+        return;
+    }
     std::vector<std::uint8_t> links;
     if (cfg.prune_dead_ends) links = mask;  // symmetric: before the pocket rule
     if (cfg.pocket_rule) refuse_pockets();
