@@ -182,8 +182,7 @@ void GridSearch::check_limits(const Problem& problem, const PlanContext& context
     // g, parent, stamp and the padded grid's cell and move bytes, per padded cell, and the open
     // list at one entry per cell (its peak on the real-map suite's far-apart queries is below).
     const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
-    check_memory(name_, padded * (sizeof(double) + 4 + 4 + 2 + sizeof(OpenEntry)),
-                 context.limits);
+    check_memory(name_, padded * (sizeof(double) + 4 + 4 + 2 + sizeof(OpenEntry)), context.limits);
 }
 
 PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) {
