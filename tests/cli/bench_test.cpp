@@ -177,5 +177,17 @@ TEST_F(Bench, PresetsAreValid) {
     }
 }
 
+// The presets of large/ read maps that are not bundled, from ../shared/maps beside the checkout.
+TEST_F(Bench, LargePresetsAreValidWhereTheirMapsAre) {
+    if (!fs::exists(fs::path(SACO_SOURCE_DIR) / "../shared/maps/ros/warehouse.yaml"))
+        GTEST_SKIP() << "../shared/maps is not beside this checkout";
+    const fs::path dir = fs::path(SACO_SOURCE_DIR) / "bench/experiments/large";
+    for (const auto& e : fs::directory_iterator(dir)) {
+        if (e.path().extension() != ".json") continue;
+        const CliRun r = saco("bench " + e.path().string() + " --dry-run");
+        EXPECT_EQ(r.code, 0) << e.path() << ": " << r.err;
+    }
+}
+
 }  // namespace
 }  // namespace saco

@@ -105,7 +105,7 @@ struct Engine {
     double move_factor[9][9][8] = {};    // [candidates][previous move][move]: factor[][turn][n]
     std::uint8_t turn_allowed[9] = {};   // [previous move]: moves within Eq. 5's turn limit
     bool needs_field() const;
-    void compute_fields(const Problem& problem);
+    void compute_fields();
     void restrict_to_corridor();
     void build_rows();
     void build_factors();

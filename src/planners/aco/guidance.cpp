@@ -27,8 +27,7 @@ bool Engine::needs_field() const {
     return cfg.goal_distance == GoalDistance::Field && cfg.lambda > 0.0;
 }
 
-void Engine::compute_fields(const Problem& problem) {
-    (void)problem;
+void Engine::compute_fields() {
     const auto n = static_cast<std::size_t>(pg.size());
     to_goal.clear();
     from_start.clear();
@@ -233,7 +232,7 @@ void Engine::prepare(const Problem& problem, int threads) {
     max_steps = cfg.max_steps > 0 ? cfg.max_steps : std::numeric_limits<std::int64_t>::max();
 
     prepare_moves(problem);
-    compute_fields(problem);
+    compute_fields();
     if (to_goal.empty()) reachable = reachable_by_bfs();
     if (!reachable) {  // NoPath: no tables for ants that will not walk
         row_of.assign(static_cast<std::size_t>(pg.size()), -1);
