@@ -121,6 +121,25 @@ TEST(RealMap, Random512) {
     check_map(test::map_path("movingai/random512-20-0.map"), "random512-20-0.map.scen");
 }
 
+// python_motion_planning's default problem (its ACO: ~11 s, paths 13% over the optimum).
+TEST(RealMap, PythonMotionPlanningDefaultProblem) {
+    const Grid g = read_map(test::map_path("peers/pmp51x31.map")).grid;
+    const Problem p{g, {5, 5}, {45, 25}};
+    const PlanResult best = make_planner("astar")->plan(p, {});
+    ASSERT_TRUE(best.solved());
+    auto saco = make_planner("saco");
+    std::vector<double> ratio;
+    for (int seed = 101; seed <= 120; ++seed) {
+        PlanContext c;
+        c.seed = static_cast<std::uint64_t>(seed);
+        const PlanResult r = saco->plan(p, c);
+        ASSERT_TRUE(r.solved()) << seed;
+        ASSERT_TRUE(valid_walk(g, r.path, p.start, p.goal));
+        ratio.push_back(compute_metrics(std::span<const Cell>(r.path)).length / best.cost);
+    }
+    EXPECT_LE(median(ratio), 1.01);
+}
+
 TEST(RealMapLarge, Nav2Warehouse) {
     const std::string file = std::string(SACO_SOURCE_DIR) + "/../shared/maps/ros/warehouse.yaml";
     if (!fs::exists(file)) GTEST_SKIP() << "not here: " << file;
