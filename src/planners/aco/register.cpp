@@ -276,9 +276,10 @@ void register_colony_planners(std::vector<PlannerInfo>& registry) {
         "2 (k - 0.45 T)^2 / T^2, eta = 1/(omega1 d_ij + omega2 d_je)",
         aco::iaco_params(), &aco::iaco_config);
     add("saco",
-        "the paper's smooth ACO (Eqs. 18-28): goal, turning and safety heuristics, normalised "
-        "length + turning fitness, backtracking ants; classic pheromone update by default, the "
-        "paper's adjusted one (Eqs. 20-21) with update=adjusted",
+        "the paper's smooth ACO (Eqs. 18-28) with engineered defaults: Eq. 25's goal term on the "
+        "exact cost-to-go in its detour form, a (1 + delta) corridor, backtracking ants, the "
+        "classic pheromone update (the paper's Eqs. 20-21 with update=adjusted; the paper-literal "
+        "settings in docs/planners/saco.md)",
         aco::saco_params(), &aco::saco_config);
 }
 
