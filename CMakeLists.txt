@@ -58,7 +58,12 @@ target_compile_definitions(saco_io PRIVATE SACO_VERSION="${PROJECT_VERSION}")
 file(GLOB SACO_PLOT_SOURCES CONFIGURE_DEPENDS src/plot/*.cpp)
 add_library(saco_plot MODULE ${SACO_PLOT_SOURCES} src/io/plot.cpp src/io/atomic_file.cpp)
 target_link_libraries(saco_plot PRIVATE saco_core PkgConfig::cairo)
-target_link_options(saco_plot PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+target_link_options(saco_plot PRIVATE -Wl,--exclude-libs,ALL)
+# Every symbol resolved at link time, except under the sanitizers: clang leaves their runtime to
+# the program that loads the module.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  target_link_options(saco_plot PRIVATE -Wl,--no-undefined)
+endif()
 set_target_properties(saco_plot PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 saco_set_warnings(saco_plot)
 add_dependencies(saco_io saco_plot)

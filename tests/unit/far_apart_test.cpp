@@ -117,6 +117,28 @@ TEST(BucketDijkstra, RadiusFromTheTargetKeepsOnlySettledLabels) {
     EXPECT_TRUE(std::isinf(dist[static_cast<std::size_t>(pg.index({39, 2}))]));
 }
 
+// A search that stops early leaves cells listed twice in the buckets it did not reach (a label
+// and its improvement); all of them must end +inf, without converting +inf to an integer
+// (UBSan in the sanitizer pass; found by fuzz_plan).
+TEST(BucketDijkstra, EarlyStopLeavesEveryUnsettledCellInfinite) {
+    const Searchable sg(Grid(30, 30));
+    detail::BucketDijkstra<float> search;
+    std::vector<float> dist;
+    search.run(dist, sg.masks.size(), sg.pg.index({0, 0}), sg.moves(), sg.off, search.kRadiusNone,
+               sg.pg.index({1, 1}), 0.0);
+    int finite = 0;
+    for (int y = 0; y < 30; ++y) {
+        for (int x = 0; x < 30; ++x) {
+            const float d = dist[static_cast<std::size_t>(sg.pg.index({x, y}))];
+            if (std::isfinite(d)) {
+                EXPECT_LT(d, 2.0f) << x << "," << y;  // settled in buckets 0 and 1 only
+                ++finite;
+            }
+        }
+    }
+    EXPECT_EQ(finite, 4);  // (0,0), (1,0), (0,1), (1,1)
+}
+
 TEST(FarApart, SeededProblemsAreFarApartWithExactOptima) {
     const Grid g = test::random_grid(60, 40, 0.25, 5);
     const auto a = far_apart_problems(g, {}, 6, 42);

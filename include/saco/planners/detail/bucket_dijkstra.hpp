@@ -75,11 +75,13 @@ class BucketDijkstra {
             now.clear();
         }
         // Cells left in the buckets past the radius were never settled: their labels are upper
-        // bounds, not distances. (Stale entries of settled cells have labels below k.)
+        // bounds, not distances. (Stale entries of settled cells have labels below k; a cell
+        // listed twice is already +inf the second time, hence the comparison in T.)
+        const T first_unsettled = static_cast<T>(k);
         for (auto& b : bucket_) {
             for (const std::int32_t u : b) {
                 T& du = dist[static_cast<std::size_t>(u)];
-                if (static_cast<std::int64_t>(du) >= k) du = kInf;
+                if (du >= first_unsettled) du = kInf;
             }
             b.clear();
         }
