@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "saco/planners/detail/bucket_queue.hpp"
+#include "saco/planners/detail/open_entry.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
 #include "saco/planners/turn_astar.hpp"
 
@@ -15,37 +16,10 @@ namespace {
 
 constexpr std::uint32_t kPollEvery = 4096;  // expansions between stop-condition polls
 
-// 16 bytes, so queue moves stay cheap. g is only a tie-break here (as float bits); the exact g
-// lives in the workspace.
-struct OpenEntry {
-    double f;
-    std::uint64_t tie;  // (~bits of float g) << 32 | node: higher g, then lower index, pops first
-
-    OpenEntry() = default;
-    OpenEntry(double f_, double g, std::int32_t node)
-        : f(f_),
-          tie(std::uint64_t{~std::bit_cast<std::uint32_t>(static_cast<float>(g))} << 32 |
-              static_cast<std::uint32_t>(node)) {}
-    std::int32_t node() const { return static_cast<std::int32_t>(tie & 0xffffffffu); }
-};
-
-// Min-queue order: lower f, then higher g (= lower h: deeper nodes first), then lower index: a
-// total order, so the expansion order never depends on the queue's internals. f and g are >= 0,
-// so their IEEE bits order like their values and one wide unsigned comparison does it all.
-struct Later {
-    bool operator()(const OpenEntry& a, const OpenEntry& b) const {
-#ifdef __SIZEOF_INT128__
-        __extension__ typedef unsigned __int128 U;
-        return (U{std::bit_cast<std::uint64_t>(a.f)} << 64 | a.tie) >
-               (U{std::bit_cast<std::uint64_t>(b.f)} << 64 | b.tie);
-#else
-        if (a.f != b.f) return a.f > b.f;
-        return a.tie > b.tie;
-#endif
-    }
-};
-
 }  // namespace
+
+using detail::Later;
+using detail::OpenEntry;
 
 struct GridSearch::Workspace {
     detail::PaddedGrid grid;

@@ -4,6 +4,7 @@
 
 #include "saco/core/error.hpp"
 #include "saco/planners/astar.hpp"
+#include "saco/planners/jps.hpp"
 #include "saco/planners/turn_astar.hpp"
 
 namespace saco {
@@ -34,6 +35,16 @@ std::vector<PlannerInfo> build_registry() {
     r.push_back(grid_search("astar-chebyshev",
                             "A* with the Chebyshev heuristic (the paper's A*C): optimal",
                             Heuristic::Chebyshev, true));
+    {
+        PlannerInfo info;
+        info.name = "jps";
+        info.summary =
+            "jump point search: A* over jump points, optimal on 8-connected grids under every "
+            "corner rule (4-connected and turn-limited problems: as astar)";
+        info.optimal = true;
+        info.make = [](const ParamValues&) { return std::make_unique<JumpPointSearch>(); };
+        r.push_back(std::move(info));
+    }
     {
         PlannerInfo info;
         info.name = "turn-astar";

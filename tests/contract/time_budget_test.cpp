@@ -20,6 +20,7 @@ namespace saco {
 namespace {
 
 constexpr std::uint64_t kSearchPollEvery = 4096;  // expansions (astar.cpp, turn_astar.cpp)
+constexpr std::uint64_t kJumpPollEvery = 256;     // jump points (jps.cpp)
 
 const Grid& maze() {
     static const Grid g = read_map(test::map_path("movingai/maze512-1-0.map")).grid;
@@ -69,8 +70,9 @@ TEST_P(TimeBudget, StopsAtTheFirstPollPastTheBudgetAndReadsTheClockNoMore) {
         EXPECT_EQ(r.stats.iterations, 3u);
         EXPECT_EQ(r.trace.size(), 3u);
     } else {
-        // The first poll comes with the first expansion, the next every 4096.
-        EXPECT_EQ(r.stats.expansions, (budget - 1) * kSearchPollEvery + 1);
+        // The first poll comes with the first expansion, the next every 4096 (256 jump points).
+        const std::uint64_t every = info.name == "jps" ? kJumpPollEvery : kSearchPollEvery;
+        EXPECT_EQ(r.stats.expansions, (budget - 1) * every + 1);
     }
 }
 

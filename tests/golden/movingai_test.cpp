@@ -42,6 +42,7 @@ void check_scenarios(const std::string& planner_name, const ScenCase& c) {
 }
 
 TEST_P(MovingAIOptimal, AStar) { check_scenarios("astar", GetParam()); }
+TEST_P(MovingAIOptimal, JumpPointSearch) { check_scenarios("jps", GetParam()); }
 TEST_P(MovingAIOptimal, Dijkstra) {
     ScenCase c = GetParam();
     if (c.stride > 1) c.stride *= 4;  // Dijkstra explores far more: sample the big maps thinner
@@ -59,7 +60,9 @@ INSTANTIATE_TEST_SUITE_P(
         ScenCase{"warehouse-10-20-10-2-1-random-1.scen", 1}, ScenCase{"den312d-even-1.scen", 1},
         ScenCase{"den312d-random-1.scen", 1}, ScenCase{"den312d.map.scen", 1},
         ScenCase{"arena.map.scen", 1}, ScenCase{"arena2.map.scen", 3},
-        ScenCase{"maze512-1-0.map.scen", 60}),
+        ScenCase{"maze512-1-0.map.scen", 60}, ScenCase{"hrt201d.map.scen", 5},
+        ScenCase{"Berlin_0_512.map.scen", 10}, ScenCase{"16room_000.map.scen", 10},
+        ScenCase{"random512-20-0.map.scen", 10}),
     [](const auto& param_info) {
         std::string n = param_info.param.scen;
         for (char& ch : n) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "saco/core/rng.hpp"
 #include "saco/metrics/path_metrics.hpp"
 #include "saco/planners/registry.hpp"
 #include "saco/planners/turn_astar.hpp"
@@ -52,6 +53,43 @@ TEST_P(SearchProperties, AStarFamilyAgreesWithDijkstraAndPathsAreValid) {
         }
     }
     EXPECT_GT(solved, 50);  // the property is exercised on many solvable maps
+}
+
+// Jump point search prunes by rules that depend on the corner rule: on random maps of every
+// density, from random starts to random goals, it must find exactly Dijkstra's length (and say
+// NoPath exactly when Dijkstra does), with a valid grid walk.
+TEST_P(SearchProperties, JumpPointSearchAgreesWithDijkstra) {
+    auto dijkstra = make_planner("dijkstra");
+    auto jps = make_planner("jps");
+    int solved = 0;
+    for (std::uint64_t seed = 1; seed <= 1500; ++seed) {
+        const int w = 5 + static_cast<int>(seed % 37);
+        const int h = 5 + static_cast<int>((seed * 11) % 29);
+        const Grid g =
+            test::random_grid(w, h, 0.05 + 0.4 * static_cast<double>(seed % 9) / 8, seed);
+        const auto pick = [&](std::uint64_t k) {
+            const std::uint64_t r = mix64(seed * 1000 + k);
+            return Cell{static_cast<std::int32_t>(r % static_cast<std::uint64_t>(w)),
+                        static_cast<std::int32_t>((r >> 32) % static_cast<std::uint64_t>(h))};
+        };
+        for (std::uint64_t k = 0; k < 4; ++k) {
+            const Cell s = k == 0 ? Cell{0, 0} : pick(2 * k);
+            const Cell t = k == 0 ? Cell{w - 1, h - 1} : pick(2 * k + 1);
+            if (!g.is_free(s) || !g.is_free(t)) continue;
+            const Problem p{g, s, t, MotionModel{GetParam().conn, GetParam().corner}};
+            const auto ref = dijkstra->plan(p, {});
+            const auto r = jps->plan(p, {});
+            ASSERT_EQ(r.status, ref.status) << "seed " << seed << " problem " << k;
+            if (!r.solved()) continue;
+            const auto check = check_path(p, r.path);
+            ASSERT_TRUE(check.ok) << "seed " << seed << " problem " << k << ": " << check.problem;
+            const double len = compute_metrics(std::span<const Cell>(r.path)).length;
+            ASSERT_NEAR(len, ref.cost, 1e-9) << "seed " << seed << " problem " << k;
+            EXPECT_NEAR(r.cost, ref.cost, 1e-9);
+            ++solved;
+        }
+    }
+    EXPECT_GT(solved, 1000);
 }
 
 TEST_P(SearchProperties, TurnAStarIsNeverWorseOnItsObjective) {

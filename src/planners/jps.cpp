@@ -1,0 +1,288 @@
+#include "saco/planners/jps.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "saco/planners/astar.hpp"
+#include "saco/planners/detail/open_entry.hpp"
+#include "saco/planners/detail/padded_grid.hpp"
+#include "saco/planners/turn_astar.hpp"
+
+namespace saco {
+
+namespace {
+
+// Jump points between stop-condition polls: each one costs a few jumps, several A* expansions.
+constexpr std::uint32_t kPollEvery = 256;
+constexpr int kNone = 8;  // the start has no direction of arrival
+
+using detail::Later;
+using detail::OpenEntry;
+
+}  // namespace
+
+struct JumpPointSearch::Workspace {
+    detail::PaddedGrid grid;
+    std::vector<double> g;
+    std::vector<std::int32_t> parent;
+    std::vector<std::uint8_t> arrival;  // direction a node was reached by (kNone: the start)
+    std::vector<std::uint32_t> stamp;   // 2*gen: seen this search; 2*gen+1: closed
+    std::vector<OpenEntry> open;        // a binary heap under Later
+    std::uint32_t gen = 0;
+
+    void prepare(const Grid& map, const MotionModel& motion) {
+        grid.assign_cached(map, motion);
+        const auto n = static_cast<std::size_t>(grid.size());
+        if (stamp.size() != n || gen >= 0x7ffffff0u) {
+            g.assign(n, 0.0);
+            parent.assign(n, -1);
+            arrival.assign(n, kNone);
+            stamp.assign(n, 0);
+            gen = 0;
+        }
+        ++gen;
+        open.clear();
+    }
+};
+
+namespace {
+
+// One search. Straight directions are even (0 E, 2 S, 4 W, 6 N), diagonals odd, d + 1 is 45
+// degrees clockwise (motion.hpp). `free` has a blocked border, so no step leaves the map.
+class Jumper {
+  public:
+    Jumper(const detail::PaddedGrid& pg, CornerRule rule, std::int32_t goal)
+        : pg_(pg), rule_(rule), goal_(goal) {
+        for (int d = 0; d < 8; ++d) off_[d] = pg.offset(d);
+    }
+
+    bool free(std::int32_t i) const { return pg_.free(i); }
+
+    // The diagonal step from i in direction d (odd) under the corner rule.
+    bool diagonal_ok(std::int32_t i, int d) const {
+        if (!free(i + off_[d])) return false;
+        const bool a = free(i + off_[(d + 7) & 7]);
+        const bool b = free(i + off_[(d + 1) & 7]);
+        switch (rule_) {
+            case CornerRule::NoCornerCutting:
+                return a && b;
+            case CornerRule::AllowIfOneSideFree:
+                return a || b;
+            case CornerRule::Allow:
+                return true;
+        }
+        return false;
+    }
+    bool step_ok(std::int32_t i, int d) const {
+        return (d & 1) ? diagonal_ok(i, d) : free(i + off_[d]);
+    }
+
+    // Forced neighbours of `x`, reached by straight direction d from x - off[d]: the diagonals
+    // (d +- 1) and, without corner cutting, the sides (d +- 2) that a shortest path reaching them
+    // must take through x. Returned as a direction mask.
+    unsigned forced_straight(std::int32_t x, int d) const {
+        unsigned m = 0;
+        const std::int32_t p = x - off_[d];
+        for (const int side : {(d + 6) & 7, (d + 2) & 7}) {
+            const int diag = side == ((d + 6) & 7) ? (d + 7) & 7 : (d + 1) & 7;
+            if (rule_ == CornerRule::NoCornerCutting) {
+                // p could not step diagonally onto x's side cell: its own side was blocked.
+                if (free(x + off_[side]) && !free(p + off_[side])) {
+                    m |= 1u << side;
+                    if (diagonal_ok(x, diag)) m |= 1u << diag;
+                }
+            } else if (!free(x + off_[side]) && diagonal_ok(x, diag)) {
+                m |= 1u << diag;  // the side cell is a corner: the diagonal past it is x's
+            }
+        }
+        return m;
+    }
+
+    // Forced neighbours of x reached by diagonal d: when corners may be cut, a blocked cell
+    // behind x on one component makes the diagonal turning round it x's. None without corner
+    // cutting (both cells behind are free, or the step would not have been allowed).
+    unsigned forced_diagonal(std::int32_t x, int d) const {
+        if (rule_ == CornerRule::NoCornerCutting) return 0;
+        unsigned m = 0;
+        const int a = (d + 7) & 7, b = (d + 1) & 7;  // the components of d
+        if (!free(x - off_[a]) && diagonal_ok(x, (d + 2) & 7)) m |= 1u << ((d + 2) & 7);
+        if (!free(x - off_[b]) && diagonal_ok(x, (d + 6) & 7)) m |= 1u << ((d + 6) & 7);
+        return m;
+    }
+
+    // The next jump point from x along straight d (x itself excluded), or -1.
+    std::int32_t jump_straight(std::int32_t x, int d) const {
+        const std::int32_t step = off_[d];
+        for (std::int32_t cur = x + step;; cur += step) {
+            if (!free(cur)) return -1;
+            if (cur == goal_ || forced_straight(cur, d) != 0) return cur;
+        }
+    }
+
+    // The next jump point from x along diagonal d, or -1. A cell is one when a straight line
+    // from it along either component reaches a jump point.
+    std::int32_t jump_diagonal(std::int32_t x, int d) const {
+        const int a = (d + 7) & 7, b = (d + 1) & 7;
+        for (std::int32_t cur = x;;) {
+            if (!diagonal_ok(cur, d)) return -1;
+            cur += off_[d];
+            if (cur == goal_ || forced_diagonal(cur, d) != 0) return cur;
+            if (jump_straight(cur, a) >= 0 || jump_straight(cur, b) >= 0) return cur;
+        }
+    }
+
+    std::int32_t jump(std::int32_t x, int d) const {
+        return (d & 1) ? jump_diagonal(x, d) : jump_straight(x, d);
+    }
+
+    // The directions to search from x, reached by direction `from` (kNone at the start): the
+    // natural ones and the forced ones.
+    unsigned successors(std::int32_t x, int from) const {
+        unsigned m = 0;
+        if (from == kNone) {
+            for (int d = 0; d < 8; ++d) {
+                if (step_ok(x, d)) m |= 1u << d;
+            }
+            return m;
+        }
+        if (from & 1) {
+            for (const int d : {(from + 7) & 7, from, (from + 1) & 7}) {
+                if (step_ok(x, d)) m |= 1u << d;
+            }
+            return m | forced_diagonal(x, from);
+        }
+        if (free(x + off_[from])) m |= 1u << from;
+        return m | forced_straight(x, from);
+    }
+
+    std::int32_t offset(int d) const { return off_[d]; }
+
+  private:
+    const detail::PaddedGrid& pg_;
+    CornerRule rule_;
+    std::int32_t goal_;
+    std::int32_t off_[8];
+};
+
+bool needs_fallback(const Problem& problem) {
+    if (problem.motion.connectivity == Connectivity::Four) return true;
+    return problem.constraints.max_turn_deg < 135.0 - 1e-9;  // Eq. 5: (cell, heading) states
+}
+
+}  // namespace
+
+JumpPointSearch::JumpPointSearch() = default;
+JumpPointSearch::~JumpPointSearch() = default;
+
+void JumpPointSearch::check_limits(const Problem& problem, const PlanContext& context) const {
+    if (needs_fallback(problem)) {
+        GridSearch("jps", Heuristic::Octile).check_limits(problem, context);
+        return;
+    }
+    // g, parent, stamp, arrival and the padded grid's cell and move bytes per padded cell; the
+    // open list holds jump points, a small share of the cells (counted at one per 8 cells).
+    const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
+    check_memory("jps", padded * (sizeof(double) + 4 + 4 + 1 + 2 + sizeof(OpenEntry) / 8.0),
+                 context.limits);
+}
+
+PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& context) {
+    const double t0 = steady_seconds();
+    PlanResult result;
+    result.seed = context.seed;
+    result.status = check_endpoints(problem);
+    if (result.status != PlanStatus::Solved) return result;
+    if (needs_fallback(problem)) {
+        if (!fallback_) fallback_ = std::make_unique<GridSearch>("jps", Heuristic::Octile);
+        return fallback_->plan(problem, context);
+    }
+    check_limits(problem, context);
+    if (!ws_) ws_ = std::make_unique<Workspace>();
+    Workspace& ws = *ws_;
+    ws.prepare(problem.grid, problem.motion);
+    const detail::PaddedGrid& pg = ws.grid;
+    const std::int32_t pitch = pg.pitch();
+    const std::int32_t start = pg.index(problem.start);
+    const std::int32_t goal = pg.index(problem.goal);
+    const std::int32_t gx = problem.goal.x + 1, gy = problem.goal.y + 1;
+    const auto h = [&](std::int32_t i) {
+        const double ax = std::abs(i % pitch - gx), ay = std::abs(i / pitch - gy);
+        return ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax;
+    };
+    const Jumper jumper(pg, problem.motion.corner, goal);
+    const std::uint32_t seen = 2 * ws.gen, closed = seen + 1;
+
+    ws.g[start] = 0.0;
+    ws.parent[start] = -1;
+    ws.arrival[start] = kNone;
+    ws.stamp[start] = seen;
+    ws.open.push_back({h(start), 0.0, start});
+    result.stats.generated = 1;
+    bool found = false;
+    std::uint32_t until_poll = 1;
+    result.stop_reason = StopReason::Completed;
+    while (!ws.open.empty()) {
+        std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
+        const OpenEntry top = ws.open.back();
+        ws.open.pop_back();
+        const std::int32_t u = top.node();
+        if (ws.stamp[u] == closed) continue;  // a stale entry
+        ws.stamp[u] = closed;
+        ++result.stats.expansions;
+        if (u == goal) {
+            found = true;
+            break;
+        }
+        if (--until_poll == 0) {
+            until_poll = kPollEvery;
+            if (context.stop != nullptr && context.stop->reached()) {
+                result.stop_reason =
+                    context.stop->cancelled() ? StopReason::Cancelled : StopReason::TimeBudget;
+                break;
+            }
+        }
+        const double gu = ws.g[u];
+        for (unsigned m = jumper.successors(u, ws.arrival[u]); m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            const std::int32_t v = jumper.jump(u, d);
+            if (v < 0) continue;
+            // The segment u -> v is a straight or diagonal line of k steps.
+            const std::int32_t dx = std::abs(v % pitch - u % pitch);
+            const std::int32_t dy = std::abs(v / pitch - u / pitch);
+            const double gv = gu + static_cast<double>(std::max(dx, dy)) * step_length(d);
+            const std::uint32_t sv = ws.stamp[v];
+            if (sv == closed) continue;
+            if (sv == seen && gv >= ws.g[v]) continue;
+            ws.stamp[v] = seen;
+            ws.g[v] = gv;
+            ws.parent[v] = u;
+            ws.arrival[v] = static_cast<std::uint8_t>(d);
+            ws.open.push_back({gv + h(v), gv, v});
+            std::push_heap(ws.open.begin(), ws.open.end(), Later{});
+            ++result.stats.generated;
+        }
+    }
+
+    if (found && ws.g[goal] > problem.constraints.max_length + 1e-9) {
+        result.status = PlanStatus::NoPath;  // Eq. 4: the shortest path is over the range limit
+    } else if (found) {
+        result.status = PlanStatus::Solved;
+        result.cost = ws.g[goal];
+        // Jump points back to the start, each segment expanded to its cells.
+        std::vector<Cell> path;
+        for (std::int32_t v = goal; ws.parent[v] != -1; v = ws.parent[v]) {
+            const std::int32_t step = jumper.offset(ws.arrival[v]);
+            for (std::int32_t c = v; c != ws.parent[v]; c -= step) path.push_back(pg.cell(c));
+        }
+        path.push_back(problem.start);
+        std::reverse(path.begin(), path.end());
+        result.path = std::move(path);
+    } else {
+        result.status =
+            result.stop_reason == StopReason::Completed ? PlanStatus::NoPath : PlanStatus::NotFound;
+    }
+    result.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
+    return result;
+}
+
+}  // namespace saco
