@@ -56,6 +56,13 @@ void SearchDijkstraArena2(benchmark::State& state) {
 void SearchTurnAStarArena2(benchmark::State& state) {
     run_scenario(state, "turn-astar", "arena2.map.scen", 1);
 }
+void SearchJpsArena2(benchmark::State& state) { run_scenario(state, "jps", "arena2.map.scen", 1); }
+void SearchAStarBerlin(benchmark::State& state) {
+    run_scenario(state, "astar", "Berlin_0_512.map.scen", 1);
+}
+void SearchJpsBerlin(benchmark::State& state) {
+    run_scenario(state, "jps", "Berlin_0_512.map.scen", 1);
+}
 void SearchAStarMaze512(benchmark::State& state) {
     run_scenario(state, "astar", "maze512-1-0.map.scen", 100);
 }
@@ -66,6 +73,9 @@ void SearchTurnAStarMaze512(benchmark::State& state) {
 BENCHMARK(SearchAStarArena2)->Unit(benchmark::kMillisecond);
 BENCHMARK(SearchDijkstraArena2)->Unit(benchmark::kMillisecond);
 BENCHMARK(SearchTurnAStarArena2)->Unit(benchmark::kMillisecond);
+BENCHMARK(SearchJpsArena2)->Unit(benchmark::kMillisecond);
+BENCHMARK(SearchAStarBerlin)->Unit(benchmark::kMillisecond);
+BENCHMARK(SearchJpsBerlin)->Unit(benchmark::kMillisecond);
 BENCHMARK(SearchAStarMaze512)->Unit(benchmark::kMillisecond);
 BENCHMARK(SearchTurnAStarMaze512)->Unit(benchmark::kMillisecond);
 

@@ -21,8 +21,46 @@ using detail::OpenEntry;
 
 }  // namespace
 
+namespace {
+
+// The free cells of every row and every column of the padded grid as bits, 64 cells a word, so
+// that a straight jump tests 64 cells at once: bit x of row y (and bit y of column x) is
+// free(x, y). Words past the end are 0 (blocked), like the border.
+struct BitLines {
+    std::int32_t pitch = 0, rows_n = 0, row_words = 0, col_words = 0;
+    std::vector<std::uint64_t> rows, cols;
+
+    void build(const detail::PaddedGrid& pg) {
+        pitch = pg.pitch();
+        rows_n = pg.size() / pitch;
+        row_words = (pitch + 63) / 64 + 1;  // + 1: a zero word beyond, read by the scans
+        col_words = (rows_n + 63) / 64 + 1;
+        rows.assign(static_cast<std::size_t>(rows_n) * row_words, 0);
+        cols.assign(static_cast<std::size_t>(pitch) * col_words, 0);
+        for (std::int32_t y = 0; y < rows_n; ++y) {
+            for (std::int32_t x = 0; x < pitch; ++x) {
+                if (!pg.free(y * pitch + x)) continue;
+                rows[static_cast<std::size_t>(y) * row_words + x / 64] |= std::uint64_t{1}
+                                                                          << (x % 64);
+                cols[static_cast<std::size_t>(x) * col_words + y / 64] |= std::uint64_t{1}
+                                                                          << (y % 64);
+            }
+        }
+    }
+    const std::uint64_t* row(std::int32_t y) const {
+        return rows.data() + static_cast<std::size_t>(y) * row_words;
+    }
+    const std::uint64_t* col(std::int32_t x) const {
+        return cols.data() + static_cast<std::size_t>(x) * col_words;
+    }
+};
+
+}  // namespace
+
 struct JumpPointSearch::Workspace {
     detail::PaddedGrid grid;
+    BitLines lines;
+    std::uint64_t lines_version = ~std::uint64_t{0};
     std::vector<double> g;
     std::vector<std::int32_t> parent;
     std::vector<std::uint8_t> arrival;  // direction a node was reached by (kNone: the start)
@@ -32,6 +70,10 @@ struct JumpPointSearch::Workspace {
 
     void prepare(const Grid& map, const MotionModel& motion) {
         grid.assign_cached(map, motion);
+        if (lines_version != grid.version()) {
+            lines.build(grid);
+            lines_version = grid.version();
+        }
         const auto n = static_cast<std::size_t>(grid.size());
         if (stamp.size() != n || gen >= 0x7ffffff0u) {
             g.assign(n, 0.0);
@@ -51,9 +93,11 @@ namespace {
 // degrees clockwise (motion.hpp). `free` has a blocked border, so no step leaves the map.
 class Jumper {
   public:
-    Jumper(const detail::PaddedGrid& pg, CornerRule rule, std::int32_t goal)
-        : pg_(pg), rule_(rule), goal_(goal) {
+    Jumper(const detail::PaddedGrid& pg, const BitLines& lines, CornerRule rule, std::int32_t goal)
+        : pg_(pg), lines_(lines), rule_(rule), goal_(goal), pitch_(pg.pitch()) {
         for (int d = 0; d < 8; ++d) off_[d] = pg.offset(d);
+        goal_x_ = goal % pitch_;
+        goal_y_ = goal / pitch_;
     }
 
     bool free(std::int32_t i) const { return pg_.free(i); }
@@ -110,12 +154,64 @@ class Jumper {
         return m;
     }
 
-    // The next jump point from x along straight d (x itself excluded), or -1.
+    // The next jump point from x along straight d (x itself excluded), or -1: the first cell
+    // of the line that is blocked (then -1), the goal, or has a forced neighbour, found 64
+    // cells at a time on the row (E, W) or column (S, N) and its two side lines. The same test
+    // as forced_straight, in bits (checked against the cell-by-cell form by the tests).
     std::int32_t jump_straight(std::int32_t x, int d) const {
-        const std::int32_t step = off_[d];
-        for (std::int32_t cur = x + step;; cur += step) {
-            if (!free(cur)) return -1;
-            if (cur == goal_ || forced_straight(cur, d) != 0) return cur;
+        const std::int32_t cx = x % pitch_, cy = x / pitch_;
+        const bool horizontal = d == 0 || d == 4;
+        const int dir = (d == 0 || d == 2) ? 1 : -1;
+        const std::int32_t line = horizontal ? cy : cx;
+        const std::int32_t pos = horizontal ? cx : cy;
+        const std::uint64_t* l = horizontal ? lines_.row(line) : lines_.col(line);
+        const std::uint64_t* a = horizontal ? lines_.row(line - 1) : lines_.col(line - 1);
+        const std::uint64_t* b = horizontal ? lines_.row(line + 1) : lines_.col(line + 1);
+        const std::int32_t goal_pos =
+            horizontal ? (goal_y_ == line ? goal_x_ : -1) : (goal_x_ == line ? goal_y_ : -1);
+        const std::int32_t j = scan(l, a, b, pos, dir, goal_pos);
+        if (j < 0) return -1;
+        return horizontal ? line * pitch_ + j : j * pitch_ + line;
+    }
+
+    // Bits of word w of a line, shifted so that bit i holds position i - 1 (`behind` for a
+    // forward scan) or i + 1.
+    static std::uint64_t minus1(const std::uint64_t* v, std::int32_t w) {
+        return v[w] << 1 | (w > 0 ? v[w - 1] >> 63 : 0);
+    }
+    static std::uint64_t plus1(const std::uint64_t* v, std::int32_t w) {
+        return v[w] >> 1 | v[w + 1] << 63;  // the line has a zero word beyond its end
+    }
+
+    std::int32_t scan(const std::uint64_t* l, const std::uint64_t* a, const std::uint64_t* b,
+                      std::int32_t pos, int dir, std::int32_t goal_pos) const {
+        std::int32_t w = (pos + dir) >> 6;
+        for (bool first = true;; w += dir, first = false) {
+            const std::uint64_t lw = l[w], aw = a[w], bw = b[w];
+            // Behind and ahead of each position along the direction of travel.
+            const std::uint64_t a_behind = dir > 0 ? minus1(a, w) : plus1(a, w);
+            const std::uint64_t b_behind = dir > 0 ? minus1(b, w) : plus1(b, w);
+            std::uint64_t forced;
+            if (rule_ == CornerRule::NoCornerCutting) {
+                forced = (aw & ~a_behind) | (bw & ~b_behind);
+            } else {
+                const std::uint64_t a_ahead = dir > 0 ? plus1(a, w) : minus1(a, w);
+                const std::uint64_t b_ahead = dir > 0 ? plus1(b, w) : minus1(b, w);
+                const std::uint64_t l_ahead = rule_ == CornerRule::Allow
+                                                  ? ~std::uint64_t{0}
+                                                  : (dir > 0 ? plus1(l, w) : minus1(l, w));
+                forced = ((~aw & a_ahead) | (~bw & b_ahead)) & l_ahead;
+            }
+            std::uint64_t stop = ~lw | forced;
+            if (goal_pos >= 0 && (goal_pos >> 6) == w) stop |= std::uint64_t{1} << (goal_pos & 63);
+            if (first) {  // only positions beyond pos (the first word may be the next one)
+                const std::int32_t edge = pos + dir - w * 64;  // in [0, 63]
+                stop &= dir > 0 ? ~std::uint64_t{0} << edge : ~std::uint64_t{0} >> (63 - edge);
+            }
+            if (stop == 0) continue;
+            const int bit = dir > 0 ? std::countr_zero(stop) : 63 - std::countl_zero(stop);
+            const std::int32_t j = w * 64 + bit;
+            return ((lw >> bit) & 1u) ? j : -1;
         }
     }
 
@@ -159,8 +255,11 @@ class Jumper {
 
   private:
     const detail::PaddedGrid& pg_;
+    const BitLines& lines_;
     CornerRule rule_;
     std::int32_t goal_;
+    std::int32_t pitch_;
+    std::int32_t goal_x_ = 0, goal_y_ = 0;
     std::int32_t off_[8];
 };
 
@@ -209,7 +308,7 @@ PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& cont
         const double ax = std::abs(i % pitch - gx), ay = std::abs(i / pitch - gy);
         return ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax;
     };
-    const Jumper jumper(pg, problem.motion.corner, goal);
+    const Jumper jumper(pg, ws.lines, problem.motion.corner, goal);
     const std::uint32_t seen = 2 * ws.gen, closed = seen + 1;
 
     ws.g[start] = 0.0;

@@ -8,6 +8,7 @@ void PaddedGrid::assign(const Grid& grid) {
     const std::int32_t w = grid.width();
     const std::int32_t h = grid.height();
     pitch_ = w + 2;
+    ++version_;
     const auto rows = static_cast<std::size_t>(h + 2);
     const auto pitch = static_cast<std::size_t>(pitch_);
     free_.resize(pitch * rows);  // every byte is written below: no clearing pass

@@ -58,11 +58,15 @@ class PaddedGrid {
     /// Makes this the padded copy of `grid` with the move masks of `motion` precomputed, reusing
     /// the previous tables when grid and motion are unchanged (repeated queries on one map).
     void assign_cached(const Grid& grid, const MotionModel& motion);
+    /// Bumped whenever assign() or assign_cached() rebuilds the tables: a user of the grid keeps
+    /// tables of its own derived from it while the version is unchanged.
+    std::uint64_t version() const { return version_; }
     /// The precomputed moves() of padded index i (after assign_cached).
     std::uint8_t cached_moves(std::int32_t i) const { return masks_[static_cast<std::size_t>(i)]; }
 
   private:
     std::int32_t pitch_ = 0;
+    std::uint64_t version_ = 0;
     std::vector<std::uint8_t> masks_;
     std::vector<std::uint8_t> source_;  // the grid the tables were built from
     std::int32_t source_width_ = -1;
