@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "saco/planners/detail/bucket_queue.hpp"
+#include "saco/planners/detail/lazy_array.hpp"
 #include "saco/planners/detail/open_entry.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
 #include "saco/planners/turn_astar.hpp"
@@ -23,9 +24,10 @@ using detail::OpenEntry;
 
 struct GridSearch::Workspace {
     detail::PaddedGrid grid;
-    std::vector<double> g;
-    std::vector<std::int32_t> parent;
-    std::vector<std::uint32_t> stamp;  // 2*gen: seen this search; 2*gen+1: closed
+    // Read only where stamp says this search wrote them: a query touches what it explores.
+    detail::LazyArray<double> g;
+    detail::LazyArray<std::int32_t> parent;
+    detail::LazyArray<std::uint32_t> stamp;  // 2*gen: seen this search; 2*gen+1: closed
     detail::BucketQueue<OpenEntry, Later> open;
     std::vector<OpenEntry> level;  // successors with the heap's minimum f, expanded first
     std::uint32_t gen = 0;
@@ -34,9 +36,9 @@ struct GridSearch::Workspace {
         grid.assign_cached(map, motion);
         const auto n = static_cast<std::size_t>(grid.size());
         if (stamp.size() != n || gen >= 0x7ffffff0u) {
-            g.assign(n, 0.0);
-            parent.assign(n, -1);
-            stamp.assign(n, 0);
+            g.reset_raw(n);
+            parent.reset_raw(n);
+            stamp.reset_zero(n);
             gen = 0;
         }
         ++gen;
@@ -174,6 +176,7 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
     ws.prepare(problem.grid, problem.motion);
+    result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
     const MotionModel motion = problem.motion;
     const double w = weight_;
     const bool four = motion.connectivity == Connectivity::Four;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "saco/planners/astar.hpp"
+#include "saco/planners/detail/lazy_array.hpp"
 #include "saco/planners/detail/open_entry.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
 #include "saco/planners/turn_astar.hpp"
@@ -61,11 +62,12 @@ struct JumpPointSearch::Workspace {
     detail::PaddedGrid grid;
     BitLines lines;
     std::uint64_t lines_version = ~std::uint64_t{0};
-    std::vector<double> g;
-    std::vector<std::int32_t> parent;
-    std::vector<std::uint8_t> arrival;  // direction a node was reached by (kNone: the start)
-    std::vector<std::uint32_t> stamp;   // 2*gen: seen this search; 2*gen+1: closed
-    std::vector<OpenEntry> open;        // a binary heap under Later
+    // Read only where stamp says this search wrote them: a query touches what it explores.
+    detail::LazyArray<double> g;
+    detail::LazyArray<std::int32_t> parent;
+    detail::LazyArray<std::uint8_t> arrival;  // direction a node was reached by (kNone: start)
+    detail::LazyArray<std::uint32_t> stamp;   // 2*gen: seen this search; 2*gen+1: closed
+    std::vector<OpenEntry> open;              // a binary heap under Later
     std::uint32_t gen = 0;
 
     void prepare(const Grid& map, const MotionModel& motion) {
@@ -76,10 +78,10 @@ struct JumpPointSearch::Workspace {
         }
         const auto n = static_cast<std::size_t>(grid.size());
         if (stamp.size() != n || gen >= 0x7ffffff0u) {
-            g.assign(n, 0.0);
-            parent.assign(n, -1);
-            arrival.assign(n, kNone);
-            stamp.assign(n, 0);
+            g.reset_raw(n);
+            parent.reset_raw(n);
+            arrival.reset_raw(n);
+            stamp.reset_zero(n);
             gen = 0;
         }
         ++gen;
@@ -299,6 +301,7 @@ PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& cont
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
     ws.prepare(problem.grid, problem.motion);
+    result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
     const detail::PaddedGrid& pg = ws.grid;
     const std::int32_t pitch = pg.pitch();
     const std::int32_t start = pg.index(problem.start);

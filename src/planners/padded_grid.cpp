@@ -36,36 +36,61 @@ void PaddedGrid::assign_cached(const Grid& grid, const MotionModel& motion) {
     source_motion_ = motion;
 }
 
+namespace {
+
+// One row of move masks; the rule is a template argument, so the loop is straight byte
+// arithmetic the compiler vectorises (16 cells an SSE2 instruction).
+template <bool kEight, CornerRule kRule>
+void row_moves(const std::uint8_t* up, const std::uint8_t* c, const std::uint8_t* dn,
+               std::uint8_t* o, std::size_t from, std::size_t to) {
+    for (std::size_t x = from; x < to; ++x) {
+        const unsigned e = c[x + 1], s = dn[x], w = c[x - 1], n = up[x];
+        unsigned m = e | s << 2 | w << 4 | n << 6;
+        if constexpr (kEight) {
+            const unsigned se = dn[x + 1], sw = dn[x - 1], nw = up[x - 1], ne = up[x + 1];
+            unsigned a1, a3, a5, a7;  // side conditions of the four diagonals
+            if constexpr (kRule == CornerRule::NoCornerCutting) {
+                a1 = e & s, a3 = s & w, a5 = w & n, a7 = n & e;
+            } else if constexpr (kRule == CornerRule::AllowIfOneSideFree) {
+                a1 = e | s, a3 = s | w, a5 = w | n, a7 = n | e;
+            } else {
+                a1 = a3 = a5 = a7 = 1;
+            }
+            m |= (se & a1) << 1 | (sw & a3) << 3 | (nw & a5) << 5 | (ne & a7) << 7;
+        }
+        o[x] = static_cast<std::uint8_t>(m & (0u - c[x]));  // blocked cells have no moves
+    }
+}
+
+template <bool kEight, CornerRule kRule>
+void all_moves(const std::vector<std::uint8_t>& f, std::size_t pitch, std::uint8_t* out) {
+    const std::size_t rows = f.size() / pitch;
+    for (std::size_t y = 1; y + 1 < rows; ++y) {
+        const std::uint8_t* c = f.data() + y * pitch;
+        row_moves<kEight, kRule>(c - pitch, c, c + pitch, out + y * pitch, 1, pitch - 1);
+    }
+}
+
+}  // namespace
+
+// Directions: 0 E, 1 SE, 2 S, 3 SW, 4 W, 5 NW, 6 N, 7 NE (motion.hpp); y grows southwards.
 void PaddedGrid::compute_moves(const MotionModel& motion, std::vector<std::uint8_t>& out) const {
     out.assign(free_.size(), 0);
-    const std::size_t pitch = static_cast<std::size_t>(pitch_);
-    const std::size_t rows = free_.size() / pitch;
-    const std::uint8_t* f = free_.data();
-    const bool eight = motion.connectivity == Connectivity::Eight;
-    const CornerRule rule = motion.corner;
-    // Directions: 0 E, 1 SE, 2 S, 3 SW, 4 W, 5 NW, 6 N, 7 NE (motion.hpp); y grows southwards.
-    for (std::size_t y = 1; y + 1 < rows; ++y) {
-        const std::uint8_t* c = f + y * pitch;
-        const std::uint8_t* up = c - pitch;
-        const std::uint8_t* dn = c + pitch;
-        std::uint8_t* o = out.data() + y * pitch;
-        for (std::size_t x = 1; x + 1 < pitch; ++x) {
-            const unsigned e = c[x + 1], s = dn[x], w = c[x - 1], n = up[x];
-            unsigned m = e | s << 2 | w << 4 | n << 6;
-            if (eight) {
-                const unsigned se = dn[x + 1], sw = dn[x - 1], nw = up[x - 1], ne = up[x + 1];
-                unsigned a1, a3, a5, a7;  // side conditions of the four diagonals
-                if (rule == CornerRule::NoCornerCutting) {
-                    a1 = e & s, a3 = s & w, a5 = w & n, a7 = n & e;
-                } else if (rule == CornerRule::AllowIfOneSideFree) {
-                    a1 = e | s, a3 = s | w, a5 = w | n, a7 = n | e;
-                } else {
-                    a1 = a3 = a5 = a7 = 1;
-                }
-                m |= (se & a1) << 1 | (sw & a3) << 3 | (nw & a5) << 5 | (ne & a7) << 7;
-            }
-            o[x] = static_cast<std::uint8_t>(c[x] ? m : 0u);
-        }
+    const auto pitch = static_cast<std::size_t>(pitch_);
+    if (motion.connectivity == Connectivity::Four) {
+        all_moves<false, CornerRule::Allow>(free_, pitch, out.data());
+        return;
+    }
+    switch (motion.corner) {
+        case CornerRule::NoCornerCutting:
+            all_moves<true, CornerRule::NoCornerCutting>(free_, pitch, out.data());
+            break;
+        case CornerRule::AllowIfOneSideFree:
+            all_moves<true, CornerRule::AllowIfOneSideFree>(free_, pitch, out.data());
+            break;
+        case CornerRule::Allow:
+            all_moves<true, CornerRule::Allow>(free_, pitch, out.data());
+            break;
     }
 }
 

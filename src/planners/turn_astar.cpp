@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "saco/planners/detail/lazy_array.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
 
 namespace saco {
@@ -65,9 +66,10 @@ double turn_objective(std::span<const Cell> path, const TurnCostWeights& w) {
 
 struct TurnAStar::Workspace {
     detail::PaddedGrid grid;
-    std::vector<double> g;
-    std::vector<std::int64_t> parent;
-    std::vector<std::uint32_t> stamp;
+    // Read only where stamp says this search wrote them: a query touches what it explores.
+    detail::LazyArray<double> g;
+    detail::LazyArray<std::int64_t> parent;
+    detail::LazyArray<std::uint32_t> stamp;
     std::vector<OpenEntry> open;
     std::uint32_t gen = 0;
 
@@ -75,9 +77,9 @@ struct TurnAStar::Workspace {
         grid.assign_cached(map, motion);
         const auto n = static_cast<std::size_t>(grid.size()) * kHeadings;
         if (stamp.size() != n || gen >= 0x7ffffff0u) {
-            g.assign(n, 0.0);
-            parent.assign(n, -1);
-            stamp.assign(n, 0);
+            g.reset_raw(n);
+            parent.reset_raw(n);
+            stamp.reset_zero(n);
             gen = 0;
         }
         ++gen;
@@ -106,6 +108,7 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
     ws.prepare(problem.grid, problem.motion);
+    result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
     const detail::PaddedGrid& pg = ws.grid;
     const MotionModel motion = problem.motion;
     const Cell gc = problem.goal;

@@ -47,7 +47,7 @@ void Engine::prepare_scratch(int threads) {
     const auto n = static_cast<std::size_t>(pg.size());
     scratch.resize(static_cast<std::size_t>(threads));
     for (auto& s : scratch) {
-        s.stamp.assign(n, 0);
+        s.stamp.reset_zero(n);
         s.mark = 0;
         s.used = 0;
         s.iteration = ~std::uint64_t{0};
@@ -72,7 +72,7 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
     }
     AntRng rng(derive_seed(seed, iteration, static_cast<std::uint64_t>(ant_index)));
     if (++s.mark == 0) {  // stamp wrap-around: clear once every 2^32 ants
-        std::fill(s.stamp.begin(), s.stamp.end(), 0u);
+        std::fill(s.stamp.data(), s.stamp.data() + s.stamp.size(), 0u);
         s.mark = 1;
     }
     const std::uint32_t mark = s.mark;

@@ -21,6 +21,7 @@
 #include "saco/core/problem.hpp"
 #include "saco/planners/aco/config.hpp"
 #include "saco/planners/aco/heuristics.hpp"
+#include "saco/planners/detail/lazy_array.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
 
 namespace saco::aco::detail {
@@ -44,7 +45,8 @@ static_assert(sizeof(Ant) == 32);
 
 // Per thread; aligned so that one thread's mark never shares a cache line with another's.
 struct alignas(64) Scratch {
-    std::vector<std::uint32_t> stamp;  // visited stamps: the taboo list without clearing
+    // Visited stamps: the taboo list without clearing; zero pages until an ant walks there.
+    saco::detail::LazyArray<std::uint32_t> stamp;
     std::uint32_t mark = 0;
     // The paths of the ants this thread walked in `iteration`, back to back, as moves (one byte
     // a step: every path starts at the start cell, so the moves give the cells).
