@@ -1,10 +1,13 @@
 #include "saco/planners/turn_astar.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <vector>
 
+#include "saco/planners/detail/bucket_dijkstra.hpp"
+#include "saco/planners/detail/bucket_queue.hpp"
 #include "saco/planners/detail/lazy_array.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
 
@@ -14,7 +17,7 @@ namespace {
 
 constexpr std::uint32_t kPollEvery = 4096;
 constexpr int kNoHeading = 8;  // the start state has no heading yet
-constexpr int kHeadings = 9;
+constexpr int kHeadings = 8;   // states per cell; the start's own state is stored apart
 
 struct OpenEntry {
     double f;
@@ -66,16 +69,19 @@ double turn_objective(std::span<const Cell> path, const TurnCostWeights& w) {
 
 struct TurnAStar::Workspace {
     detail::PaddedGrid grid;
-    // Read only where stamp says this search wrote them: a query touches what it explores.
+    // Per (cell, heading) state, read only where stamp says this search wrote them: the best J
+    // so far, and the heading of the state it came from (its cell is one step back), one byte.
     detail::LazyArray<double> g;
-    detail::LazyArray<std::int64_t> parent;
+    detail::LazyArray<std::uint8_t> parent;
     detail::LazyArray<std::uint32_t> stamp;
-    std::vector<OpenEntry> open;
+    std::vector<double> to_goal;  // the exact shortest length to the goal: a lower bound of J
+    detail::BucketDijkstra<double> field;
+    detail::BucketQueue<OpenEntry, Later> open{0.25};
     std::uint32_t gen = 0;
 
     void prepare(const Grid& map, const MotionModel& motion) {
         grid.assign_cached(map, motion);
-        const auto n = static_cast<std::size_t>(grid.size()) * kHeadings;
+        const auto n = static_cast<std::size_t>(grid.size()) * kHeadings + 1;  // + the start
         if (stamp.size() != n || gen >= 0x7ffffff0u) {
             g.reset_raw(n);
             parent.reset_raw(n);
@@ -91,10 +97,13 @@ TurnAStar::TurnAStar(TurnCostWeights weights) : weights_(weights) {}
 TurnAStar::~TurnAStar() = default;
 
 void TurnAStar::check_limits(const Problem& problem, const PlanContext& context) const {
-    // g, parent and stamp per (padded cell, heading), plus the padded grid's bytes, and the open
-    // list at one entry per cell (not per state: the frontier is a thin band of states).
+    // g, parent heading and stamp per (padded cell, heading); per padded cell the grid's bytes,
+    // the cost-to-go field and its buckets, and the open list at one entry per cell (the
+    // frontier is a thin band of states).
     const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
-    check_memory(name(), padded * (kHeadings * (sizeof(double) + 8 + 4) + 2 + sizeof(OpenEntry)),
+    check_memory(name(),
+                 padded * (kHeadings * (sizeof(double) + 1 + 4) + 2 + sizeof(double) +
+                           detail::BucketDijkstra<double>::kBytesPerCell + sizeof(OpenEntry)),
                  context.limits);
 }
 
@@ -108,7 +117,6 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
     ws.prepare(problem.grid, problem.motion);
-    result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
     const detail::PaddedGrid& pg = ws.grid;
     const MotionModel motion = problem.motion;
     const Cell gc = problem.goal;
@@ -125,36 +133,50 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     }
     const double min_turn = turn_cost[1];
     const bool four = motion.connectivity == Connectivity::Four;
+    // The exact shortest length to the goal (one Dijkstra over the cells) bounds J from below,
+    // and so does the octile distance plus one turn when the goal is off the current ray: the
+    // larger of two consistent heuristics is consistent. An unreachable goal ends here.
+    std::array<std::int32_t, 8> off{};
+    for (int d = 0; d < 8; ++d) off[static_cast<std::size_t>(d)] = pg.offset(d);
+    ws.field.run(
+        ws.to_goal, static_cast<std::size_t>(pg.size()), goal,
+        [&pg](std::int32_t u) { return pg.cached_moves(u); }, off);
+    const std::int32_t start_cell = pg.index(problem.start);
+    if (!std::isfinite(ws.to_goal[static_cast<std::size_t>(start_cell)])) {
+        result.status = PlanStatus::NoPath;
+        result.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
+        return result;
+    }
+    result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
+    const double* to_goal = ws.to_goal.data();
     const auto h_of = [&](std::int32_t node, int heading) {
         const int dx = gc.x - (node % pitch - 1);
         const int dy = gc.y - (node / pitch - 1);
         const double ax = std::abs(dx), ay = std::abs(dy);
         double h = four ? ax + ay : std::max(ax, ay) + (kSqrt2 - 1.0) * std::min(ax, ay);
         if (heading != kNoHeading && !on_ray(dx, dy, heading)) h += min_turn;
-        return h;
+        return std::max(h, to_goal[static_cast<std::size_t>(node)]);
     };
+    const std::int64_t start_state = static_cast<std::int64_t>(pg.size()) * kHeadings;
     const auto state_of = [](std::int32_t node, int heading) {
         return static_cast<std::int64_t>(node) * kHeadings + heading;
     };
 
-    const std::int64_t s0 = state_of(pg.index(problem.start), kNoHeading);
-    ws.g[s0] = 0.0;
-    ws.parent[s0] = -1;
-    ws.stamp[s0] = seen;
-    ws.open.push_back({h_of(pg.index(problem.start), kNoHeading), 0.0, s0});
+    ws.g[start_state] = 0.0;
+    ws.stamp[start_state] = seen;
+    ws.open.push({h_of(start_cell, kNoHeading), 0.0, start_state});
     result.stats.generated = 1;
     std::int64_t found = -1;
     std::uint32_t until_poll = 1;  // poll at once: an expired budget stops before work
     while (!ws.open.empty()) {
-        std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
-        const OpenEntry top = ws.open.back();
-        ws.open.pop_back();
+        const OpenEntry top = ws.open.pop();
         const std::int64_t s = top.state;
         if (ws.stamp[s] == closed || top.g > ws.g[s]) continue;
         ws.stamp[s] = closed;
         ++result.stats.expansions;
-        const auto u = static_cast<std::int32_t>(s / kHeadings);
-        const int heading = static_cast<int>(s % kHeadings);
+        const bool at_start = s == start_state;
+        const auto u = at_start ? start_cell : static_cast<std::int32_t>(s / kHeadings);
+        const int heading = at_start ? kNoHeading : static_cast<int>(s % kHeadings);
         if (u == goal) {
             found = s;
             break;
@@ -167,6 +189,7 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
                 break;
             }
         }
+        const double gs = ws.g[s];
         const unsigned mask = pg.cached_moves(u);
         for (int d = 0; d < kNumDirections; ++d) {
             if (((mask >> d) & 1u) == 0) continue;
@@ -174,21 +197,28 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
             if (units > max_units) continue;
             const std::int32_t v = u + pg.offset(d);
             const std::int64_t t = state_of(v, d);
-            const double gv = ws.g[s] + step_length(d) + turn_cost[units];
+            const double gv = gs + step_length(d) + turn_cost[units];
             const std::uint32_t st = ws.stamp[t];
             if (st == closed || (st == seen && gv >= ws.g[t])) continue;
             ws.stamp[t] = seen;
             ws.g[t] = gv;
-            ws.parent[t] = s;
-            ws.open.push_back({gv + h_of(v, d), gv, t});
-            std::push_heap(ws.open.begin(), ws.open.end(), Later{});
+            ws.parent[t] = static_cast<std::uint8_t>(heading);
+            ws.open.push({gv + h_of(v, d), gv, t});
             ++result.stats.generated;
         }
     }
     if (found >= 0) {
         result.status = PlanStatus::Solved;
-        for (std::int64_t s = found; s != -1; s = ws.parent[s]) {
-            result.path.push_back(pg.cell(static_cast<std::int32_t>(s / kHeadings)));
+        // Back from the goal's state: each state's cell is one step against its heading from
+        // the cell of the state before it, whose heading `parent` holds.
+        std::int32_t cell = goal;
+        int heading = found == start_state ? kNoHeading : static_cast<int>(found % kHeadings);
+        result.path.push_back(pg.cell(cell));
+        while (heading != kNoHeading) {
+            const int before = ws.parent[state_of(cell, heading)];
+            cell -= pg.offset(heading);
+            result.path.push_back(pg.cell(cell));
+            heading = before;
         }
         std::reverse(result.path.begin(), result.path.end());
         double length = 0.0;
