@@ -774,8 +774,8 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
     Errors errors;
     check_keys(doc, "request",
                {"schema_version", "name", "description", "planners", "maps", "seeds", "threads",
-                "planner_threads", "time_budget", "max_memory", "max_work", "smoothing", "motion",
-                "reference", "sort_by", "fitness", "outputs", "published"},
+                "planner_threads", "time_budget", "warmup", "max_memory", "max_work", "smoothing",
+                "motion", "reference", "sort_by", "fitness", "outputs", "published"},
                errors);
     if (const auto v = get_integer(doc, "schema_version", "request", errors)) {
         if (*v != kRequestSchemaVersion) {
@@ -814,6 +814,7 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
         if (*b < 0) errors.add("time_budget must be >= 0 seconds (0 = none)");
         req.time_budget = *b;
     }
+    if (const auto w = get_bool(doc, "warmup", "request", errors)) req.warmup = *w;
     if (const auto m = get_number(doc, "max_memory", "request", errors)) {
         if (!(*m > 0)) errors.add("max_memory must be > 0 MiB");
         req.limits.max_memory_bytes = memory_limit_bytes(*m);

@@ -200,6 +200,8 @@ RunRecord run_from_json(const Request& request, const RunSpec& spec, const json&
         if (st.contains("region_cells")) r.stats.region_cells = count(st, "region_cells");
         if (line.contains("diagnosis") && line.at("diagnosis").is_string())
             r.diagnosis = line.at("diagnosis").get<std::string>();
+        if (line.contains("cold_runtime_ms") && line.at("cold_runtime_ms").is_number())
+            rec.cold_runtime_ms = line.at("cold_runtime_ms").get<double>();
         r.stats.expansions = count(st, "expansions");
         r.stats.generated = count(st, "generated");
         r.stats.iterations = count(st, "iterations");

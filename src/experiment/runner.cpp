@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include <unistd.h>
@@ -154,8 +155,10 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
         return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
     };
     const auto worker = [&] {
-        // Planner objects owned by this worker, created on first use.
+        // Planner objects owned by this worker, created on first use, and the (planner, map)
+        // pairs it has warmed up.
         std::vector<std::unique_ptr<Planner>> planners(request.planners.size());
+        std::set<std::pair<std::size_t, std::size_t>> warmed;
         for (;;) {
             if (cancelled()) return;
             const std::size_t i = next.fetch_add(1);
@@ -167,7 +170,14 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
                     const PlannerConfig& cfg = request.planners[spec.planner];
                     planner = find_planner(cfg.planner).make(cfg.params);
                 }
-                RunRecord rec{spec, execute(request, spec, *planner, options.cancel)};
+                // The first run of a planner object on a map builds its tables: with warm-up on,
+                // it runs twice and the second is recorded, the first kept as the cold time.
+                std::optional<double> cold;
+                if (request.warmup && warmed.insert({spec.planner, spec.map}).second) {
+                    cold = execute(request, spec, *planner, options.cancel).result.stats.runtime_ms;
+                    if (cancelled()) return;
+                }
+                RunRecord rec{spec, execute(request, spec, *planner, options.cancel), cold};
                 std::lock_guard lock(report_mutex);
                 // A run that ends once the flag is up may have been cut short by it: it is
                 // dropped, never recorded as completed (runs are deterministic, so running it
@@ -205,7 +215,7 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
 RunRecord run_one(const Request& request, const RunSpec& spec, std::vector<double>* pheromone) {
     const PlannerConfig& cfg = request.planners[spec.planner];
     auto planner = find_planner(cfg.planner).make(cfg.params);
-    RunRecord rec{spec, execute(request, spec, *planner)};
+    RunRecord rec{spec, execute(request, spec, *planner), std::nullopt};
     if (pheromone) {
         pheromone->clear();
         auto* colony = dynamic_cast<aco::ColonyPlanner*>(planner.get());
@@ -259,6 +269,8 @@ json run_json(const Request& request, const RunRecord& record) {
     j["status"] = std::string(to_string(r.status));
     j["stop_reason"] = std::string(to_string(r.stop_reason));
     j["diagnosis"] = r.diagnosis.empty() ? json(nullptr) : json(r.diagnosis);
+    j["cold_runtime_ms"] =
+        record.cold_runtime_ms ? json_number(*record.cold_runtime_ms) : json(nullptr);
     j["metrics"] = rep.metrics ? to_json(*rep.metrics) : json(nullptr);
     j["smoothing"] = std::string(to_string(rep.smoothing));
     j["smoothed_metrics"] = rep.smoothed_metrics ? to_json(*rep.smoothed_metrics) : json(nullptr);

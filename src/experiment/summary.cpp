@@ -24,6 +24,8 @@ double metric_value(Metric m, const RunRecord& r, double fitness) {
     switch (m) {
         case Metric::RuntimeMs:
             return rep.result.stats.runtime_ms;
+        case Metric::RuntimeMsCold:
+            return r.cold_runtime_ms ? *r.cold_runtime_ms : kNaN;
         case Metric::Length:
             return solved ? rep.metrics->length : kNaN;
         case Metric::InflectionPoints:
@@ -180,6 +182,8 @@ const char* metric_key(Metric m) {
             return "min_clearance";
         case Metric::RuntimeMs:
             return "runtime_ms";
+        case Metric::RuntimeMsCold:
+            return "runtime_ms_cold";
         case Metric::ConvergenceIter:
             return "convergence_iteration";
         case Metric::Fitness:

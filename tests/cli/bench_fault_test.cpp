@@ -132,6 +132,7 @@ std::map<std::string, json> runs_by_key(const fs::path& file, std::size_t* lines
         json det = j;
         det["stats"].erase("runtime_ms");
         det["stats"].erase("setup_ms");
+        det.erase("cold_runtime_ms");  // which runs warm up depends on the workers' order
         EXPECT_TRUE(by_key.emplace(j.at("key").dump(), det).second)
             << file << ":" << i + 1 << ": run listed twice: " << j.at("key").dump();
     }
@@ -144,7 +145,10 @@ std::map<std::string, json> runs_by_key(const fs::path& file, std::size_t* lines
 json deterministic_summary(const fs::path& dir) {
     json j = json::parse(slurp(dir / "summary.json"));
     for (const char* k : {"header", "wall_seconds", "resumed_runs"}) j.erase(k);
-    for (auto& g : j["groups"]) g["metrics"].erase("runtime_ms");
+    for (auto& g : j["groups"]) {
+        g["metrics"].erase("runtime_ms");
+        g["metrics"].erase("runtime_ms_cold");
+    }
     for (auto& i : j["improvements"]) i.erase("runtime_pct");
     return j;
 }

@@ -61,6 +61,28 @@ TEST(ExperimentRunner, ResultsDoNotDependOnThreads) {
     }
 }
 
+TEST(ExperimentRunner, WarmUpRunsTheFirstRunOfEachPlannerAndMapTwice) {
+    Request req = small_request(1);
+    const auto runs = expand_runs(req);
+    const auto warm = run_experiment(req, runs);
+    std::size_t cold = 0;
+    for (const RunRecord& r : warm) {
+        if (!r.cold_runtime_ms) continue;
+        ++cold;
+        EXPECT_GE(*r.cold_runtime_ms, 0.0);
+    }
+    EXPECT_EQ(cold, req.planners.size() * req.maps.size());  // one worker: one per pair
+    const Summary sum = summarise(req, warm);
+    for (const GroupSummary& g : sum.groups)
+        EXPECT_EQ(g.stats[static_cast<int>(Metric::RuntimeMsCold)].n, 1u);
+    req.warmup = false;
+    const auto plain = run_experiment(req, runs);
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+        EXPECT_FALSE(plain[i].cold_runtime_ms);
+        EXPECT_EQ(plain[i].report.result.path, warm[i].report.result.path) << i;
+    }
+}
+
 TEST(ExperimentSummary, GroupsFitnessAndTables) {
     const Request req = small_request(2);
     const auto records = run_experiment(req, expand_runs(req));

@@ -88,7 +88,11 @@ struct Request {
     int threads = 0;           ///< worker threads over runs; 0 = all cores
     int planner_threads = 1;   ///< PlanContext::threads of each run
     double time_budget = 0.0;  ///< seconds per run; 0 = none
-    ResourceLimits limits;     ///< every run's; checked for each planner and map when parsed
+    /// Each worker runs its first run of every (planner, map) once more before the one it
+    /// records, so recorded times are warm (tables built, pages in); the first run's time is
+    /// kept apart as that record's cold time.
+    bool warmup = true;
+    ResourceLimits limits;  ///< every run's; checked for each planner and map when parsed
     SmoothMode smoothing = SmoothMode::Prune;
     std::optional<std::string> reference;  ///< label whose improvements over the others are quoted
     std::string sort_by;                   ///< "" (request order), "fitness", "length"

@@ -21,6 +21,9 @@ namespace saco::experiment {
 struct RunRecord {
     RunSpec spec;
     PlanReport report;
+    /// The runtime of the same run on a fresh planner object (its worker's first of this
+    /// planner and map, the warm-up), when one was run for this record.
+    std::optional<double> cold_runtime_ms;
 };
 
 struct RunnerOptions {

@@ -36,8 +36,9 @@ enum class Metric {
     ConvergenceIter,    ///< iteration the best path was found (colony planners)
     Fitness,            ///< Eq. 23 with bounds over the experiment's runs of the same problem
     LengthOverOptimal,  ///< length / the .scen optimal length
+    RuntimeMsCold,      ///< the warm-up runs' times (a fresh planner object per worker and map)
 };
-inline constexpr int kMetricCount = 11;
+inline constexpr int kMetricCount = 12;
 const char* metric_key(Metric m);  ///< snake_case JSON / CSV name
 
 struct GroupSummary {

@@ -3,13 +3,20 @@
 // system only where it is written. A search's per-cell tables (g, parent, stamps) are read only
 // at cells the search has stamped, so a query pays for the cells it touches, not for the map:
 // zeroed arrays come from calloc (large ones are fresh zero pages, mapped on first touch),
-// unspecified ones from malloc.
+// unspecified ones from malloc. Arrays of 4 MiB and more are mapped directly and marked for
+// transparent huge pages where the system has them (Linux, THP "madvise"): a search that walks
+// across a large map then takes one fault per 2 MiB instead of one per 4 KiB (on a 1.44 M-cell
+// map, a diagonal A* query spent more time faulting pages in than searching).
 
 #include <cstddef>
 #include <cstdlib>
 #include <memory>
 #include <new>
 #include <type_traits>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace saco::detail {
 
@@ -30,19 +37,44 @@ class LazyArray {
     const T* data() const { return p_.get(); }
 
   private:
-    struct Free {
-        void operator()(T* p) const { std::free(p); }
+    static constexpr std::size_t kMapped = std::size_t{4} << 20;
+
+    struct Release {
+        std::size_t bytes = 0;  // > 0: mapped, else from malloc
+        void operator()(T* p) const {
+#if defined(__linux__)
+            if (bytes > 0) {
+                munmap(p, bytes);
+                return;
+            }
+#endif
+            std::free(p);
+        }
     };
     void reset(std::size_t n, bool zero) {
         p_.reset();
         n_ = 0;
-        void* m = zero ? std::calloc(n == 0 ? 1 : n, sizeof(T))
-                       : std::malloc((n == 0 ? 1 : n) * sizeof(T));
+        const std::size_t bytes = (n == 0 ? 1 : n) * sizeof(T);
+#if defined(__linux__)
+        if (bytes >= kMapped) {
+            // Anonymous mappings are zero pages: both kinds of array come from here.
+            void* m =
+                mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+            if (m == MAP_FAILED) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+            madvise(m, bytes, MADV_HUGEPAGE);
+#endif
+            p_ = std::unique_ptr<T, Release>(static_cast<T*>(m), Release{bytes});
+            n_ = n;
+            return;
+        }
+#endif
+        void* m = zero ? std::calloc(n == 0 ? 1 : n, sizeof(T)) : std::malloc(bytes);
         if (m == nullptr) throw std::bad_alloc();
-        p_.reset(static_cast<T*>(m));
+        p_ = std::unique_ptr<T, Release>(static_cast<T*>(m), Release{0});
         n_ = n;
     }
-    std::unique_ptr<T, Free> p_;
+    std::unique_ptr<T, Release> p_;
     std::size_t n_ = 0;
 };
 
