@@ -24,10 +24,15 @@ using detail::OpenEntry;
 
 struct GridSearch::Workspace {
     detail::PaddedGrid grid;
-    // Read only where stamp says this search wrote them: a query touches what it explores.
-    detail::LazyArray<double> g;
-    detail::LazyArray<std::int32_t> parent;
-    detail::LazyArray<std::uint32_t> stamp;  // 2*gen: seen this search; 2*gen+1: closed
+    // One record per cell, 16 bytes: a neighbour's stamp, g and parent share a cache line.
+    // Read only where the stamp says this search wrote them: a query touches what it explores;
+    // huge pages, since a search walks long lines across the map.
+    struct Node {
+        double g;
+        std::int32_t parent;
+        std::uint32_t stamp;  // 2*gen: seen this search; 2*gen+1: closed
+    };
+    detail::LazyArray<Node> nodes;
     detail::BucketQueue<OpenEntry, Later> open;
     std::vector<OpenEntry> level;  // successors with the heap's minimum f, expanded first
     std::uint32_t gen = 0;
@@ -35,10 +40,8 @@ struct GridSearch::Workspace {
     void prepare(const Grid& map, const MotionModel& motion) {
         grid.assign_cached(map, motion);
         const auto n = static_cast<std::size_t>(grid.size());
-        if (stamp.size() != n || gen >= 0x7ffffff0u) {
-            g.reset_raw(n);
-            parent.reset_raw(n);
-            stamp.reset_zero(n);
+        if (nodes.size() != n || gen >= 0x7ffffff0u) {
+            nodes.reset_zero(n, true);
             gen = 0;
         }
         ++gen;
@@ -72,9 +75,9 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
     const std::uint32_t seen = 2 * ws.gen;
     const std::uint32_t closed = seen + 1;
 
-    ws.g[start] = 0.0;
-    ws.parent[start] = -1;
-    ws.stamp[start] = seen;
+    ws.nodes[start].g = 0.0;
+    ws.nodes[start].parent = -1;
+    ws.nodes[start].stamp = seen;
     ws.open.push({h(problem.start.x + 1 - gx, problem.start.y + 1 - gy), 0.0, start});
     stats.generated = 1;
 
@@ -94,8 +97,8 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
         }
         const std::int32_t u = top.node();
         // A node's best entry has the lowest f of its entries and pops first; later ones are stale.
-        if (ws.stamp[u] == closed) continue;
-        ws.stamp[u] = closed;
+        if (ws.nodes[u].stamp == closed) continue;
+        ws.nodes[u].stamp = closed;
         ++stats.expansions;
         if (u == goal) {
             out.found = true;
@@ -109,7 +112,7 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
                 break;
             }
         }
-        const double gu = ws.g[u];
+        const double gu = ws.nodes[u].g;
         const std::int32_t ux = u % pitch;
         const std::int32_t uy = u / pitch;
         const unsigned mask = pg.cached_moves(u);
@@ -117,12 +120,12 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
             if (((mask >> d) & 1u) == 0) continue;
             const std::int32_t v = u + pg.offset(d);
             const double gv = gu + step_length(d);
-            const std::uint32_t sv = ws.stamp[v];
+            const std::uint32_t sv = ws.nodes[v].stamp;
             if (sv == closed) continue;
-            if (sv == seen && gv >= ws.g[v]) continue;
-            ws.stamp[v] = seen;
-            ws.g[v] = gv;
-            ws.parent[v] = u;
+            if (sv == seen && gv >= ws.nodes[v].g) continue;
+            ws.nodes[v].stamp = seen;
+            ws.nodes[v].g = gv;
+            ws.nodes[v].parent = u;
             const double fv = gv + h(ux + kDx[d] - gx, uy + kDy[d] - gy);
             ++stats.generated;
             if (fv <= f_level + kLevelEpsilon) {
@@ -218,13 +221,14 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
 
     const bool optimal = weight_ <= 1.0 && !(heuristic_ == Heuristic::Manhattan &&
                                              motion.connectivity == Connectivity::Eight);
-    if (found && ws.g[goal] > problem.constraints.max_length + 1e-9) {
+    if (found && ws.nodes[goal].g > problem.constraints.max_length + 1e-9) {
         // Eq. 4: over the range limit. A shortest path proves that no feasible path exists.
         result.status = optimal ? PlanStatus::NoPath : PlanStatus::NotFound;
     } else if (found) {
         result.status = PlanStatus::Solved;
-        result.cost = ws.g[goal];
-        for (std::int32_t n = goal; n != -1; n = ws.parent[n]) result.path.push_back(pg.cell(n));
+        result.cost = ws.nodes[goal].g;
+        for (std::int32_t n = goal; n != -1; n = ws.nodes[n].parent)
+            result.path.push_back(pg.cell(n));
         std::reverse(result.path.begin(), result.path.end());
     } else if (result.stop_reason == StopReason::Completed) {
         result.status = PlanStatus::NoPath;

@@ -78,10 +78,10 @@ struct JumpPointSearch::Workspace {
         }
         const auto n = static_cast<std::size_t>(grid.size());
         if (stamp.size() != n || gen >= 0x7ffffff0u) {
-            g.reset_raw(n);
-            parent.reset_raw(n);
-            arrival.reset_raw(n);
-            stamp.reset_zero(n);
+            g.reset_raw(n, true);
+            parent.reset_raw(n, true);
+            arrival.reset_raw(n, true);
+            stamp.reset_zero(n, true);
             gen = 0;
         }
         ++gen;

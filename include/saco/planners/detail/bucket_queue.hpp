@@ -2,8 +2,10 @@
 // A priority queue for best-first grid search that pops in exactly the order of a binary heap
 // under the same total order, but keeps most entries out of the heap.
 //
-// Entries are filed by bucket b = floor(f / width). Only the lowest non-empty bucket is a heap;
-// later buckets are plain arrays, heapified once when they become the lowest. With a consistent
+// Entries are filed by bucket b = floor(f / width). Later buckets are plain arrays; the lowest
+// non-empty one is sorted once when it becomes the lowest and popped from its end, and the few
+// entries pushed into it after that wait in a small heap beside it (a pop takes the earlier of
+// the two fronts). With a consistent
 // heuristic a successor's f exceeds its parent's by at most two step costs, so almost every push
 // is an append to a near bucket and the heap holds a small slice of the frontier. An entry whose
 // bucket is at or below the current one (an inconsistent heuristic) joins the current heap, which
@@ -32,6 +34,7 @@ class BucketQueue {
     void clear() {
         for (auto& b : ring_) b.clear();
         overflow_.clear();
+        late_.clear();
         size_ = 0;
         started_ = false;
     }
@@ -45,9 +48,8 @@ class BucketQueue {
         }
         ++size_;
         if (b <= cur_) {
-            auto& h = ring_[slot(cur_)];
-            h.push_back(e);
-            std::push_heap(h.begin(), h.end(), Later{});
+            late_.push_back(e);
+            std::push_heap(late_.begin(), late_.end(), Later{});
         } else if (b < cur_ + static_cast<std::int64_t>(kRing)) {
             ring_[slot(b)].push_back(e);
         } else {
@@ -59,14 +61,20 @@ class BucketQueue {
     /// The first entry in the total order; the queue must not be empty.
     Entry pop() {
         auto* h = &ring_[slot(cur_)];
-        while (h->empty()) {
+        while (h->empty() && late_.empty()) {
             advance();
             h = &ring_[slot(cur_)];
         }
-        std::pop_heap(h->begin(), h->end(), Later{});
+        --size_;
+        // The sorted bucket's end and the late heap's top: the earlier of the two.
+        if (!late_.empty() && (h->empty() || Later{}(h->back(), late_.front()))) {
+            std::pop_heap(late_.begin(), late_.end(), Later{});
+            const Entry e = late_.back();
+            late_.pop_back();
+            return e;
+        }
         const Entry e = h->back();
         h->pop_back();
-        --size_;
         return e;
     }
 
@@ -106,13 +114,15 @@ class BucketQueue {
             overflow_.resize(kept);
             overflow_min_ = rest_min;
         }
+        // Latest first, so that the earliest is at the end.
         auto& h = ring_[slot(cur_)];
-        std::make_heap(h.begin(), h.end(), Later{});
+        std::sort(h.begin(), h.end(), Later{});
     }
 
     double inv_width_;
     std::vector<std::vector<Entry>> ring_;
     std::vector<Entry> overflow_;
+    std::vector<Entry> late_;  // pushed into the current bucket after it was sorted: a heap
     std::int64_t cur_ = 0;
     std::int64_t overflow_min_ = kNone;
     std::size_t size_ = 0;

@@ -3,10 +3,10 @@
 // system only where it is written. A search's per-cell tables (g, parent, stamps) are read only
 // at cells the search has stamped, so a query pays for the cells it touches, not for the map:
 // zeroed arrays come from calloc (large ones are fresh zero pages, mapped on first touch),
-// unspecified ones from malloc. Arrays of 4 MiB and more are mapped directly and marked for
-// transparent huge pages where the system has them (Linux, THP "madvise"): a search that walks
-// across a large map then takes one fault per 2 MiB instead of one per 4 KiB (on a 1.44 M-cell
-// map, a diagonal A* query spent more time faulting pages in than searching).
+// unspecified ones from malloc. Arrays of 4 MiB and more are mapped directly, and on request
+// marked for transparent huge pages where the system has them (Linux, THP "madvise"): a search
+// that walks across a large map then takes one fault per 2 MiB instead of one per 4 KiB (on a
+// 1.44 M-cell map, a diagonal A* query spent more time faulting pages in than searching).
 
 #include <cstddef>
 #include <cstdlib>
@@ -25,10 +25,12 @@ class LazyArray {
     static_assert(std::is_trivially_copyable_v<T>);
 
   public:
-    /// n elements, all zero bits.
-    void reset_zero(std::size_t n) { reset(n, true); }
+    /// n elements, all zero bits. `huge`: back a large array with transparent huge pages, for
+    /// tables a query touches along long lines across the map (one fault per 2 MiB; the pages
+    /// it touches count whole in the resident memory).
+    void reset_zero(std::size_t n, bool huge = false) { reset(n, true, huge); }
     /// n elements of unspecified value: write before reading.
-    void reset_raw(std::size_t n) { reset(n, false); }
+    void reset_raw(std::size_t n, bool huge = false) { reset(n, false, huge); }
 
     std::size_t size() const { return n_; }
     T& operator[](std::size_t i) { return p_.get()[i]; }
@@ -51,7 +53,7 @@ class LazyArray {
             std::free(p);
         }
     };
-    void reset(std::size_t n, bool zero) {
+    void reset(std::size_t n, bool zero, bool huge) {
         p_.reset();
         n_ = 0;
         const std::size_t bytes = (n == 0 ? 1 : n) * sizeof(T);
@@ -62,13 +64,16 @@ class LazyArray {
                 mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
             if (m == MAP_FAILED) throw std::bad_alloc();
 #ifdef MADV_HUGEPAGE
-            madvise(m, bytes, MADV_HUGEPAGE);
+            if (huge) madvise(m, bytes, MADV_HUGEPAGE);
+#else
+            (void)huge;
 #endif
             p_ = std::unique_ptr<T, Release>(static_cast<T*>(m), Release{bytes});
             n_ = n;
             return;
         }
 #endif
+        (void)huge;
         void* m = zero ? std::calloc(n == 0 ? 1 : n, sizeof(T)) : std::malloc(bytes);
         if (m == nullptr) throw std::bad_alloc();
         p_ = std::unique_ptr<T, Release>(static_cast<T*>(m), Release{0});
