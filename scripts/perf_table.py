@@ -38,6 +38,7 @@ ENGINE = ["--param", "goal=field", "--param", "goal_form=detour", "--param", "co
           "--param", "iterations=400"]
 PLANNERS = [
     ("astar", ["--planner", "astar"]),
+    ("jps", ["--planner", "jps"]),
     ("turn-astar", ["--planner", "turn-astar"]),
     ("saco", ["--planner", "saco"]),
     ("aco", ["--planner", "aco"]),
