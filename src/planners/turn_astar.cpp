@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <vector>
 
 #include "saco/planners/detail/bucket_dijkstra.hpp"
@@ -16,8 +17,9 @@ namespace saco {
 namespace {
 
 constexpr std::uint32_t kPollEvery = 4096;
-constexpr int kNoHeading = 8;  // the start state has no heading yet
-constexpr int kHeadings = 8;   // states per cell; the start's own state is stored apart
+constexpr int kNoHeading = 8;         // the start state has no heading yet
+constexpr int kHeadings = 8;          // states per cell; the start's own state is stored apart
+constexpr double kFieldSlack = 0.25;  // the cost-to-go field reaches (1 + this) d* from the goal
 
 struct OpenEntry {
     double f;
@@ -138,10 +140,14 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     // larger of two consistent heuristics is consistent. An unreachable goal ends here.
     std::array<std::int32_t, 8> off{};
     for (int d = 0; d < 8; ++d) off[static_cast<std::size_t>(d)] = pg.offset(d);
+    // The field is needed only near the paths worth searching: the Dijkstra stops a quarter of
+    // d* past the start, and a cell beyond (label +inf) is at least that far from the goal, a
+    // bound that keeps the heuristic consistent. A short query on a large map pays for its part.
+    const std::int32_t start_cell = pg.index(problem.start);
     ws.field.run(
         ws.to_goal, static_cast<std::size_t>(pg.size()), goal,
-        [&pg](std::int32_t u) { return pg.cached_moves(u); }, off);
-    const std::int32_t start_cell = pg.index(problem.start);
+        [&pg](std::int32_t u) { return pg.cached_moves(u); }, off,
+        detail::BucketDijkstra<double>::kRadiusNone, start_cell, kFieldSlack);
     if (!std::isfinite(ws.to_goal[static_cast<std::size_t>(start_cell)])) {
         result.status = PlanStatus::NoPath;
         result.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
@@ -149,13 +155,15 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     }
     result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
     const double* to_goal = ws.to_goal.data();
+    const double beyond = ws.to_goal[static_cast<std::size_t>(start_cell)] * (1.0 + kFieldSlack);
     const auto h_of = [&](std::int32_t node, int heading) {
         const int dx = gc.x - (node % pitch - 1);
         const int dy = gc.y - (node / pitch - 1);
         const double ax = std::abs(dx), ay = std::abs(dy);
         double h = four ? ax + ay : std::max(ax, ay) + (kSqrt2 - 1.0) * std::min(ax, ay);
         if (heading != kNoHeading && !on_ray(dx, dy, heading)) h += min_turn;
-        return std::max(h, to_goal[static_cast<std::size_t>(node)]);
+        const double field = to_goal[static_cast<std::size_t>(node)];
+        return std::max(h, field < std::numeric_limits<double>::infinity() ? field : beyond);
     };
     const std::int64_t start_state = static_cast<std::int64_t>(pg.size()) * kHeadings;
     const auto state_of = [](std::int32_t node, int heading) {
