@@ -130,6 +130,18 @@ ParamValues resolve_params(std::string_view owner, const std::vector<ParamSpec>&
             }
         }
         values.set(*spec, v);
+        values.mark_given(key);
+    }
+    // Switches last, so the order of the overrides does not matter.
+    for (const auto& s : specs) {
+        if (s.implies_on.empty() && s.implies_off.empty()) continue;
+        if (!values.given(s.key)) continue;
+        for (const auto& [key, v] : values.flag(s.key) ? s.implies_on : s.implies_off) {
+            if (values.given(key)) continue;
+            for (const auto& t : specs) {
+                if (t.key == key) values.set(t, v);
+            }
+        }
     }
     return values;
 }

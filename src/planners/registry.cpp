@@ -52,8 +52,16 @@ std::vector<PlannerInfo> build_registry() {
             "exact search over (cell, heading): minimises length + w_turn * turning (radians) + "
             "w_count * turns, honouring max_turn_deg";
         info.params = {
-            {"w_turn", ParamType::Real, 1.0, 0.0, 1000.0, "cost per radian of turning", {}},
-            {"w_count", ParamType::Real, 0.0, 0.0, 1000.0, "cost per turn (inflection point)", {}},
+            {"w_turn", ParamType::Real, 1.0, 0.0, 1000.0, "cost per radian of turning", {}, {}, {}},
+            {"w_count",
+             ParamType::Real,
+             0.0,
+             0.0,
+             1000.0,
+             "cost per turn (inflection point)",
+             {},
+             {},
+             {}},
         };
         info.make = [](const ParamValues& p) {
             return std::make_unique<TurnAStar>(

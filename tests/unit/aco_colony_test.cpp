@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "saco/io/map_io.hpp"
@@ -95,7 +96,7 @@ void expect_same(const PlanResult& a, const PlanResult& b) {
     }
 }
 
-const char* const kColony[] = {"aco", "iaco", "saco"};
+const char* const kColony[] = {"aco", "iaco", "saco", "saco-paper"};
 
 // saco as the paper writes it (Eqs. 20-21 with Q = 1, all successful ants deposit, ants stop at
 // dead ends, pure Eq. 28 roulette) with the previous engineer's zeta and equal fitness weights:
@@ -132,24 +133,65 @@ TEST(Colony, Statuses) {
     }
 }
 
-TEST(Colony, RangeLimitEq4IsReportedAsNotFound) {
-    const Grid g = read_matrix("paper/paper20_recon.txt");
+// Eq. 4 must constrain: on an open 8x8 map (optimum 7 sqrt 2 = 9.90) aco's weak heuristic
+// prefers straight moves and returns 13.41 without a limit; with L_max = 13, between the two,
+// it must return a path within the limit (12.83: two diagonals more). Just below the optimum no
+// path is feasible, and no colony planner may report one.
+TEST(Colony, RangeLimitEq4ConstrainsThePathAndBelowTheOptimumNothingIsFound) {
+    const Grid g(8, 8);
     Problem p = corners(g);
-    p.constraints.max_length = 20.0;  // the optimum is 28.63
-    const PlanResult r = make_planner("saco")->plan(p, {});
-    EXPECT_EQ(r.status, PlanStatus::NotFound);
-    EXPECT_TRUE(r.path.empty());
+    const double optimum = make_planner("astar")->plan(p, {}).cost;
+    ASSERT_NEAR(optimum, 7 * kSqrt2, 1e-9);
+    constexpr double kLimit = 13.0;
+    PlanContext c;
+    c.seed = 1;
+    const PlanResult free_run = make_planner("aco")->plan(p, c);
+    ASSERT_TRUE(free_run.solved());
+    ASSERT_GT(compute_metrics(std::span<const Cell>(free_run.path)).length, kLimit)
+        << "the limit would not constrain this run";
+    p.constraints.max_length = kLimit;
+    const PlanResult limited = make_planner("aco")->plan(p, c);
+    ASSERT_EQ(limited.status, PlanStatus::Solved) << limited.diagnosis;
+    EXPECT_TRUE(check_path(p, limited.path).ok);
+    const double length = compute_metrics(std::span<const Cell>(limited.path)).length;
+    EXPECT_LE(length, kLimit);
+    EXPECT_GE(length, optimum - 1e-9);
+    // Every colony planner: a path within the limit or none.
+    for (const char* name : kColony) {
+        const PlanResult r = make_planner(name)->plan(p, c);
+        if (r.solved()) {
+            EXPECT_LE(compute_metrics(std::span<const Cell>(r.path)).length, kLimit) << name;
+        }
+    }
+
+    p.constraints.max_length = optimum - 1e-6;
+    for (const char* name : kColony) {
+        const PlanResult r = make_planner(name)->plan(p, c);
+        EXPECT_TRUE(r.status == PlanStatus::NotFound || r.status == PlanStatus::NoPath)
+            << name << ": " << to_string(r.status);
+        EXPECT_TRUE(r.path.empty()) << name;
+        if (r.status == PlanStatus::NotFound) {
+            EXPECT_NE(r.diagnosis.find("max-length"), std::string::npos) << name << ": "
+                                                                         << r.diagnosis;
+        }
+    }
 }
 
 TEST(Colony, TurnLimitEq5HoldsOnEveryPath) {
     const Grid g = read_matrix("classic/classic20.txt");
     Problem p = corners(g);
     p.constraints.max_turn_deg = 90.0;
+    // With the engine features (backtracking ants) every planner must find a path; every path
+    // found, with or without them, honours the limit.
     for (const char* name : kColony) {
-        const PlanResult r = make_planner(name)->plan(p, {});
-        ASSERT_TRUE(r.solved()) << name;
-        EXPECT_TRUE(check_path(p, r.path).ok) << name;
-        EXPECT_LE(compute_metrics(std::span<const Cell>(r.path)).max_turn_deg, 90.0 + 1e-9);
+        for (const char* engine : {"1", "0"}) {
+            const PlanResult r = make_planner(name, {{"engine", engine}})->plan(p, {});
+            if (engine[0] == '1') ASSERT_TRUE(r.solved()) << name;
+            if (!r.solved()) continue;
+            EXPECT_TRUE(check_path(p, r.path).ok) << name;
+            EXPECT_LE(compute_metrics(std::span<const Cell>(r.path)).max_turn_deg, 90.0 + 1e-9)
+                << name << " engine=" << engine;
+        }
     }
 }
 
@@ -184,14 +226,59 @@ TEST(Colony, StatsAndTraceAreConsistent) {
     EXPECT_GT(r.stats.ant_steps, 40u * 60u * 20u);
     std::uint64_t succ = 0;
     for (std::size_t i = 0; i < r.trace.size(); ++i) {
-        EXPECT_EQ(r.trace[i].iteration, i + 1);
-        EXPECT_LE(r.trace[i].best_fitness, r.trace[i].mean_fitness + 1e-12);
-        succ += r.trace[i].successful_ants;
+        const TracePoint& t = r.trace[i];
+        EXPECT_EQ(t.iteration, i + 1);
+        // The best so far is re-evaluated under the iteration's bounds (Eq. 22), then kept
+        // only if no ant of the iteration beats it.
+        EXPECT_LE(t.best_so_far_fitness, t.best_fitness) << i;
+        if (t.successful_ants == 0) {
+            EXPECT_EQ(t.best_fitness, 10000.0) << i;  // Eq. 19's penalty
+            EXPECT_FALSE(t.best_length.has_value()) << i;
+        } else {
+            EXPECT_TRUE(t.best_length.has_value()) << i;
+        }
+        succ += t.successful_ants;
     }
     EXPECT_EQ(succ + r.stats.dead_end_ants, 40u * 60u);  // no step or range limit here
     const std::uint64_t at = *r.stats.best_found_at_iteration;
     ASSERT_GE(at, 1u);
     EXPECT_EQ(r.trace[at - 1].best_length, compute_metrics(std::span<const Cell>(r.path)).length);
+    // The reported cost is the best path's fitness under the final bounds: the last trace point.
+    EXPECT_EQ(r.cost, r.trace.back().best_so_far_fitness);
+}
+
+// With the classic objective (fitness = length) the trace must agree exactly with the path: the
+// best so far is the running minimum of the iteration bests, the reported path's length is the
+// overall minimum, and it was first reached in best_found_at_iteration.
+TEST(Colony, TraceBestIsTheRunningMinimumAndThePathsLength) {
+    const Grid g = read_matrix("paper/paper20_recon.txt");
+    for (const char* name : {"aco", "iaco"}) {
+        PlanContext c;
+        c.seed = 3;
+        const PlanResult r = make_planner(name)->plan(corners(g), c);
+        ASSERT_TRUE(r.solved()) << name;
+        ASSERT_EQ(r.trace.size(), 60u) << name;
+        const double length = compute_metrics(std::span<const Cell>(r.path)).length;
+        EXPECT_NEAR(r.cost, length, 1e-9) << name;
+        double running = 10000.0;  // Eq. 19's penalty: no ant succeeded yet
+        std::uint64_t first_at = 0;
+        double lowest_mean = 1e300;
+        for (const TracePoint& t : r.trace) {
+            if (t.best_fitness < running) {
+                running = t.best_fitness;
+                first_at = t.iteration;
+            }
+            EXPECT_EQ(t.best_so_far_fitness, running) << name << " iteration " << t.iteration;
+            if (t.best_length) {
+                EXPECT_EQ(*t.best_length, t.best_fitness) << name << " iteration " << t.iteration;
+            }
+            lowest_mean = std::min(lowest_mean, t.mean_fitness);
+        }
+        EXPECT_EQ(running, r.cost) << name;
+        EXPECT_EQ(first_at, *r.stats.best_found_at_iteration) << name;
+        // The ants are not all equal: some iteration's mean lies above the best found.
+        EXPECT_GT(r.trace.front().mean_fitness, r.cost) << name;
+    }
 }
 
 TEST(Colony, SameSeedSameResultAtAnyThreadCount) {
@@ -259,9 +346,10 @@ TEST(Colony, SeededGoldenResults) {
         std::uint64_t ant_steps;
     };
     for (const Golden& gold :
-         {Golden{"aco", "", 55.414213562373092, 93180}, Golden{"iaco", "", 42.0, 118512},
+         {Golden{"aco", "", 55.414213562373092, 93180}, Golden{"iaco", "", 55.071067811865468, 104274},
           Golden{"saco", "", 28.627416997969529, 44881},
-          Golden{"saco", kPaperLiteral, 29.213203435596434, 62671}}) {
+          Golden{"saco", kPaperLiteral, 29.213203435596434, 62671},
+          Golden{"saco-paper", "", 28.627416997969529, 71787}}) {
         PlanContext c;
         c.seed = 1;
         ParamOverrides o;
@@ -301,14 +389,16 @@ TEST(ColonyStatistics, SacoBeatsAcoAndIacoOnThePaperFitness) {
     aco::FitnessBounds bounds;
     for (const Summary& s : all)
         for (std::size_t i = 0; i < s.length.size(); ++i) bounds.add(s.length[i], s.turn_deg[i]);
+    // A seed that found no path counts as worse than every path (aco and iaco ants die in dead
+    // ends: that is their result, not a run to drop).
     std::vector<double> med;
     for (const Summary& s : all) {
-        EXPECT_EQ(s.solved, 20);
-        std::vector<double> fit;
+        std::vector<double> fit(20, std::numeric_limits<double>::infinity());
         for (std::size_t i = 0; i < s.length.size(); ++i)
-            fit.push_back(aco::paper_fitness(true, s.length[i], s.turn_deg[i], bounds, {}));
+            fit[i] = aco::paper_fitness(true, s.length[i], s.turn_deg[i], bounds, {});
         med.push_back(median(fit));
     }
+    EXPECT_EQ(all[2].solved, 20);
     EXPECT_LT(med[2], med[0]);
     EXPECT_LT(med[2], med[1]);
 }
@@ -323,16 +413,44 @@ TEST(ColonyStatistics, SacoNearTheOptimumOnSmallMaps) {
 }
 
 TEST(ColonyStatistics, SacoSolvesALongMazeProblem) {
-    // maze512-1-0.map.scen, bucket 1196: 1-wide corridors, optimum about 4786.
+    // maze512-1-0.map.scen, bucket 1196: 1-wide corridors, optimum about 4786. With saco's
+    // defaults pruning and the corridor leave only the solution corridor (the ants have no
+    // choice); so also without them (the ants walk the whole maze and must choose at every
+    // junction), and with aco's ants, which have only backtracking to get out of dead ends.
     const Grid g = read_movingai("movingai/maze512-1-0.map");
     const Problem p{g, {314, 21}, {22, 13}};
     const double optimum = make_planner("astar")->plan(p, {}).cost;
-    PlanContext c;
-    c.threads = 2;
-    const PlanResult r = make_planner("saco")->plan(p, c);
-    ASSERT_TRUE(r.solved());
-    EXPECT_TRUE(check_path(p, r.path).ok);
-    EXPECT_LE(compute_metrics(std::span<const Cell>(r.path)).length, 1.10 * optimum);
+    const auto free_cells = static_cast<std::uint64_t>(g.width()) * g.height() -
+                            static_cast<std::uint64_t>(g.blocked_count());
+    struct Run {
+        const char* planner;
+        ParamOverrides params;
+        bool whole_map;  // nothing pruned: the ants choose
+    };
+    const Run runs[] = {
+        {"saco", {}, false},
+        {"saco", {{"prune", "0"}, {"corridor", "-1"}, {"backtrack", "1"}}, true},
+        {"aco",
+         {{"ants", "2"}, {"iterations", "1"}, {"prune", "0"}, {"backtrack", "1"}},
+         true},
+    };
+    for (const Run& run : runs) {
+        PlanContext c;
+        c.threads = 2;
+        const PlanResult r = make_planner(run.planner, run.params)->plan(p, c);
+        ASSERT_TRUE(r.solved()) << run.planner << " " << run.whole_map << ": " << r.diagnosis;
+        EXPECT_TRUE(check_path(p, r.path).ok);
+        EXPECT_LE(compute_metrics(std::span<const Cell>(r.path)).length, 1.10 * optimum);
+        if (run.whole_map) {
+            EXPECT_EQ(r.stats.region_cells, free_cells) << run.planner;
+            EXPECT_EQ(r.stats.dead_end_ants, 0u) << run.planner;  // backtracking
+        }
+        if (std::string(run.planner) == "aco") {
+            // Two ants without a goal term: they explored side branches and came back, many
+            // more moves than the path has.
+            EXPECT_GT(r.stats.ant_steps, 2 * 10 * (r.path.size() - 1));
+        }
+    }
 }
 
 // The experiment behind saco's defaults that the paper does not give (docs/planners/saco.md).

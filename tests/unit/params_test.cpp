@@ -9,10 +9,10 @@ namespace saco {
 namespace {
 
 const std::vector<ParamSpec> kSpecs = {
-    {"ants", ParamType::Int, 40, 1, 100000, "M", {}},
-    {"rho", ParamType::Real, 0.5, 0.0, 1.0, "evaporation", {}},
-    {"mode", ParamType::Choice, 0, 0, 1, "mode", {"fast", "slow"}},
-    {"pocket", ParamType::Bool, 1, 0, 1, "pocket rule", {}},
+    {"ants", ParamType::Int, 40, 1, 100000, "M", {}, {}, {}},
+    {"rho", ParamType::Real, 0.5, 0.0, 1.0, "evaporation", {}, {}, {}},
+    {"mode", ParamType::Choice, 0, 0, 1, "mode", {"fast", "slow"}, {}, {}},
+    {"pocket", ParamType::Bool, 1, 0, 1, "pocket rule", {}, {}, {}},
 };
 
 std::string error_of(const ParamOverrides& o) {

@@ -89,6 +89,34 @@ std::int64_t Colony::construct_one(std::uint64_t seed, std::uint64_t iteration, 
     return a.walked;
 }
 
+namespace {
+std::vector<std::uint8_t> moves_of(const std::vector<Cell>& p, double* length = nullptr) {
+    std::vector<std::uint8_t> dirs;
+    double total = 0.0;
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+        const int d = direction_between(p[i], p[i + 1]);
+        if (d < 0) throw ConfigError("colony: the path is not an 8-connected walk");
+        dirs.push_back(static_cast<std::uint8_t>(d));
+        total += step_length(d);
+    }
+    if (length != nullptr) *length = total;
+    return dirs;
+}
+}  // namespace
+
+std::vector<Cell> Colony::straighten(const std::vector<Cell>& path) const {
+    if (path.empty() || !(path.front() == engine_->pg.cell(engine_->start))) return path;
+    std::vector<std::uint8_t> dirs = moves_of(path);
+    if (!engine_->straighten(dirs)) return path;
+    return engine_->path_cells(dirs.data(), static_cast<std::int64_t>(dirs.size()));
+}
+
+void Colony::local_update(const std::vector<Cell>& path) {
+    if (path.empty() || !(path.front() == engine_->pg.cell(engine_->start))) return;
+    const std::vector<std::uint8_t> dirs = moves_of(path);
+    engine_->local_update(dirs.data(), static_cast<std::int64_t>(dirs.size()));
+}
+
 void Colony::update_pheromone(const std::vector<std::vector<Cell>>& paths) {
     Engine& e = *engine_;
     std::vector<std::uint8_t> dirs;
@@ -168,7 +196,9 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
     }
 
     const ColonyConfig& cfg = config_;
-    const int threads = std::clamp(context.threads, 1, std::min(kMaxThreads, cfg.ants));
+    // The local update makes each ant depend on the one before: one thread walks them all.
+    const int threads =
+        cfg.local_xi > 0.0 ? 1 : std::clamp(context.threads, 1, std::min(kMaxThreads, cfg.ants));
     if (!engine_) engine_ = std::make_unique<Engine>(config_);
     Engine& e = *engine_;
     e.prepare(problem, threads);
@@ -237,12 +267,72 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
             e.live_kept[b] = e.sweep(size * b / sweep_blocks, size * (b + 1) / sweep_blocks);
     };
 
+    const auto turn_units_of = [&](const std::uint8_t* d, std::int64_t steps) {
+        int units = 0;
+        for (std::int64_t i = 1; i < steps; ++i) units += e.turn_table[d[i - 1]][d[i]];
+        return units;
+    };
+    const auto take_best = [&](const std::uint8_t* d, std::int64_t steps, double length,
+                               int turn_units, std::uint64_t at) {
+        best.dirs.assign(d, d + steps);
+        best.steps = steps;
+        best.length = length;
+        best.turn_units = turn_units;
+        have_best = true;
+        best_at = at;
+    };
+
+    // Procedure step (1): a random initial path, drawn by the transition rule on the initial
+    // pheromone (iteration 0 of the ants' streams), is the first best and adds Eq. 17's Q / L
+    // to its edges at once, so the first iteration's ants are drawn to it.
     result.stop_reason = StopReason::IterationLimit;
-    for (k = 1; k <= static_cast<std::uint64_t>(cfg.iterations); ++k) {
+    bool skip_loop = false;
+    if (cfg.initial_path) {
+        if (cfg.q0_schedule == Q0Schedule::Iaco)
+            q0 = q0_iaco(1.0, cfg.iterations, cfg.q0_base, cfg.q0_amp, cfg.q0_centre);
+        for (int t = 0; t < cfg.ants && !have_best; ++t) {
+            Ant& a = e.ants[0];
+            e.construct(seed, 0, t, 0, a, q0);
+            result.stats.ant_steps += static_cast<std::uint64_t>(a.walked);
+            if (!a.reached) continue;
+            if (normalised) bounds.add(a.length, 45.0 * a.turn_units);
+            take_best(e.dirs_of(a), a.steps, a.length, a.turn_units, 0);
+            const double amount = deposit(e.q_eff, a.length);
+            std::int32_t cell = e.start;
+            for (std::int64_t i = 0; i < best.steps; ++i) {
+                const int d = best.dirs[static_cast<std::size_t>(i)];
+                e.set_pheromone_at(cell, d,
+                                   std::min(cfg.tau_max, e.pheromone_at(cell, d) + amount));
+                cell += e.off[static_cast<std::size_t>(d)];
+            }
+        }
+        if (stopped()) {
+            result.stop_reason = stop_reason();
+            skip_loop = true;
+        }
+    }
+    // Procedure steps (2)-(3) with the local update: each ant walks on the pheromone its
+    // predecessors of the iteration left, so the ants go one after another on this thread.
+    const bool local = cfg.local_xi > 0.0;
+    std::vector<std::uint8_t> straight;  // step (5)'s copy of the iteration best
+
+    for (k = 1; !skip_loop && k <= static_cast<std::uint64_t>(cfg.iterations); ++k) {
         if (cfg.q0_schedule == Q0Schedule::Iaco)
             q0 = q0_iaco(static_cast<double>(k), cfg.iterations, cfg.q0_base, cfg.q0_amp,
                          cfg.q0_centre);
-        pool.run(ants, construct_job);
+        if (local) {
+            for (std::uint32_t a = 0; a < ants; ++a) {
+                Ant& ant = e.ants[a];
+                e.construct(seed, k, static_cast<int>(a), 0, ant, q0);
+                e.local_update(e.dirs_of(ant), ant.steps);
+                if (stopped()) {
+                    abort.store(true, std::memory_order_relaxed);
+                    break;
+                }
+            }
+        } else {
+            pool.run(ants, construct_job);
+        }
         if (abort.load(std::memory_order_relaxed)) {  // the unfinished iteration is discarded
             result.stop_reason = stop_reason();
             break;
@@ -282,14 +372,36 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         if (iter_best >= 0) {
             const Ant& ib = e.ants[static_cast<std::size_t>(iter_best)];
             const double ib_fit = e.fitness[static_cast<std::size_t>(iter_best)];
-            if (!have_best || ib_fit < best_fit) {
-                best.dirs.assign(e.dirs_of(ib), e.dirs_of(ib) + ib.steps);
-                best.steps = ib.steps;
-                best.length = ib.length;
-                best.turn_units = ib.turn_units;
-                best_fit = ib_fit;
-                have_best = true;
-                best_at = k;
+            const std::uint8_t* ib_dirs = e.dirs_of(ib);
+            std::int64_t ib_steps = ib.steps;
+            double ib_length = ib.length;
+            int ib_turns = ib.turn_units;
+            double cand_fit = ib_fit;
+            // Procedure step (5): the iteration best straightened on the grid, kept when its
+            // fitness is better (the ants' own paths still deposit).
+            if (cfg.iteration_smoothing) {
+                straight.assign(ib_dirs, ib_dirs + ib.steps);
+                if (e.straighten(straight)) {
+                    const auto steps = static_cast<std::int64_t>(straight.size());
+                    double length = 0.0;
+                    for (const std::uint8_t d : straight) length += step_length(d);
+                    const int units = turn_units_of(straight.data(), steps);
+                    if (normalised) bounds.add(length, 45.0 * units);
+                    cand_fit = fitness_of(ib_length, 45.0 * ib_turns);
+                    const double fit = fitness_of(length, 45.0 * units);
+                    if (fit < cand_fit) {
+                        ib_dirs = straight.data();
+                        ib_steps = steps;
+                        ib_length = length;
+                        ib_turns = units;
+                        cand_fit = fit;
+                    }
+                    if (have_best) best_fit = fitness_of(best.length, 45.0 * best.turn_units);
+                }
+            }
+            if (!have_best || cand_fit < best_fit) {
+                take_best(ib_dirs, ib_steps, ib_length, ib_turns, k);
+                best_fit = cand_fit;
             }
         }
 

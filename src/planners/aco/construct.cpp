@@ -152,13 +152,25 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
                 d = std::countr_zero(m) & 7;  // m != 0: k < n
             } else {
                 // One uniform serves both draws: below q0 it takes Ant Colony System's greedy
-                // move (the best candidate, first on ties); above, (u - q0) / (1 - q0) is again
-                // uniform on [0, 1) and spins the roulette.
+                // move (the best candidate); above, (u - q0) / (1 - q0) is again uniform on
+                // [0, 1) and spins the roulette. Ties for the best are broken by u / q0, itself
+                // uniform on [0, 1): a fixed order (E, SE, S first) would pull every greedy ant
+                // the same way on a symmetric map.
                 const double u = rng.uniform01();
                 if (u < q0) {
-                    d = 0;
-                    for (int c = 1; c < 8; ++c) {
-                        if (w[c] > w[d]) d = c;
+                    double top = 0.0;
+                    for (int c = 0; c < 8; ++c) top = std::max(top, w[c]);
+                    unsigned tied = 0;
+                    for (int c = 0; c < 8; ++c)
+                        tied |= static_cast<unsigned>(w[c] == top && top > 0.0) << c;
+                    const int ties = kBits[tied & 0xffu];
+                    if (ties <= 1) {
+                        d = std::countr_zero(tied | 0x100u) & 7;
+                    } else {
+                        auto k = std::min(static_cast<int>(u / q0 * ties), ties - 1);
+                        unsigned m = tied;
+                        for (; k > 0; --k) m &= m - 1;
+                        d = std::countr_zero(m) & 7;
                     }
                 } else {
                     const double target = (q0 > 0.0 ? (u - q0) / (1.0 - q0) : u) * total;

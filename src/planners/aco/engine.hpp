@@ -6,7 +6,9 @@
 //                  heuristic eta (Eqs. 13 / 25) and the turn and safety factors (Eqs. 27 / 24)
 //   construct.cpp  one ant's walk: the transition rule (Eqs. 12 / 28) with Eqs. 4-5
 //   pheromone.cpp  deposit and update (Eqs. 15-17 / 20-21), the tables the ants read
-//   colony.cpp     the loop: construct, reduce, fitness (Eqs. 18-19, 22-23), update, stop
+//   straighten.cpp procedure step (5): the iteration best straightened on the grid
+//   colony.cpp     the loop: initial path, construct (local update), reduce, fitness
+//                  (Eqs. 18-19, 22-23), update, stop
 //
 // Tables live on "rows": one row per cell that has a legal move, eight edges per row. Cells
 // outside the corridor or without moves have no row, so a map's size costs a few bytes per
@@ -203,6 +205,8 @@ struct Engine {
     /// Eqs. 16-17 on the path from padded cell `from` along dirs[0..steps).
     void deposit_path(std::int32_t from, const std::uint8_t* dirs, std::int64_t steps,
                       double length);
+    /// Procedure step (3)'s local update on the edges of one ant's path (ColonyConfig::local_xi).
+    void local_update(const std::uint8_t* dirs, std::int64_t steps);
     /// The cells of the path start, dirs[0..steps).
     std::vector<Cell> path_cells(const std::uint8_t* dirs, std::int64_t steps) const;
     // Updates the live rows [begin, end) and compacts the ones still live to the front of the
@@ -214,6 +218,9 @@ struct Engine {
         live_kept.assign(1, sweep(0, live.size()));
         finish_sweep(1);
     }
+
+    // --- straighten.cpp: procedure step (5). True when `dirs` (a path from the start) changed.
+    bool straighten(std::vector<std::uint8_t>& dirs) const;
 
     // --- construct.cpp
     std::vector<Scratch> scratch;

@@ -197,8 +197,10 @@ void Engine::build_factors() {
         for (int c = 0; c < 9; ++c) {
             factor[0][u][c] = 1.0;
             const double mu = det_pow(mu_turn(u), cfg.gamma);
-            const double phi =
-                c == 0 ? 0.0 : det_pow(phi_safety(u == 0, c, cfg.r, cfg.zeta), cfg.epsilon);
+            const double phi = c == 0 ? 0.0
+                                      : det_pow(phi_safety(u == 0, c, cfg.r, cfg.zeta,
+                                                           cfg.phi_form == PhiForm::StraightMax),
+                                                cfg.epsilon);
             factor[1][u][c] = mu * phi;
         }
     }

@@ -105,6 +105,23 @@ void Engine::deposit_path(std::int32_t from, const std::uint8_t* dirs, std::int6
     }
 }
 
+// Ant Colony System's local update: each edge an ant took moves towards tau0, so the ants
+// after it are drawn less to the same edges.
+void Engine::local_update(const std::uint8_t* dirs, std::int64_t steps) {
+    const double xi = cfg.local_xi;
+    std::int32_t cell = start;
+    for (std::int64_t i = 0; i < steps; ++i) {
+        const std::int32_t row = row_of[static_cast<std::size_t>(cell)];
+        std::int32_t ex = explicit_of[static_cast<std::size_t>(row)];
+        if (ex < 0) ex = materialise(row);
+        double& t = tau[static_cast<std::size_t>(ex) * 8 + dirs[i]];
+        t = std::clamp((1.0 - xi) * t + xi * cfg.tau0, cfg.tau_min, cfg.tau_max);
+        refresh_weights(ex);
+        make_live(ex);
+        cell += off[dirs[i]];
+    }
+}
+
 std::uint32_t Engine::sweep(std::size_t begin, std::size_t end) {
     std::uint32_t* rows = live.data();
     std::size_t kept = begin;

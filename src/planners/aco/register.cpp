@@ -18,13 +18,14 @@ namespace {
 constexpr double kBig = 1e9;
 
 ParamSpec real(std::string key, double def, double lo, double hi, std::string what) {
-    return {std::move(key), ParamType::Real, def, lo, hi, std::move(what), {}};
+    return {std::move(key), ParamType::Real, def, lo, hi, std::move(what), {}, {}, {}};
 }
 ParamSpec integer(std::string key, double def, double lo, double hi, std::string what) {
-    return {std::move(key), ParamType::Int, def, lo, hi, std::move(what), {}};
+    return {std::move(key), ParamType::Int, def, lo, hi, std::move(what), {}, {}, {}};
 }
 ParamSpec flag(std::string key, bool def, std::string what) {
-    return {std::move(key), ParamType::Bool, def ? 1.0 : 0.0, 0.0, 1.0, std::move(what), {}};
+    return {
+        std::move(key), ParamType::Bool, def ? 1.0 : 0.0, 0.0, 1.0, std::move(what), {}, {}, {}};
 }
 
 // Table 2's common columns and the engine's loop controls.
@@ -47,7 +48,7 @@ std::vector<ParamSpec> common_params(double tau0, double tau_min, double stagnat
 
 ParamSpec choice(std::string key, double def, std::string what, std::vector<std::string> names) {
     return {std::move(key),  ParamType::Choice, def, 0, static_cast<double>(names.size() - 1),
-            std::move(what), std::move(names)};
+            std::move(what), std::move(names),  {},  {}};
 }
 
 // The engine's features, the same keys on every colony planner; the defaults passed in are the
@@ -60,7 +61,31 @@ struct EngineDefaults {
     double corridor = -1;
 };
 
-void add_engine_params(std::vector<ParamSpec>& s, const EngineDefaults& d) {
+// The engineered values of the feature set, and the paper's (the features off).
+constexpr double kEngineCorridor = 0.05;
+constexpr double kEngineLambda = 12;  // the goal term's weight where the paper has none (aco, iaco)
+
+void add_engine_params(std::vector<ParamSpec>& s, const EngineDefaults& d,
+                       const char* goal_weight_key = nullptr, double paper_goal_weight = 0) {
+    ParamSpec sw = flag("engine", d.backtrack,
+                        "the engine features as one set: 1 = backtrack, prune, goal=field, "
+                        "goal_form=detour, corridor=0.05" +
+                            std::string(goal_weight_key ? std::string(", ") + goal_weight_key +
+                                                              "=12 (a goal term to guide by)"
+                                                        : std::string()) +
+                            "; 0 = all off (the paper's procedure); keys given beside it win");
+    sw.implies_on = {{"backtrack", 1},
+                     {"prune", 1},
+                     {"goal", 1},
+                     {"goal_form", 1},
+                     {"corridor", kEngineCorridor}};
+    sw.implies_off = {
+        {"backtrack", 0}, {"prune", 0}, {"goal", 0}, {"goal_form", 0}, {"corridor", -1}};
+    if (goal_weight_key != nullptr) {
+        sw.implies_on.emplace_back(goal_weight_key, kEngineLambda);
+        sw.implies_off.emplace_back(goal_weight_key, paper_goal_weight);
+    }
+    s.push_back(std::move(sw));
     s.push_back(flag("backtrack", d.backtrack,
                      "an ant at a dead end steps back (the cell stays taboo) instead of failing"));
     s.push_back(
@@ -127,7 +152,7 @@ const std::vector<ParamSpec>& aco_params() {
         auto s = common_params(1.0, 1e-12);
         s.push_back(real("lambda", 0, 0, kBig,
                          "weight of d_je in eta = 1/(d_ij + lambda d_je) (0 = Eq. 13 as printed)"));
-        add_engine_params(s, {});
+        add_engine_params(s, {}, "lambda", 0);
         return s;
     }();
     return specs;
@@ -144,60 +169,94 @@ const std::vector<ParamSpec>& iaco_params() {
         s.push_back(real("q0_amp", 2, -kBig, kBig, "amplitude of the q0(k) schedule (Table 2: 2)"));
         s.push_back(
             real("q0_centre", 0.45, -kBig, kBig, "centre of the q0(k) schedule, fraction of T"));
-        add_engine_params(s, {});
+        add_engine_params(s, {}, "omega2", 0);
         return s;
     }();
     return specs;
 }
 
+namespace {
+
+// saco and saco-paper: one table, two sets of defaults.
+struct SacoDefaults {
+    double tau0, tau_min, stagnation, iterations;
+    double zeta, lambda, w_turn, q0;
+    int deposit;  // 0 all, 1 iteration-best, 2 best-so-far
+    int update;   // 0 adjusted, 1 classic
+    double xi;
+    bool procedure;  // initial path and per-iteration smoothing
+    EngineDefaults engine;
+};
+
+std::vector<ParamSpec> saco_like_params(const SacoDefaults& d) {
+    auto s = common_params(d.tau0, d.tau_min, d.stagnation, d.iterations);
+    s.push_back(real("epsilon", 2, 0, 20, "safety-heuristic exponent (Eq. 28, Table 1: 2)"));
+    s.push_back(real("gamma", 3, 0, 20, "turning-heuristic exponent (Eq. 28, Table 1: 3)"));
+    s.push_back(real("tau_max", 4, 1e-12, kBig, "tau_max of Eq. 21, also the pheromone ceiling"));
+    s.push_back(real("w_d", 1, 0, kBig, "varpi: weight of d_ij in Eq. 25"));
+    s.push_back(
+        real("lambda", d.lambda, 0, kBig, "weight of d_je (distance to the goal) in Eq. 25"));
+    s.push_back(real("r", 1, 1e-12, kBig, "heuristic constant of Eq. 24 (cancels in Eq. 28)"));
+    s.push_back(real("zeta", d.zeta, 0, 1, "safety degree constant of Eq. 24"));
+    s.push_back(choice("phi", 0,
+                       "Eq. 24 as printed (a turn outweighs going straight when zeta < 1 / (L_j "
+                       "+ 1)) or with a turn's phi capped at the straight one's",
+                       {"printed", "straight-max"}));
+    s.push_back(real("w_length", 1, 0, kBig, "weight of K(PL) in the fitness (Eq. 23's alpha)"));
+    s.push_back(
+        real("w_turn", d.w_turn, 0, kBig, "weight of K(Ptheta) in the fitness (Eq. 23's beta)"));
+    s.push_back(real("penalty", 10000, 0, 1e300,
+                     "fitness penalty of an ant that missed the goal (Eq. 19)"));
+    s.push_back(choice("fitness", 0,
+                       "the best path by Eqs. 22-23 (normalised length and turning, the "
+                       "paper's) or by length alone (classic ACO)",
+                       {"normalised", "length"}));
+    s.push_back(
+        real("q0", d.q0, 0, 1, "probability of the greedy move (0 = roulette only, Eq. 28)"));
+    s.push_back(flag("pocket", true, "Eq. 26's pocket rule: refuse moves into dead-end pockets"));
+    s.push_back(choice("deposit", d.deposit,
+                       "ants that deposit (Eq. 20's sum): all successful, the iteration best or "
+                       "the best so far",
+                       {"all", "iteration-best", "best-so-far"}));
+    s.push_back(choice("q_scale", 0,
+                       "scale of Eq. 17's deposit: Q / L_k as written (one) or Q d* / L_k with d* "
+                       "the octile start-goal distance (octile)",
+                       {"one", "octile"}));
+    s.push_back(choice("update", d.update,
+                       "pheromone rule: the paper's adjusted rule (Eqs. 20-21) or the classic one "
+                       "(Eq. 15)",
+                       {"adjusted", "classic"}));
+    s.push_back(real("xi", d.xi, 0, 1,
+                     "local update of procedure steps 2-3 (Ant Colony System's): after each ant, "
+                     "tau = (1 - xi) tau + xi tau0 on its edges; 0 = off"));
+    s.push_back(flag("initial_path", d.procedure,
+                     "procedure step 1: a random initial path (an ant on the initial pheromone) "
+                     "is the first best and adds Q / L to its edges"));
+    s.push_back(flag("iter_smooth", d.procedure,
+                     "procedure step 5: each iteration's best is straightened on the grid before "
+                     "it is compared with the best so far"));
+    add_engine_params(s, d.engine);
+    return s;
+}
+
+}  // namespace
+
 const std::vector<ParamSpec>& saco_params() {
-    static const std::vector<ParamSpec> specs = [] {
-        auto s = common_params(2.0, 1e-3, 50, 400);
-        s.push_back(real("epsilon", 2, 0, 20, "safety-heuristic exponent (Eq. 28, Table 1: 2)"));
-        s.push_back(real("gamma", 3, 0, 20, "turning-heuristic exponent (Eq. 28, Table 1: 3)"));
-        s.push_back(
-            real("tau_max", 4, 1e-12, kBig, "tau_max of Eq. 21, also the pheromone ceiling"));
-        s.push_back(real("w_d", 1, 0, kBig, "varpi: weight of d_ij in Eq. 25"));
-        s.push_back(real("lambda", 12, 0, kBig, "weight of d_je (distance to the goal) in Eq. 25"));
-        s.push_back(real("r", 1, 1e-12, kBig, "heuristic constant of Eq. 24 (cancels in Eq. 28)"));
-        s.push_back(real("zeta", 0.8, 0, 1, "safety degree constant of Eq. 24"));
-        s.push_back(
-            real("w_length", 1, 0, kBig, "weight of K(PL) in the fitness (Eq. 23's alpha)"));
-        s.push_back(
-            real("w_turn", 0.1, 0, kBig, "weight of K(Ptheta) in the fitness (Eq. 23's beta)"));
-        s.push_back(real("penalty", 10000, 0, 1e300,
-                         "fitness penalty of an ant that missed the goal (Eq. 19)"));
-        s.push_back(
-            real("q0", 0.3, 0, 1, "probability of the greedy move (0 = roulette only, Eq. 28)"));
-        s.push_back(
-            flag("pocket", true, "Eq. 26's pocket rule: refuse moves into dead-end pockets"));
-        s.push_back({"deposit",
-                     ParamType::Choice,
-                     1,
-                     0,
-                     2,
-                     "ants that deposit (Eq. 20's sum): all successful, the iteration best or the "
-                     "best so far",
-                     {"all", "iteration-best", "best-so-far"}});
-        s.push_back({"q_scale",
-                     ParamType::Choice,
-                     0,
-                     0,
-                     1,
-                     "scale of Eq. 17's deposit: Q / L_k as written (one) or Q d* / L_k with d* "
-                     "the octile start-goal distance (octile)",
-                     {"one", "octile"}});
-        s.push_back({"update",
-                     ParamType::Choice,
-                     1,
-                     0,
-                     1,
-                     "pheromone rule: the paper's adjusted rule (Eqs. 20-21) or the classic one "
-                     "(Eq. 15)",
-                     {"adjusted", "classic"}});
-        add_engine_params(s, EngineDefaults{true, true, 1, 1, 0.05});
-        return s;
-    }();
+    static const std::vector<ParamSpec> specs =
+        saco_like_params({2.0, 1e-3, 50, 400, 0.8, 12, 0.1, 0.3, 1, 1, 0.0, false,
+                          EngineDefaults{true, true, 1, 1, kEngineCorridor}});
+    return specs;
+}
+
+// The paper's SACO as printed: Table 2 (M 40, T 60, alpha 2, beta 7, Q 1, rho 0.5, no q0),
+// Table 1 (epsilon 2, gamma 3), Eqs. 20-21 with every successful ant's deposit, the procedure's
+// initial path, local update and per-iteration smoothing. What the paper does not give: tau_max
+// 4 and tau0 = sqrt(tau_max) (Eq. 20's resting value), w_d = lambda = 1, zeta = 0.5 and equal
+// fitness weights (the neutral values), xi = 0.1 (Ant Colony System's), no stagnation stop (the
+// text names none), a floor tau_min = 1e-12 only to keep tau positive.
+const std::vector<ParamSpec>& saco_paper_params() {
+    static const std::vector<ParamSpec> specs =
+        saco_like_params({2.0, 1e-12, 0, 60, 0.5, 1, 1, 0.0, 0, 0, 0.1, true, EngineDefaults{}});
     return specs;
 }
 
@@ -238,6 +297,10 @@ ColonyConfig saco_config(const ParamValues& p) {
     c.w_turn = p.real("w_turn");
     c.penalty = p.real("penalty");
     c.q0 = p.real("q0");
+    c.phi_form = p.choice("phi") == "straight-max" ? PhiForm::StraightMax : PhiForm::Printed;
+    c.local_xi = p.real("xi");
+    c.initial_path = p.flag("initial_path");
+    c.iteration_smoothing = p.flag("iter_smooth");
     c.pocket_rule = p.flag("pocket");
     read_engine(p, c);
     const std::string& dep = p.choice("deposit");
@@ -246,7 +309,7 @@ ColonyConfig saco_config(const ParamValues& p) {
                                              : Depositors::BestSoFar;
     c.deposit_scale = p.choice("q_scale") == "octile" ? DepositScale::Octile : DepositScale::Unit;
     c.rule = p.choice("update") == "adjusted" ? PheromoneRule::Adjusted : PheromoneRule::Classic;
-    c.fitness = FitnessRule::Normalised;
+    c.fitness = p.choice("fitness") == "length" ? FitnessRule::Length : FitnessRule::Normalised;
     validate(c);
     return c;
 }
@@ -269,18 +332,26 @@ void register_colony_planners(std::vector<PlannerInfo>& registry) {
         };
         registry.push_back(std::move(info));
     };
-    add("aco", "classic ant colony optimisation (Eqs. 12-17): roulette on tau^alpha (1/d)^beta",
+    add("aco",
+        "the paper's classic ACO baseline as printed (Eqs. 12-17): roulette on tau^alpha "
+        "(1/d)^beta; engine features off (engine=1 adds them)",
         aco::aco_params(), &aco::aco_config);
     add("iaco",
         "the paper's IACO baseline (Table 2): pseudo-random rule with q0(k) = 0.1 + "
-        "2 (k - 0.45 T)^2 / T^2, eta = 1/(omega1 d_ij + omega2 d_je)",
+        "2 (k - 0.45 T)^2 / T^2, eta = 1/(omega1 d_ij + omega2 d_je); engine features off "
+        "(engine=1 adds them)",
         aco::iaco_params(), &aco::iaco_config);
     add("saco",
-        "the paper's smooth ACO (Eqs. 18-28) with engineered defaults: Eq. 25's goal term on the "
-        "exact cost-to-go in its detour form, a (1 + delta) corridor, backtracking ants, the "
-        "classic pheromone update (the paper's Eqs. 20-21 with update=adjusted; the paper-literal "
-        "settings in docs/planners/saco.md)",
+        "saco's engineered SACO (not the paper's as printed: see saco-paper): Eqs. 18-28 with the "
+        "engine features on (goal term on the exact cost-to-go, detour form, corridor, "
+        "backtracking, pruning), the classic update with iteration-best deposits instead of Eqs. "
+        "20-21, q0 0.3, tuned zeta, lambda, w_turn and K",
         aco::saco_params(), &aco::saco_config);
+    add("saco-paper",
+        "the paper's SACO as printed: Eqs. 18-28, Table 2, Table 1's epsilon 2 and gamma 3, "
+        "Eqs. 20-21 with every successful ant's deposit, roulette only, the procedure's initial "
+        "path, local update and per-iteration smoothing; engine features off (engine=1 adds them)",
+        aco::saco_paper_params(), &aco::saco_config);
 }
 
 }  // namespace saco

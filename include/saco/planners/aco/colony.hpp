@@ -52,6 +52,12 @@ class Colony {
     /// (start..end) goes to *path if given.
     std::int64_t construct_one(std::uint64_t seed, std::uint64_t iteration, int ant,
                                std::vector<Cell>* path = nullptr);
+    /// Procedure step (5): `path` (start..) straightened on the grid as run() does it for an
+    /// iteration best (ColonyConfig::iteration_smoothing); the path itself when nothing changes.
+    std::vector<Cell> straighten(const std::vector<Cell>& path) const;
+    /// The local update (ColonyConfig::local_xi) on the edges of `path` (start..), as run()
+    /// applies it after an ant's walk.
+    void local_update(const std::vector<Cell>& path);
     /// One evaporate + deposit step with the given ant paths (each start..goal), as run() does.
     void update_pheromone(const std::vector<std::vector<Cell>>& paths);
 

@@ -50,6 +50,12 @@ enum class GoalForm {
     Detour,    ///< eta = 1 / (w_d d_ij + lambda (d_ij + d_je - d_ie)): 0 detour on a shortest path
 };
 
+/// Eq. 24 as printed or with a turn never weighted above going straight.
+enum class PhiForm {
+    Printed,      ///< turn: (1 - zeta) r / L_j, above zeta r when zeta < 1 / (L_j + 1)
+    StraightMax,  ///< turn: min((1 - zeta) r / L_j, zeta r)
+};
+
 enum class FitnessRule {
     Length,      ///< classic objective: fitness = path length (lower is better)
     Normalised,  ///< Eqs. 18-19, 22-23: P + w_L K(PL) + w_theta K(Ptheta), running min/max
@@ -72,6 +78,7 @@ struct ColonyConfig {
     double lambda = 0.0;
     double r = 1.0;     ///< Eq. 24 heuristic constant (cancels out of Eq. 28; kept for the record)
     double zeta = 0.5;  ///< Eq. 24 safety degree constant
+    PhiForm phi_form = PhiForm::Printed;
 
     Q0Schedule q0_schedule = Q0Schedule::Constant;
     double q0 = 0.0;          ///< Constant schedule
@@ -94,6 +101,22 @@ struct ColonyConfig {
     double w_length = 1.0;   ///< the paper's alpha of Eq. 23
     double w_turn = 1.0;     ///< the paper's beta of Eq. 23
     double penalty = 10000;  ///< Eq. 19
+
+    // The procedure of the paper's Section 4 (saco-paper turns these on).
+    /// Step (2)-(3)'s local update, read as Ant Colony System's: after each ant's walk, every
+    /// edge it took moves towards tau0, tau = (1 - xi) tau + xi tau0, before the next ant walks.
+    /// 0 = off. On: the ants of an iteration walk one after another on the calling thread
+    /// (each sees its predecessors' updates), so the result is the same at any thread count.
+    double local_xi = 0.0;
+    /// Step (1): "randomly generate an initial path": before iteration 1, up to M ants drawn by
+    /// the transition rule on the initial pheromone; the first that reaches the goal is the
+    /// first best path and adds Q / L (Eq. 17) to the pheromone of its edges.
+    bool initial_path = false;
+    /// Step (5): each iteration's best path is straightened on the grid (a stretch replaced by
+    /// a legal straight-then-diagonal run between its ends when that is shorter, or as long
+    /// with fewer turns) before it is compared with the best so far. The ants' deposits are
+    /// their own paths.
+    bool iteration_smoothing = false;
 
     // Dead-end rules (Eq. 26 and its fixed point).
     bool pocket_rule = false;      ///< Eq. 26's i1..i5 conditions: refuse moves into pockets
@@ -119,10 +142,11 @@ void validate(const ColonyConfig& config);
 const std::vector<ParamSpec>& aco_params();
 const std::vector<ParamSpec>& iaco_params();
 const std::vector<ParamSpec>& saco_params();
+const std::vector<ParamSpec>& saco_paper_params();
 
 /// Configs from resolved parameter values (the registry's make functions use these).
 ColonyConfig aco_config(const ParamValues& values);
 ColonyConfig iaco_config(const ParamValues& values);
-ColonyConfig saco_config(const ParamValues& values);
+ColonyConfig saco_config(const ParamValues& values);  ///< saco and saco-paper
 
 }  // namespace saco::aco

@@ -34,9 +34,14 @@ inline double mu_turn(int units) {
 }
 
 /// Eq. 24: phi = zeta r when the candidate keeps the previous direction, else
-/// (1 - zeta) r / L_j, L_j = the number of allowed candidates at this step.
-inline double phi_safety(bool straight, int candidates, double r, double zeta) {
-    return straight ? zeta * r : (1.0 - zeta) * r / candidates;
+/// (1 - zeta) r / L_j, L_j = the number of allowed candidates at this step. As printed, a turn
+/// outweighs going straight whenever zeta < 1 / (L_j + 1) (zeta = 0.2: L_j <= 3), against the
+/// text's intent; `straight_max` caps a turn's phi at the straight one's (PhiForm::StraightMax).
+inline double phi_safety(bool straight, int candidates, double r, double zeta,
+                         bool straight_max = false) {
+    if (straight) return zeta * r;
+    const double turn = (1.0 - zeta) * r / candidates;
+    return straight_max ? std::min(turn, zeta * r) : turn;
 }
 
 /// Table 2 (IACO): q0(k) = base + amp (k - centre T)^2 / T^2, k = 1..T, clamped to [0, 1].
