@@ -21,7 +21,7 @@ int dir_of(int sx, int sy) {
     return kDir[sy + 1][sx + 1];
 }
 
-constexpr int kWindow = 256;  // farthest stretch tried from one cell: bounds the work on long paths
+constexpr int kWindow = 64;  // farthest stretch tried from one cell: bounds the work on long paths
 
 }  // namespace
 
@@ -49,6 +49,18 @@ bool Engine::straighten(std::vector<std::uint8_t>& dirs) const {
         return true;
     };
 
+    // Prefix sums, so a stretch's length and inner turns cost O(1) to look up.
+    std::vector<double> len_to(static_cast<std::size_t>(n) + 1, 0.0);
+    std::vector<int> turns_to(static_cast<std::size_t>(n) + 1, 0);  // turns between moves < k
+    for (std::int64_t k = 0; k < n; ++k) {
+        len_to[static_cast<std::size_t>(k) + 1] =
+            len_to[static_cast<std::size_t>(k)] + step_length(dirs[static_cast<std::size_t>(k)]);
+        turns_to[static_cast<std::size_t>(k) + 1] =
+            turns_to[static_cast<std::size_t>(k)] +
+            (k > 0 ? turns(dirs[static_cast<std::size_t>(k) - 1], dirs[static_cast<std::size_t>(k)])
+                   : 0);
+    }
+
     std::vector<std::uint8_t> out;
     out.reserve(dirs.size());
     bool changed = false;
@@ -66,14 +78,14 @@ bool Engine::straighten(std::vector<std::uint8_t>& dirs) const {
             const int dd = diag > 0 ? dir_of(sx, sy) : -1;
             const int ds = straight > 0 ? (ax > ay ? dir_of(sx, 0) : dir_of(0, sy)) : -1;
             // The stretch as it is: length and turns, the joins to the moves around it included.
-            double old_len = 0.0;
-            int old_turns = 0;
-            for (std::int64_t k = i; k < j; ++k) {
-                old_len += step_length(dirs[k]);
-                old_turns += turns(k == i ? prev : int(dirs[k - 1]), dirs[k]);
-            }
-            const int next = j < n ? int(dirs[j]) : -1;
-            old_turns += turns(dirs[j - 1], next);
+            const double old_len =
+                len_to[static_cast<std::size_t>(j)] - len_to[static_cast<std::size_t>(i)];
+            const int next = j < n ? int(dirs[static_cast<std::size_t>(j)]) : -1;
+            // Turns inside the stretch (between its moves), plus the joins at both ends.
+            const int old_turns = turns_to[static_cast<std::size_t>(j)] -
+                                  turns_to[static_cast<std::size_t>(i) + 1] +
+                                  turns(prev, dirs[static_cast<std::size_t>(i)]) +
+                                  turns(dirs[static_cast<std::size_t>(j) - 1], next);
             const double new_len = diag * std::sqrt(2.0) + straight;
             if (new_len > old_len + 1e-9) continue;  // the stretch is not an octile path anyway
             for (int order = 0; order < 2 && !replaced; ++order) {
