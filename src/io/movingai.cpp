@@ -89,6 +89,13 @@ Grid parse_movingai_map(std::string_view text, const std::string& name, std::int
                 name, reader.line(),
                 "expected 'type <name>' (e.g. 'type octile'), found " + found_text(line));
         }
+        // The only grid type of the MovingAI benchmarks saco plans on: another type (a hex or
+        // tile map) would be read as an octile grid and planned with the wrong moves.
+        if (w[1] != "octile") {
+            throw ParseError(
+                name, reader.line(),
+                "map type " + detail::quote(w[1], 40) + " is not supported (only 'type octile')");
+        }
     }
     // height H and width W, in either order.
     std::int64_t height = -1;

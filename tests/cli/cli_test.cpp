@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "saco/planners/registry.hpp"
 #include "support/cli_support.hpp"
 #include "support/test_support.hpp"
 
@@ -88,6 +89,31 @@ TEST_F(Cli, NoPathExitsWithTwo) {
     const CliRun r = saco("plan " + m + " --planner astar --json " + path("r.json"));
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_EQ(nlohmann::json::parse(slurp(path("r.json"))).at("status"), "no_path");
+}
+
+// The reported case: the matrix map "1 0 / 0 1 / 0 1" (3 rows, 2 columns), from (0,2) to (1,0).
+// The only way is north to (0,1), then the diagonal past two blocked corners: legal under
+// `--corner allow` only. astar finds it, and so must every colony planner (aco, iaco, saco and
+// any other registered one: exit 0, solved); under the default rule there is no path (exit 2).
+TEST_F(Cli, CornerAllowReproIsSolvedByEveryPlanner) {
+    const std::string m = file("repro.txt", "1 0\n0 1\n0 1\n");
+    std::vector<std::string> planners = {"astar", "aco", "iaco", "saco"};
+    for (const PlannerInfo& info : planner_registry()) {
+        if (std::find(planners.begin(), planners.end(), info.name) == planners.end())
+            planners.push_back(info.name);
+    }
+    for (const std::string& planner : planners) {
+        const std::string args = "plan " + m + " --start 0,2 --goal 1,0 --corner allow --planner " +
+                                 planner + " --json -";
+        const CliRun r = saco(args);
+        ASSERT_EQ(r.code, 0) << "saco " << args << "\n" << r.err << r.out;
+        const auto doc = nlohmann::json::parse(r.out);
+        EXPECT_EQ(doc.at("status"), "solved") << planner;
+        EXPECT_EQ(doc.at("path"), nlohmann::json::parse("[[0, 2], [0, 1], [1, 0]]")) << planner;
+        const CliRun strict = saco("plan " + m + " --start 0,2 --goal 1,0 --planner " + planner);
+        EXPECT_EQ(strict.code, 2) << planner << ": " << strict.out << strict.err;
+        EXPECT_NE(strict.out.find("status no_path"), std::string::npos) << strict.out;
+    }
 }
 
 TEST_F(Cli, BadInputsGiveOneErrorLine) {

@@ -148,21 +148,61 @@ TEST_P(SearchProperties, TurnAStarIsNeverWorseOnItsObjective) {
     }
 }
 
+// An independent reference for Eq. 5: breadth-first search over (cell, heading of the last move)
+// states, true when some walk from start to goal turns at most max_turn_deg at every vertex.
+bool turn_limited_path_exists(const Problem& p) {
+    const Grid& g = p.grid;
+    const auto index = [&](Cell c, int heading) {  // heading 8 = no move yet
+        return (static_cast<std::size_t>(c.y) * static_cast<std::size_t>(g.width()) +
+                static_cast<std::size_t>(c.x)) *
+                   9 +
+               static_cast<std::size_t>(heading);
+    };
+    std::vector<char> seen(static_cast<std::size_t>(g.width()) * g.height() * 9, 0);
+    std::vector<std::pair<Cell, int>> queue{{p.start, 8}};
+    seen[index(p.start, 8)] = 1;
+    for (std::size_t i = 0; i < queue.size(); ++i) {
+        const auto [c, h] = queue[i];
+        if (c == p.goal) return true;
+        for (int d = 0; d < kNumDirections; ++d) {
+            if (!p.motion.can_step(g, c, d)) continue;
+            if (h != 8 && turn_units(h, d) * 45.0 > p.constraints.max_turn_deg + 1e-9) continue;
+            const Cell n = step(c, d);
+            if (seen[index(n, d)]) continue;
+            seen[index(n, d)] = 1;
+            queue.emplace_back(n, d);
+        }
+    }
+    return false;
+}
+
 TEST_P(SearchProperties, TurnAStarHonoursMaxTurn) {
     TurnAStar turn({1.0, 0.0});
+    int solved = 0, unsolved = 0;
     for (std::uint64_t seed = 1; seed <= 40; ++seed) {
         const Grid g = test::random_grid(20, 20, 0.2, seed * 13);
         for (double max_turn : {45.0, 90.0}) {
             Problem p{g, {0, 0}, {19, 19}, MotionModel{GetParam().conn, GetParam().corner}};
             p.constraints.max_turn_deg = max_turn;
+            const bool exists = turn_limited_path_exists(p);
             const auto r = turn.plan(p, {});
-            if (r.solved()) {
-                EXPECT_TRUE(check_path(p, r.path).ok) << check_path(p, r.path).problem;
-                EXPECT_LE(compute_metrics(std::span<const Cell>(r.path)).max_turn_deg,
-                          max_turn + 1e-9);
+            // turn-astar is exact under a turn limit: a path exactly when one exists.
+            ASSERT_EQ(r.solved(), exists)
+                << "seed " << seed << " max_turn " << max_turn << ": " << to_string(r.status);
+            if (!exists) {
+                EXPECT_EQ(r.status, PlanStatus::NoPath) << "seed " << seed;
+                ++unsolved;
+                continue;
             }
+            ++solved;
+            EXPECT_TRUE(check_path(p, r.path).ok) << check_path(p, r.path).problem;
+            EXPECT_LE(compute_metrics(std::span<const Cell>(r.path)).max_turn_deg, max_turn + 1e-9);
         }
     }
+    // Both outcomes occur, so both branches are checked (4-connected, 45 degrees: no turn at
+    // all is allowed, only straight lines).
+    EXPECT_GT(solved, 20);
+    RecordProperty("unsolved", unsolved);
 }
 
 INSTANTIATE_TEST_SUITE_P(Motion, SearchProperties,

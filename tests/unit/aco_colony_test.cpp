@@ -171,8 +171,8 @@ TEST(Colony, RangeLimitEq4ConstrainsThePathAndBelowTheOptimumNothingIsFound) {
             << name << ": " << to_string(r.status);
         EXPECT_TRUE(r.path.empty()) << name;
         if (r.status == PlanStatus::NotFound) {
-            EXPECT_NE(r.diagnosis.find("max-length"), std::string::npos) << name << ": "
-                                                                         << r.diagnosis;
+            EXPECT_NE(r.diagnosis.find("max-length"), std::string::npos)
+                << name << ": " << r.diagnosis;
         }
     }
 }
@@ -345,11 +345,11 @@ TEST(Colony, SeededGoldenResults) {
         double length;
         std::uint64_t ant_steps;
     };
-    for (const Golden& gold :
-         {Golden{"aco", "", 55.414213562373092, 93180}, Golden{"iaco", "", 55.071067811865468, 104274},
-          Golden{"saco", "", 28.627416997969529, 44881},
-          Golden{"saco", kPaperLiteral, 29.213203435596434, 62671},
-          Golden{"saco-paper", "", 28.627416997969529, 71787}}) {
+    for (const Golden& gold : {Golden{"aco", "", 55.414213562373092, 93180},
+                               Golden{"iaco", "", 55.071067811865468, 104274},
+                               Golden{"saco", "", 28.627416997969529, 44881},
+                               Golden{"saco", kPaperLiteral, 29.213203435596434, 62671},
+                               Golden{"saco-paper", "", 28.627416997969529, 71787}}) {
         PlanContext c;
         c.seed = 1;
         ParamOverrides o;
@@ -430,9 +430,7 @@ TEST(ColonyStatistics, SacoSolvesALongMazeProblem) {
     const Run runs[] = {
         {"saco", {}, false},
         {"saco", {{"prune", "0"}, {"corridor", "-1"}, {"backtrack", "1"}}, true},
-        {"aco",
-         {{"ants", "2"}, {"iterations", "1"}, {"prune", "0"}, {"backtrack", "1"}},
-         true},
+        {"aco", {{"ants", "2"}, {"iterations", "1"}, {"prune", "0"}, {"backtrack", "1"}}, true},
     };
     for (const Run& run : runs) {
         PlanContext c;

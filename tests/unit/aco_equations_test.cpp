@@ -141,6 +141,172 @@ TEST(AcoEquations, SacoOneStepProbabilitiesEq28) {
     for (int d = 0; d < 8; ++d) EXPECT_NEAR(p[d], q[d], 1e-12) << d;
 }
 
+// --- The transition rule as the ants apply it -------------------------------------------------
+// The tests above check transition_weights() against the equations; these sample the real walk
+// (Colony::construct_one, the code run() uses) over many ants with fixed seeds and compare the
+// frequencies of one move with the probabilities from transition_weights(): a chi-square test
+// at the 0.1% level plus a 5-sd bound per move (deterministic: the seeds are fixed).
+
+constexpr int kSamples = 100000;
+
+/// How often each direction was the ant's move number `step` (0 = the first) over kSamples ants
+/// of iteration 1.
+std::array<int, 8> sampled_moves(Colony& colony, std::size_t step, std::uint64_t seed = 2024) {
+    std::array<int, 8> counts{};
+    std::vector<Cell> path;
+    for (int ant = 0; ant < kSamples; ++ant) {
+        colony.construct_one(seed, 1, ant, &path);
+        if (path.size() <= step + 1) {
+            ADD_FAILURE() << "ant " << ant << " made fewer than " << step + 1 << " moves";
+            continue;
+        }
+        ++counts[static_cast<std::size_t>(direction_between(path[step], path[step + 1]))];
+    }
+    return counts;
+}
+
+/// Chi-square critical values at the 0.1% level, 1..7 degrees of freedom.
+constexpr double kChiSquare999[] = {10.83, 13.82, 16.27, 18.47, 20.52, 22.46, 24.32};
+
+void expect_frequencies(const std::array<int, 8>& counts, const std::array<double, 8>& p) {
+    double chi2 = 0.0;
+    int cells = 0;
+    std::string table;
+    for (std::size_t d = 0; d < 8; ++d) {
+        const double expected = kSamples * p[d];
+        table += "  d" + std::to_string(d) + ": " + std::to_string(counts[d]) + " vs " +
+                 std::to_string(expected) + "\n";
+        if (p[d] == 0.0) {
+            EXPECT_EQ(counts[d], 0) << "move " << d << " has probability 0";
+            continue;
+        }
+        const double sd = std::sqrt(kSamples * p[d] * (1.0 - p[d]));
+        EXPECT_NEAR(counts[d], expected, 5.0 * sd + 1.0) << "move " << d;
+        chi2 += (counts[d] - expected) * (counts[d] - expected) / expected;
+        ++cells;
+    }
+    ASSERT_GE(cells, 2);
+    EXPECT_LT(chi2, kChiSquare999[cells - 2]) << "observed vs expected:\n" << table;
+}
+
+TEST(AcoEquations, SampledFirstMovesFollowEq12) {
+    // From the centre of an open 3x3 grid all eight moves are candidates; pheromone differs per
+    // edge so that the draw has no symmetry to hide behind.
+    const Grid g = test::grid_from_rows({"...", "...", "..."});
+    ColonyConfig c;  // Eq. 12: alpha 2, beta 7, eta = 1 / d_ij
+    Colony colony(c);
+    colony.prepare(Problem{g, {1, 1}, {2, 2}});
+    const double tau[8] = {1.0, 3.0, 0.7, 2.5, 1.3, 4.0, 0.9, 3.5};
+    for (int d = 0; d < 8; ++d) colony.set_pheromone({1, 1}, d, tau[d]);
+    const auto p = probabilities(colony.transition_weights({1, 1}, -1));
+    for (int d = 0; d < 8; ++d) ASSERT_GT(p[d], 0.01) << d;  // every move is drawn often
+    expect_frequencies(sampled_moves(colony, 0), p);
+}
+
+// The start (0,1) has one legal move (east: its diagonals cut blocked corners), so every ant
+// arrives at (1,1) heading east; its second move is Eq. 28's full rule: tau, eta (Eq. 25), the
+// turning heuristic mu (Eq. 27) and the safety heuristic phi (Eq. 24) of a previous move. The
+// 135-degree limit keeps the way back (the taboo start) out of both the walk and the weights.
+const std::vector<std::string> kAlcove = {
+    "#....",
+    ".....",
+    "#....",
+};
+
+ColonyConfig eq28_config() {
+    ColonyConfig c;
+    c.alpha = 2;
+    c.beta = 2;
+    c.gamma = 3;
+    c.epsilon = 2;
+    c.w_d = 1;
+    c.lambda = 1;
+    c.zeta = 0.3;
+    return c;
+}
+
+TEST(AcoEquations, SampledMovesFollowEq28) {
+    const Grid g = test::grid_from_rows(kAlcove);
+    Problem p{g, {0, 1}, {4, 2}};
+    p.constraints.max_turn_deg = 135;
+    Colony colony(eq28_config());
+    colony.prepare(p);
+    const auto first = colony.transition_weights({0, 1}, -1);
+    for (int d = 1; d < 8; ++d) ASSERT_EQ(first[d], 0.0) << d;  // east only
+    colony.set_pheromone({1, 1}, 0, 0.6);                       // straight on
+    colony.set_pheromone({1, 1}, 6, 1.8);                       // north
+    const auto w = colony.transition_weights({1, 1}, 0);
+    ASSERT_EQ(w[4], 0.0);  // back west: over the turn limit
+    const auto prob = probabilities(w);
+    int drawn_often = 0;
+    for (int d = 0; d < 8; ++d) drawn_often += prob[d] > 0.05;
+    ASSERT_GE(drawn_often, 4);
+    // The turning and safety factors matter here: without them the probabilities differ.
+    ColonyConfig plain = eq28_config();
+    plain.gamma = 0;
+    plain.epsilon = 0;
+    Colony without(plain);
+    without.prepare(p);
+    without.set_pheromone({1, 1}, 0, 0.6);
+    without.set_pheromone({1, 1}, 6, 1.8);
+    const auto q = probabilities(without.transition_weights({1, 1}, 0));
+    EXPECT_GT(std::abs(prob[0] - q[0]), 0.05);
+    expect_frequencies(sampled_moves(colony, 1), prob);
+}
+
+// Ant Colony System's greedy branch: with probability q0 the ant takes the move of largest
+// weight (Eq. 28's numerator), otherwise it draws by roulette.
+TEST(AcoEquations, GreedyBranchTakesTheUniqueArgmax) {
+    const Grid g = test::grid_from_rows(kAlcove);
+    Problem p{g, {0, 1}, {4, 2}};
+    p.constraints.max_turn_deg = 135;
+    for (const double q0 : {1.0, 0.5}) {
+        ColonyConfig c = eq28_config();
+        c.q0 = q0;
+        Colony colony(c);
+        colony.prepare(p);
+        const auto w = colony.transition_weights({1, 1}, 0);
+        const auto best =
+            static_cast<std::size_t>(std::max_element(w.begin(), w.end()) - w.begin());
+        for (std::size_t d = 0; d < 8; ++d) {
+            if (d != best) ASSERT_LT(w[d], 0.9 * w[best]) << "argmax not unique: " << d;
+        }
+        // P(d) = q0 [d = argmax] + (1 - q0) p_d.
+        auto prob = probabilities(w);
+        for (double& x : prob) x *= 1.0 - q0;
+        prob[best] += q0;
+        const auto counts = sampled_moves(colony, 1);
+        if (q0 == 1.0) {
+            EXPECT_EQ(counts[best], kSamples) << "q0 = 1: every ant takes the best move " << best;
+        } else {
+            expect_frequencies(counts, prob);
+        }
+    }
+}
+
+TEST(AcoEquations, GreedyBranchSplitsTiesEvenly) {
+    // The goal straight ahead at (4,1) and pheromone on the straight edge lowered: north-east
+    // and south-east are the two equal maxima (mirror images), and a greedy ant must take each
+    // half the time, never another move.
+    const Grid g = test::grid_from_rows(kAlcove);
+    Problem p{g, {0, 1}, {4, 1}};
+    p.constraints.max_turn_deg = 135;
+    ColonyConfig c = eq28_config();
+    c.q0 = 1.0;
+    Colony colony(c);
+    colony.prepare(p);
+    colony.set_pheromone({1, 1}, 0, 0.05);
+    const auto w = colony.transition_weights({1, 1}, 0);
+    ASSERT_EQ(w[1], w[7]);  // south-east, north-east
+    for (int d : {0, 2, 3, 4, 5, 6}) ASSERT_LT(w[d], w[1]) << d;
+    const auto counts = sampled_moves(colony, 1);
+    EXPECT_EQ(counts[1] + counts[7], kSamples) << "a greedy ant took a move that is not a maximum";
+    const double sd = std::sqrt(kSamples * 0.25);
+    EXPECT_NEAR(counts[1], kSamples / 2.0, 5.0 * sd)
+        << "ties must be broken uniformly at random, not by direction order (SE " << counts[1]
+        << ", NE " << counts[7] << ")";
+}
+
 TEST(AcoEquations, TurnLimitEq5RefusesSharpTurns) {
     Problem p{test::grid_from_rows({"...", "...", "..."}), {0, 1}, {2, 2}};
     p.constraints.max_turn_deg = 45;

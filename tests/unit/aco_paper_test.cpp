@@ -100,22 +100,29 @@ TEST(Eq24, PrintedFormFavoursTurnsBelowOneOverCandidatesPlusOne) {
         EXPECT_EQ(turn > straight, n <= 3) << n;
         EXPECT_LE(aco::phi_safety(false, n, 1.0, 0.2, true), straight) << n;
     }
-    // The reading reaches the ants: with phi=straight-max, on a cell with 3 candidates, the
-    // straight move weighs at least as much as each turn (no other term differs: epsilon alone).
-    const Grid g = test::grid_from_rows({"#####", "#...#", "#####"});
+    // The reading reaches the ants: coming from the west under a 45-degree turn limit a cell has
+    // 3 candidates (E, NE, SE); with zeta = 0.2 and every other term neutral, printed Eq. 24
+    // makes each turn heavier than going straight, straight-max does not.
+    const Grid open = test::grid_from_rows({".....", ".....", "....."});
     for (const char* phi : {"printed", "straight-max"}) {
-        ColonyConfig c = aco::saco_config(resolved(
+        const ColonyConfig c = aco::saco_config(resolved(
             "saco-paper",
             {{"zeta", "0.2"}, {"phi", phi}, {"gamma", "0"}, {"beta", "0"}, {"pocket", "0"}}));
         Colony colony(c);
-        const Grid open = test::grid_from_rows({".....", ".....", "....."});
-        colony.prepare(Problem{open, {0, 1}, {4, 1}});
-        // At (2,1) coming from the west (move E = 0): 8 moves, 3 of them within a 45-degree turn.
-        const auto w = colony.transition_weights({2, 1}, 0);
-        const bool straight_heavier = w[0] >= w[1] && w[0] >= w[7];
-        EXPECT_TRUE(straight_heavier) << phi;  // 8 candidates: 0.2 > 0.8 / 8 either way
+        Problem p{open, {0, 1}, {4, 1}};
+        p.constraints.max_turn_deg = 45.0;
+        colony.prepare(p);
+        const auto w = colony.transition_weights({2, 1}, 0);  // previous move E
+        ASSERT_GT(w[0], 0.0);
+        ASSERT_GT(w[7], 0.0);
+        if (std::string(phi) == "printed") {
+            EXPECT_GT(w[7], w[0]);  // NE over straight on
+            EXPECT_GT(w[1], w[0]);  // SE
+        } else {
+            EXPECT_GE(w[0], w[7]);
+            EXPECT_GE(w[0], w[1]);
+        }
     }
-    (void)g;
 }
 
 TEST(Straighten, ShortensAndNeverBreaksTheWalk) {
@@ -184,12 +191,26 @@ TEST(SacoPaper, DeterministicAtAnyThreadCountAndEachStepMatters) {
         const PlanResult r = plan(o, 1, 3);
         EXPECT_TRUE(r.path != a.path || r.stats.ant_steps != a.stats.ant_steps) << o[0].first;
     }
-    // The initial path is the best of iteration 0 when nothing later beats it.
-    const PlanResult one = plan({{"iterations", "1"}, {"ants", "1"}}, 1, 3);
-    if (one.solved()) {
-        ASSERT_TRUE(one.stats.best_found_at_iteration.has_value());
-        EXPECT_LE(*one.stats.best_found_at_iteration, 1u);
-    }
+}
+
+TEST(SacoPaper, InitialPathIsDrawnBeforeTheFirstIteration) {
+    // On an open map every ant reaches the goal: the initial path exists, costs one extra ant
+    // and is the best from iteration 0 unless iteration 1 beats it.
+    const Grid g = test::grid_from_rows({"......", "......", "......", "......"});
+    const Problem p{g, {0, 0}, {5, 3}};
+    PlanContext ctx;
+    ctx.seed = 4;
+    const ParamOverrides one = {{"iterations", "1"}, {"ants", "1"}};
+    const PlanResult with = make_planner("saco-paper", one)->plan(p, ctx);
+    ParamOverrides off = one;
+    off.emplace_back("initial_path", "0");
+    const PlanResult without = make_planner("saco-paper", off)->plan(p, ctx);
+    ASSERT_TRUE(with.solved());
+    ASSERT_TRUE(without.solved());
+    EXPECT_GT(with.stats.ant_steps, without.stats.ant_steps);
+    ASSERT_TRUE(with.stats.best_found_at_iteration.has_value());
+    EXPECT_LE(*with.stats.best_found_at_iteration, 1u);
+    EXPECT_EQ(*without.stats.best_found_at_iteration, 1u);
 }
 
 // On a map symmetric about the vertical line through start and goal, the two routes around the

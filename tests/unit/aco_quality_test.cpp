@@ -261,12 +261,23 @@ TEST(AcoQuality, SacoWithinTenPercentOfTurnAStarOnTheClassicMaps) {
 }
 
 TEST(AcoQuality, SacoSolvesLongMazeProblems) {
-    // Two of the ten problems of bucket 1196, one seed; all ten in DISABLED_FullMaze512.
+    // Two of the ten problems of bucket 1196, one seed; all ten in DISABLED_FullMaze512. With
+    // the defaults, pruning and the corridor leave only the solution corridor, so the ants have
+    // no choice to make; without them the ants walk the whole maze and choose at every junction.
     const Suite s = maze_suite(2);
+    const ParamOverrides whole_maze = {{"prune", "0"}, {"corridor", "-1"}, {"backtrack", "1"}};
     for (const Case& c : s.cases) {
-        const Runs r = run_case("saco", c, {}, 1, 1);
-        EXPECT_EQ(r.solved, 1) << c.map;
-        EXPECT_LE(median(r.length), 1.10 * c.optimum);
+        for (const ParamOverrides& o : {ParamOverrides{}, whole_maze}) {
+            const Runs r = run_case("saco", c, o, 1, 1);
+            EXPECT_EQ(r.solved, 1) << c.map << " " << o.size();
+            EXPECT_LE(median(r.length), 1.10 * c.optimum) << o.size();
+        }
+        const Grid& g = *c.grid;
+        const PlanResult r =
+            make_planner("saco", whole_maze)->plan(Problem{g, c.start, c.goal}, {});
+        EXPECT_EQ(r.stats.region_cells, static_cast<std::uint64_t>(g.width()) * g.height() -
+                                            static_cast<std::uint64_t>(g.blocked_count()))
+            << "prune=0 corridor=-1 must leave the ants the whole maze";
     }
 }
 

@@ -388,6 +388,11 @@ TEST(MovingAI, Errors) {
               "x.map:6: file ends after 1 of 2 map rows (header says height 2)");
     EXPECT_EQ(err("type octile\nheight 2\nwidth 2\nmap\n..\n.\n").second,
               "x.map:6: map row 1 has 1 cells, expected 2 (header says width 2)");
+    // Only octile grids: another MovingAI type must not be planned on as if it were one.
+    EXPECT_EQ(err("type hex\nheight 1\nwidth 1\nmap\n.\n").second,
+              "x.map:1: map type 'hex' is not supported (only 'type octile')");
+    EXPECT_EQ(err("type Octile\nheight 1\nwidth 1\nmap\n.\n").first, "ParseError");
+    EXPECT_EQ(err("type octile\nheight 1\nwidth 1\nmap\n.\n").first, "");
     const auto [k, msg] = err("type octile\nheight 5\nwidth 5\nmap\n", 24);
     EXPECT_EQ(k, "LimitError");
     EXPECT_EQ(msg.rfind("x.map:3: map size 5x5 exceeds the limit of 24 cells", 0), 0u) << msg;
