@@ -1,0 +1,392 @@
+#!/usr/bin/python3
+"""Writes docs/results.md from the outputs of `saco bench` (summary.json, summary.md and
+runs.jsonl of each preset). Every number and every claim on the page comes from those files:
+the discussion is generated here from the summaries' paired tests, nothing is typed in.
+
+    scripts/results_page.py OUT_DIR PRESET... > docs/results.md
+
+Only the Python standard library (Debian's /usr/bin/python3)."""
+
+import json
+import math
+import os
+import statistics
+import sys
+
+OUT = sys.argv[1]
+PRESETS = sys.argv[2:]
+FIG = "docs/results"
+
+# The paper's presets compare the paper's algorithms as printed (labels ACO, IACO, SACO), the
+# same with the engine features (+engine) and saco's engineered default (saco).
+PAPER_ROWS = ["ACO", "IACO", "SACO"]
+METRIC_WORDS = {
+    "length": ("shorter", "longer", "path length"),
+    "inflection_points": ("fewer inflection points", "more inflection points",
+                          "inflection points"),
+    "runtime_ms": ("faster", "slower", "runtime"),
+}
+
+
+def load(preset, name):
+    with open(os.path.join(OUT, preset, name)) as f:
+        return json.load(f)
+
+
+def runs(preset):
+    out = []
+    with open(os.path.join(OUT, preset, "runs.jsonl")) as f:
+        for line in f:
+            r = json.loads(line)
+            if r.get("record") == "run":
+                out.append(r)
+    return out
+
+
+def fmt_p(p):
+    if p is None:
+        return "p = n/a"
+    if p < 1e-4:
+        return "p < 1e-4"
+    if p < 0.001:
+        return "p = %.1e" % p
+    return "p = %.3g" % p
+
+
+def fmt_num(v, d=2):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "–"
+    return "%.*f" % (d, v)
+
+
+def median_inf(values):
+    """Median with failures as +inf: +inf when half or more of the values are."""
+    if not values:
+        return None
+    v = sorted(values)
+    n = len(v)
+    return v[n // 2] if n % 2 else (v[n // 2 - 1] + v[n // 2]) / 2
+
+
+def claim(c, words=METRIC_WORDS):
+    """One comparison as a sentence: the verdict with its paired test."""
+    good, bad, name = words[c["metric"]]
+    a, b = c["planner_a"], c["planner_b"]
+    test = "%d/%d/%d wins/ties/losses of %d paired runs, Wilcoxon %s, Holm %s, A12 = %.2f (%s)" % (
+        c["wins"], c["ties"], c["losses"], c["n_pairs"], fmt_p(c["p"]),
+        fmt_p(c["p_holm"]).replace("p ", "", 1), c["a12"], c["magnitude"])
+    if c["verdict"] == 1:
+        return "%s is %s than %s (%s)" % (a, good, b, test)
+    if c["verdict"] == -1:
+        return "%s is %s than %s (%s)" % (a, bad, b, test)
+    return "%s and %s do not differ significantly in %s (%s)" % (a, b, name, test)
+
+
+def figure(preset, kind, caption):
+    path = os.path.join(FIG, "%s_%s.png" % (preset, kind))
+    if os.path.exists(path):
+        print("![%s](results/%s_%s.png)\n" % (caption, preset, kind))
+
+
+def optimum_by_problem(rs):
+    """The optimal length of each (map, problem): the scenario's, else A*'s (same problem)."""
+    best = {}
+    for r in rs:
+        key = (r["key"]["map"], r["key"]["problem"])
+        opt = r["problem"].get("optimal_length")
+        if opt:
+            best[key] = opt
+        elif r["planner"] == "astar" and r["status"] == "solved":
+            best.setdefault(key, r["metrics"]["length"])
+    return best
+
+
+def ratios(rs, label):
+    """Per map: every run's raw length / optimum of its problem, a failed run as +inf."""
+    opt = optimum_by_problem(rs)
+    out = {}
+    for r in rs:
+        if r["key"]["planner"] != label:
+            continue
+        key = (r["key"]["map"], r["key"]["problem"])
+        if key not in opt:
+            continue
+        v = r["metrics"]["length"] / opt[key] if r["status"] == "solved" else math.inf
+        out.setdefault(r["key"]["map"], []).append(v)
+    return out
+
+
+def inflections(rs, label):
+    out = {}
+    for r in rs:
+        if r["key"]["planner"] != label:
+            continue
+        v = r["metrics"]["inflection_points"] if r["status"] == "solved" else math.inf
+        out.setdefault(r["key"]["map"], []).append(v)
+    return out
+
+
+def solved(rs, label):
+    out = {}
+    for r in rs:
+        if r["key"]["planner"] == label:
+            s = out.setdefault(r["key"]["map"], [0, 0])
+            s[0] += r["status"] == "solved"
+            s[1] += 1
+    return out
+
+
+def comparisons(summary, a=None, b=None, metric=None):
+    for c in summary.get("comparisons", []):
+        if a and c["planner_a"] != a:
+            continue
+        if b and c["planner_b"] != b:
+            continue
+        if metric and c["metric"] != metric:
+            continue
+        yield c
+
+
+def totals(summary, a, b, metric):
+    for t in summary.get("comparison_totals", []):
+        if t["planner_a"] == a and t["planner_b"] == b and t["metric"] == metric:
+            return t
+    return None
+
+
+def maps_of(summary):
+    seen = []
+    for g in summary["groups"]:
+        if g["map"] not in seen:
+            seen.append(g["map"])
+    return seen
+
+
+def header_lines():
+    first = load(PRESETS[0], "header.json")
+    total = sum(load(p, "summary.json").get("wall_seconds") or 0 for p in PRESETS)
+    print("Run of %s: saco %s, commit `%s`, %s, %s hardware threads; the presets took %.0f s of "
+          "wall time in all.\n" % (first.get("start_time", "?"), first.get("saco_version", "?"),
+                                     first.get("git_commit", "?"), first.get("cpu", "?"),
+                                     first.get("hardware_threads", "?"), total))
+    print("| preset | experiment | runs | wall time (s) |\n|---|---|---|---|")
+    for p in PRESETS:
+        s = load(p, "summary.json")
+        print("| `bench/experiments/%s.json` | %s | %d | %.1f |" % (
+            p, s["name"], s["completed_runs"], s.get("wall_seconds") or float("nan")))
+    print()
+
+
+def paper_claims(preset):
+    """The paper's comparisons on one preset: SACO against ACO and IACO as printed, the engine
+    features, and saco."""
+    s = load(preset, "summary.json")
+    lines = []
+    labels = {g["planner"] for g in s["groups"]}
+    for metric in ("length", "inflection_points"):
+        for other in ("ACO", "IACO"):
+            for c in comparisons(s, "SACO", other, metric):
+                lines.append("%s: %s." % (c["map"], claim(c)))
+    for metric in ("length", "inflection_points"):
+        for other in ("SACO+engine", "saco"):
+            if other in labels:
+                for c in comparisons(s, "SACO", other, metric):
+                    lines.append("%s: %s." % (c["map"], claim(c)))
+    return lines
+
+
+def totals_claims(preset):
+    s = load(preset, "summary.json")
+    maps = maps_of(s)
+    if len(maps) < 2:
+        return []
+    lines = []
+    for metric in ("length", "inflection_points"):
+        for other in ("ACO", "IACO", "SACO+engine", "saco"):
+            t = totals(s, "SACO", other, metric)
+            if not t:
+                continue
+            good, bad, name = METRIC_WORDS[metric]
+            lines.append("SACO %s than %s on %d of %d maps, %s on %d, no significant difference "
+                         "on %d (each map: Wilcoxon signed-rank over paired runs, p < 0.05 after "
+                         "Holm, A12 on SACO's side)." % (good, other, t["better"], t["maps"], bad,
+                                                           t["worse"], t["neither"]))
+    return lines
+
+
+def evaluation_section(preset):
+    rs = runs(preset)
+    s = load(preset, "summary.json")
+    maps = maps_of(s)
+    labels = [g["planner"] for g in s["groups"] if g["map"] == maps[0]]
+    colony = [l for l in labels if l not in ("A*", "turn-A*")]
+    print("## The evaluation set: maps and seeds tuning never touched\n")
+    print("saco's defaults were chosen on the tuning set declared in "
+          "`bench/tuning/tuning_set.json` (maps, problems and run seeds of every tuning round, "
+          "docs/aco-experiments.md). The preset `bench/experiments/evaluation_set.json` holds "
+          "only maps that no tuning round looked at and run seeds no round used "
+          "(`TuningSet.EvaluationMapsAndSeedsWereNeverTuned` checks both). Length / optimum is "
+          "each run's raw grid path over the problem's optimum (the scenario's, else A*'s); "
+          "the median counts a failed run as +inf.\n")
+    print("| map | problems x seeds | " + " | ".join(
+        "%s solved | %s length / optimum (median, worst run) | %s inflection points" % (l, l, l)
+        for l in colony) + " | A* inflection points | turn-A* inflection points |")
+    print("|---|---|" + "---|---|---|" * len(colony) + "---|---|")
+    ok = []
+    for m in maps:
+        cells = []
+        n = None
+        for l in colony:
+            rt = ratios(rs, l).get(m, [])
+            sv = solved(rs, l).get(m, [0, 0])
+            n = sv[1]
+            med = median_inf(rt)
+            cells += ["%d/%d" % tuple(sv), "%s (%s)" % (fmt_num(med, 3), fmt_num(max(rt), 3)),
+                      fmt_num(statistics.median(inflections(rs, l).get(m, [math.nan])), 1)]
+            if l == "saco":
+                ok.append((m, med))
+        for l in ("A*", "turn-A*"):
+            cells.append(fmt_num(statistics.median(inflections(rs, l).get(m, [math.nan])), 1))
+        print("| %s | %s | %s |" % (m, n, " | ".join(cells)))
+    print()
+    within = [m for m, v in ok if v is not None and v <= 1.05]
+    print("**saco's median raw length is within 5%% of the optimum on %d of %d evaluation maps**"
+          " (worst map median %s).\n" % (len(within), len(ok),
+                                         fmt_num(max(v for _, v in ok), 3)))
+    for metric in ("length", "inflection_points"):
+        for other in ("A*", "turn-A*", "SACO+engine"):
+            t = totals(s, "saco", other, metric)
+            if t:
+                good, bad, _ = METRIC_WORDS[metric]
+                print("- saco %s than %s on %d of %d maps, %s on %d, no significant difference "
+                      "on %d (Wilcoxon, Holm, A12)." % (good, other, t["better"], t["maps"], bad,
+                                                        t["worse"], t["neither"]))
+    print()
+
+
+ABLATION_WHAT = {
+    "- penalty": "Eq. 19's penalty, 0 instead of 10000",
+    "- adjusted update": "Eqs. 20-21, the classic Eq. 15 instead",
+    "- normalised fitness": "Eqs. 22-23, the best by length alone",
+    "- safety phi": "phi of Eq. 24, epsilon = 0",
+    "- turning mu": "mu of Eq. 27, gamma = 0",
+    "- goal-directed eta": "Eq. 25's goal term, lambda = 0 (Eq. 13)",
+    "- pocket rule": "Eq. 26's pocket rule",
+    "- local update": "the procedure's local update, xi = 0",
+    "- initial path": "the procedure's initial path",
+    "- iteration smoothing": "the procedure's per-iteration smoothing",
+    "- backtracking": "engine: backtracking ants",
+    "- pruning": "engine: dead-end pruning",
+    "- cost-to-go field": "engine: the cost-to-go field, the straight line instead",
+    "- detour form": "engine: Eq. 25's detour form, absolute instead",
+    "- corridor": "engine: the corridor",
+}
+
+
+def ablation_section(preset):
+    rs = runs(preset)
+    s = load(preset, "summary.json")
+    maps = maps_of(s)
+    ref = "SACO+engine"
+    labels = [g["planner"] for g in s["groups"] if g["map"] == maps[0] and g["planner"] != "A*"]
+    print("## Ablation: what each part of SACO contributes\n")
+    print("`bench/experiments/ablation.json`: the paper's SACO with the engine features "
+          "(saco-paper `engine=1`, M 40, T 60, Table 2 and Table 1's parameters) and the same with "
+          "one component removed in turn; beside them the paper's SACO as printed (SACO) and "
+          "saco's engineered default (saco). %d maps, %s seeds each. Cells: median over the "
+          "map's runs of raw length / optimum (a failed run counts as +inf) and, after the "
+          "slash, the median inflection points. The last two columns: on how many maps the "
+          "variant is significantly worse / better than %s (Wilcoxon signed-rank over runs "
+          "paired by problem and seed, Holm-corrected over every comparison of the metric in the "
+          "preset, A12 on that side), for length and for inflection points.\n"
+          % (len(maps), s["seeds"]["count"] if isinstance(s.get("seeds"), dict) else "30", ref))
+    print("| variant | removed | " + " | ".join(maps) + " | length: worse / better | "
+          "inflections: worse / better |")
+    print("|---|---|" + "---|" * len(maps) + "---|---|")
+    for l in labels:
+        rt = ratios(rs, l)
+        inf = inflections(rs, l)
+        cells = []
+        for m in maps:
+            med = median_inf(rt.get(m, []))
+            mi = median_inf(inf.get(m, []))
+            cells.append("%s / %s" % (fmt_num(med, 3), fmt_num(mi, 1)))
+        verdict = []
+        for metric in ("length", "inflection_points"):
+            t = totals(s, ref, l, metric)
+            # totals are from the reference's side: "better" = the reference beats the variant
+            verdict.append("–" if not t or l == ref else "%d / %d" % (t["better"], t["worse"]))
+        what = ABLATION_WHAT.get(l) or {
+            ref: "nothing (the reference)",
+            "SACO": "the engine features (the paper's SACO as printed)",
+            "saco": "(saco's engineered default, for comparison)"}.get(l, "")
+        print("| %s | %s | %s | %s |" % (l, what,
+                                          " | ".join(cells), " | ".join(verdict)))
+    print()
+    hurt, none = [], []
+    for l in labels:
+        if l == ref or l not in ABLATION_WHAT:
+            continue
+        t = totals(s, ref, l, "length")
+        ti = totals(s, ref, l, "inflection_points")
+        worse = (t["better"] if t else 0) + (ti["better"] if ti else 0)
+        better = (t["worse"] if t else 0) + (ti["worse"] if ti else 0)
+        (hurt if worse else none).append((l, t, ti, better))
+    if hurt:
+        print("Removing these makes SACO significantly worse on at least one map (length or "
+              "inflection points):\n")
+        for l, t, ti, better in hurt:
+            print("- **%s** (removed: %s): longer on %d of %d maps, more inflection points on %d%s." % (
+                l[2:], ABLATION_WHAT[l], t["better"] if t else 0, t["maps"] if t else 0,
+                ti["better"] if ti else 0,
+                "; better on %d map-metric pairs" % better if better else ""))
+        print()
+    if none:
+        print("No significant change on any map when removing: %s.\n" % ", ".join(
+            "%s%s" % (l[2:], " (better on %d map-metric pairs)" % b if b else "")
+            for l, _, _, b in none))
+    figure(preset, "box_length", "Raw length per variant on the ablation's first map")
+
+
+def main():
+    for line in open("scripts/results_intro.md"):
+        print(line, end="")
+    print()
+    header_lines()
+    print("## Claims and their tests\n")
+    print("Each sentence below is generated from the summaries of this run: a comparison of two "
+          "planners on one map pairs their runs by problem and seed and states the Wilcoxon "
+          "signed-rank test (two-sided, Holm-corrected over every comparison of that metric in "
+          "the preset) and the Vargha-Delaney A12 (the probability that the first planner's run "
+          "is better). A failed run counts as worse than every path. *Better* needs p < 0.05 "
+          "after Holm and A12 on that side.\n")
+    for p in PRESETS:
+        if p in ("ablation", "evaluation_set", "paper_table1_orthogonal"):
+            continue
+        s = load(p, "summary.json")
+        lines = totals_claims(p) + paper_claims(p)
+        if not lines:
+            continue
+        print("### %s\n" % s["name"])
+        for line in lines:
+            print("- " + line)
+        print()
+    if "evaluation_set" in PRESETS:
+        evaluation_section("evaluation_set")
+    if "ablation" in PRESETS:
+        ablation_section("ablation")
+    print("## The presets in full\n")
+    print("Each preset's own tables as `saco bench` writes them (summary.md), with the paper's "
+          "published figures where it has them.\n")
+    for p in PRESETS:
+        with open(os.path.join(OUT, p, "summary.md")) as f:
+            for line in f:
+                print(line.replace("## ", "## Preset: ", 1) if line.startswith("## ") else line,
+                      end="")
+        print()
+        figure(p, "paths", "Paths of each planner's best run")
+        figure(p, "convergence", "Median best path length per iteration")
+        figure(p, "box_length", "Path length per planner")
+
+
+main()
