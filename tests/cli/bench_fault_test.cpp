@@ -141,7 +141,8 @@ std::map<std::string, json> runs_by_key(const fs::path& file, std::size_t* lines
 }
 
 /// summary.json without what depends on timing or on the session: the header (start time,
-/// threads), wall time, resumed runs, runtime statistics and runtime improvements.
+/// threads), wall time, resumed runs, runtime statistics, runtime improvements and the
+/// runtime comparisons (their Holm family is runtime's alone, so the others stay comparable).
 json deterministic_summary(const fs::path& dir) {
     json j = json::parse(slurp(dir / "summary.json"));
     for (const char* k : {"header", "wall_seconds", "resumed_runs"}) j.erase(k);
@@ -150,6 +151,13 @@ json deterministic_summary(const fs::path& dir) {
         g["metrics"].erase("runtime_ms_cold");
     }
     for (auto& i : j["improvements"]) i.erase("runtime_pct");
+    for (const char* key : {"comparisons", "comparison_totals"}) {
+        json kept = json::array();
+        for (auto& c : j[key]) {
+            if (c.at("metric") != "runtime_ms") kept.push_back(c);
+        }
+        j[key] = std::move(kept);
+    }
     return j;
 }
 

@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -93,16 +97,37 @@ TEST(ExperimentSummary, GroupsFitnessAndTables) {
     EXPECT_EQ(astar->runs, 8u);
     EXPECT_EQ(astar->solved, 8u);
     EXPECT_EQ((*astar)[Metric::Length].n, 8u);
-    // Fitness: per problem, bounds over all planners' solved runs, so every value is in [0, 2].
-    bool some_zero = false;
-    for (std::size_t i = 0; i < records.size(); ++i) {
-        if (!records[i].report.result.solved()) continue;
-        EXPECT_GE(sum.fitness[i], 0.0);
-        EXPECT_LE(sum.fitness[i], 2.0);
-        some_zero = some_zero || sum.fitness[i] == 0.0 ||
-                    (*sum.find(records[i].spec.planner, 0))[Metric::Fitness].min >= 0.0;
+    // Fitness: per problem, Eq. 22 bounds over all planners' solved runs. Recomputed from the
+    // records: each value is the sum of the two min-max terms (so in [0, 2]), and on each
+    // problem the shortest run's length term is 0, so its fitness is at most w_turn = 1.
+    for (std::size_t prob = 0; prob < req.maps[0].problems.size(); ++prob) {
+        const double inf = std::numeric_limits<double>::infinity();
+        double lmin = inf, lmax = -inf, tmin = inf, tmax = -inf;
+        for (const auto& r : records) {
+            if (r.spec.problem != prob || !r.report.result.solved()) continue;
+            lmin = std::min(lmin, r.report.metrics->length);
+            lmax = std::max(lmax, r.report.metrics->length);
+            tmin = std::min(tmin, r.report.metrics->turn_deg);
+            tmax = std::max(tmax, r.report.metrics->turn_deg);
+        }
+        ASSERT_LT(lmin, inf) << "no solved run of problem " << prob;
+        double lowest = inf;
+        for (std::size_t i = 0; i < records.size(); ++i) {
+            const auto& r = records[i];
+            if (r.spec.problem != prob) continue;
+            if (!r.report.result.solved()) {
+                EXPECT_TRUE(std::isnan(sum.fitness[i])) << i;
+                continue;
+            }
+            const double lt = lmax > lmin ? (r.report.metrics->length - lmin) / (lmax - lmin) : 0;
+            const double tt = tmax > tmin ? (r.report.metrics->turn_deg - tmin) / (tmax - tmin) : 0;
+            EXPECT_NEAR(sum.fitness[i], lt + tt, 1e-12) << i;
+            EXPECT_GE(sum.fitness[i], 0.0);
+            EXPECT_LE(sum.fitness[i], 2.0);
+            lowest = std::min(lowest, sum.fitness[i]);
+        }
+        EXPECT_LE(lowest, 1.0) << "problem " << prob;
     }
-    EXPECT_TRUE(some_zero);
     ASSERT_TRUE(req.reference.has_value());  // the one saco configuration
     std::ostringstream md, csv;
     write_summary_markdown(req, sum, md);
@@ -117,6 +142,283 @@ TEST(ExperimentSummary, GroupsFitnessAndTables) {
     EXPECT_EQ(j["groups"].size(), 3u);
     EXPECT_EQ(j["improvements"].size(), 2u);
     EXPECT_FALSE(j.dump().find("NaN") != std::string::npos);
+    // The statistics added to the summary: every group has its intervals, and with a reference
+    // the comparisons are SACO against each of the other two, three metrics each.
+    for (const auto& g : j["groups"]) {
+        EXPECT_TRUE(g.contains("success_rate_ci"));
+        EXPECT_TRUE(g["metrics"]["length"].contains("median_ci"));
+        EXPECT_TRUE(g["metrics_all_runs"].contains("length"));
+    }
+    EXPECT_EQ(j["comparisons"].size(), 2u * 3u);
+    EXPECT_EQ(j["comparison_totals"].size(), 2u * 3u);
+    EXPECT_NE(md.str().find("Pairwise comparisons"), std::string::npos);
+    EXPECT_NE(md.str().find("Medians with bootstrap 95% intervals"), std::string::npos);
+}
+
+// --- the statistics of the summary, on records made by hand ----------------------------------
+
+/// Three planners (A, B, C) on two maps (the same file twice) with two problems each, 5 seeds:
+/// 20 runs per planner, 10 per planner and map. Nothing is run: the records are made up.
+Request stats_request(const std::string& reference = "") {
+    const std::string map = test::map_path("classic/classic10.txt");
+    const std::string problems = R"("problems": ["corners", {"start": [0, 0], "goal": [9, 0]}])";
+    return parse_request(
+        R"({"name": "s", "planners": [{"planner": "astar", "label": "A"},
+            {"planner": "dijkstra", "label": "B"}, {"planner": "astar", "label": "C"}],
+          "maps": [{"file": ")" +
+            map + R"(", "label": "m0", )" + problems + R"(}, {"file": ")" + map +
+            R"(", "label": "m1", )" + problems + R"(}],
+          "seeds": {"count": 5})" +
+            (reference.empty() ? std::string() : R"(, "reference": ")" + reference + "\"") + "}",
+        "");
+}
+
+/// A run's outcome: its raw length, nullopt = failed (NotFound). Inflection points are the
+/// length's integer part; runtime 1 ms, so runtimes always tie.
+using Outcome = std::function<std::optional<double>(const RunSpec&)>;
+
+std::vector<RunRecord> made_up_records(const Request& req, const Outcome& outcome) {
+    std::vector<RunRecord> records;
+    for (const RunSpec& spec : expand_runs(req)) {
+        RunRecord r;
+        r.spec = spec;
+        r.report.result.stats.runtime_ms = 1.0;
+        if (const auto length = outcome(spec)) {
+            r.report.result.status = PlanStatus::Solved;
+            PathMetrics m;
+            m.length = *length;
+            m.inflection_points = static_cast<int>(*length);
+            m.turn_deg = 45.0 * m.inflection_points;
+            r.report.metrics = m;
+        } else {
+            r.report.result.status = PlanStatus::NotFound;
+        }
+        records.push_back(std::move(r));
+    }
+    return records;
+}
+
+const Comparison* find_comparison(const Summary& sum, std::size_t map, std::size_t a, std::size_t b,
+                                  Metric metric) {
+    for (const auto& c : sum.comparisons) {
+        if (c.map == map && c.planner_a == a && c.planner_b == b && c.metric == metric) return &c;
+    }
+    return nullptr;
+}
+
+TEST(ExperimentSummaryStatistics, FailedRunsAreCountedNotDropped) {
+    const Request req = stats_request();
+    // Planner A on m0: seeds 1-2 of both problems fail (4 of 10 runs); on m1 seeds 1-2 of
+    // problem 0 and seeds 1-3 of problem 1 fail (5 of 10). Solved runs: 10 + problem + seed.
+    const auto records = made_up_records(req, [](const RunSpec& s) -> std::optional<double> {
+        const bool fails =
+            s.planner == 0 && (s.seed <= 2 || (s.map == 1 && s.problem == 1 && s.seed == 3));
+        if (fails) return std::nullopt;
+        return 10.0 + double(s.problem) + double(s.seed);
+    });
+    const Summary sum = summarise(req, records);
+    const GroupSummary* a0 = sum.find(0, 0);
+    ASSERT_NE(a0, nullptr);
+    EXPECT_EQ(a0->runs, 10u);
+    EXPECT_EQ(a0->solved, 6u);
+    // R: prop.test(6, 10, correct = FALSE)$conf.int = 0.312673769733658 0.831819670293764.
+    EXPECT_NEAR(a0->success_ci.low, 0.312673769733658, 1e-12);
+    EXPECT_NEAR(a0->success_ci.high, 0.831819670293764, 1e-12);
+    // Solved runs only, as before: lengths 13, 14, 15 and 14, 15, 16.
+    EXPECT_EQ((*a0)[Metric::Length].n, 6u);
+    EXPECT_DOUBLE_EQ((*a0)[Metric::Length].median, 14.5);
+    // All runs: the 4 failures are +inf, the median is the mean of the 5th and 6th of
+    // {13, 14, 14, 15, 15, 16, inf x 4}: 15.5.
+    const AllRunsMedian& all0 = a0->all_runs[static_cast<int>(Metric::Length)];
+    EXPECT_EQ(all0.n, 10u);
+    EXPECT_EQ(all0.failed, 4u);
+    EXPECT_DOUBLE_EQ(all0.median, 15.5);
+    EXPECT_LE(all0.ci.low, 15.5);
+    EXPECT_EQ(all0.ci.high, std::numeric_limits<double>::infinity());  // 4 of 10 failed
+    EXPECT_EQ(a0->all_runs[static_cast<int>(Metric::Fitness)].failed, 4u);
+    // Half failed on m1: the median over all runs is +inf (null in JSON, "inf" in CSV).
+    const GroupSummary* a1 = sum.find(0, 1);
+    ASSERT_NE(a1, nullptr);
+    EXPECT_EQ(a1->all_runs[static_cast<int>(Metric::Length)].failed, 5u);
+    EXPECT_EQ(a1->all_runs[static_cast<int>(Metric::Length)].median,
+              std::numeric_limits<double>::infinity());
+    EXPECT_TRUE(std::isfinite((*a1)[Metric::Length].median));  // solved-only still finite
+    // B solved everything: the all-runs median is the solved-runs median.
+    const GroupSummary* b0 = sum.find(1, 0);
+    EXPECT_DOUBLE_EQ(b0->all_runs[static_cast<int>(Metric::Length)].median,
+                     (*b0)[Metric::Length].median);
+    EXPECT_EQ(b0->success_ci.high, 1.0);
+
+    const auto j = summary_json(req, sum);
+    const auto& g0 = j["groups"][0];
+    EXPECT_EQ(g0["planner"], "A");
+    EXPECT_EQ(g0["map"], "m0");
+    EXPECT_EQ(g0["metrics"]["length"]["n"], 6);
+    EXPECT_EQ(g0["metrics_all_runs"]["length"]["n"], 10);
+    EXPECT_EQ(g0["metrics_all_runs"]["length"]["failed"], 4);
+    EXPECT_DOUBLE_EQ(g0["metrics_all_runs"]["length"]["median"].get<double>(), 15.5);
+    EXPECT_TRUE(g0["metrics_all_runs"]["length"]["median_ci"]["high"].is_null());
+    EXPECT_NEAR(g0["success_rate_ci"]["low"].get<double>(), 0.3127, 1e-4);
+    EXPECT_TRUE(j["groups"][1]["metrics_all_runs"]["length"]["median"].is_null());
+    EXPECT_EQ(j["groups"][1]["metrics_all_runs"]["length"]["n"], 10);
+    EXPECT_EQ(j.dump().find("NaN"), std::string::npos);
+    EXPECT_EQ(j.dump().find("Infinity"), std::string::npos);
+
+    std::ostringstream md, csv;
+    write_summary_markdown(req, sum, md);
+    write_summary_csv(req, sum, csv);
+    EXPECT_NE(md.str().find("| A | 6/10 | 0.31–0.83 |"), std::string::npos) << md.str();
+    EXPECT_NE(md.str().find("| A | solved 6 | 14.50 ("), std::string::npos) << md.str();
+    EXPECT_NE(md.str().find("| A | all 10, 4 failed = +inf | 15.50 ("), std::string::npos)
+        << md.str();
+    EXPECT_NE(md.str().find("| A | all 10, 5 failed = +inf | – |"), std::string::npos) << md.str();
+    EXPECT_NE(md.str().find("| B | all 10 (none failed) |"), std::string::npos) << md.str();
+    EXPECT_NE(md.str().find("a failed run counted as worse than every solved run (+inf)"),
+              std::string::npos);
+    // CSV: the new columns after the old ones; A on m1 has an infinite all-runs median.
+    const std::string text = csv.str();
+    const std::string header = text.substr(0, text.find('\n'));
+    EXPECT_LT(header.find("mean,success_rate_ci_low"), header.find("length_all_median"));
+    EXPECT_NE(text.find(",inf,"), std::string::npos);
+}
+
+TEST(ExperimentSummaryStatistics, OneFailureInAPairIsALossAndTwoAreATie) {
+    const Request req = stats_request();
+    // B and C solve every run with length 10. A as well, but on m0 problem 0 it fails seeds 1
+    // and 2, and C fails seed 2 there too: A vs C has one loss (seed 1) and a tie of two
+    // failures (seed 2).
+    const auto records = made_up_records(req, [](const RunSpec& s) -> std::optional<double> {
+        const bool m0p0 = s.map == 0 && s.problem == 0;
+        if (m0p0 && ((s.planner == 0 && s.seed <= 2) || (s.planner == 2 && s.seed == 2))) {
+            return std::nullopt;
+        }
+        return 10.0;
+    });
+    const Summary sum = summarise(req, records);
+    ASSERT_FALSE(req.reference.has_value());
+    EXPECT_EQ(sum.comparisons.size(), 2u * 3u * 3u);  // maps x pairs x metrics
+    const Comparison* ab = find_comparison(sum, 0, 0, 1, Metric::Length);
+    ASSERT_NE(ab, nullptr);
+    EXPECT_EQ(ab->n_pairs, 10u);
+    EXPECT_EQ(ab->wins, 0u);
+    EXPECT_EQ(ab->ties, 8u);
+    EXPECT_EQ(ab->losses, 2u);
+    EXPECT_EQ(ab->test.n, 2u);               // the two infinite differences, tied
+    EXPECT_DOUBLE_EQ(ab->test.w_plus, 3.0);  // both positive (A - B = +inf), ranks 1.5 + 1.5
+    EXPECT_DOUBLE_EQ(ab->test.p, 0.5);       // exact: 2 * P(W+ >= 3) = 2 * 1/4
+    EXPECT_DOUBLE_EQ(ab->median_diff, 0.0);
+    // A12 within problems: on problem 0, A's {inf, inf, 10, 10, 10} against B's 10 x 5: A is
+    // never better, ties 3 x 5 of 25, so 0.3; on problem 1 all tie, 0.5; weighted 0.4.
+    EXPECT_DOUBLE_EQ(ab->a12, 0.4);
+    const Comparison* ac = find_comparison(sum, 0, 0, 2, Metric::Length);
+    ASSERT_NE(ac, nullptr);
+    EXPECT_EQ(ac->losses, 1u);
+    EXPECT_EQ(ac->ties, 9u);  // seed 2: both failed
+    EXPECT_EQ(ac->test.n, 1u);
+    EXPECT_EQ(ac->test.zeros, 9u);
+    // Inflection points treat a failure the same way; runtime counts every run (all 1 ms).
+    EXPECT_EQ(find_comparison(sum, 0, 0, 1, Metric::InflectionPoints)->losses, 2u);
+    const Comparison* rt = find_comparison(sum, 0, 0, 1, Metric::RuntimeMs);
+    EXPECT_EQ(rt->n_pairs, 10u);
+    EXPECT_EQ(rt->ties, 10u);
+    EXPECT_EQ(rt->test.p, 1.0);
+    // The pair on m1 all ties.
+    EXPECT_EQ(find_comparison(sum, 1, 0, 1, Metric::Length)->ties, 10u);
+    const auto j = summary_json(req, sum);
+    const auto& c0 = j["comparisons"][0];
+    for (const char* key : {"map", "planner_a", "planner_b", "metric", "n_pairs", "wins", "ties",
+                            "losses", "median_diff", "w_plus", "p", "p_holm", "a12", "magnitude"}) {
+        EXPECT_TRUE(c0.contains(key)) << key;
+    }
+    EXPECT_EQ(c0["map"], "m0");
+    EXPECT_EQ(c0["planner_a"], "A");
+    EXPECT_EQ(c0["planner_b"], "B");
+    EXPECT_EQ(c0["metric"], "length");
+    EXPECT_EQ(c0["losses"], 2);
+}
+
+TEST(ExperimentSummaryStatistics, HolmIsAppliedOverEachMetricsFamily) {
+    const Request req = stats_request();
+    // On m0, A is shorter than B and C in all 10 pairs, by 10 distinct amounts; B and C tie.
+    // On m1 everything ties. Length family: 2 maps x 3 pairs = 6 tests, raw p-values
+    // 2/1024 (exact, W+ = 0 of 10), 2/1024 and four 1s. R: p.adjust(c(2/1024, 2/1024, 1, 1, 1,
+    // 1), "holm") = 0.01171875 0.01171875 1 1 1 1.
+    const auto records = made_up_records(req, [](const RunSpec& s) -> std::optional<double> {
+        if (s.map == 0 && s.planner == 0) {
+            return 20.0 - double(5 * s.problem + s.seed);  // 19 .. 10
+        }
+        return 30.0;
+    });
+    const Summary sum = summarise(req, records);
+    const Comparison* ab = find_comparison(sum, 0, 0, 1, Metric::Length);
+    const Comparison* ac = find_comparison(sum, 0, 0, 2, Metric::Length);
+    const Comparison* bc = find_comparison(sum, 0, 1, 2, Metric::Length);
+    ASSERT_TRUE(ab && ac && bc);
+    EXPECT_EQ(ab->wins, 10u);
+    EXPECT_DOUBLE_EQ(ab->test.w_plus, 0.0);
+    EXPECT_NEAR(ab->test.p, 2.0 / 1024.0, 1e-15);
+    EXPECT_NEAR(ab->p_holm, 0.01171875, 1e-15);  // 6 x p: the family spans both maps
+    EXPECT_NEAR(ac->p_holm, 0.01171875, 1e-15);
+    EXPECT_EQ(bc->p_holm, 1.0);
+    EXPECT_DOUBLE_EQ(ab->a12, 1.0);
+    EXPECT_EQ(ab->magnitude, stats::Magnitude::Large);
+    EXPECT_EQ(ab->verdict(), 1);
+    EXPECT_EQ(bc->verdict(), 0);
+    // Inflection points: its own family of 6 (A's 19..10 points against 30), the same figures.
+    EXPECT_NEAR(find_comparison(sum, 0, 0, 1, Metric::InflectionPoints)->p_holm, 0.01171875, 1e-15);
+    // Runtime ties everywhere: p = 1 in its own family, not counted in the others.
+    EXPECT_EQ(find_comparison(sum, 0, 0, 1, Metric::RuntimeMs)->p_holm, 1.0);
+    // Totals over the maps: A better than B on one map of two, neither on the other.
+    const auto j = summary_json(req, sum);
+    bool found = false;
+    for (const auto& t : j["comparison_totals"]) {
+        if (t["planner_a"] != "A" || t["planner_b"] != "B" || t["metric"] != "length") continue;
+        found = true;
+        EXPECT_EQ(t["maps"], 2);
+        EXPECT_EQ(t["better"], 1);
+        EXPECT_EQ(t["worse"], 0);
+        EXPECT_EQ(t["neither"], 1);
+        EXPECT_EQ(t["better_maps"], nlohmann::json::array({"m0"}));
+    }
+    EXPECT_TRUE(found);
+    std::ostringstream md;
+    write_summary_markdown(req, sum, md);
+    EXPECT_NE(
+        md.str().find("| A vs B | length | 10 | 10 / 0 / 0 | -15.50 | 1.00 large | 0.001953 | "
+                      "0.01172 | A |"),
+        std::string::npos)
+        << md.str();
+    EXPECT_NE(md.str().find("Pairwise comparisons across maps"), std::string::npos);
+    EXPECT_NE(md.str().find("(length 6, inflection points 6, runtime 6 tests)"), std::string::npos);
+}
+
+TEST(ExperimentSummaryStatistics, RoundingNoiseInLengthsIsATie) {
+    const Request req = stats_request();
+    // The same path length summed in another order: 10 + 4 sqrt 2 and a value 2 ulps off.
+    const double len = 10.0 + 4.0 * std::sqrt(2.0);
+    const double off = std::nextafter(std::nextafter(len, 100.0), 100.0);
+    const auto records = made_up_records(
+        req, [&](const RunSpec& s) -> std::optional<double> { return s.planner == 1 ? off : len; });
+    const Summary sum = summarise(req, records);
+    const Comparison* ab = find_comparison(sum, 0, 0, 1, Metric::Length);
+    ASSERT_NE(ab, nullptr);
+    EXPECT_EQ(ab->ties, 10u);
+    EXPECT_EQ(ab->test.p, 1.0);
+    EXPECT_DOUBLE_EQ(ab->a12, 0.5);
+    EXPECT_EQ(ab->median_diff, 0.0);
+}
+
+TEST(ExperimentSummaryStatistics, ReferenceAgainstEachOtherPlanner) {
+    const Request req = stats_request("C");
+    const auto records =
+        made_up_records(req, [](const RunSpec&) -> std::optional<double> { return 10.0; });
+    const Summary sum = summarise(req, records);
+    EXPECT_EQ(sum.comparisons.size(), 2u * 2u * 3u);  // maps x (C vs A, C vs B) x metrics
+    for (const auto& c : sum.comparisons) {
+        EXPECT_EQ(c.planner_a, 2u);
+        EXPECT_NE(c.planner_b, 2u);
+    }
+    EXPECT_TRUE(sum.comparisons_note.empty());
 }
 
 TEST(ExperimentSummary, RepresentativeRunIsTheShortest) {

@@ -2,10 +2,15 @@
 // Statistics of an experiment: per planner and map, the success rate and the median, quartiles
 // (type 7), min, max and mean of each metric over the runs; the paper's Eq. 23 fitness compared
 // across planners; tables in Markdown and CSV laid out like the paper's, with the percentage
-// improvements it quotes; and the OMPL benchmark log export.
+// improvements it quotes; and the OMPL benchmark log export. On top of those descriptive
+// figures, what a reviewer asks for (statistics.hpp, docs/bench.md "Statistics"): a Wilson
+// interval of each success rate, bootstrap intervals of the medians, a median over all runs
+// that counts a failed run instead of dropping it, and paired comparisons of the planners
+// (Wilcoxon signed-rank, Holm-corrected, with A12).
 
 #include <cstdint>
 #include <iosfwd>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "saco/experiment/runner.hpp"
+#include "saco/experiment/statistics.hpp"
 
 namespace saco::experiment {
 
@@ -41,21 +47,94 @@ enum class Metric {
 inline constexpr int kMetricCount = 12;
 const char* metric_key(Metric m);  ///< snake_case JSON / CSV name
 
+/// The path-quality metrics (lower is better) that get a bootstrap interval of their median and
+/// a median over all runs: raw length, inflection points and turning, smoothed length, fitness,
+/// length / optimal.
+bool is_quality_metric(Metric m);
+
+/// A quality metric's median over every run of a group that it applies to, a failed run counted
+/// as worse than every solved run (+inf), so that failures move the figure instead of vanishing
+/// from it. A run it does not apply to (length / optimal without an optimal length, smoothed
+/// length without smoothing) is not counted.
+struct AllRunsMedian {
+    std::size_t n = 0;       ///< runs counted
+    std::size_t failed = 0;  ///< of those, failed (+inf)
+    /// +inf when half or more of the n runs failed; NaN when n = 0.
+    double median = std::numeric_limits<double>::quiet_NaN();
+    stats::Interval ci;  ///< bootstrap 95%; high is +inf when enough resamples draw failures
+};
+
 struct GroupSummary {
     std::size_t planner = 0;  ///< index into Request::planners
     std::size_t map = 0;      ///< index into Request::maps
     std::size_t runs = 0;
     std::size_t solved = 0;
     Stat stats[kMetricCount];
-    std::optional<std::size_t> best_run;  ///< index into the records: shortest, fewest turns
+    stats::Interval success_ci{0.0, 1.0};  ///< Wilson 95% interval of solved / runs
+    /// Bootstrap 95% interval of stats[k].median (the solved runs) for the quality metrics;
+    /// NaN for the others and when stats[k].n = 0.
+    stats::Interval median_ci[kMetricCount];
+    AllRunsMedian all_runs[kMetricCount];  ///< quality metrics only (n = 0 for the others)
+    std::optional<std::size_t> best_run;   ///< index into the records: shortest, fewest turns
     double best_length = 0.0;
     int best_inflection_points = 0;
     const Stat& operator[](Metric m) const { return stats[static_cast<int>(m)]; }
     double success_rate() const { return runs ? double(solved) / double(runs) : 0.0; }
 };
 
+/// The metrics the pairwise comparisons test, in their order within a pair.
+inline constexpr Metric kComparedMetrics[] = {Metric::Length, Metric::InflectionPoints,
+                                              Metric::RuntimeMs};
+/// Significance level of the comparisons' verdicts (on Holm-adjusted p-values).
+inline constexpr double kComparisonAlpha = 0.05;
+/// Without a reference, every pair of planners is compared up to this many planners; beyond,
+/// no comparison is made (the summary says so) rather than a table of thousands of rows.
+inline constexpr std::size_t kMaxAllPairsPlanners = 20;
+
+/// Planner A against planner B on one map and metric, paired by (problem, seed). Lower is
+/// better for every compared metric; a failed run is +inf on the quality metrics (two failed
+/// runs tie) and counts on runtime with its runtime.
+struct Comparison {
+    std::size_t map = 0;
+    std::size_t planner_a = 0;  ///< the reference, when the request has one
+    std::size_t planner_b = 0;
+    Metric metric = Metric::Length;
+    std::size_t n_pairs = 0;  ///< (problem, seed) both ran; 0 = not compared (interrupted)
+    std::size_t wins = 0;     ///< pairs where A is lower
+    std::size_t ties = 0;
+    std::size_t losses = 0;      ///< pairs where A is higher
+    double median_diff = 0.0;    ///< median of A - B over the pairs (+-inf possible)
+    stats::WilcoxonResult test;  ///< on the differences A - B
+    /// Holm over every comparison of this metric in the summary; NaN when n_pairs = 0.
+    double p_holm = 0.0;
+    /// P(A better than B) + P(tie) / 2: Vargha-Delaney A12 within each problem (over its
+    /// seeds), averaged over the problems weighted by their pairs (plain A12 with one problem,
+    /// and the spread between problems does not dilute it with several).
+    double a12 = 0.0;
+    stats::Magnitude magnitude = stats::Magnitude::Negligible;
+    /// +1: A significantly better (p_holm < kComparisonAlpha and a12 > 0.5); -1: B; 0: neither.
+    int verdict() const;
+};
+
+/// Over the maps of the request, how often A was significantly better or worse than B on one
+/// metric (Comparison::verdict), for a results page.
+struct ComparisonTotal {
+    std::size_t planner_a = 0;
+    std::size_t planner_b = 0;
+    Metric metric = Metric::Length;
+    std::size_t maps = 0;  ///< maps with at least one pair
+    std::size_t better = 0;
+    std::size_t worse = 0;
+    std::size_t neither = 0;
+};
+
 struct Summary {
     std::vector<GroupSummary> groups;  ///< planner-major, request order
+    /// Map-major, then pair (the reference against each planner in request order, else every
+    /// pair (i, j), i < j), then kComparedMetrics' order.
+    std::vector<Comparison> comparisons;
+    std::vector<ComparisonTotal> comparison_totals;  ///< pair-major, then metric
+    std::string comparisons_note;                    ///< why there are none; "" otherwise
     /// Eq. 23 fitness of each record (same order as the records), NaN when unsolved.
     std::vector<double> fitness;
     std::size_t planned_runs = 0;    ///< runs the request expands to
@@ -69,6 +148,7 @@ struct Summary {
 /// Eq. 23 across planners: for each (map, problem), the min-max bounds of raw length and total
 /// turning are taken over all solved runs of every planner, and each run is scored with them.
 /// `records` may be a subset of the request's runs (an interrupted bench): the summary says so.
+/// Also the intervals and the pairwise comparisons above (docs/bench.md, "Statistics").
 Summary summarise(const Request& request, const std::vector<RunRecord>& records);
 
 /// The percentage by which `ref` is lower than `other`: (other - ref) / other * 100, the form of
