@@ -20,11 +20,12 @@ FIG = "docs/results"
 # The paper's presets compare the paper's algorithms as printed (labels ACO, IACO, SACO), the
 # same with the engine features (+engine) and saco's engineered default (saco).
 PAPER_ROWS = ["ACO", "IACO", "SACO"]
+# metric: (comparative when better, when worse, the metric's name, verb before the comparative)
 METRIC_WORDS = {
-    "length": ("shorter", "longer", "path length"),
+    "length": ("shorter", "longer", "path length", "is"),
     "inflection_points": ("fewer inflection points", "more inflection points",
-                          "inflection points"),
-    "runtime_ms": ("faster", "slower", "runtime"),
+                          "inflection points", "has"),
+    "runtime_ms": ("faster", "slower", "runtime", "is"),
 }
 
 
@@ -70,15 +71,15 @@ def median_inf(values):
 
 def claim(c, words=METRIC_WORDS):
     """One comparison as a sentence: the verdict with its paired test."""
-    good, bad, name = words[c["metric"]]
+    good, bad, name, verb = words[c["metric"]]
     a, b = c["planner_a"], c["planner_b"]
     test = "%d/%d/%d wins/ties/losses of %d paired runs, Wilcoxon %s, Holm %s, A12 = %.2f (%s)" % (
         c["wins"], c["ties"], c["losses"], c["n_pairs"], fmt_p(c["p"]),
         fmt_p(c["p_holm"]).replace("p ", "", 1), c["a12"], c["magnitude"])
     if c["verdict"] == 1:
-        return "%s is %s than %s (%s)" % (a, good, b, test)
+        return "%s %s %s than %s (%s)" % (a, verb, good, b, test)
     if c["verdict"] == -1:
-        return "%s is %s than %s (%s)" % (a, bad, b, test)
+        return "%s %s %s than %s (%s)" % (a, verb, bad, b, test)
     return "%s and %s do not differ significantly in %s (%s)" % (a, b, name, test)
 
 
@@ -206,11 +207,12 @@ def totals_claims(preset):
             t = totals(s, "SACO", other, metric)
             if not t:
                 continue
-            good, bad, name = METRIC_WORDS[metric]
-            lines.append("SACO %s than %s on %d of %d maps, %s on %d, no significant difference "
-                         "on %d (each map: Wilcoxon signed-rank over paired runs, p < 0.05 after "
-                         "Holm, A12 on SACO's side)." % (good, other, t["better"], t["maps"], bad,
-                                                           t["worse"], t["neither"]))
+            good, bad, name, _ = METRIC_WORDS[metric]
+            lines.append("SACO against %s, %s: %s on %d of %d maps, %s on %d, no significant "
+                         "difference on %d (each map: Wilcoxon signed-rank over paired runs, "
+                         "p < 0.05 after Holm, A12 on that side)." % (
+                             other, name, good, t["better"], t["maps"], bad, t["worse"],
+                             t["neither"]))
     return lines
 
 
@@ -257,10 +259,11 @@ def evaluation_section(preset):
         for other in ("A*", "turn-A*", "SACO+engine"):
             t = totals(s, "saco", other, metric)
             if t:
-                good, bad, _ = METRIC_WORDS[metric]
-                print("- saco %s than %s on %d of %d maps, %s on %d, no significant difference "
-                      "on %d (Wilcoxon, Holm, A12)." % (good, other, t["better"], t["maps"], bad,
-                                                        t["worse"], t["neither"]))
+                good, bad, name, _ = METRIC_WORDS[metric]
+                print("- saco against %s, %s: %s on %d of %d maps, %s on %d, no significant "
+                      "difference on %d (Wilcoxon, Holm, A12)." % (
+                          other, name, good, t["better"], t["maps"], bad, t["worse"],
+                          t["neither"]))
     print()
 
 
