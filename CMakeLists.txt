@@ -45,13 +45,25 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(cairo REQUIRED IMPORTED_TARGET cairo)
+# yaml-cpp (ROS map yaml): Debian's 0.7 exports the target `yaml-cpp`, 0.8 `yaml-cpp::yaml-cpp`.
+find_package(yaml-cpp REQUIRED)
+if(TARGET yaml-cpp::yaml-cpp)
+  set(SACO_YAML_CPP_TARGET yaml-cpp::yaml-cpp)
+else()
+  set(SACO_YAML_CPP_TARGET yaml-cpp)
+endif()
 file(GLOB SACO_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp src/experiment/*.cpp)
 add_library(saco_io ${SACO_IO_SOURCES})
 add_library(saco::io ALIAS saco_io)
 target_link_libraries(saco_io PUBLIC saco_core nlohmann_json::nlohmann_json
-                              PRIVATE PNG::PNG ${CMAKE_DL_LIBS})
+                              PRIVATE PNG::PNG ${SACO_YAML_CPP_TARGET} ${CMAKE_DL_LIBS})
 saco_set_warnings(saco_io)
 target_compile_definitions(saco_io PRIVATE SACO_VERSION="${PROJECT_VERSION}")
+# The packages a user of the installed saco::io must find (cmake/sacoConfig.cmake.in): the ones
+# its interface needs, and for a static saco::io the ones it links privately too. A new package
+# linked to saco_io goes here as well ("name [version]"); tests/package builds a consumer of it.
+set(SACO_IO_PUBLIC_PACKAGES "nlohmann_json 3.10")
+set(SACO_IO_PRIVATE_PACKAGES "PNG" "yaml-cpp")
 
 # --- the picture module: the cairo drawing code, loaded by saco::io on the first picture, so
 # that a program that draws nothing does not load cairo and its libraries (src/io/plot_api.hpp).
@@ -84,20 +96,47 @@ if(SACO_BUILD_APP)
   # The C++ runtime linked in: 1.5 ms less start-up per query (docs/performance.md). Not under
   # the sanitizers, whose runtimes expect the shared one.
   option(SACO_STATIC_CXX_RUNTIME "Link libstdc++ and libgcc into the saco executable" ON)
-  if(SACO_STATIC_CXX_RUNTIME AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize"
+  # Nor with shared saco libraries, which use the shared one, nor with a shared yaml-cpp (C++ too:
+  # it would load the shared runtime beside the static one).
+  get_target_property(_saco_yaml_cpp_type ${SACO_YAML_CPP_TARGET} TYPE)
+  if(SACO_STATIC_CXX_RUNTIME AND NOT BUILD_SHARED_LIBS AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize"
+     AND NOT _saco_yaml_cpp_type STREQUAL "SHARED_LIBRARY"
      AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_link_options(saco PRIVATE -static-libstdc++ -static-libgcc)
   endif()
   install(TARGETS saco RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# --- install + export: find_package(saco) gives saco::core and saco::io.
+# --- shared libraries (BUILD_SHARED_LIBS=ON): versioned; installed, they find each other, and
+# saco::io the picture module, beside themselves. Symbols keep the default visibility.
+set_target_properties(saco_core saco_io PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+if(BUILD_SHARED_LIBS)
+  set_target_properties(saco_io saco_plot PROPERTIES INSTALL_RPATH "$ORIGIN")
+  if(TARGET saco)
+    set_target_properties(saco PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+  endif()
+endif()
+
+# --- install + export: find_package(saco [COMPONENTS core io]) gives saco::core and saco::io,
+# one targets file per component, each with only its own dependencies (cmake/sacoConfig.cmake.in).
 include(CMakePackageConfigHelpers)
-install(TARGETS saco_core saco_io EXPORT sacoTargets
+install(TARGETS saco_core EXPORT sacoCoreTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS saco_io EXPORT sacoIoTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/saco DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT sacoTargets NAMESPACE saco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saco)
+install(EXPORT sacoCoreTargets NAMESPACE saco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saco)
+install(EXPORT sacoIoTargets NAMESPACE saco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saco)
+get_target_property(_saco_io_type saco_io TYPE)
+set(SACO_IO_CONFIG_DEPENDENCIES ${SACO_IO_PUBLIC_PACKAGES})
+if(_saco_io_type STREQUAL "STATIC_LIBRARY")
+  list(APPEND SACO_IO_CONFIG_DEPENDENCIES ${SACO_IO_PRIVATE_PACKAGES})
+endif()
 configure_package_config_file(cmake/sacoConfig.cmake.in
   ${PROJECT_BINARY_DIR}/sacoConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saco)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/sacoConfigVersion.cmake

@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(g++ cmake ninja-build pkg-config libcli11-dev nlohmann-json3-dev libgtest-dev
-          libgmock-dev libbenchmark-dev libcairo2-dev libpng-dev)
+          libgmock-dev libbenchmark-dev libcairo2-dev libpng-dev libyaml-cpp-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -9,10 +9,12 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
 #include "saco/core/error.hpp"
+#include "saco/experiment/bench_lock.hpp"
 #include "saco/experiment/report.hpp"
 #include "saco/planners/stop_condition.hpp"
 
@@ -82,11 +84,38 @@ const char* signal_name(int sig) {
     return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
 }
 
+/// One line on stderr: what a resumed bench found in its folder before it runs anything.
+void print_resume_found(const std::string& dir, const experiment::ResumeFound& f) {
+    std::string line = "resume '" + dir + "': ";
+    if (f.log_file.empty()) {
+        line += "no runs log yet (stopped before its first run)";
+    } else {
+        const std::string log = f.log_file.substr(f.log_file.find_last_of('/') + 1);
+        line += std::to_string(f.completed) + " of " + std::to_string(f.planned) +
+                " runs completed in " + log;
+    }
+    line += ", " + std::to_string(f.pending) + " pending";
+    if (f.cut_bytes > 0) {
+        line += "; cut a partial last line (" + std::to_string(f.cut_bytes) +
+                " bytes, a run cut off mid-write: it runs again)";
+    }
+    if (f.duplicates > 0) {
+        line += "; dropped " + std::to_string(f.duplicates) + " duplicated run line" +
+                (f.duplicates == 1 ? "" : "s") + " (the first line of each run kept)";
+    }
+    std::fprintf(stderr, "%s\n", line.c_str());
+}
+
 int run_bench_command(const BenchArgs& a) {
     const bool resume = !a.resume.empty();
     if (!resume && a.request.empty()) {
         throw ConfigError("bench needs a REQUEST file (or --resume DIR)");
     }
+    // One process per folder: the lock is taken before anything in the folder is read or
+    // checked, and held until this function returns (the summary printed). A resumed bench
+    // takes it first, as its request is read from the folder.
+    std::optional<experiment::BenchFolderLock> lock;
+    if (resume) lock.emplace(a.resume, experiment::BenchFolderLock::Mode::Resume);
     // Everything is validated (planners, params, maps, problems, seeds) before any run starts.
     // A resumed bench reads the copy of its request kept in DIR unless REQUEST is given (then
     // the bench refuses it unless it is the same request).
@@ -107,6 +136,14 @@ int run_bench_command(const BenchArgs& a) {
     }
     const std::string dir = resume ? a.resume : a.out;
     if (dir.empty()) throw ConfigError("bench needs --out DIR (or --dry-run)");
+    if (dir == "-") {
+        throw ConfigError(
+            "the bench folder cannot be '-' (stdout): a bench writes a folder of files; name a "
+            "folder");
+    }
+    // A fresh bench creates its folder and locks it once the request is valid (a refused
+    // request leaves nothing behind).
+    if (!resume) lock.emplace(dir, experiment::BenchFolderLock::Mode::Create);
     const bool show_bar = !a.quiet && ::isatty(STDERR_FILENO);
     ProgressBar bar(show_bar);
     experiment::BenchOptions options;
@@ -114,6 +151,11 @@ int run_bench_command(const BenchArgs& a) {
     options.threads = a.threads;
     options.pictures = !a.no_pictures;
     options.resume = resume;
+    if (!a.quiet) {
+        options.on_resume = [&dir](const experiment::ResumeFound& f) {
+            print_resume_found(dir, f);
+        };
+    }
     options.cancel = &g_interrupted;
     options.on_progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
     catch_interrupts();
@@ -152,7 +194,9 @@ void add_bench_command(CLI::App& app, int& exit_code) {
     cmd->add_option("request", args->request,
                     "the request file (JSON); with --resume, optional: checked against the "
                     "bench's own");
-    auto* out = cmd->add_option("--out", args->out, "output folder (created if missing)");
+    auto* out =
+        cmd->add_option("--out", args->out,
+                        "output folder (created if missing; not '-': a bench writes many files)");
     auto* resume =
         cmd->add_option("--resume", args->resume,
                         "continue the interrupted bench in DIR (its request is the copy kept "

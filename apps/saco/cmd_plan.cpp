@@ -1,15 +1,20 @@
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <utility>
+
+#include <unistd.h>
 
 #include "commands.hpp"
 #include "options.hpp"
 #include "saco/core/error.hpp"
 #include "saco/io/atomic_file.hpp"
 #include "saco/io/json.hpp"
+#include "saco/io/path_export.hpp"
 #include "saco/io/plot.hpp"
 #include "saco/planners/registry.hpp"
 
@@ -25,6 +30,9 @@ struct PlanArgs {
     PlannerOptions planner_options;
     std::string smooth = "prune";
     std::string json_file, png_file, svg_file;
+    std::string frame = "grid";
+    std::string path_out;
+    double waypoint_spacing = 0.0;
     bool print_indices = false;
     CLI::Option* start_opt = nullptr;
     CLI::Option* goal_opt = nullptr;
@@ -76,6 +84,20 @@ void print_summary(const PlanArgs& a, const PlanningMap& map, const Problem& pro
                     std::string(to_string(report.smoothing)).c_str(), report.waypoints.size(),
                     format_metrics(*report.smoothed_metrics).c_str());
     }
+    if (a.frame == "map") {
+        const MapFrame& f = map.frame;
+        const Point s = cell_to_world(f, map.grid.height(), problem.start);
+        const Point g = cell_to_world(f, map.grid.height(), problem.goal);
+        std::printf(
+            "map frame: resolution %g, origin (%g, %g, %g); start (%g, %g) -> goal (%g, %g)",
+            f.resolution, f.origin_x, f.origin_y, f.origin_yaw, s.x, s.y, g.x, g.y);
+        if (report.metrics) {
+            std::printf("; length %.4f", report.metrics->length * f.resolution);
+            if (report.metrics->min_clearance)
+                std::printf(", min clearance %.3f", *report.metrics->min_clearance * f.resolution);
+        }
+        std::printf(" (map units)\n");
+    }
     if (a.print_indices && r.solved()) {
         std::printf("path indices:");
         for (Cell c : r.path) std::printf(" %lld", static_cast<long long>(to_paper_index(c, w)));
@@ -120,6 +142,32 @@ void write_pictures(const PlanArgs& a, const PlanningMap& map, const Problem& pr
     if (!a.svg_file.empty()) write_map_svg(pic, a.svg_file);
 }
 
+/// Checks every output now, so an unwritable destination is refused before planning; opens
+/// nothing (a FIFO's reader sees nothing yet). True when one of them goes to stdout.
+bool check_outputs(const PlanArgs& a) {
+    const std::pair<const char*, const std::string*> outputs[] = {{"--json", &a.json_file},
+                                                                  {"--png", &a.png_file},
+                                                                  {"--svg", &a.svg_file},
+                                                                  {"--path-out", &a.path_out}};
+    std::string on_stdout;
+    for (const auto& [option, file] : outputs) {
+        if (file->empty()) continue;
+        check_output(*file);
+        if (!is_stdout(*file)) continue;
+        if (!on_stdout.empty()) {
+            throw ConfigError(on_stdout + " and " + option +
+                              " both go to stdout; only one output can be '-'");
+        }
+        on_stdout = option;
+    }
+    if (on_stdout == "--png" && ::isatty(STDOUT_FILENO)) {
+        throw ConfigError(
+            "--png '-': a PNG is binary and stdout is a terminal; redirect stdout "
+            "or name a file");
+    }
+    return !on_stdout.empty();
+}
+
 int run_plan(const PlanArgs& a) {
     // Validate everything that can be checked before the map is read or the planner runs.
     const PlannerInfo& info = find_planner(a.planner_options.planner);
@@ -129,22 +177,39 @@ int run_plan(const PlanArgs& a) {
     const MotionModel motion = a.motion_options.motion();
     const Constraints constraints = a.motion_options.constraints();
     const PlanningMapOptions map_options = a.map_options.resolve();
-    // Outputs are opened now so an unwritable destination is refused before planning.
-    std::optional<AtomicOutput> json_out, png_check, svg_check;
-    if (!a.json_file.empty() && a.json_file != "-") json_out.emplace(a.json_file);
-    if (!a.png_file.empty()) png_check.emplace(a.png_file);
-    if (!a.svg_file.empty()) svg_check.emplace(a.svg_file);
+    // With an output on stdout, the summary is not printed (it would mix into that output).
+    const bool to_stdout = check_outputs(a);
+
+    const bool map_frame = a.frame == "map";
+    if (a.frame != "grid" && !map_frame)
+        throw ConfigError("--frame '" + a.frame + "' is not one of grid, map");
+    if (map_frame && (a.start_index_opt->count() || a.goal_index_opt->count()))
+        throw ConfigError(
+            "--start-index and --goal-index are grid indices: with --frame map "
+            "give --start X,Y and --goal X,Y in map units");
+    const std::optional<PathFileFormat> path_format =
+        a.path_out.empty() ? std::nullopt : std::optional(path_file_format(a.path_out));
+    if (!(a.waypoint_spacing >= 0.0) || !std::isfinite(a.waypoint_spacing))
+        throw ConfigError("--waypoint-spacing must be a finite distance >= 0 (map units)");
 
     const PlanningMap map = load_planning_map(a.map, map_options);
-    const Cell start = resolve_endpoint(
-        a.start_opt->count() ? std::optional<std::string>(a.start) : std::nullopt,
-        a.start_index_opt->count() ? std::optional<long long>(a.start_index) : std::nullopt,
-        map.grid, Cell{0, 0}, "start");
-    const Cell goal = resolve_endpoint(
-        a.goal_opt->count() ? std::optional<std::string>(a.goal) : std::nullopt,
-        a.goal_index_opt->count() ? std::optional<long long>(a.goal_index) : std::nullopt, map.grid,
-        Cell{map.grid.width() - 1, map.grid.height() - 1}, "goal");
-    const Problem problem{map.grid, start, goal, motion, constraints};
+    for (const std::string& w : map.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const auto endpoint = [&](CLI::Option* opt, const std::string& text, CLI::Option* index_opt,
+                              long long index, Cell fallback, const char* what) {
+        if (map_frame && opt->count())
+            return world_endpoint(map, parse_world_point(text, what), what);
+        return resolve_endpoint(opt->count() ? std::optional<std::string>(text) : std::nullopt,
+                                index_opt->count() ? std::optional<long long>(index) : std::nullopt,
+                                map.grid, fallback, what);
+    };
+    const Cell start =
+        endpoint(a.start_opt, a.start, a.start_index_opt, a.start_index, Cell{0, 0}, "start");
+    const Cell goal = endpoint(a.goal_opt, a.goal, a.goal_index_opt, a.goal_index,
+                               Cell{map.grid.width() - 1, map.grid.height() - 1}, "goal");
+    Constraints limits = constraints;
+    // --max-length is in map units in the map frame.
+    if (map_frame && std::isfinite(limits.max_length)) limits.max_length /= map.frame.resolution;
+    const Problem problem{map.grid, start, goal, motion, limits};
 
     auto planner = info.make(params);
     StopCondition stop;
@@ -172,26 +237,31 @@ int run_plan(const PlanArgs& a) {
     run.map_file = map.file;
     run.map_format = map.format;
     run.inflate = map.inflate;
+    run.frame = map.frame;
+    run.waypoint_spacing = a.waypoint_spacing;
     const nlohmann::json doc = plan_json(run, problem, report);
-    if (json_out) {
-        std::ofstream f(json_out->temp_path(), std::ios::binary | std::ios::trunc);
-        f << doc.dump(1) << "\n";
-        f.flush();
-        if (!f) throw IoError("cannot write '" + a.json_file + "': write failed");
-        f.close();
-    }
-    // Pictures are drawn into their own temporary files; the reservations are released first.
-    png_check.reset();
-    svg_check.reset();
     write_pictures(a, map, problem, report);
-    if (json_out) json_out->commit();
-    if (a.json_file == "-") {
-        std::cout << doc.dump(1) << "\n";
-    } else {
+    if (path_format && report.result.solved()) {
+        nlohmann::json props = {{"planner", info.name},
+                                {"seed", run.seed},
+                                {"status", doc["status"]},
+                                {"metrics", doc["metrics"]},
+                                {"smoothed_metrics", doc["smoothed_metrics"]},
+                                {"smoothing", doc["smoothing"]}};
+        write_path_file(a.path_out, *path_format, map.frame.name,
+                        map_poses(map.frame, map.grid.height(), output_waypoints(run, report)),
+                        props);
+    }
+    if (!a.json_file.empty()) {
+        write_text_file(a.json_file, [&](std::ostream& o) { o << doc.dump(1) << "\n"; });
+    }
+    if (!to_stdout) {
         print_summary(a, map, problem, report);
         if (!a.png_file.empty()) std::printf("wrote %s\n", a.png_file.c_str());
         if (!a.svg_file.empty()) std::printf("wrote %s\n", a.svg_file.c_str());
         if (!a.json_file.empty()) std::printf("wrote %s\n", a.json_file.c_str());
+        if (path_format && report.result.solved() && a.path_out != "-")
+            std::printf("wrote %s\n", a.path_out.c_str());
     }
 
     return report.result.solved() ? kExitFound : kExitNoPath;
@@ -206,10 +276,20 @@ void add_plan_command(CLI::App& app, int& exit_code) {
                     "map file: 0/1 matrix text, MovingAI .map, ROS .yaml (+ image), .pgm, .png, "
                     "or a .json scene of obstacles")
         ->required();
-    args->start_opt =
-        cmd->add_option("--start", args->start, "start cell X,Y (0-based column,row; default 0,0)");
-    args->goal_opt =
-        cmd->add_option("--goal", args->goal, "goal cell X,Y (default: the bottom-right cell)");
+    args->start_opt = cmd->add_option(
+        "--start", args->start,
+        "start X,Y: a cell (0-based column,row; default 0,0), or a point in map units with "
+        "--frame map");
+    args->goal_opt = cmd->add_option(
+        "--goal", args->goal,
+        "goal X,Y: a cell (default: the bottom-right cell), or a point in map units with --frame "
+        "map");
+    cmd->add_option("--frame", args->frame,
+                    "grid: --start/--goal/--max-length in cells, row 0 at the top; map: in map "
+                    "units with y up, as the map's frame (ROS yaml, scene, --resolution/--origin) "
+                    "and Navigation2's Costmap2D; the JSON always has both")
+        ->check(CLI::IsMember({"grid", "map"}))
+        ->capture_default_str();
     args->start_index_opt = cmd->add_option("--start-index", args->start_index,
                                             "start as the paper's 1-based row-major index");
     args->goal_index_opt = cmd->add_option("--goal-index", args->goal_index,
@@ -220,9 +300,22 @@ void add_plan_command(CLI::App& app, int& exit_code) {
     cmd->add_option("--smooth", args->smooth,
                     "smoothing of the best path: none, prune (line of sight), curve")
         ->capture_default_str();
-    cmd->add_option("--json", args->json_file, "write the result as JSON to FILE ('-' = stdout)");
-    cmd->add_option("--png", args->png_file, "draw the map and the path into a PNG file");
-    cmd->add_option("--svg", args->svg_file, "draw the map and the path into an SVG file");
+    cmd->add_option("--json", args->json_file,
+                    "write the result as JSON to FILE ('-' = stdout; a file is replaced "
+                    "atomically, a link followed, a FIFO or device written through)");
+    cmd->add_option("--png", args->png_file,
+                    "draw the map and the path into a PNG file ('-' = stdout, refused when "
+                    "stdout is a terminal)");
+    cmd->add_option("--svg", args->svg_file,
+                    "draw the map and the path into an SVG file ('-' = stdout)");
+    cmd->add_option("--path-out", args->path_out,
+                    "write the path in the map frame to FILE: .csv (x,y,yaw), .geojson (a "
+                    "LineString Feature with the metrics), .yaml (nav_msgs/Path as ros2 topic "
+                    "echo prints it); the smoothed waypoints, else the grid path's cells");
+    cmd->add_option("--waypoint-spacing", args->waypoint_spacing,
+                    "resample the output waypoints (JSON waypoints_map, --path-out) every D map "
+                    "units (0 = as smoothed)")
+        ->check(finite_number(false));
     cmd->add_flag("--indices", args->print_indices, "print the path as the paper's cell indices");
     cmd->callback([args, &exit_code] {
         args->planner_options.resolve();

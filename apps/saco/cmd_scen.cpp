@@ -1,5 +1,7 @@
+#include <charconv>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "commands.hpp"
 #include "options.hpp"
@@ -21,6 +23,25 @@ struct ScenArgs {
     PlannerOptions planner_options;
     long long max_cells = kDefaultMaxCells;
 };
+
+/// A whole number >= `min` (CLI11 would otherwise take `-7` for --bucket, or stop at the point
+/// of `2.5`), with a one-line message naming the value.
+CLI::Validator integer_at_least(long long min) {
+    return CLI::Validator(
+        [min](std::string& text) -> std::string {
+            long long v = 0;
+            const char* first = text.data();
+            const char* last = first + text.size();
+            const auto [ptr, ec] = std::from_chars(first, last, v);
+            if (ec == std::errc::result_out_of_range) return "'" + text + "' is out of range";
+            if (text.empty() || ec != std::errc() || ptr != last) {
+                return "'" + text + "' is not a whole number";
+            }
+            if (v < min) return "'" + text + "' must be >= " + std::to_string(min);
+            return {};
+        },
+        "INTEGER >= " + std::to_string(min));
+}
 
 int run_scen(const ScenArgs& a) {
     const PlannerInfo& info = find_planner(a.planner_options.planner);
@@ -76,13 +97,15 @@ void add_scen_command(CLI::App& app, int& exit_code) {
     cmd->add_option("--map", args->map,
                     "the map file (default: the map each line names, found beside the .scen)");
     cmd->add_flag("--check-optimal", args->check_optimal,
-                  "exit 1 when an optimal planner misses a scenario's optimal length");
-    cmd->add_option("--limit", args->limit, "run only the first N problems")
-        ->check(finite_number(false));
-    cmd->add_option("--bucket", args->bucket, "run only the problems of this bucket");
+                  "exit 1 when an optimal planner misses a scenario's optimal length by more "
+                  "than half a unit of its last printed digit");
+    cmd->add_option("--limit", args->limit, "run only the first N problems (0 = all)")
+        ->check(integer_at_least(0));
+    cmd->add_option("--bucket", args->bucket, "run only the problems of this bucket (>= 0)")
+        ->check(integer_at_least(0));
     cmd->add_flag("--quiet", args->quiet, "print only the summary line");
     cmd->add_option("--max-cells", args->max_cells, "refuse maps with more cells than this")
-        ->check(finite_number(true));
+        ->check(integer_at_least(1));
     args->planner_options.add_to(*cmd, "astar");
     args->motion_options.add_to(*cmd);
     cmd->callback([args, &exit_code] {

@@ -1,11 +1,101 @@
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/suggest.hpp"
 #include "saco/io/version.hpp"
+
+namespace {
+
+/// "saco" or "saco plan": the command as typed.
+std::string command_name(const CLI::App* app) {
+    std::string name = app->get_name();
+    for (const CLI::App* p = app->get_parent(); p != nullptr; p = p->get_parent())
+        name = p->get_name() + " " + name;
+    return name;
+}
+
+/// The deepest subcommand on the command line, or `app`.
+const CLI::App* given_command(const CLI::App& app) {
+    const CLI::App* cmd = &app;
+    while (!cmd->get_subcommands().empty()) cmd = cmd->get_subcommands().front();
+    return cmd;
+}
+
+/// A command's options as they are typed (--long, -s), option groups included.
+void option_names(const CLI::App& app, std::vector<std::string>& out) {
+    for (const CLI::Option* opt : app.get_options()) {
+        for (const auto& n : opt->get_lnames()) out.push_back("--" + n);
+        for (const auto& n : opt->get_snames()) out.push_back("-" + n);
+    }
+    for (const CLI::App* group :
+         app.get_subcommands([](const CLI::App* a) { return a->get_name().empty(); })) {
+        option_names(*group, out);
+    }
+}
+
+std::vector<std::string> subcommand_names(const CLI::App& app) {
+    std::vector<std::string> names;
+    for (const CLI::App* sub :
+         app.get_subcommands([](const CLI::App* a) { return !a->get_name().empty(); })) {
+        names.push_back(sub->get_name());
+    }
+    return names;
+}
+
+std::string help_hint(const CLI::App* cmd) { return "see '" + command_name(cmd) + " --help'"; }
+
+/// The command whose arguments CLI11 left over (unknown options, extra positionals), or null.
+const CLI::App* command_with_extras(const CLI::App& app) {
+    for (const CLI::App* cmd = &app;; cmd = cmd->get_subcommands().front()) {
+        if (!cmd->remaining().empty()) return cmd;
+        if (cmd->get_subcommands().empty()) return nullptr;
+    }
+}
+
+/// The line for the arguments `cmd` left over: unknown options with the closest known ones, or
+/// unexpected arguments; pointing at the command's --help.
+std::string extras_message(const CLI::App* cmd) {
+    std::vector<std::string> known;
+    option_names(*cmd, known);
+    std::vector<std::pair<std::string, std::string>> unknown;  // name, hint
+    std::vector<std::string> unexpected;
+    for (const std::string& arg : cmd->remaining()) {
+        if (arg.size() > 1 && arg[0] == '-') {
+            const std::string name = arg.substr(0, arg.find('='));
+            unknown.emplace_back(name, saco::did_you_mean(name, known));
+        } else {
+            unexpected.push_back(arg);
+        }
+    }
+    const std::string where = " for '" + command_name(cmd) + "'";
+    const std::string help = " (" + help_hint(cmd) + ")";
+    if (unknown.size() == 1) {
+        const auto& [name, hint] = unknown.front();
+        return "unknown option '" + name + "'" + where + (hint.empty() ? "" : ": " + hint) + help;
+    }
+    std::string text;
+    if (!unknown.empty()) {
+        text = "unknown options";
+        for (std::size_t i = 0; i < unknown.size(); ++i) {
+            const auto& [name, hint] = unknown[i];
+            text += (i > 0 ? ", '" : " '") + name + "'" + (hint.empty() ? "" : " (" + hint + ")");
+        }
+    } else {
+        text = unexpected.size() > 1 ? "unexpected arguments" : "unexpected argument";
+        for (std::size_t i = 0; i < unexpected.size(); ++i)
+            text += (i > 0 ? ", '" : " '") + unexpected[i] + "'";
+    }
+    return text + where + help;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace saco::cli;
@@ -23,15 +113,25 @@ int main(int argc, char** argv) {
     add_bench_command(app, exit_code);
     try {
         const std::string first = argc > 1 ? argv[1] : "-";
-        if (first[0] != '-' && first != "plan" && first != "scen" && first != "planners" &&
-            first != "bench") {
-            throw saco::ConfigError(std::string("unknown command '") + argv[1] +
-                                    "' (valid: plan, scen, planners, bench)");
+        const std::vector<std::string> commands = subcommand_names(app);
+        if (first.empty() || (first[0] != '-' && std::find(commands.begin(), commands.end(),
+                                                           first) == commands.end())) {
+            std::string valid;
+            for (const auto& c : commands) valid += (valid.empty() ? "" : ", ") + c;
+            const std::string hint = saco::did_you_mean(first, commands);
+            throw saco::ConfigError("unknown command '" + first + "'" +
+                                    (hint.empty() ? "" : ": " + hint) + " (valid: " + valid + "; " +
+                                    help_hint(&app) + ")");
         }
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-        std::cerr << "error: " << e.what() << " (see 'saco --help')\n";
+        // Left-over arguments first: a mistyped option is why a required one seems missing.
+        if (const CLI::App* cmd = command_with_extras(app)) {
+            std::cerr << "error: " << extras_message(cmd) << "\n";
+        } else {
+            std::cerr << "error: " << e.what() << " (" << help_hint(given_command(app)) << ")\n";
+        }
         return kExitError;
     } catch (const saco::Error& e) {
         std::cerr << "error: " << e.what() << "\n";

@@ -1,8 +1,10 @@
 #include "options.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "saco/core/error.hpp"
 
@@ -61,6 +63,18 @@ void MapOptions::add_to(CLI::App& cmd) {
                "centre: block cells whose centre does")
             ->check(CLI::IsMember({"overlap", "centre"}))
             ->capture_default_str();
+    resolution_opt = cmd.add_option("--resolution", resolution,
+                                    "map units per cell of a matrix, MovingAI, PGM or PNG map "
+                                    "(a ROS yaml or a scene gives its own; default 1)")
+                         ->check(finite_number(true));
+    origin_opt = cmd.add_option("--origin", origin,
+                                "X,Y[,YAW]: world pose of the lower-left corner of the bottom-left "
+                                "cell, as a ROS yaml's origin (default 0,0,0)");
+    robot_radius_opt =
+        cmd.add_option("--robot-radius", robot_radius,
+                       "the vehicle's radius in map units: inflate by radius / resolution cells "
+                       "(instead of --inflate)")
+            ->check(finite_number(false));
 }
 
 PlanningMapOptions MapOptions::resolve() const {
@@ -73,6 +87,41 @@ PlanningMapOptions MapOptions::resolve() const {
     o.read.max_cells = max_cells;
     if (inflate_opt->count() > 0) o.inflate = inflate;
     if (rule_opt->count() > 0) o.rule = parse_inflation_rule(inflation_rule);
+    if (resolution_opt->count() > 0 || origin_opt->count() > 0) {
+        MapFrame f;
+        f.resolution = resolution;
+        if (origin_opt->count() > 0) {
+            std::vector<double> v;
+            std::string t = origin;
+            for (char& c : t)
+                if (c == '(' || c == ')' || c == '[' || c == ']') c = ' ';
+            std::size_t pos = 0;
+            while (pos <= t.size()) {
+                const std::size_t comma = std::min(t.find(',', pos), t.size());
+                const std::string part = t.substr(pos, comma - pos);
+                std::size_t used = 0;
+                double d = 0.0;
+                try {
+                    d = std::stod(part, &used);
+                } catch (const std::exception&) {
+                    used = 0;
+                }
+                if (used == 0 || part.find_first_not_of(" \t", used) != std::string::npos ||
+                    !std::isfinite(d))
+                    throw ConfigError("--origin '" + origin +
+                                      "' is not of the form X,Y[,YAW] (finite numbers)");
+                v.push_back(d);
+                pos = comma + 1;
+            }
+            if (v.size() != 2 && v.size() != 3)
+                throw ConfigError("--origin '" + origin + "' is not of the form X,Y[,YAW]");
+            f.origin_x = v[0];
+            f.origin_y = v[1];
+            if (v.size() == 3) f.origin_yaw = v[2];
+        }
+        o.frame = f;
+    }
+    if (robot_radius_opt->count() > 0) o.robot_radius = robot_radius;
     return o;
 }
 
@@ -87,7 +136,8 @@ void MotionOptions::add_to(CLI::App& cmd) {
     cmd.add_option("--max-turn", max_turn_deg,
                    "largest turn between consecutive moves, degrees (Eq. 5; 180 = none)")
         ->capture_default_str();
-    cmd.add_option("--max-length", max_length, "range limit L_max in cells (Eq. 4; 0 = none)")
+    cmd.add_option("--max-length", max_length,
+                   "range limit L_max in cells, in map units with --frame map (Eq. 4; 0 = none)")
         ->capture_default_str();
 }
 

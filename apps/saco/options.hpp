@@ -28,6 +28,12 @@ struct MapOptions {
     std::string inflation_rule = "overlap";
     CLI::Option* inflate_opt = nullptr;
     CLI::Option* rule_opt = nullptr;
+    double resolution = 1.0;
+    std::string origin;
+    double robot_radius = 0.0;
+    CLI::Option* resolution_opt = nullptr;
+    CLI::Option* origin_opt = nullptr;
+    CLI::Option* robot_radius_opt = nullptr;
 
     void add_to(CLI::App& cmd);
     PlanningMapOptions resolve() const;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "saco/core/error.hpp"
+#include "saco/core/suggest.hpp"
 
 namespace saco {
 namespace {
@@ -96,8 +97,12 @@ ParamValues resolve_params(std::string_view owner, const std::vector<ParamSpec>&
         }
         const std::string who = "planner '" + std::string(owner) + "'";
         if (spec == nullptr) {
-            throw ConfigError("unknown parameter '" + key + "' for " + who +
-                              " (valid: " + valid_keys(specs) + ")");
+            std::vector<std::string> keys;
+            for (const auto& s : specs) keys.push_back(s.key);
+            const std::string hint = did_you_mean(key, keys);
+            throw ConfigError("unknown parameter '" + key + "' for " + who + " (" +
+                              (hint.empty() ? "" : hint + " ") + "valid: " + valid_keys(specs) +
+                              ")");
         }
         double v = 0.0;
         if (spec->type == ParamType::Choice) {

@@ -36,8 +36,9 @@ constexpr std::int64_t kMaxRequestBytes = 16 << 20;
 class LineFile {
   public:
     LineFile(std::string path, bool append) : path_(std::move(path)) {
-        fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC),
-                     0666);
+        // Always O_APPEND: each line lands at the end of the file, never over another.
+        fd_ = ::open(path_.c_str(),
+                     O_WRONLY | O_CREAT | O_CLOEXEC | O_APPEND | (append ? 0 : O_TRUNC), 0666);
         if (fd_ < 0) throw IoError("cannot write '" + path_ + "': " + std::strerror(errno));
     }
     ~LineFile() {
@@ -300,6 +301,7 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     RunLog log;
     std::string log_file;  // the log a resumed bench read
     std::string log_text;
+    std::vector<std::size_t> duplicates;  // positions in log.runs of runs listed before
     if (options.resume) {
         if (!fs::is_directory(dir)) {
             throw ConfigError("cannot resume '" + dir + "': no such folder");
@@ -334,7 +336,12 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
                 if (!i)
                     throw where("names no run of the request: " +
                                 line.value("key", nlohmann::json()).dump());
-                if (done[*i]) throw where("the run " + line["key"].dump() + " is listed twice");
+                if (done[*i]) {
+                    // Only two writers on one log (saco before the folder lock) list a run twice:
+                    // the first line is kept, the others dropped when the log is cut back.
+                    duplicates.push_back(k);
+                    continue;
+                }
                 try {
                     done[*i] = run_from_json(request, runs[*i], line);
                 } catch (const ConfigError& e) {
@@ -390,6 +397,16 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     for (const RunSpec& r : runs) {
         if (!done[r.index]) pending.push_back(r);
     }
+    if (options.resume && options.on_resume) {
+        ResumeFound found;
+        found.log_file = log_text.empty() ? std::string() : log_file;
+        found.planned = runs.size();
+        found.completed = result.resumed_runs;
+        found.pending = pending.size();
+        found.cut_bytes = log.dropped_partial_line ? log_text.size() - log.complete_bytes : 0;
+        found.duplicates = duplicates.size();
+        options.on_resume(found);
+    }
     // runs.jsonl.part: the header record and the completed runs, one whole line each, written
     // as each run completes, so at any moment the file holds every completed run (a kill can
     // only cut the line being written, which a resume drops). A resumed log is first cut back to
@@ -398,13 +415,12 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     if (fresh_log) {
         part.emplace(part_file, false);
         part->write_line(header.dump());
-    } else if (!pending.empty() || log_file == part_file) {
-        if (log_file != part_file || log.dropped_partial_line) {
+    } else if (!pending.empty() || log_file == part_file || log.dropped_partial_line ||
+               !duplicates.empty()) {
+        if (log_file != part_file || log.dropped_partial_line || !duplicates.empty()) {
             AtomicOutput out(part_file);
-            LineFile cut(out.temp_path(), false);
-            cut.write_text(std::string_view(log_text).substr(0, log.complete_bytes));
-            cut.close();
-            out.commit();
+            out.write(kept_run_log_text(log_text, log, duplicates));
+            out.commit();  // synced before the rename
         }
         part.emplace(part_file, true);
     }
@@ -432,9 +448,8 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     }
     if (part) part->close();
     if (result.complete()) {
-        if (part && std::rename(part_file.c_str(), runs_file.c_str()) != 0) {
-            throw IoError("cannot write '" + runs_file + "': " + std::strerror(errno));
-        }
+        // By the rules of every output: a link named runs.jsonl is followed, not replaced.
+        if (part) move_file_into_place(part_file, runs_file);
         result.files.push_back(runs_file);
     } else {
         result.files.push_back(part_file);

@@ -94,6 +94,7 @@ RunLog parse_run_log(std::string_view text, const std::string& name) {
         }
         ++line;
         const std::string_view body = text.substr(pos, end - pos);
+        const std::size_t begin = pos;
         pos = end + 1;
         log.complete_bytes = pos;
         if (body.find_first_not_of(" \t\r") == std::string_view::npos) continue;
@@ -117,8 +118,23 @@ RunLog parse_run_log(std::string_view text, const std::string& name) {
         if (record != "run") throw ParseError(name, line, "not a run record");
         log.runs.push_back(std::move(j));
         log.run_lines.push_back(line);
+        log.run_bytes.emplace_back(begin, pos);
     }
     return log;
+}
+
+std::string kept_run_log_text(std::string_view text, const RunLog& log,
+                              const std::vector<std::size_t>& dropped) {
+    std::string kept;
+    kept.reserve(log.complete_bytes);
+    std::size_t from = 0;
+    for (const std::size_t k : dropped) {
+        const auto [begin, end] = log.run_bytes.at(k);
+        kept.append(text.substr(from, begin - from));
+        from = end;
+    }
+    kept.append(text.substr(from, log.complete_bytes - from));
+    return kept;
 }
 
 RunLog read_run_log(const std::string& path) {

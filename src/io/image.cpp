@@ -7,6 +7,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <vector>
 
 #include "map_io_detail.hpp"
@@ -34,34 +35,80 @@ OccupancyMode parse_occupancy_mode(std::string_view text) {
                       " (valid: trinary, scale, raw)");
 }
 
-bool pixel_blocked(double value, std::uint32_t maxval, bool opaque, const OccupancyThresholds& t) {
+PixelClass classify_pixel(double value, std::uint32_t maxval, std::optional<double> alpha,
+                          const OccupancyThresholds& t) {
     const double max = maxval == 0 ? 1.0 : static_cast<double>(maxval);
-    bool unknown = false;
     if (t.mode == OccupancyMode::Raw) {
+        // map_server publishes the value itself when it is in 0..100, else -1.
         const double percent = std::round(value * 255.0 / max);
-        if (percent > 100.0) {
-            unknown = true;
-        } else if (percent >= t.occupied_thresh * 100.0) {
-            return true;
-        } else if (percent <= t.free_thresh * 100.0) {
-            return false;
-        } else {
-            unknown = true;
-        }
-    } else {
-        const double p = t.negate ? value / max : (max - value) / max;
-        if (t.mode == OccupancyMode::Scale && !opaque) {
-            unknown = true;
-        } else if (p > t.occupied_thresh) {
-            return true;
-        } else if (p < t.free_thresh) {
-            return false;
-        } else {
-            unknown = true;
-        }
+        if (!(percent >= 0.0 && percent <= 100.0)) return PixelClass::Unknown;
+        if (percent >= t.occupied_thresh * 100.0) return PixelClass::Occupied;
+        return percent == 0.0 ? PixelClass::Free : PixelClass::Scaled;
     }
-    return unknown && t.unknown_is_blocked;
+    if (t.mode == OccupancyMode::Scale && alpha && *alpha < max) return PixelClass::Unknown;
+    // Trinary averages the alpha channel in with the three colour channels.
+    const double mean =
+        t.mode == OccupancyMode::Trinary && alpha ? (3.0 * value + *alpha) / 4.0 : value;
+    const double shade = mean / max;
+    const double occ = t.negate ? shade : 1.0 - shade;
+    if (occ > t.occupied_thresh) return PixelClass::Occupied;
+    if (occ < t.free_thresh) return PixelClass::Free;
+    if (t.mode == OccupancyMode::Trinary) return PixelClass::Unknown;
+    const double span = t.occupied_thresh - t.free_thresh;
+    if (!(span > 0.0)) return PixelClass::Occupied;  // occ == both thresholds
+    const double cost = std::rint((occ - t.free_thresh) / span * 100.0);
+    if (cost >= 100.0) return PixelClass::Occupied;
+    return cost <= 0.0 ? PixelClass::Free : PixelClass::Scaled;
 }
+
+bool pixel_blocked(double value, std::uint32_t maxval, bool opaque, const OccupancyThresholds& t) {
+    const PixelClass c =
+        classify_pixel(value, maxval, opaque ? std::nullopt : std::optional<double>(0.0), t);
+    return c == PixelClass::Occupied || (c == PixelClass::Unknown && t.unknown_is_blocked);
+}
+
+namespace {
+
+/// Fills an OccupancyImage cell by cell; the masks are allocated on their first cell.
+class OccupancyWriter {
+  public:
+    OccupancyWriter(OccupancyImage& image, const OccupancyThresholds& t) : image_(image), t_(t) {}
+
+    /// Never throws: a mask that cannot be allocated sets failed().
+    void set(std::int32_t x, std::int32_t y, PixelClass c) noexcept {
+        const Cell cell{x, y};
+        if (c == PixelClass::Occupied || (c == PixelClass::Unknown && t_.unknown_is_blocked)) {
+            image_.grid.set_blocked(cell);
+        }
+        if (c == PixelClass::Unknown) mark(image_.unknown, cell);
+        if (c == PixelClass::Scaled) mark(image_.scaled, cell);
+    }
+    bool failed() const { return failed_; }
+
+  private:
+    void mark(std::vector<std::uint8_t>& mask, Cell c) noexcept {
+        const std::size_t w = static_cast<std::size_t>(image_.grid.width());
+        if (mask.empty()) {
+            try {
+                mask.assign(w * static_cast<std::size_t>(image_.grid.height()), 0);
+            } catch (...) {
+                failed_ = true;
+                return;
+            }
+        }
+        mask[static_cast<std::size_t>(c.y) * w + static_cast<std::size_t>(c.x)] = 1;
+    }
+
+    OccupancyImage& image_;
+    const OccupancyThresholds& t_;
+    bool failed_ = false;
+};
+
+void check_masks(const OccupancyWriter& w, const std::string& name) {
+    if (w.failed()) throw LimitError(name + ": cannot allocate the unknown / scaled cell masks");
+}
+
+}  // namespace
 
 // --- PGM -----------------------------------------------------------------------------------
 
@@ -143,8 +190,8 @@ class PgmReader {
 
 }  // namespace
 
-Grid parse_pgm(std::string_view bytes, const std::string& name, const OccupancyThresholds& t,
-               std::int64_t max_cells) {
+OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& name,
+                                   const OccupancyThresholds& t, std::int64_t max_cells) {
     if (bytes.size() < 2 || bytes[0] != 'P') {
         throw ParseError(name, 0, "not a PGM image (expected 'P2' or 'P5' at the start)");
     }
@@ -184,10 +231,12 @@ Grid parse_pgm(std::string_view bytes, const std::string& name, const OccupancyT
                                  " bytes, expected " + std::to_string(need) + " (" +
                                  std::to_string(width) + "x" + std::to_string(height) + ")");
         }
-        Grid grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height));
+        OccupancyImage image{
+            Grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height)), {}, {}};
+        OccupancyWriter out(image, t);
         const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + data);
-        for (std::int32_t y = 0; y < grid.height(); ++y) {
-            for (std::int32_t x = 0; x < grid.width(); ++x) {
+        for (std::int32_t y = 0; y < image.grid.height(); ++y) {
+            for (std::int32_t x = 0; x < image.grid.width(); ++x) {
                 std::uint32_t v = *p++;
                 if (bps == 2) v = (v << 8) | *p++;
                 if (v > mv) {
@@ -196,10 +245,11 @@ Grid parse_pgm(std::string_view bytes, const std::string& name, const OccupancyT
                                          ") has value " + std::to_string(v) + " above maxval " +
                                          std::to_string(maxval));
                 }
-                if (pixel_blocked(v, mv, true, t)) grid.set_blocked({x, y});
+                out.set(x, y, classify_pixel(v, mv, std::nullopt, t));
             }
         }
-        return grid;
+        check_masks(out, name);
+        return image;
     }
     // P2. Pass 1 checks every sample without allocating; pass 2 fills the grid.
     const std::int64_t pixels = width * height;
@@ -213,15 +263,23 @@ Grid parse_pgm(std::string_view bytes, const std::string& name, const OccupancyT
         }
         r.number("pixel value", maxval, false, "the maxval");
     }
-    Grid grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height));
+    OccupancyImage image{
+        Grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height)), {}, {}};
+    OccupancyWriter out(image, t);
     r = samples_start;
-    for (std::int32_t y = 0; y < grid.height(); ++y) {
-        for (std::int32_t x = 0; x < grid.width(); ++x) {
+    for (std::int32_t y = 0; y < image.grid.height(); ++y) {
+        for (std::int32_t x = 0; x < image.grid.width(); ++x) {
             const auto v = static_cast<std::uint32_t>(r.number("pixel value", maxval));
-            if (pixel_blocked(v, mv, true, t)) grid.set_blocked({x, y});
+            out.set(x, y, classify_pixel(v, mv, std::nullopt, t));
         }
     }
-    return grid;
+    check_masks(out, name);
+    return image;
+}
+
+Grid parse_pgm(std::string_view bytes, const std::string& name, const OccupancyThresholds& t,
+               std::int64_t max_cells) {
+    return parse_pgm_occupancy(bytes, name, t, max_cells).grid;
 }
 
 // --- PNG -----------------------------------------------------------------------------------
@@ -325,8 +383,8 @@ bool png_read_rows(png_structp png, const PngLayout* layout, unsigned char* buff
 
 class GridRowSink final : public PngRowSink {
   public:
-    GridRowSink(Grid& grid, const PngLayout& layout, const OccupancyThresholds& t)
-        : grid_(grid), layout_(layout), t_(t) {}
+    GridRowSink(OccupancyWriter& out, const PngLayout& layout, const OccupancyThresholds& t)
+        : out_(out), layout_(layout), t_(t) {}
 
     void row(png_uint_32 y, const unsigned char* data) noexcept override {
         const int c = layout_.channels;
@@ -342,24 +400,24 @@ class GridRowSink final : public PngRowSink {
             };
             std::uint32_t sum = 0;
             for (int k = 0; k < colours; ++k) sum += sample(k);
-            const bool opaque = !has_alpha || sample(colours) == maxval;
+            const std::optional<double> alpha =
+                has_alpha ? std::optional<double>(sample(colours)) : std::nullopt;
             const double value = static_cast<double>(sum) / colours;
-            if (pixel_blocked(value, maxval, opaque, t_)) {
-                grid_.set_blocked({static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)});
-            }
+            out_.set(static_cast<std::int32_t>(x), static_cast<std::int32_t>(y),
+                     classify_pixel(value, maxval, alpha, t_));
         }
     }
 
   private:
-    Grid& grid_;
+    OccupancyWriter& out_;
     const PngLayout& layout_;
     const OccupancyThresholds& t_;
 };
 
 }  // namespace
 
-Grid decode_png(std::string_view bytes, const std::string& name, const OccupancyThresholds& t,
-                std::int64_t max_cells) {
+OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& name,
+                                    const OccupancyThresholds& t, std::int64_t max_cells) {
     if (bytes.size() < 8 ||
         png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
         throw ParseError(name, 0, "not a PNG image (bad signature)");
@@ -387,12 +445,22 @@ Grid decode_png(std::string_view bytes, const std::string& name, const Occupancy
         layout.rowbytes < static_cast<std::size_t>(layout.width) * layout.channels) {
         throw ParseError(name, 0, "unsupported PNG pixel layout");
     }
-    Grid grid(static_cast<std::int32_t>(layout.width), static_cast<std::int32_t>(layout.height));
+    OccupancyImage image{
+        Grid(static_cast<std::int32_t>(layout.width), static_cast<std::int32_t>(layout.height)),
+        {},
+        {}};
     std::vector<unsigned char> buffer(layout.rowbytes *
                                       (layout.passes > 1 ? std::size_t{layout.height} : 1));
-    GridRowSink sink(grid, layout, t);
+    OccupancyWriter out(image, t);
+    GridRowSink sink(out, layout, t);
     if (!png_read_rows(h.png, &layout, buffer.data(), &sink)) throw fail();
-    return grid;
+    check_masks(out, name);
+    return image;
+}
+
+Grid decode_png(std::string_view bytes, const std::string& name, const OccupancyThresholds& t,
+                std::int64_t max_cells) {
+    return decode_png_occupancy(bytes, name, t, max_cells).grid;
 }
 
 }  // namespace saco

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <system_error>
+#include <utility>
 
 #include "map_io_detail.hpp"
 #include "saco/core/error.hpp"
@@ -175,11 +176,15 @@ LoadedMap read_map(const std::string& path, const MapReadOptions& options) {
             m.grid = parse_movingai_map(bytes, path, options.max_cells);
             break;
         case MapFormat::Pgm:
-            m.grid = parse_pgm(bytes, path, t, options.max_cells);
+        case MapFormat::Png: {
+            OccupancyImage image = format == MapFormat::Pgm
+                                       ? parse_pgm_occupancy(bytes, path, t, options.max_cells)
+                                       : decode_png_occupancy(bytes, path, t, options.max_cells);
+            m.grid = std::move(image.grid);
+            m.unknown = std::move(image.unknown);
+            m.scaled = std::move(image.scaled);
             break;
-        case MapFormat::Png:
-            m.grid = decode_png(bytes, path, t, options.max_cells);
-            break;
+        }
         case MapFormat::Auto:
         case MapFormat::RosYaml:
             break;

@@ -1,6 +1,8 @@
 #include "saco/io/planning_map.hpp"
 
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "saco/core/error.hpp"
@@ -29,29 +31,106 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
     map.file = path;
     map.inflate = options.inflate.value_or(0.0);
     InflationRule rule = options.rule.value_or(InflationRule::Overlap);
+    const auto own_frame = [&](const char* kind) {
+        if (options.frame)
+            throw ConfigError(std::string("a ") + kind +
+                              " has its own frame: --resolution and --origin are for matrix, "
+                              "MovingAI, PGM and PNG maps");
+        map.frame_given = true;
+    };
     if (ends_with(path, ".json")) {
         const Scene scene = read_scene(path, options.read.max_cells);
         map.original = rasterize(scene, options.read.max_cells);
         map.format = "scene";
         if (!options.inflate) map.inflate = scene.margin ? scene_margin_cells(scene) : 0.0;
         if (!options.rule) rule = scene_inflation_rule(scene);
+        own_frame("scene");
+        // Row 0 is at max_y (rasterize): the lower-left corner of the bottom row is h cells down.
+        map.frame.resolution = scene.cell_size;
+        map.frame.origin_x = scene.min_x;
+        map.frame.origin_y = scene.max_y - scene.cell_size * map.original.height();
     } else {
         LoadedMap loaded = read_map(path, options.read);
         map.original = std::move(loaded.grid);
         map.format = std::string(to_string(loaded.format));
+        map.unknown = std::move(loaded.unknown);
+        map.warnings = std::move(loaded.warnings);
+        if (loaded.format == MapFormat::RosYaml) {
+            own_frame("ROS map yaml");
+            map.frame.resolution = loaded.resolution;
+            map.frame.origin_x = loaded.origin_x;
+            map.frame.origin_y = loaded.origin_y;
+            map.frame.origin_yaw = loaded.origin_yaw;
+        } else if (options.frame) {
+            map.frame = *options.frame;
+            map.frame_given = true;
+        }
+    }
+    validate(map.frame);
+    if (options.robot_radius) {
+        if (options.inflate)
+            throw ConfigError(
+                "give the margin either as --inflate (cells) or as --robot-radius "
+                "(map units), not both");
+        map.inflate = *options.robot_radius / map.frame.resolution;
     }
     map.grid = map.inflate > 0.0 ? inflate(map.original, map.inflate, rule) : map.original;
     map.clearance = DistanceField(map.original);
     return map;
 }
 
-Cell parse_cell(std::string_view text, std::string_view what) {
+namespace {
+// "(3,4)", "3, 4", " 3,4 " -> "3,4"-like parts: the text without spaces and one pair of
+// parentheses.
+std::string strip_point(std::string_view text) {
+    std::string t;
+    for (char c : text)
+        if (c != ' ' && c != '\t') t += c;
+    if (t.size() >= 2 && t.front() == '(' && t.back() == ')') t = t.substr(1, t.size() - 2);
+    return t;
+}
+}  // namespace
+
+Point parse_world_point(std::string_view text, std::string_view what) {
+    const std::string t = strip_point(text);
+    const auto comma = t.find(',');
+    double x = 0.0, y = 0.0;
+    const auto number = [](std::string_view s, double& out) {
+        if (s.empty()) return false;
+        const char* first = s.data();
+        if (*first == '+') ++first;
+        auto [ptr, ec] = std::from_chars(first, s.data() + s.size(), out);
+        return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(out);
+    };
+    if (comma == std::string::npos || !number(std::string_view(t).substr(0, comma), x) ||
+        !number(std::string_view(t).substr(comma + 1), y)) {
+        throw ConfigError(std::string(what) + " '" + std::string(text) +
+                          "' is not of the form X,Y (map frame, finite numbers in map units)");
+    }
+    return {x, y};
+}
+
+Cell world_endpoint(const PlanningMap& map, Point p, std::string_view what) {
+    const auto c = world_to_cell(map.frame, map.grid.width(), map.grid.height(), p.x, p.y);
+    if (!c) {
+        char text[120];
+        std::snprintf(text, sizeof text, "%s (%.6g, %.6g) is outside the map (",
+                      std::string(what).c_str(), p.x, p.y);
+        throw ConfigError(text + world_extent_text(map.frame, map.grid.width(), map.grid.height()) +
+                          " in the map frame)");
+    }
+    return *c;
+}
+
+Cell parse_cell(std::string_view raw, std::string_view what) {
+    const std::string stripped = strip_point(raw);
+    const std::string_view text = stripped;
     const auto comma = text.find(',');
     long long x = 0, y = 0;
     if (comma == std::string_view::npos || !parse_int(text.substr(0, comma), x) ||
         !parse_int(text.substr(comma + 1), y) || x < INT32_MIN || x > INT32_MAX || y < INT32_MIN ||
         y > INT32_MAX) {
-        throw ConfigError(std::string(what) + " '" + std::string(text) +
+        throw ConfigError(std::string(what) + " '" + std::string(raw) +
                           "' is not of the form X,Y (0-based column,row)");
     }
     return {static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)};
@@ -84,6 +163,7 @@ std::string describe_endpoint_problem(const PlanningMap& map, Cell c, std::strin
                std::to_string(map.grid.width() - 1) + ", y in 0.." +
                std::to_string(map.grid.height() - 1) + ")";
     }
+    if (map.is_unknown(c)) return where + " is in an unknown cell (the map does not know it)";
     if (map.original.is_blocked(c)) return where + " is on an obstacle";
     if (map.grid.is_blocked(c)) return where + " is inside the inflation margin of an obstacle";
     return {};

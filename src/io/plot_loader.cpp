@@ -1,7 +1,8 @@
 // saco::io's picture functions: forwarders to the picture module (libsaco_plot.so), loaded on
 // the first call. Where the module is looked for, in order: $SACO_PLOT_LIBRARY; beside the
-// running program and in its ../lib (the build tree and an installed tree); the build tree's
-// and the install prefix's copies; the dynamic loader's own search.
+// shared saco::io library (libsaco_io.so, wherever its tree was installed); beside the running
+// program and in its ../lib (the build tree and an installed tree); the build tree's and the
+// install prefix's copies; the dynamic loader's own search.
 
 #include <dlfcn.h>
 
@@ -21,12 +22,29 @@ namespace {
 
 namespace fs = std::filesystem;
 
+const char kAnchor = 0;  // an address inside this file's library
+
+// The shared library this code was loaded from (libsaco_io.so), or empty when it is linked into
+// the program (a static saco::io: for the main program dladdr names argv[0]).
+fs::path shared_library(const fs::path& exe) {
+    Dl_info info{};
+    if (dladdr(&kAnchor, &info) == 0 || info.dli_fname == nullptr) return {};
+    const std::string name = info.dli_fname;
+    if (name.find('/') == std::string::npos) return {};
+    std::error_code ec;
+    fs::path p = fs::canonical(name, ec);
+    if (ec || (!exe.empty() && fs::equivalent(p, exe, ec))) return {};
+    return p;
+}
+
 std::vector<std::string> candidates() {
     std::vector<std::string> out;
     if (const char* env = std::getenv("SACO_PLOT_LIBRARY"); env != nullptr && *env != '\0')
         out.emplace_back(env);
     std::error_code ec;
     const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (const fs::path lib = shared_library(ec ? fs::path() : exe); !lib.empty())
+        out.push_back((lib.parent_path() / SACO_PLOT_FILE_NAME).string());
     if (!ec) {
         out.push_back((exe.parent_path() / SACO_PLOT_FILE_NAME).string());
         out.push_back((exe.parent_path() / ".." / "lib" / SACO_PLOT_FILE_NAME).string());

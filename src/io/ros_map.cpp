@@ -1,7 +1,17 @@
-// ROS map_server yaml: a flat key: value file naming an occupancy image.
+// ROS map_server yaml, read with yaml-cpp as map_server does: the keys naming an occupancy image
+// and how to read it. docs/environment.md ("ROS") lists saco's readings of map_server.
 
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "map_io_detail.hpp"
 #include "saco/core/error.hpp"
@@ -11,65 +21,218 @@ namespace saco {
 
 namespace {
 
-struct YamlValue {
-    std::string text;
-    std::int64_t line = 0;
-};
+constexpr std::array<std::string_view, 7> kKeys = {
+    "image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode"};
 
-/// The line without a trailing comment: `#` at the start or after a blank, outside quotes.
-std::string_view strip_yaml_comment(std::string_view line) {
-    char quote = 0;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-        const char c = line[i];
-        if (quote != 0) {
-            if (c == quote) quote = 0;
-        } else if (c == '"' || c == '\'') {
-            quote = c;
-        } else if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
-            return line.substr(0, i);
-        }
-    }
-    return line;
-}
+/// yaml-cpp's 0-based line as saco's 1-based one; 0 (the whole file) for yaml-cpp's null mark.
+std::int64_t line_of(const YAML::Mark& mark) { return mark.line >= 0 ? mark.line + 1 : 0; }
 
-/// Removes matching quotes ("..." with \" and \\ escapes, '...' with '' for a quote).
-std::string unquote(std::string_view v, const std::string& name, std::int64_t line) {
-    if (v.empty() || (v.front() != '"' && v.front() != '\'')) return std::string(v);
-    const char q = v.front();
-    std::string out;
-    std::size_t i = 1;
-    for (; i < v.size(); ++i) {
-        const char c = v[i];
-        if (q == '"' && c == '\\' && i + 1 < v.size()) {
-            out += v[++i];
-        } else if (q == '\'' && c == '\'' && i + 1 < v.size() && v[i + 1] == '\'') {
-            out += '\'';
-            ++i;
-        } else if (c == q) {
+std::string kind_of(const YAML::Node& n) {
+    switch (n.Type()) {
+        case YAML::NodeType::Sequence:
+            return "a list";
+        case YAML::NodeType::Map:
+            return "a mapping";
+        case YAML::NodeType::Null:
+            return "nothing";
+        case YAML::NodeType::Scalar:
+            return detail::quote(n.Scalar());
+        case YAML::NodeType::Undefined:
             break;
-        } else {
-            out += c;
-        }
     }
-    if (i >= v.size())
-        throw ParseError(name, line, "unterminated quoted value " + detail::quote(v));
-    if (!detail::trim(v.substr(i + 1)).empty()) {
-        throw ParseError(name, line, "unexpected text after the quoted value " + detail::quote(v));
-    }
-    return out;
+    return "nothing";
 }
 
-double yaml_real(const YamlValue& v, const char* key, const std::string& name) {
-    std::string_view s = v.text;
+/// yaml-cpp takes a quoted scalar that is never closed as running to the end of the file;
+/// saco refuses it. `text` is what yaml-cpp parsed (Mark::pos are byte offsets into it).
+void check_closed_quote(const YAML::Node& n, std::string_view text, const std::string& name) {
+    if (!n.IsScalar()) return;
+    const YAML::Mark mark = n.Mark();
+    if (mark.pos < 0 || static_cast<std::size_t>(mark.pos) >= text.size()) return;
+    const auto start = static_cast<std::size_t>(mark.pos);
+    const char q = text[start];
+    if (q != '"' && q != '\'') return;
+    for (std::size_t i = start + 1; i < text.size(); ++i) {
+        if (q == '"' && text[i] == '\\') {
+            ++i;
+        } else if (text[i] == q) {
+            if (q == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+                ++i;  // '' is a quote inside '...'
+            } else {
+                return;
+            }
+        }
+    }
+    const std::size_t eol = text.find_first_of("\r\n", start);
+    throw ParseError(name, line_of(mark),
+                     "unterminated quoted value " +
+                         detail::quote(detail::trim(text.substr(start, eol - start))));
+}
+
+/// Case-insensitive optimal string alignment distance (edits and swaps of neighbours).
+std::size_t key_distance(std::string_view a, std::string_view b) {
+    const auto lower = [](char c) {
+        return static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    };
+    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
+            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+            if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) &&
+                lower(a[i - 2]) == lower(b[j - 1])) {
+                d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+            }
+        }
+    }
+    return d[a.size()][b.size()];
+}
+
+/// The known key an unknown one is probably a misspelling of: another case, one edit away
+/// (two for keys longer than 4 characters), or the known key with a short suffix
+/// (`occupied_threshold`, `image_file`).
+std::optional<std::string_view> close_key(std::string_view key) {
+    if (key.size() > 64) return std::nullopt;
+    std::optional<std::string_view> best;
+    std::size_t best_distance = 0;
+    for (const std::string_view known : kKeys) {
+        std::size_t d = key_distance(key, known);
+        const std::size_t allowed = known.size() <= 4 ? 1 : 2;
+        const bool suffixed = known.size() >= 5 && key.size() <= known.size() + 5 &&
+                              key.substr(0, known.size()) == known;
+        if (d > allowed && !suffixed) continue;
+        if (suffixed) d = std::min(d, allowed);
+        if (!best || d < best_distance) {
+            best = known;
+            best_distance = d;
+        }
+    }
+    return best;
+}
+
+/// A finite number from a scalar's text (a leading '+' allowed, as yaml's floats allow it).
+std::optional<double> finite_number(const std::string& text) {
+    std::string_view s = text;
     if (!s.empty() && s.front() == '+') s.remove_prefix(1);
     double d = 0.0;
-    if (!detail::parse_finite_double(s, d)) {
-        throw ParseError(
-            name, v.line,
-            std::string(key) + " " + detail::quote(v.text) + " is not a finite number");
-    }
+    if (!detail::parse_finite_double(s, d)) return std::nullopt;
     return d;
 }
+
+/// The keys of the document's top-level mapping that saco reads, with their lines.
+class RosKeys {
+  public:
+    RosKeys(const YAML::Node& root, std::string_view text, const std::string& name)
+        : name_(name), root_line_(line_of(root.Mark())) {
+        if (root.IsNull()) {
+            root_line_ = 0;
+            return;
+        }
+        if (root.IsScalar()) {
+            throw ParseError(name, line_of(root.Mark()),
+                             "expected 'key: value', found " + detail::quote(root.Scalar(), 40));
+        }
+        if (!root.IsMap()) {
+            throw ParseError(name, line_of(root.Mark()),
+                             "expected 'key: value' lines, found " + kind_of(root));
+        }
+        for (auto it = root.begin(); it != root.end(); ++it) {
+            const YAML::Node key = it->first;
+            const YAML::Node value = it->second;
+            check_closed_quote(key, text, name);
+            check_closed_quote(value, text, name);
+            if (value.IsSequence()) {
+                for (const YAML::Node& item : value) check_closed_quote(item, text, name);
+            }
+            if (!key.IsScalar()) continue;  // map_server ignores it, as any key it does not read
+            const std::string k = key.Scalar();
+            const std::int64_t line = line_of(key.Mark());
+            if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end()) {
+                warn_unknown(k, line);
+                continue;
+            }
+            const auto [found, inserted] = keys_.emplace(k, Entry{value, line});
+            if (!inserted) {
+                throw ParseError(name, line,
+                                 "duplicate key " + detail::quote(k) + " (first on line " +
+                                     std::to_string(found->second.line) + ")");
+            }
+        }
+    }
+
+    struct Entry {
+        YAML::Node value;
+        std::int64_t line = 0;  ///< the key's line
+        /// The value's own line (an alias: its anchor's), else the key's.
+        std::int64_t value_line() const {
+            const std::int64_t l = line_of(value.Mark());
+            return l > 0 ? l : line;
+        }
+    };
+
+    const Entry* find(const char* key) const {
+        const auto it = keys_.find(key);
+        return it == keys_.end() ? nullptr : &it->second;
+    }
+
+    /// The key's entry; ParseError at the mapping's first line when it is missing.
+    const Entry& require(const char* key, const char* what) const {
+        const Entry* e = find(key);
+        if (e == nullptr) {
+            throw ParseError(name_, root_line_,
+                             std::string("missing required key '") + key + "' (" + what + ")");
+        }
+        return *e;
+    }
+
+    /// The value's text; ParseError for an empty value or a list / mapping.
+    std::string scalar(const Entry& e, const char* key, const char* expected) const {
+        if (e.value.IsNull() || (e.value.IsScalar() && e.value.Scalar().empty())) {
+            throw ParseError(name_, e.line, std::string("empty value for '") + key + "'");
+        }
+        if (!e.value.IsScalar()) {
+            throw ParseError(
+                name_, e.value_line(),
+                std::string(key) + " must be " + expected + ", found " + kind_of(e.value));
+        }
+        return e.value.Scalar();
+    }
+
+    double number(const Entry& e, const char* key) const {
+        const std::string text = scalar(e, key, "a number");
+        const std::optional<double> v = finite_number(text);
+        if (!v) {
+            throw ParseError(
+                name_, e.value_line(),
+                std::string(key) + " " + detail::quote(text) + " is not a finite number");
+        }
+        return *v;
+    }
+
+    std::vector<std::string> take_warnings() { return std::move(warnings_); }
+
+  private:
+    void warn_unknown(const std::string& key, std::int64_t line) {
+        std::string problem;
+        if (key == "<<") {
+            problem = "merge key '<<' is not supported: the keys it merges are not read";
+        } else if (const auto close = close_key(key)) {
+            problem = "unknown key " + detail::quote(key) + " (did you mean '" +
+                      std::string(*close) + "'?)";
+        } else {
+            return;  // an extra key of the user's own, as map_server allows
+        }
+        warnings_.push_back(line > 0 ? name_ + ":" + std::to_string(line) + ": " + problem
+                                     : name_ + ": " + problem);
+    }
+
+    const std::string& name_;
+    std::int64_t root_line_;
+    std::map<std::string, Entry, std::less<>> keys_;
+    std::vector<std::string> warnings_;
+};
 
 std::string image_path_for(const std::string& yaml_path, const std::string& image) {
     const std::filesystem::path p(image);
@@ -78,146 +241,116 @@ std::string image_path_for(const std::string& yaml_path, const std::string& imag
     return dir.empty() ? image : (dir / p).string();
 }
 
+YAML::Node load_yaml(std::string_view text, const std::string& name) {
+    try {
+        return YAML::Load(std::string(text));
+    } catch (const YAML::Exception& e) {
+        const std::string where =
+            e.mark.column >= 0 ? " at column " + std::to_string(e.mark.column + 1) : "";
+        throw ParseError(name, line_of(e.mark), "YAML syntax error" + where + ": " + e.msg);
+    }
+}
+
 }  // namespace
 
 RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name) {
-    std::map<std::string, YamlValue, std::less<>> keys;
-    detail::LineReader reader(text);
-    std::string_view raw;
-    while (reader.next(raw)) {
-        const std::int64_t ln = reader.line();
-        const std::string_view line = strip_yaml_comment(raw);
-        if (detail::trim(line).empty()) continue;
-        if (detail::trim(line) == "---" || detail::trim(line) == "...") continue;
-        if (line.front() == ' ' || line.front() == '\t' || line.front() == '-') {
-            throw ParseError(name, ln,
-                             "expected a flat 'key: value' line, found " + detail::quote(raw, 40) +
-                                 " (nested values are not supported)");
-        }
-        std::size_t colon = std::string_view::npos;
-        for (std::size_t i = 0; i < line.size(); ++i) {
-            if (line[i] == ':' &&
-                (i + 1 == line.size() || line[i + 1] == ' ' || line[i + 1] == '\t')) {
-                colon = i;
-                break;
-            }
-        }
-        if (colon == std::string_view::npos || detail::trim(line.substr(0, colon)).empty()) {
-            throw ParseError(name, ln, "expected 'key: value', found " + detail::quote(raw, 40));
-        }
-        const std::string key(detail::trim(line.substr(0, colon)));
-        const std::string value = unquote(detail::trim(line.substr(colon + 1)), name, ln);
-        const auto [it, inserted] = keys.emplace(key, YamlValue{value, ln});
-        if (!inserted) {
-            throw ParseError(name, ln,
-                             "duplicate key " + detail::quote(key) + " (first on line " +
-                                 std::to_string(it->second.line) + ")");
-        }
-    }
-
-    const auto require = [&](const char* key, const char* what) -> const YamlValue& {
-        const auto it = keys.find(key);
-        if (it == keys.end()) {
-            throw ParseError(name, 0,
-                             std::string("missing required key '") + key + "' (" + what + ")");
-        }
-        if (it->second.text.empty()) {
-            throw ParseError(name, it->second.line, std::string("empty value for '") + key + "'");
-        }
-        return it->second;
-    };
-    const auto optional = [&](const char* key) -> const YamlValue* {
-        const auto it = keys.find(key);
-        return it == keys.end() ? nullptr : &it->second;
-    };
-
+    // yaml-cpp's marks count bytes after a byte order mark; without it they index `text`.
+    if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
     RosMapInfo m;
-    const YamlValue& image = require("image", "the occupancy image file");
-    m.image = image.text;
-    m.image_line = image.line;
-    const YamlValue& resolution = require("resolution", "metres per cell");
-    m.resolution = yaml_real(resolution, "resolution", name);
-    if (m.resolution <= 0.0) {
-        throw ParseError(name, resolution.line,
-                         "resolution must be positive, found " + detail::quote(resolution.text));
-    }
+    try {
+        const YAML::Node root = load_yaml(text, name);
+        RosKeys keys(root, text, name);
 
-    const YamlValue& origin = require("origin", "[x, y, yaw] of the lower-left pixel");
-    {
-        std::string_view o = detail::trim(origin.text);
-        if (o.size() < 2 || o.front() != '[' || o.back() != ']') {
+        const auto& image = keys.require("image", "the occupancy image file");
+        m.image = keys.scalar(image, "image", "a file name");
+        m.image_line = image.value_line();
+
+        const auto& resolution = keys.require("resolution", "metres per cell");
+        m.resolution = keys.number(resolution, "resolution");
+        if (!(m.resolution > 0.0)) {
             throw ParseError(
-                name, origin.line,
-                "origin must be a list [x, y, yaw], found " + detail::quote(origin.text));
+                name, resolution.value_line(),
+                "resolution must be positive, found " + detail::quote(resolution.value.Scalar()));
         }
-        o = o.substr(1, o.size() - 2);
+
+        const auto& origin = keys.require("origin", "[x, y, yaw] of the lower-left pixel");
+        if (origin.value.IsNull()) {
+            throw ParseError(name, origin.line, "empty value for 'origin'");
+        }
+        if (!origin.value.IsSequence()) {
+            throw ParseError(name, origin.value_line(),
+                             "origin must be a list [x, y, yaw], found " + kind_of(origin.value));
+        }
+        if (origin.value.size() != 3) {
+            throw ParseError(name, origin.line,
+                             "origin must have 3 values [x, y, yaw], found " +
+                                 std::to_string(origin.value.size()));
+        }
         double v[3] = {0.0, 0.0, 0.0};
         int n = 0;
-        while (true) {
-            const std::size_t comma = o.find(',');
-            const std::string_view item = detail::trim(o.substr(0, comma));
-            if (n >= 3) {
-                throw ParseError(name, origin.line,
-                                 "origin must have 3 values [x, y, yaw], found more");
-            }
-            v[n++] = yaml_real(YamlValue{std::string(item), origin.line}, "origin value", name);
-            if (comma == std::string_view::npos) break;
-            o = o.substr(comma + 1);
-        }
-        if (n != 3) {
-            throw ParseError(name, origin.line,
-                             "origin must have 3 values [x, y, yaw], found " + std::to_string(n));
+        for (const YAML::Node& item : origin.value) {
+            v[n++] = keys.number(RosKeys::Entry{item, origin.line}, "origin value");
         }
         m.origin_x = v[0];
         m.origin_y = v[1];
         m.origin_yaw = v[2];
-    }
 
-    OccupancyThresholds& t = m.thresholds;
-    if (const YamlValue* v = optional("negate")) {
-        if (v->text == "0" || v->text == "false") {
-            t.negate = false;
-        } else if (v->text == "1" || v->text == "true") {
-            t.negate = true;
-        } else {
-            throw ParseError(name, v->line,
-                             "negate must be 0 or 1, found " + detail::quote(v->text));
-        }
-    }
-    const auto threshold = [&](const char* key, double& out) {
-        if (const YamlValue* v = optional(key)) {
-            out = yaml_real(*v, key, name);
-            if (out < 0.0 || out > 1.0) {
-                throw ParseError(
-                    name, v->line,
-                    std::string(key) + " must be in [0, 1], found " + detail::quote(v->text));
+        OccupancyThresholds& t = m.thresholds;
+        if (const auto* e = keys.find("negate")) {
+            const std::string s = keys.scalar(*e, "negate", "0 or 1");
+            bool b = false;
+            if (s == "0" || s == "1") {
+                t.negate = s == "1";
+            } else if (YAML::convert<bool>::decode(e->value, b)) {
+                t.negate = b;  // yaml's true / false / yes / no / on / off, as map_server
+            } else {
+                throw ParseError(name, e->value_line(),
+                                 "negate must be 0 or 1, found " + detail::quote(s));
             }
         }
-    };
-    threshold("occupied_thresh", t.occupied_thresh);
-    threshold("free_thresh", t.free_thresh);
-    if (t.free_thresh > t.occupied_thresh) {
-        const YamlValue* v = optional("free_thresh");
-        if (v == nullptr) v = optional("occupied_thresh");
-        throw ParseError(name, v != nullptr ? v->line : 0,
-                         "free_thresh " + detail::format_real(t.free_thresh) +
-                             " is above occupied_thresh " + detail::format_real(t.occupied_thresh));
-    }
-    if (const YamlValue* v = optional("mode")) {
-        try {
-            t.mode = parse_occupancy_mode(v->text);
-        } catch (const ConfigError& e) {
-            throw ParseError(name, v->line, e.what());
+        const auto threshold = [&](const char* key, double& out) -> const RosKeys::Entry* {
+            const auto* e = keys.find(key);
+            if (e == nullptr) return nullptr;
+            out = keys.number(*e, key);
+            if (out < 0.0 || out > 1.0) {
+                throw ParseError(name, e->value_line(),
+                                 std::string(key) + " must be in [0, 1], found " +
+                                     detail::quote(e->value.Scalar()));
+            }
+            return e;
+        };
+        const auto* occupied = threshold("occupied_thresh", t.occupied_thresh);
+        const auto* free = threshold("free_thresh", t.free_thresh);
+        if (t.free_thresh >= t.occupied_thresh) {
+            const auto* e = free != nullptr ? free : occupied;
+            const std::string f = detail::format_real(t.free_thresh);
+            const std::string o = detail::format_real(t.occupied_thresh);
+            throw ParseError(
+                name, e != nullptr ? e->value_line() : 0,
+                t.free_thresh > t.occupied_thresh
+                    ? "free_thresh " + f + " is above occupied_thresh " + o
+                    : "free_thresh " + f + " equals occupied_thresh " + o + " (it must be below)");
         }
+        if (const auto* e = keys.find("mode")) {
+            const std::string s = keys.scalar(*e, "mode", "trinary, scale or raw");
+            try {
+                t.mode = parse_occupancy_mode(s);
+            } catch (const ConfigError& err) {
+                throw ParseError(name, e->value_line(), err.what());
+            }
+        }
+        m.warnings = keys.take_warnings();
+    } catch (const YAML::Exception& e) {
+        // Not expected past the parse (saco converts scalars itself); kept a saco error.
+        throw ParseError(name, line_of(e.mark), "YAML: " + e.msg);
     }
-
     return m;
 }
 
 LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
                          const MapReadOptions& options) {
     const std::string& name = yaml_path;
-    const RosMapInfo info = parse_ros_map_info(text, name);
+    RosMapInfo info = parse_ros_map_info(text, name);
     LoadedMap m;
     m.file = yaml_path;
     m.format = MapFormat::RosYaml;
@@ -225,20 +358,21 @@ LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
     m.origin_x = info.origin_x;
     m.origin_y = info.origin_y;
     m.origin_yaw = info.origin_yaw;
+    m.warnings = std::move(info.warnings);
     OccupancyThresholds t = info.thresholds;
     t.unknown_is_blocked = options.unknown_is_blocked;
 
     const std::string image_path = image_path_for(yaml_path, info.image);
-    const std::string at = name + ":" + std::to_string(info.image_line) + ": ";
+    const std::string at = name + ":" + std::to_string(info.image_line) + ": image: ";
     std::string bytes;
     try {
         // An image of max_cells pixels: at most 8 bytes a pixel (P2 text, RGBA16 PNG) + headers.
         const std::int64_t cells = std::min(options.max_cells, kHardMaxCells);
         bytes = read_file_limited(image_path, 8 * std::max<std::int64_t>(cells, 0) + (1 << 20));
     } catch (const IoError& e) {
-        throw IoError(at + "image: " + e.what());
+        throw IoError(at + e.what());
     } catch (const LimitError& e) {
-        throw LimitError(at + "image: " + e.what());
+        throw LimitError(at + e.what());
     }
     std::string ext = std::filesystem::path(image_path).extension().string();
     for (char& c : ext) {
@@ -248,15 +382,23 @@ LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
                                        bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0);
     const bool pgm = !png && (ext == ".pgm" || (bytes.size() >= 2 && bytes[0] == 'P' &&
                                                 (bytes[1] == '2' || bytes[1] == '5')));
-    if (png) {
-        m.grid = decode_png(bytes, image_path, t, options.max_cells);
-    } else if (pgm) {
-        m.grid = parse_pgm(bytes, image_path, t, options.max_cells);
-    } else {
+    if (!png && !pgm) {
         throw ParseError(name, info.image_line,
                          "unsupported image format " + detail::quote(info.image, 60) +
                              " (saco reads PGM and PNG)");
     }
+    OccupancyImage image;
+    try {
+        image = png ? decode_png_occupancy(bytes, image_path, t, options.max_cells)
+                    : parse_pgm_occupancy(bytes, image_path, t, options.max_cells);
+    } catch (const ParseError& e) {
+        throw ParseError(name, info.image_line, std::string("image: ") + e.what());
+    } catch (const LimitError& e) {
+        throw LimitError(at + e.what());
+    }
+    m.grid = std::move(image.grid);
+    m.unknown = std::move(image.unknown);
+    m.scaled = std::move(image.scaled);
     return m;
 }
 

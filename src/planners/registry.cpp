@@ -3,6 +3,7 @@
 #include <string>
 
 #include "saco/core/error.hpp"
+#include "saco/core/suggest.hpp"
 #include "saco/planners/astar.hpp"
 #include "saco/planners/jps.hpp"
 #include "saco/planners/turn_astar.hpp"
@@ -82,11 +83,15 @@ const std::vector<PlannerInfo>& planner_registry() {
 
 const PlannerInfo& find_planner(std::string_view name) {
     std::string names;
+    std::vector<std::string> known;
     for (const auto& info : planner_registry()) {
         if (info.name == name) return info;
         names += (names.empty() ? "" : ", ") + info.name;
+        known.push_back(info.name);
     }
-    throw ConfigError("unknown planner '" + std::string(name) + "' (valid: " + names + ")");
+    const std::string hint = did_you_mean(name, known);
+    throw ConfigError("unknown planner '" + std::string(name) + "' (" +
+                      (hint.empty() ? "" : hint + " ") + "valid: " + names + ")");
 }
 
 std::unique_ptr<Planner> make_planner(std::string_view name, const ParamOverrides& overrides) {

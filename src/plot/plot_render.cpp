@@ -1,4 +1,4 @@
-// The drawing machinery of the picture module: atomic rendering to PNG/SVG with cairo, text,
+// The drawing machinery of the picture module: rendering to PNG/SVG with cairo, text,
 // legends, tick labels.
 
 #include <cairo-svg.h>
@@ -53,16 +53,8 @@ std::string xml_escape(const std::string& text) {
     return out;
 }
 
-/// Inserts <title> and <desc> right after the opening <svg ...> tag of the file at `temp`.
-void add_svg_metadata(const std::string& temp, const std::string& target, const Metadata& meta) {
-    std::string svg;
-    {
-        std::ifstream in(temp, std::ios::binary);
-        if (!in) throw IoError("cannot write '" + target + "': cannot reopen temporary file");
-        std::ostringstream buffer;
-        buffer << in.rdbuf();
-        svg = buffer.str();
-    }
+/// Inserts <title> and <desc> right after the opening <svg ...> tag of `svg`.
+void add_svg_metadata(std::string& svg, const std::string& target, const Metadata& meta) {
     const auto open = svg.find("<svg");
     const auto close = open == std::string::npos ? open : svg.find('>', open);
     if (close == std::string::npos) {
@@ -75,10 +67,16 @@ void add_svg_metadata(const std::string& temp, const std::string& target, const 
     }
     insert += "</desc>";
     svg.insert(close + 1, insert);
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << svg;
-    out.flush();
-    if (!out) throw IoError("cannot write '" + target + "': write failed");
+}
+
+/// cairo's write callback: appends to the std::string `closure`.
+cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
+    try {
+        static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+        return CAIRO_STATUS_SUCCESS;
+    } catch (...) {
+        return CAIRO_STATUS_NO_MEMORY;
+    }
 }
 
 }  // namespace
@@ -92,7 +90,10 @@ void check_canvas(int width, int height, const char* what) {
 
 void render(const std::string& path, Format format, ImageSize size,
             const std::function<void(cairo_t*)>& draw, const Metadata& metadata) {
-    AtomicOutput out(path);
+    // The picture is drawn into memory and written in one go by the rules of every output
+    // (saco/io/atomic_file.hpp): a file is replaced atomically, a FIFO or "-" written through.
+    check_output(path);
+    std::string bytes;
     if (format == Format::Png) {
         SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, size.width, size.height));
         check_cairo(cairo_surface_status(surface.get()), path);
@@ -104,10 +105,10 @@ void render(const std::string& path, Format format, ImageSize size,
             check_cairo(cairo_status(cr.get()), path);
         }
         cairo_surface_flush(surface.get());
-        check_cairo(cairo_surface_write_to_png(surface.get(), out.temp_path().c_str()), path);
+        check_cairo(cairo_surface_write_to_png_stream(surface.get(), append_bytes, &bytes), path);
     } else {
         SurfacePtr surface(
-            cairo_svg_surface_create(out.temp_path().c_str(), size.width, size.height));
+            cairo_svg_surface_create_for_stream(append_bytes, &bytes, size.width, size.height));
         check_cairo(cairo_surface_status(surface.get()), path);
         cairo_svg_surface_restrict_to_version(surface.get(), CAIRO_SVG_VERSION_1_1);
         {
@@ -120,9 +121,9 @@ void render(const std::string& path, Format format, ImageSize size,
         cairo_surface_finish(surface.get());
         check_cairo(cairo_surface_status(surface.get()), path);
         surface.reset();
-        add_svg_metadata(out.temp_path(), path, metadata);
+        add_svg_metadata(bytes, path, metadata);
     }
-    out.commit();
+    write_file(path, bytes);
 }
 
 Measurer::Measurer()

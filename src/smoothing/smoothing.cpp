@@ -324,4 +324,27 @@ std::vector<Point> smooth(const Problem& problem, std::span<const Cell> path, Sm
     return to_points(path);
 }
 
+std::vector<Point> resample_polyline(std::span<const Point> points, double spacing) {
+    std::vector<Point> out;
+    if (points.empty()) return out;
+    out.push_back(points.front());
+    if (!(spacing > 0.0) || points.size() < 2) return {points.begin(), points.end()};
+    double carry = 0.0;  // arc length since the last emitted point
+    for (std::size_t i = 1; i < points.size(); ++i) {
+        const Point a = points[i - 1], b = points[i];
+        const double len = std::hypot(b.x - a.x, b.y - a.y);
+        if (len == 0.0) continue;
+        double at = spacing - carry;  // distance along this segment of the next point
+        while (at < len - 1e-12) {
+            const double t = at / len;
+            out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+            at += spacing;
+        }
+        carry = len - (at - spacing);
+    }
+    const Point last = points.back();
+    if (!(out.back() == last)) out.push_back(last);
+    return out;
+}
+
 }  // namespace saco

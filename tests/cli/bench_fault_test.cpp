@@ -305,7 +305,11 @@ TEST_F(BenchFault, ResumeFinishesWithTheSummaryOfAnUninterruptedBench) {
     // Resume from the test's own working folder: only the folder is named.
     const CliRun resumed = saco("bench --resume " + out.string() + " --threads 2");
     ASSERT_EQ(resumed.code, 0) << resumed.err;
-    EXPECT_TRUE(resumed.err.empty()) << resumed.err;
+    // One line on stderr, what the resume found: the completed runs, none cut, the rest.
+    EXPECT_EQ(resumed.err, "resume '" + out.string() + "': " + std::to_string(before.size()) +
+                               " of " + std::to_string(kFaultRuns) +
+                               " runs completed in runs.jsonl.part, " +
+                               std::to_string(kFaultRuns - before.size()) + " pending\n");
     EXPECT_NE(resumed.out.find("(" + std::to_string(before.size()) + " found done)"),
               std::string::npos)
         << resumed.out;
@@ -341,6 +345,10 @@ TEST_F(BenchFault, ResumeDropsATruncatedLastLine) {
     make_interrupted(req, out, 7, true);
     const CliRun r = saco("bench --resume " + out.string() + " --no-pictures");
     ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("7 of 30 runs completed in runs.jsonl.part, 23 pending; cut a partial "
+                         "last line ("),
+              std::string::npos)
+        << r.err;
     EXPECT_NE(r.out.find("23 runs in"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("(7 found done)"), std::string::npos) << r.out;
     std::size_t lines = 0;

@@ -11,6 +11,16 @@
 
 namespace saco::experiment {
 
+/// What a resumed bench found in its folder, reported before any run starts.
+struct ResumeFound {
+    std::string log_file;        ///< the runs log read; empty when there is none yet
+    std::size_t planned = 0;     ///< runs of the request
+    std::size_t completed = 0;   ///< distinct runs the log holds (kept, not run again)
+    std::size_t pending = 0;     ///< runs left to run
+    std::size_t cut_bytes = 0;   ///< length of a cut last line (a run cut off mid-write); 0: none
+    std::size_t duplicates = 0;  ///< run lines of a run already listed: dropped, the first kept
+};
+
 struct BenchOptions {
     std::string out_dir;
     int threads = 0;       ///< 0 = the request's
@@ -22,6 +32,8 @@ struct BenchOptions {
     const std::atomic<bool>* cancel = nullptr;
     /// Continue the bench in out_dir: its completed runs are kept, only the others run.
     bool resume = false;
+    /// Resumed: called once the runs log is read and checked, before any run starts.
+    std::function<void(const ResumeFound&)> on_resume;
 };
 
 struct BenchResult {
@@ -48,10 +60,14 @@ struct BenchResult {
 /// A fresh bench refuses a folder holding an interrupted one (ConfigError).
 ///
 /// Resumed (options.resume): reads DIR's runs log (runs.jsonl.part, else runs.jsonl), drops a
-/// trailing partial line, checks its header against `request` (check_run_log_header), keeps its
-/// runs and runs the rest; the outputs are those of an uninterrupted bench (same records, same
-/// order). Throws ConfigError or ParseError when DIR holds no bench of this request, IoError
-/// when DIR cannot be created or written.
+/// trailing partial line and every later line of a run already listed (the first is kept),
+/// checks its header against `request` (check_run_log_header), keeps its runs and runs the
+/// rest; the outputs are those of an uninterrupted bench (same records, same order). Throws
+/// ConfigError or ParseError when DIR holds no bench of this request, IoError when DIR cannot
+/// be created or written.
+///
+/// One process at a time: the caller owns DIR (BenchFolderLock, bench_lock.hpp) for as long as
+/// this runs; `saco bench` takes the lock before it reads anything in DIR.
 BenchResult run_bench(const Request& request, const BenchOptions& options);
 
 /// The request of the bench in `dir`, for `saco bench --resume DIR`: its request.json read as

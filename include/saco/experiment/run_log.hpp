@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -23,8 +24,10 @@ struct RunLog {
     nlohmann::json header;                ///< line 1, the header record; null if not complete
     std::vector<nlohmann::json> runs;     ///< the run records of the complete lines, in order
     std::vector<std::int64_t> run_lines;  ///< the line number of each (1-based)
-    std::size_t complete_bytes = 0;       ///< length of the text up to its last complete line
-    bool dropped_partial_line = false;    ///< a trailing line without its '\n' was left out
+    /// The bytes of each run line in the text: [first, second), its '\n' included.
+    std::vector<std::pair<std::size_t, std::size_t>> run_bytes;
+    std::size_t complete_bytes = 0;     ///< length of the text up to its last complete line
+    bool dropped_partial_line = false;  ///< a trailing line without its '\n' was left out
 };
 
 /// Parses the text of a runs log. A line is complete when it ends with '\n'; a trailing fragment
@@ -34,6 +37,12 @@ struct RunLog {
 RunLog parse_run_log(std::string_view text, const std::string& name);
 /// Reads the file and parses it (parse_run_log). Throws IoError when it cannot be read.
 RunLog read_run_log(const std::string& path);
+
+/// The text of `log` (parsed from `text`) as a resumed bench keeps it: its complete lines (a
+/// trailing fragment cut) without the run lines whose position in `log.runs` is in `dropped`
+/// (ascending).
+std::string kept_run_log_text(std::string_view text, const RunLog& log,
+                              const std::vector<std::size_t>& dropped);
 
 /// Throws ConfigError unless `header` (a runs log's header record, from `name`) was written for
 /// this request: the same schema version, the same request as read (JSON equality, so layout

@@ -1,15 +1,59 @@
 #pragma once
-// Output files are written to a temporary name beside the target and renamed into place, so a
-// failure leaves the old file or nothing, never a half-written one.
+// Output files: every file saco writes goes through here, so each output option treats its
+// destination the same way (docs/hardening.md, "Output files"):
+// - a regular file, or a name that does not exist yet: written to a temporary file in the same
+//   folder and renamed over it, so a failure leaves the old file or nothing, never half a file;
+// - a symbolic link (also a chain of links, or a relative one): followed, and its final target
+//   replaced as above (a dangling link: the file it names is created); the link stays a link;
+// - a character device, FIFO or socket (/dev/null, a pipe, a terminal): written straight
+//   through, with no temporary file and no rename;
+// - "-", /dev/stdout, /dev/fd/N, /proc/self/fd/N: this process's open descriptor, written
+//   straight through (a shell's `>> log` keeps appending);
+// - a folder or a block device: refused with an IoError naming the path.
+// A write error (a full disk, /dev/full) is an IoError naming the path, and the temporary file
+// is removed. What a stream destination has already been handed cannot be taken back.
 
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
+#include <string_view>
 
 namespace saco {
 
-/// A temporary file beside `target`; commit() renames it over the target, the destructor
-/// removes it if commit() was not reached. Throws IoError when the folder is not writable.
+/// How an output path is written (see the top of this file).
+enum class OutputKind {
+    File,        ///< a regular file or a new one: temporary file + rename
+    Stream,      ///< a character device, FIFO or socket: written straight through
+    Descriptor,  ///< "-" (stdout) or /dev/fd/N: an open descriptor of this process
+};
+
+/// Where an output path leads, links followed.
+struct OutputTarget {
+    std::string path;      ///< as given
+    std::string resolved;  ///< File, Stream: the file written or replaced; Descriptor: empty
+    OutputKind kind = OutputKind::File;
+    bool exists = false;  ///< File: the file exists (and is replaced)
+    int fd = -1;          ///< Descriptor: the descriptor
+};
+
+/// Follows `path` (links, relative links, chains) and says how it would be written, opening
+/// and creating nothing. Throws IoError naming the path for an empty name, a folder, a block
+/// device, a link loop, a descriptor not open for writing.
+OutputTarget resolve_output(const std::string& path);
+
+/// Throws IoError now when `path` could not be written later: what resolve_output refuses, a
+/// missing or read-only folder, a device or FIFO without write permission. Opens nothing, so a
+/// FIFO's reader sees nothing and no temporary file is left.
+void check_output(const std::string& path);
+
+/// True when `path` is "-" or leads to this process's standard output (/dev/stdout).
+bool is_stdout(const std::string& path);
+
+/// One output being written. For a File, a temporary file beside the (resolved) target that
+/// commit() renames over it and the destructor removes if commit() was not reached; otherwise
+/// the destination itself, opened for writing (no O_TRUNC, no O_CREAT). A FIFO's open waits for
+/// a reader, as a shell's redirection does. Throws IoError naming the path.
 class AtomicOutput {
   public:
     explicit AtomicOutput(std::string target);
@@ -17,18 +61,29 @@ class AtomicOutput {
     AtomicOutput(const AtomicOutput&) = delete;
     AtomicOutput& operator=(const AtomicOutput&) = delete;
 
-    const std::string& temp_path() const { return temp_; }
-    const std::string& target() const { return target_; }
-    /// Renames the temporary file to the target. Throws IoError on failure.
+    const std::string& target() const;
+    const OutputTarget& destination() const;
+    /// A buffered stream into the output. A write error sets badbit; commit() reports it.
+    std::ostream& stream();
+    /// Writes `bytes` now. Throws IoError on failure.
+    void write(std::string_view bytes);
+    /// Flushes and closes; a File is synced and renamed over its target. Throws IoError on any
+    /// failure (and the temporary file is removed).
     void commit();
 
   private:
-    std::string target_;
-    std::string temp_;
-    bool committed_ = false;
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
 };
 
-/// Writes `target` atomically with the text produced by `write`. "-" writes to stdout.
+/// Writes `target` with the text produced by `write`, by the rules above ("-" is stdout).
 void write_text_file(const std::string& target, const std::function<void(std::ostream&)>& write);
+
+/// Writes `target` with `bytes`, by the rules above ("-" is stdout).
+void write_file(const std::string& target, std::string_view bytes);
+
+/// Moves the finished file `source` to `target` by the rules above: renamed over a File target
+/// (copied when it is on another file system), copied into a stream (then `source` removed).
+void move_file_into_place(const std::string& source, const std::string& target);
 
 }  // namespace saco

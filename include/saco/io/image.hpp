@@ -2,17 +2,20 @@
 // Occupancy images (PGM P2/P5, PNG) with ROS map_server semantics.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "saco/core/grid.hpp"
 
 namespace saco {
 
-/// How pixel values become occupancy (ROS map_server's `mode`).
+/// How pixel values become occupancy (ROS map_server's `mode`; docs/environment.md, "ROS").
 enum class OccupancyMode {
     Trinary,  ///< occupied / free / unknown by the thresholds
-    Scale,    ///< as trinary; in-between values and translucent pixels count as unknown
+    Scale,    ///< as trinary, but in-between values are a cost (free, "scaled") and
+              ///< translucent pixels are unknown
     Raw,      ///< the pixel value (0..255 scale) is the occupancy percent; above 100 = unknown
 };
 
@@ -29,26 +32,65 @@ struct OccupancyThresholds {
     bool unknown_is_blocked = true;  ///< unknown cells are obstacles (else free)
 };
 
-/// Classifies one pixel. `value` is the average of the colour channels (alpha excluded) in
-/// 0..maxval; `opaque` is false for a pixel whose alpha is below the maximum.
-/// Trinary/scale: p = (maxval - value) / maxval (value / maxval when negated); p > occupied ->
-/// blocked, p < free -> free, else unknown (scale: translucent pixels are unknown too).
-/// Raw: percent = round(value * 255 / maxval), negate ignored (as in Navigation2);
-/// percent > 100 -> unknown, >= occupied * 100 -> blocked, <= free * 100 -> free, else unknown.
-/// Unknown cells are blocked when thresholds.unknown_is_blocked.
+/// What map_server publishes for one pixel, in saco's terms.
+enum class PixelClass : std::uint8_t {
+    Free,      ///< published 0
+    Occupied,  ///< published 100 (scale), or at least occupied_thresh * 100 (raw): blocked
+    Unknown,   ///< published -1: blocked or free by OccupancyThresholds::unknown_is_blocked
+    Scaled,    ///< a cost in 1..99 (scale's in-between values, raw's values below the
+               ///< occupied threshold): free in saco, recorded in the cell masks
+};
+
+/// Classifies one pixel as Navigation2's map_server does (nav2_map_server map_io.cpp).
+/// `value` is the mean of the colour channels in 0..maxval; `alpha` is the alpha sample in
+/// 0..maxval for an image with an alpha channel, std::nullopt without one. With
+/// shade = value / maxval and occ = negate ? shade : 1 - shade:
+/// - Trinary: an image with an alpha channel averages it in as a fourth channel (shade =
+///   (3 value + alpha) / 4 / maxval), as map_server does. occ > occupied -> Occupied, occ <
+///   free -> Free, else Unknown.
+/// - Scale: alpha below maxval -> Unknown; occ > occupied -> Occupied, occ < free -> Free; else
+///   map_server publishes rint((occ - free) / (occupied - free) * 100): 0 -> Free, 100 ->
+///   Occupied, 1..99 -> Scaled.
+/// - Raw: percent = round(value * 255 / maxval), negate and alpha ignored; percent > 100 ->
+///   Unknown, >= occupied * 100 -> Occupied (the costmap's lethal threshold), 0 -> Free, else
+///   Scaled.
+PixelClass classify_pixel(double value, std::uint32_t maxval, std::optional<double> alpha,
+                          const OccupancyThresholds& thresholds);
+
+/// Whether classify_pixel's class is an obstacle: Occupied, or Unknown when
+/// thresholds.unknown_is_blocked. `opaque` false is a fully transparent pixel (alpha 0), true a
+/// pixel of an image without an alpha channel.
 bool pixel_blocked(double value, std::uint32_t maxval, bool opaque,
                    const OccupancyThresholds& thresholds);
+
+/// An occupancy image read with map_server's semantics: the blocked cells, and the cells whose
+/// class is Unknown or Scaled, as row-major masks (index y * width + x, 1 = yes) that stay
+/// empty when no cell has the class.
+struct OccupancyImage {
+    Grid grid;
+    std::vector<std::uint8_t> unknown;
+    std::vector<std::uint8_t> scaled;
+};
 
 /// Decodes a PGM image (P2 ascii or P5 binary, maxval 1..65535, 16-bit samples big-endian,
 /// `#` comments in the header). Image row 0 (top) becomes map row 0. Throws ParseError
 /// (malformed or truncated) or LimitError (width x height above max_cells, checked first).
+OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& name,
+                                   const OccupancyThresholds& thresholds = {},
+                                   std::int64_t max_cells = kDefaultMaxCells);
+/// parse_pgm_occupancy's grid.
 Grid parse_pgm(std::string_view bytes, const std::string& name,
                const OccupancyThresholds& thresholds = {},
                std::int64_t max_cells = kDefaultMaxCells);
 
 /// Decodes a PNG image in memory with libpng (gray, gray+alpha, RGB, RGBA, palette, 1..16 bit,
-/// interlaced or not); colour pixels use the mean of R, G and B. Corrupt or truncated data
-/// gives ParseError, dimensions above max_cells give LimitError before pixel memory is taken.
+/// interlaced or not); colour pixels use the mean of R, G and B, a tRNS chunk counts as an
+/// alpha channel. Corrupt or truncated data gives ParseError, dimensions above max_cells give
+/// LimitError before pixel memory is taken.
+OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& name,
+                                    const OccupancyThresholds& thresholds = {},
+                                    std::int64_t max_cells = kDefaultMaxCells);
+/// decode_png_occupancy's grid.
 Grid decode_png(std::string_view bytes, const std::string& name,
                 const OccupancyThresholds& thresholds = {},
                 std::int64_t max_cells = kDefaultMaxCells);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "saco/core/grid.hpp"
 #include "saco/io/image.hpp"
@@ -22,7 +23,9 @@ MapFormat parse_map_format(std::string_view text);
 struct MapReadOptions {
     MapFormat format = MapFormat::Auto;         ///< Auto: by extension, else by content
     std::int64_t max_cells = kDefaultMaxCells;  ///< checked before allocating the grid
-    bool unknown_is_blocked = true;  ///< ROS "unknown" cells (and direct .pgm/.png reads)
+    /// Cells the map marks unknown (ROS yaml, direct .pgm/.png reads) are obstacles; else free.
+    /// Either way they are listed in LoadedMap::unknown.
+    bool unknown_is_blocked = true;
 };
 
 struct LoadedMap {
@@ -33,6 +36,29 @@ struct LoadedMap {
     double origin_x = 0.0;    ///< ROS origin: the lower-left pixel's position
     double origin_y = 0.0;
     double origin_yaw = 0.0;  ///< as given in the yaml; saco does not rotate maps
+    /// Per cell, row-major (index y * width + x): 1 where the map says "unknown" (map_server's
+    /// -1: trinary's in-between values, scale's translucent pixels, raw values above 100).
+    /// Whether such a cell is blocked is MapReadOptions::unknown_is_blocked. Empty when no cell
+    /// is unknown (always for matrix and MovingAI maps).
+    std::vector<std::uint8_t> unknown;
+    /// Per cell like `unknown`: 1 where map_server publishes a cost in 1..99 (scale mode's
+    /// in-between values, raw values below the occupied threshold). saco plans through these
+    /// cells as free. Empty when there are none.
+    std::vector<std::uint8_t> scaled;
+    /// Problems that do not stop the read, each "file:line: ..." (a ROS yaml key that is not
+    /// map_server's but close to one). The library does not print them; the CLI prints each
+    /// as "warning: ..." on stderr.
+    std::vector<std::string> warnings;
+
+    bool is_unknown(Cell c) const { return in_mask(unknown, c); }
+    bool is_scaled(Cell c) const { return in_mask(scaled, c); }
+
+  private:
+    bool in_mask(const std::vector<std::uint8_t>& mask, Cell c) const {
+        return !mask.empty() && grid.in_bounds(c) &&
+               mask[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(grid.width()) +
+                    static_cast<std::size_t>(c.x)] != 0;
+    }
 };
 
 /// Reads a map file. Auto detection: `.map` MovingAI, `.yaml`/`.yml` ROS, `.pgm` PGM, `.png`
@@ -50,16 +76,21 @@ struct RosMapInfo {
     double origin_x = 0.0;
     double origin_y = 0.0;
     double origin_yaw = 0.0;
-    OccupancyThresholds thresholds;  ///< negate, thresholds, mode (unknown_is_blocked: default)
+    OccupancyThresholds thresholds;     ///< negate, thresholds, mode (unknown_is_blocked: default)
+    std::vector<std::string> warnings;  ///< as LoadedMap::warnings
 };
 
 /// Parses and checks the yaml fields without touching any file (see parse_ros_yaml).
 RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name);
 
-/// Parses ROS map_server yaml text (flat `key: value` lines): `image` (relative to the yaml's
-/// folder unless absolute), `resolution` (> 0), `origin` [x, y, yaw] are required; `negate`,
-/// `occupied_thresh`, `free_thresh`, `mode` are optional; unknown keys are ignored. Then reads
-/// the image. Errors name `yaml_path:line`.
+/// Parses ROS map_server yaml text with yaml-cpp (block or flow style, quoting, anchors and
+/// aliases, comments; the first document only): `image` (relative to the yaml's folder unless
+/// absolute), `resolution` (> 0), `origin` [x, y, yaw] are required; `negate` (0/1 or a yaml
+/// boolean), `occupied_thresh`, `free_thresh` (in [0, 1], free below occupied), `mode`
+/// (trinary, scale, raw) are optional with ROS's defaults. Unknown keys are ignored as
+/// map_server does, with a warning when they are close to a known key (`ocupied_thresh`).
+/// Then reads the image. Errors name `yaml_path:line`: syntax errors, a missing key (the line
+/// where the mapping starts), wrong types, bad values, an image that cannot be read.
 LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
                          const MapReadOptions& options = {});
 

@@ -1,7 +1,9 @@
 #pragma once
 // Pictures: maps with planned paths, line charts (convergence curves), box plots and heat maps
-// (pheromone fields), as PNG or SVG. Drawing uses cairo privately; every file is written to a
-// temporary name and renamed into place (AtomicOutput), so a failure leaves no partial file.
+// (pheromone fields), as PNG or SVG. Drawing uses cairo privately; every picture is drawn in
+// memory and written by the rules of every output (saco/io/atomic_file.hpp): a file is replaced
+// atomically, so a failure leaves no partial file; links are followed; "-", a FIFO or a device
+// is written straight through.
 //
 // Errors: ConfigError for bad options (null grid, size mismatch, absurd sizes); IoError naming
 // the file when it cannot be written. Degenerate data (empty series, one point, all-equal values,

@@ -69,4 +69,10 @@ SmoothMode parse_smooth_mode(std::string_view text);
 std::vector<Point> smooth(const Problem& problem, std::span<const Cell> path, SmoothMode mode,
                           const CurveOptions& options = {});
 
+/// The polyline `points` resampled at arc-length spacing `spacing` (> 0): the first point, a
+/// point every `spacing` along the line, and the last point (closer than `spacing` to the one
+/// before when the length is not a multiple). For a controller that wants evenly spaced
+/// waypoints; the points lie on the segments, so the path's collision checks still hold.
+std::vector<Point> resample_polyline(std::span<const Point> points, double spacing);
+
 }  // namespace saco

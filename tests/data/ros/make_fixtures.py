@@ -72,7 +72,7 @@ def main():
         return bytes((v - d, v, v + d))
     write(os.path.join(HERE, "pattern_rgb8.png"),
           png(w, h, 2, 8, [b"".join(rgb(v) for v in r) for r in PATTERN]))
-    # RGBA: pixel (1, 0) is fully transparent (ignored by trinary, unknown in scale mode).
+    # RGBA: pixel (1, 0) is fully transparent (trinary averages alpha in, scale makes it unknown).
     rows = []
     for y, r in enumerate(PATTERN):
         rows.append(b"".join(rgb(v) + bytes((0 if (x, y) == (1, 0) else 255,))

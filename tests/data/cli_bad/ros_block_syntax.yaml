@@ -1,0 +1,6 @@
+image: ../ros/pattern_p2.pgm
+resolution: 0.05
+origin:
+  - 0.0
+  - 0.0
+ - 0.0

@@ -1,0 +1,88 @@
+// The map frame against Navigation2's Costmap2D conventions: worldToMap truncates
+// (mx = int((wx - origin_x) / resolution)), mapToWorld gives the cell's centre, my counts rows
+// from the bottom (the image's last row), and the origin's yaw rotates about the origin.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "saco/core/error.hpp"
+#include "saco/core/frame.hpp"
+#include "saco/smoothing/smoothing.hpp"
+
+namespace saco {
+namespace {
+
+// Costmap2D::worldToMap, written out as Navigation2 defines it (yaw 0).
+bool costmap_world_to_map(const MapFrame& f, int size_x, int size_y, double wx, double wy, int& mx,
+                          int& my) {
+    if (wx < f.origin_x || wy < f.origin_y) return false;
+    mx = static_cast<int>((wx - f.origin_x) / f.resolution);
+    my = static_cast<int>((wy - f.origin_y) / f.resolution);
+    return mx < size_x && my < size_y;
+}
+
+TEST(MapFrame, WorldToCellIsCostmap2DsWorldToMap) {
+    // tb3_sandbox: 384 x 384 cells of 0.05 m, origin (-10, -10).
+    const MapFrame f{"map", 0.05, -10.0, -10.0, 0.0};
+    const int w = 384, h = 384;
+    int checked = 0;
+    for (double wx = -10.2; wx < 9.3; wx += 0.0731) {
+        for (double wy = -10.1; wy < 9.3; wy += 0.0917) {
+            int mx = 0, my = 0;
+            const bool inside = costmap_world_to_map(f, w, h, wx, wy, mx, my);
+            const auto c = world_to_cell(f, w, h, wx, wy);
+            ASSERT_EQ(inside, c.has_value()) << wx << "," << wy;
+            if (!inside) continue;
+            EXPECT_EQ(c->x, mx);
+            EXPECT_EQ(c->y, h - 1 - my);  // row 0 of the grid is the image's top row
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 10000);
+    // Cell centres are Costmap2D::mapToWorld: origin + (m + 0.5) resolution.
+    const Point centre = cell_to_world(f, h, Cell{10, h - 1 - 20});
+    EXPECT_DOUBLE_EQ(centre.x, -10.0 + 10.5 * 0.05);
+    EXPECT_DOUBLE_EQ(centre.y, -10.0 + 20.5 * 0.05);
+    // And back.
+    EXPECT_EQ(*world_to_cell(f, w, h, centre.x, centre.y), (Cell{10, h - 1 - 20}));
+    // The map's corners: the origin is the lower-left corner of the bottom-left cell.
+    EXPECT_EQ(*world_to_cell(f, w, h, -10.0, -10.0), (Cell{0, h - 1}));
+    EXPECT_FALSE(world_to_cell(f, w, h, -10.0 + 384 * 0.05, 0.0).has_value());
+}
+
+TEST(MapFrame, YawRotatesAboutTheOrigin) {
+    const double quarter = std::acos(0.0);  // 90 degrees
+    const MapFrame f{"map", 0.5, 2.0, 1.0, quarter};
+    // Rotated 90 degrees: the map's x axis points along the world's y.
+    const Point p = cell_to_world(f, 4, Cell{0, 3});  // bottom-left cell: (0.25, 0.25) in the map
+    EXPECT_NEAR(p.x, 2.0 - 0.25, 1e-12);
+    EXPECT_NEAR(p.y, 1.0 + 0.25, 1e-12);
+    const auto back = world_to_cell(f, 4, 4, p.x, p.y);
+    ASSERT_TRUE(back.has_value());
+    EXPECT_EQ(*back, (Cell{0, 3}));
+    EXPECT_FALSE(world_to_cell(f, 4, 4, 2.25, 1.25).has_value());  // the unrotated spot
+    // A move east on the grid heads along the map's x axis: world yaw = origin yaw.
+    EXPECT_NEAR(world_yaw(f, 1.0, 0.0), quarter, 1e-12);
+    EXPECT_NEAR(world_yaw(MapFrame{}, 0.0, -1.0), quarter, 1e-12);  // grid north = world +y
+}
+
+TEST(MapFrame, InvalidFramesAreRefused) {
+    EXPECT_THROW(validate(MapFrame{"map", 0.0, 0, 0, 0}), ConfigError);
+    EXPECT_THROW(validate(MapFrame{"map", 1.0, NAN, 0, 0}), ConfigError);
+    EXPECT_NO_THROW(validate(MapFrame{}));
+}
+
+TEST(Resample, EvenSpacingOnTheLine) {
+    const std::vector<Point> line = {{0, 0}, {3, 0}, {3, 2.5}};
+    const auto r = resample_polyline(line, 1.0);
+    ASSERT_EQ(r.size(), 7u);  // 0, 1, 2, 3 | 1, 2 up, then the end 2.5
+    EXPECT_EQ(r.front(), (Point{0, 0}));
+    EXPECT_EQ(r.back(), (Point{3, 2.5}));
+    for (std::size_t i = 1; i + 1 < r.size(); ++i)
+        EXPECT_NEAR(std::hypot(r[i].x - r[i - 1].x, r[i].y - r[i - 1].y), 1.0, 1e-9) << i;
+    EXPECT_EQ(r[4], (Point{3, 1}));
+}
+
+}  // namespace
+}  // namespace saco
