@@ -36,9 +36,9 @@ void costmap(double wx, double wy, int& mx, int& my) {
 TEST_F(Frame, EndpointsInMetresLandOnCostmapCells) {
     const std::string map = test::map_path("ros/tb3_sandbox.yaml");
     const double sx = -1.93, sy = -0.52, gx = 1.87, gy = 0.61;  // open floor of the sandbox
-    const json doc = plan(map + " --frame map --start " + std::to_string(sx) + "," +
-                          std::to_string(sy) + " --goal '(" + std::to_string(gx) + ", " +
-                          std::to_string(gy) + ")' --planner astar");
+    const json doc =
+        plan(map + " --frame map --start " + std::to_string(sx) + "," + std::to_string(sy) +
+             " --goal '(" + std::to_string(gx) + ", " + std::to_string(gy) + ")' --planner astar");
     int mx = 0, my = 0;
     costmap(sx, sy, mx, my);
     EXPECT_EQ(doc["start"][0], mx);
@@ -78,8 +78,9 @@ TEST_F(Frame, RobotRadiusIsInflateInMapUnits) {
 
 TEST_F(Frame, MatrixMapsTakeResolutionAndOrigin) {
     const std::string map = file("m.txt", "0 0 0 0\n0 1 1 0\n0 0 0 0\n");
-    const json doc = plan(map + " --resolution 0.5 --origin 10,20 --frame map --start 10.1,20.1 "
-                                "--goal 11.9,21.4 --planner astar --smooth none");
+    const json doc = plan(map +
+                          " --resolution 0.5 --origin 10,20 --frame map --start 10.1,20.1 "
+                          "--goal 11.9,21.4 --planner astar --smooth none");
     EXPECT_EQ(doc["start"], json::array({0, 2}));  // bottom-left cell
     EXPECT_EQ(doc["goal"], json::array({3, 0}));   // top-right cell
     EXPECT_NEAR(doc["path_map"].front()[0].get<double>(), 10.25, 1e-12);
@@ -131,9 +132,9 @@ TEST_F(Frame, PathOutWritesCsvGeoJsonAndRosPath) {
     // nav_msgs/Path as ros2 topic echo prints it.
     ASSERT_EQ(saco("plan " + map + ends + " --path-out " + path("p.yaml")).code, 0);
     const std::string yaml = test::slurp(path("p.yaml"));
-    EXPECT_EQ(yaml.rfind("header:\n  stamp:\n    sec: 0\n    nanosec: 0\n  frame_id: map\nposes:\n",
-                         0),
-              0u)
+    EXPECT_EQ(
+        yaml.rfind("header:\n  stamp:\n    sec: 0\n    nanosec: 0\n  frame_id: map\nposes:\n", 0),
+        0u)
         << yaml.substr(0, 200);
     EXPECT_NE(yaml.find("  pose:\n    position:\n      x: "), std::string::npos);
     EXPECT_NE(yaml.find("    orientation:\n      x: 0.0\n      y: 0.0\n      z: "),
