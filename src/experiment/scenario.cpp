@@ -28,7 +28,7 @@ double stated_optimum_tolerance(const ScenProblem& problem) {
 }
 
 bool matches_stated_optimum(double length, const ScenProblem& problem) {
-    return std::abs(length - problem.optimal_length) <= stated_optimum_tolerance(problem);
+    return scen_length_matches(length, problem);  // one rule for the library and the CLI
 }
 
 std::vector<ScenProblem> select_scen_problems(const std::string& scen_path,

@@ -295,10 +295,11 @@ std::vector<ScenProblem> read_scen(const std::string& path) {
 }
 
 bool scen_length_matches(double length, const ScenProblem& problem) {
-    const double unit = std::pow(10.0, -problem.optimal_decimals);
-    const double slack = 1e-9 * std::max(1.0, problem.optimal_length);
-    const double d = length - problem.optimal_length;
-    return std::abs(d) <= 0.5 * unit + slack || (d >= -slack && d < unit + slack);
+    // Half a unit of the last printed digit, plus a float's rounding of the optimum (the 2011
+    // files summed diagonals in float): the rule of `saco scen --check-optimal`.
+    const double half_unit = 0.5 * std::pow(10.0, -problem.optimal_decimals);
+    const double slack = std::ldexp(std::max(1.0, problem.optimal_length), -24);
+    return std::abs(length - problem.optimal_length) <= half_unit + slack;
 }
 
 std::string resolve_scen_map(const std::string& scen_path, const std::string& map_field) {

@@ -47,11 +47,10 @@ std::vector<ScenProblem> read_scen(const std::string& path);
 /// ("dir/arena2.map.scen", "maps/dao/arena2.map") -> "dir/arena2.map".
 std::string resolve_scen_map(const std::string& scen_path, const std::string& map_field);
 
-/// True when `length` is the scenario's optimal length as the file prints it: `length` rounded
-/// or truncated to the printed decimals gives the printed value (half a unit of the last printed
-/// digit either way, or below the next unit). The MAPF files truncate to 8 decimals, and the
-/// 2011 files summed diagonals as the float 1.414213562f, which can put the printed value just
-/// under the exactly rounded one.
+/// True when `length` is the scenario's optimal length as the file prints it: within half a unit
+/// of the last printed digit, plus 2^-24 x max(1, optimum) for a float's rounding (the 2011
+/// files summed diagonals as the float 1.414213562f, which can put the printed value just under
+/// the exactly rounded one). The same rule as `saco scen --check-optimal`.
 bool scen_length_matches(double length, const ScenProblem& problem);
 
 }  // namespace saco
