@@ -33,6 +33,7 @@ struct PlanArgs {
     std::string frame = "grid";
     std::string path_out;
     double waypoint_spacing = 0.0;
+    int picture_size = 1600;
     bool print_indices = false;
     CLI::Option* start_opt = nullptr;
     CLI::Option* goal_opt = nullptr;
@@ -113,6 +114,9 @@ void write_pictures(const PlanArgs& a, const PlanningMap& map, const Problem& pr
     pic.original = &map.original;
     pic.start = problem.start;
     pic.goal = problem.goal;
+    pic.max_px = a.picture_size;
+    if (map.frame_given) pic.frame = map.frame;
+    if (!map.unknown.empty()) pic.unknown = &map.unknown;
     std::ostringstream title;
     title << a.planner_options.planner << "  seed " << a.planner_options.seed;
     if (report.metrics) {
@@ -308,6 +312,11 @@ void add_plan_command(CLI::App& app, int& exit_code) {
                     "stdout is a terminal)");
     cmd->add_option("--svg", args->svg_file,
                     "draw the map and the path into an SVG file ('-' = stdout)");
+    cmd->add_option("--picture-size", args->picture_size,
+                    "longest side of the --png/--svg picture in pixels; large maps get smaller "
+                    "cells (below a pixel: a pixel shows an obstacle if any of its cells is one)")
+        ->check(CLI::Range(64, 16384))
+        ->capture_default_str();
     cmd->add_option("--path-out", args->path_out,
                     "write the path in the map frame to FILE: .csv (x,y,yaw), .geojson (a "
                     "LineString Feature with the metrics), .yaml (nav_msgs/Path as ros2 topic "

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "saco/core/error.hpp"
+#include "saco/core/motion.hpp"
 #include "saco/experiment/run_log.hpp"
 #include "saco/io/atomic_file.hpp"
 #include "saco/io/map_io.hpp"
@@ -148,6 +149,32 @@ std::string file_stem(const std::string& label) {
     return out.empty() ? std::string("_") : out;
 }
 
+namespace {
+
+/// Cells reachable from `start` under `motion` (1 = yes, row-major), for the pheromone picture.
+std::vector<std::uint8_t> reachable_from(const Grid& grid, const MotionModel& motion, Cell start) {
+    const auto w = static_cast<std::size_t>(grid.width());
+    std::vector<std::uint8_t> seen(static_cast<std::size_t>(grid.size()), 0);
+    if (!grid.is_free(start)) return seen;
+    std::vector<Cell> stack{start};
+    seen[static_cast<std::size_t>(start.y) * w + static_cast<std::size_t>(start.x)] = 1;
+    while (!stack.empty()) {
+        const Cell c = stack.back();
+        stack.pop_back();
+        for (int dir = 0; dir < 8; ++dir) {
+            if (!motion.can_step(grid, c, dir)) continue;
+            const Cell n = step(c, dir);
+            auto& s = seen[static_cast<std::size_t>(n.y) * w + static_cast<std::size_t>(n.x)];
+            if (s != 0) continue;
+            s = 1;
+            stack.push_back(n);
+        }
+    }
+    return seen;
+}
+
+}  // namespace
+
 std::vector<std::string> write_pictures(const Request& req, const std::vector<RunRecord>& records,
                                         const Summary& summary, const std::string& dir) {
     (void)summary;
@@ -169,6 +196,9 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
             pic.original = &map.map->original;
             pic.start = prob.start;
             pic.goal = prob.goal;
+            pic.max_px = 1600;  // as saco plan's default --picture-size
+            if (map.map->frame_given) pic.frame = map.map->frame;
+            if (!map.map->unknown.empty()) pic.unknown = &map.map->unknown;
             pic.title = req.name + ": " + map.label +
                         (map.problems.size() == 1 ? "" : " " + prob.id) + " (" +
                         req.outputs.picture_run + " run of " + std::to_string(req.seeds.size()) +
@@ -226,9 +256,19 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
                     if (!req.planners[p].colony || reps[p] == SIZE_MAX) continue;
                     std::vector<double> field;
                     run_one(req, records[reps[p]].spec, &field);
+                    // No ant reaches a blocked cell or one cut off from the start: those have
+                    // no pheromone to show (grey, "unreachable"), not a pheromone of zero.
+                    const std::vector<std::uint8_t> reach =
+                        reachable_from(map.map->grid, req.motion, prob.start);
+                    for (std::size_t i = 0; i < field.size() && i < reach.size(); ++i) {
+                        if (reach[i] == 0 && map.map->grid.data()[i] == 0) field[i] = std::nan("");
+                    }
                     HeatMap hm;
                     hm.grid = &map.map->grid;
                     hm.values = std::move(field);
+                    hm.start = prob.start;
+                    hm.goal = prob.goal;
+                    hm.no_value_label = "unreachable";
                     hm.title = req.planners[p].label + " pheromone after seed " +
                                std::to_string(records[reps[p]].spec.seed) + " on " + map.label;
                     hm.value_label = "pheromone (sum over outgoing edges, log scale)";
@@ -260,7 +300,8 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
         length_box.y_label = relative ? "length / shortest found on the problem"
                                       : "path length (cells, raw grid path)";
         runtime_box.title = req.name + ": runtime on " + map.label;
-        runtime_box.y_label = "runtime (ms)";
+        runtime_box.y_label = "runtime (ms, log scale)";
+        runtime_box.log_y = true;  // planners differ by orders of magnitude
         for (std::size_t p = 0; p < np; ++p) {
             BoxGroup lg{req.planners[p].label, {}}, rg{req.planners[p].label, {}};
             for (const auto& r : records) {

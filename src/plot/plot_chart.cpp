@@ -77,6 +77,25 @@ Axis log_axis(double lo, double hi, bool any) {
     return a;
 }
 
+/// A log axis over whole decades with a tick at every power of ten (box plots of runtimes that
+/// differ by orders of magnitude); 2 and 5 multiples too when it spans a single decade.
+Axis decade_axis(double lo, double hi, bool any) {
+    Axis a;
+    a.log = true;
+    if (!any || !(lo > 0.0) || !(hi >= lo)) lo = 1.0, hi = 10.0;
+    double l = std::floor(std::log10(lo));
+    double h = std::ceil(std::log10(hi));
+    if (h <= l) h = l + 1.0;
+    a.lo = std::pow(10.0, l);
+    a.hi = std::pow(10.0, h);
+    // Thin the decades to at most ~10 labels.
+    const int every = std::max(1, static_cast<int>(std::ceil((h - l) / 10.0)));
+    for (double e = l; e <= h + 1e-9; e += every) a.ticks.push_back(std::pow(10.0, e));
+    if (h - l <= 1.0) a.ticks = log_ticks(a.lo, a.hi);
+    a.step = a.lo;
+    return a;
+}
+
 struct ChartFrame {
     double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;  ///< plot area (y0 top)
 };
@@ -354,14 +373,26 @@ BoxPlan plan_box_plot(const BoxPlot& plot, int width, int height) {
     BoxPlan plan;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const BoxGroup& g : plot.groups) {
-        plan.stats.push_back(box_stats(g.values));
+        if (plot.log_y) {
+            std::vector<double> positive;
+            for (double v : g.values) {
+                if (v > 0.0) positive.push_back(v);
+            }
+            plan.stats.push_back(box_stats(positive));
+        } else {
+            plan.stats.push_back(box_stats(g.values));
+        }
         const BoxStats& s = plan.stats.back();
         if (s.n == 0) continue;
         plan.any = true;
         lo = std::min(lo, s.min);
         hi = std::max(hi, s.max);
     }
-    plan.y = linear_axis(lo, hi, plan.any, std::clamp(height / 70, 3, 10), 0.03);
+    if (plot.log_y) {
+        plan.y = decade_axis(lo, hi, plan.any);
+    } else {
+        plan.y = linear_axis(lo, hi, plan.any, std::clamp(height / 70, 3, 10), 0.03);
+    }
 
     Measurer m;
     const double title_h = plot.title.empty() ? 0.0 : kTitleSize + 14.0;
@@ -464,6 +495,9 @@ void write_box_plot(const BoxPlot& plot, const std::string& path, int width, int
     const BoxPlan plan = plan_box_plot(plot, width, height);
     Metadata meta = chart_metadata(plot, "box plot");
     meta.labels.push_back(plot.y_label);
+    std::string ticks = plot.log_y ? "y ticks (log10 scale):" : "y ticks:";
+    for (double t : plan.y.ticks) ticks += " " + plan.y.label(t);
+    meta.labels.push_back(ticks);
     for (const BoxGroup& g : plot.groups) meta.labels.push_back(g.label);
     render(
         path, format, {width, height}, [&](cairo_t* cr) { draw_box_plot(cr, plot, plan, width); },

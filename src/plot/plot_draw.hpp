@@ -56,6 +56,7 @@ inline constexpr Rgb kGridLine{0.86, 0.86, 0.86};  ///< chart grid lines
 inline constexpr Rgb kObstacle{0.17, 0.17, 0.17};  ///< map obstacles
 inline constexpr Rgb kMargin{0.74, 0.74, 0.74};    ///< inflation margin
 inline constexpr Rgb kNoValue{0.80, 0.80, 0.80};   ///< heat map cells without a value
+inline constexpr Rgb kUnknown{0.55, 0.60, 0.70};   ///< map cells marked unknown (slate)
 inline constexpr Rgb kStart{0.10, 0.62, 0.22};     ///< start marker
 inline constexpr Rgb kGoal{0.84, 0.15, 0.16};      ///< goal marker
 inline constexpr double kTitleSize = 16.0;
@@ -95,7 +96,11 @@ struct LegendEntry {
     bool dashed = false;
     bool markers = false;
     std::string letter;  ///< for Disc: "S" or "G"
+    int dash_style = 0;  ///< for a dashed Line: set_dash_style's style
 };
+/// One of four dash patterns (style modulo 4: dashes, dots, dash-dot, long dashes), scaled by
+/// the line width, so several dashed paths over each other stay apart.
+void set_dash_style(cairo_t* cr, int style, double line_width);
 /// Size of a legend box with these entries.
 ImageSize legend_size(cairo_t* cr, const std::vector<LegendEntry>& entries);
 /// Draws the legend box with its top-left corner at (x, y).

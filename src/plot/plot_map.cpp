@@ -29,7 +29,16 @@ double auto_cell_px(std::int32_t cols, std::int32_t rows) {
     return cp;
 }
 
-double resolve_cell_px(double requested, const Grid& grid, const char* what) {
+double resolve_cell_px(double requested, const Grid& grid, const char* what, int max_px = 0) {
+    if (requested == 0.0 && max_px != 0) {
+        if (max_px < 64 || max_px > kMaxPicturePx) {
+            throw ConfigError(std::string(what) + ": max_px must be 0 (automatic) or in [64, " +
+                              std::to_string(kMaxPicturePx) + "], got " + std::to_string(max_px));
+        }
+        // A first guess; plan_map narrows it so the whole picture fits.
+        return std::min(auto_cell_px(grid.width(), grid.height()),
+                        static_cast<double>(max_px) / std::max(grid.width(), grid.height()));
+    }
     if (requested == 0.0) return auto_cell_px(grid.width(), grid.height());
     if (!std::isfinite(requested) || requested < 0.0 || requested > kMaxCellPx) {
         throw ConfigError(std::string(what) + ": cell_px must be 0 (automatic) or in (0, " +
@@ -39,6 +48,12 @@ double resolve_cell_px(double requested, const Grid& grid, const char* what) {
     return requested;
 }
 
+/// One tick: its pixel position along the axis and its label.
+struct Tick {
+    double pos = 0.0;
+    std::string label;
+};
+
 /// Where the map, its axes and the side panel (legend or colour bar) go.
 struct Frame {
     std::int32_t cols = 0;
@@ -46,50 +61,110 @@ struct Frame {
     double cp = 1.0;
     double map_x = 0.0, map_y = 0.0, map_w = 0.0, map_h = 0.0;
     double side_x = 0.0, side_y = 0.0;
-    int tick_step = 1;
     bool axes = true;
+    std::vector<Tick> x_ticks, y_ticks;  ///< x: pixel x; y: pixel y
+    std::string x_caption = "x (column)";
+    std::string y_caption = "y (row)";
     ImageSize size;
 };
 
+/// Tick every 1, 2, 5, 10, 20, 50 ... units of `unit_px` pixels, at least `min_spacing` apart.
+double tick_step_for(double unit_px, double min_spacing) {
+    for (int k = -9; k <= 12; ++k) {
+        const double step = std::pow(10.0, k);
+        for (double m : {1.0, 2.0, 5.0}) {
+            if (m * step * unit_px >= min_spacing) return m * step;
+        }
+    }
+    return 1e12;
+}
+
+/// Cell-coordinate ticks (0-based columns and rows) or, with a frame of yaw 0, map-unit ticks
+/// (x east from the origin, y up from the bottom edge).
+void layout_ticks(cairo_t* m, Frame& f, const std::optional<MapFrame>& world) {
+    set_font(m, kTickSize);
+    const bool map_units = world && world->origin_yaw == 0.0 && world->resolution > 0.0 &&
+                           std::isfinite(world->resolution) && std::isfinite(world->origin_x) &&
+                           std::isfinite(world->origin_y);
+    if (!map_units) {
+        const double label_w = text_width(m, std::to_string(std::max(f.cols, f.rows) - 1));
+        const double min_spacing = std::max(label_w + 10.0, 24.0);
+        const auto step = std::max<std::int64_t>(1, std::llround(tick_step_for(f.cp, min_spacing)));
+        for (std::int64_t c = 0; c < f.cols; c += step) {
+            f.x_ticks.push_back(
+                {f.map_x + (static_cast<double>(c) + 0.5) * f.cp, std::to_string(c)});
+        }
+        for (std::int64_t r = 0; r < f.rows; r += step) {
+            f.y_ticks.push_back(
+                {f.map_y + (static_cast<double>(r) + 0.5) * f.cp, std::to_string(r)});
+        }
+        if (world && world->origin_yaw != 0.0) {
+            char buf[96];
+            std::snprintf(buf, sizeof buf, "x (column; map frame rotated %.4g deg, axes in cells)",
+                          world->origin_yaw * 180.0 / 3.14159265358979323846);
+            f.x_caption = buf;
+        }
+        return;
+    }
+    const double res = world->resolution;
+    const double px_per_unit = f.cp / res;
+    // Labels in map units: measure a typical label to space them.
+    const double extent = std::max(f.cols, f.rows) * res;
+    const double probe =
+        std::max({std::abs(world->origin_x), std::abs(world->origin_y),
+                  std::abs(world->origin_x + extent), std::abs(world->origin_y + extent)});
+    const double label_w = text_width(m, format_tick(-probe, std::max(res, 1e-3)) + "0");
+    const double step = tick_step_for(px_per_unit, std::max(label_w + 12.0, 28.0));
+    auto add = [&](std::vector<Tick>& out, double lo, double hi, auto to_px) {
+        const double first = std::ceil(lo / step - 1e-9) * step;
+        for (int i = 0; i < 1000; ++i) {
+            double t = first + i * step;
+            if (t > hi + step * 1e-9) break;
+            if (std::abs(t) < step * 1e-9) t = 0.0;
+            out.push_back({to_px(t), format_tick(t, step)});
+        }
+    };
+    const double x0 = world->origin_x, x1 = world->origin_x + f.cols * res;
+    const double y0 = world->origin_y, y1 = world->origin_y + f.rows * res;
+    add(f.x_ticks, x0, x1, [&](double t) { return f.map_x + (t - x0) * px_per_unit; });
+    add(f.y_ticks, y0, y1, [&](double t) { return f.map_y + f.map_h - (t - y0) * px_per_unit; });
+    f.x_caption = "x (" + world->name + " frame, map units)";
+    f.y_caption = "y (map units)";
+}
+
 Frame layout_frame(cairo_t* m, std::int32_t cols, std::int32_t rows, double cp, bool axes,
-                   const std::string& title, ImageSize side, const char* what) {
+                   const std::string& title, ImageSize side, const char* what,
+                   const std::optional<MapFrame>& world = std::nullopt) {
     Frame f;
     f.cols = cols;
     f.rows = rows;
     f.cp = cp;
     f.axes = axes;
-    f.map_w = cols * cp;
-    f.map_h = rows * cp;
-    set_font(m, kTickSize);
-    const double label_w = text_width(m, std::to_string(std::max(cols, rows) - 1));
-    // Tick every 1, 2, 5, 10, 20, 50 ... cells, at least one label width apart.
-    const double min_spacing = std::max(label_w + 10.0, 24.0);
-    for (int step = 1;; step *= 10) {
-        if (step * cp >= min_spacing) {
-            f.tick_step = step;
-            break;
-        }
-        if (2 * step * cp >= min_spacing) {
-            f.tick_step = 2 * step;
-            break;
-        }
-        if (5 * step * cp >= min_spacing) {
-            f.tick_step = 5 * step;
-            break;
-        }
-        if (step > 100000000) break;
-    }
+    f.map_w = std::ceil(cols * cp);
+    f.map_h = std::ceil(rows * cp);
     const double title_h = title.empty() ? 0.0 : kTitleSize + 12.0;
+    double label_w = 0.0;
+    if (axes) {
+        layout_ticks(m, f, world);  // positions relative to map_x = map_y = 0 for now
+        set_font(m, kTickSize);
+        for (const Tick& t : f.y_ticks) label_w = std::max(label_w, text_width(m, t.label));
+    }
     const double left = kPad + (axes ? kLabelSize + 8.0 + label_w + 3.0 + kTickLen : 0.0);
     const double bottom = kPad + (axes ? kTickLen + 3.0 + kTickSize + 8.0 + kLabelSize : 0.0);
     f.map_x = std::round(left);
     f.map_y = std::round(kPad + title_h);
+    for (Tick& t : f.x_ticks) t.pos += f.map_x;
+    for (Tick& t : f.y_ticks) t.pos += f.map_y;
     f.side_x = std::round(f.map_x + f.map_w + kSideGap);
     f.side_y = f.map_y;
     double width = side.width > 0 ? f.side_x + side.width + kPad : f.map_x + f.map_w + kPad;
     double height = std::max(f.map_y + f.map_h + bottom, f.side_y + side.height + kPad);
     set_font(m, kTitleSize, true);
     width = std::max(width, f.map_x + text_width(m, title) + kPad);
+    if (axes) {
+        set_font(m, kLabelSize);
+        width = std::max(width, f.map_x + text_width(m, f.x_caption) + kPad);
+    }
     f.size = {std::max(64, static_cast<int>(std::ceil(width))),
               std::max(64, static_cast<int>(std::ceil(height)))};
     if (f.size.width > kMaxPicturePx || f.size.height > kMaxPicturePx) {
@@ -120,26 +195,24 @@ void draw_frame(cairo_t* cr, const Frame& f) {
     if (f.axes) {
         set_font(cr, kTickSize);
         const double bottom = f.map_y + f.map_h + 0.5;
-        for (std::int32_t c = 0; c < f.cols; c += f.tick_step) {
-            const double x = cell_x(f, c);
-            cairo_move_to(cr, x, bottom);
-            cairo_line_to(cr, x, bottom + kTickLen);
+        for (const Tick& t : f.x_ticks) {
+            cairo_move_to(cr, t.pos, bottom);
+            cairo_line_to(cr, t.pos, bottom + kTickLen);
             cairo_stroke(cr);
-            draw_text(cr, std::to_string(c), x, bottom + kTickLen + 3.0, 0.5, 0.0);
+            draw_text(cr, t.label, t.pos, bottom + kTickLen + 3.0, 0.5, 0.0);
         }
         const double left = f.map_x - 0.5;
-        for (std::int32_t r = 0; r < f.rows; r += f.tick_step) {
-            const double y = cell_y(f, r);
-            cairo_move_to(cr, left, y);
-            cairo_line_to(cr, left - kTickLen, y);
+        for (const Tick& t : f.y_ticks) {
+            cairo_move_to(cr, left, t.pos);
+            cairo_line_to(cr, left - kTickLen, t.pos);
             cairo_stroke(cr);
-            draw_text(cr, std::to_string(r), left - kTickLen - 3.0, y, 1.0, 0.5);
+            draw_text(cr, t.label, left - kTickLen - 3.0, t.pos, 1.0, 0.5);
         }
         set_colour(cr, kMuted);
         set_font(cr, kLabelSize);
-        draw_text(cr, "x (column)", f.map_x + f.map_w / 2.0,
+        draw_text(cr, f.x_caption, f.map_x + f.map_w / 2.0,
                   bottom + kTickLen + 3.0 + kTickSize + 6.0, 0.5, 0.0);
-        draw_text_rotated(cr, "y (row)", kPad, f.map_y + f.map_h / 2.0, 0.5, 0.0,
+        draw_text_rotated(cr, f.y_caption, kPad, f.map_y + f.map_h / 2.0, 0.5, 0.0,
                           -3.14159265358979323846 / 2.0);
     }
     cairo_restore(cr);
@@ -227,8 +300,18 @@ std::string cell_text(Cell c) {
     return s;
 }
 
-std::vector<LegendEntry> map_legend(const MapPicture& p, bool any_obstacle, bool any_margin) {
+/// The dash style of each layer: dashed layers take styles 0, 1, 2 ... in order.
+std::vector<int> dash_styles(const std::vector<PathLayer>& paths) {
+    std::vector<int> styles;
+    int next = 0;
+    for (const PathLayer& layer : paths) styles.push_back(layer.dashed ? next++ : 0);
+    return styles;
+}
+
+std::vector<LegendEntry> map_legend(const MapPicture& p, bool any_obstacle, bool any_margin,
+                                    bool any_unknown) {
     std::vector<LegendEntry> entries;
+    const std::vector<int> styles = dash_styles(p.paths);
     for (std::size_t i = 0; i < p.paths.size(); ++i) {
         const PathLayer& layer = p.paths[i];
         if (layer.label.empty()) continue;
@@ -238,6 +321,7 @@ std::vector<LegendEntry> map_legend(const MapPicture& p, bool any_obstacle, bool
         e.colour = layer.colour.value_or(palette_colour(i));
         e.dashed = layer.dashed;
         e.markers = layer.markers;
+        e.dash_style = styles[i];
         entries.push_back(e);
     }
     if (p.start) {
@@ -255,6 +339,9 @@ std::vector<LegendEntry> map_legend(const MapPicture& p, bool any_obstacle, bool
         entries.push_back(
             {LegendEntry::Kind::Swatch, "inflation margin", kMargin, false, false, ""});
     }
+    if (any_unknown) {
+        entries.push_back({LegendEntry::Kind::Swatch, "unknown", kUnknown, false, false, ""});
+    }
     return entries;
 }
 
@@ -268,6 +355,12 @@ const Grid& checked_grid(const MapPicture& p) {
                           "x" + std::to_string(p.original->height()) + ", inflated grid is " +
                           std::to_string(p.grid->width()) + "x" + std::to_string(p.grid->height()));
     }
+    if (p.unknown != nullptr && !p.unknown->empty() &&
+        static_cast<std::int64_t>(p.unknown->size()) != p.grid->size()) {
+        throw ConfigError("map picture: " + std::to_string(p.unknown->size()) +
+                          " unknown flags for a " + std::to_string(p.grid->width()) + "x" +
+                          std::to_string(p.grid->height()) + " grid");
+    }
     return *p.grid;
 }
 
@@ -278,7 +371,7 @@ struct MapPlan {
 
 MapPlan plan_map(const MapPicture& p) {
     const Grid& grid = checked_grid(p);
-    const double cp = resolve_cell_px(p.cell_px, grid, "map picture");
+    const double cp = resolve_cell_px(p.cell_px, grid, "map picture", p.max_px);
     const auto& g = grid.data();
     bool any_obstacle = false;
     bool any_margin = false;
@@ -291,11 +384,29 @@ MapPlan plan_map(const MapPicture& p) {
             any_margin = any_margin || (g[i] != 0 && o[i] == 0);
         }
     }
+    bool any_unknown = false;
+    if (p.unknown != nullptr && !p.unknown->empty()) {
+        const auto& u = *p.unknown;
+        any_unknown =
+            std::find_if(u.begin(), u.end(), [](std::uint8_t v) { return v != 0; }) != u.end();
+    }
     MapPlan plan;
-    plan.legend = map_legend(p, any_obstacle, any_margin);
+    plan.legend = map_legend(p, any_obstacle, any_margin, any_unknown);
     Measurer m;
-    plan.frame = layout_frame(m.get(), grid.width(), grid.height(), cp, p.axes, p.title,
-                              legend_size(m.get(), plan.legend), "map picture");
+    const ImageSize side = legend_size(m.get(), plan.legend);
+    plan.frame = layout_frame(m.get(), grid.width(), grid.height(), cp, p.axes, p.title, side,
+                              "map picture", p.frame);
+    // max_px bounds the whole picture: take the axes, title and legend off and fit the cells.
+    for (int round = 0; round < 3 && p.cell_px == 0.0 && p.max_px > 0; ++round) {
+        const Frame& f = plan.frame;
+        if (std::max(f.size.width, f.size.height) <= p.max_px) break;
+        const double room_w = p.max_px - (f.size.width - f.map_w);
+        const double room_h = p.max_px - (f.size.height - f.map_h);
+        const double fit = std::min(room_w / grid.width(), room_h / grid.height());
+        const double next = std::max(1e-3, std::min(fit, f.cp * 0.98));
+        plan.frame = layout_frame(m.get(), grid.width(), grid.height(), next, p.axes, p.title, side,
+                                  "map picture", p.frame);
+    }
     return plan;
 }
 
@@ -313,16 +424,14 @@ void draw_paths(cairo_t* cr, const Frame& f, const std::vector<PathLayer>& paths
     cairo_clip(cr);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    const std::vector<int> styles = dash_styles(paths);
     // White casings first, under every line, to lift paths off dark obstacles.
     for (std::size_t i = 0; i < n; ++i) {
         const double w = width_of(i);
         add_polyline(cr, f, paths[i].points);
         cairo_set_line_width(cr, w + 2.0 * std::max(1.0, 0.35 * w));
         set_colour(cr, kWhite, 0.85);
-        if (paths[i].dashed) {
-            const double dash[] = {2.0 * w, 3.0 * w};
-            cairo_set_dash(cr, dash, 2, 0.0);
-        }
+        if (paths[i].dashed) set_dash_style(cr, styles[i], w);
         cairo_stroke(cr);
         cairo_set_dash(cr, nullptr, 0, 0.0);
     }
@@ -333,10 +442,7 @@ void draw_paths(cairo_t* cr, const Frame& f, const std::vector<PathLayer>& paths
         const std::vector<Point> dots = add_polyline(cr, f, layer.points);
         set_colour(cr, colour);
         cairo_set_line_width(cr, w);
-        if (layer.dashed) {
-            const double dash[] = {2.0 * w, 3.0 * w};
-            cairo_set_dash(cr, dash, 2, 0.0);
-        }
+        if (layer.dashed) set_dash_style(cr, styles[i], w);
         cairo_stroke(cr);
         cairo_set_dash(cr, nullptr, 0, 0.0);
         for (const Point& d : dots) {
@@ -360,6 +466,56 @@ void draw_paths(cairo_t* cr, const Frame& f, const std::vector<PathLayer>& paths
     cairo_restore(cr);
 }
 
+constexpr Rgb kClassColours[4] = {kWhite, kMargin, kUnknown, kObstacle};
+
+std::uint32_t pixel_of(Rgb c) {
+    auto byte = [](double v) {
+        return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+    };
+    return (byte(c.r) << 16) | (byte(c.g) << 8) | byte(c.b);
+}
+
+/// Cells smaller than a pixel: each pixel of the map area takes the strongest class of the
+/// cells that fall in it (an obstacle anywhere in a block shows), painted 1:1 from an image.
+template <typename ClassOf>
+void paint_classes(cairo_t* cr, const Frame& f, ClassOf class_of) {
+    const int iw = std::max(1, static_cast<int>(f.map_w));
+    const int ih = std::max(1, static_cast<int>(f.map_h));
+    std::vector<std::uint8_t> best(static_cast<std::size_t>(iw) * ih, 0);
+    for (std::int32_t y = 0; y < f.rows; ++y) {
+        const int py = std::min(ih - 1, static_cast<int>(y * f.cp));
+        std::uint8_t* row = best.data() + static_cast<std::size_t>(py) * iw;
+        const std::size_t base = static_cast<std::size_t>(y) * f.cols;
+        for (std::int32_t x = 0; x < f.cols; ++x) {
+            const std::uint8_t k = class_of(base + x);
+            const int px = std::min(iw - 1, static_cast<int>(x * f.cp));
+            row[px] = std::max(row[px], k);
+        }
+    }
+    SurfacePtr image(cairo_image_surface_create(CAIRO_FORMAT_RGB24, iw, ih));
+    if (cairo_surface_status(image.get()) != CAIRO_STATUS_SUCCESS) {
+        cairo_set_source_surface(cr, image.get(), 0.0, 0.0);  // puts cr in the error state
+        return;
+    }
+    cairo_surface_flush(image.get());
+    unsigned char* data = cairo_image_surface_get_data(image.get());
+    const int stride = cairo_image_surface_get_stride(image.get());
+    std::uint32_t colours[4];
+    for (int k = 0; k < 4; ++k) colours[k] = pixel_of(kClassColours[k]);
+    for (int y = 0; y < ih; ++y) {
+        auto* row = reinterpret_cast<std::uint32_t*>(data + y * stride);
+        const std::uint8_t* b = best.data() + static_cast<std::size_t>(y) * iw;
+        for (int x = 0; x < iw; ++x) row[x] = colours[b[x]];
+    }
+    cairo_surface_mark_dirty(image.get());
+    cairo_save(cr);
+    cairo_set_source_surface(cr, image.get(), f.map_x, f.map_y);
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+    cairo_rectangle(cr, f.map_x, f.map_y, iw, ih);
+    cairo_fill(cr);
+    cairo_restore(cr);
+}
+
 void draw_map(cairo_t* cr, const MapPicture& p, const MapPlan& plan) {
     const Frame& f = plan.frame;
     const Grid& grid = *p.grid;
@@ -373,14 +529,23 @@ void draw_map(cairo_t* cr, const MapPicture& p, const MapPlan& plan) {
     cairo_rectangle(cr, f.map_x, f.map_y, f.map_w, f.map_h);
     set_colour(cr, kWhite);
     cairo_fill(cr);
-    if (o == nullptr) {
-        fill_runs(cr, f, kObstacle, [&](std::int32_t x, std::int32_t y) { return g[at(x, y)]; });
+    const std::uint8_t* u =
+        p.unknown != nullptr && !p.unknown->empty() ? p.unknown->data() : nullptr;
+    // 0 free, 1 inflation margin, 2 unknown (blocked or not: a map blocks unknown cells by
+    // default, and they are not obstacles), 3 obstacle: the strongest class wins a pixel.
+    auto cell_class = [&](std::size_t i) -> std::uint8_t {
+        if (u != nullptr && u[i] != 0) return 2;
+        if (o != nullptr ? o[i] != 0 : g[i] != 0) return 3;
+        if (g[i] != 0) return 1;
+        return 0;
+    };
+    if (f.cp < 1.0) {
+        paint_classes(cr, f, cell_class);
     } else {
-        fill_runs(cr, f, kObstacle, [&](std::int32_t x, std::int32_t y) { return o[at(x, y)]; });
-        fill_runs(cr, f, kMargin, [&](std::int32_t x, std::int32_t y) {
-            const std::size_t i = at(x, y);
-            return g[i] != 0 && o[i] == 0;
-        });
+        for (std::uint8_t k = 1; k <= 3; ++k) {
+            fill_runs(cr, f, kClassColours[k],
+                      [&](std::int32_t x, std::int32_t y) { return cell_class(at(x, y)) == k; });
+        }
     }
     if (p.grid_lines && f.cp >= 6.0) draw_grid_lines(cr, f);
     draw_frame(cr, f);
@@ -395,12 +560,24 @@ void draw_map(cairo_t* cr, const MapPicture& p, const MapPlan& plan) {
     draw_legend(cr, plan.legend, f.side_x, f.side_y);
 }
 
-Metadata map_metadata(const MapPicture& p, const std::vector<LegendEntry>& legend) {
+Metadata map_metadata(const MapPicture& p, const MapPlan& plan) {
+    const std::vector<LegendEntry>& legend = plan.legend;
     Metadata meta;
     meta.title = p.title.empty() ? "map" : p.title;
     meta.labels.push_back(std::to_string(p.grid->width()) + "x" + std::to_string(p.grid->height()) +
                           " grid");
     for (const auto& e : legend) meta.labels.push_back(e.label);
+    if (p.axes) {
+        // Tick labels and captions (SVG text is drawn as outlines).
+        const Frame& f = plan.frame;
+        meta.labels.push_back(f.x_caption);
+        meta.labels.push_back(f.y_caption);
+        std::string xs = "x ticks:", ys = "y ticks:";
+        for (const Tick& t : f.x_ticks) xs += " " + t.label;
+        for (const Tick& t : f.y_ticks) ys += " " + t.label;
+        meta.labels.push_back(xs);
+        meta.labels.push_back(ys);
+    }
     return meta;
 }
 
@@ -408,7 +585,7 @@ void write_map(const MapPicture& p, const std::string& path, Format format) {
     const MapPlan plan = plan_map(p);
     render(
         path, format, plan.frame.size, [&](cairo_t* cr) { draw_map(cr, p, plan); },
-        map_metadata(p, plan.legend));
+        map_metadata(p, plan));
 }
 
 // --- heat map -----------------------------------------------------------------------------------
@@ -506,7 +683,17 @@ HeatPlan plan_heat(const HeatMap& h) {
         plan.legend.push_back({LegendEntry::Kind::Swatch, "obstacle", kObstacle, false, false, ""});
     }
     if (plan.any_missing || !plan.any_value) {
-        plan.legend.push_back({LegendEntry::Kind::Swatch, "no value", kNoValue, false, false, ""});
+        plan.legend.push_back({LegendEntry::Kind::Swatch,
+                               h.no_value_label.empty() ? "no value" : h.no_value_label, kNoValue,
+                               false, false, ""});
+    }
+    if (h.start) {
+        plan.legend.push_back(
+            {LegendEntry::Kind::Disc, "start " + cell_text(*h.start), kStart, false, false, "S"});
+    }
+    if (h.goal) {
+        plan.legend.push_back(
+            {LegendEntry::Kind::Disc, "goal " + cell_text(*h.goal), kGoal, false, false, "G"});
     }
     const double map_h = grid.height() * cp;
     plan.bar_h = plan.any_value ? std::clamp(map_h * 0.8, 140.0, 360.0) : 0.0;
@@ -616,6 +803,14 @@ void write_heat(const HeatMap& h, const std::string& path, Format format) {
             draw_title(cr, plan.frame, h.title);
             paint_cells(cr, h, plan);
             draw_frame(cr, plan.frame);
+            const Frame& f = plan.frame;
+            const double radius = std::clamp(f.cp * 0.42, 7.0, 14.0);
+            if (h.start && h.grid->in_bounds(*h.start)) {
+                draw_disc(cr, cell_x(f, h.start->x), cell_y(f, h.start->y), radius, kStart, "S");
+            }
+            if (h.goal && h.grid->in_bounds(*h.goal)) {
+                draw_disc(cr, cell_x(f, h.goal->x), cell_y(f, h.goal->y), radius, kGoal, "G");
+            }
             draw_colour_bar(cr, h, plan);
         },
         meta);
@@ -625,9 +820,7 @@ void write_heat(const HeatMap& h, const std::string& path, Format format) {
 
 namespace plot_module {
 
-double map_cell_px(const MapPicture& picture) {
-    return resolve_cell_px(picture.cell_px, checked_grid(picture), "map picture");
-}
+double map_cell_px(const MapPicture& picture) { return plan_map(picture).frame.cp; }
 
 ImageSize map_picture_size(const MapPicture& picture) { return plan_map(picture).frame.size; }
 

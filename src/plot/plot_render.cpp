@@ -296,6 +296,15 @@ void draw_disc(cairo_t* cr, double x, double y, double radius, Rgb colour,
     }
 }
 
+void set_dash_style(cairo_t* cr, int style, double line_width) {
+    static constexpr double kPatterns[4][4] = {
+        {2.0, 1.5, 2.0, 1.5}, {0.6, 1.6, 0.6, 1.6}, {4.0, 1.5, 0.6, 1.5}, {5.0, 2.5, 5.0, 2.5}};
+    const double w = std::max(line_width, 1.0);
+    const auto& p = kPatterns[static_cast<unsigned>(style) % 4];
+    const double dash[4] = {p[0] * w, p[1] * w, p[2] * w, p[3] * w};
+    cairo_set_dash(cr, dash, 4, 0.0);
+}
+
 void draw_legend(cairo_t* cr, const std::vector<LegendEntry>& entries, double x, double y) {
     if (entries.empty()) return;
     const ImageSize size = legend_size(cr, entries);
@@ -314,10 +323,7 @@ void draw_legend(cairo_t* cr, const std::vector<LegendEntry>& entries, double x,
                 cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
                 cairo_set_line_width(cr, 3.0);
                 set_colour(cr, e.colour);
-                if (e.dashed) {
-                    const double dash[] = {6.0, 4.0};
-                    cairo_set_dash(cr, dash, 2, 0.0);
-                }
+                if (e.dashed) set_dash_style(cr, e.dash_style, 3.0);
                 cairo_move_to(cr, sx, cy);
                 cairo_line_to(cr, sx + kLegendSample, cy);
                 cairo_stroke(cr);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "saco/planners/registry.hpp"
@@ -82,6 +83,31 @@ TEST_F(Cli, WritesJsonAndPictures) {
     EXPECT_EQ(nlohmann::json::parse(slurp(path("r.json"))).at("status"), "solved");
     EXPECT_EQ(slurp(path("r.png")).substr(1, 3), "PNG");
     EXPECT_NE(slurp(path("r.svg")).find("<svg"), std::string::npos);
+}
+
+TEST_F(Cli, PictureSizeBoundsTheImageOfABigMap) {
+    std::string rows;
+    const std::string row = [] {
+        std::string r;
+        for (int x = 0; x < 900; ++x) r += x == 0 ? "0" : " 0";
+        return r + "\n";
+    }();
+    for (int y = 0; y < 700; ++y) rows += row;
+    const std::string m = file("big.txt", rows);
+    const CliRun r = saco("plan " + m + " --planner astar --smooth none --picture-size 500 --png " +
+                          path("big.png"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string png = slurp(path("big.png"));
+    ASSERT_GE(png.size(), 24u);
+    auto be32 = [&](std::size_t at) {
+        std::uint32_t v = 0;
+        for (std::size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(png[at + i]);
+        return v;
+    };
+    EXPECT_LE(be32(16), 500u);  // IHDR width
+    EXPECT_LE(be32(20), 500u);  // IHDR height
+    EXPECT_GE(be32(16), 300u);
+    EXPECT_NE(saco("plan " + m + " --picture-size 10 --png " + path("x.png")).code, 0);
 }
 
 TEST_F(Cli, NoPathExitsWithTwo) {

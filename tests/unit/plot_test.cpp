@@ -2,18 +2,21 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <unistd.h>
 
 #include "saco/core/error.hpp"
+#include "saco/io/image.hpp"
 #include "support/test_support.hpp"
 
 namespace saco {
@@ -440,6 +443,132 @@ TEST_F(PlotTest, LargeHeatMapRenders) {
     }
     write_heat_map_png(h, file("h.png"));
     EXPECT_GE(png_size(file("h.png")).width, 1024);
+}
+
+// --- maps of the real world ---------------------------------------------------------------------
+
+/// The numbers after `prefix` up to the end of its line of the SVG's <desc> ("x ticks: -3 -2").
+std::vector<double> desc_numbers(const std::string& svg, const std::string& prefix) {
+    std::vector<double> out;
+    const auto at = svg.find(prefix);
+    if (at == std::string::npos) return out;
+    const auto end = svg.find_first_of("\n<", at);
+    std::istringstream in(svg.substr(at + prefix.size(), end - at - prefix.size()));
+    double v = 0.0;
+    while (in >> v) out.push_back(v);
+    return out;
+}
+
+TEST_F(PlotTest, MapAxesAreInMapUnitsWithAFrame) {
+    const Grid g(20, 10);
+    MapPicture p;
+    p.grid = &g;
+    MapFrame frame;
+    frame.resolution = 0.5;
+    frame.origin_x = -3.0;
+    frame.origin_y = 2.0;
+    p.frame = frame;
+    write_map_svg(p, file("world.svg"));
+    const std::string svg = read_all(file("world.svg"));
+    EXPECT_NE(svg.find("x (map frame, map units)"), std::string::npos);
+    EXPECT_NE(svg.find("y (map units)"), std::string::npos);
+    // x spans -3..7 east, y 2..7 up: the labels are world coordinates, not cells.
+    const std::vector<double> xs = desc_numbers(svg, "x ticks:");
+    const std::vector<double> ys = desc_numbers(svg, "y ticks:");
+    ASSERT_GE(xs.size(), 3u);
+    ASSERT_GE(ys.size(), 2u);
+    EXPECT_LE(xs.front(), -2.0);
+    EXPECT_GE(xs.back(), 6.0);
+    for (double x : xs) EXPECT_TRUE(x >= -3.0 && x <= 7.0) << x;
+    for (double y : ys) EXPECT_TRUE(y >= 2.0 && y <= 7.0) << y;
+    EXPECT_TRUE(std::is_sorted(xs.begin(), xs.end()));
+
+    // Without a frame: 0-based cells.
+    p.frame.reset();
+    write_map_svg(p, file("cells.svg"));
+    const std::string cells = read_all(file("cells.svg"));
+    EXPECT_NE(cells.find("x (column)"), std::string::npos);
+    EXPECT_EQ(desc_numbers(cells, "x ticks:").front(), 0.0);
+    EXPECT_LE(desc_numbers(cells, "x ticks:").back(), 19.0);
+
+    // A rotated frame keeps cell axes and says so.
+    frame.origin_yaw = 0.5;
+    p.frame = frame;
+    write_map_svg(p, file("rotated.svg"));
+    EXPECT_NE(read_all(file("rotated.svg")).find("axes in cells"), std::string::npos);
+}
+
+/// Pixels of a PNG whose grey level reads as "unknown" by map_server's trinary rule.
+std::size_t unknown_looking_pixels(const std::string& path) {
+    const OccupancyImage img = decode_png_occupancy(read_all(path), path);
+    return static_cast<std::size_t>(std::count(img.unknown.begin(), img.unknown.end(), 1));
+}
+
+TEST_F(PlotTest, UnknownCellsHaveTheirOwnColourAndLegendEntry) {
+    const Grid& g = small_grid();
+    MapPicture p;
+    p.grid = &g;
+    p.cell_px = 20;
+    write_map_png(p, file("plain.png"));
+    std::vector<std::uint8_t> unknown(25, 0);
+    for (int x = 0; x < 5; ++x) unknown[static_cast<std::size_t>(4 * 5 + x)] = 1;  // last row
+    unknown[7] = 1;  // (2, 1) is an obstacle: drawn as one
+    p.unknown = &unknown;
+    write_map_png(p, file("unknown.png"));
+    const std::size_t before = unknown_looking_pixels(file("plain.png"));
+    const std::size_t after = unknown_looking_pixels(file("unknown.png"));
+    EXPECT_GE(after, before + 5 * 20 * 20) << before << " -> " << after;
+    write_map_svg(p, file("unknown.svg"));
+    EXPECT_NE(read_all(file("unknown.svg")).find("unknown"), std::string::npos);
+
+    std::vector<std::uint8_t> wrong(24, 1);
+    p.unknown = &wrong;
+    EXPECT_THROW(write_map_png(p, file("bad.png")), ConfigError);
+}
+
+TEST_F(PlotTest, MaxPxBoundsTheWholePictureOfABigMap) {
+    const Grid g = test::random_grid(1500, 1100, 0.2, 11);  // 1.65 M cells
+    std::vector<std::uint8_t> unknown(static_cast<std::size_t>(g.size()), 0);
+    for (std::size_t i = 0; i < unknown.size(); i += 7) unknown[i] = 1;
+    MapPicture p;
+    p.grid = &g;
+    p.unknown = &unknown;
+    p.start = Cell{0, 0};
+    p.goal = Cell{1499, 1099};
+    p.title = "big";
+    p.paths.push_back({"diagonal", {{0, 0}, {1499, 1099}}, std::nullopt, false, false});
+    p.max_px = 1000;
+    write_map_png(p, file("big.png"));
+    const ImageSize size = png_size(file("big.png"));
+    EXPECT_EQ(size, map_picture_size(p));
+    EXPECT_LE(size.width, 1000);
+    EXPECT_LE(size.height, 1000);
+    EXPECT_GE(size.width, 600);
+    EXPECT_LT(map_cell_px(p), 1.0);  // cells below a pixel, aggregated
+
+    // A small map keeps its automatic cell size: max_px is a bound only.
+    MapPicture s = sample_picture(small_grid());
+    s.max_px = 1600;
+    EXPECT_DOUBLE_EQ(map_cell_px(s), 40.0);
+    s.max_px = 10;
+    EXPECT_THROW(write_map_png(s, file("bad.png")), ConfigError);
+}
+
+TEST_F(PlotTest, BoxPlotLogAxisHasDecadeTicks) {
+    BoxPlot b;
+    b.title = "runtime";
+    b.y_label = "runtime (ms)";
+    b.groups = {{"astar", {0.02, 0.03, 0.05}}, {"aco", {150, 300, 900}}, {"zero", {0.0, -1.0}}};
+    b.log_y = true;
+    write_box_plot_svg(b, file("log.svg"));
+    const std::string svg = read_all(file("log.svg"));
+    const std::vector<double> ticks = desc_numbers(svg, "y ticks (log10 scale):");
+    ASSERT_EQ(ticks.size(), 6u);  // 0.01 .. 1000
+    for (std::size_t i = 0; i < ticks.size(); ++i) {
+        EXPECT_NEAR(std::log10(ticks[i]), -2.0 + static_cast<double>(i), 1e-9) << ticks[i];
+    }
+    write_box_plot_png(b, file("log.png"), 600, 400);
+    EXPECT_EQ(png_size(file("log.png")), (ImageSize{600, 400}));
 }
 
 }  // namespace

@@ -13,11 +13,13 @@
 // listing the title, axis labels and legend labels, for search and screen readers.
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "saco/core/cell.hpp"
+#include "saco/core/frame.hpp"
 #include "saco/core/grid.hpp"
 
 namespace saco {
@@ -61,8 +63,22 @@ struct MapPicture {
     std::string title;          ///< e.g. "saco  seed 1  length 28.63"
     double cell_px = 0.0;       ///< pixels per cell; 0 = automatic (~800 px on the long side,
                                 ///< 2..40 px per cell, less for maps over 2048 cells a side)
-    bool grid_lines = true;     ///< thin cell borders when cells are at least 6 px
-    bool axes = true;           ///< column/row tick labels (0-based cell coordinates)
+    /// With cell_px 0 and max_px > 0 (64..16384): the automatic cell size, made smaller where
+    /// needed so the picture's longer side (axes and legend included) is at most max_px pixels;
+    /// possibly below one pixel per cell: each pixel then shows its block of cells by the
+    /// strongest class in it (obstacle > unknown > margin > free). Text keeps its pixel size.
+    int max_px = 0;
+    bool grid_lines = true;  ///< thin cell borders when cells are at least 6 px
+    bool axes = true;        ///< column/row tick labels (0-based cell coordinates)
+    /// Where the grid lies in the world: with yaw 0, tick labels are in map units (x east from
+    /// origin_x, y up from origin_y at the bottom edge); with another yaw the axes stay in cells
+    /// and their caption says so.
+    std::optional<MapFrame> frame;
+    /// Cells the map marks unknown, row-major (y * width + x, non-zero = unknown), drawn in
+    /// their own colour with a legend entry "unknown"; null or empty: none. Another size is a
+    /// ConfigError. An unknown cell is drawn as unknown whether the planner treats it as blocked
+    /// or free; the inflation margin around it is drawn as margin.
+    const std::vector<std::uint8_t>* unknown = nullptr;
 };
 
 /// The pixel size write_map_png will produce (SVG: the same size in pt). Throws ConfigError.
@@ -109,6 +125,7 @@ struct BoxPlot {
     std::string title;
     std::string y_label;
     std::vector<BoxGroup> groups;
+    bool log_y = false;  ///< log10 axis with decade ticks; values <= 0 are ignored
 };
 
 void write_box_plot_png(const BoxPlot& plot, const std::string& path, int width = 900,
@@ -122,9 +139,13 @@ struct HeatMap {
     const Grid* grid = nullptr;  ///< required
     std::vector<double> values;  ///< one per cell, row-major (y * width + x); NaN = grey
     std::string title;
-    std::string value_label;  ///< caption of the colour bar, e.g. "pheromone"
-    bool log_scale = false;   ///< colour by log10(value); values <= 0 are drawn grey
-    double cell_px = 0.0;     ///< as in MapPicture
+    std::string value_label;    ///< caption of the colour bar, e.g. "pheromone"
+    bool log_scale = false;     ///< colour by log10(value); values <= 0 are drawn grey
+    double cell_px = 0.0;       ///< as in MapPicture
+    std::optional<Cell> start;  ///< drawn as MapPicture's "S"
+    std::optional<Cell> goal;   ///< drawn as MapPicture's "G"
+    /// Legend text of the NaN cells (e.g. "unreachable"); empty: "no value".
+    std::string no_value_label;
 };
 
 void write_heat_map_png(const HeatMap& map, const std::string& path);
