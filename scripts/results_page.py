@@ -348,7 +348,7 @@ def ablation_section(preset):
         print("No significant change on any map when removing: %s.\n" % ", ".join(
             "%s%s" % (l[2:], " (better on %d map-metric pairs)" % b if b else "")
             for l, _, _, b in none))
-    figure(preset, "box_length", "Raw length per variant on the ablation's first map")
+    figure(preset, "box_length", "Raw length per variant on room-32-32-4, where the variants differ most")
 
 
 def main():
