@@ -23,8 +23,7 @@ std::string_view to_string(ScenVerdict verdict) {
 }
 
 double stated_optimum_tolerance(const ScenProblem& problem) {
-    const double half_unit = 0.5 * std::pow(10.0, -problem.optimal_decimals);
-    return half_unit + std::ldexp(std::max(1.0, problem.optimal_length), -24);
+    return scen_optimum_tolerance(problem);
 }
 
 bool matches_stated_optimum(double length, const ScenProblem& problem) {

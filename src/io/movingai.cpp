@@ -294,12 +294,15 @@ std::vector<ScenProblem> read_scen(const std::string& path) {
     return parse_scen(read_file_limited(path, std::int64_t{256} << 20), path);
 }
 
-bool scen_length_matches(double length, const ScenProblem& problem) {
+double scen_optimum_tolerance(const ScenProblem& problem) {
     // Half a unit of the last printed digit, plus a float's rounding of the optimum (the 2011
-    // files summed diagonals in float): the rule of `saco scen --check-optimal`.
-    const double half_unit = 0.5 * std::pow(10.0, -problem.optimal_decimals);
-    const double slack = std::ldexp(std::max(1.0, problem.optimal_length), -24);
-    return std::abs(length - problem.optimal_length) <= half_unit + slack;
+    // files summed diagonals in float).
+    return 0.5 * std::pow(10.0, -problem.optimal_decimals) +
+           std::ldexp(std::max(1.0, problem.optimal_length), -24);
+}
+
+bool scen_length_matches(double length, const ScenProblem& problem) {
+    return std::abs(length - problem.optimal_length) <= scen_optimum_tolerance(problem);
 }
 
 std::string resolve_scen_map(const std::string& scen_path, const std::string& map_field) {

@@ -52,5 +52,7 @@ std::string resolve_scen_map(const std::string& scen_path, const std::string& ma
 /// files summed diagonals as the float 1.414213562f, which can put the printed value just under
 /// the exactly rounded one). The same rule as `saco scen --check-optimal`.
 bool scen_length_matches(double length, const ScenProblem& problem);
+/// The tolerance scen_length_matches allows around the stated optimum.
+double scen_optimum_tolerance(const ScenProblem& problem);
 
 }  // namespace saco
