@@ -52,11 +52,30 @@ if(TARGET yaml-cpp::yaml-cpp)
 else()
   set(SACO_YAML_CPP_TARGET yaml-cpp)
 endif()
+# The saco executable links its C++ runtime statically (start-up, below); a shared yaml-cpp would
+# load the shared runtime beside it, so a static saco_io takes yaml-cpp's archive when there is one.
+option(SACO_STATIC_YAML_CPP "Link yaml-cpp's static archive into a static saco_io if present" ON)
+find_library(SACO_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a)
+mark_as_advanced(SACO_YAML_CPP_ARCHIVE)
+set(SACO_YAML_CPP_LINK ${SACO_YAML_CPP_TARGET})
+set(SACO_YAML_CPP_IS_STATIC OFF)
+if(SACO_STATIC_YAML_CPP AND SACO_YAML_CPP_ARCHIVE AND NOT BUILD_SHARED_LIBS)
+  set(SACO_YAML_CPP_LINK ${SACO_YAML_CPP_ARCHIVE})
+  set(SACO_YAML_CPP_IS_STATIC ON)
+else()
+  get_target_property(_saco_yaml_cpp_type ${SACO_YAML_CPP_TARGET} TYPE)
+  if(_saco_yaml_cpp_type STREQUAL "STATIC_LIBRARY")
+    set(SACO_YAML_CPP_IS_STATIC ON)
+  endif()
+endif()
 file(GLOB SACO_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp src/experiment/*.cpp)
 add_library(saco_io ${SACO_IO_SOURCES})
 add_library(saco::io ALIAS saco_io)
 target_link_libraries(saco_io PUBLIC saco_core nlohmann_json::nlohmann_json
-                              PRIVATE PNG::PNG ${SACO_YAML_CPP_TARGET} ${CMAKE_DL_LIBS})
+                              PRIVATE PNG::PNG ${SACO_YAML_CPP_LINK} ${CMAKE_DL_LIBS})
+# The archive has no target to carry its headers: take the target's (Debian: /usr/include).
+target_include_directories(saco_io SYSTEM PRIVATE
+  $<TARGET_PROPERTY:${SACO_YAML_CPP_TARGET},INTERFACE_INCLUDE_DIRECTORIES>)
 saco_set_warnings(saco_io)
 target_compile_definitions(saco_io PRIVATE SACO_VERSION="${PROJECT_VERSION}")
 # The packages a user of the installed saco::io must find (cmake/sacoConfig.cmake.in): the ones
@@ -98,9 +117,8 @@ if(SACO_BUILD_APP)
   option(SACO_STATIC_CXX_RUNTIME "Link libstdc++ and libgcc into the saco executable" ON)
   # Nor with shared saco libraries, which use the shared one, nor with a shared yaml-cpp (C++ too:
   # it would load the shared runtime beside the static one).
-  get_target_property(_saco_yaml_cpp_type ${SACO_YAML_CPP_TARGET} TYPE)
   if(SACO_STATIC_CXX_RUNTIME AND NOT BUILD_SHARED_LIBS AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize"
-     AND NOT _saco_yaml_cpp_type STREQUAL "SHARED_LIBRARY"
+     AND SACO_YAML_CPP_IS_STATIC
      AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_link_options(saco PRIVATE -static-libstdc++ -static-libgcc)
   endif()

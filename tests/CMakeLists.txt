@@ -38,10 +38,19 @@ if(SACO_BUILD_APP)
   file(GLOB SACO_CLI_TESTS CONFIGURE_DEPENDS cli/*_test.cpp)
   foreach(src ${SACO_CLI_TESTS})
     get_filename_component(n ${src} NAME_WE)
-    saco_test(cli cli_${n} ${src})
+    # resource_test: saco under setrlimit (memory, file size); label resource, in the default run.
+    set(label cli)
+    if(n STREQUAL "resource_test")
+      set(label resource)
+    endif()
+    saco_test(${label} cli_${n} ${src})
     target_compile_definitions(cli_${n} PRIVATE SACO_EXE="$<TARGET_FILE:saco>")
     add_dependencies(cli_${n} saco)
   endforeach()
+  # The nav_msgs/Path YAML that --path-out writes is read back with a YAML parser.
+  target_link_libraries(cli_frame_cli_test PRIVATE ${SACO_YAML_CPP_LINK})
+  target_include_directories(cli_frame_cli_test SYSTEM PRIVATE
+    $<TARGET_PROPERTY:${SACO_YAML_CPP_TARGET},INTERFACE_INCLUDE_DIRECTORIES>)
 endif()
 
 add_subdirectory(package)

@@ -5,9 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
+#include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
 #include "support/cli_support.hpp"
@@ -18,6 +24,49 @@ namespace {
 
 using nlohmann::json;
 
+// The Navigation2 maps' frames, written out here rather than read from their yaml files, so that
+// the test is an independent oracle: Costmap2D::worldToMap is mx = (int)((wx - origin_x) / res)
+// for wx >= origin_x, my likewise, and row my counts up from the image's last row.
+struct Nav2Map {
+    std::string yaml, pgm;
+    double resolution, origin_x, origin_y;
+    int width, height;
+};
+
+// (column, row) of every pixel of a binary PGM (P5) at or above 250.
+std::vector<std::pair<int, int>> free_pixels(const std::string& pgm) {
+    std::ifstream in(pgm, std::ios::binary);
+    std::string magic;
+    int w = 0, h = 0, maxval = 0;
+    in >> magic;
+    const auto skip_comments = [&in] {
+        while (in >> std::ws && in.peek() == '#') in.ignore(1 << 20, '\n');
+    };
+    skip_comments();
+    in >> w;
+    skip_comments();
+    in >> h;
+    skip_comments();
+    in >> maxval;
+    in.get();
+    std::vector<std::pair<int, int>> out;
+    if (magic != "P5" || maxval != 255) return out;
+    std::vector<unsigned char> px(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    in.read(reinterpret_cast<char*>(px.data()), static_cast<std::streamsize>(px.size()));
+    for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+            if (px[static_cast<std::size_t>(r) * w + c] >= 250) out.emplace_back(c, r);
+        }
+    }
+    return out;
+}
+
+std::string g17(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
 class Frame : public test::CliTest {
   protected:
     json plan(const std::string& args) {
@@ -25,6 +74,7 @@ class Frame : public test::CliTest {
         EXPECT_EQ(r.code, 0) << r.err;
         return json::parse(r.out);
     }
+    void check_endpoints(const Nav2Map& m);
 };
 
 // Costmap2D::worldToMap on tb3_sandbox (0.05 m, origin (-10, -10), 384 x 384).
@@ -62,6 +112,95 @@ TEST_F(Frame, EndpointsInMetresLandOnCostmapCells) {
     EXPECT_NE(out.code, 0);
     EXPECT_NE(out.err.find("outside the map"), std::string::npos) << out.err;
     EXPECT_NE(out.err.find("[-10, 9.2)"), std::string::npos) << out.err;
+}
+
+// Random points over the whole map, some exactly on cell edges (where a different rounding
+// would pick the neighbour): every solved plan starts and ends on Costmap2D's cells, and
+// path_map's ends are those cells' centres.
+void Frame::check_endpoints(const Nav2Map& m) {
+    std::uint64_t state = 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(m.width);
+    const auto next = [&state] {
+        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+        return static_cast<double>(state >> 11) * 0x1.0p-53;
+    };
+    // Points in free pixels of the image (p >= 250: occupancy below free_thresh on all three),
+    // anywhere in the pixel or exactly on its lower-left corner, computed as a user types it.
+    const std::vector<std::pair<int, int>> free = free_pixels(m.pgm);
+    ASSERT_GT(free.size(), 100u) << m.pgm;
+    const auto point = [&](bool on_edge) {
+        const auto [col, row] =
+            free[static_cast<std::size_t>(next() * static_cast<double>(free.size()))];
+        const int my = m.height - 1 - row;
+        const double fx = on_edge ? 0.0 : next(), fy = on_edge ? 0.0 : next();
+        return std::pair<double, double>{m.origin_x + (col + fx) * m.resolution,
+                                         m.origin_y + (my + fy) * m.resolution};
+    };
+    int solved = 0;
+    for (int attempt = 0; attempt < 30 && solved < 8; ++attempt) {
+        const auto [sx, sy] = point(attempt % 2 == 1);
+        const auto [gx, gy] = point(attempt % 3 == 2);
+        const auto r = saco("plan " + m.yaml + " --frame map --start " + g17(sx) + "," + g17(sy) +
+                            " --goal " + g17(gx) + "," + g17(gy) + " --planner jps --json -");
+        if (r.code == 1) {  // a free pixel next to a wall: blocked by the corner rule or inflation
+            EXPECT_TRUE(r.err.find("obstacle") != std::string::npos ||
+                        r.err.find("unknown") != std::string::npos)
+                << r.err;
+            continue;
+        }
+        if (r.code != 0) continue;  // no path between two free cells (walled-off rooms)
+        ++solved;
+        const json doc = json::parse(r.out);
+        const auto cell = [&](double wx, double wy) {
+            const int mx = static_cast<int>((wx - m.origin_x) / m.resolution);
+            const int my = static_cast<int>((wy - m.origin_y) / m.resolution);
+            return std::pair<int, int>{mx, my};
+        };
+        const auto [smx, smy] = cell(sx, sy);
+        const auto [gmx, gmy] = cell(gx, gy);
+        EXPECT_EQ(doc["start"], json::array({smx, m.height - 1 - smy}))
+            << g17(sx) << "," << g17(sy);
+        EXPECT_EQ(doc["goal"], json::array({gmx, m.height - 1 - gmy})) << g17(gx) << "," << g17(gy);
+        const auto& first = doc["path_map"].front();
+        const auto& last = doc["path_map"].back();
+        EXPECT_NEAR(first[0].get<double>(), m.origin_x + (smx + 0.5) * m.resolution, 1e-9);
+        EXPECT_NEAR(first[1].get<double>(), m.origin_y + (smy + 0.5) * m.resolution, 1e-9);
+        EXPECT_NEAR(last[0].get<double>(), m.origin_x + (gmx + 0.5) * m.resolution, 1e-9);
+        EXPECT_NEAR(last[1].get<double>(), m.origin_y + (gmy + 0.5) * m.resolution, 1e-9);
+        EXPECT_DOUBLE_EQ(doc["frame"]["resolution"].get<double>(), m.resolution);
+        EXPECT_DOUBLE_EQ(doc["frame"]["origin"][0].get<double>(), m.origin_x);
+        EXPECT_DOUBLE_EQ(doc["frame"]["origin"][1].get<double>(), m.origin_y);
+    }
+    EXPECT_GE(solved, 5) << m.yaml;
+}
+
+TEST_F(Frame, EndpointsLandOnCostmapCellsOnTheBundledNav2Maps) {
+    check_endpoints({test::map_path("ros/tb3_sandbox.yaml"), test::map_path("ros/tb3_sandbox.pgm"),
+                     0.05, -10.0, -10.0, 384, 384});
+    check_endpoints({test::map_path("ros/depot.yaml"), test::map_path("ros/depot.pgm"), 0.05, 0.0,
+                     0.0, 604, 307});
+}
+
+// The 1.68 M-cell warehouse (0.03 m) is read from ../shared/maps when it is there.
+TEST_F(Frame, EndpointsLandOnCostmapCellsOnTheWarehouse) {
+    const std::string dir = std::string(SACO_SOURCE_DIR) + "/../shared/maps/ros/";
+    if (!std::filesystem::exists(dir + "warehouse.yaml")) GTEST_SKIP() << dir << " is not here";
+    check_endpoints(
+        {dir + "warehouse.yaml", dir + "warehouse.pgm", 0.03, -15.1, -25.0, 1006, 1674});
+}
+
+// --robot-radius R is --inflate R / resolution on every resolution (0.22 m: 4.4 cells at 0.05 m,
+// 7.33 at 0.03 m).
+TEST_F(Frame, RobotRadiusIsInflateOnDepot) {
+    const std::string map = test::map_path("ros/depot.yaml");
+    const std::string ends = " --frame map --start 2.0,2.0 --goal 27.0,12.0 --planner astar";
+    const json by_radius = plan(map + " --robot-radius 0.22" + ends);
+    const json by_cells = plan(map + " --inflate 4.4" + ends);
+    EXPECT_NEAR(by_radius["map"]["inflate"].get<double>(), 4.4, 1e-12);
+    EXPECT_EQ(by_radius["path"], by_cells["path"]);
+    EXPECT_EQ(by_radius["metrics"], by_cells["metrics"]);
+    const json bare = plan(map + ends);
+    EXPECT_LT(bare["metrics"]["min_clearance"].get<double>(),
+              by_radius["metrics"]["min_clearance"].get<double>());
 }
 
 TEST_F(Frame, RobotRadiusIsInflateInMapUnits) {
@@ -140,6 +279,22 @@ TEST_F(Frame, PathOutWritesCsvGeoJsonAndRosPath) {
     EXPECT_NE(yaml.find("    orientation:\n      x: 0.0\n      y: 0.0\n      z: "),
               std::string::npos);
     EXPECT_EQ(yaml.substr(yaml.size() - 4), "---\n");
+    // A YAML parser reads it back: one pose per waypoint, at the waypoint, facing its yaw.
+    const json plain = plan(map + ends);
+    const YAML::Node msg = YAML::Load(yaml);
+    ASSERT_EQ(msg["header"]["frame_id"].as<std::string>(), "map");
+    const YAML::Node poses = msg["poses"];
+    const auto& ways = plain["waypoints_map"];
+    ASSERT_EQ(poses.size(), ways.size());
+    for (std::size_t i = 0; i < ways.size(); ++i) {
+        const YAML::Node p = poses[i]["pose"];
+        EXPECT_EQ(poses[i]["header"]["frame_id"].as<std::string>(), "map");
+        EXPECT_NEAR(p["position"]["x"].as<double>(), ways[i][0].get<double>(), 1e-9);
+        EXPECT_NEAR(p["position"]["y"].as<double>(), ways[i][1].get<double>(), 1e-9);
+        const double yaw = ways[i][2].get<double>();
+        EXPECT_NEAR(p["orientation"]["z"].as<double>(), std::sin(yaw / 2), 1e-9);
+        EXPECT_NEAR(p["orientation"]["w"].as<double>(), std::cos(yaw / 2), 1e-9);
+    }
     // An unknown extension is refused before planning.
     const auto bad = saco("plan " + map + ends + " --path-out " + path("p.txt"));
     EXPECT_NE(bad.code, 0);
