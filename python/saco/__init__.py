@@ -1,0 +1,147 @@
+"""saco in-process: grid path planning (ACO, IACO, SACO, A*, JPS, turn-aware A*) from Python.
+
+Thin bindings over saco's C++ library; the results equal those of the ``saco`` command line
+tool for the same map, planner, parameters and seed. See docs/python.md.
+
+    >>> import saco
+    >>> m = saco.load_map("data/maps/paper/paper20_recon.txt")
+    >>> r = m.plan((0, 0), (19, 19), planner="astar")
+    >>> r.status, r.path.shape
+"""
+
+import operator
+import os
+
+from . import _saco
+from ._saco import (  # noqa: F401  (the exception classes are part of the API)
+    ConfigError,
+    Error,
+    FolderInUseError,
+    IoError,
+    LimitError,
+    ParseError,
+    Result,
+)
+
+__version__ = _saco.__version__
+
+__all__ = [
+    "Map",
+    "Result",
+    "load_map",
+    "planners",
+    "bench",
+    "Error",
+    "ConfigError",
+    "ParseError",
+    "IoError",
+    "LimitError",
+    "FolderInUseError",
+]
+
+
+def _cell(point, what):
+    """(x, y) of integers (x = column, y = row, as the CLI) -> two ints."""
+    try:
+        x, y = point
+        return operator.index(x), operator.index(y)
+    except (TypeError, ValueError):
+        raise ConfigError(
+            f"{what} must be a pair of integers (x = column, y = row), not {point!r}"
+        ) from None
+
+
+class Map:
+    """A map prepared for planning: its inflated grid, clearance field and planner objects are
+    kept, so repeated queries pay no set-up.
+
+    ``Map(array, inflate=0.0)`` takes a 2-D array (rows = y, columns = x; non-zero = blocked) of
+    any bool, integer or real dtype; ``load_map(path)`` reads any map ``saco plan`` reads.
+    """
+
+    __slots__ = ("_map",)
+
+    def __init__(self, array, inflate=0.0, *, inflation_rule="overlap", resolution=None,
+                 origin=None, max_cells=None):
+        self._map = _saco.map_from_array(array, float(inflate), inflation_rule, resolution,
+                                         origin, max_cells)
+
+    @classmethod
+    def _wrap(cls, native):
+        self = cls.__new__(cls)
+        self._map = native
+        return self
+
+    width = property(lambda self: self._map.width, doc="columns (x)")
+    height = property(lambda self: self._map.height, doc="rows (y)")
+    shape = property(lambda self: (self._map.height, self._map.width), doc="(height, width)")
+    file = property(lambda self: self._map.file, doc="the path read ('<array>' for an array)")
+    format = property(lambda self: self._map.format, doc="matrix, movingai, ros, pgm, png, "
+                      "scene or array")
+    inflate = property(lambda self: self._map.inflate, doc="the inflation margin in cells")
+    frame = property(lambda self: self._map.frame,
+                     doc="{name, resolution, origin (x, y, yaw)}: where the grid lies in the world")
+    warnings = property(lambda self: self._map.warnings,
+                        doc="problems that did not stop the read (the CLI prints them)")
+    grid = property(lambda self: self._map.grid,
+                    doc="uint8 array (height, width), 1 = blocked: what planners see (inflated)")
+    original = property(lambda self: self._map.original,
+                        doc="uint8 array (height, width): the obstacles as read, not inflated")
+
+    def is_free(self, cell):
+        """True when cell (x, y) is inside the map and free after inflation."""
+        return self._map.is_free(*_cell(cell, "cell"))
+
+    def plan(self, start, goal, planner="saco", params=None, seed=1, threads=1, smooth="prune",
+             time_budget=None):
+        """Plans from start to goal (cells (x, y)) and returns a Result.
+
+        ``params`` is a dict {name: value} checked against the planner's table
+        (``saco.planners()``); ``smooth`` is none, prune or curve; ``time_budget`` is in seconds
+        (None or 0: none) and covers the planner only (the map is ready). The GIL is released
+        while the planner runs. Raises ConfigError for an unknown planner or parameter, a bad
+        value, or a start or goal outside the map or blocked (as ``saco plan``); LimitError when
+        the plan would exceed saco's resource limits.
+        """
+        sx, sy = _cell(start, "start")
+        gx, gy = _cell(goal, "goal")
+        return self._map.plan(sx, sy, gx, gy, planner, params, seed, int(threads), smooth,
+                              None if time_budget is None else float(time_budget))
+
+    def __repr__(self):
+        return (f"saco.Map({self.file!r}, {self.width}x{self.height}, {self.format}, "
+                f"inflate={self.inflate:g})")
+
+
+def load_map(path, inflate=None, *, format="auto", unknown="blocked", strict=False,
+             max_cells=None, inflation_rule=None, resolution=None, origin=None,
+             robot_radius=None):
+    """Reads a map (0/1 matrix text, MovingAI .map, ROS .yaml, .pgm, .png, or a .json scene) and
+    prepares it, with the options of ``saco plan``: ``inflate`` (cells; None: a scene's own
+    margin, else 0), ``format``, ``unknown`` (blocked/free), ``strict``, ``max_cells``,
+    ``inflation_rule`` (overlap/centre), ``resolution`` and ``origin`` (x, y[, yaw]) for maps
+    without a frame, ``robot_radius`` (map units, instead of inflate).
+    """
+    native = _saco.load_map(os.fspath(path), None if inflate is None else float(inflate),
+                            format, unknown, bool(strict),
+                            None if max_cells is None else float(max_cells), inflation_rule,
+                            resolution, None if origin is None else [float(v) for v in origin],
+                            robot_radius)
+    return Map._wrap(native)
+
+
+def planners(name=None):
+    """The planners (or one of them) with their parameters, defaults and ranges: the list of
+    ``saco planners --json``."""
+    return _saco.planners(name)["planners"]
+
+
+def bench(request, out_dir, threads=None, *, pictures=True, resume=False):
+    """Runs a bench request (a path, or a dict in the request format of docs/bench.md whose
+    relative paths are relative to the working folder) into out_dir, as ``saco bench REQUEST
+    --out DIR`` (``resume=True``: ``saco bench --resume DIR``, request may be None). Returns
+    {out_dir, runs, planned_runs, resumed_runs, complete, wall_seconds, threads, files, warning,
+    summary_markdown}."""
+    if request is not None and not isinstance(request, dict):
+        request = os.fspath(request)
+    return _saco.bench(request, os.fspath(out_dir), threads, bool(pictures), bool(resume))

@@ -1,0 +1,633 @@
+// saco._saco: the pybind11 bindings of the saco library. Conversion only: maps, plans, the
+// planner registry and benches are the library's (the same calls `saco plan`, `saco planners
+// --json` and `saco bench` make); the package saco (python/saco/__init__.py) wraps this module.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <future>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "saco/core/error.hpp"
+#include "saco/experiment/bench_lock.hpp"
+#include "saco/experiment/report.hpp"
+#include "saco/experiment/request.hpp"
+#include "saco/experiment/runner.hpp"
+#include "saco/io/json.hpp"
+#include "saco/io/planner_json.hpp"
+#include "saco/io/planning_map.hpp"
+#include "saco/io/version.hpp"
+#include "saco/planners/registry.hpp"
+
+namespace py = pybind11;
+
+namespace saco::python {
+namespace {
+
+// --- errors: one Python class per saco exception, raised with the CLI's one-line message -------
+
+PyObject* g_error = nullptr;
+PyObject* g_config_error = nullptr;
+PyObject* g_parse_error = nullptr;
+PyObject* g_io_error = nullptr;
+PyObject* g_limit_error = nullptr;
+PyObject* g_folder_in_use_error = nullptr;
+
+/// A new exception class saco.NAME deriving from `bases` (a class or a tuple of classes).
+PyObject* new_exception(py::module_& m, const char* name, PyObject* bases, const char* doc) {
+    const std::string qualified = std::string("saco.") + name;
+    PyObject* cls = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases, nullptr);
+    if (cls == nullptr) throw py::error_already_set();
+    m.attr(name) = py::handle(cls);
+    return cls;
+}
+
+/// Raises `cls(message)` with extra attributes.
+void raise(PyObject* cls, const char* message,
+           const std::vector<std::pair<const char*, py::object>>& attrs = {}) {
+    py::object inst = py::reinterpret_steal<py::object>(PyObject_CallFunction(cls, "s", message));
+    if (!inst) return;  // the call set its own error
+    for (const auto& [key, value] : attrs) inst.attr(key) = value;
+    PyErr_SetObject(cls, inst.ptr());
+}
+
+void translate(std::exception_ptr p) {
+    try {
+        if (p) std::rethrow_exception(p);
+    } catch (const ParseError& e) {
+        raise(g_parse_error, e.what(), {{"file", py::str(e.file())}, {"line", py::int_(e.line())}});
+    } catch (const ConfigError& e) {
+        raise(g_config_error, e.what());
+    } catch (const IoError& e) {
+        raise(g_io_error, e.what());
+    } catch (const LimitError& e) {
+        raise(g_limit_error, e.what());
+    } catch (const experiment::FolderInUseError& e) {
+        raise(g_folder_in_use_error, e.what(), {{"holder", py::int_(e.holder())}});
+    } catch (const Error& e) {
+        raise(g_error, e.what());
+    }
+}
+
+// --- conversions -------------------------------------------------------------------------------
+
+py::object to_python(const nlohmann::json& j) {
+    switch (j.type()) {
+        case nlohmann::json::value_t::null:
+        case nlohmann::json::value_t::discarded:
+            return py::none();
+        case nlohmann::json::value_t::boolean:
+            return py::bool_(j.get<bool>());
+        case nlohmann::json::value_t::number_integer:
+            return py::int_(j.get<std::int64_t>());
+        case nlohmann::json::value_t::number_unsigned:
+            return py::int_(j.get<std::uint64_t>());
+        case nlohmann::json::value_t::number_float:
+            return py::float_(j.get<double>());
+        case nlohmann::json::value_t::string:
+            return py::str(j.get_ref<const std::string&>());
+        case nlohmann::json::value_t::array: {
+            py::list out;
+            for (const auto& v : j) out.append(to_python(v));
+            return out;
+        }
+        case nlohmann::json::value_t::object: {
+            py::dict out;
+            for (const auto& [k, v] : j.items()) out[py::str(k)] = to_python(v);
+            return out;
+        }
+        case nlohmann::json::value_t::binary:
+            break;
+    }
+    return py::none();
+}
+
+std::string real_text(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
+/// {key: value} as the CLI's --param KEY=VALUE list: bools as true/false, numbers exactly,
+/// choice names as given.
+ParamOverrides to_overrides(const py::object& params) {
+    ParamOverrides out;
+    if (params.is_none()) return out;
+    if (!py::isinstance<py::dict>(params))
+        throw ConfigError("params must be a dict {name: value}, not " +
+                          std::string(py::str(py::type::of(params).attr("__name__"))));
+    for (const auto& [k, v] : params.cast<py::dict>()) {
+        if (!py::isinstance<py::str>(k)) throw ConfigError("params keys must be strings");
+        const std::string key = k.cast<std::string>();
+        std::string text;
+        if (py::isinstance<py::bool_>(v)) {
+            text = v.cast<bool>() ? "true" : "false";
+        } else if (py::isinstance<py::int_>(v) || py::hasattr(v, "__index__")) {
+            text = py::str(py::int_(py::reinterpret_borrow<py::object>(v)));
+        } else if (py::isinstance<py::float_>(v) || py::hasattr(v, "__float__")) {
+            const double d = py::float_(py::reinterpret_borrow<py::object>(v));
+            if (!std::isfinite(d)) throw ConfigError("params '" + key + "' must be finite");
+            text = real_text(d);
+        } else if (py::isinstance<py::str>(v)) {
+            text = v.cast<std::string>();
+        } else {
+            throw ConfigError("params '" + key + "': a number, a bool or a choice name, not " +
+                              std::string(py::str(py::type::of(v).attr("__name__"))));
+        }
+        out.emplace_back(key, text);
+    }
+    return out;
+}
+
+std::uint64_t to_seed(const py::object& seed) {
+    const char* message = "seed must be an integer in [0, 18446744073709551615]";
+    if (py::isinstance<py::bool_>(seed) || !py::hasattr(seed, "__index__"))
+        throw ConfigError(message);
+    const py::int_ i = py::reinterpret_borrow<py::object>(seed);
+    const unsigned long long v = PyLong_AsUnsignedLongLong(i.ptr());
+    if (PyErr_Occurred()) {
+        PyErr_Clear();
+        throw ConfigError(message);
+    }
+    return v;
+}
+
+Cell to_cell(long long x, long long y, const char* what) {
+    if (x < INT32_MIN || x > INT32_MAX || y < INT32_MIN || y > INT32_MAX)
+        throw ConfigError(std::string(what) + " (" + std::to_string(x) + ", " + std::to_string(y) +
+                          ") is outside the map");
+    return {static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)};
+}
+
+/// Runs `work` with the GIL released. From the main thread, Ctrl-C still works: the work runs
+/// on a helper thread while this one checks for signals every 50 ms; on one, `cancel` is set
+/// (the work's StopCondition or bench sees it), the work is joined and KeyboardInterrupt raised.
+template <class Work>
+auto interruptible(std::atomic<bool>& cancel, Work work) -> decltype(work()) {
+    using R = decltype(work());
+    const bool main_thread = PyGILState_Check() && _PyOS_IsMainThread();
+    if (!main_thread) {
+        py::gil_scoped_release release;
+        return work();
+    }
+    std::packaged_task<R()> task(std::move(work));
+    std::future<R> done = task.get_future();
+    bool interrupted = false;
+    {
+        py::gil_scoped_release release;
+        std::thread worker(std::move(task));
+        while (done.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+            py::gil_scoped_acquire acquire;
+            if (!interrupted && PyErr_CheckSignals() != 0) {
+                interrupted = true;
+                cancel.store(true, std::memory_order_relaxed);
+            }
+        }
+        worker.join();
+    }
+    if (interrupted) throw py::error_already_set();
+    return done.get();
+}
+
+// --- maps --------------------------------------------------------------------------------------
+
+/// A prepared map: its inflated grid and clearance field, and the planner objects that ran on it
+/// (idle ones per configuration, reused so repeated queries allocate and set up nothing).
+struct Map {
+    PlanningMap map;
+    std::mutex mutex;
+    std::map<std::string, std::vector<std::unique_ptr<Planner>>> idle;
+};
+
+std::optional<MapFrame> to_frame(const std::optional<double>& resolution,
+                                 const std::optional<std::vector<double>>& origin) {
+    if (!resolution && !origin) return std::nullopt;
+    MapFrame f;
+    if (resolution) f.resolution = *resolution;
+    if (origin) {
+        if (origin->size() != 2 && origin->size() != 3)
+            throw ConfigError("origin must be (x, y) or (x, y, yaw)");
+        f.origin_x = (*origin)[0];
+        f.origin_y = (*origin)[1];
+        if (origin->size() == 3) f.origin_yaw = (*origin)[2];
+    }
+    validate(f);
+    return f;
+}
+
+void check_margin(const std::optional<double>& inflate) {
+    if (inflate && (!std::isfinite(*inflate) || *inflate < 0.0))
+        throw ConfigError("inflate must be a finite margin >= 0 cells");
+}
+
+std::int64_t to_max_cells(const std::optional<double>& max_cells) {
+    if (!max_cells) return kDefaultMaxCells;
+    if (!(*max_cells > 0.0) || !std::isfinite(*max_cells))
+        throw ConfigError("max_cells must be a finite number > 0");
+    return static_cast<std::int64_t>(std::min(*max_cells, 9.0e18));
+}
+
+std::shared_ptr<Map> load_map(const std::string& path, std::optional<double> inflate,
+                              const std::string& format, const std::string& unknown, bool strict,
+                              std::optional<double> max_cells,
+                              std::optional<std::string> inflation_rule,
+                              std::optional<double> resolution,
+                              std::optional<std::vector<double>> origin,
+                              std::optional<double> robot_radius) {
+    check_margin(inflate);
+    if (unknown != "blocked" && unknown != "free")
+        throw ConfigError("unknown '" + unknown + "' is not one of blocked, free");
+    PlanningMapOptions o;
+    o.read.format = parse_map_format(format);
+    o.read.unknown_is_blocked = unknown == "blocked";
+    o.read.max_cells = to_max_cells(max_cells);
+    o.read.strict = strict;
+    o.inflate = inflate;
+    if (inflation_rule) o.rule = parse_inflation_rule(*inflation_rule);
+    o.frame = to_frame(resolution, origin);
+    if (robot_radius) {
+        if (!std::isfinite(*robot_radius) || *robot_radius < 0.0)
+            throw ConfigError("robot_radius must be a finite distance >= 0 (map units)");
+        o.robot_radius = robot_radius;
+    }
+    auto m = std::make_shared<Map>();
+    py::gil_scoped_release release;
+    m->map = load_planning_map(path, o);
+    return m;
+}
+
+/// A 2-D array (rows = y, columns = x; non-zero = blocked) of any bool, integer or real dtype,
+/// in any memory layout; NaN is non-zero, hence blocked.
+std::shared_ptr<Map> map_from_array(const py::object& object, double inflate,
+                                    const std::string& inflation_rule,
+                                    std::optional<double> resolution,
+                                    std::optional<std::vector<double>> origin,
+                                    std::optional<double> max_cells) {
+    const py::module_ np = py::module_::import("numpy");
+    const py::array array = np.attr("asarray")(object);
+    const char kind = array.dtype().kind();
+    if (kind != 'b' && kind != 'i' && kind != 'u' && kind != 'f') {
+        throw ConfigError("map array has dtype " + std::string(py::str(array.dtype())) +
+                          ": give bool, integer or real cells (0 = free, non-zero = blocked)");
+    }
+    if (array.ndim() != 2) {
+        throw ConfigError("map array must be 2-D (rows = y, columns = x), not " +
+                          std::to_string(array.ndim()) + "-D of shape " +
+                          std::string(py::str(array.attr("shape"))));
+    }
+    const py::ssize_t rows = array.shape(0), cols = array.shape(1);
+    if (rows == 0 || cols == 0)
+        throw ConfigError("map array is empty (shape " + std::string(py::str(array.attr("shape"))) +
+                          ")");
+    check_margin(inflate);
+    const InflationRule rule = parse_inflation_rule(inflation_rule);
+    const std::optional<MapFrame> frame = to_frame(resolution, origin);
+    check_grid_size(cols, rows, to_max_cells(max_cells));
+    // One byte per cell, C order, whatever the input's dtype and strides.
+    const auto blocked =
+        py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(
+            np.attr("not_equal")(array, 0));
+    if (!blocked) throw py::error_already_set();
+    auto m = std::make_shared<Map>();
+    PlanningMap& map = m->map;
+    map.file = "<array>";
+    map.format = "array";
+    map.inflate = inflate;
+    if (frame) {
+        map.frame = *frame;
+        map.frame_given = true;
+    }
+    map.original = Grid(static_cast<std::int32_t>(cols), static_cast<std::int32_t>(rows));
+    const std::uint8_t* cells = blocked.data();
+    {
+        py::gil_scoped_release release;
+        for (std::int32_t y = 0; y < rows; ++y) {
+            for (std::int32_t x = 0; x < cols; ++x) {
+                if (cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(cols) +
+                          static_cast<std::size_t>(x)] != 0)
+                    map.original.set_blocked({x, y});
+            }
+        }
+        // As load_planning_map does after reading a file.
+        map.grid =
+            map.inflate > 0.0 ? saco::inflate(map.original, map.inflate, rule) : map.original;
+        map.clearance = DistanceField(map.original);
+    }
+    return m;
+}
+
+py::array_t<std::uint8_t> grid_array(const Grid& g) {
+    py::array_t<std::uint8_t> out(
+        {static_cast<py::ssize_t>(g.height()), static_cast<py::ssize_t>(g.width())});
+    std::copy(g.data().begin(), g.data().end(), out.mutable_data());
+    return out;
+}
+
+// --- planning ----------------------------------------------------------------------------------
+
+struct Result {
+    nlohmann::json doc;  ///< plan_json's document, the CLI's --json
+    std::vector<Cell> path;
+    std::vector<Point> waypoints;
+};
+
+std::string config_key(const std::string& planner, const ParamValues& params) {
+    std::string key = planner;
+    for (const auto& [k, v] : params.values()) key += "\n" + k + "=" + real_text(v);
+    return key;
+}
+
+Result plan(Map& m, long long sx, long long sy, long long gx, long long gy,
+            const std::string& planner_name, const py::object& params_object,
+            const py::object& seed_object, int threads, const std::string& smooth,
+            std::optional<double> time_budget) {
+    const PlannerInfo& info = find_planner(planner_name);
+    const ParamValues params = resolve_params(info.name, info.params, to_overrides(params_object));
+    const std::uint64_t seed = to_seed(seed_object);
+    if (threads < 1 || threads > 256) throw ConfigError("threads must be in 1..256");
+    const SmoothMode smooth_mode = parse_smooth_mode(smooth);
+    if (time_budget && (!std::isfinite(*time_budget) || *time_budget < 0.0))
+        throw ConfigError("time_budget must be a finite number of seconds >= 0 (0 = none)");
+    const Cell start = to_cell(sx, sy, "start");
+    const Cell goal = to_cell(gx, gy, "goal");
+    const std::string key = config_key(info.name, params);
+
+    std::atomic<bool> cancel{false};
+    const PlanningMap& map = m.map;
+    const Problem problem{map.grid, start, goal, MotionModel{}, Constraints{}};
+    PlanReport report = interruptible(cancel, [&]() -> PlanReport {
+        std::unique_ptr<Planner> planner;
+        {
+            std::lock_guard lock(m.mutex);
+            auto& pool = m.idle[key];
+            if (!pool.empty()) {
+                planner = std::move(pool.back());
+                pool.pop_back();
+            }
+        }
+        if (!planner) planner = info.make(params);
+        // Back to the pool whatever happens (a LimitError leaves the object reusable).
+        struct Return {
+            Map& m;
+            const std::string& key;
+            std::unique_ptr<Planner>& planner;
+            ~Return() {
+                std::lock_guard lock(m.mutex);
+                m.idle[key].push_back(std::move(planner));
+            }
+        } give_back{m, key, planner};
+        StopCondition stop;
+        if (time_budget && *time_budget > 0) stop.set_time_budget(*time_budget);
+        stop.set_cancel_flag(&cancel);
+        PlanContext context;
+        context.seed = seed;
+        context.threads = threads;
+        context.stop = &stop;
+        return run_planner(*planner, problem, context, smooth_mode, &map.clearance);
+    });
+    // Endpoint errors are input errors, as in `saco plan`.
+    if (report.result.status == PlanStatus::InvalidStart)
+        throw ConfigError(describe_endpoint_problem(map, start, "start"));
+    if (report.result.status == PlanStatus::InvalidGoal)
+        throw ConfigError(describe_endpoint_problem(map, goal, "goal"));
+
+    RunDescription run;
+    run.planner = info.name;
+    run.params = params;
+    run.seed = seed;
+    run.threads = threads;
+    run.map_file = map.file;
+    run.map_format = map.format;
+    run.inflate = map.inflate;
+    run.frame = map.frame;
+    Result r;
+    r.doc = plan_json(run, problem, report);
+    r.path = std::move(report.result.path);
+    if (report.result.solved()) r.waypoints = std::move(report.waypoints);
+    return r;
+}
+
+py::object member(const Result& r, const char* key) { return to_python(r.doc.at(key)); }
+
+// --- bench -------------------------------------------------------------------------------------
+
+py::dict bench(const py::object& request_object, const std::string& out_dir,
+               std::optional<int> threads, bool pictures, bool resume) {
+    if (threads && (*threads < 1 || *threads > 256)) throw ConfigError("threads must be in 1..256");
+    if (out_dir.empty()) throw ConfigError("out_dir is empty (name a folder)");
+    if (out_dir == "-")
+        throw ConfigError("out_dir cannot be '-': a bench writes a folder of files");
+    // As `saco bench`: the folder is locked before a resumed bench reads it, a fresh one once
+    // the request is valid (a refused request leaves nothing behind).
+    std::optional<experiment::BenchFolderLock> lock;
+    if (resume) lock.emplace(out_dir, experiment::BenchFolderLock::Mode::Resume);
+    std::optional<experiment::Request> request;
+    if (request_object.is_none()) {
+        if (!resume) throw ConfigError("bench needs a request (a file or a dict)");
+        py::gil_scoped_release release;
+        request = experiment::read_bench_request(out_dir);
+    } else if (py::isinstance<py::dict>(request_object)) {
+        // As a request read from stdin: relative map paths from the working folder.
+        const std::string text = py::module_::import("json")
+                                     .attr("dumps")(request_object, py::arg("indent") = 1)
+                                     .cast<std::string>();
+        py::gil_scoped_release release;
+        request = experiment::parse_request(text, "-");
+    } else {
+        const std::string path =
+            py::module_::import("os").attr("fspath")(request_object).cast<std::string>();
+        py::gil_scoped_release release;
+        request = experiment::read_request(path);
+    }
+    if (!resume) lock.emplace(out_dir, experiment::BenchFolderLock::Mode::Create);
+    std::atomic<bool> cancel{false};
+    experiment::BenchOptions options;
+    options.out_dir = out_dir;
+    options.threads = threads.value_or(0);
+    options.pictures = pictures;
+    options.resume = resume;
+    options.cancel = &cancel;
+    const experiment::BenchResult result =
+        interruptible(cancel, [&] { return experiment::run_bench(*request, options); });
+    std::ostringstream md;
+    experiment::write_summary_markdown(*request, result.summary, md);
+    py::dict out;
+    out["out_dir"] = out_dir;
+    out["runs"] = result.records.size();
+    out["planned_runs"] = result.planned_runs;
+    out["resumed_runs"] = result.resumed_runs;
+    out["complete"] = result.complete();
+    out["wall_seconds"] = result.wall_seconds;
+    out["threads"] = result.threads;
+    out["files"] = result.files;
+    out["warning"] = result.warning.empty() ? py::object(py::none()) : py::str(result.warning);
+    out["summary_markdown"] = md.str();
+    return out;
+}
+
+}  // namespace
+}  // namespace saco::python
+
+PYBIND11_MODULE(_saco, m) {
+    using namespace saco;
+    using namespace saco::python;
+    m.doc() = "saco's C++ library: use the package saco, which wraps this module.";
+    m.attr("__version__") = std::string(version());
+
+    g_error = new_exception(m, "Error", PyExc_Exception, "Base of every error saco raises.");
+    {
+        // ConfigError is also a ValueError, IoError an OSError, LimitError a MemoryError-free
+        // RuntimeError: code that catches the builtin classes keeps working.
+        const py::tuple config_bases =
+            py::make_tuple(py::handle(g_error), py::handle(PyExc_ValueError));
+        g_config_error = new_exception(
+            m, "ConfigError", config_bases.ptr(),
+            "An unknown planner or parameter, an out-of-range value, a bad array or option.");
+        const py::tuple io_bases = py::make_tuple(py::handle(g_error), py::handle(PyExc_OSError));
+        g_io_error = new_exception(m, "IoError", io_bases.ptr(),
+                                   "A file that cannot be opened, read or written.");
+    }
+    g_parse_error = new_exception(m, "ParseError", g_error,
+                                  "A malformed input file; .file and .line say where (line 0: "
+                                  "the whole file).");
+    g_limit_error = new_exception(m, "LimitError", g_error,
+                                  "A request above a resource limit (map cells, memory, work), "
+                                  "refused before anything is allocated.");
+    g_folder_in_use_error = new_exception(
+        m, "FolderInUseError", g_error,
+        "A bench folder another process is using; .holder is its pid (0 when unknown).");
+    py::register_exception_translator(&translate);
+
+    py::class_<python::Map, std::shared_ptr<python::Map>>(m, "Map")
+        .def_property_readonly("width", [](const python::Map& p) { return p.map.grid.width(); })
+        .def_property_readonly("height", [](const python::Map& p) { return p.map.grid.height(); })
+        .def_property_readonly("file", [](const python::Map& p) { return p.map.file; })
+        .def_property_readonly("format", [](const python::Map& p) { return p.map.format; })
+        .def_property_readonly("inflate", [](const python::Map& p) { return p.map.inflate; })
+        .def_property_readonly("frame",
+                               [](const python::Map& p) {
+                                   const MapFrame& f = p.map.frame;
+                                   py::dict d;
+                                   d["name"] = f.name;
+                                   d["resolution"] = f.resolution;
+                                   d["origin"] =
+                                       py::make_tuple(f.origin_x, f.origin_y, f.origin_yaw);
+                                   return d;
+                               })
+        .def_property_readonly("warnings", [](const python::Map& p) { return p.map.warnings; })
+        .def_property_readonly("grid", [](const python::Map& p) { return grid_array(p.map.grid); })
+        .def_property_readonly("original",
+                               [](const python::Map& p) { return grid_array(p.map.original); })
+        .def("is_free",
+             [](const python::Map& p, long long x, long long y) {
+                 return x >= INT32_MIN && x <= INT32_MAX && y >= INT32_MIN && y <= INT32_MAX &&
+                        p.map.grid.is_free(
+                            {static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)});
+             })
+        .def("cached_planners",
+             [](python::Map& p) {
+                 std::lock_guard lock(p.mutex);
+                 std::size_t n = 0;
+                 for (const auto& [k, pool] : p.idle) n += pool.size();
+                 return n;
+             })
+        .def("plan", &python::plan, py::arg("sx"), py::arg("sy"), py::arg("gx"), py::arg("gy"),
+             py::arg("planner"), py::arg("params"), py::arg("seed"), py::arg("threads"),
+             py::arg("smooth"), py::arg("time_budget"));
+
+    py::class_<python::Result>(m, "Result")
+        .def_property_readonly("status",
+                               [](const python::Result& r) { return member(r, "status"); })
+        .def_property_readonly("stop_reason",
+                               [](const python::Result& r) { return member(r, "stop_reason"); })
+        .def_property_readonly("diagnosis",
+                               [](const python::Result& r) { return member(r, "diagnosis"); })
+        .def_property_readonly("planner",
+                               [](const python::Result& r) { return member(r, "planner"); })
+        .def_property_readonly("params",
+                               [](const python::Result& r) { return member(r, "params"); })
+        .def_property_readonly("seed", [](const python::Result& r) { return member(r, "seed"); })
+        .def_property_readonly("threads",
+                               [](const python::Result& r) { return member(r, "threads"); })
+        .def_property_readonly("cost", [](const python::Result& r) { return member(r, "cost"); })
+        .def_property_readonly("metrics",
+                               [](const python::Result& r) { return member(r, "metrics"); })
+        .def_property_readonly(
+            "smoothed_metrics",
+            [](const python::Result& r) { return member(r, "smoothed_metrics"); })
+        .def_property_readonly("stats", [](const python::Result& r) { return member(r, "stats"); })
+        .def_property_readonly("trace", [](const python::Result& r) { return member(r, "trace"); })
+        .def_property_readonly(
+            "solved", [](const python::Result& r) { return r.doc.at("status") == "solved"; })
+        .def_property_readonly("path",
+                               [](const python::Result& r) {
+                                   py::array_t<std::int32_t> out(
+                                       {static_cast<py::ssize_t>(r.path.size()), py::ssize_t{2}});
+                                   auto v = out.mutable_unchecked<2>();
+                                   for (std::size_t i = 0; i < r.path.size(); ++i) {
+                                       v(i, 0) = r.path[i].x;
+                                       v(i, 1) = r.path[i].y;
+                                   }
+                                   return out;
+                               })
+        .def_property_readonly(
+            "waypoints",
+            [](const python::Result& r) {
+                py::array_t<double> out(
+                    {static_cast<py::ssize_t>(r.waypoints.size()), py::ssize_t{2}});
+                auto v = out.mutable_unchecked<2>();
+                for (std::size_t i = 0; i < r.waypoints.size(); ++i) {
+                    v(i, 0) = r.waypoints[i].x;
+                    v(i, 1) = r.waypoints[i].y;
+                }
+                return out;
+            })
+        .def("__repr__",
+             [](const python::Result& r) {
+                 std::string text = "<saco.Result " + r.doc.at("planner").get<std::string>() + " " +
+                                    r.doc.at("status").get<std::string>() + ", " +
+                                    std::to_string(r.path.size()) + " cells";
+                 if (r.doc.at("metrics").is_object())
+                     text += ", length " + real_text(r.doc["metrics"]["length"].get<double>());
+                 return text + ">";
+             })
+        .def("to_dict", [](const python::Result& r) { return to_python(r.doc); })
+        // The bytes `saco plan --json FILE` writes.
+        .def("to_json", [](const python::Result& r) { return r.doc.dump(1) + "\n"; });
+
+    m.def("load_map", &python::load_map, py::arg("path"), py::arg("inflate"), py::arg("format"),
+          py::arg("unknown"), py::arg("strict"), py::arg("max_cells"), py::arg("inflation_rule"),
+          py::arg("resolution"), py::arg("origin"), py::arg("robot_radius"));
+    m.def("map_from_array", &python::map_from_array, py::arg("array"), py::arg("inflate"),
+          py::arg("inflation_rule"), py::arg("resolution"), py::arg("origin"),
+          py::arg("max_cells"));
+    m.def(
+        "planners",
+        [](std::optional<std::string> name) {
+            std::vector<const PlannerInfo*> list;
+            if (name) {
+                list.push_back(&find_planner(*name));
+            } else {
+                for (const auto& info : planner_registry()) list.push_back(&info);
+            }
+            return to_python(planners_json(list));
+        },
+        py::arg("name") = py::none());
+    m.def("bench", &python::bench, py::arg("request"), py::arg("out_dir"), py::arg("threads"),
+          py::arg("pictures"), py::arg("resume"));
+}
