@@ -78,10 +78,24 @@ make_seeds() {
     seed ros_yaml $D/ros/*.yaml $D/maps_bad/*.yaml $D/cli_bad/*.yaml
     for b in 00 03 05 0a 0d; do
         prefixed pgm $b $D/ros/*.pgm $D/maps_bad/*.pgm $D/cli_bad/*.pgm
-        prefixed png $b $D/ros/*.png $D/maps_bad/*.png
+        prefixed png $b $D/ros/*.png $D/maps_bad/*.png $D/cli_bad/*.png
     done
     seed scene $D/scenes/*.json $D/cli_bad/*.json
     seed bench_request bench/experiments/*.json $D/bench/*.json
+    # Nesting at and past the JSON depth cap (64), small enough for -max_len (the committed
+    # 70 000-level files are cut there).
+    local deep64 deep65 deep2000
+    deep64=$(printf '%.0s[' {1..63})
+    deep65=$(printf '%.0s[' {1..64})
+    deep2000=$(printf '%.0s{"a":' {1..2000})
+    printf '{"cell_size": 1, "bounds": [0, 0, 4, 4], "obstacles": %s%s}' "$deep64" \
+        "${deep64//[/]}" >"$out/seeds/scene/deep64.json"
+    printf '{"cell_size": 1, "bounds": [0, 0, 4, 4], "obstacles": %s%s}' "$deep65" \
+        "${deep65//[/]}" >"$out/seeds/scene/deep65.json"
+    printf '{"planners": %s%s, "maps": []}' "$deep64" "${deep64//[/]}" \
+        >"$out/seeds/bench_request/deep64.json"
+    printf '{"planners": %s%s}' "$deep65" "${deep65//[/]}" >"$out/seeds/bench_request/deep65.json"
+    printf '%s1%s' "$deep2000" "$(printf '%.0s}' {1..2000})" >"$out/seeds/bench_request/deep2000.json"
     mkdir -p "$out/seeds/params"
     printf '\x00' >"$out/seeds/params/dijkstra"
     printf '\x05w_turn=1\nw_count=0.5' >"$out/seeds/params/turn-astar"

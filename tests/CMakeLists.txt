@@ -26,6 +26,8 @@ foreach(src ${SACO_UNIT_TESTS})
   get_filename_component(n ${src} NAME_WE)
   saco_test(unit ${n} ${src})
 endforeach()
+# The memory-estimate test writes PNG bytes with zlib (libpng's own dependency).
+target_link_libraries(memory_estimate_test PRIVATE PNG::PNG)
 foreach(kind contract golden property realmap)
   file(GLOB srcs CONFIGURE_DEPENDS ${kind}/*_test.cpp)
   foreach(src ${srcs})

@@ -84,6 +84,15 @@ const char* signal_name(int sig) {
     return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
 }
 
+/// Refuses an empty folder name ("--out ''"), which would otherwise mean "not given".
+CLI::Validator folder_name() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            return text.empty() ? "the folder name is empty (name a folder)" : "";
+        },
+        "DIR");
+}
+
 /// One line on stderr: what a resumed bench found in its folder before it runs anything.
 void print_resume_found(const std::string& dir, const experiment::ResumeFound& f) {
     std::string line = "resume '" + dir + "': ";
@@ -169,7 +178,7 @@ int run_bench_command(const BenchArgs& a) {
                     result.wall_seconds, result.threads);
         if (result.resumed_runs) std::printf(" (%zu found done)", result.resumed_runs);
         std::printf("; wrote %zu files into %s\n", result.files.size(), dir.c_str());
-        std::fflush(stdout);
+        flush_stdout();  // the folder is complete; only the summary on stdout is lost
     }
     if (result.complete()) return kExitFound;
     // Interrupted: what completed is on disk and summarised; exit as a shell does for a signal.
@@ -192,17 +201,19 @@ void add_bench_command(CLI::App& app, int& exit_code) {
         "run an experiment request (planners x maps x problems x seeds) and write runs, "
         "summary tables and pictures (see docs/bench.md)");
     cmd->add_option("request", args->request,
-                    "the request file (JSON); with --resume, optional: checked against the "
-                    "bench's own");
+                    "the request file (JSON; '-' reads it from standard input, its map paths "
+                    "then relative to the working folder); with --resume, optional: checked "
+                    "against the bench's own");
     auto* out =
         cmd->add_option("--out", args->out,
-                        "output folder (created if missing; not '-': a bench writes many files)");
+                        "output folder (created if missing; not '-': a bench writes many files)")
+            ->check(folder_name());
     auto* resume =
         cmd->add_option("--resume", args->resume,
                         "continue the interrupted bench in DIR (its request is the copy kept "
                         "there): completed runs are kept, the others run, then the outputs are "
                         "written as for an uninterrupted bench");
-    resume->option_text("DIR")->excludes(out);
+    resume->option_text("DIR")->excludes(out)->check(folder_name());
     cmd->add_option("--threads", args->threads,
                     "worker threads over runs (default: the request's, else all cores); results "
                     "do not depend on it")

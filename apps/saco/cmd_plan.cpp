@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include <unistd.h>
 
@@ -146,6 +147,15 @@ void write_pictures(const PlanArgs& a, const PlanningMap& map, const Problem& pr
     if (!a.svg_file.empty()) write_map_svg(pic, a.svg_file);
 }
 
+/// Refuses an empty file name ("--json ''"), which would otherwise mean "not given".
+CLI::Validator output_file() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            return text.empty() ? "the file name is empty (name a file, or '-' for stdout)" : "";
+        },
+        "FILE");
+}
+
 /// Checks every output now, so an unwritable destination is refused before planning; opens
 /// nothing (a FIFO's reader sees nothing yet). True when one of them goes to stdout.
 bool check_outputs(const PlanArgs& a) {
@@ -164,6 +174,12 @@ bool check_outputs(const PlanArgs& a) {
         }
         on_stdout = option;
     }
+    // Two options on one file would silently keep only the one written last.
+    std::vector<NamedOutput> given;
+    for (const auto& [option, file] : outputs) {
+        if (!file->empty()) given.push_back({option, *file});
+    }
+    check_distinct_outputs(given);
     if (on_stdout == "--png" && ::isatty(STDOUT_FILENO)) {
         throw ConfigError(
             "--png '-': a PNG is binary and stdout is a terminal; redirect stdout "
@@ -173,6 +189,9 @@ bool check_outputs(const PlanArgs& a) {
 }
 
 int run_plan(const PlanArgs& a) {
+    // The budget covers the whole command: reading and preparing the map counts against it.
+    StopCondition stop;
+    if (a.planner_options.time_budget > 0) stop.set_time_budget(a.planner_options.time_budget);
     // Validate everything that can be checked before the map is read or the planner runs.
     const PlannerInfo& info = find_planner(a.planner_options.planner);
     const ParamValues params =
@@ -180,7 +199,8 @@ int run_plan(const PlanArgs& a) {
     const SmoothMode smooth_mode = parse_smooth_mode(a.smooth);
     const MotionModel motion = a.motion_options.motion();
     const Constraints constraints = a.motion_options.constraints();
-    const PlanningMapOptions map_options = a.map_options.resolve();
+    PlanningMapOptions map_options = a.map_options.resolve();
+    map_options.stop = &stop;
     // With an output on stdout, the summary is not printed (it would mix into that output).
     const bool to_stdout = check_outputs(a);
 
@@ -196,6 +216,17 @@ int run_plan(const PlanArgs& a) {
     if (!(a.waypoint_spacing >= 0.0) || !std::isfinite(a.waypoint_spacing))
         throw ConfigError("--waypoint-spacing must be a finite distance >= 0 (map units)");
 
+    // --max-memory covers the whole run: the readers check it from the map's header.
+    auto planner = info.make(params);
+    {
+        PlanContext sizing;
+        sizing.threads = a.planner_options.threads;
+        sizing.limits = a.planner_options.limits();
+        RunMemoryPlan memory;
+        memory.planner = planner_memory(*planner, sizing, motion, constraints);
+        if (!a.png_file.empty() || !a.svg_file.empty()) memory.picture_px = a.picture_size;
+        map_options.read.memory = run_memory_budget(sizing.limits.max_memory_bytes, memory);
+    }
     const PlanningMap map = load_planning_map(a.map, map_options);
     for (const std::string& w : map.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const auto endpoint = [&](CLI::Option* opt, const std::string& text, CLI::Option* index_opt,
@@ -215,16 +246,31 @@ int run_plan(const PlanArgs& a) {
     if (map_frame && std::isfinite(limits.max_length)) limits.max_length /= map.frame.resolution;
     const Problem problem{map.grid, start, goal, motion, limits};
 
-    auto planner = info.make(params);
-    StopCondition stop;
-    if (a.planner_options.time_budget > 0) stop.set_time_budget(a.planner_options.time_budget);
     PlanContext context;
     context.seed = a.planner_options.seed;
     context.threads = a.planner_options.threads;
     context.limits = a.planner_options.limits();
     context.stop = &stop;
-    stop.arm();
-    const PlanReport report = run_planner(*planner, problem, context, smooth_mode, &map.clearance);
+    PlanReport report;
+    report.smoothing = smooth_mode;
+    if (stop.has_fired()) {
+        // The budget ran out while the map was prepared: the planner does not start. An
+        // endpoint outside the map or on an obstacle is still an input error.
+        const Problem as_read{map.original, start, goal, motion, limits};
+        report.result.status = check_endpoints(as_read);
+        if (report.result.status == PlanStatus::Solved) {
+            planner->check_limits(as_read, context);
+            report.result = stopped_in_setup(PlanResult{}, context, steady_seconds());
+            // The time the command took until then.
+            report.result.stats.runtime_ms = report.result.stats.setup_ms = stop.elapsed() * 1e3;
+            report.result.seed = context.seed;
+            report.result.diagnosis =
+                "the time budget ended while the map was read and prepared, before the "
+                "planner started; a longer time budget would help";
+        }
+    } else {
+        report = run_planner(*planner, problem, context, smooth_mode, &map.clearance);
+    }
     // Endpoint errors are input errors: reported as such, and nothing is written.
     if (report.result.status == PlanStatus::InvalidStart) {
         throw ConfigError(describe_endpoint_problem(map, start, "start"));
@@ -266,6 +312,7 @@ int run_plan(const PlanArgs& a) {
         if (!a.json_file.empty()) std::printf("wrote %s\n", a.json_file.c_str());
         if (path_format && report.result.solved() && a.path_out != "-")
             std::printf("wrote %s\n", a.path_out.c_str());
+        flush_stdout();
     }
 
     return report.result.solved() ? kExitFound : kExitNoPath;
@@ -278,7 +325,8 @@ void add_plan_command(CLI::App& app, int& exit_code) {
     CLI::App* cmd = app.add_subcommand("plan", "plan a path on a map and report its metrics");
     cmd->add_option("map", args->map,
                     "map file: 0/1 matrix text, MovingAI .map, ROS .yaml (+ image), .pgm, .png, "
-                    "or a .json scene of obstacles")
+                    "or a .json scene of obstacles; '-' reads a map from standard input (format "
+                    "by content or --format)")
         ->required();
     args->start_opt = cmd->add_option(
         "--start", args->start,
@@ -306,12 +354,15 @@ void add_plan_command(CLI::App& app, int& exit_code) {
         ->capture_default_str();
     cmd->add_option("--json", args->json_file,
                     "write the result as JSON to FILE ('-' = stdout; a file is replaced "
-                    "atomically, a link followed, a FIFO or device written through)");
+                    "atomically, a link followed, a FIFO or device written through)")
+        ->check(output_file());
     cmd->add_option("--png", args->png_file,
                     "draw the map and the path into a PNG file ('-' = stdout, refused when "
-                    "stdout is a terminal)");
+                    "stdout is a terminal)")
+        ->check(output_file());
     cmd->add_option("--svg", args->svg_file,
-                    "draw the map and the path into an SVG file ('-' = stdout)");
+                    "draw the map and the path into an SVG file ('-' = stdout)")
+        ->check(output_file());
     cmd->add_option("--picture-size", args->picture_size,
                     "longest side of the --png/--svg picture in pixels; large maps get smaller "
                     "cells (below a pixel: a pixel shows an obstacle if any of its cells is one)")
@@ -320,7 +371,8 @@ void add_plan_command(CLI::App& app, int& exit_code) {
     cmd->add_option("--path-out", args->path_out,
                     "write the path in the map frame to FILE: .csv (x,y,yaw), .geojson (a "
                     "LineString Feature with the metrics), .yaml (nav_msgs/Path as ros2 topic "
-                    "echo prints it); the smoothed waypoints, else the grid path's cells");
+                    "echo prints it); the smoothed waypoints, else the grid path's cells")
+        ->check(output_file());
     cmd->add_option("--waypoint-spacing", args->waypoint_spacing,
                     "resample the output waypoints (JSON waypoints_map, --path-out) every D map "
                     "units (0 = as smoothed)")

@@ -2,11 +2,13 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "commands.hpp"
 #include "options.hpp"
 #include "saco/core/error.hpp"
 #include "saco/experiment/scenario.hpp"
+#include "saco/io/planning_map.hpp"
 #include "saco/planners/registry.hpp"
 
 namespace saco::cli {
@@ -59,6 +61,15 @@ int run_scen(const ScenArgs& a) {
     options.context.limits = a.planner_options.limits();
     options.time_budget = a.planner_options.time_budget;
     auto planner = info.make(params);
+    {
+        // --max-memory covers each map read and its runs: checked from the map's header.
+        RunMemoryPlan memory;
+        memory.planning_map = false;
+        memory.planner =
+            planner_memory(*planner, options.context, options.motion, options.constraints);
+        options.read.memory =
+            run_memory_budget(options.context.limits.max_memory_bytes, std::move(memory));
+    }
     const auto print = [&a](const experiment::ScenOutcome& o) {
         if (a.quiet) return;
         const ScenProblem& p = o.problem;
@@ -74,7 +85,7 @@ int run_scen(const ScenArgs& a) {
         "%zu\tmean %.4f ms\tmedian %.4f ms\n",
         info.name.c_str(), static_cast<unsigned long long>(a.planner_options.seed), s.problems,
         s.optimal, s.suboptimal, s.failed, s.mean_ms, s.median_ms);
-    std::fflush(stdout);
+    flush_stdout();
     if (a.check_optimal && (s.suboptimal > 0 || s.failed > 0)) {
         if (info.optimal) {
             throw Error(info.name + ": " + std::to_string(s.suboptimal + s.failed) + " of " +

@@ -14,6 +14,10 @@ inline constexpr int kExitNoPath = 2;  ///< no path exists, or none was found wi
 /// reports a command killed by it; the completed runs are kept for --resume.
 inline constexpr int kExitSignalBase = 128;
 
+/// Flushes stdout; throws IoError naming it when that or an earlier write to it failed (a full
+/// disk, /dev/full), so lost output is an error exit. main() closes it checked as well.
+void flush_stdout();
+
 void add_plan_command(CLI::App& app, int& exit_code);
 void add_scen_command(CLI::App& app, int& exit_code);
 void add_planners_command(CLI::App& app, int& exit_code);

@@ -1,7 +1,15 @@
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 #include <utility>
 #include <vector>
@@ -95,9 +103,44 @@ std::string extras_message(const CLI::App* cmd) {
     return text + where + help;
 }
 
-}  // namespace
+// Running out of memory (ulimit -v) must end as "error: out of memory", exit 1. The way out
+// allocates too: unwinding destroys nlohmann::json values, whose destructor allocates (a
+// std::bad_alloc there is std::terminate), and the error line is built. So some memory is kept
+// back and released by the first failed allocation, which then throws as usual.
+constexpr std::size_t kCushionBytes = std::size_t{4} << 20;
+std::atomic<void*> g_cushion{nullptr};
 
-int main(int argc, char** argv) {
+void on_out_of_memory() {
+    std::free(g_cushion.exchange(nullptr));
+    throw std::bad_alloc();
+}
+
+/// The last resort when memory runs out on the way out all the same (in another thread, or a
+/// second time): the error line instead of an abort. Anything else is a bug and still aborts.
+[[noreturn]] void on_terminate() {
+    bool out_of_memory = false;
+    try {
+        if (const std::exception_ptr e = std::current_exception()) std::rethrow_exception(e);
+    } catch (const std::bad_alloc&) {
+        out_of_memory = true;
+    } catch (...) {
+    }
+    if (out_of_memory) {
+        constexpr char kLine[] = "error: out of memory\n";
+        (void)!::write(STDERR_FILENO, kLine, sizeof kLine - 1);
+        ::_exit(saco::cli::kExitError);
+    }
+    std::abort();
+}
+
+/// "cannot write '-' (standard output): WHY", as AtomicOutput names stdout.
+std::string stdout_error(int err) {
+    return std::string("cannot write '-' (standard output): ") +
+           (err != 0 ? std::strerror(err) : "a write failed");
+}
+
+/// Runs the command line; the exit code.
+int run(int argc, char** argv) {
     using namespace saco::cli;
     CLI::App app{"saco: safe, smooth global path planning on grid maps", "saco"};
     app.set_version_flag("--version", std::string("saco ") + std::string(saco::version()));
@@ -125,7 +168,16 @@ int main(int argc, char** argv) {
         }
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+        if (e.get_exit_code() == 0) {  // --help, --version
+            const int code = app.exit(e);
+            try {
+                flush_stdout();  // here, while errno still says why the help was lost
+            } catch (const saco::Error& lost) {
+                std::cerr << "error: " << lost.what() << "\n";
+                return kExitError;
+            }
+            return code;
+        }
         // Left-over arguments first: a mistyped option is why a required one seems missing.
         if (const CLI::App* cmd = command_with_extras(app)) {
             std::cerr << "error: " << extras_message(cmd) << "\n";
@@ -144,4 +196,43 @@ int main(int argc, char** argv) {
         return kExitError;
     }
     return exit_code;
+}
+
+/// Flushes and closes stdout: output lost to a full disk or /dev/full is an error exit, not a
+/// silent 0. Every other stream saco writes is checked where it is closed (AtomicOutput).
+/// `report`: print the error line (not when the command already printed one).
+bool close_stdout(bool report) {
+    errno = 0;
+    std::cout.flush();
+    const bool lost = !std::cout || std::ferror(stdout) != 0;
+    const int err = errno;  // set when the flush failed just now; 0 for an earlier failure
+    const bool closed = std::fclose(stdout) == 0;
+    if (!lost && closed) return true;
+    if (report) std::cerr << "error: " << stdout_error(!closed ? errno : err) << "\n";
+    return false;
+}
+
+}  // namespace
+
+namespace saco::cli {
+
+void flush_stdout() {
+    // Called right after the writes, so errno still holds why an earlier one failed.
+    std::cout.flush();
+    if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0 || !std::cout) {
+        throw IoError(stdout_error(errno));
+    }
+}
+
+}  // namespace saco::cli
+
+int main(int argc, char** argv) {
+    // A write over the file size limit (ulimit -f) fails with EFBIG and is reported like any
+    // write error (its temporary file removed) instead of the signal ending the process.
+    std::signal(SIGXFSZ, SIG_IGN);
+    g_cushion.store(std::malloc(kCushionBytes));
+    std::set_new_handler(on_out_of_memory);
+    std::set_terminate(on_terminate);
+    const int code = run(argc, argv);
+    return close_stdout(code != saco::cli::kExitError) ? code : saco::cli::kExitError;
 }

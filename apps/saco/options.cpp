@@ -49,6 +49,8 @@ void MapOptions::add_to(CLI::App& cmd) {
     cmd.add_option("--unknown", unknown, "ROS unknown cells: blocked or free")
         ->check(CLI::IsMember({"blocked", "free"}))
         ->capture_default_str();
+    cmd.add_flag("--strict", strict,
+                 "a ROS yaml key that would be a warning (a misspelt map_server key) is an error");
     cmd.add_option("--max-cells", max_cells, "refuse maps with more cells than this")
         ->check(finite_number(true))
         ->capture_default_str();
@@ -85,6 +87,7 @@ PlanningMapOptions MapOptions::resolve() const {
     o.read.format = parse_map_format(format);
     o.read.unknown_is_blocked = unknown == "blocked";
     o.read.max_cells = max_cells;
+    o.read.strict = strict;
     if (inflate_opt->count() > 0) o.inflate = inflate;
     if (rule_opt->count() > 0) o.rule = parse_inflation_rule(inflation_rule);
     if (resolution_opt->count() > 0 || origin_opt->count() > 0) {

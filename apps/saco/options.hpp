@@ -23,6 +23,7 @@ std::uint64_t parse_seed(const std::string& text);
 struct MapOptions {
     std::string format = "auto";
     std::string unknown = "blocked";
+    bool strict = false;
     long long max_cells = kDefaultMaxCells;
     double inflate = 0.0;
     std::string inflation_rule = "overlap";

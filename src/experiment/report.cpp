@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -19,6 +18,7 @@
 #include "saco/core/motion.hpp"
 #include "saco/experiment/run_log.hpp"
 #include "saco/io/atomic_file.hpp"
+#include "saco/io/json.hpp"
 #include "saco/io/map_io.hpp"
 #include "saco/io/plot.hpp"
 #include "saco/metrics/path_metrics.hpp"
@@ -31,6 +31,19 @@ namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::int64_t kMaxRunLogBytes = std::int64_t{1} << 36;
 constexpr std::int64_t kMaxRequestBytes = 16 << 20;
+/// A runs log's header line: the request's echo and a few fields.
+constexpr std::int64_t kMaxHeaderLineBytes = 2 * kMaxRequestBytes;
+
+/// A header record (header.json or a log's first line). Not JSON at all is null, which the
+/// callers report as "no header"; a JSON too deep or too large is refused with its line.
+nlohmann::json read_header_json(std::string_view text, const std::string& file) {
+    try {
+        return parse_json(text, printable_path(file));
+    } catch (const JsonParseError& e) {
+        if (e.problem().rfind("invalid JSON", 0) == 0) return nullptr;
+        throw;
+    }
+}
 
 /// A file of lines, each handed to write(2) whole as soon as it is given (no user-space
 /// buffer), so the kernel has every completed line and a kill can cut at most the last one.
@@ -357,12 +370,11 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
             // Stopped before its runs log was created: nothing ran, start it afresh.
             check_run_log_header(
                 request, runs.size(),
-                nlohmann::json::parse(read_file_limited(header_file, kMaxRequestBytes), nullptr,
-                                      false),
+                read_header_json(read_file_limited(header_file, kMaxRequestBytes), header_file),
                 header_file);
         } else {
             log_text = read_file_limited(log_file, kMaxRunLogBytes);
-            log = parse_run_log(log_text, log_file);
+            log = parse_run_log(log_text, printable_path(log_file));
         }
         if (!log.header.is_null()) {
             check_run_log_header(request, runs.size(), log.header, log_file);
@@ -563,14 +575,12 @@ Request read_bench_request(const std::string& dir) {
     }
     nlohmann::json header;
     if (header_source.ends_with("header.json")) {
-        header = nlohmann::json::parse(read_file_limited(header_source, kMaxRequestBytes), nullptr,
-                                       false);
+        header =
+            read_header_json(read_file_limited(header_source, kMaxRequestBytes), header_source);
     } else {
         // Only the first line is needed; the log may be large.
-        std::ifstream in(header_source, std::ios::binary);
-        std::string first;
-        std::getline(in, first);
-        header = nlohmann::json::parse(first, nullptr, false);
+        const std::string head = read_file_head(header_source, kMaxHeaderLineBytes);
+        header = read_header_json(std::string_view(head).substr(0, head.find('\n')), header_source);
     }
     if (!header.is_object() || !header.contains("request_file") ||
         !header["request_file"].is_string()) {

@@ -4,9 +4,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <set>
+#include <utility>
 
 #include "saco/core/error.hpp"
+#include "saco/io/json.hpp"
 #include "saco/io/map_io.hpp"
 #include "saco/io/movingai.hpp"
 #include "saco/map/far_apart.hpp"
@@ -463,6 +466,15 @@ void parse_maps(const Json& list, Request& req, const RequestFiles& files, Error
         errors.add("maps must be a non-empty list of {\"file\": PATH, \"problems\": [...]}");
         return;
     }
+    // max_memory covers the maps held together and every planner on each: each map's reader
+    // checks it from the header, with the maps read before it held.
+    std::vector<std::pair<std::string, std::unique_ptr<Planner>>> sizers;
+    for (const auto& cfg : req.planners)
+        sizers.emplace_back(cfg.label, find_planner(cfg.planner).make(cfg.params));
+    PlanContext sizing;
+    sizing.threads = req.planner_threads;
+    sizing.limits = req.limits;
+    double held = 0.0;
     std::set<std::string> labels;
     for (std::size_t i = 0; i < list.size(); ++i) {
         const Json& e = list[i];
@@ -473,7 +485,7 @@ void parse_maps(const Json& list, Request& req, const RequestFiles& files, Error
         }
         check_keys(e, where,
                    {"file", "label", "format", "inflate", "inflation_rule", "unknown", "max_cells",
-                    "problems"},
+                    "strict", "problems"},
                    errors);
         const auto file = get_string(e, "file", where, errors);
         if (!file) {
@@ -511,6 +523,7 @@ void parse_maps(const Json& list, Request& req, const RequestFiles& files, Error
                 if (*mc < 1) throw ConfigError("max_cells must be >= 1");
                 m.options.read.max_cells = *mc;
             }
+            if (const auto st = get_bool(e, "strict", where, errors)) m.options.read.strict = *st;
         } catch (const Error& err) {
             errors.add(where + ": " + err.what());
             continue;
@@ -519,6 +532,25 @@ void parse_maps(const Json& list, Request& req, const RequestFiles& files, Error
             errors.add(where + ": duplicate map label '" + m.label + "' (give it a \"label\")");
             continue;
         }
+        RunMemoryPlan memory;
+        memory.held_bytes = held;
+        memory.planner = [&sizers, &sizing, &req, label = m.label](std::int64_t w, std::int64_t h,
+                                                                   std::int64_t free) {
+            double most = 0.0;
+            for (const auto& [name, planner] : sizers) {
+                const double bytes = planner->memory_estimate(
+                    PlanShape{w, h, free, req.motion, req.constraints}, sizing);
+                try {
+                    check_memory(planner->name(), bytes, sizing.limits);
+                } catch (const LimitError& err) {
+                    throw LimitError("planner '" + name + "' on map '" + label +
+                                     "': " + err.what());
+                }
+                most = std::max(most, bytes);
+            }
+            return most;
+        };
+        m.options.read.memory = run_memory_budget(req.limits.max_memory_bytes, std::move(memory));
         try {
             const std::string opened = open_path(m.file, files);
             m.map = std::make_shared<const PlanningMap>(files.load_map
@@ -528,6 +560,7 @@ void parse_maps(const Json& list, Request& req, const RequestFiles& files, Error
             errors.add(where + ": " + err.what());
             continue;
         }
+        held += kLoadedMapBytesPerCell * static_cast<double>(m.map->grid.size());
         parse_problems(e.contains("problems") ? e["problems"] : Json::array({"corners"}), m, where,
                        req.file, files, req.motion, errors);
         req.maps.push_back(std::move(m));
@@ -704,14 +737,6 @@ void parse_published(const Json& v, Request& req, Errors& errors) {
     }
 }
 
-std::size_t json_line(std::string_view text, std::size_t byte) {
-    // nlohmann's byte is 1-based: the position of the character it failed on.
-    const std::size_t end = std::min(text.size(), byte > 0 ? byte - 1 : 0);
-    std::size_t line = 1;
-    for (std::size_t i = 0; i < end; ++i) line += text[i] == '\n';
-    return line;
-}
-
 /// Every planner configuration on every map within the request's resource limits, so that a
 /// bench is refused before its first run rather than stopped in the middle. The estimates
 /// depend on the map and the configuration, not on the problem: the first one stands for all.
@@ -737,39 +762,18 @@ void check_limits(const Request& req, Errors& errors) {
 }  // namespace
 
 Request parse_request(std::string_view text, const std::string& file, const RequestFiles& files) {
-    const std::string name = file.empty() ? "request" : file;
-    Json doc;
-    try {
-        doc = Json::parse(text.begin(), text.end());
-    } catch (const nlohmann::json::parse_error& e) {
-        std::string what = e.what();
-        // "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ..."
-        const auto colon = what.find(": ", what.find("parse error"));
-        const std::string detail = colon == std::string::npos ? what : what.substr(colon + 2);
-        throw ParseError(name, static_cast<std::int64_t>(json_line(text, e.byte)),
-                         "invalid JSON: " + detail);
-    } catch (const nlohmann::json::exception& e) {
-        // A number out of double's range: "[json.exception.out_of_range.406] number overflow
-        // parsing '1e999'". No position comes with it: the line is that of the number's text.
-        std::string what = e.what();
-        const auto bracket = what.find("] ");
-        if (bracket != std::string::npos) what = what.substr(bracket + 2);
-        std::int64_t line = 0;
-        const auto q = what.find('\'');
-        const auto q2 = q == std::string::npos ? q : what.find('\'', q + 1);
-        if (q2 != std::string::npos && q2 > q + 1) {
-            const auto at = text.find(what.substr(q + 1, q2 - q - 1));
-            if (at != std::string_view::npos) {
-                line = static_cast<std::int64_t>(json_line(text, at + 1));
-            }
-        }
-        throw ParseError(name, line, "invalid JSON: " + what);
+    const std::string name = file.empty() ? "request" : printable_path(file);
+    if (static_cast<std::int64_t>(text.size()) > kMaxRequestBytes) {
+        throw LimitError(name + ": a request is at most " + std::to_string(kMaxRequestBytes >> 20) +
+                         " MiB");
     }
+    // Bounded: depth (dump() and the copies below recurse per level) and values.
+    Json doc = parse_ordered_json(text, name);
     if (!doc.is_object()) throw ParseError(name, 0, "a request must be a JSON object");
 
     Request req;
     req.file = file;
-    req.echo = nlohmann::json::parse(doc.dump());
+    req.echo = parse_json(doc.dump(), name);
     req.text = std::string(text);
     Errors errors;
     check_keys(doc, "request",
@@ -783,8 +787,9 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
                        " is not supported (valid: " + std::to_string(kRequestSchemaVersion) + ")");
         }
     }
-    req.name = get_string(doc, "name", "request", errors)
-                   .value_or(file.empty() ? "experiment" : fs::path(file).stem().string());
+    req.name =
+        get_string(doc, "name", "request", errors)
+            .value_or(file.empty() || file == "-" ? "experiment" : fs::path(file).stem().string());
     req.description = get_string(doc, "description", "request", errors).value_or("");
     if (doc.contains("motion")) parse_motion(doc["motion"], req, errors);
     if (doc.contains("planners")) {
@@ -792,6 +797,13 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
     } else {
         errors.add("missing \"planners\": a list of {\"planner\": NAME, \"params\": {...}}");
     }
+    // The memory limit and the planners' threads are needed while the maps are read (their
+    // readers check the limit); a bad value is reported below.
+    if (doc.contains("max_memory") && doc["max_memory"].is_number() && doc["max_memory"] > 0)
+        req.limits.max_memory_bytes = memory_limit_bytes(doc["max_memory"].get<double>());
+    if (doc.contains("planner_threads") && doc["planner_threads"].is_number_integer() &&
+        doc["planner_threads"] >= 1 && doc["planner_threads"] <= 256)
+        req.planner_threads = doc["planner_threads"].get<int>();
     if (doc.contains("maps")) {
         parse_maps(doc["maps"], req, files, errors);
     } else {

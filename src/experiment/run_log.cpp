@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "saco/core/error.hpp"
+#include "saco/io/json.hpp"
 #include "saco/io/map_io.hpp"
 
 namespace saco::experiment {
@@ -13,6 +14,7 @@ using nlohmann::json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// Larger than any runs log saco writes for kMaxRuns runs of reasonable size.
 constexpr std::int64_t kMaxRunLogBytes = std::int64_t{1} << 36;
+constexpr std::int64_t kMaxRunLineValues = std::int64_t{1} << 26;
 
 /// A number field; null (how non-finite values are written) is NaN.
 double number(const json& obj, const char* key) {
@@ -100,9 +102,11 @@ RunLog parse_run_log(std::string_view text, const std::string& name) {
         if (body.find_first_not_of(" \t\r") == std::string_view::npos) continue;
         json j;
         try {
-            j = json::parse(body.begin(), body.end());
-        } catch (const json::parse_error& e) {
-            throw ParseError(name, line, "not a JSON line (" + std::string(e.what()) + ")");
+            // A run line holds its trace and path: far more values than a request, never
+            // deeper.
+            j = parse_json(body, name, {kMaxJsonDepth, kMaxRunLineValues}, {}, line);
+        } catch (const JsonParseError& e) {
+            throw ParseError(name, line, "not a JSON line (" + e.problem() + ")");
         }
         std::string record;
         if (j.is_object() && j.contains("record") && j["record"].is_string()) {
@@ -138,7 +142,7 @@ std::string kept_run_log_text(std::string_view text, const RunLog& log,
 }
 
 RunLog read_run_log(const std::string& path) {
-    return parse_run_log(read_file_limited(path, kMaxRunLogBytes), path);
+    return parse_run_log(read_file_limited(path, kMaxRunLogBytes), printable_path(path));
 }
 
 void check_run_log_header(const Request& request, std::size_t runs, const json& header,

@@ -200,7 +200,22 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
     } else {
         std::vector<std::thread> pool;
         pool.reserve(static_cast<std::size_t>(threads));
-        for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+        try {
+            for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+        } catch (const std::exception& e) {
+            // A thread that cannot start (no memory for its stack): the started ones finish
+            // their runs (recorded, so the bench can be resumed) and the bench stops with an
+            // error rather than running on fewer threads than asked.
+            {
+                std::lock_guard lock(report_mutex);
+                if (!failure) {
+                    failure = std::make_exception_ptr(LimitError(
+                        "cannot start " + std::to_string(threads) + " bench threads (" + e.what() +
+                        "): use fewer threads (results do not depend on them)"));
+                }
+            }
+            next.store(runs.size());
+        }
         for (auto& th : pool) th.join();
     }
     if (failure) std::rethrow_exception(failure);

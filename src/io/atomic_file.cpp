@@ -308,6 +308,49 @@ void check_output(const std::string& path) {
     }
 }
 
+namespace {
+
+/// What identifies an output's destination: device and inode of what exists, the canonical
+/// path of a file still to be created; empty for a character device named by path.
+std::string destination_key(const OutputTarget& t) {
+    const auto inode = [](const struct stat& st) {
+        return "inode " + std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+    };
+    struct stat st {};
+    if (t.kind == OutputKind::Descriptor) {
+        if (::fstat(t.fd, &st) != 0 || S_ISCHR(st.st_mode)) return "fd " + std::to_string(t.fd);
+        return inode(st);
+    }
+    if (::stat(t.resolved.c_str(), &st) == 0) return S_ISCHR(st.st_mode) ? "" : inode(st);
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(fs::absolute(t.resolved, ec), ec);
+    return "path " + (ec ? t.resolved : p.string());
+}
+
+}  // namespace
+
+void check_distinct_outputs(const std::vector<NamedOutput>& outputs) {
+    std::vector<std::pair<const NamedOutput*, std::string>> seen;
+    for (const NamedOutput& o : outputs) {
+        std::string key;
+        try {
+            key = destination_key(resolve_output(o.path));
+        } catch (const IoError&) {
+            continue;  // refused on its own by check_output
+        }
+        if (key.empty()) continue;
+        for (const auto& [first, k] : seen) {
+            if (k != key) continue;
+            const std::string where = first->path == o.path
+                                          ? "'" + o.path + "'"
+                                          : "'" + first->path + "' and '" + o.path + "'";
+            throw ConfigError(first->option + " and " + o.option + " lead to the same file (" +
+                              where + "): only one would be kept; give each output its own file");
+        }
+        seen.emplace_back(&o, std::move(key));
+    }
+}
+
 bool is_stdout(const std::string& path) {
     if (path == "-") return true;
     try {

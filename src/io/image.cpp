@@ -190,8 +190,21 @@ class PgmReader {
 
 }  // namespace
 
+namespace {
+/// The readers' own peak on a width x height image: the file held, the grid, the masks and
+/// `buffers`.
+double image_read_bytes(std::string_view bytes, std::int64_t width, std::int64_t height,
+                        double buffers) {
+    return static_cast<double>(bytes.size()) +
+           static_cast<double>(width) * static_cast<double>(height) *
+               (kGridBytesPerCell + kImageMaskBytesPerCell) +
+           buffers;
+}
+}  // namespace
+
 OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& name,
-                                   const OccupancyThresholds& t, std::int64_t max_cells) {
+                                   const OccupancyThresholds& t, std::int64_t max_cells,
+                                   const MemoryBudget* memory) {
     if (bytes.size() < 2 || bytes[0] != 'P') {
         throw ParseError(name, 0, "not a PGM image (expected 'P2' or 'P5' at the start)");
     }
@@ -231,6 +244,8 @@ OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& na
                                  " bytes, expected " + std::to_string(need) + " (" +
                                  std::to_string(width) + "x" + std::to_string(height) + ")");
         }
+        if (memory != nullptr)
+            memory->check(width, height, 0, image_read_bytes(bytes, width, height, 0), name);
         OccupancyImage image{
             Grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height)), {}, {}};
         OccupancyWriter out(image, t);
@@ -253,6 +268,8 @@ OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& na
     }
     // P2. Pass 1 checks every sample without allocating; pass 2 fills the grid.
     const std::int64_t pixels = width * height;
+    if (memory != nullptr)
+        memory->check(width, height, 0, image_read_bytes(bytes, width, height, 0), name);
     const PgmReader samples_start = r;
     for (std::int64_t i = 0; i < pixels; ++i) {
         r.skip_space();
@@ -414,10 +431,30 @@ class GridRowSink final : public PngRowSink {
     const OccupancyThresholds& t_;
 };
 
+/// The bytes of the IDAT chunks, walking the chunk list as declared (cut at the data's end).
+std::uint64_t idat_bytes(std::string_view bytes) {
+    std::uint64_t total = 0;
+    std::size_t pos = 8;  // after the signature
+    while (pos <= bytes.size() && bytes.size() - pos >= 8) {
+        const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + pos);
+        const std::uint64_t length = (std::uint64_t{p[0]} << 24) | (std::uint64_t{p[1]} << 16) |
+                                     (std::uint64_t{p[2]} << 8) | p[3];
+        const std::uint64_t left = bytes.size() - pos - 8;
+        if (std::memcmp(p + 4, "IDAT", 4) == 0) total += std::min(length, left);
+        if (std::memcmp(p + 4, "IEND", 4) == 0 || length + 4 > left) break;
+        pos += static_cast<std::size_t>(8 + length + 4);
+    }
+    return total;
+}
+
+/// Deflate's largest expansion: a 258-byte match coded in 2 bits.
+constexpr double kMaxDeflateRatio = 1032.0;
+
 }  // namespace
 
 OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& name,
-                                    const OccupancyThresholds& t, std::int64_t max_cells) {
+                                    const OccupancyThresholds& t, std::int64_t max_cells,
+                                    const MemoryBudget* memory) {
     if (bytes.size() < 8 ||
         png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
         throw ParseError(name, 0, "not a PNG image (bad signature)");
@@ -439,11 +476,35 @@ OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& n
     };
     if (!png_read_header(h.png, h.info, &layout)) throw fail();
     detail::check_size_at(layout.width, layout.height, max_cells, name, 0);
+    // The image's samples as stored (before the transformations), at least this many bytes once
+    // inflated: IDAT data that cannot expand to them is a truncated or forged file, refused
+    // before anything is inflated or allocated.
+    const double stored_bits =
+        static_cast<double>(png_get_bit_depth(h.png, h.info)) * png_get_channels(h.png, h.info);
+    const double raw = static_cast<double>(layout.width) * layout.height * stored_bits / 8.0;
+    const auto idat = static_cast<double>(idat_bytes(bytes));
+    if (raw > kMaxDeflateRatio * (idat + 16.0)) {
+        char text[200];
+        std::snprintf(text, sizeof text,
+                      "truncated or forged PNG: %.0f bytes of image data cannot hold a %ux%u "
+                      "image (%.0f bytes once inflated; deflate expands at most 1032:1)",
+                      idat, static_cast<unsigned>(layout.width),
+                      static_cast<unsigned>(layout.height), raw);
+        throw ParseError(name, 0, text);
+    }
     if (!png_setup_transforms(h.png, h.info, &layout)) throw fail();
     if (layout.channels < 1 || layout.channels > 4 ||
         (layout.bit_depth != 8 && layout.bit_depth != 16) ||
         layout.rowbytes < static_cast<std::size_t>(layout.width) * layout.channels) {
         throw ParseError(name, 0, "unsupported PNG pixel layout");
+    }
+    if (memory != nullptr) {
+        // The row buffer (the whole image when interlaced) and libpng's two stored rows.
+        const double rows = static_cast<double>(layout.rowbytes) *
+                                (layout.passes > 1 ? static_cast<double>(layout.height) : 1.0) +
+                            2.0 * (layout.width * stored_bits / 8.0 + 1.0) + kPngDecoderBytes;
+        memory->check(layout.width, layout.height, 0,
+                      image_read_bytes(bytes, layout.width, layout.height, rows), name);
     }
     OccupancyImage image{
         Grid(static_cast<std::int32_t>(layout.width), static_cast<std::int32_t>(layout.height)),

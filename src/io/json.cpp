@@ -1,6 +1,9 @@
 #include "saco/io/json.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <type_traits>
 
 #include "saco/io/version.hpp"
 #include "saco/metrics/path_metrics.hpp"
@@ -9,6 +12,130 @@
 namespace saco {
 
 using nlohmann::json;
+
+namespace {
+
+/// nlohmann's DOM keeps no positions, so the parser reads through this iterator, which counts
+/// lines as it goes: errors and parse events then know their line.
+struct LineCounter {
+    std::int64_t line = 1;       // line of the next character
+    std::int64_t last_line = 1;  // line of the last character read
+};
+
+class CountingIterator {
+  public:
+    using iterator_category = std::input_iterator_tag;
+    using value_type = char;
+    using difference_type = std::ptrdiff_t;
+    using pointer = const char*;
+    using reference = const char&;
+
+    CountingIterator(const char* p, LineCounter* counter) : p_(p), counter_(counter) {}
+    reference operator*() const { return *p_; }
+    CountingIterator& operator++() {
+        counter_->last_line = counter_->line;
+        if (*p_ == '\n') ++counter_->line;
+        ++p_;
+        return *this;
+    }
+    CountingIterator operator++(int) {
+        CountingIterator old = *this;
+        ++*this;
+        return old;
+    }
+    friend bool operator==(const CountingIterator& a, const CountingIterator& b) {
+        return a.p_ == b.p_;
+    }
+
+  private:
+    const char* p_;
+    LineCounter* counter_;
+};
+
+/// "[json.exception.parse_error.101] parse error at line 1, column 2: msg" -> "msg".
+std::string strip_json_prefix(std::string msg) {
+    if (!msg.empty() && msg.front() == '[') {
+        const auto end = msg.find("] ");
+        if (end != std::string::npos) msg.erase(0, end + 2);
+    }
+    if (msg.rfind("parse error", 0) == 0) {
+        const auto colon = msg.find(": ");
+        if (colon != std::string::npos) msg.erase(0, colon + 2);
+    }
+    return msg;
+}
+
+template <class Json>
+Json parse_bounded(std::string_view text, const std::string& name, const JsonLimits& limits,
+                   const JsonFilter* filter, std::int64_t first_line) {
+    LineCounter counter{first_line, first_line};
+    int depth = 0;
+    std::int64_t values = 0;
+    const auto count_value = [&] {
+        if (++values > limits.max_values) {
+            throw LimitError(name + ":" + std::to_string(counter.last_line) +
+                             ": JSON document has more than " + std::to_string(limits.max_values) +
+                             " values (the limit for this kind of file)");
+        }
+    };
+    // The depth is checked as each object or array opens, before the parser goes deeper: the
+    // DOM never holds more than max_depth levels, so nothing downstream recurses further.
+    const auto cb = [&](int d, JsonEvent event, Json& parsed) -> bool {
+        switch (event) {
+            case JsonEvent::object_start:
+            case JsonEvent::array_start:
+                if (++depth > limits.max_depth) {
+                    throw JsonParseError(
+                        name, counter.last_line,
+                        "JSON nested deeper than " + std::to_string(limits.max_depth) + " levels");
+                }
+                count_value();
+                break;
+            case JsonEvent::object_end:
+            case JsonEvent::array_end:
+                --depth;
+                break;
+            case JsonEvent::value:
+                count_value();
+                break;
+            case JsonEvent::key:
+                break;
+        }
+        if constexpr (std::is_same_v<Json, json>) {
+            if (filter != nullptr && *filter) return (*filter)(d, event, parsed, counter.last_line);
+        }
+        return true;
+    };
+    try {
+        return Json::parse(CountingIterator(text.data(), &counter),
+                           CountingIterator(text.data() + text.size(), &counter), cb,
+                           /*allow_exceptions=*/true, /*ignore_comments=*/false);
+    } catch (const json::parse_error& e) {
+        // e.byte is the 1-based index of the character the parser failed on.
+        const std::size_t end = std::min(e.byte > 0 ? e.byte - 1 : 0, text.size());
+        const auto line =
+            first_line +
+            std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n');
+        throw JsonParseError(name, line, "invalid JSON: " + strip_json_prefix(e.what()));
+    } catch (const json::exception& e) {
+        // A number out of double's range ("number overflow parsing '1e999'"): no position comes
+        // with it, but the parser has just read the number.
+        throw JsonParseError(name, counter.last_line,
+                             "invalid JSON: " + strip_json_prefix(e.what()));
+    }
+}
+
+}  // namespace
+
+json parse_json(std::string_view text, const std::string& name, const JsonLimits& limits,
+                const JsonFilter& filter, std::int64_t first_line) {
+    return parse_bounded<json>(text, name, limits, &filter, first_line);
+}
+
+nlohmann::ordered_json parse_ordered_json(std::string_view text, const std::string& name,
+                                          const JsonLimits& limits) {
+    return parse_bounded<nlohmann::ordered_json>(text, name, limits, nullptr, 1);
+}
 
 json json_number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 

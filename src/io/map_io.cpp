@@ -1,12 +1,15 @@
 #include "saco/io/map_io.hpp"
 
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <memory>
-#include <system_error>
+#include <string>
 #include <utility>
 
 #include "map_io_detail.hpp"
@@ -69,10 +72,6 @@ std::int64_t max_file_bytes(MapFormat format, std::int64_t max_cells) {
 
 std::string errno_text(int err) { return std::strerror(err); }
 
-struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-};
-
 }  // namespace
 
 std::string_view to_string(MapFormat format) {
@@ -101,49 +100,143 @@ MapFormat parse_map_format(std::string_view text) {
                       " (valid: auto, matrix, movingai, ros, pgm, png)");
 }
 
-std::string read_file_limited(const std::string& path, std::int64_t max_bytes) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
-        throw IoError("cannot read '" + path + "': " + errno_text(EISDIR));
+namespace {
+
+/// What a file that is not a regular one is, for "'x' is a FIFO, not a regular file".
+const char* file_kind(mode_t mode) {
+    if (S_ISDIR(mode)) return "a directory";
+    if (S_ISFIFO(mode)) return "a FIFO";
+    if (S_ISCHR(mode)) return "a character device";
+    if (S_ISBLK(mode)) return "a block device";
+    if (S_ISSOCK(mode)) return "a socket";
+    return "a special file";
+}
+
+[[noreturn]] void throw_errno(const char* what, const std::string& path, int err) {
+    throw IoError(std::string(what) + " " + quote_path(path) + ": " +
+                  (err != 0 ? errno_text(err) : std::string("unknown error")));
+}
+
+void require_regular(const std::string& path, const struct stat& st) {
+    if (S_ISREG(st.st_mode)) return;
+    throw IoError(quote_path(path) + " is " + file_kind(st.st_mode) + ", not a regular file");
+}
+
+LimitError too_large(const std::string& path, const std::string& size, std::int64_t max_bytes) {
+    return LimitError(quote_path(path) + " is too large (" + size + " bytes, the limit is " +
+                      std::to_string(max_bytes) + " for this kind of file and --max-cells)");
+}
+
+struct FdCloser {
+    int fd = -1;
+    ~FdCloser() {
+        if (fd >= 0) ::close(fd);
     }
-    errno = 0;
-    std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
-    if (!file) {
-        const int err = errno;
-        throw IoError("cannot open '" + path +
-                      "': " + (err != 0 ? errno_text(err) : std::string("unknown error")));
-    }
-    const auto too_large = [&](const std::string& size) {
-        return LimitError("'" + path + "' is too large (" + size + " bytes, the limit is " +
-                          std::to_string(max_bytes) + " for this format and --max-cells)");
-    };
-    // Regular files: refuse by size before reading anything.
-    const auto size = std::filesystem::file_size(path, ec);
-    if (!ec && std::filesystem::is_regular_file(path, ec) &&
-        size > static_cast<std::uintmax_t>(std::max<std::int64_t>(max_bytes, 0))) {
-        throw too_large(std::to_string(size));
-    }
+};
+
+/// Reads fd to its end or until `limit` bytes; `whole`: more than `limit` is a LimitError.
+std::string read_fd(int fd, const std::string& path, std::int64_t limit, std::int64_t size_hint,
+                    bool whole) {
     std::string data;
-    if (!ec && size > 0) data.reserve(static_cast<std::size_t>(size));
+    if (size_hint > 0) data.reserve(static_cast<std::size_t>(std::min(size_hint, limit)));
     char chunk[1 << 16];
     while (true) {
-        const std::size_t n = std::fread(chunk, 1, sizeof chunk, file.get());
-        if (n > 0) {
-            if (static_cast<std::int64_t>(data.size() + n) > max_bytes) {
-                throw too_large("more than " + std::to_string(max_bytes));
+        // One byte past the limit tells "exactly the limit" from "more".
+        const std::int64_t room = limit - static_cast<std::int64_t>(data.size()) + (whole ? 1 : 0);
+        if (room <= 0) break;
+        const ssize_t n =
+            ::read(fd, chunk, static_cast<std::size_t>(std::min<std::int64_t>(room, sizeof chunk)));
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            if (errno == EAGAIN) {  // a non-blocking stdin: wait for data (a pipe's writer)
+                pollfd p{fd, POLLIN, 0};
+                ::poll(&p, 1, -1);
+                continue;
             }
-            data.append(chunk, n);
+            throw_errno("cannot read", path, errno);
         }
-        if (n < sizeof chunk) {
-            if (std::ferror(file.get())) {
-                const int err = errno;
-                throw IoError("cannot read '" + path +
-                              "': " + (err != 0 ? errno_text(err) : std::string("read error")));
-            }
-            break;
+        if (n == 0) break;
+        if (whole && static_cast<std::int64_t>(data.size()) + n > limit) {
+            throw too_large(path, "more than " + std::to_string(limit), limit);
         }
+        data.append(chunk, static_cast<std::size_t>(n));
     }
     return data;
+}
+
+/// read_file_limited and read_file_head: one place that opens input files.
+std::string read_input(const std::string& path, std::int64_t max_bytes, bool whole) {
+    max_bytes = std::max<std::int64_t>(max_bytes, 0);
+    if (path == "-") {
+        // Standard input is whatever the caller connected (pipe, FIFO, terminal, file): read
+        // it to its end, bounded by max_bytes.
+        struct stat st {};
+        const bool regular = ::fstat(STDIN_FILENO, &st) == 0 && S_ISREG(st.st_mode);
+        if (whole && regular && st.st_size > max_bytes) {
+            throw too_large(path, std::to_string(st.st_size), max_bytes);
+        }
+        return read_fd(STDIN_FILENO, path, max_bytes, regular ? st.st_size : 0, whole);
+    }
+    // stat first: a FIFO or a device is refused without opening it (opening a FIFO for
+    // reading blocks until a writer appears).
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) throw_errno("cannot open", path, errno);
+    require_regular(path, st);
+    if (whole && st.st_size > max_bytes) {
+        throw too_large(path, std::to_string(st.st_size), max_bytes);
+    }
+    // Non-blocking, and checked again on the descriptor: the path may have been swapped for a
+    // FIFO or a device since the stat.
+    FdCloser file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)};
+    if (file.fd < 0) throw_errno("cannot open", path, errno);
+    if (::fstat(file.fd, &st) != 0) throw_errno("cannot read", path, errno);
+    require_regular(path, st);
+    if (whole && st.st_size > max_bytes) {
+        throw too_large(path, std::to_string(st.st_size), max_bytes);
+    }
+    return read_fd(file.fd, path, max_bytes, st.st_size, whole);
+}
+
+}  // namespace
+
+std::string printable_path(std::string_view path) {
+    if (path == "-") return "<stdin>";
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string out;
+    out.reserve(path.size());
+    for (const char ch : path) {
+        const auto c = static_cast<unsigned char>(ch);
+        if (c == '\\') {
+            out += "\\\\";
+        } else if (c == '\n') {
+            out += "\\n";
+        } else if (c == '\t') {
+            out += "\\t";
+        } else if (c == '\r') {
+            out += "\\r";
+        } else if (c < 0x20 || c == 0x7f) {
+            out += "\\x";
+            out += kHex[c >> 4];
+            out += kHex[c & 15];
+        } else {
+            out += ch;  // UTF-8 names print as they are
+        }
+    }
+    return out;
+}
+
+std::string quote_path(std::string_view path) {
+    return path == "-" ? "<stdin>" : "'" + printable_path(path) + "'";
+}
+
+std::string format_number(double value) { return detail::format_real(value); }
+
+std::string read_file_limited(const std::string& path, std::int64_t max_bytes) {
+    return read_input(path, max_bytes, true);
+}
+
+std::string read_file_head(const std::string& path, std::int64_t max_bytes) {
+    return read_input(path, max_bytes, false);
 }
 
 LoadedMap read_map(const std::string& path, const MapReadOptions& options) {
@@ -152,17 +245,24 @@ LoadedMap read_map(const std::string& path, const MapReadOptions& options) {
     }
     MapFormat format = options.format;
     if (format == MapFormat::Auto) format = format_from_extension(path);
+    if (options.memory.limited() && path != "-") {
+        // The file is held whole while it is parsed: one over the memory limit is not read.
+        std::error_code ec;
+        const auto size = std::filesystem::file_size(path, ec);
+        if (!ec) options.memory.check_file(static_cast<double>(size), printable_path(path));
+    }
     std::string bytes = read_file_limited(path, max_file_bytes(format, options.max_cells));
     if (format == MapFormat::Auto) {
         format = format_from_content(bytes);
         if (static_cast<std::int64_t>(bytes.size()) > max_file_bytes(format, options.max_cells)) {
-            throw LimitError("'" + path + "' is too large (" + std::to_string(bytes.size()) +
+            throw LimitError(quote_path(path) + " is too large (" + std::to_string(bytes.size()) +
                              " bytes) for a " + std::string(to_string(format)) +
                              " map of at most " + std::to_string(options.max_cells) + " cells");
         }
     }
 
     if (format == MapFormat::RosYaml) return parse_ros_yaml(bytes, path, options);
+    const std::string name = printable_path(path);  // messages only; m.file keeps the path
     LoadedMap m;
     m.file = path;
     m.format = format;
@@ -170,16 +270,17 @@ LoadedMap read_map(const std::string& path, const MapReadOptions& options) {
     t.unknown_is_blocked = options.unknown_is_blocked;
     switch (format) {
         case MapFormat::Matrix:
-            m.grid = parse_matrix(bytes, path, options.max_cells);
+            m.grid = parse_matrix(bytes, name, options.max_cells, &options.memory);
             break;
         case MapFormat::MovingAI:
-            m.grid = parse_movingai_map(bytes, path, options.max_cells);
+            m.grid = parse_movingai_map(bytes, name, options.max_cells, &options.memory);
             break;
         case MapFormat::Pgm:
         case MapFormat::Png: {
-            OccupancyImage image = format == MapFormat::Pgm
-                                       ? parse_pgm_occupancy(bytes, path, t, options.max_cells)
-                                       : decode_png_occupancy(bytes, path, t, options.max_cells);
+            OccupancyImage image =
+                format == MapFormat::Pgm
+                    ? parse_pgm_occupancy(bytes, name, t, options.max_cells, &options.memory)
+                    : decode_png_occupancy(bytes, name, t, options.max_cells, &options.memory);
             m.grid = std::move(image.grid);
             m.unknown = std::move(image.unknown);
             m.scaled = std::move(image.scaled);

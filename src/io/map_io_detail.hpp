@@ -95,10 +95,11 @@ inline bool parse_finite_double(std::string_view s, double& value) {
     return ec == std::errc() && ptr == last && std::isfinite(value);
 }
 
-/// A real for messages: shortest "%g" form ("0.65", "1e-06").
+/// A real for messages: "%.15g" ("0.65", "1e-06", "1e+301"): never hundreds of digits, and
+/// digits enough to tell apart any two values a user writes.
 inline std::string format_real(double v) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
+    std::snprintf(buf, sizeof buf, "%.15g", v);
     return buf;
 }
 

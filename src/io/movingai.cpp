@@ -76,7 +76,8 @@ std::string found_text(std::string_view line) {
 
 }  // namespace
 
-Grid parse_movingai_map(std::string_view text, const std::string& name, std::int64_t max_cells) {
+Grid parse_movingai_map(std::string_view text, const std::string& name, std::int64_t max_cells,
+                        const MemoryBudget* memory) {
     detail::LineReader reader(text);
     std::string_view line;
 
@@ -120,6 +121,14 @@ Grid parse_movingai_map(std::string_view text, const std::string& name, std::int
         size_line = reader.line();
     }
     detail::check_size_at(width, height, max_cells, name, size_line);
+    if (memory != nullptr) {
+        // The file held and the grid (pass 1 below allocates nothing).
+        memory->check(width, height, 0,
+                      static_cast<double>(text.size()) + static_cast<double>(width) *
+                                                             static_cast<double>(height) *
+                                                             kGridBytesPerCell,
+                      name + ":" + std::to_string(size_line));
+    }
     if (!reader.next(line)) {
         throw ParseError(name, reader.line() + 1, "file ends before the 'map' line");
     }
@@ -291,7 +300,7 @@ std::vector<ScenProblem> parse_scen(std::string_view text, const std::string& na
 
 std::vector<ScenProblem> read_scen(const std::string& path) {
     // A scenario line is at least 18 bytes; 256 MiB is far beyond any real benchmark file.
-    return parse_scen(read_file_limited(path, std::int64_t{256} << 20), path);
+    return parse_scen(read_file_limited(path, std::int64_t{256} << 20), printable_path(path));
 }
 
 double scen_optimum_tolerance(const ScenProblem& problem) {

@@ -1,5 +1,6 @@
 #include "saco/io/planning_map.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +27,49 @@ bool parse_int(std::string_view text, long long& out) {
 
 }  // namespace
 
+double estimate_run_memory(std::int64_t width, std::int64_t height, std::int64_t free_cells,
+                           double read_bytes, const RunMemoryPlan& plan) {
+    const double cells = static_cast<double>(width) * static_cast<double>(height);
+    double peak = read_bytes;
+    double held = kGridBytesPerCell * cells;
+    if (plan.planning_map) {
+        // The lower envelope of the clearance field's passes: a few arrays of the longer side.
+        const double envelope = 32.0 * (static_cast<double>(width) + static_cast<double>(height));
+        peak = std::max(
+            {peak, kInflationBytesPerCell * cells, kClearanceBytesPerCell * cells + envelope});
+        held = kLoadedMapBytesPerCell * cells;
+    }
+    double planning = held;
+    if (plan.planner) planning += plan.planner(width, height, free_cells);
+    if (plan.picture_px > 0) {
+        const double px = plan.picture_px;
+        planning += kPictureBytesPerPixel * px * px + kPictureModuleBytes;
+    }
+    return plan.held_bytes + std::max(peak, planning);
+}
+
+MemoryBudget run_memory_budget(std::int64_t max_bytes, RunMemoryPlan plan) {
+    MemoryBudget budget;
+    budget.max_bytes = max_bytes;
+    budget.estimate = [plan = std::move(plan)](std::int64_t w, std::int64_t h, std::int64_t free,
+                                               double read_bytes) {
+        return estimate_run_memory(w, h, free, read_bytes, plan);
+    };
+    return budget;
+}
+
+std::function<double(std::int64_t, std::int64_t, std::int64_t)> planner_memory(
+    const Planner& planner, const PlanContext& context, const MotionModel& motion,
+    const Constraints& constraints) {
+    return [&planner, context, motion, constraints](std::int64_t w, std::int64_t h,
+                                                    std::int64_t free) {
+        const PlanShape shape{w, h, free, motion, constraints};
+        const double bytes = planner.memory_estimate(shape, context);
+        check_memory(planner.name(), bytes, context.limits);
+        return bytes;
+    };
+}
+
 PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions& options) {
     PlanningMap map;
     map.file = path;
@@ -40,6 +84,10 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
     };
     if (ends_with(path, ".json")) {
         const Scene scene = read_scene(path, options.read.max_cells);
+        const GridSize size = scene_grid_size(scene, options.read.max_cells);
+        options.read.memory.check(size.width, size.height, 0,
+                                  kGridBytesPerCell * size.width * static_cast<double>(size.height),
+                                  printable_path(path));
         map.original = rasterize(scene, options.read.max_cells);
         map.format = "scene";
         if (!options.inflate) map.inflate = scene.margin ? scene_margin_cells(scene) : 0.0;
@@ -74,8 +122,16 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
                 "(map units), not both");
         map.inflate = *options.robot_radius / map.frame.resolution;
     }
-    map.grid = map.inflate > 0.0 ? inflate(map.original, map.inflate, rule) : map.original;
-    map.clearance = DistanceField(map.original);
+    if (options.read.memory.limited()) {
+        // Now with the map's free cells (a colony's rows), before inflation and the field.
+        const Grid& g = map.original;
+        options.read.memory.check(g.width(), g.height(), g.size() - g.blocked_count(), 0.0,
+                                  printable_path(path));
+    }
+    map.grid =
+        map.inflate > 0.0 ? inflate(map.original, map.inflate, rule, options.stop) : map.original;
+    if (options.stop == nullptr || !options.stop->has_fired())
+        map.clearance = DistanceField(map.original, options.stop);
     return map;
 }
 

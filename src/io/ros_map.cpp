@@ -124,8 +124,8 @@ std::optional<double> finite_number(const std::string& text) {
 /// The keys of the document's top-level mapping that saco reads, with their lines.
 class RosKeys {
   public:
-    RosKeys(const YAML::Node& root, std::string_view text, const std::string& name)
-        : name_(name), root_line_(line_of(root.Mark())) {
+    RosKeys(const YAML::Node& root, std::string_view text, const std::string& name, bool strict)
+        : name_(name), root_line_(line_of(root.Mark())), strict_(strict) {
         if (root.IsNull()) {
             root_line_ = 0;
             return;
@@ -224,12 +224,14 @@ class RosKeys {
         } else {
             return;  // an extra key of the user's own, as map_server allows
         }
+        if (strict_) throw ParseError(name_, line, problem + " (strict: this is an error)");
         warnings_.push_back(line > 0 ? name_ + ":" + std::to_string(line) + ": " + problem
                                      : name_ + ": " + problem);
     }
 
     const std::string& name_;
     std::int64_t root_line_;
+    bool strict_;
     std::map<std::string, Entry, std::less<>> keys_;
     std::vector<std::string> warnings_;
 };
@@ -253,13 +255,13 @@ YAML::Node load_yaml(std::string_view text, const std::string& name) {
 
 }  // namespace
 
-RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name) {
+RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name, bool strict) {
     // yaml-cpp's marks count bytes after a byte order mark; without it they index `text`.
     if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
     RosMapInfo m;
     try {
         const YAML::Node root = load_yaml(text, name);
-        RosKeys keys(root, text, name);
+        RosKeys keys(root, text, name, strict);
 
         const auto& image = keys.require("image", "the occupancy image file");
         m.image = keys.scalar(image, "image", "a file name");
@@ -349,8 +351,8 @@ RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name) {
 
 LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
                          const MapReadOptions& options) {
-    const std::string& name = yaml_path;
-    RosMapInfo info = parse_ros_map_info(text, name);
+    const std::string name = printable_path(yaml_path);  // messages; m.file keeps the path
+    RosMapInfo info = parse_ros_map_info(text, name, options.strict);
     LoadedMap m;
     m.file = yaml_path;
     m.format = MapFormat::RosYaml;
@@ -389,8 +391,9 @@ LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
     }
     OccupancyImage image;
     try {
-        image = png ? decode_png_occupancy(bytes, image_path, t, options.max_cells)
-                    : parse_pgm_occupancy(bytes, image_path, t, options.max_cells);
+        const std::string image_name = printable_path(image_path);
+        image = png ? decode_png_occupancy(bytes, image_name, t, options.max_cells, &options.memory)
+                    : parse_pgm_occupancy(bytes, image_name, t, options.max_cells, &options.memory);
     } catch (const ParseError& e) {
         throw ParseError(name, info.image_line, std::string("image: ") + e.what());
     } catch (const LimitError& e) {

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -11,51 +9,21 @@
 #include <vector>
 
 #include "saco/core/error.hpp"
+#include "saco/io/json.hpp"
+#include "saco/io/map_io.hpp"
 
 namespace saco {
 namespace {
 
 using nlohmann::json;
 
-constexpr std::size_t kMaxDepth = 64;
-constexpr std::int64_t kMaxFileBytes = std::int64_t{64} << 20;
-
-/// nlohmann's DOM keeps no positions, so the parser reads through this iterator, which counts
-/// lines as it goes; the parse callback then files each value's line under its JSON location.
-struct LineCounter {
-    std::int64_t line = 1;       // line of the next character
-    std::int64_t last_line = 1;  // line of the last character read
-};
-
-class CountingIterator {
-  public:
-    using iterator_category = std::input_iterator_tag;
-    using value_type = char;
-    using difference_type = std::ptrdiff_t;
-    using pointer = const char*;
-    using reference = const char&;
-
-    CountingIterator(const char* p, LineCounter* counter) : p_(p), counter_(counter) {}
-    reference operator*() const { return *p_; }
-    CountingIterator& operator++() {
-        counter_->last_line = counter_->line;
-        if (*p_ == '\n') ++counter_->line;
-        ++p_;
-        return *this;
-    }
-    CountingIterator operator++(int) {
-        CountingIterator old = *this;
-        ++*this;
-        return old;
-    }
-    friend bool operator==(const CountingIterator& a, const CountingIterator& b) {
-        return a.p_ == b.p_;
-    }
-
-  private:
-    const char* p_;
-    LineCounter* counter_;
-};
+/// A scene file's size cap, checked before reading; and its values cap: a scene of about 2.5
+/// million polygon vertices. Obstacles are read as they stream by and dropped from the DOM,
+/// so memory stays near the Scene's own (16 bytes a vertex).
+constexpr std::int64_t kMaxFileBytes = std::int64_t{32} << 20;
+constexpr std::int64_t kMaxValues = 8'000'000;
+/// Problems listed in one error; past this the read stops at once.
+constexpr std::size_t kMaxIssues = 50;
 
 /// Shortens user-supplied text quoted in messages.
 std::string quote_text(std::string_view s) {
@@ -65,20 +33,6 @@ std::string quote_text(std::string_view s) {
         if (static_cast<unsigned char>(c) < 0x20) c = '?';
     }
     return "'" + out + (s.size() > kMax ? "...'" : "'");
-}
-
-/// Turns nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: msg"
-/// into "msg".
-std::string strip_json_prefix(std::string msg) {
-    if (!msg.empty() && msg.front() == '[') {
-        const auto end = msg.find("] ");
-        if (end != std::string::npos) msg.erase(0, end + 2);
-    }
-    if (msg.rfind("parse error", 0) == 0) {
-        const auto colon = msg.find(": ");
-        if (colon != std::string::npos) msg.erase(0, colon + 2);
-    }
-    return msg;
 }
 
 class SceneParser {
@@ -101,7 +55,12 @@ class SceneParser {
             }
         }
         read_bounds(doc, scene);
-        if (doc.contains("obstacles")) read_obstacles(doc.at("obstacles"), scene);
+        if (doc.contains("obstacles") && !doc.at("obstacles").is_array()) {
+            issue("obstacles", "obstacles must be an array");
+        }
+        // The obstacles were read as they streamed by (parse_json).
+        scene.polygons = std::move(streamed_.polygons);
+        scene.circles = std::move(streamed_.circles);
         if (doc.contains("margin")) {
             if (auto m = number(doc.at("margin"), "margin")) {
                 if (*m >= 0.0) {
@@ -133,6 +92,18 @@ class SceneParser {
         }
         throw_issues();
 
+        // The size limit in cells, with the figure readable ("1e+301", where scene_grid_size's
+        // message would print all 302 digits of a tiny cell_size's quotient).
+        const double cap = static_cast<double>(std::min(max_cells, kHardMaxCells));
+        for (const auto& [axis, extent] : {std::pair{"width", scene.max_x - scene.min_x},
+                                           std::pair{"height", scene.max_y - scene.min_y}}) {
+            const double q = extent / scene.cell_size;
+            if (!(q <= cap)) {
+                throw LimitError(name_ + ": scene " + axis + " of " + format_number(q) +
+                                 " cells exceeds the limit of " + std::to_string(max_cells) +
+                                 " cells (raise it with --max-cells)");
+            }
+        }
         // Geometry-level checks (far coordinates) and the size limit, before any allocation.
         try {
             scene_grid_size(scene, max_cells);
@@ -146,7 +117,6 @@ class SceneParser {
 
   private:
     json parse_json() {
-        LineCounter counter;
         std::vector<Frame> stack;
         const auto child_path = [&stack]() -> std::string {
             if (stack.empty()) return "";
@@ -154,55 +124,59 @@ class SceneParser {
             if (top.array) return top.path + "[" + std::to_string(top.index) + "]";
             return top.path.empty() ? top.key : top.path + "." + top.key;
         };
-        const auto cb = [&](int /*depth*/, json::parse_event_t event, json& parsed) {
+        // An element of the top-level "obstacles" array is complete: it is read into the scene
+        // and dropped, with the lines recorded inside it, so the DOM never holds the obstacles.
+        const auto in_obstacles = [&stack] {
+            return stack.size() == 2 && !stack[0].array && stack[1].array &&
+                   stack[1].path == "obstacles";
+        };
+        const auto take_obstacle = [&](const json& o, const std::string& path) {
+            read_obstacle(o, path, streamed_);
+            lines_.erase(lines_.lower_bound(path), lines_.lower_bound(path + "\xff"));
+        };
+        const auto filter = [&](int /*depth*/, JsonEvent event, json& parsed,
+                                std::int64_t line) -> bool {
             switch (event) {
-                case json::parse_event_t::object_start:
-                case json::parse_event_t::array_start: {
-                    if (stack.size() >= kMaxDepth) {
-                        throw ParseError(name_, counter.last_line,
-                                         "nesting deeper than " + std::to_string(kMaxDepth));
-                    }
+                case JsonEvent::object_start:
+                case JsonEvent::array_start: {
                     std::string path = child_path();
-                    lines_.emplace(path, counter.last_line);
-                    stack.push_back(
-                        {event == json::parse_event_t::array_start, 0, "", std::move(path)});
+                    lines_.emplace(path, line);
+                    stack.push_back({event == JsonEvent::array_start, 0, "", std::move(path)});
                     break;
                 }
-                case json::parse_event_t::object_end:
-                case json::parse_event_t::array_end:
+                case JsonEvent::object_end:
+                case JsonEvent::array_end: {
+                    const std::string path = stack.empty() ? "" : stack.back().path;
                     if (!stack.empty()) stack.pop_back();
+                    const bool obstacle = in_obstacles();
                     if (!stack.empty() && stack.back().array) ++stack.back().index;
-                    break;
-                case json::parse_event_t::key:
-                    if (!stack.empty() && parsed.is_string()) {
-                        stack.back().key = parsed.get<std::string>();
-                        lines_.emplace(child_path(), counter.last_line);
+                    if (obstacle) {
+                        take_obstacle(parsed, path);
+                        return false;
                     }
                     break;
-                case json::parse_event_t::value:
-                    lines_.emplace(child_path(), counter.last_line);
-                    if (!stack.empty() && stack.back().array) ++stack.back().index;
+                }
+                case JsonEvent::key:
+                    if (!stack.empty() && parsed.is_string()) {
+                        stack.back().key = parsed.get<std::string>();
+                        lines_.emplace(child_path(), line);
+                    }
                     break;
+                case JsonEvent::value: {
+                    std::string path = child_path();
+                    const bool obstacle = in_obstacles();
+                    if (!stack.empty() && stack.back().array) ++stack.back().index;
+                    lines_.emplace(path, line);
+                    if (obstacle) {
+                        take_obstacle(parsed, path);
+                        return false;
+                    }
+                    break;
+                }
             }
             return true;
         };
-        try {
-            return json::parse(CountingIterator(text_.data(), &counter),
-                               CountingIterator(text_.data() + text_.size(), &counter), cb,
-                               /*allow_exceptions=*/true, /*ignore_comments=*/false);
-        } catch (const json::parse_error& e) {
-            fail(line_of_byte(e.byte), "invalid JSON: " + strip_json_prefix(e.what()));
-        } catch (const json::exception& e) {
-            fail(counter.last_line, "invalid JSON: " + strip_json_prefix(e.what()));
-        }
-    }
-
-    /// nlohmann reports the 1-based index of the last byte read; its line is 1 + the newlines
-    /// before it.
-    std::int64_t line_of_byte(std::size_t byte) const {
-        const std::size_t end = std::min(byte > 0 ? byte - 1 : 0, text_.size());
-        return 1 +
-               std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(end), '\n');
+        return saco::parse_json(text_, name_, {kMaxJsonDepth, kMaxValues}, filter);
     }
 
     std::int64_t line_of(const std::string& path) const {
@@ -222,9 +196,13 @@ class SceneParser {
 
     void issue(const std::string& path, std::string problem) {
         issues_.emplace_back(line_of(path), std::move(problem));
+        // A scene wrong in every obstacle is reported without reading (or keeping) the rest.
+        if (issues_.size() >= kMaxIssues) {
+            throw_issues(" (stopped after " + std::to_string(kMaxIssues) + " problems)");
+        }
     }
 
-    void throw_issues() {
+    void throw_issues(const std::string& note = "") {
         if (issues_.empty()) return;
         std::stable_sort(issues_.begin(), issues_.end(),
                          [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -232,7 +210,7 @@ class SceneParser {
         for (std::size_t i = 1; i < issues_.size(); ++i) {
             msg += "; line " + std::to_string(issues_[i].first) + ": " + issues_[i].second;
         }
-        throw ParseError(name_, issues_.front().first, msg);
+        throw ParseError(name_, issues_.front().first, msg + note);
     }
 
     static std::string join(const std::string& parent, const std::string& key) {
@@ -308,33 +286,25 @@ class SceneParser {
         if (!(v[3] > v[1])) issue("bounds", "bounds: max_y must be > min_y");
     }
 
-    void read_obstacles(const json& list, Scene& scene) {
-        if (!list.is_array()) {
-            issue("obstacles", "obstacles must be an array");
+    void read_obstacle(const json& o, const std::string& path, Scene& scene) {
+        if (!o.is_object()) {
+            issue(path, path + " must be an object");
             return;
         }
-        for (std::size_t i = 0; i < list.size(); ++i) {
-            const std::string path = "obstacles[" + std::to_string(i) + "]";
-            const json& o = list[i];
-            if (!o.is_object()) {
-                issue(path, path + " must be an object");
-                continue;
-            }
-            if (!o.contains("type") || !o.at("type").is_string()) {
-                issue(path, path + ".type must be \"polygon\" or \"circle\"");
-                continue;
-            }
-            const std::string type = o.at("type").get<std::string>();
-            if (type == "polygon") {
-                check_keys(o, path, {"type", "points"});
-                read_polygon(o, path, scene);
-            } else if (type == "circle") {
-                check_keys(o, path, {"type", "center", "centre", "radius"});
-                read_circle(o, path, scene);
-            } else {
-                issue(path + ".type",
-                      path + ".type " + quote_text(type) + " is unknown (valid: polygon, circle)");
-            }
+        if (!o.contains("type") || !o.at("type").is_string()) {
+            issue(path, path + ".type must be \"polygon\" or \"circle\"");
+            return;
+        }
+        const std::string type = o.at("type").get<std::string>();
+        if (type == "polygon") {
+            check_keys(o, path, {"type", "points"});
+            read_polygon(o, path, scene);
+        } else if (type == "circle") {
+            check_keys(o, path, {"type", "center", "centre", "radius"});
+            read_circle(o, path, scene);
+        } else {
+            issue(path + ".type",
+                  path + ".type " + quote_text(type) + " is unknown (valid: polygon, circle)");
         }
     }
 
@@ -395,6 +365,7 @@ class SceneParser {
     const std::string& name_;
     std::map<std::string, std::int64_t> lines_;
     std::vector<std::pair<std::int64_t, std::string>> issues_;
+    Scene streamed_;  // the obstacles read while parsing
 };
 
 }  // namespace
@@ -404,19 +375,7 @@ Scene parse_scene(std::string_view text, const std::string& name, std::int64_t m
 }
 
 Scene read_scene(const std::string& path, std::int64_t max_cells) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw IoError("cannot open scene file '" + path + "'");
-    std::string text;
-    char buf[1 << 16];
-    while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-        text.append(buf, static_cast<std::size_t>(in.gcount()));
-        if (static_cast<std::int64_t>(text.size()) > kMaxFileBytes) {
-            throw LimitError(path + ": scene file larger than " +
-                             std::to_string(kMaxFileBytes >> 20) + " MiB");
-        }
-    }
-    if (in.bad()) throw IoError("cannot read scene file '" + path + "'");
-    return parse_scene(text, path, max_cells);
+    return parse_scene(read_file_limited(path, kMaxFileBytes), printable_path(path), max_cells);
 }
 
 }  // namespace saco

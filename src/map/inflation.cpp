@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "lower_envelope.hpp"
 #include "saco/core/error.hpp"
+#include "saco/planners/stop_condition.hpp"
 
 namespace saco {
 namespace {
@@ -283,7 +285,7 @@ Grid rasterize(const Scene& scene, std::int64_t max_cells) {
 //   D(x) = min(E(x - off), E(x + off), f(x))
 // is exact. This costs O(cells) whatever the margin, where a window of ceil(margin) + 1 cells
 // would cost O(cells * margin) and stall on huge margins.
-Grid inflate(const Grid& grid, double margin_cells, InflationRule rule) {
+Grid inflate(const Grid& grid, double margin_cells, InflationRule rule, const StopCondition* stop) {
     if (!std::isfinite(margin_cells) || margin_cells < 0.0) {
         throw ConfigError("inflation margin must be finite and >= 0 (got " +
                           std::to_string(margin_cells) + ")");
@@ -294,18 +296,27 @@ Grid inflate(const Grid& grid, double margin_cells, InflationRule rule) {
     const double off = rule == InflationRule::Overlap ? 1.0 : 0.5;
     const auto g = [off](double d) { return std::max(0.0, d - off); };
 
+    WorkPoll poll(stop);
     // Column pass: distance in rows to the nearest obstacle in the same column (-1 = none).
-    std::vector<std::int32_t> near(static_cast<std::size_t>(grid.size()), -1);
+    // Column-major and written whole in order, so its pages are first touched a column at a
+    // time between polls, not in one unpolled fill.
+    const std::unique_ptr<std::int32_t[]> near(
+        new std::int32_t[static_cast<std::size_t>(grid.size())]);
+    const auto at = [h](std::int32_t x, std::int32_t y) {
+        return static_cast<std::size_t>(x) * static_cast<std::size_t>(h) +
+               static_cast<std::size_t>(y);
+    };
     for (std::int32_t x = 0; x < w; ++x) {
+        if (poll(h)) return out;
         std::int32_t last = -1;
         for (std::int32_t y = 0; y < h; ++y) {
             if (grid.is_blocked({x, y})) last = y;
-            if (last >= 0) near[grid.index({x, y})] = y - last;
+            near[at(x, y)] = last >= 0 ? y - last : -1;
         }
         last = -1;
         for (std::int32_t y = h - 1; y >= 0; --y) {
             if (grid.is_blocked({x, y})) last = y;
-            auto& d = near[grid.index({x, y})];
+            auto& d = near[at(x, y)];
             if (last >= 0 && (d < 0 || last - y < d)) d = last - y;
         }
     }
@@ -320,8 +331,9 @@ Grid inflate(const Grid& grid, double margin_cells, InflationRule rule) {
     std::vector<double> f(static_cast<std::size_t>(w));
     Envelope env;
     for (std::int32_t y = 0; y < h; ++y) {
+        if (poll(w)) return out;
         for (std::int32_t x = 0; x < w; ++x) {
-            const std::int32_t d = near[grid.index({x, y})];
+            const std::int32_t d = near[at(x, y)];
             const double gd = d < 0 ? kInf : g(d);
             f[x] = d < 0 ? kInf : gd * gd;
         }

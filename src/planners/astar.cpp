@@ -37,8 +37,9 @@ struct GridSearch::Workspace {
     std::vector<OpenEntry> level;  // successors with the heap's minimum f, expanded first
     std::uint32_t gen = 0;
 
-    void prepare(const Grid& map, const MotionModel& motion) {
-        grid.assign_cached(map, motion);
+    /// False when `poll` fired during the set-up.
+    bool prepare(const Grid& map, const MotionModel& motion, WorkPoll& poll) {
+        if (!grid.assign_cached(map, motion, &poll)) return false;
         const auto n = static_cast<std::size_t>(grid.size());
         if (nodes.size() != n || gen >= 0x7ffffff0u) {
             nodes.reset_zero(n, true);
@@ -47,6 +48,7 @@ struct GridSearch::Workspace {
         ++gen;
         open.clear();
         level.clear();
+        return true;
     }
 };
 
@@ -147,21 +149,31 @@ GridSearch::~GridSearch() = default;
 
 namespace {
 // A turn limit (Eq. 5) below the sharpest turn of the motion model needs (cell, heading) states.
+bool needs_headings(const MotionModel& motion, const Constraints& constraints) {
+    const double sharpest = motion.connectivity == Connectivity::Four ? 90.0 : 135.0;
+    return constraints.max_turn_deg < sharpest - 1e-9;
+}
 bool needs_headings(const Problem& problem) {
-    const double sharpest = problem.motion.connectivity == Connectivity::Four ? 90.0 : 135.0;
-    return problem.constraints.max_turn_deg < sharpest - 1e-9;
+    return needs_headings(problem.motion, problem.constraints);
 }
 }  // namespace
+
+double GridSearch::memory_estimate(const PlanShape& shape, const PlanContext& context) const {
+    if (needs_headings(shape.motion, shape.constraints))
+        return TurnAStar(TurnCostWeights{0, 0}).memory_estimate(shape, context);
+    // g, parent, stamp and the padded grid's cell and move bytes, per padded cell, and the open
+    // list at one entry per cell (its peak on the real-map suite's far-apart queries is below).
+    const double padded =
+        (static_cast<double>(shape.width) + 2.0) * (static_cast<double>(shape.height) + 2.0);
+    return padded * (sizeof(double) + 4 + 4 + 2 + sizeof(OpenEntry));
+}
 
 void GridSearch::check_limits(const Problem& problem, const PlanContext& context) const {
     if (needs_headings(problem)) {
         TurnAStar(TurnCostWeights{0, 0}).check_limits(problem, context);
         return;
     }
-    // g, parent, stamp and the padded grid's cell and move bytes, per padded cell, and the open
-    // list at one entry per cell (its peak on the real-map suite's far-apart queries is below).
-    const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
-    check_memory(name_, padded * (sizeof(double) + 4 + 4 + 2 + sizeof(OpenEntry)), context.limits);
+    check_memory(name_, memory_estimate(plan_shape(problem), context), context.limits);
 }
 
 PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) {
@@ -178,7 +190,9 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
     check_limits(problem, context);
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
-    ws.prepare(problem.grid, problem.motion);
+    WorkPoll poll(context.stop);
+    if (!ws.prepare(problem.grid, problem.motion, poll))
+        return stopped_in_setup(result, context, t0);
     result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
     const MotionModel motion = problem.motion;
     const double w = weight_;

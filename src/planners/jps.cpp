@@ -31,7 +31,8 @@ struct BitLines {
     std::int32_t pitch = 0, rows_n = 0, row_words = 0, col_words = 0;
     std::vector<std::uint64_t> rows, cols;
 
-    void build(const detail::PaddedGrid& pg) {
+    /// False when `poll` fired (the lines are then incomplete).
+    bool build(const detail::PaddedGrid& pg, WorkPoll& poll) {
         pitch = pg.pitch();
         rows_n = pg.size() / pitch;
         row_words = (pitch + 63) / 64 + 1;  // + 1: a zero word beyond, read by the scans
@@ -39,6 +40,7 @@ struct BitLines {
         rows.assign(static_cast<std::size_t>(rows_n) * row_words, 0);
         cols.assign(static_cast<std::size_t>(pitch) * col_words, 0);
         for (std::int32_t y = 0; y < rows_n; ++y) {
+            if (poll(pitch)) return false;
             for (std::int32_t x = 0; x < pitch; ++x) {
                 if (!pg.free(y * pitch + x)) continue;
                 rows[static_cast<std::size_t>(y) * row_words + x / 64] |= std::uint64_t{1}
@@ -47,6 +49,7 @@ struct BitLines {
                                                                           << (y % 64);
             }
         }
+        return true;
     }
     const std::uint64_t* row(std::int32_t y) const {
         return rows.data() + static_cast<std::size_t>(y) * row_words;
@@ -70,10 +73,12 @@ struct JumpPointSearch::Workspace {
     std::vector<OpenEntry> open;              // a binary heap under Later
     std::uint32_t gen = 0;
 
-    void prepare(const Grid& map, const MotionModel& motion) {
-        grid.assign_cached(map, motion);
+    /// False when `poll` fired during the set-up.
+    bool prepare(const Grid& map, const MotionModel& motion, WorkPoll& poll) {
+        if (!grid.assign_cached(map, motion, &poll)) return false;
         if (lines_version != grid.version()) {
-            lines.build(grid);
+            lines_version = ~std::uint64_t{0};
+            if (!lines.build(grid, poll)) return false;
             lines_version = grid.version();
         }
         const auto n = static_cast<std::size_t>(grid.size());
@@ -86,6 +91,7 @@ struct JumpPointSearch::Workspace {
         }
         ++gen;
         open.clear();
+        return true;
     }
 };
 
@@ -265,9 +271,12 @@ class Jumper {
     std::int32_t off_[8];
 };
 
+bool needs_fallback(const MotionModel& motion, const Constraints& constraints) {
+    if (motion.connectivity == Connectivity::Four) return true;
+    return constraints.max_turn_deg < 135.0 - 1e-9;  // Eq. 5: (cell, heading) states
+}
 bool needs_fallback(const Problem& problem) {
-    if (problem.motion.connectivity == Connectivity::Four) return true;
-    return problem.constraints.max_turn_deg < 135.0 - 1e-9;  // Eq. 5: (cell, heading) states
+    return needs_fallback(problem.motion, problem.constraints);
 }
 
 }  // namespace
@@ -275,16 +284,22 @@ bool needs_fallback(const Problem& problem) {
 JumpPointSearch::JumpPointSearch() = default;
 JumpPointSearch::~JumpPointSearch() = default;
 
+double JumpPointSearch::memory_estimate(const PlanShape& shape, const PlanContext& context) const {
+    if (needs_fallback(shape.motion, shape.constraints))
+        return GridSearch("jps", Heuristic::Octile).memory_estimate(shape, context);
+    // g, parent, stamp, arrival and the padded grid's cell and move bytes per padded cell; the
+    // open list holds jump points, a small share of the cells (counted at one per 8 cells).
+    const double padded =
+        (static_cast<double>(shape.width) + 2.0) * (static_cast<double>(shape.height) + 2.0);
+    return padded * (sizeof(double) + 4 + 4 + 1 + 2 + sizeof(OpenEntry) / 8.0);
+}
+
 void JumpPointSearch::check_limits(const Problem& problem, const PlanContext& context) const {
     if (needs_fallback(problem)) {
         GridSearch("jps", Heuristic::Octile).check_limits(problem, context);
         return;
     }
-    // g, parent, stamp, arrival and the padded grid's cell and move bytes per padded cell; the
-    // open list holds jump points, a small share of the cells (counted at one per 8 cells).
-    const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
-    check_memory("jps", padded * (sizeof(double) + 4 + 4 + 1 + 2 + sizeof(OpenEntry) / 8.0),
-                 context.limits);
+    check_memory("jps", memory_estimate(plan_shape(problem), context), context.limits);
 }
 
 PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& context) {
@@ -300,7 +315,9 @@ PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& cont
     check_limits(problem, context);
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
-    ws.prepare(problem.grid, problem.motion);
+    WorkPoll poll(context.stop);
+    if (!ws.prepare(problem.grid, problem.motion, poll))
+        return stopped_in_setup(result, context, t0);
     result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
     const detail::PaddedGrid& pg = ws.grid;
     const std::int32_t pitch = pg.pitch();

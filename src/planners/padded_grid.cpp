@@ -4,36 +4,40 @@
 
 namespace saco::detail {
 
-void PaddedGrid::assign(const Grid& grid) {
+bool PaddedGrid::assign(const Grid& grid, WorkPoll* poll) {
     const std::int32_t w = grid.width();
     const std::int32_t h = grid.height();
     pitch_ = w + 2;
     ++version_;
     const auto rows = static_cast<std::size_t>(h + 2);
     const auto pitch = static_cast<std::size_t>(pitch_);
-    free_.resize(pitch * rows);  // every byte is written below: no clearing pass
+    for (int d = 0; d < kNumDirections; ++d) offset_[d] = kDy[d] * pitch_ + kDx[d];
+    WorkPoll none(nullptr);
+    if (!assign_polled(free_, pitch * rows, std::uint8_t{0}, poll != nullptr ? *poll : none))
+        return false;
     std::uint8_t* out = free_.data();
-    std::fill(out, out + pitch, std::uint8_t{0});
-    std::fill(out + (rows - 1) * pitch, out + rows * pitch, std::uint8_t{0});
     const auto& blocked = grid.data();
     for (std::int32_t y = 0; y < h; ++y) {
+        if (poll != nullptr && (*poll)(w)) return false;
         const std::uint8_t* src = blocked.data() + static_cast<std::size_t>(y) * w;
         std::uint8_t* dst = out + static_cast<std::size_t>(y + 1) * pitch;
         dst[0] = 0;
         dst[w + 1] = 0;
         for (std::int32_t x = 0; x < w; ++x) dst[x + 1] = static_cast<std::uint8_t>(src[x] == 0);
     }
-    for (int d = 0; d < kNumDirections; ++d) offset_[d] = kDy[d] * pitch_ + kDx[d];
+    return true;
 }
 
-void PaddedGrid::assign_cached(const Grid& grid, const MotionModel& motion) {
+bool PaddedGrid::assign_cached(const Grid& grid, const MotionModel& motion, WorkPoll* poll) {
     // A byte compare of the source costs far less than rebuilding the tables.
-    if (source_width_ == grid.width() && source_motion_ == motion && source_ == grid.data()) return;
-    assign(grid);
-    compute_moves(motion, masks_);
+    if (source_width_ == grid.width() && source_motion_ == motion && source_ == grid.data())
+        return true;
+    source_width_ = -1;  // not cached until every table is complete
+    if (!assign(grid, poll) || !compute_moves(motion, masks_, poll)) return false;
     source_ = grid.data();
     source_width_ = grid.width();
     source_motion_ = motion;
+    return true;
 }
 
 namespace {
@@ -63,35 +67,37 @@ void row_moves(const std::uint8_t* up, const std::uint8_t* c, const std::uint8_t
 }
 
 template <bool kEight, CornerRule kRule>
-void all_moves(const std::vector<std::uint8_t>& f, std::size_t pitch, std::uint8_t* out) {
+bool all_moves(const std::vector<std::uint8_t>& f, std::size_t pitch, std::uint8_t* out,
+               WorkPoll& poll) {
     const std::size_t rows = f.size() / pitch;
     for (std::size_t y = 1; y + 1 < rows; ++y) {
+        if (poll(static_cast<std::int64_t>(pitch))) return false;
         const std::uint8_t* c = f.data() + y * pitch;
         row_moves<kEight, kRule>(c - pitch, c, c + pitch, out + y * pitch, 1, pitch - 1);
     }
+    return true;
 }
 
 }  // namespace
 
 // Directions: 0 E, 1 SE, 2 S, 3 SW, 4 W, 5 NW, 6 N, 7 NE (motion.hpp); y grows southwards.
-void PaddedGrid::compute_moves(const MotionModel& motion, std::vector<std::uint8_t>& out) const {
-    out.assign(free_.size(), 0);
+bool PaddedGrid::compute_moves(const MotionModel& motion, std::vector<std::uint8_t>& out,
+                               WorkPoll* poll) const {
+    WorkPoll none(nullptr);
+    WorkPoll& p = poll != nullptr ? *poll : none;
+    if (!assign_polled(out, free_.size(), std::uint8_t{0}, p)) return false;
     const auto pitch = static_cast<std::size_t>(pitch_);
-    if (motion.connectivity == Connectivity::Four) {
-        all_moves<false, CornerRule::Allow>(free_, pitch, out.data());
-        return;
-    }
+    if (motion.connectivity == Connectivity::Four)
+        return all_moves<false, CornerRule::Allow>(free_, pitch, out.data(), p);
     switch (motion.corner) {
         case CornerRule::NoCornerCutting:
-            all_moves<true, CornerRule::NoCornerCutting>(free_, pitch, out.data());
-            break;
+            return all_moves<true, CornerRule::NoCornerCutting>(free_, pitch, out.data(), p);
         case CornerRule::AllowIfOneSideFree:
-            all_moves<true, CornerRule::AllowIfOneSideFree>(free_, pitch, out.data());
-            break;
+            return all_moves<true, CornerRule::AllowIfOneSideFree>(free_, pitch, out.data(), p);
         case CornerRule::Allow:
-            all_moves<true, CornerRule::Allow>(free_, pitch, out.data());
-            break;
+            return all_moves<true, CornerRule::Allow>(free_, pitch, out.data(), p);
     }
+    return true;
 }
 
 }  // namespace saco::detail

@@ -40,10 +40,26 @@ std::string_view to_string(StopReason reason) {
     return "?";
 }
 
+PlanShape plan_shape(const Problem& problem, bool count_free) {
+    const Grid& g = problem.grid;
+    return {g.width(), g.height(), count_free ? g.size() - g.blocked_count() : 0, problem.motion,
+            problem.constraints};
+}
+
 PlanStatus check_endpoints(const Problem& problem) {
     if (!problem.grid.is_free(problem.start)) return PlanStatus::InvalidStart;
     if (!problem.grid.is_free(problem.goal)) return PlanStatus::InvalidGoal;
     return PlanStatus::Solved;
+}
+
+PlanResult stopped_in_setup(PlanResult result, const PlanContext& context, double t0) {
+    result.status = PlanStatus::NotFound;
+    result.stop_reason = context.stop != nullptr && context.stop->cancelled()
+                             ? StopReason::Cancelled
+                             : StopReason::TimeBudget;
+    result.path.clear();
+    result.stats.setup_ms = result.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
+    return result;
 }
 
 std::int64_t memory_limit_bytes(double mib) {

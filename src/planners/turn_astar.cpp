@@ -81,8 +81,9 @@ struct TurnAStar::Workspace {
     detail::BucketQueue<OpenEntry, Later> open{0.25};
     std::uint32_t gen = 0;
 
-    void prepare(const Grid& map, const MotionModel& motion) {
-        grid.assign_cached(map, motion);
+    /// False when `poll` fired during the set-up.
+    bool prepare(const Grid& map, const MotionModel& motion, WorkPoll& poll) {
+        if (!grid.assign_cached(map, motion, &poll)) return false;
         const auto n = static_cast<std::size_t>(grid.size()) * kHeadings + 1;  // + the start
         if (stamp.size() != n || gen >= 0x7ffffff0u) {
             g.reset_raw(n);
@@ -92,21 +93,25 @@ struct TurnAStar::Workspace {
         }
         ++gen;
         open.clear();
+        return true;
     }
 };
 
 TurnAStar::TurnAStar(TurnCostWeights weights) : weights_(weights) {}
 TurnAStar::~TurnAStar() = default;
 
-void TurnAStar::check_limits(const Problem& problem, const PlanContext& context) const {
+double TurnAStar::memory_estimate(const PlanShape& shape, const PlanContext&) const {
     // g, parent heading and stamp per (padded cell, heading); per padded cell the grid's bytes,
     // the cost-to-go field and its buckets, and the open list at one entry per cell (the
     // frontier is a thin band of states).
-    const double padded = (problem.grid.width() + 2.0) * (problem.grid.height() + 2.0);
-    check_memory(name(),
-                 padded * (kHeadings * (sizeof(double) + 1 + 4) + 2 + sizeof(double) +
-                           detail::BucketDijkstra<double>::kBytesPerCell + sizeof(OpenEntry)),
-                 context.limits);
+    const double padded =
+        (static_cast<double>(shape.width) + 2.0) * (static_cast<double>(shape.height) + 2.0);
+    return padded * (kHeadings * (sizeof(double) + 1 + 4) + 2 + sizeof(double) +
+                     detail::BucketDijkstra<double>::kBytesPerCell + sizeof(OpenEntry));
+}
+
+void TurnAStar::check_limits(const Problem& problem, const PlanContext& context) const {
+    check_memory(name(), memory_estimate(plan_shape(problem), context), context.limits);
 }
 
 PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
@@ -118,7 +123,9 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     check_limits(problem, context);
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
-    ws.prepare(problem.grid, problem.motion);
+    WorkPoll poll(context.stop);
+    if (!ws.prepare(problem.grid, problem.motion, poll))
+        return stopped_in_setup(result, context, t0);
     const detail::PaddedGrid& pg = ws.grid;
     const MotionModel motion = problem.motion;
     const Cell gc = problem.goal;
@@ -144,10 +151,13 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     // d* past the start, and a cell beyond (label +inf) is at least that far from the goal, a
     // bound that keeps the heuristic consistent. A short query on a large map pays for its part.
     const std::int32_t start_cell = pg.index(problem.start);
+    ws.field.set_poll(&poll);
     ws.field.run(
         ws.to_goal, static_cast<std::size_t>(pg.size()), goal,
         [&pg](std::int32_t u) { return pg.cached_moves(u); }, off,
         detail::BucketDijkstra<double>::kRadiusNone, start_cell, kFieldSlack);
+    ws.field.set_poll(nullptr);
+    if (poll.fired()) return stopped_in_setup(result, context, t0);
     if (!std::isfinite(ws.to_goal[static_cast<std::size_t>(start_cell)])) {
         result.status = PlanStatus::NoPath;
         result.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -102,8 +104,33 @@ struct SacoRun {
     int code = -1;  // exit status, or -1 when killed by a signal or timed out
     int signal = 0;
     bool timed_out = false;
+    double seconds = 0.0;
+    long peak_rss_kib = 0;  // the child's ru_maxrss
     std::string out, err;
 };
+
+// Sanitizer runtimes take shadow memory and run several times slower: the peak-memory and
+// 10-second checks below apply to uninstrumented builds only.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kInstrumented = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+constexpr bool kInstrumented = true;
+#else
+constexpr bool kInstrumented = false;
+#endif
+#else
+constexpr bool kInstrumented = false;
+#endif
+
+/// The working-memory limit a row runs under: its --max-memory (MiB), else saco's default.
+double row_memory_limit_mib(const std::vector<std::string>& argv) {
+    for (std::size_t i = 0; i + 1 < argv.size(); ++i) {
+        if (argv[i] == "--max-memory") return std::strtod(argv[i + 1].c_str(), nullptr);
+    }
+    return 4096.0;
+}
 
 /// Runs SACO_EXE with `args` (no shell), stdout/stderr captured in `capture_dir`.
 SacoRun run_saco(const std::vector<std::string>& args, const fs::path& capture_dir) {
@@ -115,17 +142,21 @@ SacoRun run_saco(const std::vector<std::string>& args, const fs::path& capture_d
         return r;
     }
     // A generous limit (sanitizer builds are slow); a hang is a failure, not a stuck suite.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    const auto started = std::chrono::steady_clock::now();
+    const auto deadline = started + std::chrono::seconds(120);
     int status = 0;
-    while (::waitpid(pid, &status, WNOHANG) == 0) {
+    struct rusage usage {};
+    while (::wait4(pid, &status, WNOHANG, &usage) == 0) {
         if (std::chrono::steady_clock::now() > deadline) {
             ::kill(pid, SIGKILL);
-            ::waitpid(pid, &status, 0);
+            ::wait4(pid, &status, 0, &usage);
             r.timed_out = true;
             break;
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    r.peak_rss_kib = usage.ru_maxrss;
     if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
     if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
     r.out = slurp(out);
@@ -166,6 +197,20 @@ TEST_P(Catalogue, ExitCodeAndMessage) {
         fs::permissions(f, fs::perms::none);
         args = replace_all(args, "{unreadable}", f.string());
     }
+    // {fifo:NAME}: a FIFO without a writer, made next to {tmp} (not in it, which must stay
+    // empty); {ros_fifo}: a ROS yaml whose image is such a FIFO. Reading either would block.
+    for (std::size_t at; (at = args.find("{fifo:")) != std::string::npos;) {
+        const std::size_t end = args.find('}', at);
+        const fs::path f = base_ / args.substr(at + 6, end - at - 6);
+        EXPECT_EQ(::mkfifo(f.c_str(), 0600), 0) << f;
+        args.replace(at, end - at + 1, f.string());
+    }
+    if (args.find("{ros_fifo}") != std::string::npos) {
+        EXPECT_EQ(::mkfifo((base_ / "fifo_image.pgm").c_str(), 0600), 0);
+        std::ofstream(base_ / "ros_fifo.yaml")
+            << "image: fifo_image.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
+        args = replace_all(args, "{ros_fifo}", (base_ / "ros_fifo.yaml").string());
+    }
     if (row.requires_ == "nonroot" && ::geteuid() == 0) {
         GTEST_SKIP() << "running as root: file permissions do not stop reads";
     }
@@ -175,12 +220,22 @@ TEST_P(Catalogue, ExitCodeAndMessage) {
     args = replace_all(args, "{tmp}", tmp.string());
     std::vector<std::string> argv;
     for (const auto& a : split(args, ' ')) {
-        if (!a.empty()) argv.push_back(a);
+        if (a == "{empty}") {
+            argv.emplace_back();  // an empty argument, as `--json ''`
+        } else if (!a.empty()) {
+            argv.push_back(a);
+        }
     }
 
     const SacoRun r = run_saco(argv, base_ / "capture");
     ASSERT_FALSE(r.timed_out) << row.id << ": saco did not finish within 120 s";
     ASSERT_EQ(r.signal, 0) << row.id << ": saco died of signal " << r.signal << "\n" << r.err;
+    if (!kInstrumented) {
+        // Every case ends within 10 s and peaks within its memory limit plus 64 MiB.
+        EXPECT_LE(r.seconds, 10.0) << row.id;
+        EXPECT_LE(static_cast<double>(r.peak_rss_kib) / 1024.0, row_memory_limit_mib(argv) + 64.0)
+            << row.id << ": peak resident memory over the limit";
+    }
     EXPECT_EQ(r.code, row.exit_code) << row.id << "\nstdout: " << r.out << "\nstderr: " << r.err;
 
     std::vector<std::string> left;

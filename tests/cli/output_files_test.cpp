@@ -10,8 +10,10 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <vector>
 
 #include <fcntl.h>
 #include <poll.h>
@@ -255,6 +257,101 @@ TEST_F(OutputFiles, DevFullIsAnErrorExit) {
     EXPECT_EQ(WEXITSTATUS(status), 1);
     EXPECT_NE(slurp(dir_ / "err.txt").find(std::strerror(ENOSPC)), std::string::npos)
         << slurp(dir_ / "err.txt");
+}
+
+/// Runs `saco ARGS` with stdout on /dev/full (opened without creating or truncating anything).
+test::CliRun with_stdout_full(const std::vector<std::string>& args, const fs::path& err) {
+    const pid_t pid = test::spawn_saco(args, "/dev/full", err);
+    test::CliRun r;
+    if (pid <= 0) return r;
+    int status = 0;
+    if (::waitpid(pid, &status, 0) != pid) return r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = slurp(err);
+    return r;
+}
+
+// What a command prints on stdout is output too: lost to a full device, it is one error line
+// naming stdout and exit 1, for a short text (flushed at the end) and a long one (flushed
+// while printing).
+TEST_F(OutputFiles, StdoutOnDevFullIsAnErrorExit) {
+    struct stat st {};
+    if (::stat("/dev/full", &st) != 0 || !S_ISCHR(st.st_mode)) GTEST_SKIP() << "no /dev/full";
+    const std::string req = file("req.json", R"({"name": "full", "planners": ["astar"],
+        "maps": [{"file": ")" + test::map_path("classic/classic10.txt") +
+                                                 R"(", "label": "c10"}], "seeds": [1]})");
+    const std::string no_space = std::strerror(ENOSPC);
+    const std::vector<std::vector<std::string>> commands = {
+        {"planners"},
+        {"planners", "--json"},
+        {"planners", "astar"},
+        {"plan", test::map_path("classic/classic10.txt"), "--planner", "astar"},
+        {"scen", test::map_path("movingai/arena.map.scen"), "--limit", "3"},
+        {"bench", req, "--out", path("b"), "--no-pictures"},
+        {"--help"},
+        {"plan", "--help"}};
+    for (const auto& args : commands) {
+        const CliRun r = with_stdout_full(args, dir_ / "err.txt");
+        std::string what;
+        for (const auto& a : args) what += a + " ";
+        expect_one_error_line(r, "cannot write '-' (standard output)");
+        EXPECT_EQ(r.err.find("a write failed") == std::string::npos, true) << what << r.err;
+        EXPECT_NE(r.err.find(no_space), std::string::npos) << what << r.err;
+    }
+    // The bench's folder was written in full before its summary was lost.
+    EXPECT_TRUE(fs::exists(path("b/runs.jsonl")));
+    EXPECT_TRUE(fs::exists(path("b/summary.csv")));
+}
+
+// Two outputs on one destination would keep only the one written last: refused before the
+// map is read (nothing printed, nothing written), naming both options, for every kind of
+// second name; a character device may take several.
+TEST_F(OutputFiles, TwoOutputsOnOneFileAreRefused) {
+    const std::string x = path("x.json");
+    link("x.json", "link.json");
+    fs::create_directories(dir_ / "sub");
+    const struct {
+        std::string args, options;
+    } cases[] = {
+        {"--json " + x + " --png " + x, "--json and --png"},
+        {"--json " + x + " --svg " + dir_.string() + "/./x.json", "--json and --svg"},
+        {"--json " + x + " --png " + path("sub") + "/../x.json", "--json and --png"},
+        {"--svg " + path("link.json") + " --json " + x, "--json and --svg"},
+        {"--path-out " + path("p.csv") + " --json " + path("p.csv"), "--json and --path-out"},
+    };
+    for (const auto& c : cases) {
+        const CliRun r = saco("plan " + test::map_path("classic/classic10.txt") + " " + c.args);
+        expect_one_error_line(r, c.options + " lead to the same file");
+        EXPECT_EQ(r.out, "") << c.args;
+        auto left = leftovers();
+        std::sort(left.begin(), left.end());
+        EXPECT_EQ(left, (std::vector<std::string>{"link.json", "sub"})) << c.args;
+    }
+    // An existing file under a second name (a hard link) is the same file too.
+    std::ofstream(x) << "old\n";
+    fs::create_hard_link(x, path("hard.json"));
+    expect_one_error_line(plan("--json " + x + " --svg " + path("hard.json")),
+                          "--json and --svg lead to the same file");
+    EXPECT_EQ(slurp(x), "old\n");
+    // Distinct files are fine, and so is a character device twice.
+    const CliRun ok = plan("--json " + path("a.json") + " --svg " + path("a.svg"));
+    EXPECT_EQ(ok.code, 0) << ok.err;
+    link("/dev/null", "null");
+    ASSERT_EQ(resolve_output(path("null")).kind, OutputKind::Stream);
+    const CliRun devices = plan("--json " + path("null") + " --png " + path("null"));
+    EXPECT_EQ(devices.code, 0) << devices.err;
+    EXPECT_TRUE(is_link(path("null")));
+}
+
+TEST_F(OutputFiles, EmptyNamesAreRefused) {
+    for (const std::string option : {"--json", "--png", "--svg", "--path-out"}) {
+        const CliRun r = plan(option + " ''");
+        expect_one_error_line(r, option + ": the file name is empty");
+        EXPECT_EQ(r.out, "");
+    }
+    expect_one_error_line(saco("bench --out '' x.json"), "--out: the folder name is empty");
+    expect_one_error_line(saco("bench --resume ''"), "--resume: the folder name is empty");
+    EXPECT_EQ(leftovers(), std::vector<std::string>{});
 }
 
 TEST_F(OutputFiles, FolderIsAnErrorNamingIt) {

@@ -1,17 +1,21 @@
 // Time budgets and resource limits, checked on a fake clock and on iteration counts, never on
 // wall time. A fake clock that advances one tick per read turns "time" into "number of polls",
 // and each planner polls after a fixed amount of work (4096 expansions for the A* family, one
-// ant for the colony planners). A planner that stops at the first poll past the budget, and
-// reads the clock no more after that, overruns it by at most one poll's work: with the
-// benchmarked cost of that work (docs/performance.md) that is under 5% of any budget above a
-// few milliseconds.
+// ant for the colony planners; in the set-up before them, 16 Ki cells of table work). A planner
+// that stops at the first poll past the budget, and reads the clock no more after that,
+// overruns it by at most one poll's work: with the benchmarked cost of that work
+// (docs/performance.md) that is under 5% of any budget above a few milliseconds.
 
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <optional>
 
 #include "saco/core/error.hpp"
 #include "saco/io/map_io.hpp"
+#include "saco/io/planning_map.hpp"
+#include "saco/map/distance_field.hpp"
+#include "saco/map/inflation.hpp"
 #include "saco/planners/aco/colony.hpp"
 #include "saco/planners/registry.hpp"
 #include "support/test_support.hpp"
@@ -39,16 +43,71 @@ struct CountingClock {
 
 class TimeBudget : public ::testing::TestWithParam<std::string> {};
 
+ParamOverrides long_run(const PlannerInfo& info) {
+    // Ten ants an iteration, no stagnation stop: only the budget ends the run.
+    if (info.stochastic) return {{"ants", "10"}, {"iterations", "100000"}, {"stagnation", "0"}};
+    return {};
+}
+
+bool did_search_work(const PlanResult& r) {
+    return r.stats.expansions > 0 || r.stats.iterations > 0 || r.stats.ant_steps > 0;
+}
+
+// A search's first poll comes with its first expansion; a colony's set-up ends with its region
+// (the corridor's cells) known, before its first poll.
+bool set_up_done(const PlanResult& r) { return r.stats.expansions > 0 || r.stats.region_cells > 0; }
+
+// Budgets of 1, 2, ... ticks on the maze, until the set-up completes: every one of them ends in
+// the set-up at the B-th poll (one clock read each, none after it), with no search work.
+// Returns how many polls the set-up takes.
+std::uint64_t set_up_polls(const PlannerInfo& info) {
+    const Problem p{maze(), {1, 1}, {501, 501}};
+    const auto params = resolve_params(info.name, info.params, long_run(info));
+    for (std::uint64_t budget = 1; budget < 10000; ++budget) {
+        auto planner = info.make(params);  // fresh: no tables cached by the run before
+        CountingClock clock;
+        const StopCondition stop = clock.make(static_cast<double>(budget));
+        PlanContext ctx;
+        ctx.stop = &stop;
+        const PlanResult r = planner->plan(p, ctx);
+        EXPECT_EQ(r.stop_reason, StopReason::TimeBudget) << "budget " << budget;
+        EXPECT_EQ(clock.reads, 1 + budget) << "budget " << budget;
+        if (set_up_done(r)) return budget - 1;
+        EXPECT_FALSE(did_search_work(r)) << "budget " << budget;
+        EXPECT_EQ(r.status, PlanStatus::NotFound) << "budget " << budget;
+        EXPECT_TRUE(r.path.empty());
+        EXPECT_TRUE(r.trace.empty());
+    }
+    ADD_FAILURE() << "the set-up never ended";
+    return 0;
+}
+
+TEST_P(TimeBudget, TheSetUpIsPolledThroughout) {
+    const PlannerInfo& info = find_planner(GetParam());
+    // A budget of one tick ends at the first set-up poll, before any search work (also when the
+    // planner object already holds the tables of an earlier run on another map).
+    auto planner = info.make(resolve_params(info.name, info.params, long_run(info)));
+    planner->plan(Problem{test::random_grid(30, 30, 0.2, 4), {0, 0}, {29, 29}}, {});
+    CountingClock clock;
+    const StopCondition stop = clock.make(1.0);
+    PlanContext ctx;
+    ctx.stop = &stop;
+    const PlanResult r = planner->plan(Problem{maze(), {1, 1}, {501, 501}}, ctx);
+    EXPECT_EQ(r.stop_reason, StopReason::TimeBudget);
+    EXPECT_EQ(r.status, PlanStatus::NotFound);
+    EXPECT_FALSE(did_search_work(r));
+    EXPECT_EQ(clock.reads, 2u);
+    // The tables of 264 196 padded cells are built between many polls, not before the first one.
+    EXPECT_GE(set_up_polls(info), 8u);
+}
+
 TEST_P(TimeBudget, StopsAtTheFirstPollPastTheBudgetAndReadsTheClockNoMore) {
     const PlannerInfo& info = find_planner(GetParam());
-    ParamOverrides overrides;
-    std::uint64_t budget = 10;
-    if (info.stochastic) {
-        // Ten ants an iteration, no stagnation stop: the budget ends the run in iteration 4.
-        overrides = {{"ants", "10"}, {"iterations", "100000"}, {"stagnation", "0"}};
-        budget = 35;
-    }
-    auto planner = info.make(resolve_params(info.name, info.params, overrides));
+    const std::uint64_t set_up = set_up_polls(info);
+    // Nine search polls past the set-up's; for a colony its poll before the first ant, then one
+    // after each ant and each iteration: the fourth iteration's first ant is the last.
+    const std::uint64_t budget = set_up + (info.stochastic ? 35 : 10);
+    auto planner = info.make(resolve_params(info.name, info.params, long_run(info)));
     CountingClock clock;
     const StopCondition stop = clock.make(static_cast<double>(budget));
     ASSERT_EQ(clock.reads, 1u);  // arm()
@@ -65,14 +124,14 @@ TEST_P(TimeBudget, StopsAtTheFirstPollPastTheBudgetAndReadsTheClockNoMore) {
     // Polls 1..budget, the last one sees the budget spent; no read (and no work) after it.
     EXPECT_EQ(clock.reads, 1 + budget);
     if (info.stochastic) {
-        // One poll per ant, the first before any: 34 ants ran, 3 iterations completed, the
-        // unfinished fourth was discarded.
+        // 3 iterations completed, the unfinished fourth was discarded.
         EXPECT_EQ(r.stats.iterations, 3u);
         EXPECT_EQ(r.trace.size(), 3u);
     } else {
-        // The first poll comes with the first expansion, the next every 4096 (256 jump points).
+        // The first search poll comes with the first expansion, the next every 4096 (256 jump
+        // points).
         const std::uint64_t every = info.name == "jps" ? kJumpPollEvery : kSearchPollEvery;
-        EXPECT_EQ(r.stats.expansions, (budget - 1) * every + 1);
+        EXPECT_EQ(r.stats.expansions, 9 * every + 1);
     }
 }
 
@@ -90,13 +149,100 @@ TEST_P(TimeBudget, AGenerousBudgetChangesNothing) {
     PlanContext budgeted;
     budgeted.stop = &stop;
     const PlanResult b = info.make(params)->plan(p, budgeted);
+    EXPECT_GT(clock.reads, 2u);  // the set-up and the search polled
     EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.stop_reason, b.stop_reason);
     EXPECT_EQ(a.path, b.path);
+    EXPECT_EQ(a.cost, b.cost);
     EXPECT_EQ(a.stats.iterations, b.stats.iterations);
+    EXPECT_EQ(a.stats.expansions, b.stats.expansions);
+    EXPECT_EQ(a.stats.generated, b.stats.generated);
+    EXPECT_EQ(a.stats.ant_steps, b.stats.ant_steps);
+    EXPECT_EQ(a.stats.region_cells, b.stats.region_cells);
+    ASSERT_EQ(a.trace.size(), b.trace.size());
+    for (std::size_t i = 0; i < a.trace.size(); ++i) {
+        EXPECT_EQ(a.trace[i].best_fitness, b.trace[i].best_fitness);
+        EXPECT_EQ(a.trace[i].mean_fitness, b.trace[i].mean_fitness);
+    }
+}
+
+TEST_P(TimeBudget, AStopInTheSetUpLeavesNoHalfBuiltTables) {
+    // Stopped at every few set-up polls, then run again without a budget on the same object:
+    // the result is that of a fresh planner.
+    const PlannerInfo& info = find_planner(GetParam());
+    ParamOverrides overrides;
+    if (info.stochastic) overrides = {{"ants", "10"}, {"iterations", "3"}};
+    const auto params = resolve_params(info.name, info.params, overrides);
+    const Grid g = test::random_grid(300, 300, 0.2, 9);
+    const Problem p{g, {0, 0}, {299, 299}};
+    const Problem other{test::random_grid(40, 40, 0.2, 2), {0, 0}, {39, 39}};
+    const PlanResult fresh = info.make(params)->plan(p, {});
+    auto planner = info.make(params);
+    for (const double budget : {1.0, 3.0, 7.0, 15.0}) {
+        planner->plan(other, {});  // tables of another map: p's are built anew below
+        CountingClock clock;
+        const StopCondition stop = clock.make(budget);
+        PlanContext ctx;
+        ctx.stop = &stop;
+        EXPECT_EQ(planner->plan(p, ctx).stop_reason, StopReason::TimeBudget) << budget;
+        const PlanResult again = planner->plan(p, {});
+        EXPECT_EQ(again.status, fresh.status) << budget;
+        EXPECT_EQ(again.path, fresh.path) << budget;
+        EXPECT_EQ(again.stats.expansions, fresh.stats.expansions) << budget;
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPlanners, TimeBudget, ::testing::ValuesIn(test::planner_names()),
                          test::PlannerTestName{});
+
+// --- the map's set-up -------------------------------------------------------------------------
+
+TEST(TimeBudgetMap, InflationAndClearanceFieldArePolled) {
+    const Grid g = test::random_grid(1024, 1024, 0.2, 11);
+    const Grid inflated = inflate(g, 1.5);
+    const DistanceField field(g);
+    {
+        // One tick: the first poll ends them; the caller sees has_fired().
+        CountingClock clock;
+        const StopCondition stop = clock.make(1.0);
+        inflate(g, 1.5, InflationRule::Overlap, &stop);
+        EXPECT_TRUE(stop.has_fired());
+        EXPECT_EQ(clock.reads, 2u);
+        CountingClock clock2;
+        const StopCondition stop2 = clock2.make(1.0);
+        const DistanceField cut(g, &stop2);
+        EXPECT_TRUE(stop2.has_fired());
+        EXPECT_EQ(clock2.reads, 2u);
+        EXPECT_EQ(cut.at({5, 5}), std::nullopt);  // an incomplete field claims nothing
+    }
+    {
+        // A generous budget: polled many times (2 M cells of passes each), same results.
+        CountingClock clock;
+        const StopCondition stop = clock.make(1e12);
+        const Grid b = inflate(g, 1.5, InflationRule::Overlap, &stop);
+        EXPECT_GT(clock.reads, 20u);
+        EXPECT_EQ(b.data(), inflated.data());
+        const std::uint64_t before = clock.reads;
+        const DistanceField f(g, &stop);
+        EXPECT_GT(clock.reads, before + 20);
+        EXPECT_FALSE(stop.has_fired());
+        for (std::int32_t y = 0; y < 1024; y += 7)
+            for (std::int32_t x = 0; x < 1024; x += 5)
+                ASSERT_EQ(f.squared_at({x, y}), field.squared_at({x, y}));
+    }
+}
+
+TEST(TimeBudgetMap, AnExpiredBudgetLeavesTheMapIncomplete) {
+    CountingClock clock;
+    const StopCondition stop = clock.make(1.0);
+    PlanningMapOptions options;
+    options.inflate = 1.0;
+    options.stop = &stop;
+    const PlanningMap map = load_planning_map(test::map_path("movingai/maze512-1-0.map"), options);
+    EXPECT_TRUE(stop.has_fired());
+    EXPECT_EQ(clock.reads, 2u);  // the inflation's first poll; the clearance field not started
+    EXPECT_EQ(map.clearance.width(), 0);
+}
 
 // --- resource limits --------------------------------------------------------------------------
 

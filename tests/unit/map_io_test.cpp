@@ -409,7 +409,7 @@ TEST(ReadMap, MissingFileFolderAndOptions) {
     const std::string dir = test::data_path("maps_bad");
     const auto [k2, msg2] = error_of([&] { read_map(dir); });
     EXPECT_EQ(k2, "IoError");
-    EXPECT_EQ(msg2, "cannot read '" + dir + "': Is a directory");
+    EXPECT_EQ(msg2, "'" + dir + "' is a directory, not a regular file");
 
     MapReadOptions bad;
     bad.max_cells = 0;

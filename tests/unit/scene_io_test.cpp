@@ -166,7 +166,7 @@ TEST(SceneIo, LimitsAndFiles) {
                  LimitError);
     EXPECT_THROW(read_scene(test::data_path("scenes/no_such_file.json")), IoError);
     std::string deep(10000, '[');
-    EXPECT_TRUE(contains(message(deep), "nesting deeper than"));
+    EXPECT_TRUE(contains(message(deep), "JSON nested deeper than 64 levels"));
 }
 
 TEST(SceneIo, MangledInputOnlyThrowsSacoErrors) {

@@ -18,6 +18,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace saco {
 
@@ -46,6 +47,19 @@ OutputTarget resolve_output(const std::string& path);
 /// missing or read-only folder, a device or FIFO without write permission. Opens nothing, so a
 /// FIFO's reader sees nothing and no temporary file is left.
 void check_output(const std::string& path);
+
+/// One output option and the path given to it ("--json", "out.json").
+struct NamedOutput {
+    std::string option;
+    std::string path;
+};
+
+/// Throws ConfigError naming both options when two outputs lead to the same destination (the
+/// same file by another name: `./X`, a link to X, a hard link; the same FIFO, socket or
+/// descriptor, "-" twice), where one would replace or interleave with the other. A character
+/// device (/dev/null, a terminal) named by path may take several. Resolves as resolve_output
+/// does, opening and creating nothing; an output it refuses is left to check_output.
+void check_distinct_outputs(const std::vector<NamedOutput>& outputs);
 
 /// True when `path` is "-" or leads to this process's standard output (/dev/stdout).
 bool is_stdout(const std::string& path);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "saco/core/grid.hpp"
+#include "saco/io/memory_budget.hpp"
 
 namespace saco {
 
@@ -74,10 +75,12 @@ struct OccupancyImage {
 
 /// Decodes a PGM image (P2 ascii or P5 binary, maxval 1..65535, 16-bit samples big-endian,
 /// `#` comments in the header). Image row 0 (top) becomes map row 0. Throws ParseError
-/// (malformed or truncated) or LimitError (width x height above max_cells, checked first).
+/// (malformed or truncated) or LimitError (width x height above max_cells, checked first; the
+/// run's estimate over `memory`, checked from the header), both before the grid is allocated.
 OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& name,
                                    const OccupancyThresholds& thresholds = {},
-                                   std::int64_t max_cells = kDefaultMaxCells);
+                                   std::int64_t max_cells = kDefaultMaxCells,
+                                   const MemoryBudget* memory = nullptr);
 /// parse_pgm_occupancy's grid.
 Grid parse_pgm(std::string_view bytes, const std::string& name,
                const OccupancyThresholds& thresholds = {},
@@ -85,11 +88,15 @@ Grid parse_pgm(std::string_view bytes, const std::string& name,
 
 /// Decodes a PNG image in memory with libpng (gray, gray+alpha, RGB, RGBA, palette, 1..16 bit,
 /// interlaced or not); colour pixels use the mean of R, G and B, a tRNS chunk counts as an
-/// alpha channel. Corrupt or truncated data gives ParseError, dimensions above max_cells give
-/// LimitError before pixel memory is taken.
+/// alpha channel. Corrupt or truncated data gives ParseError, and so does a declared size the
+/// IDAT chunks cannot hold (deflate expands at most 1032:1), before inflating anything;
+/// dimensions above max_cells or a run estimate over `memory` give LimitError before pixel
+/// memory is taken. Rows are decoded one at a time into the grid (interlaced images: the whole
+/// image, after the transformations, is buffered).
 OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& name,
                                     const OccupancyThresholds& thresholds = {},
-                                    std::int64_t max_cells = kDefaultMaxCells);
+                                    std::int64_t max_cells = kDefaultMaxCells,
+                                    const MemoryBudget* memory = nullptr);
 /// decode_png_occupancy's grid.
 Grid decode_png(std::string_view bytes, const std::string& name,
                 const OccupancyThresholds& thresholds = {},

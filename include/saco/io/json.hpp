@@ -3,9 +3,13 @@
 // values are null.
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
+
+#include "saco/core/error.hpp"
 
 #include "saco/core/frame.hpp"
 #include "saco/core/params.hpp"
@@ -15,6 +19,51 @@
 namespace saco {
 
 inline constexpr int kJsonSchemaVersion = 1;
+
+// --- Reading: every JSON document saco reads (bench requests, scenes, runs logs, headers) goes
+// through parse_json, which bounds what a hostile file can cost. nlohmann's parser is iterative,
+// but dump(), comparisons and copies recurse per level: a document nested 70 000 levels deep
+// crashed them. saco's own documents never nest deeper than 8 levels.
+
+/// Deepest nesting parse_json accepts (objects and arrays, the outermost counting 1).
+inline constexpr int kMaxJsonDepth = 64;
+/// Most values (scalars, objects, arrays) in one document by default: a DOM of about 1 million
+/// values takes some 100 MB.
+inline constexpr std::int64_t kMaxJsonValues = 1'000'000;
+
+struct JsonLimits {
+    int max_depth = kMaxJsonDepth;
+    std::int64_t max_values = kMaxJsonValues;
+};
+
+/// A document that is not valid JSON or nests too deeply: "file:line: problem"; problem() is
+/// the text after "file:line: ".
+class JsonParseError : public ParseError {
+  public:
+    JsonParseError(std::string file, std::int64_t line, const std::string& problem)
+        : ParseError(std::move(file), line, problem), problem_(problem) {}
+    const std::string& problem() const { return problem_; }
+
+  private:
+    std::string problem_;
+};
+
+using JsonEvent = nlohmann::json::parse_event_t;
+/// Sees each parse event as nlohmann's parser callback does, with the line (1-based, counted
+/// from first_line) of the last character read; returning false drops the value just parsed
+/// (on value, object_end, array_end), so a reader can consume large parts as they stream by.
+using JsonFilter =
+    std::function<bool(int depth, JsonEvent event, nlohmann::json& parsed, std::int64_t line)>;
+
+/// Parses `text` (named `name` in messages, its first line numbered first_line). Throws
+/// JsonParseError "name:line: invalid JSON: ..." or "name:line: JSON nested deeper than 64
+/// levels", LimitError "name:line: JSON document has more than N values".
+nlohmann::json parse_json(std::string_view text, const std::string& name,
+                          const JsonLimits& limits = {}, const JsonFilter& filter = {},
+                          std::int64_t first_line = 1);
+/// parse_json keeping the keys in the order written (bench requests, echoed as written).
+nlohmann::ordered_json parse_ordered_json(std::string_view text, const std::string& name,
+                                          const JsonLimits& limits = {});
 
 /// What a result document says about the run besides the report itself.
 struct RunDescription {

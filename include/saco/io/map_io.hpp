@@ -10,6 +10,7 @@
 #include "saco/core/grid.hpp"
 #include "saco/io/image.hpp"
 #include "saco/io/matrix_map.hpp"
+#include "saco/io/memory_budget.hpp"
 #include "saco/io/movingai.hpp"
 
 namespace saco {
@@ -26,6 +27,12 @@ struct MapReadOptions {
     /// Cells the map marks unknown (ROS yaml, direct .pgm/.png reads) are obstacles; else free.
     /// Either way they are listed in LoadedMap::unknown.
     bool unknown_is_blocked = true;
+    /// A ROS yaml key that is a warning otherwise (a misspelt map_server key, a merge key) is a
+    /// ParseError naming file:line and the key.
+    bool strict = false;
+    /// The run's working-memory limit: read_map refuses a file that alone exceeds it before
+    /// reading it, each reader a map whose estimate exceeds it as soon as its size is known.
+    MemoryBudget memory;
 };
 
 struct LoadedMap {
@@ -80,8 +87,9 @@ struct RosMapInfo {
     std::vector<std::string> warnings;  ///< as LoadedMap::warnings
 };
 
-/// Parses and checks the yaml fields without touching any file (see parse_ros_yaml).
-RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name);
+/// Parses and checks the yaml fields without touching any file (see parse_ros_yaml). `strict`:
+/// what would be a warning is a ParseError (MapReadOptions::strict).
+RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name, bool strict = false);
 
 /// Parses ROS map_server yaml text with yaml-cpp (block or flow style, quoting, anchors and
 /// aliases, comments; the first document only): `image` (relative to the yaml's folder unless
@@ -94,8 +102,30 @@ RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name);
 LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
                          const MapReadOptions& options = {});
 
-/// Reads a whole file as bytes. Throws IoError ("cannot open 'x': No such file or directory",
-/// folders, read errors) or LimitError when the file is larger than max_bytes.
+/// Reads a whole file as bytes: every file saco reads goes through here. `-` is standard input
+/// (a pipe, a FIFO, a terminal or a redirected file; read to its end, at most max_bytes).
+/// Anything else must be a regular file (or a symbolic link to one): a FIFO, a device, a socket
+/// or a folder is refused before it is opened for reading ("'x' is a FIFO, not a regular
+/// file"), so a FIFO without a writer cannot block and /dev/zero cannot fill memory. The file
+/// is opened non-blocking and checked again on the open descriptor (the path may have been
+/// replaced in between), and its size is checked before anything is read. Throws IoError
+/// ("cannot open 'x': No such file or directory", not a regular file, read errors) or
+/// LimitError when the file is larger than max_bytes.
 std::string read_file_limited(const std::string& path, std::int64_t max_bytes);
+
+/// The first max_bytes bytes of a file (all of it when shorter), with read_file_limited's
+/// checks: for the first line of a log that may be large.
+std::string read_file_head(const std::string& path, std::int64_t max_bytes);
+
+/// The name error messages give the file `path`: "<stdin>" for `-`, else the path with control
+/// characters and backslashes escaped (\n, \t, \xNN), so that one error is always one line.
+std::string printable_path(std::string_view path);
+
+/// printable_path in single quotes, as IoError messages name files: "cannot open 'a\nb.txt'".
+std::string quote_path(std::string_view path);
+
+/// A real number for error messages, "%.15g": "0.65", "1e-300", "1e+301" (not the 302 digits
+/// std::to_string prints).
+std::string format_number(double value);
 
 }  // namespace saco

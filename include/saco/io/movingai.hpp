@@ -9,15 +9,18 @@
 
 #include "saco/core/cell.hpp"
 #include "saco/core/grid.hpp"
+#include "saco/io/memory_budget.hpp"
 
 namespace saco {
 
 /// Parses a MovingAI `.map`: `type <word>`, `height H` and `width W` (either order), `map`,
 /// then H rows of W characters (`.` `G` `S` passable, `@` `O` `T` `W` blocked). Trailing blank
 /// lines and CRLF are accepted. Throws ParseError naming the line, or LimitError when H x W
-/// exceeds max_cells (checked before allocating).
+/// exceeds max_cells or the run's estimate exceeds `memory` (both checked from the header,
+/// before allocating).
 Grid parse_movingai_map(std::string_view text, const std::string& name,
-                        std::int64_t max_cells = kDefaultMaxCells);
+                        std::int64_t max_cells = kDefaultMaxCells,
+                        const MemoryBudget* memory = nullptr);
 
 /// Writes `type octile`, `height`, `width`, `map` and the rows (`.` free, `@` blocked).
 void write_movingai_map(const Grid& grid, std::ostream& out);

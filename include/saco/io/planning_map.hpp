@@ -2,6 +2,7 @@
 // The map a planner sees: read from a file (any supported format) or rasterised from a scene,
 // then inflated by a safety margin (paper Section 3).
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -12,6 +13,8 @@
 #include "saco/io/map_io.hpp"
 #include "saco/map/distance_field.hpp"
 #include "saco/map/inflation.hpp"
+#include "saco/planners/planner.hpp"
+#include "saco/planners/stop_condition.hpp"
 
 namespace saco {
 
@@ -27,6 +30,9 @@ struct PlanningMapOptions {
     /// The vehicle's radius in map units: the margin is radius / resolution cells (exclusive
     /// with `inflate`).
     std::optional<double> robot_radius;
+    /// Polled by the inflation and the clearance field (null: none). When it is reached there,
+    /// the map comes back incomplete (stop->has_fired()): plan nothing on it.
+    const StopCondition* stop = nullptr;
 };
 
 struct PlanningMap {
@@ -51,8 +57,53 @@ struct PlanningMap {
     }
 };
 
-/// Reads a map or a scene (`.json`) and inflates it. Throws ParseError, IoError, LimitError,
-/// ConfigError.
+/// Working memory per map cell of the stages after the read (docs/hardening.md, "Resource
+/// limits and time budgets"). A loaded PlanningMap: the grid as read, the inflated grid, the
+/// unknown mask and the clearance field's squared distances (8).
+inline constexpr double kLoadedMapBytesPerCell = 11.0;
+/// inflate(): the grid as read and the unknown mask, the inflated copy, the column distances (4).
+inline constexpr double kInflationBytesPerCell = 7.0;
+/// The clearance field (DistanceField): both grids and the mask, its squared distances (8) and
+/// its column pass (8).
+inline constexpr double kClearanceBytesPerCell = 19.0;
+/// A --png/--svg picture: its surface (4 bytes a pixel) per pixel of the largest picture
+/// (picture_px squared), and the picture module with cairo's libraries (about 7 MiB measured).
+inline constexpr double kPictureBytesPerPixel = 4.0;
+inline constexpr double kPictureModuleBytes = 16.0 * 1024 * 1024;
+
+/// What a run does once its map is read, for estimate_run_memory.
+struct RunMemoryPlan {
+    /// load_planning_map (the inflated copy, the clearance field); false: read_map alone, the
+    /// grid held while planning (saco scen).
+    bool planning_map = true;
+    /// The planner's working memory on a width x height map of at least free_cells free cells
+    /// (see planner_memory); may throw the planner's own LimitError. Null: no planning.
+    std::function<double(std::int64_t width, std::int64_t height, std::int64_t free_cells)> planner;
+    int picture_px = 0;       ///< the longest side of a picture drawn after planning (0: none)
+    double held_bytes = 0.0;  ///< already held by the caller (a bench: the maps read before)
+};
+
+/// The run's peak working memory, in bytes, on a width x height map of at least free_cells free
+/// cells, given the reader's own peak read_bytes (the file held, the grid, the masks, decode
+/// buffers): held_bytes plus the largest stage of reading, inflation, the clearance field and
+/// planning (the loaded map, the planner's estimate, the picture). Grows with each argument.
+double estimate_run_memory(std::int64_t width, std::int64_t height, std::int64_t free_cells,
+                           double read_bytes, const RunMemoryPlan& plan);
+
+/// The budget the readers check (MapReadOptions::memory): estimate_run_memory against
+/// max_bytes.
+MemoryBudget run_memory_budget(std::int64_t max_bytes, RunMemoryPlan plan);
+
+/// RunMemoryPlan::planner for one planner: its memory_estimate for the query's motion and
+/// constraints; when that alone exceeds context.limits, the LimitError its check_limits gives.
+/// `planner` must outlive the function.
+std::function<double(std::int64_t, std::int64_t, std::int64_t)> planner_memory(
+    const Planner& planner, const PlanContext& context, const MotionModel& motion,
+    const Constraints& constraints);
+
+/// Reads a map or a scene (`.json`) and inflates it. options.read.memory is checked as soon as
+/// the map's size is known (before the grid is allocated), and again with the map's free cells
+/// before inflation. Throws ParseError, IoError, LimitError, ConfigError.
 PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions& options);
 
 /// Parses "X,Y" (0-based column, row; also "(X,Y)" and "X, Y"). Throws ConfigError naming

@@ -7,6 +7,8 @@
 
 namespace saco {
 
+class StopCondition;
+
 /// Clearance field: for every cell, the Euclidean distance (in cells) from its centre to the
 /// centre of the nearest blocked cell; 0 on blocked cells. Exact (Felzenszwalb-Huttenlocher
 /// separable transform, O(cells)). Cells outside the map do not count as obstacles; on a map
@@ -14,7 +16,9 @@ namespace saco {
 class DistanceField {
   public:
     DistanceField() = default;
-    explicit DistanceField(const Grid& grid);
+    /// `stop` (optional) is polled every few thousand cells; once it is reached the field is
+    /// left empty (every distance absent) and stop->has_fired() is true.
+    explicit DistanceField(const Grid& grid, const StopCondition* stop = nullptr);
 
     std::int32_t width() const { return width_; }
     std::int32_t height() const { return height_; }

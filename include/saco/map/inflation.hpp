@@ -21,6 +21,8 @@
 
 namespace saco {
 
+class StopCondition;
+
 /// A simple polygon (may be non-convex), vertices in map units, either orientation, not closed
 /// (the last vertex connects back to the first). A degenerate polygon (zero area) still blocks
 /// every cell its edges pass through.
@@ -99,8 +101,10 @@ Grid rasterize(const Scene& scene, std::int64_t max_cells = kDefaultMaxCells);
 /// Second expansion: the grid's blocked cells grown by margin_cells (in cells) under `rule`.
 /// Blocked cells stay blocked; margin 0 adds nothing. Exact, by a separable distance transform
 /// restricted to a window of ceil(margin) + 1 cells: O(cells * margin). Throws ConfigError when
-/// the margin is negative or not finite.
-Grid inflate(const Grid& grid, double margin_cells, InflationRule rule = InflationRule::Overlap);
+/// the margin is negative or not finite. `stop` (optional) is polled every few thousand cells;
+/// once it is reached the result is incomplete (partly inflated) and stop->has_fired() is true.
+Grid inflate(const Grid& grid, double margin_cells, InflationRule rule = InflationRule::Overlap,
+             const StopCondition* stop = nullptr);
 
 /// Both stages of the environment model.
 struct Environment {

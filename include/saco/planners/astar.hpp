@@ -30,6 +30,7 @@ class GridSearch final : public Planner {
     std::string_view name() const override { return name_; }
     PlanResult plan(const Problem& problem, const PlanContext& context) override;
     void check_limits(const Problem& problem, const PlanContext& context) const override;
+    double memory_estimate(const PlanShape& shape, const PlanContext& context) const override;
 
     struct Workspace;  ///< scratch memory kept between calls (defined in astar.cpp)
 

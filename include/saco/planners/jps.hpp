@@ -22,6 +22,7 @@ class JumpPointSearch final : public Planner {
     std::string_view name() const override { return "jps"; }
     PlanResult plan(const Problem& problem, const PlanContext& context) override;
     void check_limits(const Problem& problem, const PlanContext& context) const override;
+    double memory_estimate(const PlanShape& shape, const PlanContext& context) const override;
 
     struct Workspace;
 

@@ -29,6 +29,22 @@ struct PlanContext {
     ResourceLimits limits;
 };
 
+/// What a planner's working-memory estimate depends on besides its configuration and the
+/// context: the map's size and the query's motion model and constraints.
+struct PlanShape {
+    std::int64_t width = 0;
+    std::int64_t height = 0;
+    /// A lower bound on the free cells (colony planners' rows grow with them): the map's count
+    /// once it is read, 0 before (checking a map's size from its header).
+    std::int64_t free_cells = 0;
+    MotionModel motion{};
+    Constraints constraints{};
+};
+
+/// The shape of `problem`: its grid's size, its motion and constraints; with count_free, its
+/// free cells (counting takes a pass over the grid), else 0.
+PlanShape plan_shape(const Problem& problem, bool count_free = false);
+
 /// The one interface of every planner. A planner object may keep scratch memory between calls
 /// (so repeated queries on one map allocate nothing), hence plan() is not const and one object
 /// must not be used from two threads at once.
@@ -41,6 +57,10 @@ class Planner {
     /// estimate, and for colony planners their work), so a caller can refuse a batch of runs
     /// before the first one starts. plan() makes the same check before it allocates.
     virtual void check_limits(const Problem& problem, const PlanContext& context) const = 0;
+    /// The working-memory estimate check_limits compares with the limit, in bytes, for a map of
+    /// `shape` (so a caller can check it from a map's header, before the map is read). Grows
+    /// with the width, the height and the free cells.
+    virtual double memory_estimate(const PlanShape& shape, const PlanContext& context) const = 0;
 };
 
 /// A memory limit given in MiB (the CLI's --max-memory, a request's max_memory) in bytes; from
@@ -49,6 +69,10 @@ std::int64_t memory_limit_bytes(double mib);
 
 /// InvalidStart / InvalidGoal when the endpoint is outside the map or blocked, Solved otherwise.
 PlanStatus check_endpoints(const Problem& problem);
+
+/// The result of a run whose stop condition was reached in its set-up, before the search:
+/// not_found, stop_reason time_budget or cancelled, runtime since `t0` (steady_seconds()).
+PlanResult stopped_in_setup(PlanResult result, const PlanContext& context, double t0);
 
 /// LimitError when `bytes` (a planner's estimate of its working memory) exceeds the limit.
 void check_memory(std::string_view planner, double bytes, const ResourceLimits& limits);

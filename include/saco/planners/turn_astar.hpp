@@ -29,6 +29,7 @@ class TurnAStar final : public Planner {
     std::string_view name() const override { return "turn-astar"; }
     PlanResult plan(const Problem& problem, const PlanContext& context) override;
     void check_limits(const Problem& problem, const PlanContext& context) const override;
+    double memory_estimate(const PlanShape& shape, const PlanContext& context) const override;
 
   private:
     struct Workspace;

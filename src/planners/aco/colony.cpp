@@ -201,7 +201,10 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         cfg.local_xi > 0.0 ? 1 : std::clamp(context.threads, 1, std::min(kMaxThreads, cfg.ants));
     if (!engine_) engine_ = std::make_unique<Engine>(config_);
     Engine& e = *engine_;
-    e.prepare(problem, threads);
+    if (!e.prepare(problem, threads, context.stop)) {
+        result = stopped_in_setup(std::move(result), context, t0);
+        return finish(result);
+    }
     result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
     result.stats.region_cells = e.row_cell.size();
     if (!e.reachable) {
@@ -488,9 +491,15 @@ ColonyPlanner::ColonyPlanner(std::string name, ColonyConfig config)
 // What grows with the search (explicit rows, the ants' paths) is checked as it grows
 // (growth_bytes, Colony::run).
 double colony_memory_bytes(const ColonyConfig& config, const Grid& grid, int threads) {
-    const double cells = static_cast<double>(grid.width()) * grid.height();
-    const double free_cells = cells - static_cast<double>(grid.blocked_count());
-    const double padded = (grid.width() + 2.0) * (grid.height() + 2.0);
+    return colony_memory_bytes(config, grid.width(), grid.height(),
+                               grid.size() - grid.blocked_count(), threads);
+}
+
+double colony_memory_bytes(const ColonyConfig& config, std::int64_t width, std::int64_t height,
+                           std::int64_t free_count, int threads) {
+    const double cells = static_cast<double>(width) * static_cast<double>(height);
+    const double free_cells = static_cast<double>(free_count);
+    const double padded = (static_cast<double>(width) + 2.0) * (static_cast<double>(height) + 2.0);
     const bool field = config.corridor >= 0.0 ||
                        (config.goal_distance == GoalDistance::Field && config.lambda > 0.0);
     const double dijkstra = 4.0 + (config.corridor >= 0.0 ? 4.0 : 0.0)  // the fields
@@ -526,6 +535,12 @@ void check_resources(std::string_view planner, const ColonyConfig& config, const
     const int t = std::clamp(threads, 1, std::min(kMaxThreads, config.ants));
     const double bytes = colony_memory_bytes(config, grid, t);
     check_memory(planner, bytes, limits);
+}
+
+double ColonyPlanner::memory_estimate(const PlanShape& shape, const PlanContext& context) const {
+    const ColonyConfig& config = colony_.config();
+    const int t = std::clamp(context.threads, 1, std::min(kMaxThreads, config.ants));
+    return colony_memory_bytes(config, shape.width, shape.height, shape.free_cells, t);
 }
 
 void ColonyPlanner::check_limits(const Problem& problem, const PlanContext& context) const {

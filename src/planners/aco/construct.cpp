@@ -51,6 +51,11 @@ void Engine::prepare_scratch(int threads) {
         s.mark = 0;
         s.used = 0;
         s.iteration = ~std::uint64_t{0};
+        // The arena's room for one longest path, taken here between set-up polls rather than
+        // by the first ant (megabytes of first-touched pages on a large map).
+        if (s.dirs.size() < path_capacity &&
+            !assign_polled(s.dirs, path_capacity, std::uint8_t{0}, setup_poll))
+            return;
     }
     ants.assign(static_cast<std::size_t>(cfg.ants), Ant{});
     fitness.assign(static_cast<std::size_t>(cfg.ants), 0.0);

@@ -25,6 +25,7 @@
 #include "saco/planners/aco/heuristics.hpp"
 #include "saco/planners/detail/lazy_array.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
+#include "saco/planners/stop_condition.hpp"
 
 namespace saco::aco::detail {
 
@@ -90,7 +91,7 @@ struct Engine {
     void prepare_moves(const Problem& problem);
     void refuse_pockets();
     void prune_dead_ends(std::vector<std::uint8_t> links);
-    bool reachable_by_bfs() const;
+    bool reachable_by_bfs();
 
     // --- guidance.cpp
     std::vector<float> to_goal;     // exact cost-to-go per padded cell (empty: not needed)
@@ -233,8 +234,17 @@ struct Engine {
         return scratch[a.arena].dirs.data() + a.offset;
     }
 
-    /// Everything the inner loop looks up, computed once per plan() call.
-    void prepare(const Problem& problem, int threads);
+    /// Everything the inner loop looks up, computed once per plan() call. `stop` (optional) is
+    /// polled throughout; false when it was reached there (the tables are then incomplete and
+    /// no ant may walk them).
+    bool prepare(const Problem& problem, int threads, const StopCondition* stop = nullptr);
+    // The set-up's poll, and its test at index i of an O(cells) loop: one clock read per
+    // WorkPoll::kEvery cells.
+    WorkPoll setup_poll{nullptr};
+    bool poll_at(std::size_t i) {
+        constexpr auto kEvery = static_cast<std::size_t>(WorkPoll::kEvery);
+        return (i & (kEvery - 1)) == 0 && setup_poll(WorkPoll::kEvery);
+    }
     /// Memory taken since the first ant: explicit rows and the arenas beyond one longest path.
     double growth_bytes() const {
         double bytes = static_cast<double>(explicit_row.size()) * kExplicitRowBytes;

@@ -39,11 +39,13 @@ void Engine::compute_fields() {
     // distances from it.
     const auto moves = [this](std::int32_t u) { return mask[static_cast<std::size_t>(u)]; };
     saco::detail::BucketDijkstra<float> search;
+    search.set_poll(&setup_poll);
     if (corridor_on) {
         search.run(to_goal, n, goal, moves, off, search.kRadiusNone, start, cfg.corridor);
     } else {
         search.run(to_goal, n, goal, moves, off);
     }
+    if (setup_poll.fired()) return;
     const float ds = to_goal[static_cast<std::size_t>(start)];
     reachable = std::isfinite(ds);
     if (!reachable) return;
@@ -59,6 +61,7 @@ void Engine::compute_fields() {
                [g, limit](std::int32_t v, float label) {
                    return static_cast<double>(label) + g[v] <= limit;
                });
+    if (setup_poll.fired()) return;
     restrict_to_corridor();
     if (!needs_field()) std::vector<float>().swap(to_goal);  // the corridor alone needed it
 }
@@ -69,9 +72,11 @@ void Engine::restrict_to_corridor() {
     const auto n = static_cast<std::size_t>(pg.size());
     const float* fs = from_start.data();
     for (std::size_t i = 0; i < n; ++i) {
+        if (poll_at(i)) return;
         if (mask[i] != 0 && !(fs[i] < BucketFloat::kInf)) mask[i] = 0;
     }
     for (std::size_t i = 0; i < n; ++i) {
+        if (poll_at(i)) return;
         if (mask[i] == 0) continue;
         ++corridor_cells;
         unsigned keep = mask[i];
@@ -167,9 +172,12 @@ void Engine::eta_row(std::int32_t u, double* out) const {
 
 void Engine::build_rows() {
     const auto n = static_cast<std::size_t>(pg.size());
-    row_of.assign(n, -1);
+    if (!assign_polled(row_of, n, std::int32_t{-1}, setup_poll)) return;
     row_cell.clear();
+    // At most a row per free cell, reserved up front: no doubling copies between two polls.
+    row_cell.reserve(static_cast<std::size_t>(free_cells));
     for (std::size_t i = 0; i < n; ++i) {
+        if (poll_at(i)) return;
         if (mask[i] != 0) {
             row_of[i] = static_cast<std::int32_t>(row_cell.size());
             row_cell.push_back(static_cast<std::int32_t>(i));
@@ -212,8 +220,17 @@ void Engine::build_factors() {
     }
 }
 
-void Engine::prepare(const Problem& problem, int threads) {
-    pg.assign(problem.grid);
+bool Engine::prepare(const Problem& problem, int threads, const StopCondition* stop) {
+    setup_poll = WorkPoll(stop);
+    // An interrupted set-up leaves no rows: nothing reads half-built tables.
+    const auto stopped = [this] {
+        if (!setup_poll.fired()) return false;
+        row_of.clear();
+        row_cell.clear();
+        return true;
+    };
+    pg.assign(problem.grid, &setup_poll);
+    if (stopped()) return false;
     const auto n = static_cast<std::size_t>(pg.size());
     if (n > std::numeric_limits<std::uint32_t>::max() / 8)
         throw LimitError("colony: the map has more than 2^29 cells");
@@ -234,22 +251,32 @@ void Engine::prepare(const Problem& problem, int threads) {
     max_steps = cfg.max_steps > 0 ? cfg.max_steps : std::numeric_limits<std::int64_t>::max();
 
     prepare_moves(problem);
+    if (stopped()) return false;
     compute_fields();
+    if (stopped()) return false;
     if (to_goal.empty()) reachable = reachable_by_bfs();
+    if (stopped()) return false;
     if (!reachable) {  // NoPath: no tables for ants that will not walk
         row_of.assign(static_cast<std::size_t>(pg.size()), -1);
         row_cell.clear();
-        return;
+        return true;
     }
     std::vector<std::uint8_t> links;
     if (cfg.prune_dead_ends) links = mask;  // symmetric: before the pocket rule
     if (cfg.pocket_rule) refuse_pockets();
+    if (stopped()) return false;
     if (cfg.prune_dead_ends) prune_dead_ends(std::move(links));
+    if (stopped()) return false;
     build_rows();
+    if (stopped()) return false;
     build_factors();
     prepare_eta();
     reset_pheromone();
+    if (stopped()) return false;
     prepare_scratch(threads);
+    if (stopped()) return false;
+    setup_poll = WorkPoll(nullptr);  // the ants' loop polls on its own
+    return true;
 }
 
 }  // namespace saco::aco::detail

@@ -8,17 +8,24 @@
 
 namespace saco::aco::detail {
 
-void Engine::prepare_moves(const Problem& problem) { pg.compute_moves(problem.motion, mask); }
+void Engine::prepare_moves(const Problem& problem) {
+    pg.compute_moves(problem.motion, mask, &setup_poll);
+}
 
 // Reachability on the plain move graph, when no Dijkstra field answers it: lets run() report
 // NoPath, which a stochastic search could not prove on its own.
-bool Engine::reachable_by_bfs() const {
+// False too when the set-up poll fires (prepare() checks it).
+bool Engine::reachable_by_bfs() {
     const auto n = static_cast<std::size_t>(pg.size());
     std::vector<std::int32_t> queue;
-    std::vector<std::uint8_t> seen(n, 0);
+    std::vector<std::uint8_t> seen;
+    if (!assign_polled(seen, n, std::uint8_t{0}, setup_poll)) return false;
+    // Room for every cell up front: no doubling copies megabytes between two polls.
+    queue.reserve(static_cast<std::size_t>(free_cells) + 1);
     queue.push_back(start);
     seen[static_cast<std::size_t>(start)] = 1;
     for (std::size_t h = 0; h < queue.size(); ++h) {
+        if (poll_at(h)) return false;
         const std::int32_t u = queue[h];
         if (u == goal) return true;
         for (unsigned m = mask[static_cast<std::size_t>(u)]; m != 0; m &= m - 1) {
@@ -55,8 +62,10 @@ void Engine::refuse_pockets() {
             }
         }
     }
-    std::vector<std::uint8_t> refused(n, 0);
+    std::vector<std::uint8_t> refused;
+    if (!assign_polled(refused, n, std::uint8_t{0}, setup_poll)) return;
     for (std::size_t i = 0; i < n; ++i) {
+        if (poll_at(i)) return;
         const auto u = static_cast<std::int32_t>(i);
         for (unsigned m = mask[i]; m != 0; m &= m - 1) {
             const int d = std::countr_zero(m);
@@ -91,14 +100,18 @@ void Engine::refuse_pockets() {
 void Engine::prune_dead_ends(std::vector<std::uint8_t> links) {
     // links: the symmetric move graph before pocket refusals (motion model and corridor).
     const auto n = static_cast<std::size_t>(pg.size());
-    std::vector<std::uint8_t> removed(n, 0);
+    std::vector<std::uint8_t> removed;
+    if (!assign_polled(removed, n, std::uint8_t{0}, setup_poll)) return;
     std::vector<std::int32_t> stack;
+    stack.reserve(static_cast<std::size_t>(free_cells) + 1);  // as in reachable_by_bfs
     for (std::size_t i = 0; i < n; ++i) {
+        if (poll_at(i)) return;
         const auto u = static_cast<std::int32_t>(i);
         if (links[i] != 0 && u != start && u != goal && std::popcount(links[i]) <= 1)
             stack.push_back(u);
     }
-    while (!stack.empty()) {
+    for (std::size_t popped = 0; !stack.empty(); ++popped) {
+        if (poll_at(popped)) return;
         const std::int32_t u = stack.back();
         stack.pop_back();
         const auto su = static_cast<std::size_t>(u);

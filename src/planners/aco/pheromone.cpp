@@ -28,17 +28,22 @@ double Engine::update_rule(double t, double d) const {
 void Engine::reset_pheromone() {
     const std::size_t rows = row_cell.size();
     tau_bg = cfg.tau0;
-    weight.assign(rows * 8, 0.0f);
+    // Written a row at a time (no zero fill first): the table's pages are first touched
+    // between set-up polls.
+    weight.clear();
+    weight.reserve(rows * 8);
     for (std::size_t r = 0; r < rows; ++r) {
+        // A row costs about as much as filling 8 cells.
+        constexpr std::size_t kRowsPerPoll = WorkPoll::kEvery / 8;
+        if ((r & (kRowsPerPoll - 1)) == 0 && setup_poll(WorkPoll::kEvery)) return;
         double e[8] = {};
         eta_row(row_cell[r], e);
         double top = 0.0;
         for (int d = 0; d < 8; ++d) top = std::max(top, e[d]);
-        if (top > 0.0) {
-            for (int d = 0; d < 8; ++d) weight[r * 8 + d] = static_cast<float>(e[d] / top);
-        }
+        for (int d = 0; d < 8; ++d)
+            weight.push_back(top > 0.0 ? static_cast<float>(e[d] / top) : 0.0f);
     }
-    explicit_of.assign(rows, -1);
+    if (!assign_polled(explicit_of, rows, std::int32_t{-1}, setup_poll)) return;
     explicit_row.clear();
     tau.clear();
     dtau.clear();

@@ -6,10 +6,14 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <mutex>
+#include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
+#include "saco/core/error.hpp"
 #include "saco/planners/stop_condition.hpp"
 
 namespace saco::aco::detail {
@@ -40,18 +44,24 @@ inline void cpu_relax() {
 // against 362-448 ms; undisturbed, the same.
 class WorkerPool {
   public:
+    /// Throws LimitError when a thread cannot be started (no memory for its stack, a process
+    /// limit), after stopping the ones that did: an error, not fewer threads, so a run never
+    /// silently takes another shape than asked (its result would be the same at any count).
     explicit WorkerPool(int threads)
         : n_(threads),
           oversubscribed_(static_cast<unsigned>(threads) > std::thread::hardware_concurrency()) {
-        for (int t = 1; t < n_; ++t) workers_.emplace_back([this, t] { loop(t); });
+        try {
+            workers_.reserve(static_cast<std::size_t>(std::max(0, n_ - 1)));
+            for (int t = 1; t < n_; ++t) workers_.emplace_back([this, t] { loop(t); });
+        } catch (const std::exception& e) {
+            // The destructor does not run for a constructor that throws: the started workers
+            // are stopped here, or they would wait forever on members being destroyed.
+            stop();
+            throw LimitError("cannot start " + std::to_string(n_) + " threads for the colony (" +
+                             e.what() + "): use fewer threads (results do not depend on them)");
+        }
     }
-    ~WorkerPool() {
-        quit_.store(true);
-        dispatch_.fetch_add(1);
-        { std::lock_guard<std::mutex> lock(mutex_); }
-        wake_.notify_all();
-        for (auto& w : workers_) w.join();
-    }
+    ~WorkerPool() { stop(); }
     WorkerPool(const WorkerPool&) = delete;
     WorkerPool& operator=(const WorkerPool&) = delete;
 
@@ -89,9 +99,24 @@ class WorkerPool {
                 break;
             }
         }
+        // Every range is done (or skipped once a job threw): the job's state is no longer in
+        // use, so the first exception can go on to the caller.
+        if (failed_.load()) {
+            failed_.store(false);
+            std::exception_ptr e = std::exchange(error_, nullptr);
+            std::rethrow_exception(e);
+        }
     }
 
   private:
+    void stop() {
+        quit_.store(true);
+        dispatch_.fetch_add(1);
+        { std::lock_guard<std::mutex> lock(mutex_); }
+        wake_.notify_all();
+        for (auto& w : workers_) w.join();
+    }
+
     // One short-wait step. Yielding hands the core to any runnable process, even a niced one,
     // for a whole time slice (measured: yielding in short waits made two threads 35% slower on
     // 40x40 beside a background job), so a pool that fits the cores only pauses; one with more
@@ -120,8 +145,19 @@ class WorkerPool {
             if (!ticket_.compare_exchange_weak(cur, cur + take, std::memory_order_acq_rel,
                                                std::memory_order_acquire))
                 continue;
-            call_(job_, static_cast<std::uint32_t>(begin), static_cast<std::uint32_t>(begin + take),
-                  t);
+            // An exception (std::bad_alloc) must not leave a worker's thread function: it would
+            // end the process. The first is kept for the caller; the ranges left are counted
+            // as done without running, so the caller's wait ends.
+            if (!failed_.load(std::memory_order_relaxed)) {
+                try {
+                    call_(job_, static_cast<std::uint32_t>(begin),
+                          static_cast<std::uint32_t>(begin + take), t);
+                } catch (...) {
+                    std::lock_guard<std::mutex> lock(mutex_);
+                    if (!failed_.load()) error_ = std::current_exception();
+                    failed_.store(true);
+                }
+            }
             ran += static_cast<std::uint32_t>(take);
             cur = ticket_.load(std::memory_order_acquire);
         }
@@ -183,6 +219,8 @@ class WorkerPool {
     alignas(64) std::atomic<int> sleeping_{0};
     std::atomic<bool> caller_waiting_{false};
     std::atomic<bool> quit_{false};
+    std::atomic<bool> failed_{false};  // a job threw in this dispatch
+    std::exception_ptr error_;         // its exception, written under mutex_
     // Published by the release store of ticket_, read by workers after claiming a task.
     void* job_ = nullptr;
     void (*call_)(void*, std::uint32_t, std::uint32_t, int) = nullptr;

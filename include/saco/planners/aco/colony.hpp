@@ -76,6 +76,9 @@ class Colony {
 /// An upper bound of the working memory of one run of `config` on `grid` with `threads` threads,
 /// in bytes (the tables of engine.hpp; docs/performance.md lists the bytes per cell).
 double colony_memory_bytes(const ColonyConfig& config, const Grid& grid, int threads);
+/// The same for a width x height map of `free_cells` free cells (before the map is read).
+double colony_memory_bytes(const ColonyConfig& config, std::int64_t width, std::int64_t height,
+                           std::int64_t free_cells, int threads);
 
 void check_resources(std::string_view planner, const ColonyConfig& config, const Grid& grid,
                      int threads, const ResourceLimits& limits);
@@ -88,6 +91,7 @@ class ColonyPlanner final : public Planner {
     std::string_view name() const override { return name_; }
     PlanResult plan(const Problem& problem, const PlanContext& context) override;
     void check_limits(const Problem& problem, const PlanContext& context) const override;
+    double memory_estimate(const PlanShape& shape, const PlanContext& context) const override;
     Colony& colony() { return colony_; }
 
   private:

@@ -15,6 +15,8 @@
 #include <limits>
 #include <vector>
 
+#include "saco/planners/stop_condition.hpp"
+
 namespace saco::detail {
 
 template <class T>
@@ -33,12 +35,16 @@ class BucketDijkstra {
     /// keep(v, g) = g + h(v) <= L for a lower bound h of the distance from v to some cell, the
     /// search reaches exactly the cells that can lie on a path of length <= L through it, each
     /// with its exact label (every cell of a shortest path to such a cell passes the test too).
+    /// With a poll set (set_poll), the fill and every settled cell count as work; once it fires
+    /// the run returns at once with dist incomplete.
     template <class Moves, class Keep = bool (*)(std::int32_t, T)>
     std::int64_t run(std::vector<T>& dist, std::size_t n, std::int32_t source, Moves&& moves,
                      const std::array<std::int32_t, 8>& off, double radius = kRadiusNone,
                      std::int32_t target = -1, double slack = 0.0, Keep keep = &keep_all) {
-        dist.assign(n, kInf);
         for (auto& b : bucket_) b.clear();
+        WorkPoll no_poll(nullptr);
+        WorkPoll& poll = poll_ != nullptr ? *poll_ : no_poll;
+        if (!assign_polled(dist, n, kInf, poll)) return 0;
         dist[static_cast<std::size_t>(source)] = T(0);
         bucket_[0].push_back(source);
         std::int64_t settled = 0;
@@ -59,6 +65,10 @@ class BucketDijkstra {
                 // An entry whose cell has since got a lower label is stale (that label's bucket
                 // came first). Two entries in the same bucket relax twice: harmless.
                 if (static_cast<std::int64_t>(du) != k) continue;
+                if (poll(kSettleWork)) {
+                    for (auto& b : bucket_) b.clear();
+                    return settled;
+                }
                 ++settled;
                 if (u == target) radius = std::min(radius, static_cast<double>(du) * (1.0 + slack));
                 for (unsigned m = moves(u); m != 0; m &= m - 1) {
@@ -93,9 +103,15 @@ class BucketDijkstra {
     static constexpr double kBytesPerCell = 4.0;
     static constexpr double kRadiusNone = std::numeric_limits<double>::max();
 
+    /// Polled by the runs that follow (null: none); the poll must outlive them.
+    void set_poll(WorkPoll* poll) { poll_ = poll; }
+
   private:
+    // A settled cell (its moves, their relaxations) costs about as much as filling 8 cells.
+    static constexpr std::int64_t kSettleWork = 8;
     static bool keep_all(std::int32_t, T) { return true; }
     std::array<std::vector<std::int32_t>, 3> bucket_;
+    WorkPoll* poll_ = nullptr;
 };
 
 }  // namespace saco::detail

@@ -8,12 +8,15 @@
 
 #include "saco/core/grid.hpp"
 #include "saco/core/motion.hpp"
+#include "saco/planners/stop_condition.hpp"
 
 namespace saco::detail {
 
 class PaddedGrid {
   public:
-    void assign(const Grid& grid);
+    /// `poll` (optional) is ticked a row at a time; false when it fired (the copy is then
+    /// incomplete and must be assigned again before use).
+    bool assign(const Grid& grid, WorkPoll* poll = nullptr);
 
     std::int32_t pitch() const { return pitch_; }
     std::int32_t size() const { return static_cast<std::int32_t>(free_.size()); }
@@ -53,11 +56,14 @@ class PaddedGrid {
 
     /// moves(i, motion) for every padded index i (0 for blocked cells), into out; branch-free
     /// over whole rows, several times faster than calling moves() per cell.
-    void compute_moves(const MotionModel& motion, std::vector<std::uint8_t>& out) const;
+    /// False when `poll` fired (out is then incomplete).
+    bool compute_moves(const MotionModel& motion, std::vector<std::uint8_t>& out,
+                       WorkPoll* poll = nullptr) const;
 
     /// Makes this the padded copy of `grid` with the move masks of `motion` precomputed, reusing
     /// the previous tables when grid and motion are unchanged (repeated queries on one map).
-    void assign_cached(const Grid& grid, const MotionModel& motion);
+    /// False when `poll` fired: the tables are then incomplete and not cached.
+    bool assign_cached(const Grid& grid, const MotionModel& motion, WorkPoll* poll = nullptr);
     /// Bumped whenever assign() or assign_cached() rebuilds the tables: a user of the grid keeps
     /// tables of its own derived from it while the version is unchanged.
     std::uint64_t version() const { return version_; }
