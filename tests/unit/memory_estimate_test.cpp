@@ -39,8 +39,8 @@ void chunk(std::string& out, const char* type, const std::string& data) {
     put32(out, static_cast<std::uint32_t>(data.size()));
     const std::string body = std::string(type, 4) + data;
     out += body;
-    put32(out, static_cast<std::uint32_t>(
-                   crc32(0, reinterpret_cast<const Bytef*>(body.data()), body.size())));
+    put32(out, static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(body.data()),
+                                                static_cast<uInt>(body.size()))));
 }
 
 /// A PNG with the given IHDR and one IDAT chunk of `idat` bytes as given (not checked).
@@ -227,7 +227,23 @@ TEST(RunMemory, APlannerOverTheLimitAloneGivesItsOwnMessage) {
 
 // The estimate is at least what a run takes: load_planning_map (inflated, clearance field) and
 // a plan on a real map, measured by the resident peak's growth.
+// Sanitizer runtimes add shadow memory and redzones to every allocation: resident growth there
+// is not the program's, so the comparison with the estimate runs in uninstrumented builds.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kInstrumented = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+constexpr bool kInstrumented = true;
+#else
+constexpr bool kInstrumented = false;
+#endif
+#else
+constexpr bool kInstrumented = false;
+#endif
+
 TEST(RunMemory, CoversARealRun) {
+    if (kInstrumented) GTEST_SKIP() << "sanitizer build: resident memory includes shadow memory";
     for (const char* name : {"astar", "saco", "turn-astar"}) {
         ParamOverrides params;
         if (std::string(name) == "saco") params = {{"iterations", "5"}, {"ants", "10"}};
