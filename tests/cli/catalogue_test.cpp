@@ -111,18 +111,7 @@ struct SacoRun {
 
 // Sanitizer runtimes take shadow memory and run several times slower: the peak-memory and
 // 10-second checks below apply to uninstrumented builds only.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kInstrumented = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-constexpr bool kInstrumented = true;
-#else
-constexpr bool kInstrumented = false;
-#endif
-#else
-constexpr bool kInstrumented = false;
-#endif
+using test::kInstrumented;
 
 /// The working-memory limit a row runs under: its --max-memory (MiB), else saco's default.
 double row_memory_limit_mib(const std::vector<std::string>& argv) {

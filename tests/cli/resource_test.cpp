@@ -25,16 +25,6 @@
 #include "support/cli_support.hpp"
 #include "support/test_support.hpp"
 
-// RLIMIT_AS cannot hold a sanitizer's shadow memory: those cases are skipped there.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define SACO_TEST_SHADOW_MEMORY 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-#define SACO_TEST_SHADOW_MEMORY 1
-#endif
-#endif
-
 namespace saco {
 namespace {
 
@@ -231,9 +221,9 @@ std::vector<PlanCase> plan_cases() {
 // From the floor up: allocations fail at every point of a run (the map, the planner's tables,
 // thread stacks, the JSON), and each failure is one error line.
 TEST_F(Resource, AddressSpaceLimitIsAnErrorNeverAHang) {
-#ifdef SACO_TEST_SHADOW_MEMORY
-    GTEST_SKIP() << "sanitizer build: RLIMIT_AS cannot hold the shadow memory";
-#else
+    if (test::kInstrumented) {
+        GTEST_SKIP() << "sanitizer build: RLIMIT_AS cannot hold the shadow memory";
+    }
     const rlim_t floor = address_space_floor();
     ASSERT_GT(floor, 0u) << "saco planners fails even with 1 GiB of address space";
     for (const PlanCase& c : plan_cases()) {
@@ -265,15 +255,14 @@ TEST_F(Resource, AddressSpaceLimitIsAnErrorNeverAHang) {
             EXPECT_TRUE(thread_error) << planner << ": no thread error";
         }
     }
-#endif
 }
 
 // A bench under a low address space: exit 0 or one error line, and the folder it leaves is
 // finished by --resume (bench threads and colony threads both fail at some limit).
 TEST_F(Resource, BenchUnderAddressSpaceLimitCanBeResumed) {
-#ifdef SACO_TEST_SHADOW_MEMORY
-    GTEST_SKIP() << "sanitizer build: RLIMIT_AS cannot hold the shadow memory";
-#else
+    if (test::kInstrumented) {
+        GTEST_SKIP() << "sanitizer build: RLIMIT_AS cannot hold the shadow memory";
+    }
     const std::string req = request();
     ASSERT_EQ(run({"bench", req, "--out", path("ref"), "--quiet", "--no-pictures"}).code, 0);
     const auto reference = runs_of(path("ref"));
@@ -295,7 +284,6 @@ TEST_F(Resource, BenchUnderAddressSpaceLimitCanBeResumed) {
         expect_resumable(req, bench, reference, what);
     }
     EXPECT_TRUE(failed) << "no limit made the bench fail";
-#endif
 }
 
 // `ulimit -f`: the write over the limit fails (SIGXFSZ ignored), is one error line naming the

@@ -10,6 +10,21 @@
 
 namespace saco::test {
 
+/// True in sanitizer builds: their runtimes take shadow memory (RLIMIT_AS and resident-memory
+/// checks do not describe the program there) and run several times slower.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kInstrumented = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+inline constexpr bool kInstrumented = true;
+#else
+inline constexpr bool kInstrumented = false;
+#endif
+#else
+inline constexpr bool kInstrumented = false;
+#endif
+
 /// Absolute path of a file under tests/data.
 std::string data_path(const std::string& relative);
 

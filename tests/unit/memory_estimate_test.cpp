@@ -229,18 +229,7 @@ TEST(RunMemory, APlannerOverTheLimitAloneGivesItsOwnMessage) {
 // a plan on a real map, measured by the resident peak's growth.
 // Sanitizer runtimes add shadow memory and redzones to every allocation: resident growth there
 // is not the program's, so the comparison with the estimate runs in uninstrumented builds.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kInstrumented = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-constexpr bool kInstrumented = true;
-#else
-constexpr bool kInstrumented = false;
-#endif
-#else
-constexpr bool kInstrumented = false;
-#endif
+using test::kInstrumented;
 
 TEST(RunMemory, CoversARealRun) {
     if (kInstrumented) GTEST_SKIP() << "sanitizer build: resident memory includes shadow memory";
