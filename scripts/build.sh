@@ -3,5 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
+bash scripts/browser-test-deps.sh ||
+    echo "warning: browser test dependencies not installed; the browser tests will be skipped" >&2
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)" "$@"

@@ -3,7 +3,8 @@
 set -euo pipefail
 
 packages=(g++ cmake ninja-build pkg-config libcli11-dev nlohmann-json3-dev libgtest-dev
-          libgmock-dev libbenchmark-dev libcairo2-dev libpng-dev libyaml-cpp-dev)
+          libgmock-dev libbenchmark-dev libcairo2-dev libpng-dev libyaml-cpp-dev
+          libcpp-httplib-dev)
 # The Python package saco (python/, docs/python.md) for Debian's /usr/bin/python3.
 packages+=(python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest
            python3-matplotlib)

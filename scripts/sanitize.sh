@@ -2,7 +2,8 @@
 # Builds and runs the test suite under the sanitizers. Usage: scripts/sanitize.sh [asan|tsan|all]
 # (default all); extra arguments go to ctest (e.g. scripts/sanitize.sh asan -R Cli).
 #   asan: AddressSanitizer + UndefinedBehaviorSanitizer (+ LeakSanitizer), build/asan, every test
-#         except the labels `package` (installs and builds a consumer without sanitizer flags) and
+#         except the labels `package` (installs and builds a consumer without sanitizer flags),
+#         `browser` (the page in Chromium: the server's C++ is covered by the `serve` label) and
 #         `slow` (none at the moment).
 #   tsan: ThreadSanitizer, build/tsan, only the threaded tests: the colony tests (aco_colony_test,
 #         aco_equations_test) and the planner contract suite; labels `unit|contract`, not `slow`.

@@ -53,6 +53,26 @@ if(SACO_BUILD_APP)
   target_link_libraries(cli_frame_cli_test PRIVATE ${SACO_YAML_CPP_LINK})
   target_include_directories(cli_frame_cli_test SYSTEM PRIVATE
     $<TARGET_PROPERTY:${SACO_YAML_CPP_TARGET},INTERFACE_INCLUDE_DIRECTORIES>)
+
+  # The viewer of `saco serve` in a real browser (tests/browser, docs/viewer.md).
+  find_program(SACO_NODE node)
+  find_program(SACO_CHROMIUM NAMES chromium chromium-browser)
+  if(SACO_NODE AND SACO_CHROMIUM)
+    add_test(NAME browser_viewer COMMAND ${SACO_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.mjs)
+    set_tests_properties(browser_viewer PROPERTIES LABELS browser TIMEOUT 600 SKIP_RETURN_CODE 77
+      ENVIRONMENT "SACO=$<TARGET_FILE:saco>;CHROMIUM=${SACO_CHROMIUM}")
+  else()
+    message(STATUS "saco: node or chromium not found, browser tests not added "
+                   "(scripts/browser-test-deps.sh installs them)")
+  endif()
+endif()
+
+# saco serve end to end (label serve): the server as a child process, cpp-httplib's client.
+if(SACO_BUILD_APP AND TARGET saco_serve)
+  saco_test(serve serve_test serve/serve_test.cpp)
+  target_compile_definitions(serve_test PRIVATE SACO_EXE="$<TARGET_FILE:saco>")
+  target_link_libraries(serve_test PRIVATE PkgConfig::httplib)
+  add_dependencies(serve_test saco saco_serve)
 endif()
 
 add_subdirectory(package)

@@ -16,6 +16,7 @@
 #include "saco/io/atomic_file.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/path_export.hpp"
+#include "saco/io/plan_query.hpp"
 #include "saco/io/plot.hpp"
 #include "saco/planners/registry.hpp"
 
@@ -251,33 +252,8 @@ int run_plan(const PlanArgs& a) {
     context.threads = a.planner_options.threads;
     context.limits = a.planner_options.limits();
     context.stop = &stop;
-    PlanReport report;
-    report.smoothing = smooth_mode;
-    if (stop.has_fired()) {
-        // The budget ran out while the map was prepared: the planner does not start. An
-        // endpoint outside the map or on an obstacle is still an input error.
-        const Problem as_read{map.original, start, goal, motion, limits};
-        report.result.status = check_endpoints(as_read);
-        if (report.result.status == PlanStatus::Solved) {
-            planner->check_limits(as_read, context);
-            report.result = stopped_in_setup(PlanResult{}, context, steady_seconds());
-            // The time the command took until then.
-            report.result.stats.runtime_ms = report.result.stats.setup_ms = stop.elapsed() * 1e3;
-            report.result.seed = context.seed;
-            report.result.diagnosis =
-                "the time budget ended while the map was read and prepared, before the "
-                "planner started; a longer time budget would help";
-        }
-    } else {
-        report = run_planner(*planner, problem, context, smooth_mode, &map.clearance);
-    }
-    // Endpoint errors are input errors: reported as such, and nothing is written.
-    if (report.result.status == PlanStatus::InvalidStart) {
-        throw ConfigError(describe_endpoint_problem(map, start, "start"));
-    }
-    if (report.result.status == PlanStatus::InvalidGoal) {
-        throw ConfigError(describe_endpoint_problem(map, goal, "goal"));
-    }
+    // Endpoint errors are input errors (ConfigError): nothing is written.
+    const PlanReport report = plan_on_map(map, *planner, problem, context, smooth_mode);
 
     RunDescription run;
     run.planner = info.name;

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string_view>
+#include <vector>
 
 #include "saco/core/problem.hpp"
 #include "saco/planners/plan_result.hpp"
@@ -21,12 +23,32 @@ struct ResourceLimits {
     double max_work = kDefaultMaxWork;
 };
 
+/// A look at a colony run between two iterations (the viewer's trace); valid during the call.
+struct IterationView {
+    std::uint64_t iteration = 0;                   ///< iterations done (0: the initial path only)
+    const std::vector<Cell>* best_path = nullptr;  ///< best so far; empty when none yet
+    double best_length = 0.0;                      ///< its length in cells; infinity when none
+    /// The pheromone at a cell of the grid: the largest on its outgoing edges, 0 for a cell
+    /// without a legal move.
+    std::function<double(Cell)> pheromone;
+};
+
+/// Called by the colony planners after every `every`-th iteration and after the last one (not
+/// when the run ends before its first iteration: endpoints, start = goal, no path, set-up cut
+/// short). It only reads: a run gives the same result with or without it. Other planners
+/// ignore it.
+struct IterationObserver {
+    std::uint64_t every = 1;
+    std::function<void(const IterationView&)> on_iteration;
+};
+
 /// Run settings that vary from run to run of one configured planner.
 struct PlanContext {
     std::uint64_t seed = 1;
     int threads = 1;  ///< worker threads for planners that parallelise; results never depend on it
     const StopCondition* stop = nullptr;  ///< null = no time budget, no cancellation
     ResourceLimits limits;
+    const IterationObserver* observer = nullptr;  ///< null = none
 };
 
 /// What a planner's working-memory estimate depends on besides its configuration and the

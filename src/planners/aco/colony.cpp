@@ -285,6 +285,33 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         best_at = at;
     };
 
+    // The viewer's trace (PlanContext::observer): reads the best and the pheromone, changes
+    // nothing.
+    const IterationObserver* observer =
+        context.observer != nullptr && context.observer->on_iteration ? context.observer : nullptr;
+    const std::uint64_t observe_every =
+        observer != nullptr ? std::max<std::uint64_t>(1, observer->every) : 0;
+    std::uint64_t observed = ~std::uint64_t{0};
+    const auto observe = [&](std::uint64_t iteration) {
+        std::vector<Cell> path;
+        if (have_best) path = e.path_cells(best.dirs.data(), best.steps);
+        IterationView view;
+        view.iteration = iteration;
+        view.best_path = &path;
+        view.best_length = have_best ? best.length : std::numeric_limits<double>::infinity();
+        view.pheromone = [&e](Cell c) {
+            const std::int32_t u = e.pg.index(c);
+            if (e.row_of[static_cast<std::size_t>(u)] < 0) return 0.0;
+            double m = 0.0;
+            for (int d = 0; d < 8; ++d)
+                if ((e.mask[static_cast<std::size_t>(u)] >> d) & 1u)
+                    m = std::max(m, e.pheromone_at(u, d));
+            return m;
+        };
+        observer->on_iteration(view);
+        observed = iteration;
+    };
+
     // Procedure step (1): a random initial path, drawn by the transition rule on the initial
     // pheromone (iteration 0 of the ants' streams), is the first best and adds Eq. 17's Q / L
     // to its edges at once, so the first iteration's ants are drawn to it.
@@ -456,6 +483,7 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         if (iter_best >= 0) tp.best_length = e.ants[static_cast<std::size_t>(iter_best)].length;
         result.trace.push_back(tp);
         result.stats.iterations = k;
+        if (observe_every > 0 && k % observe_every == 0) observe(k);
 
         if (cfg.stagnation > 0 && have_best &&
             k - best_at >= static_cast<std::uint64_t>(cfg.stagnation)) {
@@ -468,6 +496,7 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         }
     }
 
+    if (observe_every > 0 && observed != result.stats.iterations) observe(result.stats.iterations);
     if (have_best) {
         result.status = PlanStatus::Solved;
         result.path = e.path_cells(best.dirs.data(), best.steps);
