@@ -57,10 +57,10 @@ std::string format_metrics(const PathMetrics& m) {
 void print_summary(const PlanArgs& a, const PlanningMap& map, const Problem& problem,
                    const PlanReport& report) {
     const PlanResult& r = report.result;
-    const int w = map.grid.width();
+    const int w = map.width();
     std::printf("planner %s, seed %llu, map %s (%dx%d, %s", a.planner_options.planner.c_str(),
                 static_cast<unsigned long long>(a.planner_options.seed), map.file.c_str(), w,
-                map.grid.height(), map.format.c_str());
+                map.height(), map.format.c_str());
     if (map.inflate > 0) std::printf(", inflated by %g", map.inflate);
     std::printf(")\n");
     std::printf("start %s [index %lld] -> goal %s [index %lld]\n", to_string(problem.start).c_str(),
@@ -88,8 +88,8 @@ void print_summary(const PlanArgs& a, const PlanningMap& map, const Problem& pro
     }
     if (a.frame == "map") {
         const MapFrame& f = map.frame;
-        const Point s = cell_to_world(f, map.grid.height(), problem.start);
-        const Point g = cell_to_world(f, map.grid.height(), problem.goal);
+        const Point s = cell_to_world(f, map.height(), problem.start);
+        const Point g = cell_to_world(f, map.height(), problem.goal);
         std::printf(
             "map frame: resolution %g, origin (%g, %g, %g); start (%g, %g) -> goal (%g, %g)",
             f.resolution, f.origin_x, f.origin_y, f.origin_yaw, s.x, s.y, g.x, g.y);
@@ -107,9 +107,14 @@ void print_summary(const PlanArgs& a, const PlanningMap& map, const Problem& pro
     }
 }
 
-void write_pictures(const PlanArgs& a, const PlanningMap& map, const Problem& problem,
+/// False when there is no map to draw (its read was cut short by the time budget).
+bool write_pictures(const PlanArgs& a, const PlanningMap& map, const Problem& problem,
                     const PlanReport& report) {
-    if (a.png_file.empty() && a.svg_file.empty()) return;
+    if (a.png_file.empty() && a.svg_file.empty()) return true;
+    if (!map.complete) {
+        std::fprintf(stderr, "warning: no picture: the time budget ended while the map was read\n");
+        return false;
+    }
     MapPicture pic;
     pic.grid = &map.grid;
     pic.original = &map.original;
@@ -145,6 +150,7 @@ void write_pictures(const PlanArgs& a, const PlanningMap& map, const Problem& pr
     }
     if (!a.png_file.empty()) write_map_png(pic, a.png_file);
     if (!a.svg_file.empty()) write_map_svg(pic, a.svg_file);
+    return true;
 }
 
 /// Refuses an empty file name ("--json ''"), which would otherwise mean "not given".
@@ -240,7 +246,7 @@ int run_plan(const PlanArgs& a) {
     const Cell start =
         endpoint(a.start_opt, a.start, a.start_index_opt, a.start_index, Cell{0, 0}, "start");
     const Cell goal = endpoint(a.goal_opt, a.goal, a.goal_index_opt, a.goal_index,
-                               Cell{map.grid.width() - 1, map.grid.height() - 1}, "goal");
+                               Cell{map.width() - 1, map.height() - 1}, "goal");
     Constraints limits = constraints;
     // --max-length is in map units in the map frame.
     if (map_frame && std::isfinite(limits.max_length)) limits.max_length /= map.frame.resolution;
@@ -257,16 +263,27 @@ int run_plan(const PlanArgs& a) {
         // The budget ran out while the map was prepared: the planner does not start. An
         // endpoint outside the map or on an obstacle is still an input error.
         const Problem as_read{map.original, start, goal, motion, limits};
-        report.result.status = check_endpoints(as_read);
+        report.result.status = PlanStatus::Solved;  // the endpoints as far as they can be checked
+        if (map.complete) {
+            report.result.status = check_endpoints(as_read);
+        } else if (map.width() > 0) {
+            // A read cut short knows the map's size at most (its obstacles were not read).
+            for (const auto& [c, what] : {std::pair{start, "start"}, std::pair{goal, "goal"}}) {
+                const std::string problem_text = describe_endpoint_problem(map, c, what);
+                if (!problem_text.empty()) throw ConfigError(problem_text);
+            }
+        }
         if (report.result.status == PlanStatus::Solved) {
-            planner->check_limits(as_read, context);
+            if (map.complete) planner->check_limits(as_read, context);
             report.result = stopped_in_setup(PlanResult{}, context, steady_seconds());
             // The time the command took until then.
             report.result.stats.runtime_ms = report.result.stats.setup_ms = stop.elapsed() * 1e3;
             report.result.seed = context.seed;
             report.result.diagnosis =
-                "the time budget ended while the map was read and prepared, before the "
-                "planner started; a longer time budget would help";
+                map.complete ? "the time budget ended while the map was prepared, before the "
+                               "planner started; a longer time budget would help"
+                             : "the time budget ended while the map was read, before the "
+                               "planner started; a longer time budget would help";
         }
     } else {
         report = run_planner(*planner, problem, context, smooth_mode, &map.clearance);
@@ -289,8 +306,12 @@ int run_plan(const PlanArgs& a) {
     run.inflate = map.inflate;
     run.frame = map.frame;
     run.waypoint_spacing = a.waypoint_spacing;
+    if (!map.complete) {
+        run.map_width = map.width();
+        run.map_height = map.height();
+    }
     const nlohmann::json doc = plan_json(run, problem, report);
-    write_pictures(a, map, problem, report);
+    const bool drawn = write_pictures(a, map, problem, report);
     if (path_format && report.result.solved()) {
         nlohmann::json props = {{"planner", info.name},
                                 {"seed", run.seed},
@@ -307,8 +328,8 @@ int run_plan(const PlanArgs& a) {
     }
     if (!to_stdout) {
         print_summary(a, map, problem, report);
-        if (!a.png_file.empty()) std::printf("wrote %s\n", a.png_file.c_str());
-        if (!a.svg_file.empty()) std::printf("wrote %s\n", a.svg_file.c_str());
+        if (drawn && !a.png_file.empty()) std::printf("wrote %s\n", a.png_file.c_str());
+        if (drawn && !a.svg_file.empty()) std::printf("wrote %s\n", a.svg_file.c_str());
         if (!a.json_file.empty()) std::printf("wrote %s\n", a.json_file.c_str());
         if (path_format && report.result.solved() && a.path_out != "-")
             std::printf("wrote %s\n", a.path_out.c_str());

@@ -1,6 +1,7 @@
 #include "saco/core/grid.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 #include "saco/core/error.hpp"
@@ -26,6 +27,17 @@ Grid::Grid(std::int32_t width, std::int32_t height) {
     width_ = width;
     height_ = height;
     blocked_.assign(static_cast<std::size_t>(size()), 0);
+}
+
+Grid::Grid(std::int32_t width, std::int32_t height, std::vector<std::uint8_t> cells) {
+    check_grid_size(width, height, kHardMaxCells);
+    width_ = width;
+    height_ = height;
+    if (static_cast<std::int64_t>(cells.size()) != size())
+        throw std::invalid_argument("Grid: " + std::to_string(cells.size()) + " cells for a " +
+                                    std::to_string(width) + "x" + std::to_string(height) + " grid");
+    for (auto& c : cells) c = c != 0 ? 1 : 0;
+    blocked_ = std::move(cells);
 }
 
 std::int64_t Grid::blocked_count() const {

@@ -204,7 +204,8 @@ double image_read_bytes(std::string_view bytes, std::int64_t width, std::int64_t
 
 OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& name,
                                    const OccupancyThresholds& t, std::int64_t max_cells,
-                                   const MemoryBudget* memory) {
+                                   const MemoryBudget* memory, const StopCondition* stop) {
+    ReadPoll poll(stop);
     if (bytes.size() < 2 || bytes[0] != 'P') {
         throw ParseError(name, 0, "not a PGM image (expected 'P2' or 'P5' at the start)");
     }
@@ -222,6 +223,7 @@ OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& na
     const std::int64_t width = r.number("the width", kHardMaxCells, true);
     const std::int64_t height = r.number("the height", kHardMaxCells, true);
     detail::check_size_at(width, height, max_cells, name, r.line());
+    poll.size(width, height);
     const std::int64_t maxval = r.number("the maxval", 65535);
     if (maxval < 1) throw ParseError(name, r.line(), "maxval must be in 1..65535, found 0");
 
@@ -246,11 +248,11 @@ OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& na
         }
         if (memory != nullptr)
             memory->check(width, height, 0, image_read_bytes(bytes, width, height, 0), name);
-        OccupancyImage image{
-            Grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height)), {}, {}};
+        OccupancyImage image{poll.grid(width, height), {}, {}};
         OccupancyWriter out(image, t);
         const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + data);
         for (std::int32_t y = 0; y < image.grid.height(); ++y) {
+            poll(width);
             for (std::int32_t x = 0; x < image.grid.width(); ++x) {
                 std::uint32_t v = *p++;
                 if (bps == 2) v = (v << 8) | *p++;
@@ -272,6 +274,7 @@ OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& na
         memory->check(width, height, 0, image_read_bytes(bytes, width, height, 0), name);
     const PgmReader samples_start = r;
     for (std::int64_t i = 0; i < pixels; ++i) {
+        poll(1);
         r.skip_space();
         if (r.pos() >= bytes.size()) {
             throw ParseError(name, r.line(),
@@ -280,11 +283,11 @@ OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& na
         }
         r.number("pixel value", maxval, false, "the maxval");
     }
-    OccupancyImage image{
-        Grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height)), {}, {}};
+    OccupancyImage image{poll.grid(width, height), {}, {}};
     OccupancyWriter out(image, t);
     r = samples_start;
     for (std::int32_t y = 0; y < image.grid.height(); ++y) {
+        poll(width);
         for (std::int32_t x = 0; x < image.grid.width(); ++x) {
             const auto v = static_cast<std::uint32_t>(r.number("pixel value", maxval));
             out.set(x, y, classify_pixel(v, mv, std::nullopt, t));
@@ -367,26 +370,32 @@ bool png_setup_transforms(png_structp png, png_infop info, PngLayout* layout) {
     return true;
 }
 
-/// Receives decoded rows; implemented in C++ but never throws.
+/// Receives decoded rows; implemented in C++ but never throws. stop() is asked before each row
+/// is decoded: true ends the decoding.
 class PngRowSink {
   public:
     virtual void row(png_uint_32 y, const unsigned char* data) noexcept = 0;
+    virtual bool stop() noexcept = 0;
 
   protected:
     ~PngRowSink() = default;
 };
 
-bool png_read_rows(png_structp png, const PngLayout* layout, unsigned char* buffer,
-                   PngRowSink* sink) {
-    if (setjmp(png_jmpbuf(png))) return false;
+enum class PngRead { Failed, Done, Stopped };
+
+PngRead png_read_rows(png_structp png, const PngLayout* layout, unsigned char* buffer,
+                      PngRowSink* sink) {
+    if (setjmp(png_jmpbuf(png))) return PngRead::Failed;
     if (layout->passes <= 1) {
         for (png_uint_32 y = 0; y < layout->height; ++y) {
+            if (sink->stop()) return PngRead::Stopped;
             png_read_row(png, buffer, nullptr);
             sink->row(y, buffer);
         }
     } else {
         for (int pass = 0; pass < layout->passes; ++pass) {
             for (png_uint_32 y = 0; y < layout->height; ++y) {
+                if (sink->stop()) return PngRead::Stopped;
                 png_read_row(png, buffer + static_cast<std::size_t>(y) * layout->rowbytes, nullptr);
             }
         }
@@ -395,13 +404,16 @@ bool png_read_rows(png_structp png, const PngLayout* layout, unsigned char* buff
         }
     }
     png_read_end(png, nullptr);
-    return true;
+    return PngRead::Done;
 }
 
 class GridRowSink final : public PngRowSink {
   public:
-    GridRowSink(OccupancyWriter& out, const PngLayout& layout, const OccupancyThresholds& t)
-        : out_(out), layout_(layout), t_(t) {}
+    GridRowSink(OccupancyWriter& out, const PngLayout& layout, const OccupancyThresholds& t,
+                const StopCondition* stop)
+        : out_(out), layout_(layout), t_(t), poll_(stop) {}
+
+    bool stop() noexcept override { return poll_(layout_.width); }
 
     void row(png_uint_32 y, const unsigned char* data) noexcept override {
         const int c = layout_.channels;
@@ -429,6 +441,7 @@ class GridRowSink final : public PngRowSink {
     OccupancyWriter& out_;
     const PngLayout& layout_;
     const OccupancyThresholds& t_;
+    WorkPoll poll_;
 };
 
 /// The bytes of the IDAT chunks, walking the chunk list as declared (cut at the data's end).
@@ -454,7 +467,7 @@ constexpr double kMaxDeflateRatio = 1032.0;
 
 OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& name,
                                     const OccupancyThresholds& t, std::int64_t max_cells,
-                                    const MemoryBudget* memory) {
+                                    const MemoryBudget* memory, const StopCondition* stop) {
     if (bytes.size() < 8 ||
         png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
         throw ParseError(name, 0, "not a PNG image (bad signature)");
@@ -506,15 +519,21 @@ OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& n
         memory->check(layout.width, layout.height, 0,
                       image_read_bytes(bytes, layout.width, layout.height, rows), name);
     }
-    OccupancyImage image{
-        Grid(static_cast<std::int32_t>(layout.width), static_cast<std::int32_t>(layout.height)),
-        {},
-        {}};
+    ReadPoll poll(stop);
+    poll.size(layout.width, layout.height);
+    OccupancyImage image{poll.grid(layout.width, layout.height), {}, {}};
     std::vector<unsigned char> buffer(layout.rowbytes *
                                       (layout.passes > 1 ? std::size_t{layout.height} : 1));
     OccupancyWriter out(image, t);
-    GridRowSink sink(out, layout, t);
-    if (!png_read_rows(h.png, &layout, buffer.data(), &sink)) throw fail();
+    GridRowSink sink(out, layout, t, stop);
+    switch (png_read_rows(h.png, &layout, buffer.data(), &sink)) {
+        case PngRead::Failed:
+            throw fail();
+        case PngRead::Stopped:
+            throw ReadStopped(layout.width, layout.height);
+        case PngRead::Done:
+            break;
+    }
     check_masks(out, name);
     return image;
 }

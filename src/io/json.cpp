@@ -229,6 +229,15 @@ json metrics_json(const PathMetrics& m, double resolution) {
 }
 }  // namespace
 
+namespace {
+/// The map's size as the run description or the grid gives it; null when neither knows it (a
+/// read cut short before the map's header).
+json map_size(std::int32_t given, std::int32_t grid) {
+    if (given > 0) return given;
+    return grid > 0 ? json(grid) : json(nullptr);
+}
+}  // namespace
+
 json plan_json(const RunDescription& run, const Problem& problem, const PlanReport& report) {
     const PlanResult& r = report.result;
     json path = json::array();
@@ -242,8 +251,8 @@ json plan_json(const RunDescription& run, const Problem& problem, const PlanRepo
     doc["threads"] = run.threads;
     doc["map"] = {{"file", run.map_file},
                   {"format", run.map_format},
-                  {"width", problem.grid.width()},
-                  {"height", problem.grid.height()},
+                  {"width", map_size(run.map_width, problem.grid.width())},
+                  {"height", map_size(run.map_height, problem.grid.height())},
                   {"inflate", json_number(run.inflate)}};
     doc["frame"] = {{"name", run.frame.name},
                     {"resolution", json_number(run.frame.resolution)},

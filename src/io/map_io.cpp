@@ -136,7 +136,10 @@ struct FdCloser {
 
 /// Reads fd to its end or until `limit` bytes; `whole`: more than `limit` is a LimitError.
 std::string read_fd(int fd, const std::string& path, std::int64_t limit, std::int64_t size_hint,
-                    bool whole) {
+                    bool whole, const StopCondition* stop) {
+    // Reading a file's pages in costs page faults (tens of ms for a few MB on a loaded VM):
+    // polled once per chunk.
+    ReadPoll poll(stop);
     std::string data;
     if (size_hint > 0) data.reserve(static_cast<std::size_t>(std::min(size_hint, limit)));
     char chunk[1 << 16];
@@ -144,6 +147,7 @@ std::string read_fd(int fd, const std::string& path, std::int64_t limit, std::in
         // One byte past the limit tells "exactly the limit" from "more".
         const std::int64_t room = limit - static_cast<std::int64_t>(data.size()) + (whole ? 1 : 0);
         if (room <= 0) break;
+        poll(WorkPoll::kEvery);  // every chunk
         const ssize_t n =
             ::read(fd, chunk, static_cast<std::size_t>(std::min<std::int64_t>(room, sizeof chunk)));
         if (n < 0) {
@@ -165,7 +169,8 @@ std::string read_fd(int fd, const std::string& path, std::int64_t limit, std::in
 }
 
 /// read_file_limited and read_file_head: one place that opens input files.
-std::string read_input(const std::string& path, std::int64_t max_bytes, bool whole) {
+std::string read_input(const std::string& path, std::int64_t max_bytes, bool whole,
+                       const StopCondition* stop = nullptr) {
     max_bytes = std::max<std::int64_t>(max_bytes, 0);
     if (path == "-") {
         // Standard input is whatever the caller connected (pipe, FIFO, terminal, file): read
@@ -175,7 +180,7 @@ std::string read_input(const std::string& path, std::int64_t max_bytes, bool who
         if (whole && regular && st.st_size > max_bytes) {
             throw too_large(path, std::to_string(st.st_size), max_bytes);
         }
-        return read_fd(STDIN_FILENO, path, max_bytes, regular ? st.st_size : 0, whole);
+        return read_fd(STDIN_FILENO, path, max_bytes, regular ? st.st_size : 0, whole, stop);
     }
     // stat first: a FIFO or a device is refused without opening it (opening a FIFO for
     // reading blocks until a writer appears).
@@ -194,7 +199,7 @@ std::string read_input(const std::string& path, std::int64_t max_bytes, bool who
     if (whole && st.st_size > max_bytes) {
         throw too_large(path, std::to_string(st.st_size), max_bytes);
     }
-    return read_fd(file.fd, path, max_bytes, st.st_size, whole);
+    return read_fd(file.fd, path, max_bytes, st.st_size, whole, stop);
 }
 
 }  // namespace
@@ -231,15 +236,18 @@ std::string quote_path(std::string_view path) {
 
 std::string format_number(double value) { return detail::format_real(value); }
 
-std::string read_file_limited(const std::string& path, std::int64_t max_bytes) {
-    return read_input(path, max_bytes, true);
+std::string read_file_limited(const std::string& path, std::int64_t max_bytes,
+                              const StopCondition* stop) {
+    return read_input(path, max_bytes, true, stop);
 }
 
 std::string read_file_head(const std::string& path, std::int64_t max_bytes) {
     return read_input(path, max_bytes, false);
 }
 
-LoadedMap read_map(const std::string& path, const MapReadOptions& options) {
+namespace {
+
+LoadedMap read_map_or_stop(const std::string& path, const MapReadOptions& options) {
     if (options.max_cells <= 0) {
         throw ConfigError("max_cells must be positive, found " + std::to_string(options.max_cells));
     }
@@ -251,7 +259,8 @@ LoadedMap read_map(const std::string& path, const MapReadOptions& options) {
         const auto size = std::filesystem::file_size(path, ec);
         if (!ec) options.memory.check_file(static_cast<double>(size), printable_path(path));
     }
-    std::string bytes = read_file_limited(path, max_file_bytes(format, options.max_cells));
+    std::string bytes =
+        read_file_limited(path, max_file_bytes(format, options.max_cells), options.stop);
     if (format == MapFormat::Auto) {
         format = format_from_content(bytes);
         if (static_cast<std::int64_t>(bytes.size()) > max_file_bytes(format, options.max_cells)) {
@@ -270,17 +279,19 @@ LoadedMap read_map(const std::string& path, const MapReadOptions& options) {
     t.unknown_is_blocked = options.unknown_is_blocked;
     switch (format) {
         case MapFormat::Matrix:
-            m.grid = parse_matrix(bytes, name, options.max_cells, &options.memory);
+            m.grid = parse_matrix(bytes, name, options.max_cells, &options.memory, options.stop);
             break;
         case MapFormat::MovingAI:
-            m.grid = parse_movingai_map(bytes, name, options.max_cells, &options.memory);
+            m.grid =
+                parse_movingai_map(bytes, name, options.max_cells, &options.memory, options.stop);
             break;
         case MapFormat::Pgm:
         case MapFormat::Png: {
-            OccupancyImage image =
-                format == MapFormat::Pgm
-                    ? parse_pgm_occupancy(bytes, name, t, options.max_cells, &options.memory)
-                    : decode_png_occupancy(bytes, name, t, options.max_cells, &options.memory);
+            OccupancyImage image = format == MapFormat::Pgm
+                                       ? parse_pgm_occupancy(bytes, name, t, options.max_cells,
+                                                             &options.memory, options.stop)
+                                       : decode_png_occupancy(bytes, name, t, options.max_cells,
+                                                              &options.memory, options.stop);
             m.grid = std::move(image.grid);
             m.unknown = std::move(image.unknown);
             m.scaled = std::move(image.scaled);
@@ -291,6 +302,25 @@ LoadedMap read_map(const std::string& path, const MapReadOptions& options) {
             break;
     }
     return m;
+}
+
+}  // namespace
+
+LoadedMap read_map(const std::string& path, const MapReadOptions& options) {
+    try {
+        return read_map_or_stop(path, options);
+    } catch (const ReadStopped& stopped) {
+        // Only the map's size is of use (a result names it): no grid is allocated for it.
+        LoadedMap m;
+        m.file = path;
+        MapFormat format = options.format;
+        if (format == MapFormat::Auto) format = format_from_extension(path);
+        m.format = format == MapFormat::Auto ? MapFormat::Matrix : format;
+        m.complete = false;
+        m.cut_width = static_cast<std::int32_t>(stopped.width());
+        m.cut_height = static_cast<std::int32_t>(stopped.height());
+        return m;
+    }
 }
 
 }  // namespace saco

@@ -10,7 +10,8 @@
 namespace saco {
 
 Grid parse_matrix(std::string_view text, const std::string& name, std::int64_t max_cells,
-                  const MemoryBudget* memory) {
+                  const MemoryBudget* memory, const StopCondition* stop) {
+    ReadPoll poll(stop);
     const std::int64_t cap = std::min(max_cells, kHardMaxCells);
     std::int64_t width = 0;
     std::int64_t rows = 0;
@@ -27,6 +28,7 @@ Grid parse_matrix(std::string_view text, const std::string& name, std::int64_t m
             const std::size_t hash = line.find('#');
             if (hash != std::string_view::npos) line = line.substr(0, hash);
             if (detail::trim(line).empty()) continue;
+            poll(std::max<std::int64_t>(width, 1));
             // Refuse the row before reading it when it would take the map over the limit.
             if (rows > 0 && !fill) detail::check_size_at(width, rows + 1, max_cells, name, ln);
 
@@ -95,7 +97,8 @@ Grid parse_matrix(std::string_view text, const std::string& name, std::int64_t m
                                                                  kGridBytesPerCell,
                           name);
         }
-        grid = Grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(rows));
+        poll.size(width, rows);
+        grid = poll.grid(width, rows);
     }
     return grid;
 }

@@ -77,7 +77,8 @@ std::string found_text(std::string_view line) {
 }  // namespace
 
 Grid parse_movingai_map(std::string_view text, const std::string& name, std::int64_t max_cells,
-                        const MemoryBudget* memory) {
+                        const MemoryBudget* memory, const StopCondition* stop) {
+    ReadPoll poll(stop);
     detail::LineReader reader(text);
     std::string_view line;
 
@@ -121,6 +122,7 @@ Grid parse_movingai_map(std::string_view text, const std::string& name, std::int
         size_line = reader.line();
     }
     detail::check_size_at(width, height, max_cells, name, size_line);
+    poll.size(width, height);
     if (memory != nullptr) {
         // The file held and the grid (pass 1 below allocates nothing).
         memory->check(width, height, 0,
@@ -140,6 +142,7 @@ Grid parse_movingai_map(std::string_view text, const std::string& name, std::int
     // nothing; pass 2 fills the grid.
     const detail::LineReader rows_start = reader;
     for (std::int64_t y = 0; y < height; ++y) {
+        poll(width);
         if (!reader.next(line)) {
             throw ParseError(name, reader.line() + 1,
                              "file ends after " + std::to_string(y) + " of " +
@@ -170,9 +173,10 @@ Grid parse_movingai_map(std::string_view text, const std::string& name, std::int
         }
     }
 
-    Grid grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height));
+    Grid grid = poll.grid(width, height);
     reader = rows_start;
     for (std::int32_t y = 0; y < grid.height(); ++y) {
+        poll(width);
         reader.next(line);
         for (std::int32_t x = 0; x < grid.width(); ++x) {
             if (terrain(line[static_cast<std::size_t>(x)]) == 1) grid.set_blocked({x, y});

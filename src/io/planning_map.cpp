@@ -98,7 +98,12 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
         map.frame.origin_x = scene.min_x;
         map.frame.origin_y = scene.max_y - scene.cell_size * map.original.height();
     } else {
-        LoadedMap loaded = read_map(path, options.read);
+        MapReadOptions read = options.read;
+        if (options.stop != nullptr) read.stop = options.stop;
+        LoadedMap loaded = read_map(path, read);
+        map.complete = loaded.complete;
+        map.cut_width = loaded.cut_width;
+        map.cut_height = loaded.cut_height;
         map.original = std::move(loaded.grid);
         map.format = std::string(to_string(loaded.format));
         map.unknown = std::move(loaded.unknown);
@@ -122,6 +127,7 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
                 "(map units), not both");
         map.inflate = *options.robot_radius / map.frame.resolution;
     }
+    if (!map.complete) return map;
     if (options.read.memory.limited()) {
         // Now with the map's free cells (a colony's rows), before inflation and the field.
         const Grid& g = map.original;
@@ -167,12 +173,12 @@ Point parse_world_point(std::string_view text, std::string_view what) {
 }
 
 Cell world_endpoint(const PlanningMap& map, Point p, std::string_view what) {
-    const auto c = world_to_cell(map.frame, map.grid.width(), map.grid.height(), p.x, p.y);
+    const auto c = world_to_cell(map.frame, map.width(), map.height(), p.x, p.y);
     if (!c) {
         char text[120];
         std::snprintf(text, sizeof text, "%s (%.6g, %.6g) is outside the map (",
                       std::string(what).c_str(), p.x, p.y);
-        throw ConfigError(text + world_extent_text(map.frame, map.grid.width(), map.grid.height()) +
+        throw ConfigError(text + world_extent_text(map.frame, map.width(), map.height()) +
                           " in the map frame)");
     }
     return *c;
@@ -213,12 +219,12 @@ Cell resolve_endpoint(const std::optional<std::string>& cell_text,
 
 std::string describe_endpoint_problem(const PlanningMap& map, Cell c, std::string_view what) {
     const std::string where = std::string(what) + " " + to_string(c);
-    if (!map.grid.in_bounds(c)) {
-        return where + " is outside the map (" + std::to_string(map.grid.width()) + "x" +
-               std::to_string(map.grid.height()) + ", x in 0.." +
-               std::to_string(map.grid.width() - 1) + ", y in 0.." +
-               std::to_string(map.grid.height() - 1) + ")";
+    if (c.x < 0 || c.y < 0 || c.x >= map.width() || c.y >= map.height()) {
+        return where + " is outside the map (" + std::to_string(map.width()) + "x" +
+               std::to_string(map.height()) + ", x in 0.." + std::to_string(map.width() - 1) +
+               ", y in 0.." + std::to_string(map.height() - 1) + ")";
     }
+    if (!map.complete) return {};  // the obstacles were not read
     if (map.is_unknown(c)) return where + " is in an unknown cell (the map does not know it)";
     if (map.original.is_blocked(c)) return where + " is on an obstacle";
     if (map.grid.is_blocked(c)) return where + " is inside the inflation margin of an obstacle";

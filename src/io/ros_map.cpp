@@ -370,7 +370,11 @@ LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
     try {
         // An image of max_cells pixels: at most 8 bytes a pixel (P2 text, RGBA16 PNG) + headers.
         const std::int64_t cells = std::min(options.max_cells, kHardMaxCells);
-        bytes = read_file_limited(image_path, 8 * std::max<std::int64_t>(cells, 0) + (1 << 20));
+        bytes = read_file_limited(image_path, 8 * std::max<std::int64_t>(cells, 0) + (1 << 20),
+                                  options.stop);
+    } catch (const ReadStopped&) {
+        m.complete = false;  // the frame is known, the size not yet
+        return m;
     } catch (const IoError& e) {
         throw IoError(at + e.what());
     } catch (const LimitError& e) {
@@ -392,12 +396,20 @@ LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
     OccupancyImage image;
     try {
         const std::string image_name = printable_path(image_path);
-        image = png ? decode_png_occupancy(bytes, image_name, t, options.max_cells, &options.memory)
-                    : parse_pgm_occupancy(bytes, image_name, t, options.max_cells, &options.memory);
+        image = png ? decode_png_occupancy(bytes, image_name, t, options.max_cells, &options.memory,
+                                           options.stop)
+                    : parse_pgm_occupancy(bytes, image_name, t, options.max_cells, &options.memory,
+                                          options.stop);
     } catch (const ParseError& e) {
         throw ParseError(name, info.image_line, std::string("image: ") + e.what());
     } catch (const LimitError& e) {
         throw LimitError(at + e.what());
+    } catch (const ReadStopped& stopped) {
+        // The frame is known: a result of this run can still name the map and its frame.
+        m.complete = false;
+        m.cut_width = static_cast<std::int32_t>(stopped.width());
+        m.cut_height = static_cast<std::int32_t>(stopped.height());
+        return m;
     }
     m.grid = std::move(image.grid);
     m.unknown = std::move(image.unknown);

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "saco/planners/registry.hpp"
@@ -38,6 +40,35 @@ TEST_F(Cli, HelpAndPlanners) {
     for (const char* name : {"dijkstra", "astar-manhattan", "turn-astar", "w_turn"}) {
         EXPECT_NE(list.out.find(name), std::string::npos) << name;
     }
+}
+
+// A budget smaller than reading the map takes ends the read itself: a result (exit 2) naming
+// the map's size, not a run that overruns its budget by the whole read.
+TEST_F(Cli, ABudgetEndsTheMapRead) {
+    const std::string file = path("big.map");
+    {
+        std::ofstream out(file);
+        out << "type octile\nheight 1500\nwidth 1500\nmap\n";
+        const std::string row(1500, '.');
+        for (int y = 0; y < 1500; ++y) out << row << "\n";
+    }
+    const CliRun r = saco("plan " + file + " --planner astar --time-budget 0.000001 --json -");
+    ASSERT_EQ(r.code, 2) << r.err;
+    const auto doc = nlohmann::json::parse(r.out);
+    EXPECT_EQ(doc["status"], "not_found");
+    EXPECT_EQ(doc["stop_reason"], "time_budget");
+    EXPECT_NE(doc["diagnosis"].get<std::string>().find("while the map was read"), std::string::npos)
+        << doc["diagnosis"];
+    // Stopped at the first poll, before the header: the size is not known.
+    EXPECT_TRUE(doc["map"]["width"].is_null()) << doc["map"];
+    EXPECT_EQ(doc["start"], nlohmann::json::array({0, 0}));
+    // No picture of a map that was not read, and no claim that one was written.
+    const CliRun pic =
+        saco("plan " + file + " --planner astar --time-budget 0.000001 --png " + path("p.png"));
+    EXPECT_EQ(pic.code, 2) << pic.err;
+    EXPECT_NE(pic.err.find("no picture"), std::string::npos) << pic.err;
+    EXPECT_EQ(pic.out.find("wrote"), std::string::npos) << pic.out;
+    EXPECT_FALSE(std::filesystem::exists(path("p.png")));
 }
 
 TEST_F(Cli, PlanPrintsASummary) {

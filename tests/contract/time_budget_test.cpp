@@ -9,7 +9,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <fstream>
+#include <functional>
 #include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "saco/core/error.hpp"
 #include "saco/io/map_io.hpp"
@@ -240,8 +245,135 @@ TEST(TimeBudgetMap, AnExpiredBudgetLeavesTheMapIncomplete) {
     options.stop = &stop;
     const PlanningMap map = load_planning_map(test::map_path("movingai/maze512-1-0.map"), options);
     EXPECT_TRUE(stop.has_fired());
-    EXPECT_EQ(clock.reads, 2u);  // the inflation's first poll; the clearance field not started
+    EXPECT_EQ(clock.reads, 2u);  // the reader's first poll: nothing inflated, no field
+    EXPECT_FALSE(map.complete);
+    EXPECT_EQ(map.grid.size(), 0);  // no grid is allocated once the budget has ended
     EXPECT_EQ(map.clearance.width(), 0);
+}
+
+// Every reader polls as it reads (a large map's file takes longer to read and parse than a
+// small budget): an expired budget ends the read at once, without allocating the grid, and a
+// generous one is polled many times and changes nothing.
+TEST(TimeBudgetMap, EveryParserIsPolled) {
+    const Grid g = test::random_grid(300, 200, 0.3, 5);
+    std::string matrix, movingai, p2 = "P2\n300 200\n255\n", p5 = "P5\n300 200\n255\n";
+    {
+        std::ostringstream m, a;
+        write_matrix(g, m);
+        write_movingai_map(g, a);
+        matrix = m.str();
+        movingai = a.str();
+        for (std::int32_t y = 0; y < g.height(); ++y)
+            for (std::int32_t x = 0; x < g.width(); ++x) {
+                const bool b = g.is_blocked({x, y});
+                p2 += b ? "0 " : "254 ";
+                p5 += static_cast<char>(b ? 0 : 254);
+            }
+    }
+    const std::string office = read_file_limited(test::map_path("synthetic/office.png"), 1 << 26);
+    const std::string interlaced =
+        read_file_limited(test::data_path("ros/interlaced_9x7.png"), 1 << 20);
+    using Parse = std::function<Grid(const StopCondition*)>;
+    struct Case {
+        const char* name;
+        Parse parse;
+        std::int64_t stopped_width;  // the size ReadStopped reports at the first poll
+    };
+    const std::vector<Case> cases = {
+        // A matrix's rows are counted before its size is known.
+        {"matrix",
+         [&](const StopCondition* s) {
+             return parse_matrix(matrix, "m", kDefaultMaxCells, nullptr, s);
+         },
+         0},
+        {"movingai",
+         [&](const StopCondition* s) {
+             return parse_movingai_map(movingai, "m", kDefaultMaxCells, nullptr, s);
+         },
+         300},
+        {"pgm P2",
+         [&](const StopCondition* s) {
+             return parse_pgm_occupancy(p2, "m", {}, kDefaultMaxCells, nullptr, s).grid;
+         },
+         300},
+        {"pgm P5",
+         [&](const StopCondition* s) {
+             return parse_pgm_occupancy(p5, "m", {}, kDefaultMaxCells, nullptr, s).grid;
+         },
+         300},
+        {"png",
+         [&](const StopCondition* s) {
+             return decode_png_occupancy(office, "m", {}, kDefaultMaxCells, nullptr, s).grid;
+         },
+         1132},
+        {"png interlaced",
+         [&](const StopCondition* s) {
+             return decode_png_occupancy(interlaced, "m", {}, kDefaultMaxCells, nullptr, s).grid;
+         },
+         9},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        const Grid full = c.parse(nullptr);
+        {
+            CountingClock clock;
+            const StopCondition stop = clock.make(1.0);
+            try {
+                c.parse(&stop);
+                ADD_FAILURE() << "not stopped";
+            } catch (const ReadStopped& e) {
+                EXPECT_EQ(e.width(), c.stopped_width);
+            }
+            EXPECT_EQ(clock.reads, 2u);  // the first poll: stopped before any row
+        }
+        {
+            CountingClock clock;
+            const StopCondition stop = clock.make(1e12);
+            EXPECT_EQ(c.parse(&stop), full);
+            EXPECT_FALSE(stop.has_fired());
+            // 16 Ki cells a poll: a few polls on a 60 000-cell map, one pass or two.
+            if (full.size() > 50'000) EXPECT_GE(clock.reads, 4u);
+        }
+    }
+}
+
+// read_map polls while it reads the file and while it parses; a map cut short comes back
+// incomplete with no grid, a ROS map with its frame.
+TEST(TimeBudgetMap, ReadMapComesBackIncomplete) {
+    for (const std::string path :
+         {test::map_path("movingai/maze512-1-0.map"), test::map_path("ros/depot.yaml"),
+          test::map_path("synthetic/office.yaml")}) {
+        SCOPED_TRACE(path);
+        const LoadedMap full = read_map(path);
+        CountingClock clock;
+        const StopCondition stop = clock.make(1.0);
+        MapReadOptions options;
+        options.stop = &stop;
+        const LoadedMap cut = read_map(path, options);
+        EXPECT_FALSE(cut.complete);
+        EXPECT_EQ(cut.grid.size(), 0);
+        EXPECT_EQ(cut.cut_width, 0);  // stopped in reading the file, before any header
+        // Budgets that end after a ROS yaml is parsed, in its image: the frame is kept.
+        bool frame_kept = full.format != MapFormat::RosYaml;
+        for (double ticks = 2; ticks < 12 && !frame_kept; ++ticks) {
+            CountingClock c;
+            const StopCondition s = c.make(ticks);
+            MapReadOptions o;
+            o.stop = &s;
+            const LoadedMap m = read_map(path, o);
+            frame_kept = !m.complete && m.resolution == full.resolution &&
+                         m.origin_x == full.origin_x && m.origin_y == full.origin_y;
+        }
+        EXPECT_TRUE(frame_kept);
+        CountingClock clock2;
+        const StopCondition generous = clock2.make(1e12);
+        options.stop = &generous;
+        const LoadedMap read = read_map(path, options);
+        EXPECT_TRUE(read.complete);
+        EXPECT_EQ(read.grid, full.grid);
+        EXPECT_EQ(read.unknown, full.unknown);
+        EXPECT_GT(clock2.reads, 3u);
+    }
 }
 
 // --- resource limits --------------------------------------------------------------------------

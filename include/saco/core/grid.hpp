@@ -22,6 +22,9 @@ class Grid {
     Grid() = default;
     /// All cells free. Throws LimitError above kHardMaxCells or for non-positive sizes.
     Grid(std::int32_t width, std::int32_t height);
+    /// The given cells (row-major, non-zero = blocked, stored as 1). Throws LimitError as above
+    /// and std::invalid_argument when cells.size() is not width x height.
+    Grid(std::int32_t width, std::int32_t height, std::vector<std::uint8_t> cells);
 
     std::int32_t width() const { return width_; }
     std::int32_t height() const { return height_; }

@@ -9,6 +9,7 @@
 
 #include "saco/core/grid.hpp"
 #include "saco/io/memory_budget.hpp"
+#include "saco/io/read_stop.hpp"
 
 namespace saco {
 
@@ -77,10 +78,12 @@ struct OccupancyImage {
 /// `#` comments in the header). Image row 0 (top) becomes map row 0. Throws ParseError
 /// (malformed or truncated) or LimitError (width x height above max_cells, checked first; the
 /// run's estimate over `memory`, checked from the header), both before the grid is allocated.
+/// Polls `stop` as rows are read: ReadStopped when it fires.
 OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& name,
                                    const OccupancyThresholds& thresholds = {},
                                    std::int64_t max_cells = kDefaultMaxCells,
-                                   const MemoryBudget* memory = nullptr);
+                                   const MemoryBudget* memory = nullptr,
+                                   const StopCondition* stop = nullptr);
 /// parse_pgm_occupancy's grid.
 Grid parse_pgm(std::string_view bytes, const std::string& name,
                const OccupancyThresholds& thresholds = {},
@@ -92,11 +95,13 @@ Grid parse_pgm(std::string_view bytes, const std::string& name,
 /// IDAT chunks cannot hold (deflate expands at most 1032:1), before inflating anything;
 /// dimensions above max_cells or a run estimate over `memory` give LimitError before pixel
 /// memory is taken. Rows are decoded one at a time into the grid (interlaced images: the whole
-/// image, after the transformations, is buffered).
+/// image, after the transformations, is buffered). Polls `stop` as rows are decoded:
+/// ReadStopped when it fires.
 OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& name,
                                     const OccupancyThresholds& thresholds = {},
                                     std::int64_t max_cells = kDefaultMaxCells,
-                                    const MemoryBudget* memory = nullptr);
+                                    const MemoryBudget* memory = nullptr,
+                                    const StopCondition* stop = nullptr);
 /// decode_png_occupancy's grid.
 Grid decode_png(std::string_view bytes, const std::string& name,
                 const OccupancyThresholds& thresholds = {},

@@ -74,7 +74,11 @@ struct RunDescription {
     std::string map_file;
     std::string map_format;
     double inflate = 0.0;  ///< inflation margin in cells (0 = none)
-    MapFrame frame;        ///< the map's frame: every output also in map units
+    /// The map's size when the problem's grid is not the map (a read cut short by the time
+    /// budget leaves it empty); 0: the grid's.
+    std::int32_t map_width = 0;
+    std::int32_t map_height = 0;
+    MapFrame frame;  ///< the map's frame: every output also in map units
     /// Waypoints resampled at this spacing in map units (--waypoint-spacing; 0 = as smoothed).
     double waypoint_spacing = 0.0;
 };

@@ -12,6 +12,7 @@
 #include "saco/io/matrix_map.hpp"
 #include "saco/io/memory_budget.hpp"
 #include "saco/io/movingai.hpp"
+#include "saco/io/read_stop.hpp"
 
 namespace saco {
 
@@ -33,6 +34,9 @@ struct MapReadOptions {
     /// The run's working-memory limit: read_map refuses a file that alone exceeds it before
     /// reading it, each reader a map whose estimate exceeds it as soon as its size is known.
     MemoryBudget memory;
+    /// The run's time budget (null: none), polled as the map is read; when it fires the read
+    /// ends early and the LoadedMap comes back incomplete.
+    const StopCondition* stop = nullptr;
 };
 
 struct LoadedMap {
@@ -56,6 +60,12 @@ struct LoadedMap {
     /// map_server's but close to one). The library does not print them; the CLI prints each
     /// as "warning: ..." on stderr.
     std::vector<std::string> warnings;
+    /// False when MapReadOptions::stop fired during the read: `grid` is then empty (0 x 0:
+    /// allocating a large map's grid after its budget ended would overrun it) and `cut_width`
+    /// and `cut_height` give the size the header had declared (0 when it had not been read).
+    bool complete = true;
+    std::int32_t cut_width = 0;
+    std::int32_t cut_height = 0;
 
     bool is_unknown(Cell c) const { return in_mask(unknown, c); }
     bool is_scaled(Cell c) const { return in_mask(scaled, c); }
@@ -110,8 +120,10 @@ LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
 /// is opened non-blocking and checked again on the open descriptor (the path may have been
 /// replaced in between), and its size is checked before anything is read. Throws IoError
 /// ("cannot open 'x': No such file or directory", not a regular file, read errors) or
-/// LimitError when the file is larger than max_bytes.
-std::string read_file_limited(const std::string& path, std::int64_t max_bytes);
+/// LimitError when the file is larger than max_bytes. `stop` (null: none) is polled between
+/// chunks: ReadStopped when it fires.
+std::string read_file_limited(const std::string& path, std::int64_t max_bytes,
+                              const StopCondition* stop = nullptr);
 
 /// The first max_bytes bytes of a file (all of it when shorter), with read_file_limited's
 /// checks: for the first line of a log that may be large.

@@ -8,6 +8,7 @@
 
 #include "saco/core/grid.hpp"
 #include "saco/io/memory_budget.hpp"
+#include "saco/io/read_stop.hpp"
 
 namespace saco {
 
@@ -16,9 +17,11 @@ namespace saco {
 /// CRLF is accepted. `name` prefixes error messages. Throws ParseError (empty, ragged rows, bad
 /// tokens) or LimitError (more than max_cells cells, detected row by row; or the run's estimate
 /// over `memory`). A first pass checks every row without storing it, so the grid is allocated
-/// only once the size is known and within both limits.
+/// only once the size is known and within both limits. Polls `stop` as rows are read:
+/// ReadStopped when it fires.
 Grid parse_matrix(std::string_view text, const std::string& name,
-                  std::int64_t max_cells = kDefaultMaxCells, const MemoryBudget* memory = nullptr);
+                  std::int64_t max_cells = kDefaultMaxCells, const MemoryBudget* memory = nullptr,
+                  const StopCondition* stop = nullptr);
 
 /// Writes the grid in matrix format: cells separated by one space, rows ended by '\n'.
 void write_matrix(const Grid& grid, std::ostream& out);

@@ -10,6 +10,7 @@
 #include "saco/core/cell.hpp"
 #include "saco/core/grid.hpp"
 #include "saco/io/memory_budget.hpp"
+#include "saco/io/read_stop.hpp"
 
 namespace saco {
 
@@ -17,10 +18,10 @@ namespace saco {
 /// then H rows of W characters (`.` `G` `S` passable, `@` `O` `T` `W` blocked). Trailing blank
 /// lines and CRLF are accepted. Throws ParseError naming the line, or LimitError when H x W
 /// exceeds max_cells or the run's estimate exceeds `memory` (both checked from the header,
-/// before allocating).
+/// before allocating). Polls `stop` as rows are read: ReadStopped when it fires.
 Grid parse_movingai_map(std::string_view text, const std::string& name,
                         std::int64_t max_cells = kDefaultMaxCells,
-                        const MemoryBudget* memory = nullptr);
+                        const MemoryBudget* memory = nullptr, const StopCondition* stop = nullptr);
 
 /// Writes `type octile`, `height`, `width`, `map` and the rows (`.` free, `@` blocked).
 void write_movingai_map(const Grid& grid, std::ostream& out);

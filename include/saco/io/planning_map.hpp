@@ -30,8 +30,8 @@ struct PlanningMapOptions {
     /// The vehicle's radius in map units: the margin is radius / resolution cells (exclusive
     /// with `inflate`).
     std::optional<double> robot_radius;
-    /// Polled by the inflation and the clearance field (null: none). When it is reached there,
-    /// the map comes back incomplete (stop->has_fired()): plan nothing on it.
+    /// Polled by the readers, the inflation and the clearance field (null: none). When it is
+    /// reached there, the map comes back incomplete (stop->has_fired()): plan nothing on it.
     const StopCondition* stop = nullptr;
 };
 
@@ -50,6 +50,15 @@ struct PlanningMap {
     std::vector<std::uint8_t> unknown;
     /// Problems that did not stop the read ("file:line: ..."); the CLI prints them.
     std::vector<std::string> warnings;
+    /// False when options.stop fired while the map was read: grid and original are then empty
+    /// (0 x 0), nothing was inflated, and width()/height() are the size the header declared
+    /// (0 when it had not been read).
+    bool complete = true;
+    std::int32_t cut_width = 0;
+    std::int32_t cut_height = 0;
+    /// The map's size: the grid's, or the declared one of a read cut short.
+    std::int32_t width() const { return complete ? grid.width() : cut_width; }
+    std::int32_t height() const { return complete ? grid.height() : cut_height; }
     bool is_unknown(Cell c) const {
         return !unknown.empty() && grid.in_bounds(c) &&
                unknown[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(grid.width()) +
