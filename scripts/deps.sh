@@ -7,7 +7,7 @@ packages=(g++ cmake ninja-build pkg-config libcli11-dev nlohmann-json3-dev libgt
           libcpp-httplib-dev)
 # The Python package saco (python/, docs/python.md) for Debian's /usr/bin/python3.
 packages+=(python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest
-           python3-matplotlib)
+           python3-matplotlib python3-distributed)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "saco/core/error.hpp"
@@ -196,16 +197,28 @@ PlanReport plan_on_map(const PlanningMap& map, Planner& planner, const Problem& 
         // An endpoint outside the map or on an obstacle is still an input error.
         const Problem as_read{map.original, problem.start, problem.goal, problem.motion,
                               problem.constraints};
-        report.result.status = check_endpoints(as_read);
+        report.result.status = PlanStatus::Solved;  // the endpoints as far as they can be checked
+        if (map.complete) {
+            report.result.status = check_endpoints(as_read);
+        } else if (map.width() > 0) {
+            // A read cut short knows the map's size at most (its obstacles were not read).
+            for (const auto& [c, what] :
+                 {std::pair{problem.start, "start"}, std::pair{problem.goal, "goal"}}) {
+                const std::string text = describe_endpoint_problem(map, c, what);
+                if (!text.empty()) throw ConfigError(text);
+            }
+        }
         if (report.result.status == PlanStatus::Solved) {
-            planner.check_limits(as_read, context);
+            if (map.complete) planner.check_limits(as_read, context);
             report.result = stopped_in_setup(PlanResult{}, context, steady_seconds());
             // The time the command took until then.
             report.result.stats.runtime_ms = report.result.stats.setup_ms = stop->elapsed() * 1e3;
             report.result.seed = context.seed;
             report.result.diagnosis =
-                "the time budget ended while the map was read and prepared, before the "
-                "planner started; a longer time budget would help";
+                map.complete ? "the time budget ended while the map was prepared, before the "
+                               "planner started; a longer time budget would help"
+                             : "the time budget ended while the map was read, before the "
+                               "planner started; a longer time budget would help";
         }
     } else {
         report = run_planner(planner, problem, context, smoothing, &map.clearance);
