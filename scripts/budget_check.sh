@@ -4,14 +4,14 @@
 # (colony planners with 1 and 2 threads) must end, wall time of the whole process, within
 # 1.1 B + 50 ms. Prints one line per run; exits 1 on an overrun.
 #
-#   scripts/budget_check.sh [SACO] [BUDGETS...]   defaults: build/release/saco, 1 0.3 0.1
+#   scripts/budget_check.sh [SACO] [BUDGETS...]   defaults: build/release/saco, 1 0.3 0.1 0.03 0.01
 #
 # A wall-clock check, so not part of ctest: a loaded machine can overrun it.
 set -euo pipefail
 saco=${1:-"$(dirname "$0")/../build/release/saco"}
 shift || true
 budgets=("$@")
-[ ${#budgets[@]} -gt 0 ] || budgets=(1 0.3 0.1)
+[ ${#budgets[@]} -gt 0 ] || budgets=(1 0.3 0.1 0.03 0.01)
 [ -x "$saco" ] || { echo "budget_check: no saco at $saco (give its path)" >&2; exit 1; }
 
 dir=$(mktemp -d)

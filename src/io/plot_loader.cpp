@@ -12,6 +12,7 @@
 #include <system_error>
 #include <vector>
 
+#include "module_loader.hpp"
 #include "plot_api.hpp"
 #include "saco/core/error.hpp"
 #include "saco/io/plot.hpp"
@@ -37,24 +38,6 @@ fs::path shared_library(const fs::path& exe) {
     return p;
 }
 
-std::vector<std::string> candidates() {
-    std::vector<std::string> out;
-    if (const char* env = std::getenv("SACO_PLOT_LIBRARY"); env != nullptr && *env != '\0')
-        out.emplace_back(env);
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (const fs::path lib = shared_library(ec ? fs::path() : exe); !lib.empty())
-        out.push_back((lib.parent_path() / SACO_PLOT_FILE_NAME).string());
-    if (!ec) {
-        out.push_back((exe.parent_path() / SACO_PLOT_FILE_NAME).string());
-        out.push_back((exe.parent_path() / ".." / "lib" / SACO_PLOT_FILE_NAME).string());
-    }
-    out.emplace_back(SACO_PLOT_BUILD_PATH);
-    out.emplace_back(SACO_PLOT_INSTALL_PATH);
-    out.emplace_back(SACO_PLOT_FILE_NAME);  // LD_LIBRARY_PATH, the loader's cache
-    return out;
-}
-
 struct Loaded {
     const plot_detail::PlotApi* api = nullptr;
     std::string error;
@@ -64,27 +47,16 @@ const Loaded& load() {
     static Loaded loaded;
     static std::once_flag once;
     std::call_once(once, [] {
+        std::error_code ec;
+        const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+        const fs::path lib = shared_library(ec ? fs::path() : exe);
         std::string tried;
-        for (const std::string& path : candidates()) {
-            const bool bare = path.find('/') == std::string::npos;
-            if (!bare && !fs::exists(path)) continue;
-            void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-            if (handle == nullptr) {
-                const char* why = dlerror();
-                tried += "; " + path + ": " + (why != nullptr ? why : "cannot load");
-                continue;
-            }
-            using Entry = const plot_detail::PlotApi* (*)();
-            const auto entry = reinterpret_cast<Entry>(dlsym(handle, SACO_PLOT_API_SYMBOL));
-            const plot_detail::PlotApi* api = entry != nullptr ? entry() : nullptr;
-            if (api == nullptr || api->version != plot_detail::kPlotApiVersion) {
-                tried += "; " + path + ": not saco's picture module of this version";
-                dlclose(handle);
-                continue;
-            }
-            loaded.api = api;  // stays loaded for the life of the process
-            return;
-        }
+        loaded.api = detail::load_module<plot_detail::PlotApi>(
+            detail::module_candidates("SACO_PLOT_LIBRARY", SACO_PLOT_FILE_NAME,
+                                      SACO_PLOT_BUILD_PATH, SACO_PLOT_INSTALL_PATH,
+                                      lib.empty() ? fs::path() : lib.parent_path()),
+            SACO_PLOT_API_SYMBOL, plot_detail::kPlotApiVersion, "picture module", tried);
+        if (loaded.api != nullptr) return;
         std::string& e = loaded.error;
         e = "pictures need saco's picture module ";
         e += SACO_PLOT_FILE_NAME;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../serve/serve_api.hpp"
+#include "module_loader.hpp"
 #include "saco/core/error.hpp"
 #include "saco/io/map_io.hpp"
 
@@ -24,48 +25,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> candidates() {
-    std::vector<std::string> out;
-    if (const char* env = std::getenv("SACO_SERVE_LIBRARY"); env != nullptr && *env != '\0')
-        out.emplace_back(env);
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) {
-        out.push_back((exe.parent_path() / SACO_SERVE_FILE_NAME).string());
-        out.push_back((exe.parent_path() / ".." / "lib" / SACO_SERVE_FILE_NAME).string());
-    }
-    out.emplace_back(SACO_SERVE_BUILD_PATH);
-    out.emplace_back(SACO_SERVE_INSTALL_PATH);
-    out.emplace_back(SACO_SERVE_FILE_NAME);  // LD_LIBRARY_PATH, the loader's cache
-    return out;
-}
-
 const serve_detail::ServeApi& api() {
     static const serve_detail::ServeApi* loaded = nullptr;
     static std::string error;
     static std::once_flag once;
     std::call_once(once, [] {
         std::string tried;
-        for (const std::string& path : candidates()) {
-            const bool bare = path.find('/') == std::string::npos;
-            if (!bare && !fs::exists(path)) continue;
-            void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-            if (handle == nullptr) {
-                const char* why = dlerror();
-                tried += "; " + path + ": " + (why != nullptr ? why : "cannot load");
-                continue;
-            }
-            using Entry = const serve_detail::ServeApi* (*)();
-            const auto entry = reinterpret_cast<Entry>(dlsym(handle, SACO_SERVE_API_SYMBOL));
-            const serve_detail::ServeApi* a = entry != nullptr ? entry() : nullptr;
-            if (a == nullptr || a->version != serve_detail::kServeApiVersion) {
-                tried += "; " + path + ": not saco's server module of this version";
-                dlclose(handle);
-                continue;
-            }
-            loaded = a;  // stays loaded for the life of the process
-            return;
-        }
+        loaded = detail::load_module<serve_detail::ServeApi>(
+            detail::module_candidates("SACO_SERVE_LIBRARY", SACO_SERVE_FILE_NAME,
+                                      SACO_SERVE_BUILD_PATH, SACO_SERVE_INSTALL_PATH),
+            SACO_SERVE_API_SYMBOL, serve_detail::kServeApiVersion, "server module", tried);
+        if (loaded != nullptr) return;
         error = std::string("saco serve needs saco's server module ") + SACO_SERVE_FILE_NAME +
                 ", which was not found" +
                 (tried.empty() ? std::string(" beside the program or in ") + SACO_SERVE_INSTALL_PATH

@@ -418,15 +418,21 @@ TEST_F(ServeTest, LargeBodyIsRefusedWithoutBeingHeld) {
     ASSERT_GT(before, 0);
     auto c = server_->client();
     const std::string body(100u << 20, ' ');
+    // The server answers 413 from the headers and closes: a client still sending the body may
+    // see the close (a write error) before it reads the answer. Either way nothing was held.
+    const auto refused = [](const httplib::Result& r) {
+        return r ? r->status == 413 : r.error() == httplib::Error::Write;
+    };
     const auto r = c->Post("/api/plan", body, "application/json");
-    ASSERT_TRUE(r) << httplib::to_string(r.error());
-    EXPECT_EQ(r->status, 413);
+    EXPECT_TRUE(refused(r)) << (r ? std::to_string(r->status) : httplib::to_string(r.error()));
     const long after = vm_rss_kib(server_->pid());
     EXPECT_LT(after - before, 50 * 1024) << before << " KiB -> " << after << " KiB";
-    const auto u = c->Post("/api/maps?name=big.txt", body, "text/plain");
-    ASSERT_TRUE(u);
-    EXPECT_EQ(u->status, 413);
+    const auto u = server_->client()->Post("/api/maps?name=big.txt", body, "text/plain");
+    EXPECT_TRUE(refused(u)) << (u ? std::to_string(u->status) : httplib::to_string(u.error()));
     EXPECT_LT(vm_rss_kib(server_->pid()) - before, 50 * 1024);
+    const auto still = server_->client()->Get("/api/planners");
+    ASSERT_TRUE(still);
+    EXPECT_EQ(still->status, 200);
 }
 
 TEST_F(ServeTest, ConcurrentPlansAreAnsweredOrRefused) {
