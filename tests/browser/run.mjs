@@ -11,7 +11,8 @@ const here = dirname(fileURLToPath(import.meta.url));
 // playwright-core (package-lock.json) needs Node.js 20 or later: an older node skips, not fails.
 const nodeMajor = Number(process.versions.node.split('.')[0]);
 if (nodeMajor < 20) {
-    console.error(`skipped: Node.js ${process.versions.node} is older than 20, which playwright-core needs`);
+    console.error(
+        `skipped: Node.js ${process.versions.node} is older than 20, which playwright-core needs`);
     process.exit(77);
 }
 try {
