@@ -428,35 +428,46 @@ py::object member(const Result& r, const char* key) { return to_python(r.doc.at(
 
 // --- bench -------------------------------------------------------------------------------------
 
-py::dict bench(const py::object& request_object, const std::string& out_dir,
-               std::optional<int> threads, bool pictures, bool resume) {
-    if (threads && (*threads < 1 || *threads > 256)) throw ConfigError("threads must be in 1..256");
+/// A bench folder and its request, taken as `saco bench` takes them: the folder is locked
+/// before a resumed bench reads it, a fresh one once the request is valid (a refused request
+/// leaves nothing behind). request_object: a dict, a path, or None to resume.
+struct OwnedBench {
+    std::optional<experiment::BenchFolderLock> lock;
+    std::optional<experiment::Request> request;
+};
+
+OwnedBench take_bench(const py::object& request_object, const std::string& out_dir, bool resume) {
     if (out_dir.empty()) throw ConfigError("out_dir is empty (name a folder)");
     if (out_dir == "-")
         throw ConfigError("out_dir cannot be '-': a bench writes a folder of files");
-    // As `saco bench`: the folder is locked before a resumed bench reads it, a fresh one once
-    // the request is valid (a refused request leaves nothing behind).
-    std::optional<experiment::BenchFolderLock> lock;
-    if (resume) lock.emplace(out_dir, experiment::BenchFolderLock::Mode::Resume);
-    std::optional<experiment::Request> request;
+    OwnedBench b;
+    if (resume) b.lock.emplace(out_dir, experiment::BenchFolderLock::Mode::Resume);
     if (request_object.is_none()) {
         if (!resume) throw ConfigError("bench needs a request (a file or a dict)");
         py::gil_scoped_release release;
-        request = experiment::read_bench_request(out_dir);
+        b.request = experiment::read_bench_request(out_dir);
     } else if (py::isinstance<py::dict>(request_object)) {
         // As a request read from stdin: relative map paths from the working folder.
         const std::string text = py::module_::import("json")
                                      .attr("dumps")(request_object, py::arg("indent") = 1)
                                      .cast<std::string>();
         py::gil_scoped_release release;
-        request = experiment::parse_request(text, "-");
+        b.request = experiment::parse_request(text, "-");
     } else {
         const std::string path =
             py::module_::import("os").attr("fspath")(request_object).cast<std::string>();
         py::gil_scoped_release release;
-        request = experiment::read_request(path);
+        b.request = experiment::read_request(path);
     }
-    if (!resume) lock.emplace(out_dir, experiment::BenchFolderLock::Mode::Create);
+    if (!resume) b.lock.emplace(out_dir, experiment::BenchFolderLock::Mode::Create);
+    return b;
+}
+
+py::dict bench(const py::object& request_object, const std::string& out_dir,
+               std::optional<int> threads, bool pictures, bool resume) {
+    if (threads && (*threads < 1 || *threads > 256)) throw ConfigError("threads must be in 1..256");
+    OwnedBench owned = take_bench(request_object, out_dir, resume);
+    const experiment::Request* request = &*owned.request;
     std::atomic<bool> cancel{false};
     experiment::BenchOptions options;
     options.out_dir = out_dir;
@@ -508,27 +519,11 @@ struct BenchSession {
 
 std::shared_ptr<BenchSession> open_bench_session(const py::object& request_object,
                                                  const std::string& out_dir, bool resume) {
-    if (out_dir.empty()) throw ConfigError("out_dir is empty (name a folder)");
+    OwnedBench owned = take_bench(request_object, out_dir, resume);
     auto s = std::make_shared<BenchSession>();
     s->out_dir = out_dir;
-    if (resume) s->lock.emplace(out_dir, experiment::BenchFolderLock::Mode::Resume);
-    if (request_object.is_none()) {
-        if (!resume) throw ConfigError("bench needs a request (a file or a dict)");
-        py::gil_scoped_release release;
-        s->request = experiment::read_bench_request(out_dir);
-    } else if (py::isinstance<py::dict>(request_object)) {
-        const std::string text = py::module_::import("json")
-                                     .attr("dumps")(request_object, py::arg("indent") = 1)
-                                     .cast<std::string>();
-        py::gil_scoped_release release;
-        s->request = experiment::parse_request(text, "-");
-    } else {
-        const std::string path =
-            py::module_::import("os").attr("fspath")(request_object).cast<std::string>();
-        py::gil_scoped_release release;
-        s->request = experiment::read_request(path);
-    }
-    if (!resume) s->lock.emplace(out_dir, experiment::BenchFolderLock::Mode::Create);
+    s->lock = std::move(owned.lock);
+    s->request = std::move(owned.request);
     {
         py::gil_scoped_release release;
         // A bench stopped before its first run: header.json, request.json and the runs log
