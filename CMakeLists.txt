@@ -105,40 +105,41 @@ target_compile_definitions(saco_io PRIVATE
 install(TARGETS saco_plot LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set_target_properties(saco_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 
-# --- the viewer server module (saco serve, docs/viewer.md): cpp-httplib, saco::io and the page
-# of web/viewer/ compiled in, loaded by saco::io's run_viewer_server (src/io/viewer_server.cpp)
-# so that no other command loads the HTTP library and its TLS and compression libraries.
-# Debian's cpp-httplib is a shared library built with TLS: its compile flags (pkg-config) must be
-# used for its classes to match.
-pkg_check_modules(httplib QUIET IMPORTED_TARGET cpp-httplib)
+# --- the viewer server module (saco serve, docs/viewer.md): saco's own HTTP layer (src/serve/
+# http*.cpp, POSIX sockets and epoll), saco::io and the page of web/viewer/ compiled in, loaded by
+# saco::io's run_viewer_server (src/io/viewer_server.cpp) so that no other command carries it.
 set(SACO_SERVE_FILE_NAME ${CMAKE_SHARED_MODULE_PREFIX}saco_serve${CMAKE_SHARED_MODULE_SUFFIX})
 target_compile_definitions(saco_io PRIVATE
   SACO_DATA_DIR="${PROJECT_SOURCE_DIR}/data/maps"
   SACO_SERVE_BUILD_PATH="${PROJECT_BINARY_DIR}/${SACO_SERVE_FILE_NAME}"
   SACO_SERVE_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/${SACO_SERVE_FILE_NAME}"
   SACO_SERVE_FILE_NAME="${SACO_SERVE_FILE_NAME}")
-if(httplib_FOUND)
-  include(cmake/SacoEmbed.cmake)
-  set(_saco_viewer_files ${PROJECT_SOURCE_DIR}/web/viewer/index.html
-      ${PROJECT_SOURCE_DIR}/web/viewer/viewer.js ${PROJECT_SOURCE_DIR}/web/viewer/viewer.css)
-  saco_embed_files(${PROJECT_BINARY_DIR}/generated/viewer_assets.hpp ${_saco_viewer_files})
-  add_library(saco_serve MODULE src/serve/server.cpp ${PROJECT_BINARY_DIR}/generated/viewer_assets.hpp)
-  target_include_directories(saco_serve PRIVATE ${PROJECT_BINARY_DIR}/generated)
-  # The shared yaml-cpp ahead of saco_io's archive of it, whose objects are not position
-  # independent (the module has the shared C++ runtime anyway, for cpp-httplib).
-  target_link_libraries(saco_serve PRIVATE saco_io ${SACO_YAML_CPP_TARGET} PkgConfig::httplib
-                                           Threads::Threads)
-  target_link_options(saco_serve PRIVATE -Wl,--exclude-libs,ALL)
-  if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
-    target_link_options(saco_serve PRIVATE -Wl,--no-undefined)
-  endif()
-  set_target_properties(saco_serve PROPERTIES CXX_VISIBILITY_PRESET hidden
-                        VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-  saco_set_warnings(saco_serve)
-  install(TARGETS saco_serve LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-else()
-  message(STATUS "cpp-httplib not found: saco serve not built (scripts/deps.sh installs it)")
+# The request parser alone (standard library only): the server and the fuzz target share it.
+add_library(saco_http_parser STATIC src/serve/http_parser.cpp)
+set_target_properties(saco_http_parser PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_features(saco_http_parser PUBLIC cxx_std_20)
+saco_set_warnings(saco_http_parser)
+include(cmake/SacoEmbed.cmake)
+set(_saco_viewer_files ${PROJECT_SOURCE_DIR}/web/viewer/index.html
+    ${PROJECT_SOURCE_DIR}/web/viewer/viewer.js ${PROJECT_SOURCE_DIR}/web/viewer/viewer.css)
+saco_embed_files(${PROJECT_BINARY_DIR}/generated/viewer_assets.hpp ${_saco_viewer_files})
+add_library(saco_serve MODULE src/serve/server.cpp src/serve/http_server.cpp
+                              ${PROJECT_BINARY_DIR}/generated/viewer_assets.hpp)
+target_include_directories(saco_serve PRIVATE ${PROJECT_BINARY_DIR}/generated)
+# The shared yaml-cpp ahead of saco_io's archive of it, whose objects are not position
+# independent.
+target_link_libraries(saco_serve PRIVATE saco_http_parser saco_io ${SACO_YAML_CPP_TARGET}
+                                         Threads::Threads)
+target_link_options(saco_serve PRIVATE -Wl,--exclude-libs,ALL)
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  target_link_options(saco_serve PRIVATE -Wl,--no-undefined)
 endif()
+set_target_properties(saco_serve PROPERTIES CXX_VISIBILITY_PRESET hidden
+                      VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+saco_set_warnings(saco_serve)
+install(TARGETS saco_serve LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The serve tests speak to the server with cpp-httplib's client.
+pkg_check_modules(httplib QUIET IMPORTED_TARGET cpp-httplib)
 
 if(SACO_BUILD_APP)
   find_package(CLI11 REQUIRED)

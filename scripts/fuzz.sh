@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 root=$PWD
 seconds=${1:-30}
 [ $# -gt 0 ] && shift
-all_targets=(matrix movingai_map scen ros_yaml pgm png scene params plan bench_request)
+all_targets=(matrix movingai_map scen ros_yaml pgm png scene params plan bench_request http)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 jobs=${FUZZ_JOBS:-1}
@@ -96,6 +96,16 @@ make_seeds() {
         >"$out/seeds/bench_request/deep64.json"
     printf '{"planners": %s%s}' "$deep65" "${deep65//[/]}" >"$out/seeds/bench_request/deep65.json"
     printf '%s1%s' "$deep2000" "$(printf '%.0s}' {1..2000})" >"$out/seeds/bench_request/deep2000.json"
+    mkdir -p "$out/seeds/http"
+    # The first byte: the size of the pieces the request arrives in.
+    printf '\x07GET /api/maps/paper%%2Fpaper20_recon.txt?inflate=0.5 HTTP/1.1\r\nHost: localhost:8080\r\n\r\n' \
+        >"$out/seeds/http/get"
+    printf '\x03POST /api/plan HTTP/1.1\r\nHost: 127.0.0.1:1\r\nContent-Type: application/json\r\nContent-Length: 13\r\n\r\n{"map": "x"}\n' \
+        >"$out/seeds/http/post"
+    printf '\x05POST /api/maps?name=a.txt HTTP/1.1\r\nHost: [::1]:1\r\nTransfer-Encoding: chunked\r\nExpect: 100-continue\r\n\r\n4;x=y\r\n0 1\n\r\n3\r\n1 0\r\n0\r\nTrailer: z\r\n\r\n' \
+        >"$out/seeds/http/chunked"
+    printf '\x01GET / HTTP/1.1\r\nHost: a\r\n\r\nGET /viewer.js HTTP/1.0\r\nConnection: keep-alive\r\n\r\nHEAD /x?%%ff HTTP/1.1\r\n\r\n' \
+        >"$out/seeds/http/pipelined"
     mkdir -p "$out/seeds/params"
     printf '\x00' >"$out/seeds/params/dijkstra"
     printf '\x05w_turn=1\nw_count=0.5' >"$out/seeds/params/turn-astar"

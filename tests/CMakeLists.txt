@@ -68,7 +68,7 @@ if(SACO_BUILD_APP)
 endif()
 
 # saco serve end to end (label serve): the server as a child process, cpp-httplib's client.
-if(SACO_BUILD_APP AND TARGET saco_serve)
+if(SACO_BUILD_APP AND TARGET saco_serve AND httplib_FOUND)
   saco_test(serve serve_test serve/serve_test.cpp)
   target_compile_definitions(serve_test PRIVATE SACO_EXE="$<TARGET_FILE:saco>")
   target_link_libraries(serve_test PRIVATE PkgConfig::httplib)

@@ -17,7 +17,19 @@ std::atomic<bool> g_stop_serving{false};
 
 extern "C" void on_stop_signal(int) { g_stop_serving.store(true); }
 
-void print_listening(const char* url, void*) {
+/// The signals whose default would end the process: each ends the server cleanly instead, so
+/// its folder of uploads is removed.
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM};
+
+void print_listening(const char* url, void* user) {
+    const auto* o = static_cast<const ViewerServerOptions*>(user);
+    // Said once the address is bound: a --host that cannot be bound gets its error alone.
+    if (!is_loopback_host(o->host)) {
+        std::fprintf(stderr,
+                     "warning: --host %s is not a loopback address: anyone who can reach it "
+                     "can read the maps and run plans (there is no authentication)\n",
+                     o->host.c_str());
+    }
     std::printf("saco serve: listening on %s\n", url);
     flush_stdout();
 }
@@ -60,20 +72,17 @@ void add_serve_command(CLI::App& app, int& exit_code) {
     cmd->add_option("--cache", o->cache, "maps kept loaded")
         ->check(CLI::Range(1, 1024))
         ->capture_default_str();
+    cmd->add_option("--allow-host", o->allow_hosts,
+                    "a host name requests may give (Host, Origin) besides localhost, 127.0.0.1, "
+                    "[::1] and --host; repeatable (a name of this machine that a browser uses)");
     cmd->callback([o, &exit_code] {
-        if (!is_loopback_host(o->host)) {
-            std::fprintf(stderr,
-                         "warning: --host %s is not a loopback address: anyone who can reach it "
-                         "can read the maps and run plans (there is no authentication)\n",
-                         o->host.c_str());
-        }
         struct sigaction sa {};
         sa.sa_handler = on_stop_signal;
         sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, nullptr);
-        sigaction(SIGTERM, &sa, nullptr);
+        for (int sig : kStopSignals) sigaction(sig, &sa, nullptr);
         std::signal(SIGPIPE, SIG_IGN);  // a client gone mid-answer is the server's to handle
         o->on_listening = print_listening;
+        o->user = o.get();
         o->stop = &g_stop_serving;
         run_viewer_server(*o);
         exit_code = kExitFound;

@@ -88,7 +88,14 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
         options.read.memory.check(size.width, size.height, 0,
                                   kGridBytesPerCell * size.width * static_cast<double>(size.height),
                                   printable_path(path));
-        map.original = rasterize(scene, options.read.max_cells);
+        const StopCondition* stop = options.stop != nullptr ? options.stop : options.read.stop;
+        map.original = rasterize(scene, options.read.max_cells, stop);
+        if (stop != nullptr && stop->has_fired()) {  // cut short: nothing of it is kept
+            map.complete = false;
+            map.cut_width = size.width;
+            map.cut_height = size.height;
+            map.original = Grid();
+        }
         map.format = "scene";
         if (!options.inflate) map.inflate = scene.margin ? scene_margin_cells(scene) : 0.0;
         if (!options.rule) rule = scene_inflation_rule(scene);
@@ -96,7 +103,7 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
         // Row 0 is at max_y (rasterize): the lower-left corner of the bottom row is h cells down.
         map.frame.resolution = scene.cell_size;
         map.frame.origin_x = scene.min_x;
-        map.frame.origin_y = scene.max_y - scene.cell_size * map.original.height();
+        map.frame.origin_y = scene.max_y - scene.cell_size * size.height;
     } else {
         MapReadOptions read = options.read;
         if (options.stop != nullptr) read.stop = options.stop;

@@ -243,6 +243,39 @@ std::string image_path_for(const std::string& yaml_path, const std::string& imag
     return dir.empty() ? image : (dir / p).string();
 }
 
+}  // namespace
+
+std::string ros_image_path(const std::string& yaml_path, const RosMapInfo& info,
+                           const std::string& image_folder) {
+    const std::string image_path = image_path_for(yaml_path, info.image);
+    if (image_folder.empty()) return image_path;
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path root = fs::weakly_canonical(image_folder, ec);
+    fs::path canon;
+    if (!ec) canon = fs::weakly_canonical(image_path, ec);
+    bool inside = !ec && !root.empty();
+    if (inside) {
+        auto r = root.begin(), q = canon.begin();
+        for (; r != root.end(); ++r, ++q) {
+            if (q == canon.end() || *q != *r) {
+                inside = false;
+                break;
+            }
+        }
+        inside = inside && canon != root;
+    }
+    if (!inside)
+        throw ParseError(printable_path(yaml_path), info.image_line,
+                         "image " + detail::quote(info.image, 60) +
+                             " is not a file in the map's folder (an image must lie beside its "
+                             "yaml; for an upload, upload the image first and name it by the "
+                             "name the server gave it)");
+    return canon.string();
+}
+
+namespace {
+
 YAML::Node load_yaml(std::string_view text, const std::string& name) {
     try {
         return YAML::Load(std::string(text));
@@ -364,7 +397,7 @@ LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
     OccupancyThresholds t = info.thresholds;
     t.unknown_is_blocked = options.unknown_is_blocked;
 
-    const std::string image_path = image_path_for(yaml_path, info.image);
+    const std::string image_path = ros_image_path(yaml_path, info, options.image_folder);
     const std::string at = name + ":" + std::to_string(info.image_line) + ": image: ";
     std::string bytes;
     try {

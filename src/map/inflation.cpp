@@ -64,7 +64,7 @@ struct Edge {
     std::int32_t row_lo, row_hi;  // rows whose open strip (r, r+1) the edge's v-range meets
 };
 
-void rasterize_polygon(const Polygon& poly, const Frame& f, Grid& grid) {
+void rasterize_polygon(const Polygon& poly, const Frame& f, Grid& grid, WorkPoll& poll) {
     const std::int32_t w = grid.width(), h = grid.height();
     std::vector<Edge> edges;
     const std::size_t n = poly.vertices.size();
@@ -89,6 +89,7 @@ void rasterize_polygon(const Polygon& poly, const Frame& f, Grid& grid) {
     std::vector<double> crossings;
     std::size_t next = 0;
     for (std::int32_t r = edges.front().row_lo; r <= last_row; ++r) {
+        std::int64_t work = 1;
         while (next < edges.size() && edges[next].row_lo <= r) active.push_back(&edges[next++]);
         std::erase_if(active, [r](const Edge* e) { return e->row_hi < r; });
         const double rd = r;
@@ -106,6 +107,7 @@ void rasterize_polygon(const Polygon& poly, const Frame& f, Grid& grid) {
             const std::int32_t c_lo = clamp_index(std::floor(umin) - 1.0, 0, w - 1);
             const std::int32_t c_hi = clamp_index(std::floor(umax) + 1.0, 0, w - 1);
             if (std::floor(umax) + 1.0 < 0.0 || std::floor(umin) - 1.0 > w - 1) continue;
+            work += c_hi - c_lo + 1;
             for (std::int32_t c = c_lo; c <= c_hi; ++c) {
                 if (grid.is_blocked({c, r})) continue;
                 if (segment_meets_open_square(e->u0, e->v0, e->u1, e->v1, c, rd)) {
@@ -129,14 +131,19 @@ void rasterize_polygon(const Polygon& poly, const Frame& f, Grid& grid) {
             const double last = std::ceil(crossings[i + 1] - 0.5) - 1.0;
             if (last < 0.0 || first > w - 1 || first > last) continue;
             const std::int32_t c_hi = clamp_index(last, 0, w - 1);
-            for (std::int32_t c = clamp_index(first, 0, w - 1); c <= c_hi; ++c) {
+            const std::int32_t c_lo = clamp_index(first, 0, w - 1);
+            work += c_hi - c_lo + 1;
+            for (std::int32_t c = c_lo; c <= c_hi; ++c) {
                 grid.set_blocked({c, r});
             }
         }
+        // The work of a row grows with its active edges and filled cells: a few kilobytes of
+        // scene can describe polygons whose filling costs minutes.
+        if (poll(work + static_cast<std::int64_t>(active.size() + crossings.size()))) return;
     }
 }
 
-void rasterize_circle(const Circle& circle, const Frame& f, Grid& grid) {
+void rasterize_circle(const Circle& circle, const Frame& f, Grid& grid, WorkPoll& poll) {
     const std::int32_t w = grid.width(), h = grid.height();
     const double cu = f.u(circle.centre.x), cv = f.v(circle.centre.y);
     const double rc = snap(circle.radius / f.s);
@@ -152,10 +159,12 @@ void rasterize_circle(const Circle& circle, const Frame& f, Grid& grid) {
         const double c_lo = std::floor(cu - half) - 1.0, c_hi = std::ceil(cu + half);
         if (c_hi < 0.0 || c_lo > w - 1) continue;
         const std::int32_t c_end = clamp_index(c_hi, 0, w - 1);
-        for (std::int32_t c = clamp_index(c_lo, 0, w - 1); c <= c_end; ++c) {
+        const std::int32_t c_begin = clamp_index(c_lo, 0, w - 1);
+        for (std::int32_t c = c_begin; c <= c_end; ++c) {
             const double dx = std::max({0.0, c - cu, cu - (c + 1.0)});
             if (dx * dx + dy * dy < r2) grid.set_blocked({c, r});
         }
+        if (poll(c_end - c_begin + 2)) return;
     }
 }
 
@@ -266,12 +275,19 @@ InflationRule scene_inflation_rule(const Scene& scene) {
     return scene.inflation.value_or(InflationRule::Overlap);
 }
 
-Grid rasterize(const Scene& scene, std::int64_t max_cells) {
+Grid rasterize(const Scene& scene, std::int64_t max_cells, const StopCondition* stop) {
     const GridSize size = scene_grid_size(scene, max_cells);
     Grid grid(size.width, size.height);
     const Frame f{scene.min_x, scene.max_y, scene.cell_size};
-    for (const auto& poly : scene.polygons) rasterize_polygon(poly, f, grid);
-    for (const auto& circle : scene.circles) rasterize_circle(circle, f, grid);
+    WorkPoll poll(stop);
+    for (const auto& poly : scene.polygons) {
+        if (poll()) return grid;
+        rasterize_polygon(poly, f, grid, poll);
+    }
+    for (const auto& circle : scene.circles) {
+        if (poll()) return grid;
+        rasterize_circle(circle, f, grid, poll);
+    }
     return grid;
 }
 

@@ -8,7 +8,7 @@
 
 namespace saco::serve_detail {
 
-inline constexpr int kServeApiVersion = 1;
+inline constexpr int kServeApiVersion = 2;  // 2: ViewerServerOptions::allow_hosts
 
 enum class ServeStatus : int { Ok = 0, ConfigError = 1, IoError = 2, Other = 3 };
 

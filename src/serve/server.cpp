@@ -1,7 +1,9 @@
-// The viewer server (libsaco_serve.so, loaded by saco::io's run_viewer_server): cpp-httplib
-// routes over the map readers, a bounded map cache and run_plan_query. Every bound is enforced
-// here: the body size before it is read, read and write timeouts, the connection threads and
-// their queue, the plans running and waiting, each plan's time and memory.
+// The viewer server (libsaco_serve.so, loaded by saco::io's run_viewer_server): saco's own
+// HTTP layer (http.hpp) with routes over the map readers, a bounded map cache and
+// run_plan_query. Every bound is enforced here or in the HTTP layer: who may ask (the Host and
+// Origin of a request, the content types a web page cannot send across origins), each
+// request's sizes and deadline, the connections, the plans running and waiting, each plan's
+// and each map load's time and memory. docs/viewer.md has the threat model.
 
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -10,6 +12,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
@@ -25,15 +28,16 @@
 #include <mutex>
 #include <new>
 #include <optional>
+#include <set>
 #include <string>
 #include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
 
-#include <httplib.h>
-
+#include "http.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/frame.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/map_io.hpp"
 #include "saco/io/plan_query.hpp"
@@ -55,66 +59,12 @@ class NotFound : public Error {
     explicit NotFound(const std::string& what) : Error(what) {}
 };
 
-/// Read and write timeouts per connection, and how long an idle keep-alive connection holds its
-/// thread: a slow or idle client holds one thread for at most this long.
-constexpr int kSocketTimeoutSeconds = 5;
-constexpr int kKeepAliveSeconds = 2;
-/// Connection threads besides the plans' (workers + queue): static files, maps, the 503s.
+/// Connection threads besides the plans' (workers + queue): static files, maps, the 503s. Only
+/// complete requests reach these threads (the HTTP layer reads every connection on its own
+/// event thread), so a slow client never holds one.
 constexpr int kSpareThreads = 4;
-/// Accepted connections waiting for a thread; beyond it the accept loop waits (the system's
-/// listen queue holds the rest).
-constexpr std::size_t kPendingConnections = 256;
-/// The system's listen queue: cpp-httplib listens with 5, which a burst of clients overflows
-/// (their connections then fail), so the socket listens again with this.
-constexpr int kListenBacklog = 512;
 /// Entries looked at when listing a folder (a huge tree is listed in part, not for minutes).
 constexpr std::size_t kMaxListedEntries = 20000;
-
-// --- the connection threads: httplib's ThreadPool queues without bound; this one does not.
-class BoundedPool : public httplib::TaskQueue {
-  public:
-    BoundedPool(std::size_t threads, std::size_t pending) : pending_(pending) {
-        for (std::size_t i = 0; i < threads; ++i) threads_.emplace_back([this] { work(); });
-    }
-    void enqueue(std::function<void()> fn) override {
-        std::unique_lock<std::mutex> lock(mutex_);
-        room_.wait(lock, [&] { return jobs_.size() < pending_ || shutdown_; });
-        jobs_.push_back(std::move(fn));
-        lock.unlock();
-        ready_.notify_one();
-    }
-    void shutdown() override {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            shutdown_ = true;
-        }
-        ready_.notify_all();
-        room_.notify_all();
-        for (auto& t : threads_) t.join();
-    }
-
-  private:
-    void work() {
-        for (;;) {
-            std::function<void()> fn;
-            {
-                std::unique_lock<std::mutex> lock(mutex_);
-                ready_.wait(lock, [&] { return !jobs_.empty() || shutdown_; });
-                if (jobs_.empty()) return;  // shut down, nothing left
-                fn = std::move(jobs_.front());
-                jobs_.pop_front();
-            }
-            room_.notify_one();
-            fn();
-        }
-    }
-    std::size_t pending_;
-    std::vector<std::thread> threads_;
-    std::deque<std::function<void()>> jobs_;
-    std::mutex mutex_;
-    std::condition_variable ready_, room_;
-    bool shutdown_ = false;
-};
 
 // --- admission: at most `workers` heavy requests (plans, map loads) at once, `queue` waiting.
 class Gate {
@@ -192,22 +142,18 @@ bool inside(const fs::path& p, const fs::path& root) {
     return true;
 }
 
-/// The image a ROS yaml names (its `image:` value), or empty.
-std::string yaml_image(const fs::path& yaml) {
-    std::ifstream in(yaml);
-    std::string line;
-    for (int n = 0; n < 200 && std::getline(in, line); ++n) {
-        const auto pos = line.find("image:");
-        if (pos == std::string::npos || line.find_first_not_of(" \t") != pos) continue;
-        std::string v = line.substr(pos + 6);
-        const auto hash = v.find(" #");
-        if (hash != std::string::npos) v.resize(hash);
-        const auto b = v.find_first_not_of(" \t\"'");
-        const auto e = v.find_last_not_of(" \t\r\"'");
-        return b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
-    }
-    return {};
-}
+/// A request the server refuses to serve to its sender (403): a foreign Host or Origin, a
+/// content type a web page may send across origins without asking.
+class Forbidden : public Error {
+  public:
+    explicit Forbidden(const std::string& what) : Error(what) {}
+};
+
+/// The server's time budget ended while a map was read, rasterised or inflated (503).
+class TimeUp : public Error {
+  public:
+    explicit TimeUp(const std::string& what) : Error(what) {}
+};
 
 struct MapEntry {
     std::string name;
@@ -219,13 +165,53 @@ struct Config {
     std::vector<fs::path> folders;  // canonical
     int workers = 2;
     int queue = 16;
+    int max_threads = 2;  ///< a plan request's `threads`: the hardware threads
     double time_budget = 10.0;
     std::int64_t max_memory_bytes = kDefaultMaxPlannerMemory;
     std::size_t max_body = 16u << 20;
     std::size_t cache = 8;
 };
 
-/// The readable maps of the folders, sorted by name (the first folder wins a name).
+/// `text` with every `from` replaced by `to` (server paths out of messages).
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+    if (from.empty()) return text;
+    for (std::size_t pos = 0; (pos = text.find(from, pos)) != std::string::npos; pos += to.size())
+        text.replace(pos, from.size(), to);
+    return text;
+}
+
+/// Prints each warning about the served folders once (the listing is made again per request).
+void warn_once(const std::string& text) {
+    static std::mutex mutex;
+    static std::set<std::string> said;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (said.size() < 10000 && said.insert(text).second)
+        std::fprintf(stderr, "warning: %s\n", text.c_str());
+}
+
+/// A yaml of a served folder: the canonical image it names when the server serves it; nullopt
+/// (with a warning) when its image lies outside its folder or its header is refused (a bad
+/// origin, a bad resolution, not a map_server yaml).
+std::optional<std::string> servable_yaml_image(const fs::path& yaml, const std::string& name) {
+    try {
+        const std::string text = read_file_limited(yaml.string(), 1 << 20);
+        const RosMapInfo info = parse_ros_map_info(text, name);
+        MapFrame frame;
+        frame.resolution = info.resolution;
+        frame.origin_x = info.origin_x;
+        frame.origin_y = info.origin_y;
+        frame.origin_yaw = info.origin_yaw;
+        validate(frame);
+        return ros_image_path(yaml.string(), info, yaml.parent_path().string());
+    } catch (const Error& e) {
+        warn_once("--maps: " + quote_path(name) +
+                  " is not served: " + replace_all(e.what(), yaml.string(), name));
+        return std::nullopt;
+    }
+}
+
+/// The readable maps of the folders, sorted by name (the first folder wins a name). Names that
+/// are not valid UTF-8 are left out (no request can name them).
 std::vector<MapEntry> list_maps(const Config& cfg) {
     std::map<std::string, MapEntry> found;
     for (const fs::path& root : cfg.folders) {
@@ -244,11 +230,12 @@ std::vector<MapEntry> list_maps(const Config& cfg) {
             if (e2 || !inside(canon, root)) continue;  // a link out of the folder
             const std::string ext = extension_of(it->path().filename().string());
             if (listed_format(ext).empty()) continue;
+            const std::string name = it->path().lexically_relative(root).generic_string();
+            if (!http::valid_utf8(name)) continue;
             if (ext == ".yaml" || ext == ".yml") {
-                const std::string image = yaml_image(it->path());
-                if (!image.empty())
-                    images.push_back(
-                        fs::weakly_canonical(it->path().parent_path() / image, e2).string());
+                const auto image = servable_yaml_image(it->path(), name);
+                if (!image) continue;
+                images.push_back(*image);
             }
             files.push_back(it->path());
         }
@@ -278,7 +265,7 @@ std::vector<MapEntry> list_maps(const Config& cfg) {
 fs::path resolve_name(const Config& cfg, const std::string& name) {
     const NotFound unknown("unknown map " + quote_path(name) + " (see GET /api/maps)");
     if (name.empty() || name.size() > 4096 || name.find('\0') != std::string::npos ||
-        name.front() == '/' || name.find('\\') != std::string::npos)
+        name.front() == '/' || name.find('\\') != std::string::npos || !http::valid_utf8(name))
         throw unknown;
     const fs::path rel(name);
     if (rel.is_absolute() || rel.has_root_name()) throw unknown;
@@ -307,45 +294,129 @@ fs::path resolve_name(const Config& cfg, const std::string& name) {
 
 // --- the map cache ---------------------------------------------------------------------------
 
-struct LoadedEntry {
-    std::string name;
+/// A loaded map and, built on first demand, its map document (GET /api/maps/NAME), shared by
+/// every request for it: twenty clients of one large map hold one map and one document.
+struct CachedMap {
     std::shared_ptr<const PlanningMap> map;
+    double bytes = 0.0;  ///< the map's estimated memory, and the document's
+
+    std::shared_ptr<const std::string> document() const {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!doc_) doc_ = std::make_shared<const std::string>(build());
+        return doc_;
+    }
+
+  private:
+    std::string build() const;
+    mutable std::mutex mutex_;
+    mutable std::shared_ptr<const std::string> doc_;
 };
 
+/// `json::dump`, with bytes that are not UTF-8 (a file name) replaced, never thrown on.
+std::string dump(const json& doc, int indent = -1) {
+    return doc.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
+std::string CachedMap::build() const {
+    const PlanningMap& m = *map;
+    const std::int32_t w = m.grid.width(), h = m.grid.height();
+    const json meta = {{"name", m.file},
+                       {"format", m.format},
+                       {"width", w},
+                       {"height", h},
+                       {"inflate", json_number(m.inflate)},
+                       {"frame",
+                        {{"resolution", json_number(m.frame.resolution)},
+                         {"origin",
+                          {json_number(m.frame.origin_x), json_number(m.frame.origin_y),
+                           json_number(m.frame.origin_yaw)}},
+                         {"name", m.frame.name}}},
+                       {"default_start", {0, 0}},
+                       {"default_goal", {w - 1, h - 1}}};
+    std::string doc = dump(meta);
+    doc.pop_back();  // the closing brace: the cells go last, written straight into the text
+    doc += ",\"cells\":\"";
+    const std::size_t first = doc.size();
+    doc.resize(first + static_cast<std::size_t>(w) * static_cast<std::size_t>(h), '0');
+    for (std::int32_t y = 0; y < h; ++y) {
+        for (std::int32_t x = 0; x < w; ++x) {
+            const Cell c{x, y};
+            char& v = doc[first + static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                          static_cast<std::size_t>(x)];
+            if (m.is_unknown(c)) {
+                v = '3';
+            } else if (m.original.is_blocked(c)) {
+                v = '1';
+            } else if (m.grid.is_blocked(c)) {
+                v = '2';
+            }
+        }
+    }
+    doc += "\"}";
+    return doc;
+}
+
+/// The maps loaded, least recently used dropped past `capacity` maps or `max_bytes` of them
+/// (the newest is always kept). A map being loaded is loaded once: requests for it meanwhile
+/// wait for that load instead of reading it again.
 class MapCache {
   public:
-    explicit MapCache(std::size_t capacity) : capacity_(capacity) {}
-    std::shared_ptr<const PlanningMap> find(const std::string& key) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        const auto it = index_.find(key);
-        if (it == index_.end()) return nullptr;
-        lru_.splice(lru_.begin(), lru_, it->second);  // most recent first
-        return it->second->second;
-    }
-    void put(const std::string& key, std::shared_ptr<const PlanningMap> map) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (const auto it = index_.find(key); it != index_.end()) {
-            lru_.erase(it->second);
-            index_.erase(it);
+    MapCache(std::size_t capacity, double max_bytes) : capacity_(capacity), max_bytes_(max_bytes) {}
+
+    std::shared_ptr<const CachedMap> get(const std::string& key,
+                                         const std::function<std::shared_ptr<CachedMap>()>& load) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        for (;;) {
+            if (const auto it = index_.find(key); it != index_.end()) {
+                lru_.splice(lru_.begin(), lru_, it->second);  // most recent first
+                return it->second->second;
+            }
+            if (loading_.count(key) == 0) break;
+            done_.wait(lock);  // then look again: a load cut short or failed is not kept
         }
-        lru_.emplace_front(key, std::move(map));
+        loading_.insert(key);
+        lock.unlock();
+        std::shared_ptr<CachedMap> entry;
+        try {
+            entry = load();
+        } catch (...) {
+            lock.lock();
+            loading_.erase(key);
+            done_.notify_all();
+            throw;
+        }
+        lock.lock();
+        loading_.erase(key);
+        if (entry->map->complete) put(key, entry);
+        done_.notify_all();
+        return entry;
+    }
+
+  private:
+    void put(const std::string& key, std::shared_ptr<const CachedMap> entry) {
+        total_ += entry->bytes;
+        lru_.emplace_front(key, std::move(entry));
         index_[key] = lru_.begin();
-        while (lru_.size() > capacity_) {
+        while (lru_.size() > 1 && (lru_.size() > capacity_ || total_ > max_bytes_)) {
+            total_ -= lru_.back().second->bytes;
             index_.erase(lru_.back().first);
             lru_.pop_back();
         }
     }
 
-  private:
-    using Item = std::pair<std::string, std::shared_ptr<const PlanningMap>>;
+    using Item = std::pair<std::string, std::shared_ptr<const CachedMap>>;
     std::mutex mutex_;
+    std::condition_variable done_;
     std::size_t capacity_;
+    double max_bytes_;
+    double total_ = 0.0;
     std::list<Item> lru_;
     std::map<std::string, std::list<Item>::iterator> index_;
+    std::set<std::string> loading_;
 };
 
-/// Uploaded files, in a private folder removed at the end; at most `capacity` kept (the oldest
-/// file removed first).
+/// Uploaded files, in a private folder (mode 0700) removed at the end; at most `capacity` kept
+/// (the oldest file removed first).
 class Uploads {
   public:
     explicit Uploads(std::size_t capacity) : capacity_(capacity) {
@@ -359,6 +430,7 @@ class Uploads {
         std::error_code ec;
         fs::remove_all(dir_, ec);
     }
+    const fs::path& folder() const { return dir_; }
     /// Stores the bytes; their name "upload/<16 hex>.ext" and the file.
     std::pair<std::string, fs::path> add(const std::string& bytes, const std::string& ext) {
         std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64
@@ -399,175 +471,289 @@ class Uploads {
     std::deque<std::string> order_;
 };
 
-/// `text` with every `from` replaced by `to` (server paths out of messages).
-std::string replace_all(std::string text, const std::string& from, const std::string& to) {
-    if (from.empty()) return text;
-    for (std::size_t pos = 0; (pos = text.find(from, pos)) != std::string::npos; pos += to.size())
-        text.replace(pos, from.size(), to);
-    return text;
+std::string format_seconds(double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", s);
+    return buf;
 }
 
 class Server {
   public:
-    Server(const Config& cfg, std::atomic<bool>& stopping)
+    Server(const Config& cfg, const std::atomic<bool>& stopping)
         : cfg_(cfg),
           gate_(cfg.workers, cfg.queue),
-          cache_(cfg.cache),
+          cache_(cfg.cache, static_cast<double>(cfg.max_memory_bytes)),
           uploads_(std::max<std::size_t>(cfg.cache, 8)),
           stopping_(stopping) {}
 
     /// The map `name` (a listed one or an upload) inflated as asked, from the cache or read.
-    std::shared_ptr<const PlanningMap> map(const std::string& name, std::optional<double> inflate,
-                                           std::optional<InflationRule> rule) {
+    /// A read runs under a worker (unless the caller holds one: `admitted`) and under `stop`
+    /// (null: the server's own time budget); a read cut short by it comes back incomplete for
+    /// a plan (`stop` given) and is TimeUp otherwise. Incomplete maps are not cached.
+    std::shared_ptr<const CachedMap> map(const std::string& name, std::optional<double> inflate,
+                                         std::optional<InflationRule> rule,
+                                         const StopCondition* stop, bool admitted) {
         fs::path path;
+        std::string image_folder;
         if (const auto up = uploads_.find(name)) {
             path = *up;
+            image_folder = uploads_.folder().string();  // an upload's image is an upload
         } else if (name.rfind("upload/", 0) == 0) {
             throw NotFound("unknown map " + quote_path(name) +
                            " (uploads are kept while they are among the latest)");
         } else {
             path = resolve_name(cfg_, name);
+            image_folder = path.parent_path().string();
         }
         char key_tail[64];
         std::snprintf(key_tail, sizeof key_tail, "\n%.17g\n%d", inflate ? *inflate : -1.0,
                       rule ? static_cast<int>(*rule) : -1);
         const std::string key = path.string() + key_tail;
-        if (auto hit = cache_.find(key)) return hit;
-        Admitted admitted(gate_);
-        PlanningMapOptions o;
-        o.inflate = inflate;
-        o.rule = rule;
-        RunMemoryPlan memory;  // the map alone; each plan checks its own memory
-        o.read.memory = run_memory_budget(cfg_.max_memory_bytes, memory);
-        PlanningMap loaded;
-        try {
-            loaded = load_planning_map(path.string(), o);
-        } catch (const ParseError& e) {
-            throw ConfigError(replace_all(e.what(), path.string(), name));
-        } catch (const IoError& e) {
-            throw ConfigError(replace_all(e.what(), path.string(), name));
-        }
-        loaded.file = name;  // the JSON names the map as the client did, not the server's path
-        for (std::string& w : loaded.warnings) w = replace_all(w, path.string(), name);
-        auto shared = std::make_shared<const PlanningMap>(std::move(loaded));
-        cache_.put(key, shared);
-        return shared;
-    }
-
-    static json map_json(const PlanningMap& m) {
-        const std::int32_t w = m.grid.width(), h = m.grid.height();
-        std::string cells(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), '0');
-        for (std::int32_t y = 0; y < h; ++y) {
-            for (std::int32_t x = 0; x < w; ++x) {
-                const Cell c{x, y};
-                char& v = cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
-                                static_cast<std::size_t>(x)];
-                if (m.is_unknown(c)) {
-                    v = '3';
-                } else if (m.original.is_blocked(c)) {
-                    v = '1';
-                } else if (m.grid.is_blocked(c)) {
-                    v = '2';
-                }
+        auto entry = cache_.get(key, [&] {
+            std::optional<Admitted> gate;
+            if (!admitted) gate.emplace(gate_);
+            StopCondition own;
+            own.set_time_budget(cfg_.time_budget);
+            own.set_cancel_flag(&stopping_);
+            const StopCondition* budget = stop != nullptr ? stop : &own;
+            PlanningMapOptions o;
+            o.inflate = inflate;
+            o.rule = rule;
+            o.stop = budget;
+            o.read.stop = budget;
+            o.read.image_folder = image_folder;
+            RunMemoryPlan memory;  // the map alone; each plan checks its own memory
+            o.read.memory = run_memory_budget(cfg_.max_memory_bytes, memory);
+            PlanningMap loaded;
+            try {
+                loaded = load_planning_map(path.string(), o);
+            } catch (const ParseError& e) {
+                throw ConfigError(replace_all(e.what(), path.string(), name));
+            } catch (const IoError& e) {
+                throw ConfigError(replace_all(e.what(), path.string(), name));
+            } catch (const LimitError& e) {
+                throw LimitError(replace_all(e.what(), path.string(), name));
+            } catch (const ConfigError& e) {
+                throw ConfigError(replace_all(e.what(), path.string(), name));
             }
+            if (budget->has_fired()) loaded.complete = false;  // cut short after the read
+            loaded.file = name;  // the JSON names the map as the client did, not the path
+            for (std::string& w : loaded.warnings) w = replace_all(w, path.string(), name);
+            auto out = std::make_shared<CachedMap>();
+            const double cells = static_cast<double>(loaded.grid.width()) * loaded.grid.height();
+            out->bytes = (kLoadedMapBytesPerCell + 1.0) * cells;  // + the document
+            out->map = std::make_shared<const PlanningMap>(std::move(loaded));
+            return out;
+        });
+        if (!entry->map->complete && stop == nullptr) {
+            throw TimeUp(stopping_.load()
+                             ? "the server is stopping"
+                             : "map " + quote_path(name) +
+                                   " could not be read and prepared within the server's "
+                                   "--time-budget of " +
+                                   format_seconds(cfg_.time_budget) + " s");
         }
-        return {{"name", m.file},
-                {"format", m.format},
-                {"width", w},
-                {"height", h},
-                {"inflate", json_number(m.inflate)},
-                {"frame",
-                 {{"resolution", json_number(m.frame.resolution)},
-                  {"origin",
-                   {json_number(m.frame.origin_x), json_number(m.frame.origin_y),
-                    json_number(m.frame.origin_yaw)}},
-                  {"name", m.frame.name}}},
-                {"default_start", {0, 0}},
-                {"default_goal", {w - 1, h - 1}},
-                {"cells", std::move(cells)}};
+        return entry;
     }
 
-    static std::optional<double> inflate_param(const httplib::Request& req) {
-        if (!req.has_param("inflate")) return std::nullopt;
-        const std::string t = req.get_param_value("inflate");
+    static std::optional<double> inflate_param(const http::Request& req) {
+        const std::string* t = req.param("inflate");
+        if (t == nullptr) return std::nullopt;
         std::size_t used = 0;
         double v = 0.0;
         try {
-            v = std::stod(t, &used);
+            v = std::stod(*t, &used);
         } catch (const std::exception&) {
             used = 0;
         }
-        if (used == 0 || used != t.size() || !std::isfinite(v) || v < 0.0 || v > 1e9)
-            throw ConfigError("inflate '" + t + "' must be a finite margin >= 0 cells");
+        if (used == 0 || used != t->size() || !std::isfinite(v) || v < 0.0 || v > 1e9)
+            throw ConfigError("inflate '" + *t + "' must be a finite margin >= 0 cells");
         return v;
     }
-    static std::optional<InflationRule> rule_param(const httplib::Request& req) {
-        if (!req.has_param("inflation_rule")) return std::nullopt;
-        return parse_inflation_rule(req.get_param_value("inflation_rule"));
+    static std::optional<InflationRule> rule_param(const http::Request& req) {
+        const std::string* t = req.param("inflation_rule");
+        if (t == nullptr) return std::nullopt;
+        return parse_inflation_rule(*t);
     }
 
     json plan(const std::string& body) {
         const json request = parse_json(body, "plan request");
         PlanQuery q = plan_query_from_json(request);
-        const std::shared_ptr<const PlanningMap> m = map(q.map, q.inflate, q.inflation_rule);
+        if (q.threads > cfg_.max_threads)
+            throw ConfigError("threads " + std::to_string(q.threads) +
+                              " is over this server's limit of " +
+                              std::to_string(cfg_.max_threads) + " (its hardware threads)");
+        // One budget for the whole request, from when a worker takes it: reading the map (when
+        // it is not cached), preparing it and planning.
         Admitted admitted(gate_);
         StopCondition stop;
         stop.set_time_budget(q.time_budget > 0.0 ? std::min(q.time_budget, cfg_.time_budget)
                                                  : cfg_.time_budget);
         stop.set_cancel_flag(&stopping_);
+        const auto entry = map(q.map, q.inflate, q.inflation_rule, &stop, true);
         q.limits.max_memory_bytes = cfg_.max_memory_bytes;
-        return run_plan_query(*m, q, &stop);
+        return run_plan_query(*entry->map, q, &stop);
     }
 
-    json upload(const httplib::Request& req) {
-        const std::string file = req.get_param_value("name");
-        if (file.empty() || file.size() > 255 || file.find('/') != std::string::npos ||
-            file.find('\0') != std::string::npos)
+    std::shared_ptr<const std::string> upload(const http::Request& req) {
+        const std::string* file = req.param("name");
+        if (file == nullptr || file->empty() || file->size() > 255 ||
+            file->find('/') != std::string::npos || file->find('\0') != std::string::npos)
             throw ConfigError("POST /api/maps needs ?name=FILE.EXT (a file name, no folder)");
-        const std::string ext = extension_of(file);
+        const std::string ext = extension_of(*file);
         if (listed_format(ext).empty())
-            throw ConfigError("upload " + quote_path(file) +
+            throw ConfigError("upload " + quote_path(*file) +
                               ": the extension must be one of .txt, .map, .yaml, .pgm, .png, "
                               ".json");
         const auto [name, path] = uploads_.add(req.body, ext);
-        return map_json(*map(name, inflate_param(req), rule_param(req)));
+        return map(name, inflate_param(req), rule_param(req), nullptr, false)->document();
     }
 
     const Config& cfg_;
     Gate gate_;
     MapCache cache_;
     Uploads uploads_;
-    std::atomic<bool>& stopping_;
+    const std::atomic<bool>& stopping_;
 };
 
-void send_json(httplib::Response& res, const json& doc, int status = 200) {
-    res.status = status;
-    res.set_content(doc.dump(), "application/json");
+// --- who may ask -------------------------------------------------------------------------------
+
+std::string lower(std::string s) {
+    for (char& c : s)
+        if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+    return s;
 }
 
-void send_error(httplib::Response& res, int status, const std::string& message) {
-    res.status = status;
-    res.set_content(json{{"error", message}}.dump(), "application/json");
-    if (status == 503) res.set_header("Retry-After", "1");
+bool is_ipv4_literal(std::string_view s) {
+    int parts = 0;
+    std::size_t i = 0;
+    while (i <= s.size()) {
+        std::size_t j = i;
+        while (j < s.size() && s[j] >= '0' && s[j] <= '9') ++j;
+        if (j == i || j - i > 3) return false;
+        ++parts;
+        if (j == s.size()) break;
+        if (s[j] != '.') return false;
+        i = j + 1;
+    }
+    return parts == 4;
+}
+
+bool is_ipv6_literal(std::string_view s) {  // "[...]"
+    if (s.size() < 4 || s.front() != '[' || s.back() != ']') return false;
+    for (char c : s.substr(1, s.size() - 2))
+        if (!std::isxdigit(static_cast<unsigned char>(c)) && c != ':' && c != '.') return false;
+    return true;
+}
+
+/// The Host and Origin values a request to this server may carry. A page of another site can
+/// make a browser send requests here (DNS rebinding points one of its names at 127.0.0.1), but
+/// the browser names that site in Host and Origin: only this server's own names pass.
+class Access {
+  public:
+    Access(const std::string& host, int port, const std::vector<std::string>& extra) {
+        std::vector<std::string> names{"localhost", "127.0.0.1", "[::1]"};
+        std::string h = lower(host);
+        if (h.find(':') != std::string::npos && h.front() != '[') h = "[" + h + "]";
+        names.push_back(h);
+        for (const std::string& e : extra) names.push_back(lower(e));
+        wildcard_ = h == "0.0.0.0" || h == "[::]";
+        port_ = std::to_string(port);
+        for (const std::string& n : names) {
+            hosts_.insert(n + ":" + port_);
+            if (port == 80) hosts_.insert(n);
+        }
+        for (const std::string& n : names) names_ += (names_.empty() ? "" : ", ") + n;
+        names_ += " with port " + port_;
+    }
+
+    /// Empty when the request may be served; else why not.
+    std::string refusal(const http::Request& req) const {
+        if (const std::string* host = req.header("host"); host != nullptr && !allowed(*host))
+            return "Host " + quote_path(*host) + " is not a name of this server (" + names_ +
+                   "; more with --allow-host)";
+        if (const std::string* origin = req.header("origin")) {
+            const std::string o = lower(*origin);
+            if (o.rfind("http://", 0) != 0 || !allowed(o.substr(7)))
+                return "a request from the page of another site (Origin " + quote_path(*origin) +
+                       ") is refused";
+        }
+        if (req.path.rfind("/api/", 0) == 0) {
+            // Browsers say where a request comes from; an API call must come from the viewer.
+            if (const std::string* site = req.header("sec-fetch-site")) {
+                if (*site != "same-origin" && *site != "none")
+                    return "a request from the page of another site (Sec-Fetch-Site " +
+                           quote_path(*site) + ") is refused";
+            }
+        }
+        return {};
+    }
+
+  private:
+    bool allowed(const std::string& value) const {
+        const std::string v = lower(value);
+        if (hosts_.count(v) != 0) return true;
+        if (!wildcard_) return false;
+        // Bound to every address: any IP literal with the port (no name can be rebound).
+        const std::size_t colon = v.rfind(':');
+        if (colon == std::string::npos || v.substr(colon + 1) != port_) return false;
+        const std::string name = v.substr(0, colon);
+        return is_ipv4_literal(name) || is_ipv6_literal(name);
+    }
+
+    std::set<std::string> hosts_;
+    std::string names_;
+    std::string port_;
+    bool wildcard_ = false;
+};
+
+/// The media type of a Content-Type value, in lower case, without parameters.
+std::string media_type(const std::string* value) {
+    if (value == nullptr) return {};
+    std::string t = lower(value->substr(0, value->find(';')));
+    while (!t.empty() && (t.back() == ' ' || t.back() == '\t')) t.pop_back();
+    while (!t.empty() && (t.front() == ' ' || t.front() == '\t')) t.erase(0, 1);
+    return t;
+}
+
+// --- answers -----------------------------------------------------------------------------------
+
+http::Response json_response(const json& doc, int status = 200) {
+    http::Response r;
+    r.status = status;
+    r.body = dump(doc);
+    return r;
+}
+
+http::Response error_response(int status, const std::string& message) {
+    http::Response r = json_response(json{{"error", message}}, status);
+    if (status == 503) r.headers.emplace_back("Retry-After", "1");
+    return r;
 }
 
 /// Runs a handler, turning every exception into its status and {"error": ...}.
 template <class F>
-void guarded(httplib::Response& res, F&& f) {
+http::Response guarded(F&& f) {
     try {
-        f();
+        return f();
     } catch (const NotFound& e) {
-        send_error(res, 404, e.what());
+        return error_response(404, e.what());
+    } catch (const Forbidden& e) {
+        return error_response(403, e.what());
     } catch (const Busy& e) {
-        send_error(res, 503, e.what());
+        return error_response(503, e.what());
+    } catch (const TimeUp& e) {
+        http::Response r = error_response(503, e.what());
+        r.headers.clear();  // not a moment's congestion: retrying at once would not help
+        return r;
     } catch (const Error& e) {  // ConfigError, ParseError, LimitError, IoError
-        send_error(res, 400, e.what());
+        return error_response(400, e.what());
     } catch (const std::bad_alloc&) {
-        send_error(res, 500, "out of memory");
+        return error_response(500, "out of memory");
     } catch (const std::exception& e) {
-        send_error(res, 500, e.what());
+        return error_response(500, e.what());
     } catch (...) {
-        send_error(res, 500, "unexpected error");
+        return error_response(500, "unexpected error");
     }
 }
 
@@ -579,122 +765,130 @@ const char* content_type(const std::string& file) {
     return "application/octet-stream";
 }
 
+/// Logs refused requests on stderr, at most one line a second (a hostile page may send many).
+void log_refusal(const http::Request& req, const std::string& why) {
+    static std::mutex mutex;
+    static auto last = std::chrono::steady_clock::time_point{};
+    static long skipped = 0;
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < std::chrono::seconds(1)) {
+        ++skipped;
+        return;
+    }
+    last = now;
+    std::string line =
+        "saco serve: refused " + req.method + " " + printable_path(req.path) + ": " + why;
+    if (skipped > 0) line += " (and " + std::to_string(skipped) + " more refused before)";
+    skipped = 0;
+    std::fprintf(stderr, "%s\n", line.c_str());
+}
+
 void serve(const ViewerServerOptions& options) {
     Config cfg;
     for (const std::string& dir : options.maps) cfg.folders.push_back(fs::weakly_canonical(dir));
-    cfg.workers = options.workers > 0
-                      ? options.workers
-                      : std::max(2, static_cast<int>(std::thread::hardware_concurrency()));
+    const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    cfg.workers = options.workers > 0 ? options.workers : std::max(2, hardware);
+    cfg.max_threads = hardware;
     cfg.queue = options.queue;
     cfg.time_budget = options.time_budget;
     cfg.max_memory_bytes = memory_limit_bytes(options.max_memory_mib);
     cfg.max_body = static_cast<std::size_t>(options.max_body_mib * 1048576.0);
     cfg.cache = static_cast<std::size_t>(options.cache);
 
-    std::atomic<bool> stopping{false};
+    static const std::atomic<bool> never{false};
+    const std::atomic<bool>& stopping = options.stop != nullptr ? *options.stop : never;
     Server server(cfg, stopping);
-    httplib::Server http;
-    const std::size_t threads = static_cast<std::size_t>(cfg.workers + cfg.queue + kSpareThreads);
-    http.new_task_queue = [threads] { return new BoundedPool(threads, kPendingConnections); };
-    http.set_payload_max_length(cfg.max_body);
-    http.set_read_timeout(kSocketTimeoutSeconds, 0);
-    http.set_write_timeout(kSocketTimeoutSeconds, 0);
-    http.set_keep_alive_timeout(kKeepAliveSeconds);
-    http.set_keep_alive_max_count(100);
 
-    for (const ViewerAsset& asset : kViewerAssets) {
-        const std::string route = std::string(asset.name) == "index.html"
-                                      ? std::string("/")
-                                      : "/" + std::string(asset.name);
-        const char* type = content_type(asset.name);
-        http.Get(route, [asset, type](const httplib::Request&, httplib::Response& res) {
-            res.set_content(reinterpret_cast<const char*>(asset.data), asset.size, type);
+    http::ServerLimits limits;
+    limits.request.max_body_bytes = cfg.max_body;
+    limits.handler_threads = static_cast<std::size_t>(cfg.workers + cfg.queue + kSpareThreads);
+    // Request bytes held at once: a few bodies of the largest size, at least 64 MiB.
+    limits.max_buffered_bytes = std::max<std::size_t>(std::size_t{64} << 20, 4 * cfg.max_body);
+    std::unique_ptr<http::Server> http_server;
+    std::shared_ptr<Access> access;
+    const auto handle = [&](const http::Request& req) -> http::Response {
+        return guarded([&]() -> http::Response {
+            if (const std::string why = access->refusal(req); !why.empty()) {
+                log_refusal(req, why);
+                throw Forbidden(why);
+            }
+            const bool get = req.method == "GET" || req.method == "HEAD";
+            const bool post = req.method == "POST";
+            const auto method_not_allowed = [&](const char* allow) {
+                http::Response r =
+                    error_response(405, req.method + " is not served at " +
+                                            printable_path(req.path) + " (allowed: " + allow + ")");
+                r.headers.emplace_back("Allow", allow);
+                return r;
+            };
+            for (const ViewerAsset& asset : kViewerAssets) {
+                const std::string file = asset.name;
+                if (req.path != "/" + file && !(file == "index.html" && req.path == "/")) continue;
+                if (!get) return method_not_allowed("GET, HEAD");
+                http::Response r;
+                r.content_type = content_type(file);
+                r.body.assign(reinterpret_cast<const char*>(asset.data), asset.size);
+                return r;
+            }
+            if (req.path == "/api/planners") {
+                if (!get) return method_not_allowed("GET, HEAD");
+                std::vector<const PlannerInfo*> planners;
+                for (const auto& info : planner_registry()) planners.push_back(&info);
+                http::Response r;
+                r.body = dump(planners_json(planners), 2) + "\n";
+                return r;
+            }
+            if (req.path == "/api/maps") {
+                if (post) {
+                    if (media_type(req.header("content-type")) != "application/octet-stream")
+                        throw Forbidden(
+                            "POST /api/maps takes the file as Content-Type: "
+                            "application/octet-stream (the types a web page may send to "
+                            "another site without asking are refused)");
+                    http::Response r;
+                    r.status = 201;
+                    r.shared_body = server.upload(req);
+                    return r;
+                }
+                if (!get) return method_not_allowed("GET, HEAD, POST");
+                json maps = json::array();
+                for (const MapEntry& e : list_maps(cfg))
+                    maps.push_back({{"name", e.name}, {"format", e.format}});
+                return json_response({{"maps", std::move(maps)}});
+            }
+            if (req.path.rfind("/api/maps/", 0) == 0 && req.path.size() > 10) {
+                if (!get) return method_not_allowed("GET, HEAD");
+                http::Response r;
+                r.shared_body = server
+                                    .map(req.path.substr(10), Server::inflate_param(req),
+                                         Server::rule_param(req), nullptr, false)
+                                    ->document();
+                return r;
+            }
+            if (req.path == "/api/plan") {
+                if (!post) return method_not_allowed("POST");
+                if (media_type(req.header("content-type")) != "application/json")
+                    throw Forbidden(
+                        "POST /api/plan takes Content-Type: application/json (the types a web "
+                        "page may send to another site without asking are refused)");
+                return json_response(server.plan(req.body));
+            }
+            throw NotFound("no such page or API path");
         });
-        if (route == "/")
-            http.Get("/index.html", [asset, type](const httplib::Request&, httplib::Response& res) {
-                res.set_content(reinterpret_cast<const char*>(asset.data), asset.size, type);
-            });
-    }
-    http.Get("/api/planners", [](const httplib::Request&, httplib::Response& res) {
-        guarded(res, [&] {
-            std::vector<const PlannerInfo*> planners;
-            for (const auto& info : planner_registry()) planners.push_back(&info);
-            res.set_content(planners_json(planners).dump(2) + "\n", "application/json");
-        });
-    });
-    http.Get("/api/maps", [&](const httplib::Request&, httplib::Response& res) {
-        guarded(res, [&] {
-            json maps = json::array();
-            for (const MapEntry& e : list_maps(cfg))
-                maps.push_back({{"name", e.name}, {"format", e.format}});
-            send_json(res, {{"maps", std::move(maps)}});
-        });
-    });
-    http.Get(R"(/api/maps/(.+))", [&](const httplib::Request& req, httplib::Response& res) {
-        guarded(res, [&] {
-            const std::string name = req.matches[1];
-            send_json(res, Server::map_json(*server.map(name, Server::inflate_param(req),
-                                                        Server::rule_param(req))));
-        });
-    });
-    http.Post("/api/maps", [&](const httplib::Request& req, httplib::Response& res) {
-        guarded(res, [&] { send_json(res, server.upload(req), 201); });
-    });
-    http.Post("/api/plan", [&](const httplib::Request& req, httplib::Response& res) {
-        guarded(res, [&] { send_json(res, server.plan(req.body)); });
-    });
-    // Statuses without a body of ours (413 from the body limit, 404 for unknown paths, 400 for a
-    // request httplib could not parse) get the JSON error too.
-    http.set_error_handler(
-        httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
-            if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-            std::string message = "HTTP status " + std::to_string(res.status);
-            if (res.status == 400) message = "malformed HTTP request";
-            if (res.status == 413) message = "the request body is over the server's --max-body";
-            if (res.status == 404) message = "no such page or API path";
-            res.set_content(json{{"error", message}}.dump(), "application/json");
-            return httplib::Server::HandlerResponse::Handled;
-        }));
-    http.set_exception_handler(
-        [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
-            guarded(res, [&] { std::rethrow_exception(ep); });
-        });
+    };
 
-    std::atomic<int> listen_fd{-1};
-    http.set_socket_options([&listen_fd](socket_t sock) {
-        httplib::default_socket_options(sock);
-        listen_fd.store(sock);
-    });
-    int port = options.port;
-    if (port == 0) {
-        port = http.bind_to_any_port(options.host);
-        if (port <= 0)
-            throw IoError("cannot listen on " + options.host + ": " + std::strerror(errno));
-    } else if (!http.bind_to_port(options.host, port)) {
-        throw IoError("cannot listen on " + options.host + ":" + std::to_string(port) + ": " +
-                      std::strerror(errno));
+    try {
+        http_server = std::make_unique<http::Server>(options.host, options.port, limits, handle);
+    } catch (const std::runtime_error& e) {
+        throw IoError(e.what());
     }
-    if (listen_fd.load() >= 0) ::listen(listen_fd.load(), kListenBacklog);
+    access = std::make_shared<Access>(options.host, http_server->port(), options.allow_hosts);
     const bool v6 = options.host.find(':') != std::string::npos && options.host.front() != '[';
     const std::string url = "http://" + (v6 ? "[" + options.host + "]" : options.host) + ":" +
-                            std::to_string(port) + "/";
-
-    // stop() is a no-op until listen_after_bind() runs: ask until the loop has ended.
-    std::atomic<bool> done{false};
-    std::thread watcher([&] {
-        while (!done.load()) {
-            if (options.stop != nullptr && options.stop->load()) {
-                stopping.store(true);
-                http.stop();
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-    });
+                            std::to_string(http_server->port()) + "/";
     if (options.on_listening != nullptr) options.on_listening(url.c_str(), options.user);
-    const bool ok = http.listen_after_bind();
-    done.store(true);
-    watcher.join();
-    if (!ok && !stopping.load()) throw IoError("the server stopped listening on " + url);
+    http_server->run(stopping);
 }
 
 ServeStatus run(const ViewerServerOptions& options, ServeError* error) {

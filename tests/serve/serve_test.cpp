@@ -13,8 +13,10 @@
 
 #include <httplib.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/cli_support.hpp"
+#include "support/test_support.hpp"
 
 namespace saco {
 namespace {
@@ -65,17 +68,109 @@ long vm_rss_kib(pid_t pid) {
     return -1;
 }
 
+/// `saco ARGS` (a short-lived command): its exit code and outputs.
+test::CliRun saco_run(const std::string& args) {
+    const fs::path scratch =
+        fs::temp_directory_path() / ("saco_serve_run_" + std::to_string(::getpid()));
+    fs::create_directories(scratch);
+    test::CliRun r = test::run_saco(args, scratch);
+    fs::remove_all(scratch);
+    return r;
+}
+
+long vm_hwm_kib(pid_t pid) {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+    return -1;
+}
+
+/// A connected socket to 127.0.0.1:port, its reads timing out after `seconds`.
+int connect_to(int port, double seconds = 15.0) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (fd < 0) return -1;
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+        ::close(fd);
+        return -1;
+    }
+    timeval tv{static_cast<long>(seconds),
+               static_cast<long>((seconds - static_cast<long>(seconds)) * 1e6)};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    return fd;
+}
+
+bool send_all(int fd, const std::string& bytes) {
+    std::size_t sent = 0;
+    while (sent < bytes.size()) {
+        const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+        if (n <= 0) return false;
+        sent += static_cast<std::size_t>(n);
+    }
+    return true;
+}
+
+/// Everything the server sends until it closes the connection or the read times out.
+std::string read_to_end(int fd) {
+    std::string out;
+    char buf[65536];
+    ssize_t n = 0;
+    while ((n = ::recv(fd, buf, sizeof buf, 0)) > 0) out.append(buf, static_cast<std::size_t>(n));
+    return out;
+}
+
+/// Sends `bytes` on a new connection and returns what the server answered until it closed.
+std::string http_exchange(int port, const std::string& bytes, double seconds = 15.0) {
+    const int fd = connect_to(port, seconds);
+    if (fd < 0) return "(no connection)";
+    send_all(fd, bytes);
+    std::string out = read_to_end(fd);
+    ::close(fd);
+    return out;
+}
+
+/// The status of an answer's first status line ("HTTP/1.1 403 Forbidden" -> 403), 0 if none.
+int status_of(const std::string& answer) {
+    if (answer.rfind("HTTP/1.1 ", 0) != 0 || answer.size() < 12) return 0;
+    return std::atoi(answer.c_str() + 9);
+}
+
+/// FNV-1a 64 of the bytes: the server names an upload by it.
+std::string upload_name(const std::string& bytes, const std::string& ext) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+    return "upload/" + std::string(hex) + ext;
+}
+
 /// A running `saco serve`; stopped with SIGTERM at the end.
 class ServerProcess {
   public:
-    explicit ServerProcess(std::vector<std::string> extra) {
+    /// `tmpdir`: the server's TMPDIR (where it keeps its uploads), when not empty.
+    explicit ServerProcess(std::vector<std::string> extra, const std::string& tmpdir = {}) {
+        std::signal(SIGPIPE, SIG_IGN);
         dir_ = fs::temp_directory_path() /
                ("saco_serve_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
         fs::remove_all(dir_);
         fs::create_directories(dir_);
         std::vector<std::string> args{"serve", "--port", "0"};
         args.insert(args.end(), extra.begin(), extra.end());
+        const char* old_tmp = std::getenv("TMPDIR");
+        const std::string saved = old_tmp != nullptr ? old_tmp : "";
+        if (!tmpdir.empty()) ::setenv("TMPDIR", tmpdir.c_str(), 1);
         pid_ = test::spawn_saco(args, dir_ / "out", dir_ / "err");
+        if (!tmpdir.empty()) {
+            if (old_tmp != nullptr) {
+                ::setenv("TMPDIR", saved.c_str(), 1);
+            } else {
+                ::unsetenv("TMPDIR");
+            }
+        }
         const std::regex line(R"(^saco serve: listening on http://[0-9.]+:(\d+)/\n$)");
         for (int i = 0; i < 1000 && port_ == 0; ++i) {  // 10 s
             std::smatch m;
@@ -106,9 +201,9 @@ class ServerProcess {
         c->set_connection_timeout(30, 0);
         return c;
     }
-    /// SIGTERM, then the exit code (-1: killed by a signal or still running after 10 s).
-    int terminate() {
-        ::kill(pid_, SIGTERM);
+    /// `sig` (SIGTERM), then the exit code (-1: killed by a signal or still running after 10 s).
+    int terminate(int sig = SIGTERM) {
+        ::kill(pid_, sig);
         for (int i = 0; i < 1000; ++i) {
             int status = 0;
             if (::waitpid(pid_, &status, WNOHANG) == pid_) {
@@ -130,6 +225,7 @@ class ServerProcess {
 class ServeTest : public ::testing::Test {
   protected:
     static void SetUpTestSuite() {
+        std::signal(SIGPIPE, SIG_IGN);  // a server closing on a refused body: EPIPE, not death
         // A second maps folder: a map of its own, and a link to a file outside it.
         extra_ = new fs::path(fs::temp_directory_path() /
                               ("saco_serve_maps_" + std::to_string(::getpid())));
@@ -329,7 +425,7 @@ TEST_F(ServeTest, MapsAreListedAndServed) {
 TEST_F(ServeTest, UploadIsPlannable) {
     auto c = server_->client();
     const std::string text = "0 0 0 0\n0 1 1 0\n0 0 0 0\n";
-    const auto r = c->Post("/api/maps?name=mine.txt", text, "text/plain");
+    const auto r = c->Post("/api/maps?name=mine.txt", text, "application/octet-stream");
     ASSERT_TRUE(r);
     ASSERT_EQ(r->status, 201) << r->body;
     const json doc = json::parse(r->body);
@@ -340,8 +436,10 @@ TEST_F(ServeTest, UploadIsPlannable) {
     ASSERT_TRUE(p);
     ASSERT_EQ(p->status, 200) << p->body;
     EXPECT_EQ(json::parse(p->body)["map"]["file"], name);
-    expect_error(c->Post("/api/maps?name=mine.exe", text, "text/plain"), 400, "extension");
-    expect_error(c->Post("/api/maps?name=bad.txt", "0 2\n", "text/plain"), 400, "bad cell");
+    expect_error(c->Post("/api/maps?name=mine.exe", text, "application/octet-stream"), 400,
+                 "extension");
+    expect_error(c->Post("/api/maps?name=bad.txt", "0 2\n", "application/octet-stream"), 400,
+                 "bad cell");
 }
 
 TEST_F(ServeTest, ErrorsAreJsonWithTheirStatus) {
@@ -427,7 +525,8 @@ TEST_F(ServeTest, LargeBodyIsRefusedWithoutBeingHeld) {
     EXPECT_TRUE(refused(r)) << (r ? std::to_string(r->status) : httplib::to_string(r.error()));
     const long after = vm_rss_kib(server_->pid());
     EXPECT_LT(after - before, 50 * 1024) << before << " KiB -> " << after << " KiB";
-    const auto u = server_->client()->Post("/api/maps?name=big.txt", body, "text/plain");
+    const auto u =
+        server_->client()->Post("/api/maps?name=big.txt", body, "application/octet-stream");
     EXPECT_TRUE(refused(u)) << (u ? std::to_string(u->status) : httplib::to_string(u.error()));
     EXPECT_LT(vm_rss_kib(server_->pid()) - before, 50 * 1024);
     const auto still = server_->client()->Get("/api/planners");
@@ -525,6 +624,516 @@ TEST(ServeProcessTest, OtherHostWarns) {
     ASSERT_GT(s.port(), 0) << s.err();
     EXPECT_EQ(s.err().rfind("warning: --host 0.0.0.0 is not a loopback address", 0), 0u) << s.err();
     EXPECT_EQ(s.terminate(), 0);
+}
+
+// --- who may ask: the Host and Origin of a request, the content types of its writes ----------
+
+TEST_F(ServeTest, AForeignHostIsRefused) {
+    const int port = server_->port();
+    const auto get = [&](const std::string& host) {
+        return http_exchange(
+            port, "GET /api/maps HTTP/1.1\r\nHost: " + host + "\r\nConnection: close\r\n\r\n");
+    };
+    const std::string p = std::to_string(port);
+    // DNS rebinding: a hostile name resolved to 127.0.0.1 reaches the server under that name.
+    for (const std::string& host :
+         std::vector<std::string>{"attacker.example:" + p, "attacker.example", "127.0.0.1",
+                                  "localhost:1", "127.0.0.1:" + p + ".evil.example"}) {
+        SCOPED_TRACE(host);
+        const std::string a = get(host);
+        EXPECT_EQ(status_of(a), 403) << a;
+        EXPECT_NE(a.find("is not a name of this server"), std::string::npos) << a;
+        EXPECT_EQ(a.find("\"maps\""), std::string::npos);
+    }
+    for (const std::string& host : std::vector<std::string>{"127.0.0.1:" + p, "localhost:" + p,
+                                                            "LOCALHOST:" + p, "[::1]:" + p}) {
+        SCOPED_TRACE(host);
+        EXPECT_EQ(status_of(get(host)), 200);
+    }
+    // The page itself too.
+    EXPECT_EQ(status_of(http_exchange(port, "GET / HTTP/1.1\r\nHost: evil.example:" + p +
+                                                "\r\nConnection: close\r\n\r\n")),
+              403);
+}
+
+TEST_F(ServeTest, CrossOriginWritesAreRefused) {
+    const int port = server_->port();
+    const std::string p = std::to_string(port);
+    const std::string plan = R"({"map": "paper/paper20_recon.txt", "planner": "astar"})";
+    const auto post = [&](const std::string& target, const std::string& extra,
+                          const std::string& body) {
+        return http_exchange(port, "POST " + target + " HTTP/1.1\r\nHost: 127.0.0.1:" + p + "\r\n" +
+                                       extra + "Content-Length: " + std::to_string(body.size()) +
+                                       "\r\nConnection: close\r\n\r\n" + body);
+    };
+    // What a page of another site can send without a preflight, and a foreign Origin.
+    const std::string map_bytes = "0 0 0\n0 0 0\n";
+    struct Case {
+        std::string target, headers;
+    };
+    const std::vector<Case> refused = {
+        {"/api/plan", "Content-Type: text/plain\r\n"},
+        {"/api/plan", "Content-Type: application/x-www-form-urlencoded\r\n"},
+        {"/api/plan", "Content-Type: multipart/form-data; boundary=x\r\n"},
+        {"/api/plan", ""},
+        {"/api/plan", "Content-Type: application/json\r\nOrigin: http://evil.example\r\n"},
+        {"/api/plan", "Content-Type: application/json\r\nOrigin: null\r\n"},
+        {"/api/plan", "Content-Type: application/json\r\nOrigin: http://127.0.0.1:1\r\n"},
+        {"/api/plan", "Content-Type: application/json\r\nSec-Fetch-Site: cross-site\r\n"},
+        {"/api/plan", "Content-Type: application/json\r\nSec-Fetch-Site: same-site\r\n"},
+        {"/api/maps?name=evil.txt", "Content-Type: text/plain\r\n"},
+        {"/api/maps?name=evil.txt", "Content-Type: application/x-www-form-urlencoded\r\n"},
+        {"/api/maps?name=evil.txt", "Content-Type: multipart/form-data; boundary=x\r\n"},
+        {"/api/maps?name=evil.txt", ""},
+        {"/api/maps?name=evil.txt",
+         "Content-Type: application/octet-stream\r\nOrigin: http://evil.example\r\n"},
+    };
+    for (const Case& c : refused) {
+        SCOPED_TRACE(c.target + " " + c.headers);
+        const std::string a = post(c.target, c.headers, c.target == "/api/plan" ? plan : map_bytes);
+        EXPECT_EQ(status_of(a), 403) << a;
+        EXPECT_NE(a.find("{\"error\":"), std::string::npos) << a;
+        EXPECT_EQ(a.find("\"metrics\""), std::string::npos) << "the plan ran";
+    }
+    // None of the refused uploads was stored.
+    auto client = server_->client();
+    const auto stored = client->Get("/api/maps/" + upload_name(map_bytes, ".txt"));
+    ASSERT_TRUE(stored);
+    EXPECT_EQ(stored->status, 404) << stored->body;
+    // Reads from another site's page are refused too (the page could not read them anyway).
+    EXPECT_EQ(status_of(http_exchange(port,
+                                      "GET /api/maps/paper/paper20_recon.txt HTTP/1.1\r\nHost: "
+                                      "127.0.0.1:" +
+                                          p +
+                                          "\r\nOrigin: http://evil.example\r\nConnection: "
+                                          "close\r\n\r\n")),
+              403);
+    // The server's own origin and the viewer's content types pass.
+    EXPECT_EQ(status_of(post("/api/plan",
+                             "Content-Type: application/json; charset=utf-8\r\nOrigin: "
+                             "http://127.0.0.1:" +
+                                 p + "\r\nSec-Fetch-Site: same-origin\r\n",
+                             plan)),
+              200);
+    EXPECT_EQ(status_of(post("/api/maps?name=ok.txt",
+                             "Content-Type: application/octet-stream\r\nOrigin: "
+                             "http://localhost:" +
+                                 p + "\r\n",
+                             map_bytes)),
+              201);
+    // No preflight is granted.
+    const std::string options = http_exchange(
+        port, "OPTIONS /api/plan HTTP/1.1\r\nHost: 127.0.0.1:" + p +
+                  "\r\nOrigin: http://evil.example\r\nAccess-Control-Request-Method: POST\r\n"
+                  "Connection: close\r\n\r\n");
+    EXPECT_GE(status_of(options), 403) << options;
+    EXPECT_EQ(options.find("Access-Control-Allow"), std::string::npos) << options;
+}
+
+// --- the HTTP layer: sizes, deadlines, pipelining, UTF-8 --------------------------------------
+
+TEST_F(ServeTest, PipelinedRequestsAreAnsweredInOrder) {
+    const std::string host = "Host: 127.0.0.1:" + std::to_string(server_->port()) + "\r\n";
+    const std::string a = http_exchange(
+        server_->port(), "GET /api/planners HTTP/1.1\r\n" + host + "\r\n" +
+                             "GET /nothing HTTP/1.1\r\n" + host + "\r\n" +
+                             "GET /api/maps HTTP/1.1\r\n" + host + "Connection: close\r\n\r\n");
+    std::vector<int> statuses;
+    for (std::size_t pos = 0; (pos = a.find("HTTP/1.1 ", pos)) != std::string::npos; ++pos)
+        statuses.push_back(std::atoi(a.c_str() + pos + 9));
+    EXPECT_EQ(statuses, (std::vector<int>{200, 404, 200})) << a.substr(0, 400);
+    EXPECT_NE(a.find("\"maps\""), std::string::npos);
+}
+
+TEST_F(ServeTest, InvalidUtf8IsABadRequest) {
+    auto c = server_->client();
+    for (const char* path : {"/api/maps/%ff%fe.txt", "/api/maps/paper%2F%c0%af.txt",
+                             "/api/maps/%ed%a0%80.txt", "/api/maps/a%2"}) {
+        SCOPED_TRACE(path);
+        const auto r = c->Get(path);
+        ASSERT_TRUE(r);
+        EXPECT_EQ(r->status, 400) << r->body;
+        EXPECT_EQ(r->body.find("type_error"), std::string::npos) << r->body;
+    }
+    const auto u = c->Post("/api/maps?name=%ff.txt", "0 0\n", "application/octet-stream");
+    ASSERT_TRUE(u);
+    EXPECT_EQ(u->status, 400) << u->body;
+    const auto p = c->Post("/api/plan", "{\"map\": \"\xff\xfe.txt\"}", "application/json");
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->status, 400) << p->body;
+}
+
+TEST_F(ServeTest, APlanAsksForNoMoreThreadsThanTheMachineHas) {
+    auto c = server_->client();
+    expect_error(post_plan(*c, {{"map", "paper/paper20_recon.txt"}, {"threads", 256}}), 400,
+                 "threads 256 is over this server's limit");
+}
+
+/// A server whose body limit is 1 MiB.
+class ServeSizes : public ::testing::Test {
+  protected:
+    static void SetUpTestSuite() {
+        server_ = new ServerProcess({"--maps", kMaps, "--max-body", "1"});
+        ASSERT_GT(server_->port(), 0) << server_->err();
+    }
+    static void TearDownTestSuite() { delete server_; }
+    static std::string host() {
+        return "Host: 127.0.0.1:" + std::to_string(server_->port()) + "\r\n";
+    }
+    static inline ServerProcess* server_ = nullptr;
+};
+
+TEST_F(ServeSizes, AChunkedBodyIsHeldToTheBodyLimit) {
+    const long before = vm_rss_kib(server_->pid());
+    const int fd = connect_to(server_->port());
+    ASSERT_GE(fd, 0);
+    ASSERT_TRUE(send_all(fd, "POST /api/plan HTTP/1.1\r\n" + host() +
+                                 "Content-Type: application/json\r\nTransfer-Encoding: "
+                                 "chunked\r\n\r\n"));
+    // 64 chunks of 1 MiB: the server answers 413 once it is past 1 MiB and stops reading.
+    const std::string chunk = "100000\r\n" + std::string(1u << 20, ' ') + "\r\n";
+    int sent = 0;
+    while (sent < 64 && send_all(fd, chunk)) ++sent;
+    const std::string a = read_to_end(fd);
+    ::close(fd);
+    EXPECT_EQ(status_of(a), 413) << a.substr(0, 200) << " after " << sent << " chunks";
+    EXPECT_NE(a.find("--max-body"), std::string::npos);
+    EXPECT_LT(vm_rss_kib(server_->pid()) - before, 16 * 1024);
+}
+
+TEST_F(ServeSizes, TheHeaderBlockIsLimited) {
+    const long before = vm_rss_kib(server_->pid());
+    const int fd = connect_to(server_->port());
+    ASSERT_GE(fd, 0);
+    ASSERT_TRUE(send_all(fd, "GET /api/maps HTTP/1.1\r\n" + host()));
+    // Up to 190 MiB of headers; the server answers 431 after 64 KiB.
+    const std::string line = "X-Filler: " + std::string(1000, 'a') + "\r\n";
+    std::string mib;
+    while (mib.size() < (1u << 20)) mib += line;
+    int sent = 0;
+    while (sent < 190 && send_all(fd, mib)) ++sent;
+    const std::string a = read_to_end(fd);
+    ::close(fd);
+    EXPECT_EQ(status_of(a), 431) << a.substr(0, 200) << " after " << sent << " MiB";
+    EXPECT_LT(sent, 190);
+    EXPECT_LT(vm_rss_kib(server_->pid()) - before, 16 * 1024);
+    // Many small header fields are limited by count.
+    std::string many = "GET /api/maps HTTP/1.1\r\n" + host();
+    for (int i = 0; i < 200; ++i) many += "X-" + std::to_string(i) + ": 1\r\n";
+    EXPECT_EQ(status_of(http_exchange(server_->port(), many + "\r\n")), 431);
+}
+
+TEST_F(ServeSizes, ExpectContinueIsRefusedBeforeAnOversizedBody) {
+    const int fd = connect_to(server_->port());
+    ASSERT_GE(fd, 0);
+    ASSERT_TRUE(send_all(fd, "POST /api/plan HTTP/1.1\r\n" + host() +
+                                 "Content-Type: application/json\r\nContent-Length: 2097152\r\n"
+                                 "Expect: 100-continue\r\n\r\n"));
+    const std::string a = read_to_end(fd);
+    ::close(fd);
+    EXPECT_EQ(status_of(a), 413) << a;
+    EXPECT_EQ(a.find("100 Continue"), std::string::npos) << a;
+    // Within the limit: 100 Continue, then the answer.
+    const int ok = connect_to(server_->port());
+    ASSERT_GE(ok, 0);
+    const std::string body = R"({"map": "paper/paper20_recon.txt", "planner": "astar"})";
+    ASSERT_TRUE(send_all(
+        ok, "POST /api/plan HTTP/1.1\r\n" + host() +
+                "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+                "\r\nExpect: 100-continue\r\nConnection: close\r\n\r\n"));
+    char buf[256];
+    const ssize_t n = ::recv(ok, buf, sizeof buf, 0);
+    ASSERT_GT(n, 0);
+    EXPECT_EQ(std::string(buf, static_cast<std::size_t>(n)).rfind("HTTP/1.1 100 Continue\r\n", 0),
+              0u);
+    ASSERT_TRUE(send_all(ok, body));
+    const std::string answer = read_to_end(ok);
+    ::close(ok);
+    EXPECT_EQ(status_of(answer), 200) << answer.substr(0, 200);
+}
+
+TEST(ServeProcessTest, SlowClientsDoNotStarveTheServer) {
+    ServerProcess s({"--maps", kMaps, "--workers", "2", "--queue", "16"});
+    ASSERT_GT(s.port(), 0) << s.err();
+    // 40 connections trickling a request one byte every 2 s: more than the server's threads.
+    constexpr int kSlow = 40;
+    std::vector<int> fds;
+    for (int i = 0; i < kSlow; ++i) {
+        const int fd = connect_to(s.port(), 1.0);
+        ASSERT_GE(fd, 0);
+        fds.push_back(fd);
+    }
+    const std::string request = "GET /api/planners HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto elapsed = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    std::vector<bool> closed(kSlow, false);
+    std::vector<double> closed_at(kSlow, 0.0);
+    std::atomic<bool> done{false};
+    std::thread trickle([&] {
+        for (std::size_t k = 0; k < request.size() && !done.load(); ++k) {
+            for (int i = 0; i < kSlow; ++i) {
+                if (closed[static_cast<std::size_t>(i)]) continue;
+                if (::send(fds[static_cast<std::size_t>(i)], &request[k], 1, MSG_NOSIGNAL) != 1) {
+                    closed[static_cast<std::size_t>(i)] = true;
+                    closed_at[static_cast<std::size_t>(i)] = elapsed();
+                }
+            }
+            for (int w = 0; w < 20 && !done.load(); ++w)
+                std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+    });
+    // Meanwhile others are answered at once.
+    double worst = 0.0;
+    for (int i = 0; i < 12; ++i) {
+        const auto a = std::chrono::steady_clock::now();
+        auto c = s.client();
+        const auto r = c->Get("/api/planners");
+        ASSERT_TRUE(r);
+        EXPECT_EQ(r->status, 200);
+        worst = std::max(
+            worst, std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
+    EXPECT_LT(worst, 1.0) << "a client waited " << worst << " s behind the slow ones";
+    // Each slow connection is answered 408 (or closed) by its whole-request deadline of 5 s.
+    for (int i = 0; i < kSlow; ++i) {
+        const std::string a = read_to_end(fds[static_cast<std::size_t>(i)]);
+        if (!a.empty()) {
+            EXPECT_EQ(status_of(a), 408) << a.substr(0, 100);
+        }
+    }
+    const double cut = elapsed();
+    done.store(true);
+    trickle.join();
+    for (int fd : fds) ::close(fd);
+    EXPECT_LT(cut, 9.0) << "the slow connections were not cut within the request deadline";
+}
+
+TEST(ServeProcessTest, ASecondServerOnAPortInUseIsRefused) {
+    ServerProcess first({"--maps", kMaps});
+    ASSERT_GT(first.port(), 0) << first.err();
+    const auto r = saco_run("serve --port " + std::to_string(first.port()) + " --maps " + kMaps);
+    EXPECT_EQ(r.code, 1) << r.out << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("error: cannot listen on 127.0.0.1:" + std::to_string(first.port())),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("in use"), std::string::npos) << r.err;
+    // The first one still serves every request.
+    for (int i = 0; i < 10; ++i) {
+        const auto g = first.client()->Get("/api/planners");
+        ASSERT_TRUE(g);
+        EXPECT_EQ(g->status, 200);
+    }
+}
+
+TEST(ServeProcessTest, AnAddressThatCannotBeBoundIsOneErrorLine) {
+    // 192.0.2.0/24 is reserved for documentation: no interface of this machine has it.
+    const auto r = saco_run("serve --host 192.0.2.1 --port 0");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("error: cannot listen on 192.0.2.1", 0), 0u) << r.err;
+}
+
+TEST(ServeProcessTest, EveryStopSignalRemovesTheUploads) {
+    for (const int sig : {SIGHUP, SIGINT, SIGTERM, SIGQUIT, SIGUSR1}) {
+        SCOPED_TRACE(sig);
+        const fs::path tmp =
+            fs::temp_directory_path() /
+            ("saco_serve_tmp_" + std::to_string(::getpid()) + "_" + std::to_string(sig));
+        fs::remove_all(tmp);
+        fs::create_directories(tmp);
+        ServerProcess s({"--maps", kMaps}, tmp.string());
+        ASSERT_GT(s.port(), 0) << s.err();
+        const auto u =
+            s.client()->Post("/api/maps?name=a.txt", "0 0\n0 0\n", "application/octet-stream");
+        ASSERT_TRUE(u);
+        EXPECT_EQ(u->status, 201);
+        EXPECT_FALSE(fs::is_empty(tmp));
+        EXPECT_EQ(s.terminate(sig), 0) << s.err();
+        EXPECT_TRUE(fs::is_empty(tmp)) << "the uploads folder was left in " << tmp;
+        fs::remove_all(tmp);
+    }
+}
+
+TEST(ServeProcessTest, ScenesAreRasterisedUnderTheBudgetAndTheGate) {
+    // A scene of a few hundred kilobytes whose filling costs minutes: 2000 squares over a
+    // 4000 x 4000 map.
+    std::string scene = R"({"cell_size": 1, "bounds": [0, 0, 4000, 4000], "obstacles": [)";
+    for (int i = 0; i < 2000; ++i) {
+        if (i > 0) scene += ",";
+        scene += R"({"type": "polygon", "points": [[0, 0], [4000, 0], [4000, 4000], [0, 4000]]})";
+    }
+    scene += "]}";
+    ServerProcess s({"--maps", kMaps, "--workers", "2", "--time-budget", "1"});
+    ASSERT_GT(s.port(), 0) << s.err();
+    std::vector<int> statuses(2, -1);
+    std::vector<double> seconds(2, 0.0);
+    std::vector<std::thread> uploads;
+    for (int i = 0; i < 2; ++i) {
+        uploads.emplace_back([&, i] {
+            const auto t0 = std::chrono::steady_clock::now();
+            // Two different scenes (the upload is named by its bytes).
+            const std::string mine = scene + std::string(static_cast<std::size_t>(i), ' ');
+            const auto r =
+                s.client()->Post("/api/maps?name=slow.json", mine, "application/octet-stream");
+            seconds[static_cast<std::size_t>(i)] =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (r) statuses[static_cast<std::size_t>(i)] = r->status;
+        });
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto p =
+        s.client()->Post("/api/plan", R"({"map": "paper/paper20_recon.txt", "planner": "astar"})",
+                         "application/json");
+    const double plan_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (auto& t : uploads) t.join();
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->status, 200);
+    EXPECT_LT(plan_s, 3.0) << "the plan waited behind the uploads";
+    for (int i = 0; i < 2; ++i) {
+        EXPECT_EQ(statuses[static_cast<std::size_t>(i)], 503);
+        EXPECT_LT(seconds[static_cast<std::size_t>(i)], 4.0);
+    }
+}
+
+TEST(ServeProcessTest, ConcurrentGetsOfALargeMapShareOneDocument) {
+    // A 4096 x 4096 PGM (16.8 M cells) under --max-memory 512: twenty clients fetch it at once.
+    const fs::path dir =
+        fs::temp_directory_path() / ("saco_serve_big_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    {
+        std::ofstream out(dir / "big.pgm", std::ios::binary);
+        out << "P5\n4096 4096\n255\n";
+        std::string row(4096, '\xff');
+        for (int x = 0; x < 4096; x += 64) row[static_cast<std::size_t>(x)] = '\0';
+        for (int y = 0; y < 4096; ++y) out << row;
+    }
+    ServerProcess s({"--maps", dir.string(), "--max-memory", "512", "--workers", "2"});
+    ASSERT_GT(s.port(), 0) << s.err();
+    constexpr int kClients = 20;
+    std::vector<int> status(kClients, -1);
+    std::vector<std::size_t> sizes(kClients, 0);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < kClients; ++i) {
+        threads.emplace_back([&, i] {
+            const auto r = s.client()->Get("/api/maps/big.pgm");
+            if (r) {
+                status[static_cast<std::size_t>(i)] = r->status;
+                sizes[static_cast<std::size_t>(i)] = r->body.size();
+            }
+        });
+    }
+    for (auto& t : threads) t.join();
+    for (int i = 0; i < kClients; ++i) {
+        EXPECT_TRUE(status[static_cast<std::size_t>(i)] == 200 ||
+                    status[static_cast<std::size_t>(i)] == 503)
+            << status[static_cast<std::size_t>(i)];
+        if (status[static_cast<std::size_t>(i)] == 200)
+            EXPECT_GT(sizes[static_cast<std::size_t>(i)], 4096u * 4096u);
+    }
+    const long peak = vm_hwm_kib(s.pid());
+    std::printf("20 concurrent GETs of a 16.8 M-cell map: peak resident %ld MiB\n", peak / 1024);
+    if (!test::kInstrumented) EXPECT_LT(peak, 512 * 1024) << "peak " << peak / 1024 << " MiB";
+    fs::remove_all(dir);
+}
+
+// --- ROS yamls: an image must lie beside its yaml -----------------------------------------------
+
+TEST(ServeYaml, AnImageMustLieBesideItsYaml) {
+    const fs::path base =
+        fs::temp_directory_path() / ("saco_serve_yaml_" + std::to_string(::getpid()));
+    fs::remove_all(base);
+    const fs::path maps = base / "maps", outside = base / "outside";
+    fs::create_directories(maps / "ok");
+    fs::create_directories(outside);
+    const std::string pgm = "P2\n3 2\n255\n255 0 255\n255 255 255\n";
+    std::ofstream(maps / "ok" / "map.pgm") << pgm;
+    std::ofstream(outside / "secret.pgm") << pgm;
+    const auto yaml = [](const std::string& image) {
+        return "image: " + image +
+               "\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 0\n"
+               "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    };
+    std::ofstream(maps / "ok" / "map.yaml") << yaml("map.pgm");
+    std::ofstream(maps / "abs.yaml") << yaml((outside / "secret.pgm").string());
+    std::ofstream(maps / "rel.yaml") << yaml("../outside/secret.pgm");
+    std::ofstream(maps / "missing.yaml") << yaml("/nonexistent/secret.pgm");
+    std::ofstream(maps / "proc.yaml") << yaml("/proc/self/environ");
+    std::ofstream(maps / "link.yaml") << yaml("link.pgm");
+    fs::create_symlink(outside / "secret.pgm", maps / "link.pgm");
+    ServerProcess s({"--maps", maps.string()});
+    ASSERT_GT(s.port(), 0) << s.err();
+    auto c = s.client();
+    const auto list = c->Get("/api/maps");
+    ASSERT_TRUE(list);
+    const json listed = json::parse(list->body)["maps"];
+    ASSERT_EQ(listed.size(), 1u) << listed;
+    EXPECT_EQ(listed[0]["name"], "ok/map.yaml");
+    for (const char* name : {"abs.yaml", "rel.yaml", "missing.yaml", "proc.yaml", "link.yaml"})
+        EXPECT_NE(s.err().find("warning: --maps: '" + std::string(name) + "' is not served"),
+                  std::string::npos)
+            << name << ": " << s.err();
+    // Refused by name, each with the same words whether or not the file exists.
+    std::vector<std::string> messages;
+    for (const auto& [name, image] : std::vector<std::pair<std::string, std::string>>{
+             {"abs.yaml", (outside / "secret.pgm").string()},
+             {"rel.yaml", "../outside/secret.pgm"},
+             {"missing.yaml", "/nonexistent/secret.pgm"},
+             {"proc.yaml", "/proc/self/environ"},
+             {"link.yaml", "link.pgm"}}) {
+        SCOPED_TRACE(name);
+        const auto r = c->Get("/api/maps/" + name);
+        ASSERT_TRUE(r);
+        EXPECT_EQ(r->status, 400) << r->body;
+        std::string m = json::parse(r->body)["error"];
+        EXPECT_EQ(m.find("255"), std::string::npos);
+        const std::size_t at = m.find(image);
+        ASSERT_NE(at, std::string::npos) << m;
+        m.replace(at, image.size(), "IMAGE");
+        const std::size_t file = m.find(name);
+        ASSERT_NE(file, std::string::npos) << m;
+        m.replace(file, name.size(), "NAME");
+        messages.push_back(m);
+    }
+    for (const std::string& m : messages) EXPECT_EQ(m, messages.front());
+    const auto ok = c->Get("/api/maps/ok/map.yaml");
+    ASSERT_TRUE(ok);
+    EXPECT_EQ(ok->status, 200) << ok->body;
+
+    // An upload's image must be an upload, named by the name the server gave it.
+    std::vector<std::string> upload_messages;
+    for (const std::string image :
+         {std::string("/etc/passwd"), std::string("/root"), std::string("/nonexistent.pgm"),
+          std::string("/proc/self/environ"), std::string("../x.pgm"),
+          (outside / "secret.pgm").string()}) {
+        SCOPED_TRACE(image);
+        const auto r = c->Post("/api/maps?name=m.yaml", yaml(image), "application/octet-stream");
+        ASSERT_TRUE(r);
+        EXPECT_EQ(r->status, 400) << r->body;
+        std::string m = json::parse(r->body)["error"];
+        EXPECT_EQ(m.find("root:"), std::string::npos);
+        const std::size_t at = m.find(image);
+        ASSERT_NE(at, std::string::npos) << m;
+        m.replace(at, image.size(), "IMAGE");
+        upload_messages.push_back(m.substr(m.find(": ") + 2));
+    }
+    for (const std::string& m : upload_messages) EXPECT_EQ(m, upload_messages.front());
+    const auto img = c->Post("/api/maps?name=m.pgm", pgm, "application/octet-stream");
+    ASSERT_TRUE(img);
+    ASSERT_EQ(img->status, 201) << img->body;
+    const std::string image_name = json::parse(img->body)["name"].get<std::string>().substr(7);
+    const auto y = c->Post("/api/maps?name=m.yaml", yaml(image_name), "application/octet-stream");
+    ASSERT_TRUE(y);
+    ASSERT_EQ(y->status, 201) << y->body;
+    EXPECT_EQ(json::parse(y->body)["cells"], "010000");
+    EXPECT_EQ(s.terminate(), 0);
+    fs::remove_all(base);
 }
 
 }  // namespace

@@ -37,6 +37,10 @@ struct MapReadOptions {
     /// The run's time budget (null: none), polled as the map is read; when it fires the read
     /// ends early and the LoadedMap comes back incomplete.
     const StopCondition* stop = nullptr;
+    /// Not empty: a ROS yaml's image must resolve, links followed, to a file inside this folder
+    /// (a server's map folder, or its folder of uploads); any other image is refused before it
+    /// is opened, with one message that does not tell whether such a file exists.
+    std::string image_folder;
 };
 
 struct LoadedMap {
@@ -100,6 +104,13 @@ struct RosMapInfo {
 /// Parses and checks the yaml fields without touching any file (see parse_ros_yaml). `strict`:
 /// what would be a warning is a ParseError (MapReadOptions::strict).
 RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name, bool strict = false);
+
+/// The file a ROS yaml's image names: relative to the yaml's folder unless absolute. With an
+/// `image_folder` (MapReadOptions::image_folder) the image's canonical path, which must lie
+/// inside that folder: otherwise ParseError naming yaml_path:line, decided before any file is
+/// opened and worded alike whether or not such a file exists.
+std::string ros_image_path(const std::string& yaml_path, const RosMapInfo& info,
+                           const std::string& image_folder = {});
 
 /// Parses ROS map_server yaml text with yaml-cpp (block or flow style, quoting, anchors and
 /// aliases, comments; the first document only): `image` (relative to the yaml's folder unless

@@ -24,6 +24,9 @@ struct ViewerServerOptions {
     double max_memory_mib = static_cast<double>(kDefaultMaxPlannerMemory >> 20);
     double max_body_mib = 16.0;  ///< request bodies (uploads, plan requests) over it: 413
     int cache = 8;               ///< maps kept loaded (least recently used dropped)
+    /// Host names besides localhost, 127.0.0.1, [::1] and `host` that requests may name in
+    /// their Host and Origin fields (--allow-host).
+    std::vector<std::string> allow_hosts;
     /// Called once the socket listens, with the URL ("http://127.0.0.1:8080/").
     void (*on_listening)(const char* url, void* user) = nullptr;
     void* user = nullptr;

@@ -96,7 +96,10 @@ InflationRule scene_inflation_rule(const Scene& scene);
 /// snapped onto it first so that rounding of (x - min_x) / cell_size does not spill obstacles
 /// into neighbours. Cost: about the cells of each obstacle's bounding box (plus its edges per
 /// row), not all cells times all obstacles. Throws like scene_grid_size.
-Grid rasterize(const Scene& scene, std::int64_t max_cells = kDefaultMaxCells);
+/// `stop` (null: none) is polled per row with the cells the row touched: when it fires, the
+/// grid comes back unfinished (stop->has_fired()), to be thrown away.
+Grid rasterize(const Scene& scene, std::int64_t max_cells = kDefaultMaxCells,
+               const StopCondition* stop = nullptr);
 
 /// Second expansion: the grid's blocked cells grown by margin_cells (in cells) under `rule`.
 /// Blocked cells stay blocked; margin 0 adds nothing. Exact, by a separable distance transform
