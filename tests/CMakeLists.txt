@@ -28,6 +28,8 @@ foreach(src ${SACO_UNIT_TESTS})
 endforeach()
 # The memory-estimate test writes PNG bytes with zlib (libpng's own dependency).
 target_link_libraries(memory_estimate_test PRIVATE PNG::PNG)
+# saco serve's HTTP request parser (src/serve/http_parser.cpp).
+target_link_libraries(http_parser_test PRIVATE saco_http_parser)
 foreach(kind contract golden property realmap)
   file(GLOB srcs CONFIGURE_DEPENDS ${kind}/*_test.cpp)
   foreach(src ${srcs})

@@ -7,6 +7,7 @@
 
 #include "saco/core/error.hpp"
 #include "saco/core/rng.hpp"
+#include "saco/planners/stop_condition.hpp"
 #include "support/test_support.hpp"
 
 namespace saco {
@@ -336,6 +337,36 @@ TEST(Environment, BothStages) {
     EXPECT_DOUBLE_EQ(scene_margin_cells(s), 1.0);
     s.margin.reset();
     EXPECT_DOUBLE_EQ(scene_margin_cells(s), kDefaultMarginCells);
+}
+
+TEST(Rasterize, AScenesFillingIsPolledByTheBudget) {
+    // 200 squares covering a 2000 x 2000 map: 800 M cells filled without a budget.
+    Scene s;
+    s.cell_size = 1.0;
+    s.min_x = s.min_y = 0.0;
+    s.max_x = s.max_y = 2000.0;
+    for (int i = 0; i < 200; ++i)
+        s.polygons.push_back(Polygon{{{0, 0}, {2000, 0}, {2000, 2000}, {0, 2000}}});
+    // A fake clock: one second per poll, a budget of 3 s.
+    double now = 0.0;
+    StopCondition stop;
+    stop.set_clock([&] { return now += 1.0; });
+    stop.set_time_budget(3.0);
+    stop.arm();
+    int polls = 0;
+    stop.set_clock([&] {
+        ++polls;
+        return now += 1.0;
+    });
+    (void)rasterize(s, kDefaultMaxCells, &stop);
+    EXPECT_TRUE(stop.has_fired());
+    EXPECT_LE(polls, 5);
+    // Without a budget the same scene is one block.
+    Scene small = s;
+    small.max_x = small.max_y = 20.0;
+    small.polygons.resize(3);
+    for (auto& p : small.polygons) p = Polygon{{{0, 0}, {20, 0}, {20, 20}, {0, 20}}};
+    EXPECT_EQ(rasterize(small).blocked_count(), 400);
 }
 
 }  // namespace

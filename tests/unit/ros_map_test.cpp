@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "saco/core/error.hpp"
 #include "saco/io/map_io.hpp"
@@ -528,6 +532,57 @@ TEST(Images, PixelThresholds) {
     EXPECT_EQ(classify_pixel(205, 255, 255.0, t), PixelClass::Free);
     EXPECT_EQ(parse_occupancy_mode("scale"), OccupancyMode::Scale);
     EXPECT_THROW(parse_occupancy_mode("Scale"), ConfigError);
+}
+
+TEST(RosImageFolder, AnImageOutsideTheFolderIsRefusedBeforeItIsOpened) {
+    const fs::path base =
+        fs::temp_directory_path() / ("saco_ros_folder_" + std::to_string(::getpid()));
+    fs::remove_all(base);
+    fs::create_directories(base / "maps" / "sub");
+    fs::create_directories(base / "out");
+    const std::string pgm = "P2\n2 1\n255\n255 0\n";
+    std::ofstream(base / "maps" / "a.pgm") << pgm;
+    std::ofstream(base / "maps" / "sub" / "b.pgm") << pgm;
+    std::ofstream(base / "out" / "c.pgm") << pgm;
+    fs::create_symlink(base / "out" / "c.pgm", base / "maps" / "link.pgm");
+    const auto yaml = [](const std::string& image) {
+        return "image: " + image + "\nresolution: 1\norigin: [0, 0, 0]\n";
+    };
+    const std::string yaml_path = (base / "maps" / "m.yaml").string();
+    MapReadOptions confined;
+    confined.image_folder = (base / "maps").string();
+    // Inside the folder (a subfolder too): read as without the option.
+    for (const char* image : {"a.pgm", "sub/b.pgm", "./sub/../a.pgm"}) {
+        SCOPED_TRACE(image);
+        const LoadedMap m = parse_ros_yaml(yaml(image), yaml_path, confined);
+        EXPECT_EQ(m.grid.width(), 2);
+        EXPECT_TRUE(m.grid.is_blocked({1, 0}));
+    }
+    // Outside, through a link, missing or not: one message, and no file is opened.
+    std::vector<std::string> messages;
+    for (const std::string image :
+         {(base / "out" / "c.pgm").string(), std::string("../out/c.pgm"), std::string("link.pgm"),
+          std::string("/nonexistent/x.pgm"), std::string("/proc/self/environ"),
+          std::string("/etc/passwd"), std::string("/root"), std::string(".")}) {
+        SCOPED_TRACE(image);
+        try {
+            parse_ros_yaml(yaml(image), yaml_path, confined);
+            ADD_FAILURE() << "read";
+        } catch (const ParseError& e) {
+            std::string m = e.what();
+            const std::size_t at = m.find("'" + image + "'");
+            ASSERT_NE(at, std::string::npos) << m;
+            m.replace(at, image.size() + 2, "IMAGE");
+            messages.push_back(m);
+        }
+    }
+    for (const std::string& m : messages) EXPECT_EQ(m, messages.front());
+    EXPECT_NE(messages.front().find(":1: image IMAGE is not a file in the map's folder"),
+              std::string::npos)
+        << messages.front();
+    // Without the option, a yaml names any image (the CLI's reading).
+    EXPECT_EQ(parse_ros_yaml(yaml("../out/c.pgm"), yaml_path).grid.width(), 2);
+    fs::remove_all(base);
 }
 
 }  // namespace
