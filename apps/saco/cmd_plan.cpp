@@ -218,8 +218,9 @@ int run_plan(const PlanArgs& a) {
         throw ConfigError(
             "--start-index and --goal-index are grid indices: with --frame map "
             "give --start X,Y and --goal X,Y in map units");
-    const std::optional<PathFileFormat> path_format =
-        a.path_out.empty() ? std::nullopt : std::optional(path_file_format(a.path_out));
+    const bool path_out = !a.path_out.empty();
+    const PathFileFormat path_format =
+        path_out ? path_file_format(a.path_out) : PathFileFormat::Csv;
     if (!(a.waypoint_spacing >= 0.0) || !std::isfinite(a.waypoint_spacing))
         throw ConfigError("--waypoint-spacing must be a finite distance >= 0 (map units)");
 
@@ -252,6 +253,14 @@ int run_plan(const PlanArgs& a) {
     // --max-length is in map units in the map frame.
     if (map_frame && std::isfinite(limits.max_length)) limits.max_length /= map.frame.resolution;
     const Problem problem{map.grid, start, goal, motion, limits};
+    if (a.waypoint_spacing > 0.0) {
+        // No path is shorter than the straight line: a spacing that gives too many waypoints
+        // along it is refused before planning (the path itself is checked once known).
+        const double line =
+            std::hypot(double(goal.x) - start.x, double(goal.y) - start.y) * map.frame.resolution;
+        check_output_waypoints(line / a.waypoint_spacing, line, a.waypoint_spacing,
+                               a.planner_options.limits().max_memory_bytes, true);
+    }
 
     PlanContext context;
     context.seed = a.planner_options.seed;
@@ -271,21 +280,25 @@ int run_plan(const PlanArgs& a) {
     run.inflate = map.inflate;
     run.frame = map.frame;
     run.waypoint_spacing = a.waypoint_spacing;
+    run.max_memory_bytes = context.limits.max_memory_bytes;
     if (!map.complete) {
         run.map_width = map.width();
         run.map_height = map.height();
     }
     const nlohmann::json doc = plan_json(run, problem, report);
     const bool drawn = write_pictures(a, map, problem, report);
-    if (path_format && report.result.solved()) {
+    if (path_out) {
+        // Without a path, an empty path: a file from an earlier run must not pass for this one.
         nlohmann::json props = {{"planner", info.name},
                                 {"seed", run.seed},
                                 {"status", doc["status"]},
                                 {"metrics", doc["metrics"]},
                                 {"smoothed_metrics", doc["smoothed_metrics"]},
                                 {"smoothing", doc["smoothing"]}};
-        write_path_file(a.path_out, *path_format, map.frame.name,
-                        map_poses(map.frame, map.grid.height(), output_waypoints(run, report)),
+        write_path_file(a.path_out, path_format, map.frame.name,
+                        report.result.solved()
+                            ? map_poses(map.frame, map.grid.height(), output_waypoints(run, report))
+                            : std::vector<MapPose>{},
                         props);
     }
     if (!a.json_file.empty()) {
@@ -296,8 +309,10 @@ int run_plan(const PlanArgs& a) {
         if (drawn && !a.png_file.empty()) std::printf("wrote %s\n", a.png_file.c_str());
         if (drawn && !a.svg_file.empty()) std::printf("wrote %s\n", a.svg_file.c_str());
         if (!a.json_file.empty()) std::printf("wrote %s\n", a.json_file.c_str());
-        if (path_format && report.result.solved() && a.path_out != "-")
-            std::printf("wrote %s\n", a.path_out.c_str());
+        if (path_out && a.path_out != "-") {
+            std::printf("wrote %s%s\n", a.path_out.c_str(),
+                        report.result.solved() ? "" : " (no path: an empty path)");
+        }
         flush_stdout();
     }
 
@@ -357,11 +372,13 @@ void add_plan_command(CLI::App& app, int& exit_code) {
     cmd->add_option("--path-out", args->path_out,
                     "write the path in the map frame to FILE: .csv (x,y,yaw), .geojson (a "
                     "LineString Feature with the metrics), .yaml (nav_msgs/Path as ros2 topic "
-                    "echo prints it); the smoothed waypoints, else the grid path's cells")
+                    "echo prints it); the smoothed waypoints, else the grid path's cells; "
+                    "without a path, an empty path (no rows, a null geometry, no poses)")
         ->check(output_file());
     cmd->add_option("--waypoint-spacing", args->waypoint_spacing,
                     "resample the output waypoints (JSON waypoints_map, --path-out) every D map "
-                    "units (0 = as smoothed)")
+                    "units (0 = as smoothed); refused when that makes more waypoints than "
+                    "--max-memory allows at 512 bytes each (at most 10 million)")
         ->check(finite_number(false));
     cmd->add_flag("--indices", args->print_indices, "print the path as the paper's cell indices");
     cmd->callback([args, &exit_code] {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 #include <type_traits>
 
@@ -210,12 +211,61 @@ std::vector<MapPose> map_poses(const MapFrame& frame, std::int32_t height,
     return out;
 }
 
+std::int64_t max_output_waypoints(std::int64_t max_memory_bytes) {
+    const double by_memory = std::floor(static_cast<double>(max_memory_bytes) / kWaypointBytes);
+    return by_memory < static_cast<double>(kMaxWaypoints) ? static_cast<std::int64_t>(by_memory)
+                                                          : kMaxWaypoints;
+}
+
+void check_output_waypoints(double count, double length, double spacing,
+                            std::int64_t max_memory_bytes, bool at_least) {
+    const std::int64_t limit = max_output_waypoints(max_memory_bytes);
+    if (!(count > static_cast<double>(limit))) return;
+    char buf[512];
+    const auto number = [](double v) {
+        char b[64];
+        std::snprintf(b, sizeof b, v < 1e12 ? "%.0f" : "%.3g", v);
+        return std::string(b);
+    };
+    std::string text;
+    std::snprintf(buf, sizeof buf,
+                  "--waypoint-spacing %g: %s %s waypoints along %s%.4g map units%s", spacing,
+                  at_least ? "at least" : "about", number(count).c_str(),
+                  at_least ? "the " : "the path's ", length, at_least ? " from start to goal" : "");
+    text = buf;
+    if (limit < kMaxWaypoints) {
+        std::snprintf(buf, sizeof buf,
+                      ", over the limit of %lld waypoints (--max-memory %g MiB at %g bytes a "
+                      "waypoint)",
+                      static_cast<long long>(limit),
+                      static_cast<double>(max_memory_bytes) / (1024.0 * 1024.0), kWaypointBytes);
+    } else {
+        std::snprintf(buf, sizeof buf, ", over the limit of %lld waypoints a run writes",
+                      static_cast<long long>(limit));
+    }
+    text += buf;
+    if (limit > 2 && length > 0.0) {
+        // Rounded up, so the spacing suggested is enough.
+        std::snprintf(buf, sizeof buf, "; give a spacing of at least %.3g",
+                      length / static_cast<double>(limit - 2) * 1.001);
+        text += buf;
+    }
+    throw LimitError(text);
+}
+
 std::vector<Point> output_waypoints(const RunDescription& run, const PlanReport& report) {
     std::vector<Point> pts = report.smoothing == SmoothMode::None || report.waypoints.empty()
                                  ? to_points(report.result.path)
                                  : report.waypoints;
-    if (run.waypoint_spacing > 0.0)
-        pts = resample_polyline(pts, run.waypoint_spacing / run.frame.resolution);
+    if (run.waypoint_spacing > 0.0) {
+        const double spacing = run.waypoint_spacing / run.frame.resolution;  // in cells
+        double length = 0.0;                                                 // in cells
+        for (std::size_t i = 1; i < pts.size(); ++i)
+            length += std::hypot(pts[i].x - pts[i - 1].x, pts[i].y - pts[i - 1].y);
+        check_output_waypoints(resampled_size_bound(pts, spacing), length * run.frame.resolution,
+                               run.waypoint_spacing, run.max_memory_bytes, false);
+        pts = resample_polyline(pts, spacing);
+    }
     return pts;
 }
 

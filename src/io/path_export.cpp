@@ -1,9 +1,9 @@
 #include "saco/io/path_export.hpp"
 
+#include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <ostream>
+#include <string>
 
 #include "saco/core/error.hpp"
 #include "saco/io/atomic_file.hpp"
@@ -17,14 +17,18 @@ bool ends_with(const std::string& s, const std::string& suffix) {
            s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// Shortest text that reads back as the same double.
-std::string num(double v) {
+/// Appends the shortest text that reads back as the same double (std::to_chars: no locale, no
+/// trial and error). Infinity and NaN are "inf" and "nan".
+void append_num(std::string& out, double v) {
     char buf[40];
-    for (int precision = 6; precision <= 17; ++precision) {
-        std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-        if (std::strtod(buf, nullptr) == v) break;
-    }
-    return buf;
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(buf, r.ptr);
+}
+
+std::string num(double v) {
+    std::string t;
+    append_num(t, v);
+    return t;
 }
 
 // `ros2 topic echo` prints floats with a decimal point.
@@ -35,8 +39,24 @@ std::string ros_float(double v) {
 }
 
 void write_csv(std::ostream& out, const std::vector<MapPose>& poses) {
-    out << "x,y,yaw\n";
-    for (const MapPose& p : poses) out << num(p.x) << ',' << num(p.y) << ',' << num(p.yaw) << '\n';
+    // Rows are formatted into one buffer written in large pieces: a row per stream insertion
+    // was ten times slower than the JSON writer.
+    constexpr std::size_t kChunk = 1 << 16;
+    std::string text = "x,y,yaw\n";
+    text.reserve(kChunk + 128);
+    for (const MapPose& p : poses) {
+        append_num(text, p.x);
+        text += ',';
+        append_num(text, p.y);
+        text += ',';
+        append_num(text, p.yaw);
+        text += '\n';
+        if (text.size() >= kChunk) {
+            out.write(text.data(), static_cast<std::streamsize>(text.size()));
+            text.clear();
+        }
+    }
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
 }
 
 void write_geojson(std::ostream& out, const std::string& frame_id,
@@ -47,13 +67,19 @@ void write_geojson(std::ostream& out, const std::string& frame_id,
         coords.push_back({p.x, p.y});
         yaws.push_back(p.yaw);
     }
+    // A LineString has two or more positions (RFC 7946, 3.1.4): a path of one point (start ==
+    // goal) gives it twice; no path gives a null geometry (3.2: a feature without a location).
+    if (poses.size() == 1) {
+        coords.push_back(coords.front());
+        yaws.push_back(yaws.front());
+    }
     nlohmann::json props = properties.is_object() ? properties : nlohmann::json::object();
     props["frame_id"] = frame_id;
     props["yaw"] = std::move(yaws);
+    nlohmann::json geometry = nullptr;
+    if (!poses.empty()) geometry = {{"type", "LineString"}, {"coordinates", std::move(coords)}};
     const nlohmann::json feature = {
-        {"type", "Feature"},
-        {"geometry", {{"type", "LineString"}, {"coordinates", std::move(coords)}}},
-        {"properties", std::move(props)}};
+        {"type", "Feature"}, {"geometry", std::move(geometry)}, {"properties", std::move(props)}};
     out << feature.dump(1) << '\n';
 }
 
@@ -85,7 +111,8 @@ void write_ros_path(std::ostream& out, const std::string& frame_id,
             << "      z: " << ros_float(std::sin(p.yaw / 2)) << '\n'
             << "      w: " << ros_float(std::cos(p.yaw / 2)) << '\n';
     }
-    out << "---\n";
+    // No `---` (ros2 topic echo's separator between messages): a file holds one document, as
+    // yaml.safe_load and other single-document readers want.
 }
 
 }  // namespace

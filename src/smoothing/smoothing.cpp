@@ -347,4 +347,13 @@ std::vector<Point> resample_polyline(std::span<const Point> points, double spaci
     return out;
 }
 
+double resampled_size_bound(std::span<const Point> points, double spacing) {
+    if (!(spacing > 0.0) || points.size() < 2) return static_cast<double>(points.size());
+    double length = 0.0;
+    for (std::size_t i = 1; i < points.size(); ++i)
+        length += std::hypot(points[i].x - points[i - 1].x, points[i].y - points[i - 1].y);
+    // One point every `spacing` of arc length (the carry spans segments), plus both ends.
+    return std::min(length / spacing, 1e300) + 2.0;
+}
+
 }  // namespace saco

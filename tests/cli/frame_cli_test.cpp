@@ -3,10 +3,12 @@
 // --inflate in map units, and --path-out writes CSV, GeoJSON and nav_msgs/Path YAML.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -278,7 +280,8 @@ TEST_F(Frame, PathOutWritesCsvGeoJsonAndRosPath) {
     EXPECT_NE(yaml.find("  pose:\n    position:\n      x: "), std::string::npos);
     EXPECT_NE(yaml.find("    orientation:\n      x: 0.0\n      y: 0.0\n      z: "),
               std::string::npos);
-    EXPECT_EQ(yaml.substr(yaml.size() - 4), "---\n");
+    // One YAML document: no `---` separator (ros2 topic echo's, between messages).
+    EXPECT_EQ(yaml.find("---"), std::string::npos) << yaml.substr(yaml.size() - 40);
     // A YAML parser reads it back: one pose per waypoint, at the waypoint, facing its yaw.
     const json plain = plan(map + ends);
     const YAML::Node msg = YAML::Load(yaml);
@@ -299,6 +302,82 @@ TEST_F(Frame, PathOutWritesCsvGeoJsonAndRosPath) {
     const auto bad = saco("plan " + map + ends + " --path-out " + path("p.txt"));
     EXPECT_NE(bad.code, 0);
     EXPECT_NE(bad.err.find(".csv"), std::string::npos) << bad.err;
+}
+
+/// Whether Debian's python3-yaml is there to read a file the way Python users will.
+bool have_python_yaml() {
+    return std::system("/usr/bin/python3 -c 'import yaml' >/dev/null 2>&1") == 0;
+}
+
+/// `yaml.safe_load` of `file`: the number of poses, or -1 when it refuses the file.
+int python_yaml_poses(const std::string& file) {
+    const std::string cmd =
+        "/usr/bin/python3 -c 'import sys, yaml; d = yaml.safe_load(open(sys.argv[1])); "
+        "assert d[\"header\"][\"frame_id\"] == \"map\"; sys.exit(len(d[\"poses\"]))' " +
+        file + " 2>/dev/null";
+    const int status = std::system(cmd.c_str());
+    if (!WIFEXITED(status)) return -1;
+    const int code = WEXITSTATUS(status);
+    return code == 1 ? -1 : code;  // 1: an exception (at most a few poses are asked for)
+}
+
+TEST_F(Frame, PathOutOfARunWithoutPathIsAnEmptyPath) {
+    // A wall between start and goal: exit 2. Each --path-out left by an earlier run is
+    // replaced by an empty path, and the run says so.
+    const std::string map = file("walled.txt", "0 1 0\n0 1 0\n0 1 0\n");
+    const std::string ends = " --planner astar --start 0,0 --goal 2,0";
+    for (const char* name : {"p.csv", "p.geojson", "p.yaml"}) {
+        file(name, "an earlier run's path\n");
+        const auto r = saco("plan " + map + ends + " --path-out " + path(name));
+        ASSERT_EQ(r.code, 2) << r.err;
+        EXPECT_NE(r.out.find("wrote " + path(name) + " (no path: an empty path)"),
+                  std::string::npos)
+            << r.out;
+        EXPECT_EQ(test::slurp(path(name)).find("earlier"), std::string::npos) << name;
+    }
+    EXPECT_EQ(test::slurp(path("p.csv")), "x,y,yaw\n");
+    // GeoJSON: a Feature with a null geometry (RFC 7946 3.2: an unlocated feature).
+    const json feature = json::parse(test::slurp(path("p.geojson")));
+    EXPECT_EQ(feature["type"], "Feature");
+    EXPECT_TRUE(feature["geometry"].is_null()) << feature.dump();
+    EXPECT_EQ(feature["properties"]["status"], "no_path");
+    EXPECT_EQ(feature["properties"]["yaw"], json::array());
+    // nav_msgs/Path with no poses.
+    const YAML::Node msg = YAML::LoadFile(path("p.yaml"));
+    EXPECT_EQ(msg["header"]["frame_id"].as<std::string>(), "map");
+    EXPECT_EQ(msg["poses"].size(), 0u);
+    if (have_python_yaml()) {
+        EXPECT_EQ(python_yaml_poses(path("p.yaml")), 0);
+    }
+    // On stdout: the CSV header alone.
+    const auto r = saco("plan " + map + ends + " --path-out -");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(r.out, "x,y,yaw\n");
+}
+
+TEST_F(Frame, GeoJsonOfStartEqualsGoalHasTwoPositions) {
+    // RFC 7946 3.1.4: a LineString has two or more positions; start == goal gives the point
+    // twice (and its yaw twice).
+    const std::string map = test::map_path("classic/classic10.txt");
+    for (const char* smooth : {"none", "prune"}) {
+        const auto r = saco("plan " + map + " --planner astar --start 0,0 --goal 0,0 --smooth " +
+                            smooth + " --path-out " + path("p.geojson"));
+        ASSERT_EQ(r.code, 0) << r.err;
+        const json feature = json::parse(test::slurp(path("p.geojson")));
+        EXPECT_EQ(feature["geometry"]["type"], "LineString");
+        const json& coords = feature["geometry"]["coordinates"];
+        ASSERT_EQ(coords.size(), 2u) << feature.dump();
+        EXPECT_EQ(coords[0], coords[1]);
+        EXPECT_EQ(feature["properties"]["yaw"].size(), 2u);
+    }
+}
+
+TEST_F(Frame, RosPathYamlIsOneDocumentPythonReads) {
+    if (!have_python_yaml()) GTEST_SKIP() << "Debian's python3-yaml is not installed";
+    const std::string map = test::map_path("classic/classic10.txt");
+    ASSERT_EQ(saco("plan " + map + " --planner astar --path-out " + path("p.yaml")).code, 0);
+    const int poses = python_yaml_poses(path("p.yaml"));
+    EXPECT_GE(poses, 2) << test::slurp(path("p.yaml"));
 }
 
 }  // namespace

@@ -5,9 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include "saco/core/error.hpp"
 #include "saco/core/frame.hpp"
+#include "saco/io/json.hpp"
 #include "saco/smoothing/smoothing.hpp"
 
 namespace saco {
@@ -82,6 +87,58 @@ TEST(Resample, EvenSpacingOnTheLine) {
     for (std::size_t i = 1; i + 1 < r.size(); ++i)
         EXPECT_NEAR(std::hypot(r[i].x - r[i - 1].x, r[i].y - r[i - 1].y), 1.0, 1e-9) << i;
     EXPECT_EQ(r[4], (Point{3, 1}));
+}
+
+TEST(Resample, CountIsBoundedBeforeTheWaypointsAreMade) {
+    const std::vector<Point> line = {{0, 0}, {3, 0}, {3, 2.5}, {3, 2.5}, {0, 2.5}};
+    for (const double spacing : {0.1, 0.7, 1.0, 2.5, 100.0}) {
+        const double bound = resampled_size_bound(line, spacing);
+        EXPECT_LE(static_cast<double>(resample_polyline(line, spacing).size()), bound) << spacing;
+        EXPECT_LE(bound, 8.5 / spacing + 2.0) << spacing;
+    }
+    EXPECT_EQ(resampled_size_bound(line, 0.0), static_cast<double>(line.size()));
+    EXPECT_TRUE(std::isfinite(resampled_size_bound(line, 1e-320)));
+}
+
+/// A solved report whose waypoints are `points` (grid coordinates).
+PlanReport report_with_waypoints(std::vector<Point> points) {
+    PlanReport report;
+    report.result.status = PlanStatus::Solved;
+    report.result.path = {Cell{0, 0}, Cell{9, 9}};
+    report.smoothing = SmoothMode::Prune;
+    report.waypoints = std::move(points);
+    return report;
+}
+
+TEST(OutputWaypoints, TooManyAreRefusedBeforeTheyAreMade) {
+    // 12.7 cells at 1e-6: about 12.7 million waypoints, over 256 MiB at kWaypointBytes each.
+    const PlanReport report = report_with_waypoints({{0.5, 0.5}, {9.5, 9.5}});
+    RunDescription run;
+    run.waypoint_spacing = 1e-6;
+    run.max_memory_bytes = std::int64_t{256} << 20;
+    try {
+        output_waypoints(run, report);
+        ADD_FAILURE() << "not refused";
+    } catch (const LimitError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind("--waypoint-spacing 1e-06: ", 0), 0u) << what;
+        EXPECT_NE(what.find("--max-memory 256 MiB"), std::string::npos) << what;
+        EXPECT_NE(what.find("at least"), std::string::npos) << what;
+    }
+    // Whatever the memory limit, at most kMaxWaypoints (1e-300: counted, never made).
+    run.waypoint_spacing = 1e-300;
+    run.max_memory_bytes = std::numeric_limits<std::int64_t>::max();
+    EXPECT_THROW(output_waypoints(run, report), LimitError);
+    // The length counts, not the distance between the ends: a zigzag of 20 cells.
+    std::vector<Point> zigzag;
+    for (int i = 0; i <= 20; ++i) zigzag.push_back({0.5 + (i % 2), 0.5});
+    run.max_memory_bytes = std::int64_t{1} << 20;  // 1 MiB: 2048 waypoints
+    run.waypoint_spacing = 20.0 / 4000.0;
+    EXPECT_THROW(output_waypoints(run, report_with_waypoints(zigzag)), LimitError);
+    run.waypoint_spacing = 20.0 / 1000.0;
+    EXPECT_LE(output_waypoints(run, report_with_waypoints(zigzag)).size(), 1002u);
+    EXPECT_LE(max_output_waypoints(std::int64_t{1} << 20), 2048);
+    EXPECT_EQ(max_output_waypoints(std::numeric_limits<std::int64_t>::max()), kMaxWaypoints);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "saco/core/params.hpp"
 #include "saco/core/problem.hpp"
 #include "saco/planners/plan_report.hpp"
+#include "saco/planners/planner.hpp"
 
 namespace saco {
 
@@ -81,7 +82,27 @@ struct RunDescription {
     MapFrame frame;  ///< the map's frame: every output also in map units
     /// Waypoints resampled at this spacing in map units (--waypoint-spacing; 0 = as smoothed).
     double waypoint_spacing = 0.0;
+    /// The run's working-memory limit (--max-memory), which bounds the output waypoints.
+    std::int64_t max_memory_bytes = kDefaultMaxPlannerMemory;
 };
+
+/// Memory one output waypoint takes at the peak of writing a run's outputs: its point and pose,
+/// its values in the result document and in a GeoJSON feature, and their text (about 400
+/// bytes measured, rounded up).
+inline constexpr double kWaypointBytes = 512.0;
+/// The most output waypoints of one run whatever the memory limit: about 800 MB of JSON.
+inline constexpr std::int64_t kMaxWaypoints = 10'000'000;
+
+/// The most output waypoints under a working-memory limit of `max_memory_bytes`: at most
+/// kMaxWaypoints, and max_memory_bytes / kWaypointBytes.
+std::int64_t max_output_waypoints(std::int64_t max_memory_bytes);
+
+/// LimitError "--waypoint-spacing D: about N waypoints along L map units ..., over the limit of
+/// M waypoints (...); give a spacing of at least S" when `count` waypoints over `length` map
+/// units exceed max_output_waypoints(max_memory_bytes). `at_least`: `count` is a lower bound
+/// (the straight line from start to goal, checked before planning).
+void check_output_waypoints(double count, double length, double spacing,
+                            std::int64_t max_memory_bytes, bool at_least);
 
 /// A pose in the map frame: position and heading (radians, counter-clockwise).
 struct MapPose {
@@ -94,7 +115,8 @@ std::vector<MapPose> map_poses(const MapFrame& frame, std::int32_t height,
                                const std::vector<Point>& points);
 
 /// The waypoints a report's outputs give (the smoothed path, resampled at the run's spacing;
-/// the grid path's cell centres when there is no smoothing), in grid coordinates.
+/// the grid path's cell centres when there is no smoothing), in grid coordinates. Their count is
+/// checked (check_output_waypoints) before they are made.
 std::vector<Point> output_waypoints(const RunDescription& run, const PlanReport& report);
 
 /// A finite number, or null.

@@ -1,7 +1,8 @@
 #pragma once
 // A planned path as a file for other tools, in the map frame: CSV (x,y,yaw), GeoJSON (a
-// LineString Feature with the metrics as properties) or a nav_msgs/Path message as
-// `ros2 topic echo` prints it (YAML). The format follows the file's extension.
+// LineString Feature with the metrics as properties; the point twice for a one-point path, a
+// null geometry without a path) or a nav_msgs/Path message as `ros2 topic echo` prints it
+// (YAML, one document: without echo's closing `---`). The format follows the file's extension.
 
 #include <string>
 #include <vector>

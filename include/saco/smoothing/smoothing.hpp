@@ -75,4 +75,9 @@ std::vector<Point> smooth(const Problem& problem, std::span<const Cell> path, Sm
 /// waypoints; the points lie on the segments, so the path's collision checks still hold.
 std::vector<Point> resample_polyline(std::span<const Point> points, double spacing);
 
+/// At most how many points resample_polyline(points, spacing) gives, from the polyline's length
+/// alone: nothing is allocated, so a caller can refuse a count before the points are made.
+/// `spacing` <= 0: points.size(). Finite for any spacing (at most 1e300).
+double resampled_size_bound(std::span<const Point> points, double spacing);
+
 }  // namespace saco
