@@ -60,13 +60,15 @@ class ProgressBar {
 
 // Interruption: the handler only stores into lock-free atomics (async-signal-safe). The bench
 // polls the flag: no new run starts and runs in progress are cancelled through their
-// StopCondition. SA_RESETHAND restores the default action, so a second signal ends the process
-// at once (the runs log still holds only whole lines, and --resume rewrites the rest).
+// StopCondition. A second signal ends the process at once, as its default action, its
+// temporary files removed (end_by_signal; the runs log still holds only whole lines, and
+// --resume rewrites the rest).
 std::atomic<bool> g_interrupted{false};
 std::atomic<int> g_signal{0};
 static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
 
 extern "C" void on_interrupt(int sig) {
+    if (g_interrupted.load(std::memory_order_relaxed)) end_by_signal(sig);
     g_signal.store(sig, std::memory_order_relaxed);
     g_interrupted.store(true, std::memory_order_relaxed);
 }
@@ -75,7 +77,7 @@ void catch_interrupts() {
     struct sigaction sa {};
     sa.sa_handler = on_interrupt;
     sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND | SA_RESTART;
+    sa.sa_flags = SA_RESTART;
     ::sigaction(SIGINT, &sa, nullptr);
     ::sigaction(SIGTERM, &sa, nullptr);
 }

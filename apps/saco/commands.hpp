@@ -18,6 +18,12 @@ inline constexpr int kExitSignalBase = 128;
 /// disk, /dev/full), so lost output is an error exit. main() closes it checked as well.
 void flush_stdout();
 
+/// Ends saco by `sig` as its default action would, after removing the temporary files of the
+/// outputs being written (saco/io/atomic_file.hpp), so no NAME.tmp-* is left behind.
+/// Async-signal-safe. main() installs it for SIGINT, SIGTERM and SIGHUP (unless ignored at
+/// start, as under nohup); a command that handles one itself (bench) ends through it.
+[[noreturn]] void end_by_signal(int sig) noexcept;
+
 void add_plan_command(CLI::App& app, int& exit_code);
 void add_scen_command(CLI::App& app, int& exit_code);
 void add_planners_command(CLI::App& app, int& exit_code);

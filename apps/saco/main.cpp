@@ -1,3 +1,5 @@
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 #include "commands.hpp"
 #include "saco/core/error.hpp"
 #include "saco/core/suggest.hpp"
+#include "saco/io/atomic_file.hpp"
 #include "saco/io/version.hpp"
 
 namespace {
@@ -225,12 +228,47 @@ void flush_stdout() {
     }
 }
 
+void end_by_signal(int sig) noexcept {
+    // unlink, sigaction, sigprocmask, raise and _exit only: all async-signal-safe.
+    remove_temporary_files();
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    sigemptyset(&dfl.sa_mask);
+    ::sigaction(sig, &dfl, nullptr);
+    sigset_t only;
+    sigemptyset(&only);
+    sigaddset(&only, sig);
+    ::pthread_sigmask(SIG_UNBLOCK, &only, nullptr);
+    ::raise(sig);
+    ::_exit(kExitSignalBase + sig);  // not reached: the default action ends the process
+}
+
 }  // namespace saco::cli
+
+namespace {
+
+extern "C" void on_ending_signal(int sig) { saco::cli::end_by_signal(sig); }
+
+/// SIGINT, SIGTERM, SIGHUP: the default action, after the temporary files are removed. A
+/// signal ignored at start stays ignored (nohup, a background job of a non-interactive shell).
+void catch_ending_signals() {
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+        struct sigaction old {};
+        if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;
+        struct sigaction sa {};
+        sa.sa_handler = on_ending_signal;
+        sigfillset(&sa.sa_mask);  // no other handler runs while the files are removed
+        ::sigaction(sig, &sa, nullptr);
+    }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     // A write over the file size limit (ulimit -f) fails with EFBIG and is reported like any
     // write error (its temporary file removed) instead of the signal ending the process.
     std::signal(SIGXFSZ, SIG_IGN);
+    catch_ending_signals();
     g_cushion.store(std::malloc(kCushionBytes));
     std::set_new_handler(on_out_of_memory);
     std::set_terminate(on_terminate);

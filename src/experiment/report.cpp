@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "saco/core/error.hpp"
@@ -47,13 +48,52 @@ nlohmann::json read_header_json(std::string_view text, const std::string& file) 
 
 /// A file of lines, each handed to write(2) whole as soon as it is given (no user-space
 /// buffer), so the kernel has every completed line and a kill can cut at most the last one.
+/// A bench folder's files are never written through links, nor into a FIFO or device put in
+/// their place: IoError naming the file (a new name is fine).
+void check_bench_file(const std::string& file) {
+    struct stat st {};
+    if (::lstat(file.c_str(), &st) != 0) return;
+    if (S_ISLNK(st.st_mode)) {
+        throw IoError("cannot write '" + file +
+                      "': it is a symbolic link (a bench folder's files are never written "
+                      "through links; remove it)");
+    }
+    if (!S_ISREG(st.st_mode)) {
+        throw IoError("cannot write '" + file +
+                      "': it is not a regular file (a bench folder's files are regular files; "
+                      "remove it)");
+    }
+}
+
+/// A folder saco creates in a bench folder (ompl/): not a link either.
+void check_bench_subfolder(const std::string& folder) {
+    struct stat st {};
+    if (::lstat(folder.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
+        throw IoError("cannot write into '" + folder +
+                      "': it is a symbolic link (a bench folder's files are never written "
+                      "through links; remove it)");
+    }
+}
+
 class LineFile {
   public:
     LineFile(std::string path, bool append) : path_(std::move(path)) {
-        // Always O_APPEND: each line lands at the end of the file, never over another.
+        // Always O_APPEND: each line lands at the end of the file, never over another. Never
+        // through a link (O_NOFOLLOW), nor into anything but a regular file.
+        check_bench_file(path_);
         fd_ = ::open(path_.c_str(),
-                     O_WRONLY | O_CREAT | O_CLOEXEC | O_APPEND | (append ? 0 : O_TRUNC), 0666);
+                     O_WRONLY | O_CREAT | O_CLOEXEC | O_APPEND | O_NOFOLLOW | O_NONBLOCK |
+                         (append ? 0 : O_TRUNC),
+                     0666);
         if (fd_ < 0) throw IoError("cannot write '" + path_ + "': " + std::strerror(errno));
+        struct stat st {};
+        if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+            ::close(fd_);
+            fd_ = -1;
+            check_bench_file(path_);
+            throw IoError("cannot write '" + path_ + "': it is not a regular file");
+        }
+        ::fcntl(fd_, F_SETFL, O_APPEND);  // blocking writes again
     }
     ~LineFile() {
         if (fd_ >= 0) ::close(fd_);
@@ -108,11 +148,14 @@ std::string fmt2(double v) {
 template <typename PngFn, typename SvgFn>
 void both(const Request& req, const std::string& base, PngFn png, SvgFn svg,
           std::vector<std::string>& files) {
+    // The plot writers follow links as every output does: the name is checked here first.
     if (req.outputs.png) {
+        check_bench_file(base + ".png");
         png(base + ".png");
         files.push_back(base + ".png");
     }
     if (req.outputs.svg) {
+        check_bench_file(base + ".svg");
         svg(base + ".svg");
         files.push_back(base + ".svg");
     }
@@ -348,6 +391,12 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     const std::vector<RunSpec> runs = expand_runs(request);
     result.planned_runs = runs.size();
     result.threads = effective_threads(request, runs.size(), options.threads);
+    // Before anything is read or run: a link planted among the files the bench writes.
+    for (const char* name : {"header.json", "request.json", "runs.jsonl", "runs.jsonl.part",
+                             "summary.json", "summary.md", "summary.csv"}) {
+        check_bench_file(join(dir, name));
+    }
+    if (request.outputs.ompl) check_bench_subfolder(join(dir, "ompl"));
 
     // Completed runs by canonical index; a resumed bench fills some from the folder's log.
     std::vector<std::optional<RunRecord>> done(runs.size());
@@ -432,17 +481,22 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     if (fresh_log) {
         header = header_json(request, runs.size(), result.threads, utc_now());
         const std::string header_file = join(dir, "header.json");
-        write_text_file(header_file, [&](std::ostream& o) { o << header.dump(1) << "\n"; });
+        write_text_file(
+            header_file, [&](std::ostream& o) { o << header.dump(1) << "\n"; },
+            OutputLinks::Refuse);
         result.files.push_back(header_file);
         // The request as written, read back by `saco bench --resume DIR`.
         const std::string request_copy = join(dir, "request.json");
-        write_text_file(request_copy, [&](std::ostream& o) {
-            if (request.text.empty()) {
-                o << request.echo.dump(1) << "\n";
-            } else {
-                o << request.text;
-            }
-        });
+        write_text_file(
+            request_copy,
+            [&](std::ostream& o) {
+                if (request.text.empty()) {
+                    o << request.echo.dump(1) << "\n";
+                } else {
+                    o << request.text;
+                }
+            },
+            OutputLinks::Refuse);
         result.files.push_back(request_copy);
     }
 
@@ -471,7 +525,7 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     } else if (!pending.empty() || log_file == part_file || log.dropped_partial_line ||
                !duplicates.empty()) {
         if (log_file != part_file || log.dropped_partial_line || !duplicates.empty()) {
-            AtomicOutput out(part_file);
+            AtomicOutput out(part_file, OutputLinks::Refuse);
             out.write(kept_run_log_text(log_text, log, duplicates));
             out.commit();  // synced before the rename
         }
@@ -501,8 +555,7 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     }
     if (part) part->close();
     if (result.complete()) {
-        // By the rules of every output: a link named runs.jsonl is followed, not replaced.
-        if (part) move_file_into_place(part_file, runs_file);
+        if (part) move_file_into_place(part_file, runs_file, OutputLinks::Refuse);
         result.files.push_back(runs_file);
     } else {
         result.files.push_back(part_file);
@@ -514,19 +567,23 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     sj["wall_seconds"] = result.wall_seconds;
     sj["resumed_runs"] = result.resumed_runs;
     const std::string sfile = join(options.out_dir, "summary.json");
-    write_text_file(sfile, [&](std::ostream& o) { o << sj.dump(1) << "\n"; });
+    write_text_file(
+        sfile, [&](std::ostream& o) { o << sj.dump(1) << "\n"; }, OutputLinks::Refuse);
     const std::string mdfile = join(options.out_dir, "summary.md");
-    write_text_file(mdfile,
-                    [&](std::ostream& o) { write_summary_markdown(request, result.summary, o); });
+    write_text_file(
+        mdfile, [&](std::ostream& o) { write_summary_markdown(request, result.summary, o); },
+        OutputLinks::Refuse);
     const std::string csvfile = join(options.out_dir, "summary.csv");
-    write_text_file(csvfile,
-                    [&](std::ostream& o) { write_summary_csv(request, result.summary, o); });
+    write_text_file(
+        csvfile, [&](std::ostream& o) { write_summary_csv(request, result.summary, o); },
+        OutputLinks::Refuse);
     result.files.insert(result.files.end(), {sfile, mdfile, csvfile});
 
     // An interrupted bench stops at its summaries: the pictures and logs wait for all the runs.
     if (!result.complete()) return result;
     if (request.outputs.ompl) {
         const std::string odir = join(options.out_dir, "ompl");
+        check_bench_subfolder(odir);
         std::error_code ec;
         fs::create_directories(odir, ec);
         if (ec) throw IoError("cannot create '" + odir + "': " + ec.message());
@@ -538,9 +595,13 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
                               (map.problems.size() == 1 ? std::string()
                                                         : "_" + file_stem(map.problems[q].id)) +
                               ".log");
-                write_text_file(f, [&](std::ostream& o) {
-                    write_ompl_log(request, result.records, m, q, header, result.wall_seconds, o);
-                });
+                write_text_file(
+                    f,
+                    [&](std::ostream& o) {
+                        write_ompl_log(request, result.records, m, q, header, result.wall_seconds,
+                                       o);
+                    },
+                    OutputLinks::Refuse);
                 result.files.push_back(f);
             }
         }

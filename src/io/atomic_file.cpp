@@ -1,6 +1,9 @@
 #include "saco/io/atomic_file.hpp"
 
+#include <atomic>
 #include <cerrno>
+#include <climits>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +16,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -223,12 +227,84 @@ class FdBuffer : public std::streambuf {
     int error_ = 0;
 };
 
-}  // namespace
+// The temporary files being written, for remove_temporary_files() in a signal handler: fixed
+// slots, so neither registering nor removing allocates or locks. A slot is free, claimed (its
+// name being written, skipped by the handler) or live.
+enum : int { kSlotFree = 0, kSlotClaimed = 1, kSlotLive = 2 };
+struct TempSlot {
+    std::atomic<int> state{kSlotFree};
+    char name[PATH_MAX];
+};
+static_assert(std::atomic<int>::is_always_lock_free);
+TempSlot g_temp_slots[kMaxTrackedOutputs];
 
-OutputTarget resolve_output(const std::string& path) {
+/// A claimed slot holding `name`, or -1 when none is free (or the name does not fit).
+int claim_temp_slot(const std::string& name) {
+    if (name.size() >= PATH_MAX) return -1;
+    for (int i = 0; i < kMaxTrackedOutputs; ++i) {
+        int expected = kSlotFree;
+        if (g_temp_slots[i].state.compare_exchange_strong(expected, kSlotClaimed)) {
+            std::memcpy(g_temp_slots[i].name, name.c_str(), name.size() + 1);
+            return i;
+        }
+    }
+    return -1;
+}
+
+void release_temp_slot(int slot) {
+    if (slot >= 0) g_temp_slots[slot].state.store(kSlotFree, std::memory_order_release);
+}
+
+/// Blocks the catchable signals in this thread while a temporary file is created and
+/// registered, so a handler never runs between the two.
+class SignalsBlocked {
+  public:
+    SignalsBlocked() {
+        sigset_t all;
+        sigfillset(&all);
+        ::pthread_sigmask(SIG_BLOCK, &all, &saved_);
+    }
+    ~SignalsBlocked() { ::pthread_sigmask(SIG_SETMASK, &saved_, nullptr); }
+    SignalsBlocked(const SignalsBlocked&) = delete;
+    SignalsBlocked& operator=(const SignalsBlocked&) = delete;
+
+  private:
+    sigset_t saved_;
+};
+
+/// OutputLinks::Refuse: `path` itself, a regular file or nothing yet.
+OutputTarget resolve_plain_file(const std::string& path) {
     OutputTarget t;
     t.path = path;
+    t.resolved = path;
+    if (path.back() == '/') fail_errno(t, EISDIR);
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) != 0) {
+        if (errno == ENOENT) return t;
+        fail_errno(t, errno);
+    }
+    if (S_ISLNK(st.st_mode))
+        fail(t, "it is a symbolic link, and this file is never written through one");
+    if (S_ISDIR(st.st_mode)) fail_errno(t, EISDIR);
+    if (!S_ISREG(st.st_mode))
+        fail(t, "it is not a regular file (a device, FIFO or socket is never written here)");
+    t.exists = true;
+    return t;
+}
+
+}  // namespace
+
+void remove_temporary_files() noexcept {
+    for (TempSlot& slot : g_temp_slots) {
+        if (slot.state.load(std::memory_order_acquire) == kSlotLive) ::unlink(slot.name);
+    }
+}
+
+OutputTarget resolve_output(const std::string& path, OutputLinks links) {
     if (path.empty()) throw IoError("output file name is empty");
+    if (links == OutputLinks::Refuse && path != "-") return resolve_plain_file(path);
+    OutputTarget t;
+    t.path = path;
     if (path == "-") {
         t.kind = OutputKind::Descriptor;
         t.fd = STDOUT_FILENO;
@@ -366,6 +442,7 @@ bool is_stdout(const std::string& path) {
 struct AtomicOutput::Impl {
     OutputTarget dest;
     std::string temp;  ///< File: the temporary file, until renamed
+    int slot = -1;     ///< its slot for remove_temporary_files, or -1
     int fd = -1;
     FdBuffer buffer;
     std::ostream out{&buffer};
@@ -376,6 +453,8 @@ struct AtomicOutput::Impl {
         fd = -1;
         if (!temp.empty()) ::unlink(temp.c_str());
         temp.clear();
+        release_temp_slot(slot);
+        slot = -1;
     }
     void commit() {
         if (fd < 0) fail(dest, "already written");
@@ -399,18 +478,38 @@ struct AtomicOutput::Impl {
         }
         if (::rename(temp.c_str(), dest.resolved.c_str()) != 0) fail_errno(dest, errno);
         temp.clear();
+        release_temp_slot(slot);
+        slot = -1;
     }
 };
 
-AtomicOutput::AtomicOutput(std::string target) : impl_(std::make_unique<Impl>()) {
+AtomicOutput::AtomicOutput(std::string target, OutputLinks links)
+    : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
-    m.dest = resolve_output(target);
+    m.dest = resolve_output(target, links);
     const OutputTarget& t = m.dest;
     switch (t.kind) {
         case OutputKind::File: {
             // mkstemp gives a unique name in the target's own folder, so the rename is atomic.
+            // The name is made in its slot, so a signal's handler can remove the file from the
+            // moment it exists.
             std::string pattern = t.resolved + ".tmp-XXXXXX";
-            const int fd = ::mkostemp(pattern.data(), O_CLOEXEC);
+            int fd = -1;
+            {
+                const SignalsBlocked blocked;
+                m.slot = claim_temp_slot(pattern);
+                char* name = m.slot >= 0 ? g_temp_slots[m.slot].name : pattern.data();
+                fd = ::mkostemp(name, O_CLOEXEC);
+                const int err = errno;
+                if (fd >= 0 && m.slot >= 0) {
+                    pattern = name;
+                    g_temp_slots[m.slot].state.store(kSlotLive, std::memory_order_release);
+                } else if (fd < 0) {
+                    release_temp_slot(m.slot);
+                    m.slot = -1;
+                }
+                errno = err;
+            }
             if (fd < 0) fail_errno(t, errno, " (folder '" + folder_of(t.resolved) + "')");
             m.fd = fd;
             m.temp = pattern;
@@ -473,20 +572,21 @@ void AtomicOutput::commit() {
 
 // --- one-call writers ---------------------------------------------------------------------------
 
-void write_text_file(const std::string& target, const std::function<void(std::ostream&)>& write) {
-    AtomicOutput out(target);
+void write_text_file(const std::string& target, const std::function<void(std::ostream&)>& write,
+                     OutputLinks links) {
+    AtomicOutput out(target, links);
     write(out.stream());
     out.commit();
 }
 
-void write_file(const std::string& target, std::string_view bytes) {
-    AtomicOutput out(target);
+void write_file(const std::string& target, std::string_view bytes, OutputLinks links) {
+    AtomicOutput out(target, links);
     out.write(bytes);
     out.commit();
 }
 
-void move_file_into_place(const std::string& source, const std::string& target) {
-    const OutputTarget t = resolve_output(target);
+void move_file_into_place(const std::string& source, const std::string& target, OutputLinks links) {
+    const OutputTarget t = resolve_output(target, links);
     if (t.kind == OutputKind::File) {
         struct stat st {};
         if (::lstat(t.resolved.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
@@ -499,7 +599,7 @@ void move_file_into_place(const std::string& source, const std::string& target) 
     {
         const int in = ::open(source.c_str(), O_RDONLY | O_CLOEXEC);
         if (in < 0) throw IoError("cannot read '" + source + "': " + std::strerror(errno));
-        AtomicOutput out(target);
+        AtomicOutput out(target, links);
         std::vector<char> chunk(kBufferBytes);
         for (;;) {
             const ssize_t n = ::read(in, chunk.data(), chunk.size());

@@ -189,5 +189,30 @@ TEST_F(Bench, LargePresetsAreValidWhereTheirMapsAre) {
     }
 }
 
+TEST_F(Bench, ResumeRefusesALinkPlantedInTheFolder) {
+    // summary.md replaced by a link to a file outside: --resume refuses it by name, before it
+    // runs anything, and neither the outside file nor the link is written.
+    const std::string req =
+        file("r.json", request(R"(["astar"])", test::map_path("classic/classic10.txt")));
+    const fs::path out = dir_ / "out";
+    ASSERT_EQ(saco("bench " + req + " --out " + out.string() + " --quiet --no-pictures").code, 0);
+    const std::string outside = file("outside.md", "not the bench's\n");
+    fs::remove(out / "summary.md");
+    fs::create_symlink(outside, out / "summary.md");
+    const CliRun r = saco("bench --resume " + out.string() + " --quiet --no-pictures");
+    expect_refused(r, "'" + (out / "summary.md").string() +
+                          "': it is a symbolic link (a bench folder's files are never written "
+                          "through links");
+    EXPECT_EQ(slurp(outside), "not the bench's\n");
+    EXPECT_TRUE(fs::is_symlink(out / "summary.md"));
+    EXPECT_FALSE(fs::exists(out / "runs.jsonl.part"));
+    // Once the link is gone, the bench resumes and writes its summary in the folder.
+    fs::remove(out / "summary.md");
+    ASSERT_EQ(saco("bench --resume " + out.string() + " --quiet --no-pictures").code, 0);
+    EXPECT_FALSE(fs::is_symlink(out / "summary.md"));
+    EXPECT_NE(slurp(out / "summary.md").find("astar"), std::string::npos);
+    EXPECT_EQ(slurp(outside), "not the bench's\n");
+}
+
 }  // namespace
 }  // namespace saco

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,8 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <signal.h>
+#include <spawn.h>
 #include <unistd.h>
 
 #include "saco/io/atomic_file.hpp"
@@ -370,21 +373,110 @@ TEST_F(OutputFiles, FolderIsAnErrorNamingIt) {
     EXPECT_TRUE(fs::is_empty(dir_ / "folder"));
 }
 
-TEST_F(OutputFiles, BenchFollowsLinksInItsFolderAndRefusesDash) {
+TEST_F(OutputFiles, BenchRefusesLinksInItsFolderAndDash) {
+    // A bench folder's files are never written through links: a link there (planted, or left
+    // by anyone) is refused naming it, before any run, and what it points to is untouched.
     const std::string req = file("req.json", R"({"name": "links", "planners": ["astar"],
         "maps": [{"file": ")" + test::map_path("classic/classic10.txt") +
                                                  R"(", "label": "c10"}], "seeds": [1]})");
-    fs::create_directories(dir_ / "out");
     fs::create_directories(dir_ / "kept");
-    link(dir_ / "kept" / "summary.csv", "out/summary.csv");
-    link(fs::path("..") / "kept" / "runs.jsonl", "out/runs.jsonl");
-    const CliRun r = saco("bench " + req + " --out " + path("out") + " --quiet --no-pictures");
-    ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_TRUE(is_link(path("out/summary.csv")));
-    EXPECT_TRUE(is_link(path("out/runs.jsonl")));
-    EXPECT_NE(slurp(dir_ / "kept" / "summary.csv").find("astar"), std::string::npos);
-    EXPECT_NE(slurp(dir_ / "kept" / "runs.jsonl").find("\"header\""), std::string::npos);
+    file("kept/summary.csv", "precious\n");
+    file("kept/runs.jsonl", "precious\n");
+    for (const char* name : {"summary.csv", "runs.jsonl"}) {
+        fs::remove_all(dir_ / "out");
+        fs::create_directories(dir_ / "out");
+        link(fs::path("..") / "kept" / name, std::string("out/") + name);
+        const CliRun r = saco("bench " + req + " --out " + path("out") + " --quiet --no-pictures");
+        expect_one_error_line(r,
+                              "'" + path(std::string("out/") + name) + "': it is a symbolic link");
+        EXPECT_TRUE(is_link(path(std::string("out/") + name)));
+        EXPECT_EQ(slurp(dir_ / "kept" / name), "precious\n");
+        EXPECT_FALSE(fs::exists(dir_ / "out" / "runs.jsonl.part")) << "a run started";
+    }
     expect_one_error_line(saco("bench " + req + " --out -"), "cannot be '-'");
+}
+
+/// Starts saco with SIGINT, SIGTERM and SIGHUP at their default actions (a test runner may
+/// start its tests with some ignored), stdout and stderr to files in `dir`.
+pid_t spawn_with_default_signals(const std::vector<std::string>& args, const fs::path& dir) {
+    std::vector<std::string> argv_s{SACO_EXE};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 1, (dir / ".stdout").c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, (dir / ".stderr").c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    sigset_t defaults, none;
+    sigemptyset(&defaults);
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&defaults, sig);
+    sigemptyset(&none);
+    posix_spawnattr_setsigdefault(&attr, &defaults);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, SACO_EXE, &fa, &attr, argv.data(), environ);
+    posix_spawnattr_destroy(&attr);
+    posix_spawn_file_actions_destroy(&fa);
+    return rc == 0 ? pid : -1;
+}
+
+/// Names in `dir` that are a temporary output file (NAME.tmp-XXXXXX).
+std::vector<std::string> temporary_files(const fs::path& dir) {
+    std::vector<std::string> found;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        if (name.find(".tmp-") != std::string::npos) found.push_back(name);
+    }
+    return found;
+}
+
+TEST_F(OutputFiles, SignalDuringAWriteLeavesNoTemporaryFile) {
+    // A --json of a few hundred thousand waypoints takes a while to write: each signal is sent
+    // once its temporary file exists, so it lands mid-write. saco removes the file, then ends
+    // by the signal as its default action would.
+    const std::string map = test::map_path("classic/classic10.txt");
+    for (const int sig : {SIGTERM, SIGINT, SIGHUP}) {
+        SCOPED_TRACE(strsignal(sig));
+        bool landed = false;
+        for (int attempt = 0; attempt < 5 && !landed; ++attempt) {
+            const pid_t pid =
+                spawn_with_default_signals({"plan", map, "--planner", "astar", "--waypoint-spacing",
+                                            "2e-5", "--json", path("big.json")},
+                                           dir_);
+            ASSERT_GT(pid, 0);
+            const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+            int status = 0;
+            bool ended = false;
+            while (!(ended = ::waitpid(pid, &status, WNOHANG) == pid) &&
+                   std::chrono::steady_clock::now() < deadline) {
+                if (!temporary_files(dir_).empty()) {
+                    ::kill(pid, sig);
+                    landed = true;
+                    break;
+                }
+                std::this_thread::sleep_for(std::chrono::microseconds(200));
+            }
+            if (!ended) {
+                ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+            }
+            if (!landed) {
+                fs::remove(path("big.json"));  // written before it was seen: try again
+                continue;
+            }
+            EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig)
+                << "status " << status << ": " << slurp(dir_ / ".stderr");
+            EXPECT_EQ(temporary_files(dir_), std::vector<std::string>{});
+        }
+        EXPECT_TRUE(landed) << "the write was never seen in progress";
+        for (const auto& name : temporary_files(dir_)) fs::remove(dir_ / name);
+    }
 }
 
 }  // namespace

@@ -452,5 +452,65 @@ TEST_F(OutputFileTest, MoveIntoPlaceFollowsLinks) {
     EXPECT_TRUE(S_ISFIFO(lstat_of(fifo).st_mode));
 }
 
+TEST_F(OutputFileTest, RemoveTemporaryFilesRemovesWhatIsBeingWritten) {
+    // What a signal handler calls before the process ends: every live temporary file goes,
+    // the targets stay as they were.
+    std::ofstream(file("a.json")) << "old a";
+    {
+        AtomicOutput a(file("a.json"));
+        AtomicOutput b(file("b.json"));
+        a.write("new a");
+        b.write("new b");
+        ASSERT_EQ(listing().size(), 3u);  // a.json and two temporary files
+        remove_temporary_files();
+        EXPECT_EQ(listing(), Names{"a.json"});
+        EXPECT_THROW(a.commit(), IoError);  // its temporary file is gone
+    }
+    EXPECT_EQ(read_all(file("a.json")), "old a");
+    // Committed and discarded outputs are no longer tracked; a new one is.
+    write_text(file("c.json"), "c");
+    {
+        AtomicOutput d(file("d.json"));
+        remove_temporary_files();
+    }
+    EXPECT_EQ(listing(), (Names{"a.json", "c.json"}));
+}
+
+TEST_F(OutputFileTest, RefusedLinksAreNeverWrittenThrough) {
+    fs::create_directories(dir_ / "elsewhere");
+    const fs::path target = dir_ / "elsewhere" / "kept.md";
+    std::ofstream(target) << "kept";
+    fs::create_symlink(target, dir_ / "summary.md");
+    try {
+        write_text_file(
+            file("summary.md"), [](std::ostream& o) { o << "x"; }, OutputLinks::Refuse);
+        ADD_FAILURE() << "written through the link";
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("'" + file("summary.md") + "': it is a symbolic link"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_EQ(read_all(target), "kept");
+    ASSERT_EQ(::mkfifo(file("fifo.md").c_str(), 0600), 0);
+    EXPECT_THROW(write_file(file("fifo.md"), "x", OutputLinks::Refuse), IoError);
+    // A regular file or a new name is written as usual.
+    std::ofstream(file("plain.md")) << "old";
+    write_file(file("plain.md"), "new", OutputLinks::Refuse);
+    write_file(file("fresh.md"), "new", OutputLinks::Refuse);
+    EXPECT_EQ(read_all(file("plain.md")), "new");
+    EXPECT_EQ(read_all(file("fresh.md")), "new");
+    // A link put there while the output is written: refused at the rename, its target never
+    // written.
+    {
+        AtomicOutput out(file("late.md"), OutputLinks::Refuse);
+        out.write("late");
+        fs::create_symlink(target, dir_ / "late.md");
+        EXPECT_THROW(out.commit(), IoError);
+    }
+    EXPECT_EQ(read_all(target), "kept");
+    EXPECT_EQ(listing(),
+              (Names{"elsewhere", "fifo.md", "fresh.md", "late.md", "plain.md", "summary.md"}));
+}
+
 }  // namespace
 }  // namespace saco

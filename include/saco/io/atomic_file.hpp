@@ -12,6 +12,9 @@
 // - a folder or a block device: refused with an IoError naming the path.
 // A write error (a full disk, /dev/full) is an IoError naming the path, and the temporary file
 // is removed. What a stream destination has already been handed cannot be taken back.
+// The files of a bench folder are written with OutputLinks::Refuse: only a regular file (or a
+// new one) at the name itself, never through a link. A process ended by a signal while a
+// temporary file exists removes it first (remove_temporary_files, from the CLI's handler).
 
 #include <functional>
 #include <iosfwd>
@@ -38,10 +41,19 @@ struct OutputTarget {
     int fd = -1;          ///< Descriptor: the descriptor
 };
 
+/// Whether an output name may lead elsewhere.
+enum class OutputLinks {
+    Follow,  ///< the rules at the top of this file
+    /// Only a regular file or a new one at the name itself: a link, device, FIFO or socket there
+    /// is an IoError naming it (the files of a bench folder, never written through links).
+    Refuse,
+};
+
 /// Follows `path` (links, relative links, chains) and says how it would be written, opening
 /// and creating nothing. Throws IoError naming the path for an empty name, a folder, a block
-/// device, a link loop, a descriptor not open for writing.
-OutputTarget resolve_output(const std::string& path);
+/// device, a link loop, a descriptor not open for writing; with OutputLinks::Refuse, for
+/// anything but a regular file or nothing at that very name.
+OutputTarget resolve_output(const std::string& path, OutputLinks links = OutputLinks::Follow);
 
 /// Throws IoError now when `path` could not be written later: what resolve_output refuses, a
 /// missing or read-only folder, a device or FIFO without write permission. Opens nothing, so a
@@ -70,7 +82,7 @@ bool is_stdout(const std::string& path);
 /// a reader, as a shell's redirection does. Throws IoError naming the path.
 class AtomicOutput {
   public:
-    explicit AtomicOutput(std::string target);
+    explicit AtomicOutput(std::string target, OutputLinks links = OutputLinks::Follow);
     ~AtomicOutput();
     AtomicOutput(const AtomicOutput&) = delete;
     AtomicOutput& operator=(const AtomicOutput&) = delete;
@@ -91,13 +103,23 @@ class AtomicOutput {
 };
 
 /// Writes `target` with the text produced by `write`, by the rules above ("-" is stdout).
-void write_text_file(const std::string& target, const std::function<void(std::ostream&)>& write);
+void write_text_file(const std::string& target, const std::function<void(std::ostream&)>& write,
+                     OutputLinks links = OutputLinks::Follow);
 
 /// Writes `target` with `bytes`, by the rules above ("-" is stdout).
-void write_file(const std::string& target, std::string_view bytes);
+void write_file(const std::string& target, std::string_view bytes,
+                OutputLinks links = OutputLinks::Follow);
 
 /// Moves the finished file `source` to `target` by the rules above: renamed over a File target
 /// (copied when it is on another file system), copied into a stream (then `source` removed).
-void move_file_into_place(const std::string& source, const std::string& target);
+void move_file_into_place(const std::string& source, const std::string& target,
+                          OutputLinks links = OutputLinks::Follow);
+
+/// Removes the temporary file of every AtomicOutput not yet committed or discarded. Calls
+/// nothing but unlink(2), takes no lock and allocates nothing: safe in a signal handler that
+/// then ends the process (the outputs being written are lost; their targets are untouched).
+/// At most kMaxTrackedOutputs outputs at once are tracked (more are written all the same).
+void remove_temporary_files() noexcept;
+inline constexpr int kMaxTrackedOutputs = 64;
 
 }  // namespace saco
