@@ -93,35 +93,7 @@ PlanningMapOptions MapOptions::resolve() const {
     if (resolution_opt->count() > 0 || origin_opt->count() > 0) {
         MapFrame f;
         f.resolution = resolution;
-        if (origin_opt->count() > 0) {
-            std::vector<double> v;
-            std::string t = origin;
-            for (char& c : t)
-                if (c == '(' || c == ')' || c == '[' || c == ']') c = ' ';
-            std::size_t pos = 0;
-            while (pos <= t.size()) {
-                const std::size_t comma = std::min(t.find(',', pos), t.size());
-                const std::string part = t.substr(pos, comma - pos);
-                std::size_t used = 0;
-                double d = 0.0;
-                try {
-                    d = std::stod(part, &used);
-                } catch (const std::exception&) {
-                    used = 0;
-                }
-                if (used == 0 || part.find_first_not_of(" \t", used) != std::string::npos ||
-                    !std::isfinite(d))
-                    throw ConfigError("--origin '" + origin +
-                                      "' is not of the form X,Y[,YAW] (finite numbers)");
-                v.push_back(d);
-                pos = comma + 1;
-            }
-            if (v.size() != 2 && v.size() != 3)
-                throw ConfigError("--origin '" + origin + "' is not of the form X,Y[,YAW]");
-            f.origin_x = v[0];
-            f.origin_y = v[1];
-            if (v.size() == 3) f.origin_yaw = v[2];
-        }
+        if (origin_opt->count() > 0) parse_origin(origin, f, "--origin");
         o.frame = f;
     }
     if (robot_radius_opt->count() > 0) o.robot_radius = robot_radius;

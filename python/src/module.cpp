@@ -227,6 +227,8 @@ std::optional<MapFrame> to_frame(const std::optional<double>& resolution,
         f.origin_x = (*origin)[0];
         f.origin_y = (*origin)[1];
         if (origin->size() == 3) f.origin_yaw = (*origin)[2];
+        if (const std::string p = yaw_problem(f.origin_yaw); !p.empty())
+            throw ConfigError("origin (x, y, yaw): " + p);
     }
     validate(f);
     return f;

@@ -1,12 +1,65 @@
 #include "saco/core/frame.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 
 namespace saco {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+std::string yaw_problem(double yaw) {
+    if (std::isfinite(yaw) && std::fabs(yaw) <= kMaxOriginYaw) return {};
+    static_assert(kMaxOriginYaw == 1e6, "the message below names the limit");
+    char text[32];  // shortest round trip, the same in every locale
+    const auto end = std::to_chars(text, text + sizeof text, yaw).ptr;
+    return "yaw " + std::string(text, end) + " is not within [-1e6, 1e6] radians";
+}
+
+double normalize_angle(double angle) {
+    // remainder() is exact and bounded (not a loop of 2 pi steps, which a step below the
+    // angle's ulp never ends); it gives [-pi, pi], and -pi is turned into pi.
+    double r = std::remainder(angle, 2 * kPi);
+    if (r <= -kPi) r += 2 * kPi;
+    if (r > kPi) r = kPi;  // rounding of 2 pi's nearest double
+    return r;
+}
+
+void parse_origin(std::string_view text, MapFrame& frame, std::string_view what) {
+    const std::string head = std::string(what) + " '" + std::string(text) + "'";
+    std::string t(text);
+    for (char& c : t)
+        if (c == '(' || c == ')' || c == '[' || c == ']') c = ' ';
+    std::vector<double> v;
+    std::size_t pos = 0;
+    while (pos <= t.size() && v.size() <= 3) {  // one number per comma: at most 4 are read
+        const std::size_t comma = std::min(t.find(',', pos), t.size());
+        const std::string_view part = std::string_view(t).substr(pos, comma - pos);
+        std::size_t at = std::min(part.find_first_not_of(" \t"), part.size());
+        if (at < part.size() && part[at] == '+' && part.substr(at + 1, 1) != "-") ++at;
+        double d = 0.0;
+        const auto [ptr, ec] = std::from_chars(part.data() + at, part.data() + part.size(), d);
+        const std::size_t used = static_cast<std::size_t>(ptr - part.data());
+        if (ec != std::errc() || used == at ||
+            part.find_first_not_of(" \t", used) != std::string_view::npos || !std::isfinite(d))
+            throw ConfigError(head + " is not of the form X,Y[,YAW] (finite numbers)");
+        v.push_back(d);
+        pos = comma + 1;
+    }
+    if (v.size() != 2 && v.size() != 3) throw ConfigError(head + " is not of the form X,Y[,YAW]");
+    const double yaw = v.size() == 3 ? v[2] : 0.0;
+    if (const std::string p = yaw_problem(yaw); !p.empty()) throw ConfigError(head + ": " + p);
+    frame.origin_x = v[0];
+    frame.origin_y = v[1];
+    frame.origin_yaw = yaw;
+}
 
 void validate(const MapFrame& frame) {
     if (!std::isfinite(frame.resolution) || !(frame.resolution > 0.0))
@@ -14,6 +67,8 @@ void validate(const MapFrame& frame) {
     if (!std::isfinite(frame.origin_x) || !std::isfinite(frame.origin_y) ||
         !std::isfinite(frame.origin_yaw))
         throw ConfigError("the map frame's origin must be finite");
+    if (const std::string p = yaw_problem(frame.origin_yaw); !p.empty())
+        throw ConfigError("the map frame's origin " + p);
 }
 
 std::optional<Cell> world_to_cell(const MapFrame& f, std::int32_t width, std::int32_t height,
@@ -43,11 +98,7 @@ Point grid_to_world(const MapFrame& f, std::int32_t height, Point p) {
 }
 
 double world_yaw(const MapFrame& f, double dx, double dy) {
-    double yaw = std::atan2(-dy, dx) + f.origin_yaw;
-    constexpr double kPi = 3.14159265358979323846;
-    while (yaw > kPi) yaw -= 2 * kPi;
-    while (yaw <= -kPi) yaw += 2 * kPi;
-    return yaw;
+    return normalize_angle(std::atan2(-dy, dx) + f.origin_yaw);
 }
 
 std::string world_extent_text(const MapFrame& f, std::int32_t width, std::int32_t height) {
@@ -62,8 +113,8 @@ std::string world_extent_text(const MapFrame& f, std::int32_t width, std::int32_
         hi_y = std::max(hi_y, w.y);
     }
     char text[200];
-    std::snprintf(text, sizeof text, "x in [%.6g, %.6g), y in [%.6g, %.6g)%s", lo_x, hi_x, lo_y,
-                  hi_y, f.origin_yaw != 0.0 ? ", rotated by the origin's yaw" : "");
+    saco::format_c(text, sizeof text, "x in [%.6g, %.6g), y in [%.6g, %.6g)%s", lo_x, hi_x, lo_y,
+                   hi_y, f.origin_yaw != 0.0 ? ", rotated by the origin's yaw" : "");
     return text;
 }
 

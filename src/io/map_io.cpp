@@ -153,8 +153,9 @@ std::string read_fd(int fd, const std::string& path, std::int64_t limit, std::in
         if (n < 0) {
             if (errno == EINTR) continue;
             if (errno == EAGAIN) {  // a non-blocking stdin: wait for data (a pipe's writer)
+                // A bounded wait, so a silent writer cannot hold off the stop condition.
                 pollfd p{fd, POLLIN, 0};
-                ::poll(&p, 1, -1);
+                ::poll(&p, 1, 100);
                 continue;
             }
             throw_errno("cannot read", path, errno);

@@ -15,6 +15,7 @@
 
 #include "map_io_detail.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/frame.hpp"
 #include "saco/io/map_io.hpp"
 
 namespace saco {
@@ -289,13 +290,20 @@ RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name, bo
                                  std::to_string(origin.value.size()));
         }
         double v[3] = {0.0, 0.0, 0.0};
+        std::int64_t yaw_line = origin.line;
         int n = 0;
         for (const YAML::Node& item : origin.value) {
-            v[n++] = keys.number(RosKeys::Entry{item, origin.line}, "origin value");
+            const RosKeys::Entry e{item, origin.line};
+            v[n++] = keys.number(e, "origin value");
+            yaw_line = e.value_line();
         }
         m.origin_x = v[0];
         m.origin_y = v[1];
         m.origin_yaw = v[2];
+        // Checked here, not only by the frame: every reader of the yaml (plan, the server's map
+        // list, Python) refuses it with the key and line.
+        if (const std::string p = yaw_problem(m.origin_yaw); !p.empty())
+            throw ParseError(name, yaw_line, "origin " + p);
 
         OccupancyThresholds& t = m.thresholds;
         if (const auto* e = keys.find("negate")) {

@@ -334,11 +334,14 @@ std::vector<Point> resample_polyline(std::span<const Point> points, double spaci
         const Point a = points[i - 1], b = points[i];
         const double len = std::hypot(b.x - a.x, b.y - a.y);
         if (len == 0.0) continue;
-        double at = spacing - carry;  // distance along this segment of the next point
-        while (at < len - 1e-12) {
+        const double first = spacing - carry;  // distance along this segment of the next point
+        // Counted, not accumulated: `at += spacing` stalls for ever once spacing is below at's
+        // ulp; first + k * spacing grows with k and passes len after about len / spacing points.
+        double at = first;
+        for (std::int64_t k = 1; at < len - 1e-12; ++k) {
             const double t = at / len;
             out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
-            at += spacing;
+            at = first + static_cast<double>(k) * spacing;
         }
         carry = len - (at - spacing);
     }

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
 
 #include "saco/core/error.hpp"
 #include "saco/core/frame.hpp"
@@ -71,6 +74,47 @@ TEST(MapFrame, InvalidFramesAreRefused) {
     EXPECT_THROW(validate(MapFrame{"map", 0.0, 0, 0, 0}), ConfigError);
     EXPECT_THROW(validate(MapFrame{"map", 1.0, NAN, 0, 0}), ConfigError);
     EXPECT_NO_THROW(validate(MapFrame{}));
+}
+
+// A huge yaw once looped for ever (2 pi subtracted at a time, a step below its ulp): each call
+// runs in a child with a 5 s alarm, so a regression fails instead of hanging the suite.
+TEST(MapFrame, WorldYawOfAHugeOriginYawEndsAndIsInRange) {
+    const double kPi = std::acos(-1.0);
+    for (const double yaw : {1e300, -1e300, 1e20, -1e20, 1e6, -1e6, 7.0 * kPi, -7.0 * kPi}) {
+        const MapFrame f{"map", 1.0, 0.0, 0.0, yaw};
+        EXPECT_EXIT(
+            {
+                ::alarm(5);
+                const double a = world_yaw(f, 1.0, 0.0);
+                const double b = normalize_angle(yaw);
+                std::exit(std::isfinite(a) && a > -kPi && a <= kPi && a == b ? 0 : 3);
+            },
+            ::testing::ExitedWithCode(0), "")
+            << "yaw " << yaw;
+    }
+}
+
+TEST(MapFrame, NormalizeAngleIsInMinusPiToPi) {
+    const double kPi = std::acos(-1.0);
+    EXPECT_DOUBLE_EQ(normalize_angle(0.5), 0.5);
+    EXPECT_NEAR(normalize_angle(0.5 + 8.0 * kPi), 0.5, 1e-12);
+    EXPECT_NEAR(normalize_angle(-0.5 - 8.0 * kPi), -0.5, 1e-12);
+    EXPECT_DOUBLE_EQ(normalize_angle(kPi), kPi);   // the upper end is included
+    EXPECT_DOUBLE_EQ(normalize_angle(-kPi), kPi);  // the lower one is not
+    EXPECT_NEAR(normalize_angle(3.0 * kPi), kPi, 1e-12);
+}
+
+TEST(MapFrame, HugeOrNonFiniteYawIsRefused) {
+    for (const double yaw :
+         {1e300, -1e300, 1e6 * 1.0000001, -2e6, double(NAN), double(INFINITY), -double(INFINITY)}) {
+        EXPECT_FALSE(yaw_problem(yaw).empty()) << yaw;
+        EXPECT_THROW(validate(MapFrame{"map", 1.0, 0.0, 0.0, yaw}), ConfigError) << yaw;
+    }
+    for (const double yaw : {0.0, 3.0, -1e6, 1e6}) {
+        EXPECT_TRUE(yaw_problem(yaw).empty()) << yaw;
+        EXPECT_NO_THROW(validate(MapFrame{"map", 1.0, 0.0, 0.0, yaw})) << yaw;
+    }
+    EXPECT_NE(yaw_problem(1e300).find("1e+300"), std::string::npos) << yaw_problem(1e300);
 }
 
 TEST(Resample, EvenSpacingOnTheLine) {

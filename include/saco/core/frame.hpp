@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "saco/core/cell.hpp"
 
@@ -22,7 +23,25 @@ struct MapFrame {
     double origin_yaw = 0.0;  ///< radians, counter-clockwise
 };
 
-/// Throws ConfigError when resolution is not finite and > 0 or the origin is not finite.
+/// The largest |origin yaw| a frame takes, radians. Beyond it a yaw is a mistake (a value in
+/// degrees times a large factor, or garbage), and its sine and cosine have lost all precision.
+inline constexpr double kMaxOriginYaw = 1e6;
+
+/// What is wrong with an origin yaw ("yaw 1e+300 is not within +-1e+06 radians"), empty when it
+/// is a finite number within +-kMaxOriginYaw. Every reader of a frame (CLI options, ROS yaml,
+/// Python) calls it, so each can name its own option or key.
+std::string yaw_problem(double yaw);
+
+/// The angle in (-pi, pi], in constant time for any finite angle (NaN stays NaN).
+double normalize_angle(double angle);
+
+/// Reads an origin "X,Y[,YAW]" (brackets or parentheses and spaces around the numbers allowed)
+/// into the frame's origin, the same in every locale. ConfigError naming `what` (the option,
+/// e.g. "--origin") for anything else, a non-finite number or a yaw with a yaw_problem().
+void parse_origin(std::string_view text, MapFrame& frame, std::string_view what);
+
+/// Throws ConfigError when resolution is not finite and > 0, the origin is not finite or its yaw
+/// has a yaw_problem().
 void validate(const MapFrame& frame);
 
 /// The cell holding world point (wx, wy) of a width x height grid, as Costmap2D::worldToMap

@@ -1,0 +1,10 @@
+# A ROS map whose origin yaw is -1e300, given on its own line.
+image: ros_yaw.pgm
+resolution: 0.05
+origin:
+  - -10
+  - -10
+  - -1e300
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
