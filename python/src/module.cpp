@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/experiment/bench_lock.hpp"
 #include "saco/experiment/report.hpp"
 #include "saco/experiment/request.hpp"
@@ -121,7 +122,7 @@ py::object to_python(const nlohmann::json& j) {
 
 std::string real_text(double v) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
+    saco::format_c(buf, sizeof buf, "%.17g", v);
     return buf;
 }
 

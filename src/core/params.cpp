@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <locale>
 #include <sstream>
 #include <string>
 
@@ -16,6 +17,7 @@ std::string number_text(double v, ParamType type) {
         return std::to_string(static_cast<long long>(v));
     }
     std::ostringstream out;
+    out.imbue(std::locale::classic());  // a host's global C++ locale must not group or comma it
     out.precision(15);
     out << v;
     return out.str();

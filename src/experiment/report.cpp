@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/core/motion.hpp"
 #include "saco/experiment/run_log.hpp"
 #include "saco/io/atomic_file.hpp"
@@ -100,7 +101,7 @@ std::string join(const std::string& dir, const std::string& name) {
 
 std::string fmt2(double v) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.2f", v);
+    saco::format_c(buf, sizeof buf, "%.2f", v);
     return buf;
 }
 

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/map_io.hpp"
 #include "saco/io/movingai.hpp"
@@ -116,7 +117,7 @@ std::optional<std::string> param_text(const Json& v) {
     if (v.is_number_integer()) return v.dump();
     if (v.is_number_float()) {
         char buf[64];
-        std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
+        saco::format_c(buf, sizeof buf, "%.17g", v.get<double>());
         return std::string(buf);
     }
     if (v.is_string()) return v.get<std::string>();

@@ -8,6 +8,7 @@
 #include <ostream>
 #include <tuple>
 
+#include "saco/core/format.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/plot.hpp"
 #include "saco/io/version.hpp"
@@ -87,7 +88,7 @@ json stat_json(const Stat& s) {
 std::string fmt(double v, int decimals) {
     if (!std::isfinite(v)) return "–";
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    saco::format_c(buf, sizeof buf, "%.*f", decimals, v);
     return buf;
 }
 
@@ -118,7 +119,7 @@ std::string fmt_p(double p) {
     if (!std::isfinite(p)) return "–";
     if (p < 1e-4) return "< 1e-4";
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.4g", p);
+    saco::format_c(buf, sizeof buf, "%.4g", p);
     return buf;
 }
 
@@ -127,14 +128,14 @@ std::string fmt_diff(double v, int decimals) {
     if (std::isinf(v)) return v > 0 ? "+∞" : "-∞";
     if (!std::isfinite(v)) return "–";
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%+.*f", decimals, v);
+    saco::format_c(buf, sizeof buf, "%+.*f", decimals, v);
     return buf;
 }
 
 std::string fmt_pct(double v) {
     if (!std::isfinite(v)) return "–";
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.1f%%", v);
+    saco::format_c(buf, sizeof buf, "%.1f%%", v);
     return buf;
 }
 
@@ -143,9 +144,9 @@ std::string fmt_sig(double v) {
     if (!std::isfinite(v)) return "–";
     char buf[64];
     if (std::fabs(v) >= 100) {
-        std::snprintf(buf, sizeof buf, "%.0f", v);
+        saco::format_c(buf, sizeof buf, "%.0f", v);
     } else {
-        std::snprintf(buf, sizeof buf, "%.3g", v);
+        saco::format_c(buf, sizeof buf, "%.3g", v);
     }
     return buf;
 }
@@ -161,7 +162,7 @@ std::string fmt_speed(double ref, double other) {
     const double pct = improvement_pct(ref, other);
     if (std::isfinite(pct) && pct < -100.0 && other > 0) {
         char buf[64];
-        std::snprintf(buf, sizeof buf, "%s× slower", fmt_sig(ref / other).c_str());
+        saco::format_c(buf, sizeof buf, "%s× slower", fmt_sig(ref / other).c_str());
         return buf;
     }
     return fmt_pct(pct);
@@ -177,7 +178,7 @@ std::string csv_field(const std::string& s) {
 std::string csv_number(double v) {
     if (!std::isfinite(v)) return "";
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.10g", v);
+    saco::format_c(buf, sizeof buf, "%.10g", v);
     return buf;
 }
 
@@ -835,7 +836,7 @@ void write_comparisons(const Request& req, const Summary& sum, std::size_t map, 
         std::string diff;
         if (c.metric == Metric::RuntimeMs && std::isfinite(c.median_diff)) {
             char buf[64];
-            std::snprintf(buf, sizeof buf, "%+.3g", c.median_diff);
+            saco::format_c(buf, sizeof buf, "%+.3g", c.median_diff);
             diff = buf;
         } else {
             diff = fmt_diff(c.median_diff, c.metric == Metric::Length ? 2 : 1);

@@ -12,6 +12,7 @@
 
 #include "map_io_detail.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 
 namespace saco {
 
@@ -325,7 +326,7 @@ void png_read_callback(png_structp png, png_bytep out, png_size_t n) {
 
 [[noreturn]] void png_error_callback(png_structp png, png_const_charp message) {
     auto* src = static_cast<PngSource*>(png_get_error_ptr(png));
-    std::snprintf(src->message, sizeof src->message, "%s", message ? message : "error");
+    saco::format_c(src->message, sizeof src->message, "%s", message ? message : "error");
     png_longjmp(png, 1);
 }
 
@@ -498,11 +499,11 @@ OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& n
     const auto idat = static_cast<double>(idat_bytes(bytes));
     if (raw > kMaxDeflateRatio * (idat + 16.0)) {
         char text[200];
-        std::snprintf(text, sizeof text,
-                      "truncated or forged PNG: %.0f bytes of image data cannot hold a %ux%u "
-                      "image (%.0f bytes once inflated; deflate expands at most 1032:1)",
-                      idat, static_cast<unsigned>(layout.width),
-                      static_cast<unsigned>(layout.height), raw);
+        saco::format_c(text, sizeof text,
+                       "truncated or forged PNG: %.0f bytes of image data cannot hold a %ux%u "
+                       "image (%.0f bytes once inflated; deflate expands at most 1032:1)",
+                       idat, static_cast<unsigned>(layout.width),
+                       static_cast<unsigned>(layout.height), raw);
         throw ParseError(name, 0, text);
     }
     if (!png_setup_transforms(h.png, h.info, &layout)) throw fail();

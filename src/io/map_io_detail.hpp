@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/core/grid.hpp"
 
 namespace saco::detail {
@@ -99,7 +100,7 @@ inline bool parse_finite_double(std::string_view s, double& value) {
 /// digits enough to tell apart any two values a user writes.
 inline std::string format_real(double v) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.15g", v);
+    saco::format_c(buf, sizeof buf, "%.15g", v);
     return buf;
 }
 

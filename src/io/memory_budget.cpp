@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 
 namespace saco {
 
@@ -12,10 +13,10 @@ constexpr double kMiB = 1024.0 * 1024.0;
 [[noreturn]] void refuse(const std::string& name, const char* what, double bytes,
                          std::int64_t max_bytes) {
     char text[256];
-    std::snprintf(text, sizeof text,
-                  "%s needs about %.4g MiB of working memory (reading, modelling and planning), "
-                  "over the limit of %.4g MiB (raise the max_memory limit)",
-                  what, bytes / kMiB, static_cast<double>(max_bytes) / kMiB);
+    saco::format_c(text, sizeof text,
+                   "%s needs about %.4g MiB of working memory (reading, modelling and planning), "
+                   "over the limit of %.4g MiB (raise the max_memory limit)",
+                   what, bytes / kMiB, static_cast<double>(max_bytes) / kMiB);
     throw LimitError(name + ": " + text);
 }
 }  // namespace
@@ -31,8 +32,8 @@ void MemoryBudget::check(std::int64_t width, std::int64_t height, std::int64_t f
     }
     if (need <= static_cast<double>(max_bytes)) return;
     char what[64];
-    std::snprintf(what, sizeof what, "a %lldx%lld map", static_cast<long long>(width),
-                  static_cast<long long>(height));
+    saco::format_c(what, sizeof what, "a %lldx%lld map", static_cast<long long>(width),
+                   static_cast<long long>(height));
     refuse(name, what, need, max_bytes);
 }
 
@@ -44,7 +45,7 @@ void MemoryBudget::check_file(double file_bytes, const std::string& name) const 
     const double need = file_bytes;
     if (need <= static_cast<double>(max_bytes)) return;
     char what[64];
-    std::snprintf(what, sizeof what, "the file (%.0f bytes)", file_bytes);
+    saco::format_c(what, sizeof what, "the file (%.0f bytes)", file_bytes);
     refuse(name, what, need, max_bytes);
 }
 

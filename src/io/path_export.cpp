@@ -1,11 +1,14 @@
 #include "saco/io/path_export.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ostream>
 
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/io/atomic_file.hpp"
 
 namespace saco {
@@ -21,8 +24,10 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 std::string num(double v) {
     char buf[40];
     for (int precision = 6; precision <= 17; ++precision) {
-        std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-        if (std::strtod(buf, nullptr) == v) break;
+        saco::format_c(buf, sizeof buf, "%.*g", precision, v);
+        double back = 0.0;  // from_chars: the same in every locale, as format_c
+        std::from_chars(buf, buf + std::strlen(buf), back);
+        if (back == v) break;
     }
     return buf;
 }

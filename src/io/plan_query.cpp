@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/core/suggest.hpp"
 #include "saco/io/json.hpp"
 #include "saco/planners/aco/colony.hpp"
@@ -37,7 +38,7 @@ double number_of(const json& j, const std::string& key, double lo, double hi) {
     const double v = j.get<double>();
     if (!std::isfinite(v) || v < lo || v > hi) {
         char range[96];
-        std::snprintf(range, sizeof range, "must be a finite number in [%g, %g]", lo, hi);
+        saco::format_c(range, sizeof range, "must be a finite number in [%g, %g]", lo, hi);
         bad(key, range);
     }
     return v;
@@ -84,7 +85,7 @@ std::string param_text(const json& j, const std::string& key) {
                                       : std::to_string(j.get<long long>());
     if (j.is_number()) {
         char buf[40];
-        std::snprintf(buf, sizeof buf, "%.17g", j.get<double>());
+        saco::format_c(buf, sizeof buf, "%.17g", j.get<double>());
         return buf;
     }
     bad("params." + key, "must be a number, a boolean or a string");
@@ -268,11 +269,11 @@ json run_plan_query(const PlanningMap& map, const PlanQuery& query, const StopCo
         const double per_frame = cells + 2.0 * (map.grid.width() + map.grid.height());
         if (frames * per_frame > kMaxTraceValues) {
             char text[256];
-            std::snprintf(text, sizeof text,
-                          "plan request: the trace would hold %.0f frames of about %.0f numbers, "
-                          "over the limit of %.0f; raise trace.every or lower "
-                          "trace.pheromone_size",
-                          frames, per_frame, kMaxTraceValues);
+            saco::format_c(text, sizeof text,
+                           "plan request: the trace would hold %.0f frames of about %.0f numbers, "
+                           "over the limit of %.0f; raise trace.every or lower "
+                           "trace.pheromone_size",
+                           frames, per_frame, kMaxTraceValues);
             throw LimitError(text);
         }
         observer.every = t.every;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/io/scene_io.hpp"
 
 namespace saco {
@@ -176,8 +177,8 @@ Cell world_endpoint(const PlanningMap& map, Point p, std::string_view what) {
     const auto c = world_to_cell(map.frame, map.width(), map.height(), p.x, p.y);
     if (!c) {
         char text[120];
-        std::snprintf(text, sizeof text, "%s (%.6g, %.6g) is outside the map (",
-                      std::string(what).c_str(), p.x, p.y);
+        saco::format_c(text, sizeof text, "%s (%.6g, %.6g) is outside the map (",
+                       std::string(what).c_str(), p.x, p.y);
         throw ConfigError(text + world_extent_text(map.frame, map.width(), map.height()) +
                           " in the map frame)");
     }

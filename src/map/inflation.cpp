@@ -8,6 +8,7 @@
 
 #include "lower_envelope.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/planners/stop_condition.hpp"
 
 namespace saco {
@@ -244,7 +245,9 @@ GridSize scene_grid_size(const Scene& scene, std::int64_t max_cells) {
     const auto cells = [&](double extent, const char* axis) -> std::int64_t {
         const double q = extent / scene.cell_size;  // may be +inf for huge finite bounds
         if (!(q <= cap)) {
-            throw LimitError(std::string("scene ") + axis + " of " + std::to_string(q) +
+            char text[32];  // not std::to_string: "%f" follows the C locale, with 300 digits
+            saco::format_c(text, sizeof text, "%g", q);
+            throw LimitError(std::string("scene ") + axis + " of " + text +
                              " cells exceeds the limit of " + std::to_string(max_cells) +
                              " cells (raise it with --max-cells)");
         }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 
 namespace saco {
 
@@ -72,9 +73,9 @@ void check_memory(std::string_view planner, double bytes, const ResourceLimits& 
     if (bytes <= static_cast<double>(limits.max_memory_bytes)) return;
     constexpr double kMiB = 1024.0 * 1024.0;
     char text[160];
-    std::snprintf(text, sizeof text,
-                  ": needs about %.3g MiB of working memory, over the limit of %.3g MiB",
-                  bytes / kMiB, static_cast<double>(limits.max_memory_bytes) / kMiB);
+    saco::format_c(text, sizeof text,
+                   ": needs about %.3g MiB of working memory, over the limit of %.3g MiB",
+                   bytes / kMiB, static_cast<double>(limits.max_memory_bytes) / kMiB);
     throw LimitError(std::string(planner) + text + " (raise the max_memory limit)");
 }
 

@@ -7,6 +7,7 @@
 
 #include "../io/plot_api.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 
 namespace saco::plot_module {
 
@@ -29,7 +30,7 @@ using plot_detail::PlotStatus;
 template <class Fn>
 PlotStatus guarded(PlotError* error, Fn&& fn) {
     const auto fail = [&](PlotStatus status, const char* what) {
-        std::snprintf(error->message, sizeof error->message, "%s", what);
+        saco::format_c(error->message, sizeof error->message, "%s", what);
         return status;
     };
     try {

@@ -8,6 +8,7 @@
 
 #include "plot_draw.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/io/plot.hpp"
 
 namespace saco {
@@ -41,9 +42,10 @@ double resolve_cell_px(double requested, const Grid& grid, const char* what, int
     }
     if (requested == 0.0) return auto_cell_px(grid.width(), grid.height());
     if (!std::isfinite(requested) || requested < 0.0 || requested > kMaxCellPx) {
+        char got[32];  // not std::to_string: its "%f" follows the C locale
+        saco::format_c(got, sizeof got, "%g", requested);
         throw ConfigError(std::string(what) + ": cell_px must be 0 (automatic) or in (0, " +
-                          std::to_string(static_cast<int>(kMaxCellPx)) + "], got " +
-                          std::to_string(requested));
+                          std::to_string(static_cast<int>(kMaxCellPx)) + "], got " + got);
     }
     return requested;
 }
@@ -100,8 +102,8 @@ void layout_ticks(cairo_t* m, Frame& f, const std::optional<MapFrame>& world) {
         }
         if (world && world->origin_yaw != 0.0) {
             char buf[96];
-            std::snprintf(buf, sizeof buf, "x (column; map frame rotated %.4g deg, axes in cells)",
-                          world->origin_yaw * 180.0 / 3.14159265358979323846);
+            saco::format_c(buf, sizeof buf, "x (column; map frame rotated %.4g deg, axes in cells)",
+                           world->origin_yaw * 180.0 / 3.14159265358979323846);
             f.x_caption = buf;
         }
         return;

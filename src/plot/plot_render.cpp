@@ -14,6 +14,7 @@
 
 #include "plot_draw.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/io/atomic_file.hpp"
 
 namespace saco::plot_detail {
@@ -190,7 +191,7 @@ std::string format_tick(double v, double step) {
     char buf[64];
     const double mag = std::max(std::abs(v), std::abs(step));
     if (mag >= 1e6 || (step > 0.0 && step < 1e-4)) {
-        std::snprintf(buf, sizeof buf, "%.3g", v);
+        saco::format_c(buf, sizeof buf, "%.3g", v);
     } else {
         int decimals = 0;
         if (step > 0.0)
@@ -198,7 +199,7 @@ std::string format_tick(double v, double step) {
         // Steps like 0.25 or 2.5 (from log ticks) need one more digit.
         const double scaled = step * std::pow(10.0, decimals);
         if (std::abs(scaled - std::round(scaled)) > 1e-6) ++decimals;
-        std::snprintf(buf, sizeof buf, "%.*f", std::min(decimals, 10), v);
+        saco::format_c(buf, sizeof buf, "%.*f", std::min(decimals, 10), v);
     }
     return buf;
 }

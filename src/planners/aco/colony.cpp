@@ -13,6 +13,7 @@
 
 #include "engine.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/planners/aco/heuristics.hpp"
 #include "saco/planners/detail/bucket_dijkstra.hpp"
 #include "worker_pool.hpp"
@@ -144,7 +145,7 @@ std::string Colony::diagnose(const PlanResult& r, std::uint64_t over_length,
     const std::uint64_t ants = r.stats.iterations * static_cast<std::uint64_t>(c.ants);
     char text[512];
     if (r.stop_reason == StopReason::TimeBudget || r.stop_reason == StopReason::Cancelled) {
-        std::snprintf(
+        saco::format_c(
             text, sizeof text,
             "%s after %llu iterations before any ant reached the goal (%llu of %llu "
             "ants dead-ended); a longer time budget would help",
@@ -167,15 +168,15 @@ std::string Colony::diagnose(const PlanResult& r, std::uint64_t over_length,
     if (over_length > 0) add("a larger --max-length (Eq. 4)");
     if (step_limited > 0) add("a larger max_steps (0 = none)");
     if (help.empty()) add("more iterations");
-    std::snprintf(text, sizeof text,
-                  "no ant reached the goal in %llu iterations: %llu of %llu ants dead-ended "
-                  "(every move taboo or refused), %llu over the range limit, %llu at the step "
-                  "limit; ",
-                  static_cast<unsigned long long>(r.stats.iterations),
-                  static_cast<unsigned long long>(r.stats.dead_end_ants),
-                  static_cast<unsigned long long>(ants),
-                  static_cast<unsigned long long>(over_length),
-                  static_cast<unsigned long long>(step_limited));
+    saco::format_c(text, sizeof text,
+                   "no ant reached the goal in %llu iterations: %llu of %llu ants dead-ended "
+                   "(every move taboo or refused), %llu over the range limit, %llu at the step "
+                   "limit; ",
+                   static_cast<unsigned long long>(r.stats.iterations),
+                   static_cast<unsigned long long>(r.stats.dead_end_ants),
+                   static_cast<unsigned long long>(ants),
+                   static_cast<unsigned long long>(over_length),
+                   static_cast<unsigned long long>(step_limited));
     return text + help;
 }
 
@@ -464,12 +465,12 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
         // run over it ends with a LimitError, at most one iteration's growth past the limit.
         if (const double grown = e.growth_bytes(); grown > growth_budget) {
             char text[300];
-            std::snprintf(text, sizeof text,
-                          ": the search grew past the memory limit in iteration %llu (%.1f MiB "
-                          "of pheromone rows and ant paths on %.1f MiB of tables; raise the "
-                          "max_memory limit, or bound the ants with max_steps)",
-                          static_cast<unsigned long long>(k), grown / 1048576.0,
-                          fixed_bytes / 1048576.0);
+            saco::format_c(text, sizeof text,
+                           ": the search grew past the memory limit in iteration %llu (%.1f MiB "
+                           "of pheromone rows and ant paths on %.1f MiB of tables; raise the "
+                           "max_memory limit, or bound the ants with max_steps)",
+                           static_cast<unsigned long long>(k), grown / 1048576.0,
+                           fixed_bytes / 1048576.0);
             throw LimitError(name_ + text);
         }
 
@@ -551,10 +552,10 @@ void check_resources(std::string_view planner, const ColonyConfig& config, const
     const double work = static_cast<double>(config.ants) * config.iterations * cells;
     if (work > limits.max_work) {
         char text[200];
-        std::snprintf(text, sizeof text,
-                      ": ants x iterations x cells = %d x %d x %.0f = %.3g exceeds the work limit "
-                      "%.3g (raise the max_work limit)",
-                      config.ants, config.iterations, cells, work, limits.max_work);
+        saco::format_c(text, sizeof text,
+                       ": ants x iterations x cells = %d x %d x %.0f = %.3g exceeds the work limit "
+                       "%.3g (raise the max_work limit)",
+                       config.ants, config.iterations, cells, work, limits.max_work);
         throw LimitError(std::string(planner) + text);
     }
     const double padded = (grid.width() + 2.0) * (grid.height() + 2.0);
