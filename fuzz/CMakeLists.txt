@@ -1,5 +1,5 @@
-# libFuzzer targets, one per input parser (maps, scenarios, scenes, parameters, bench requests)
-# plus one that plans on fuzzed maps (SACO_FUZZ=ON).
+# libFuzzer targets, one per input parser (maps, scenarios, scenes, parameters, bench requests,
+# the map frame) plus one that plans on fuzzed maps (SACO_FUZZ=ON).
 # Use the `fuzz` preset: it builds the whole project with clang and
 # -fsanitize=fuzzer-no-link,address,undefined, so saco_core and saco_io are instrumented too;
 # the targets here add -fsanitize=fuzzer (libFuzzer's main). scripts/fuzz.sh builds and runs them.
@@ -12,7 +12,8 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
                   "Use `cmake --preset fuzz`.")
 endif()
 
-set(SACO_FUZZ_TARGETS matrix movingai_map scen ros_yaml pgm png scene params plan bench_request)
+set(SACO_FUZZ_TARGETS matrix movingai_map scen ros_yaml pgm png scene params plan bench_request
+    frame)
 foreach(t ${SACO_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE saco::io)

@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 root=$PWD
 seconds=${1:-30}
 [ $# -gt 0 ] && shift
-all_targets=(matrix movingai_map scen ros_yaml pgm png scene params plan bench_request)
+all_targets=(matrix movingai_map scen ros_yaml pgm png scene params plan bench_request frame)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 jobs=${FUZZ_JOBS:-1}
@@ -96,6 +96,16 @@ make_seeds() {
         >"$out/seeds/bench_request/deep64.json"
     printf '{"planners": %s%s}' "$deep65" "${deep65//[/]}" >"$out/seeds/bench_request/deep65.json"
     printf '%s1%s' "$deep2000" "$(printf '%.0s}' {1..2000})" >"$out/seeds/bench_request/deep2000.json"
+    # The frame target: an origin option's text, a newline, a ROS yaml.
+    mkdir -p "$out/seeds/frame"
+    local origins=("0,0" "-1.5,2,0.3" "(1, 2, -3.1)" "[10,-10,1e6]" "0,0,1e300" "+1,-2,nan")
+    for f in $D/ros/*.yaml $D/cli_bad/ros_*.yaml; do
+        local n=0
+        for o in "${origins[@]}"; do
+            { printf '%s\n' "$o"; cat "$f"; } >"$out/seeds/frame/$n-$(basename "$f")"
+            n=$((n + 1))
+        done
+    done
     mkdir -p "$out/seeds/params"
     printf '\x00' >"$out/seeds/params/dijkstra"
     printf '\x05w_turn=1\nw_count=0.5' >"$out/seeds/params/turn-astar"
