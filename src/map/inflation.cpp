@@ -246,7 +246,7 @@ GridSize scene_grid_size(const Scene& scene, std::int64_t max_cells) {
         const double q = extent / scene.cell_size;  // may be +inf for huge finite bounds
         if (!(q <= cap)) {
             char text[32];  // not std::to_string: "%f" follows the C locale, with 300 digits
-            saco::format_c(text, sizeof text, "%g", q);
+            saco::format_c(text, sizeof text, "%.15g", q);
             throw LimitError(std::string("scene ") + axis + " of " + text +
                              " cells exceeds the limit of " + std::to_string(max_cells) +
                              " cells (raise it with --max-cells)");
