@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 root=$PWD
 seconds=${1:-30}
 [ $# -gt 0 ] && shift
-all_targets=(matrix movingai_map scen ros_yaml pgm png scene params plan bench_request http)
+all_targets=(matrix movingai_map scen ros_yaml pgm png scene params plan bench_request frame http)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 jobs=${FUZZ_JOBS:-1}
@@ -106,6 +106,16 @@ make_seeds() {
         >"$out/seeds/http/chunked"
     printf '\x01GET / HTTP/1.1\r\nHost: a\r\n\r\nGET /viewer.js HTTP/1.0\r\nConnection: keep-alive\r\n\r\nHEAD /x?%%ff HTTP/1.1\r\n\r\n' \
         >"$out/seeds/http/pipelined"
+    # The frame target: an origin option's text, a newline, a ROS yaml.
+    mkdir -p "$out/seeds/frame"
+    local origins=("0,0" "-1.5,2,0.3" "(1, 2, -3.1)" "[10,-10,1e6]" "0,0,1e300" "+1,-2,nan")
+    for f in $D/ros/*.yaml $D/cli_bad/ros_*.yaml; do
+        local n=0
+        for o in "${origins[@]}"; do
+            { printf '%s\n' "$o"; cat "$f"; } >"$out/seeds/frame/$n-$(basename "$f")"
+            n=$((n + 1))
+        done
+    done
     mkdir -p "$out/seeds/params"
     printf '\x00' >"$out/seeds/params/dijkstra"
     printf '\x05w_turn=1\nw_count=0.5' >"$out/seeds/params/turn-astar"

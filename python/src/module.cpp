@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/experiment/bench_lock.hpp"
 #include "saco/experiment/report.hpp"
 #include "saco/experiment/request.hpp"
@@ -121,7 +122,7 @@ py::object to_python(const nlohmann::json& j) {
 
 std::string real_text(double v) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
+    saco::format_c(buf, sizeof buf, "%.17g", v);
     return buf;
 }
 
@@ -227,6 +228,8 @@ std::optional<MapFrame> to_frame(const std::optional<double>& resolution,
         f.origin_x = (*origin)[0];
         f.origin_y = (*origin)[1];
         if (origin->size() == 3) f.origin_yaw = (*origin)[2];
+        if (const std::string p = yaw_problem(f.origin_yaw); !p.empty())
+            throw ConfigError("origin (x, y, yaw): " + p);
     }
     validate(f);
     return f;
