@@ -2,14 +2,10 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <ostream>
 #include <string>
 
 #include "saco/core/error.hpp"
-#include "saco/core/format.hpp"
 #include "saco/io/atomic_file.hpp"
 
 namespace saco {
@@ -33,13 +29,6 @@ std::string num(double v) {
     std::string t;
     append_num(t, v);
     return t;
-    for (int precision = 6; precision <= 17; ++precision) {
-        saco::format_c(buf, sizeof buf, "%.*g", precision, v);
-        double back = 0.0;  // from_chars: the same in every locale, as format_c
-        std::from_chars(buf, buf + std::strlen(buf), back);
-        if (back == v) break;
-    }
-    return buf;
 }
 
 // `ros2 topic echo` prints floats with a decimal point.

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -37,6 +38,7 @@
 
 #include "http.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/format.hpp"
 #include "saco/core/frame.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/map_io.hpp"
@@ -473,7 +475,7 @@ class Uploads {
 
 std::string format_seconds(double s) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", s);
+    format_c(buf, sizeof buf, "%g", s);
     return buf;
 }
 
@@ -559,14 +561,10 @@ class Server {
     static std::optional<double> inflate_param(const http::Request& req) {
         const std::string* t = req.param("inflate");
         if (t == nullptr) return std::nullopt;
-        std::size_t used = 0;
         double v = 0.0;
-        try {
-            v = std::stod(*t, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        if (used == 0 || used != t->size() || !std::isfinite(v) || v < 0.0 || v > 1e9)
+        const auto [end, ec] = std::from_chars(t->data(), t->data() + t->size(), v);
+        if (ec != std::errc() || end != t->data() + t->size() || !std::isfinite(v) || v < 0.0 ||
+            v > 1e9)
             throw ConfigError("inflate '" + *t + "' must be a finite margin >= 0 cells");
         return v;
     }

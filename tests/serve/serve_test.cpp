@@ -1066,6 +1066,9 @@ TEST(ServeYaml, AnImageMustLieBesideItsYaml) {
     std::ofstream(maps / "missing.yaml") << yaml("/nonexistent/secret.pgm");
     std::ofstream(maps / "proc.yaml") << yaml("/proc/self/environ");
     std::ofstream(maps / "link.yaml") << yaml("link.pgm");
+    // A yaml whose origin is refused (a yaw that once looped for ever) is not served either.
+    std::ofstream(maps / "ok" / "yaw.yaml")
+        << "image: map.pgm\nresolution: 0.5\norigin: [-10, -10, 1e300]\n";
     fs::create_symlink(outside / "secret.pgm", maps / "link.pgm");
     ServerProcess s({"--maps", maps.string()});
     ASSERT_GT(s.port(), 0) << s.err();
@@ -1075,7 +1078,8 @@ TEST(ServeYaml, AnImageMustLieBesideItsYaml) {
     const json listed = json::parse(list->body)["maps"];
     ASSERT_EQ(listed.size(), 1u) << listed;
     EXPECT_EQ(listed[0]["name"], "ok/map.yaml");
-    for (const char* name : {"abs.yaml", "rel.yaml", "missing.yaml", "proc.yaml", "link.yaml"})
+    for (const char* name :
+         {"abs.yaml", "rel.yaml", "missing.yaml", "proc.yaml", "link.yaml", "ok/yaw.yaml"})
         EXPECT_NE(s.err().find("warning: --maps: '" + std::string(name) + "' is not served"),
                   std::string::npos)
             << name << ": " << s.err();
@@ -1102,6 +1106,10 @@ TEST(ServeYaml, AnImageMustLieBesideItsYaml) {
         messages.push_back(m);
     }
     for (const std::string& m : messages) EXPECT_EQ(m, messages.front());
+    const auto yaw = c->Get("/api/maps/ok/yaw.yaml");
+    ASSERT_TRUE(yaw);
+    EXPECT_EQ(yaw->status, 400) << yaw->body;
+    EXPECT_NE(yaw->body.find("origin yaw 1e+300 is not within"), std::string::npos) << yaw->body;
     const auto ok = c->Get("/api/maps/ok/map.yaml");
     ASSERT_TRUE(ok);
     EXPECT_EQ(ok->status, 200) << ok->body;
