@@ -538,10 +538,11 @@ void parse_maps(const Json& list, Request& req, const RequestFiles& files, Error
                                                                    std::int64_t free) {
             double most = 0.0;
             for (const auto& [name, planner] : sizers) {
-                const double bytes = planner->memory_estimate(
-                    PlanShape{w, h, free, req.motion, req.constraints}, sizing);
+                const PlanShape shape{w, h, free, req.motion, req.constraints};
+                const double bytes = planner->memory_estimate(shape, sizing);
                 try {
                     check_memory(planner->name(), bytes, sizing.limits);
+                    planner->check_shape(shape, sizing);
                 } catch (const LimitError& err) {
                     throw LimitError("planner '" + name + "' on map '" + label +
                                      "': " + err.what());
@@ -797,10 +798,12 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
     } else {
         errors.add("missing \"planners\": a list of {\"planner\": NAME, \"params\": {...}}");
     }
-    // The memory limit and the planners' threads are needed while the maps are read (their
-    // readers check the limit); a bad value is reported below.
+    // The memory and work limits and the planners' threads are needed while the maps are read
+    // (their readers check the limits from each map's header); a bad value is reported below.
     if (doc.contains("max_memory") && doc["max_memory"].is_number() && doc["max_memory"] > 0)
         req.limits.max_memory_bytes = memory_limit_bytes(doc["max_memory"].get<double>());
+    if (doc.contains("max_work") && doc["max_work"].is_number() && doc["max_work"] > 0)
+        req.limits.max_work = doc["max_work"].get<double>();
     if (doc.contains("planner_threads") && doc["planner_threads"].is_number_integer() &&
         doc["planner_threads"] >= 1 && doc["planner_threads"] <= 256)
         req.planner_threads = doc["planner_threads"].get<int>();

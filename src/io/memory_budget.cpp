@@ -22,14 +22,16 @@ constexpr double kMiB = 1024.0 * 1024.0;
 
 void MemoryBudget::check(std::int64_t width, std::int64_t height, std::int64_t free_cells,
                          double read_bytes, const std::string& name) const {
-    if (!limited()) return;
+    // The estimate also carries the planner's limits a map's size alone decides (a colony's
+    // work): it runs without a memory limit too.
+    if (!limited() && !estimate) return;
     double need = 0.0;
     try {
         need = bytes(width, height, free_cells, read_bytes);
     } catch (const LimitError& e) {
         throw LimitError(name + ": " + e.what());  // a planner's own estimate, by the map
     }
-    if (need <= static_cast<double>(max_bytes)) return;
+    if (!limited() || need <= static_cast<double>(max_bytes)) return;
     char what[64];
     std::snprintf(what, sizeof what, "a %lldx%lld map", static_cast<long long>(width),
                   static_cast<long long>(height));

@@ -66,6 +66,7 @@ std::function<double(std::int64_t, std::int64_t, std::int64_t)> planner_memory(
         const PlanShape shape{w, h, free, motion, constraints};
         const double bytes = planner.memory_estimate(shape, context);
         check_memory(planner.name(), bytes, context.limits);
+        planner.check_shape(shape, context);  // the work bound: from the header too
         return bytes;
     };
 }

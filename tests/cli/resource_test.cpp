@@ -286,6 +286,42 @@ TEST_F(Resource, BenchUnderAddressSpaceLimitCanBeResumed) {
     EXPECT_TRUE(failed) << "no limit made the bench fail";
 }
 
+// A PNG of 84 KB declaring 8192 x 8192 white pixels (a zlib stream of one repeated row): a
+// colony plan over --max-work is refused from the header, in an address space far below what
+// decoding it (64 MiB of grid, 512 MiB of clearance field) would take; so is a bench over its
+// max_work and a scen run on it.
+TEST_F(Resource, WorkLimitRefusesALargePngBeforeDecodingIt) {
+    if (test::kInstrumented) {
+        GTEST_SKIP() << "sanitizer build: RLIMIT_AS cannot hold the shadow memory";
+    }
+    const rlim_t floor = address_space_floor();
+    ASSERT_GT(floor, 0u);
+    const Limits limits{floor + 48 * kMiB, RLIM_INFINITY};
+    const std::string png = test::data_path("cli_bad/png_8192_white.png");
+    const std::vector<std::vector<std::string>> cases = {
+        {"plan", png, "--planner", "aco", "--max-work", "1e9", "--json", path("r.json")},
+        {"plan", png, "--max-work", "1e9", "--max-memory", "1e15"},
+        {"bench", test::data_path("cli_bad/bench_png_8192.json"), "--out", path("b")},
+        {"scen", test::map_path("movingai/arena.map.scen"), "--map", png, "--planner", "saco",
+         "--max-work", "1e9"},
+    };
+    for (const auto& args : cases) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const Outcome o = run(args, limits);
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const std::string what = describe(args, limits);
+        expect_clean_end(o, what);
+        EXPECT_EQ(o.code, 1) << what;
+        EXPECT_NE(o.err.find("png_8192_white.png"), std::string::npos) << what << "\n" << o.err;
+        EXPECT_NE(o.err.find(" x 67108864 = "), std::string::npos) << what << "\n" << o.err;
+        EXPECT_NE(o.err.find("exceeds the work limit 1e+09"), std::string::npos) << what << "\n"
+                                                                                 << o.err;
+        EXPECT_LT(seconds, 2.0) << what << ": not refused from the header";
+    }
+    EXPECT_EQ(temporaries(dir_), std::vector<std::string>{});
+}
+
 // `ulimit -f`: the write over the limit fails (SIGXFSZ ignored), is one error line naming the
 // file, and its temporary file is removed.
 TEST_F(Resource, FileSizeLimitIsAWriteError) {

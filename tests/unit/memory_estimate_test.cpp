@@ -7,6 +7,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -166,6 +167,7 @@ TEST(RunMemory, GrowsWithTheMapTheReadAndThePlanner) {
     const auto saco_planner = make_planner("saco");
     PlanContext ctx;
     ctx.limits.max_memory_bytes = std::numeric_limits<std::int64_t>::max();
+    ctx.limits.max_work = std::numeric_limits<double>::infinity();  // the estimate alone
     RunMemoryPlan none;
     RunMemoryPlan with_astar;
     with_astar.planner = planner_memory(*astar, ctx, {}, {});
@@ -223,6 +225,38 @@ TEST(RunMemory, APlannerOverTheLimitAloneGivesItsOwnMessage) {
         EXPECT_EQ(m.rfind("m.map: a 1000x1000 map needs about", 0), 0u) << m;
         EXPECT_NE(m.find("over the limit of 40 MiB"), std::string::npos) << m;
     }
+}
+
+// A colony's work bound is decided by the map's size alone: the budget refuses it from the
+// header, with no memory limit too (the estimate runs whenever a planner is known), before a
+// PNG of 8192 x 8192 pixels is inflated.
+TEST_F(MemoryEstimate, WorkLimitIsCheckedFromTheHeaderWithoutAMemoryLimit) {
+    const auto colony = make_planner("aco");
+    PlanContext ctx;
+    ctx.limits.max_memory_bytes = std::numeric_limits<std::int64_t>::max();
+    ctx.limits.max_work = 1e9;
+    RunMemoryPlan plan;
+    plan.planner = planner_memory(*colony, ctx, {}, {});
+    PlanningMapOptions o;
+    o.read.memory = run_memory_budget(ctx.limits.max_memory_bytes, plan);
+    EXPECT_FALSE(o.read.memory.limited());
+    const std::string path = write("big.png", uniform_png(8192, 8192, 1, 1));
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+        load_planning_map(path, o);
+        FAIL() << "not refused";
+    } catch (const LimitError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("big.png: aco: ants x iterations x cells = 40 x 60 x 67108864"),
+                  std::string::npos)
+            << m;
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
+    // Under the bound, the same budget lets the map be read.
+    ctx.limits.max_work = 1e12;
+    plan.planner = planner_memory(*colony, ctx, {}, {});
+    o.read.memory = run_memory_budget(ctx.limits.max_memory_bytes, plan);
+    EXPECT_EQ(load_planning_map(write("small.png", uniform_png(64, 64, 1, 1)), o).width(), 64);
 }
 
 // The estimate is at least what a run takes: load_planning_map (inflated, clearance field) and

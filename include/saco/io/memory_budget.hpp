@@ -36,7 +36,8 @@ struct MemoryBudget {
         return estimate ? estimate(width, height, free_cells, read_bytes) : read_bytes;
     }
     /// LimitError "name: a WxH map needs about X MiB of working memory ... over the limit of Y
-    /// MiB" when the estimate exceeds max_bytes.
+    /// MiB" when the estimate exceeds max_bytes, or the estimate's own LimitError (a planner's
+    /// memory or work bound); the estimate runs whenever there is one, limited or not.
     void check(std::int64_t width, std::int64_t height, std::int64_t free_cells, double read_bytes,
                const std::string& name) const;
     /// LimitError before a file of `file_bytes` bytes (over 1 MiB) is read whole when holding it

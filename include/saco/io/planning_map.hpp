@@ -104,8 +104,9 @@ double estimate_run_memory(std::int64_t width, std::int64_t height, std::int64_t
 MemoryBudget run_memory_budget(std::int64_t max_bytes, RunMemoryPlan plan);
 
 /// RunMemoryPlan::planner for one planner: its memory_estimate for the query's motion and
-/// constraints; when that alone exceeds context.limits, the LimitError its check_limits gives.
-/// `planner` must outlive the function.
+/// constraints; when that alone exceeds context.limits, the LimitError its check_limits gives,
+/// and then the planner's check_shape (a colony's work bound), so a map is refused from its
+/// header. `planner` must outlive the function.
 std::function<double(std::int64_t, std::int64_t, std::int64_t)> planner_memory(
     const Planner& planner, const PlanContext& context, const MotionModel& motion,
     const Constraints& constraints);

@@ -83,6 +83,13 @@ class Planner {
     /// `shape` (so a caller can check it from a map's header, before the map is read). Grows
     /// with the width, the height and the free cells.
     virtual double memory_estimate(const PlanShape& shape, const PlanContext& context) const = 0;
+    /// LimitError when a map of `shape` alone exceeds context.limits in what the planner bounds
+    /// besides memory (colony planners: their work, the engine's index range), so the map
+    /// readers can refuse it from the header, before decoding. None by default.
+    virtual void check_shape(const PlanShape& shape, const PlanContext& context) const {
+        (void)shape;
+        (void)context;
+    }
 };
 
 /// A memory limit given in MiB (the CLI's --max-memory, a request's max_memory) in bytes; from

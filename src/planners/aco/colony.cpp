@@ -545,9 +545,9 @@ double colony_memory_bytes(const ColonyConfig& config, std::int64_t width, std::
            static_cast<double>(std::min(config.iterations, 4096)) * sizeof(TracePoint);
 }
 
-void check_resources(std::string_view planner, const ColonyConfig& config, const Grid& grid,
-                     int threads, const ResourceLimits& limits) {
-    const double cells = static_cast<double>(grid.width()) * grid.height();
+void check_shape_resources(std::string_view planner, const ColonyConfig& config, std::int64_t width,
+                           std::int64_t height, const ResourceLimits& limits) {
+    const double cells = static_cast<double>(width) * static_cast<double>(height);
     const double work = static_cast<double>(config.ants) * config.iterations * cells;
     if (work > limits.max_work) {
         char text[200];
@@ -557,10 +557,15 @@ void check_resources(std::string_view planner, const ColonyConfig& config, const
                       config.ants, config.iterations, cells, work, limits.max_work);
         throw LimitError(std::string(planner) + text);
     }
-    const double padded = (grid.width() + 2.0) * (grid.height() + 2.0);
+    const double padded = (static_cast<double>(width) + 2.0) * (static_cast<double>(height) + 2.0);
     if (padded * 8 > static_cast<double>(std::numeric_limits<std::uint32_t>::max()))
         throw LimitError(std::string(planner) +
                          ": the map has more than 2^29 cells, over what the colony engine indexes");
+}
+
+void check_resources(std::string_view planner, const ColonyConfig& config, const Grid& grid,
+                     int threads, const ResourceLimits& limits) {
+    check_shape_resources(planner, config, grid.width(), grid.height(), limits);
     const int t = std::clamp(threads, 1, std::min(kMaxThreads, config.ants));
     const double bytes = colony_memory_bytes(config, grid, t);
     check_memory(planner, bytes, limits);
@@ -570,6 +575,10 @@ double ColonyPlanner::memory_estimate(const PlanShape& shape, const PlanContext&
     const ColonyConfig& config = colony_.config();
     const int t = std::clamp(context.threads, 1, std::min(kMaxThreads, config.ants));
     return colony_memory_bytes(config, shape.width, shape.height, shape.free_cells, t);
+}
+
+void ColonyPlanner::check_shape(const PlanShape& shape, const PlanContext& context) const {
+    check_shape_resources(name_, colony_.config(), shape.width, shape.height, context.limits);
 }
 
 void ColonyPlanner::check_limits(const Problem& problem, const PlanContext& context) const {

@@ -82,6 +82,10 @@ double colony_memory_bytes(const ColonyConfig& config, std::int64_t width, std::
 
 void check_resources(std::string_view planner, const ColonyConfig& config, const Grid& grid,
                      int threads, const ResourceLimits& limits);
+/// The part of check_resources a map's size alone decides (the work bound, the engine's index
+/// range): a width x height map is refused from its header, before it is read.
+void check_shape_resources(std::string_view planner, const ColonyConfig& config, std::int64_t width,
+                           std::int64_t height, const ResourceLimits& limits);
 
 /// The Planner wrapper the registry hands out for each variant. Requests over the context's
 /// resource limits are LimitErrors (check_resources); every other outcome is a status.
@@ -92,6 +96,7 @@ class ColonyPlanner final : public Planner {
     PlanResult plan(const Problem& problem, const PlanContext& context) override;
     void check_limits(const Problem& problem, const PlanContext& context) const override;
     double memory_estimate(const PlanShape& shape, const PlanContext& context) const override;
+    void check_shape(const PlanShape& shape, const PlanContext& context) const override;
     Colony& colony() { return colony_; }
 
   private:

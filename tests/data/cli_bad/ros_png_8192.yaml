@@ -1,0 +1,3 @@
+image: png_8192_white.png
+resolution: 0.05
+origin: [0.0, 0.0, 0.0]
