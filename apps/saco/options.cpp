@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "saco/core/error.hpp"
+#include "saco/core/real_text.hpp"
 
 namespace saco::cli {
 
@@ -14,13 +15,8 @@ CLI::Validator finite_number(bool positive) {
     return CLI::Validator(
         [positive](std::string& text) -> std::string {
             double v = 0.0;
-            try {
-                std::size_t used = 0;
-                v = std::stod(text, &used);
-                if (used != text.size()) return "'" + text + "' is not a number";
-            } catch (const std::exception&) {
-                return "'" + text + "' is not a number";
-            }
+            const RealText status = parse_real(text, v);
+            if (status != RealText::Ok) return real_text_problem(text, status);
             if (!std::isfinite(v)) return "'" + text + "' is not a finite number";
             if (positive ? !(v > 0.0) : v < 0.0) {
                 return "'" + text + "' must be " + (positive ? "> 0" : ">= 0");
@@ -102,15 +98,16 @@ PlanningMapOptions MapOptions::resolve() const {
             while (pos <= t.size()) {
                 const std::size_t comma = std::min(t.find(',', pos), t.size());
                 const std::string part = t.substr(pos, comma - pos);
-                std::size_t used = 0;
                 double d = 0.0;
-                try {
-                    d = std::stod(part, &used);
-                } catch (const std::exception&) {
-                    used = 0;
-                }
-                if (used == 0 || part.find_first_not_of(" \t", used) != std::string::npos ||
-                    !std::isfinite(d))
+                const std::size_t a = part.find_first_not_of(" \t");
+                const std::size_t b = part.find_last_not_of(" \t");
+                const std::string number =
+                    a == std::string::npos ? std::string() : part.substr(a, b - a + 1);
+                const RealText status = parse_real(number, d);
+                if (status == RealText::TooLarge || status == RealText::TooSmall)
+                    throw ConfigError("--origin '" + origin +
+                                      "': " + real_text_problem(number, status));
+                if (status != RealText::Ok || !std::isfinite(d))
                     throw ConfigError("--origin '" + origin +
                                       "' is not of the form X,Y[,YAW] (finite numbers)");
                 v.push_back(d);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "saco/core/error.hpp"
+#include "saco/core/real_text.hpp"
 #include "saco/core/suggest.hpp"
 
 namespace saco {
@@ -29,15 +30,6 @@ std::string valid_keys(const std::vector<ParamSpec>& specs) {
         keys += s.key;
     }
     return keys;
-}
-
-bool parse_double(std::string_view text, double& out) {
-    if (text.empty()) return false;
-    const char* first = text.data();
-    const char* last = first + text.size();
-    if (*first == '+') ++first;
-    auto [ptr, ec] = std::from_chars(first, last, out);
-    return ec == std::errc() && ptr == last;
 }
 
 }  // namespace
@@ -120,7 +112,12 @@ ParamValues resolve_params(std::string_view owner, const std::vector<ParamSpec>&
         } else {
             if (spec->type == ParamType::Bool && (text == "true" || text == "false")) {
                 v = text == "true" ? 1.0 : 0.0;
-            } else if (!parse_double(text, v) || !std::isfinite(v)) {
+            } else if (const RealText status = parse_real(text, v);
+                       status == RealText::TooLarge || status == RealText::TooSmall) {
+                throw ConfigError("invalid value for parameter '" + key + "' of " + who + ": " +
+                                  real_text_problem(text, status) + " (range " +
+                                  spec->range_text() + ")");
+            } else if (status != RealText::Ok || !std::isfinite(v)) {
                 throw ConfigError("invalid value '" + text + "' for parameter '" + key + "' of " +
                                   who + ": not a finite number (range " + spec->range_text() + ")");
             }

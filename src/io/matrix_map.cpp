@@ -9,6 +9,36 @@
 
 namespace saco {
 
+namespace {
+
+/// The lines of `text` that hold a row (something left once comments are cut): the map's
+/// height, for a message given before the rows are all read.
+std::int64_t count_rows(std::string_view text) {
+    detail::LineReader reader(text);
+    std::string_view line;
+    std::int64_t rows = 0;
+    while (reader.next(line)) {
+        const std::size_t hash = line.find('#');
+        if (hash != std::string_view::npos) line = line.substr(0, hash);
+        if (!detail::trim(line).empty()) ++rows;
+    }
+    return rows;
+}
+
+/// The cells of one row: its tokens between spaces, tabs and commas.
+std::int64_t count_cells(std::string_view line) {
+    std::int64_t cells = 0;
+    bool in_token = false;
+    for (const char c : line) {
+        const bool sep = c == ' ' || c == '\t' || c == ',';
+        if (!sep && !in_token) ++cells;
+        in_token = !sep;
+    }
+    return cells;
+}
+
+}  // namespace
+
 Grid parse_matrix(std::string_view text, const std::string& name, std::int64_t max_cells,
                   const MemoryBudget* memory, const StopCondition* stop) {
     ReadPoll poll(stop);
@@ -29,8 +59,10 @@ Grid parse_matrix(std::string_view text, const std::string& name, std::int64_t m
             if (hash != std::string_view::npos) line = line.substr(0, hash);
             if (detail::trim(line).empty()) continue;
             poll(std::max<std::int64_t>(width, 1));
-            // Refuse the row before reading it when it would take the map over the limit.
-            if (rows > 0 && !fill) detail::check_size_at(width, rows + 1, max_cells, name, ln);
+            // Refuse the row before reading it when it would take the map over the limit; the
+            // message names the whole map's size (its rows counted), not the rows read so far.
+            if (rows > 0 && !fill && (width > cap / (rows + 1)))
+                detail::check_size_at(width, count_rows(text), max_cells, name, ln);
 
             std::int64_t count = 0;
             bool cell_since_comma = false;  // a cell was seen since the last comma or line start
@@ -62,7 +94,9 @@ Grid parse_matrix(std::string_view text, const std::string& name, std::int64_t m
                 cell_since_comma = true;
                 ++count;
                 if (rows == 0) {
-                    if (count > cap) detail::check_size_at(count, 1, max_cells, name, ln);
+                    if (count > cap)
+                        detail::check_size_at(count_cells(line), count_rows(text), max_cells, name,
+                                              ln);
                 } else if (count > width) {
                     throw ParseError(name, ln,
                                      "row " + std::to_string(rows) + " has more than " +

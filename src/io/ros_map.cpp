@@ -15,6 +15,7 @@
 
 #include "map_io_detail.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/real_text.hpp"
 #include "saco/io/map_io.hpp"
 
 namespace saco {
@@ -181,8 +182,19 @@ class RosKeys {
     const Entry& require(const char* key, const char* what) const {
         const Entry* e = find(key);
         if (e == nullptr) {
-            throw ParseError(name_, root_line_,
-                             std::string("missing required key '") + key + "' (" + what + ")");
+            // The warning a near miss or a merge key gave is lost with the read: the error
+            // carries it.
+            std::string hint;
+            if (const auto near = near_misses_.find(key); near != near_misses_.end()) {
+                hint = "; line " + std::to_string(near->second.second) + " has " +
+                       detail::quote(near->second.first) + ": did you mean '" + key + "'?";
+            } else if (merge_line_ > 0) {
+                hint = "; line " + std::to_string(merge_line_) +
+                       " has a merge key '<<', which saco does not read: write the key out";
+            }
+            throw ParseError(
+                name_, root_line_,
+                std::string("missing required key '") + key + "' (" + what + ")" + hint);
         }
         return *e;
     }
@@ -204,9 +216,13 @@ class RosKeys {
         const std::string text = scalar(e, key, "a number");
         const std::optional<double> v = finite_number(text);
         if (!v) {
-            throw ParseError(
-                name_, e.value_line(),
-                std::string(key) + " " + detail::quote(text) + " is not a finite number");
+            double d = 0.0;
+            const RealText status = parse_real(text, d);
+            throw ParseError(name_, e.value_line(),
+                             std::string(key) + " " +
+                                 (status == RealText::TooLarge || status == RealText::TooSmall
+                                      ? real_text_problem(text, status)
+                                      : detail::quote(text) + " is not a finite number"));
         }
         return *v;
     }
@@ -218,9 +234,11 @@ class RosKeys {
         std::string problem;
         if (key == "<<") {
             problem = "merge key '<<' is not supported: the keys it merges are not read";
+            if (merge_line_ == 0) merge_line_ = line;
         } else if (const auto close = close_key(key)) {
             problem = "unknown key " + detail::quote(key) + " (did you mean '" +
                       std::string(*close) + "'?)";
+            near_misses_.emplace(std::string(*close), std::pair{key, line});
         } else {
             return;  // an extra key of the user's own, as map_server allows
         }
@@ -234,6 +252,9 @@ class RosKeys {
     bool strict_;
     std::map<std::string, Entry, std::less<>> keys_;
     std::vector<std::string> warnings_;
+    /// Known key -> the first unknown key close to it, and its line (for a missing key's error).
+    std::map<std::string, std::pair<std::string, std::int64_t>, std::less<>> near_misses_;
+    std::int64_t merge_line_ = 0;  ///< the first merge key's line (0: none)
 };
 
 std::string image_path_for(const std::string& yaml_path, const std::string& image) {

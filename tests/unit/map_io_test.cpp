@@ -328,15 +328,18 @@ TEST(Matrix, Errors) {
 }
 
 TEST(Matrix, TooManyCellsIsALimitError) {
-    // 4x4 = 16 cells > 10: refused while reading the rows.
+    // 4x4 = 16 cells > 10: refused while reading the rows, at the row that goes over, naming
+    // the whole map's size (its rows counted), not the rows read so far.
     const std::string text = "0 0 0 0\n0 0 0 0\n0 0 0 0\n0 0 0 0\n";
     const auto [k, msg] = error_of([&] { parse_matrix(text, "big.txt", 10); });
     EXPECT_EQ(k, "LimitError");
-    EXPECT_EQ(msg.rfind("big.txt:3: map size 4x3 exceeds the limit of 10 cells", 0), 0u) << msg;
-    // One long row alone.
+    EXPECT_EQ(msg.rfind("big.txt:3: map size 4x4 exceeds the limit of 10 cells", 0), 0u) << msg;
+    // One long row alone: all of its cells.
     std::string row;
     for (int i = 0; i < 50; ++i) row += "0 ";
-    EXPECT_EQ(error_of([&] { parse_matrix(row, "row.txt", 10); }).first, "LimitError");
+    const auto [rk, rmsg] = error_of([&] { parse_matrix(row + "\n# c\n" + row, "row.txt", 10); });
+    EXPECT_EQ(rk, "LimitError");
+    EXPECT_EQ(rmsg.rfind("row.txt:1: map size 50x2 exceeds", 0), 0u) << rmsg;
     EXPECT_EQ(parse_matrix(text, "ok.txt", 16).size(), 16);
 }
 
