@@ -289,7 +289,7 @@ int run_plan(const PlanArgs& a) {
                         props);
     }
     if (!a.json_file.empty()) {
-        write_text_file(a.json_file, [&](std::ostream& o) { o << doc.dump(1) << "\n"; });
+        write_text_file(a.json_file, [&](std::ostream& o) { o << dump_json(doc, 1) << "\n"; });
     }
     if (!to_stdout) {
         print_summary(a, map, problem, report);

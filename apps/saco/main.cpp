@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "saco/core/error.hpp"
 #include "saco/core/suggest.hpp"
+#include "saco/io/map_io.hpp"
 #include "saco/io/version.hpp"
 
 namespace {
@@ -174,26 +175,28 @@ int run(int argc, char** argv) {
             try {
                 flush_stdout();  // here, while errno still says why the help was lost
             } catch (const saco::Error& lost) {
-                std::cerr << "error: " << lost.what() << "\n";
+                std::cerr << "error: " << saco::printable_text(lost.what()) << "\n";
                 return kExitError;
             }
             return code;
         }
         // Left-over arguments first: a mistyped option is why a required one seems missing.
         if (const CLI::App* cmd = command_with_extras(app)) {
-            std::cerr << "error: " << extras_message(cmd) << "\n";
+            std::cerr << "error: " << saco::printable_text(extras_message(cmd)) << "\n";
         } else {
-            std::cerr << "error: " << e.what() << " (" << help_hint(given_command(app)) << ")\n";
+            std::cerr << "error: " << saco::printable_text(e.what()) << " ("
+                      << help_hint(given_command(app)) << ")\n";
         }
         return kExitError;
     } catch (const saco::Error& e) {
-        std::cerr << "error: " << e.what() << "\n";
+        // A message may quote input (a file name is any bytes): one line of UTF-8 all the same.
+        std::cerr << "error: " << saco::printable_text(e.what()) << "\n";
         return kExitError;
     } catch (const std::bad_alloc&) {
         std::cerr << "error: out of memory\n";
         return kExitError;
     } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
+        std::cerr << "error: " << saco::printable_text(e.what()) << "\n";
         return kExitError;
     }
     return exit_code;

@@ -432,13 +432,13 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     if (fresh_log) {
         header = header_json(request, runs.size(), result.threads, utc_now());
         const std::string header_file = join(dir, "header.json");
-        write_text_file(header_file, [&](std::ostream& o) { o << header.dump(1) << "\n"; });
+        write_text_file(header_file, [&](std::ostream& o) { o << dump_json(header, 1) << "\n"; });
         result.files.push_back(header_file);
         // The request as written, read back by `saco bench --resume DIR`.
         const std::string request_copy = join(dir, "request.json");
         write_text_file(request_copy, [&](std::ostream& o) {
             if (request.text.empty()) {
-                o << request.echo.dump(1) << "\n";
+                o << dump_json(request.echo, 1) << "\n";
             } else {
                 o << request.text;
             }
@@ -467,7 +467,7 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     std::optional<LineFile> part;
     if (fresh_log) {
         part.emplace(part_file, false);
-        part->write_line(header.dump());
+        part->write_line(dump_json(header));
     } else if (!pending.empty() || log_file == part_file || log.dropped_partial_line ||
                !duplicates.empty()) {
         if (log_file != part_file || log.dropped_partial_line || !duplicates.empty()) {
@@ -488,7 +488,7 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     }
     ro.on_run = [&](const RunRecord& rec) {
         const nlohmann::json line = run_json(request, rec);
-        part->write_line(line.dump());
+        part->write_line(dump_json(line));
         // Summaries are computed from the runs as the log has them, so a resumed bench,
         // which reads them back, summarises exactly the same values.
         done[rec.spec.index] = run_from_json(request, rec.spec, line);
@@ -514,7 +514,7 @@ BenchResult run_bench(const Request& request, const BenchOptions& options) {
     sj["wall_seconds"] = result.wall_seconds;
     sj["resumed_runs"] = result.resumed_runs;
     const std::string sfile = join(options.out_dir, "summary.json");
-    write_text_file(sfile, [&](std::ostream& o) { o << sj.dump(1) << "\n"; });
+    write_text_file(sfile, [&](std::ostream& o) { o << dump_json(sj, 1) << "\n"; });
     const std::string mdfile = join(options.out_dir, "summary.md");
     write_text_file(mdfile,
                     [&](std::ostream& o) { write_summary_markdown(request, result.summary, o); });

@@ -63,11 +63,11 @@ ScenSummary run_scenario(const std::string& scen_path, Planner& planner, const S
         for (const std::size_t i : by_map.at(map_path)) {
             const ScenProblem& p = problems[i];
             if (grid.width() != p.map_width || grid.height() != p.map_height) {
-                throw ParseError(scen_path, p.line,
+                throw ParseError(printable_path(scen_path), p.line,
                                  "problem names a " + std::to_string(p.map_width) + "x" +
-                                     std::to_string(p.map_height) + " map but '" + map_path +
-                                     "' is " + std::to_string(grid.width()) + "x" +
-                                     std::to_string(grid.height()));
+                                     std::to_string(p.map_height) + " map but " +
+                                     quote_path(map_path) + " is " + std::to_string(grid.width()) +
+                                     "x" + std::to_string(grid.height()));
             }
             const Problem problem{grid, p.start, p.goal, options.motion, options.constraints};
             StopCondition stop;

@@ -137,6 +137,14 @@ nlohmann::ordered_json parse_ordered_json(std::string_view text, const std::stri
     return parse_bounded<nlohmann::ordered_json>(text, name, limits, nullptr, 1);
 }
 
+std::string dump_json(const json& doc, int indent) {
+    return doc.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
+std::string dump_json(const nlohmann::ordered_json& doc, int indent) {
+    return doc.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
 json json_number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 json to_json(Cell c) { return json::array({c.x, c.y}); }

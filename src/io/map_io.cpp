@@ -204,14 +204,56 @@ std::string read_input(const std::string& path, std::int64_t max_bytes, bool who
 
 }  // namespace
 
-std::string printable_path(std::string_view path) {
-    if (path == "-") return "<stdin>";
+namespace {
+
+/// The length of the valid UTF-8 sequence at path[i] (1..4), or 0 when the byte there does not
+/// start one (a stray continuation byte, an overlong form, a surrogate, past U+10FFFF, cut off).
+std::size_t utf8_length(std::string_view s, std::size_t i) {
+    const auto at = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+    const unsigned char c = at(i);
+    if (c < 0x80) return 1;
+    std::size_t n = 0;
+    unsigned char lo = 0x80, hi = 0xbf;  // the second byte's range
+    if (c >= 0xc2 && c <= 0xdf) {
+        n = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+        n = 3;
+        if (c == 0xe0) lo = 0xa0;  // overlong
+        if (c == 0xed) hi = 0x9f;  // surrogates
+    } else if (c >= 0xf0 && c <= 0xf4) {
+        n = 4;
+        if (c == 0xf0) lo = 0x90;  // overlong
+        if (c == 0xf4) hi = 0x8f;  // past U+10FFFF
+    } else {
+        return 0;
+    }
+    if (i + n > s.size() || at(i + 1) < lo || at(i + 1) > hi) return 0;
+    for (std::size_t k = 2; k < n; ++k)
+        if (at(i + k) < 0x80 || at(i + k) > 0xbf) return 0;
+    return n;
+}
+
+/// printable_path and printable_text: `escape_backslash` tells them apart.
+std::string printable(std::string_view text, bool escape_backslash) {
     static constexpr char kHex[] = "0123456789abcdef";
     std::string out;
-    out.reserve(path.size());
-    for (const char ch : path) {
+    out.reserve(text.size());
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char ch = text[i];
         const auto c = static_cast<unsigned char>(ch);
-        if (c == '\\') {
+        if (c >= 0x80) {
+            // UTF-8 prints as it is; a byte that is not UTF-8 (a file name is any bytes) as
+            // \xNN, so messages and the documents that quote them stay valid UTF-8.
+            const std::size_t n = utf8_length(text, i);
+            if (n == 0) {
+                out += "\\x";
+                out += kHex[c >> 4];
+                out += kHex[c & 15];
+            } else {
+                out.append(text.substr(i, n));
+                i += n - 1;
+            }
+        } else if (c == '\\' && escape_backslash) {
             out += "\\\\";
         } else if (c == '\n') {
             out += "\\n";
@@ -224,11 +266,20 @@ std::string printable_path(std::string_view path) {
             out += kHex[c >> 4];
             out += kHex[c & 15];
         } else {
-            out += ch;  // UTF-8 names print as they are
+            out += ch;
         }
     }
     return out;
 }
+
+}  // namespace
+
+std::string printable_path(std::string_view path) {
+    if (path == "-") return "<stdin>";
+    return printable(path, true);
+}
+
+std::string printable_text(std::string_view text) { return printable(text, false); }
 
 std::string quote_path(std::string_view path) {
     return path == "-" ? "<stdin>" : "'" + printable_path(path) + "'";

@@ -54,7 +54,7 @@ void write_geojson(std::ostream& out, const std::string& frame_id,
         {"type", "Feature"},
         {"geometry", {{"type", "LineString"}, {"coordinates", std::move(coords)}}},
         {"properties", std::move(props)}};
-    out << feature.dump(1) << '\n';
+    out << dump_json(feature, 1) << '\n';
 }
 
 void write_ros_path(std::ostream& out, const std::string& frame_id,

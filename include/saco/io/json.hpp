@@ -65,6 +65,13 @@ nlohmann::json parse_json(std::string_view text, const std::string& name,
 nlohmann::ordered_json parse_ordered_json(std::string_view text, const std::string& name,
                                           const JsonLimits& limits = {});
 
+/// The text of a document saco writes (`indent` as nlohmann's dump: -1 one line). A string that
+/// is not valid UTF-8 (a file name is any bytes) has each invalid byte written as U+FFFD, the
+/// replacement character, where nlohmann's plain dump would throw: every document saco writes
+/// goes through here.
+std::string dump_json(const nlohmann::json& doc, int indent = -1);
+std::string dump_json(const nlohmann::ordered_json& doc, int indent = -1);
+
 /// What a result document says about the run besides the report itself.
 struct RunDescription {
     std::string planner;

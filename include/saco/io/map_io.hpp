@@ -130,8 +130,13 @@ std::string read_file_limited(const std::string& path, std::int64_t max_bytes,
 std::string read_file_head(const std::string& path, std::int64_t max_bytes);
 
 /// The name error messages give the file `path`: "<stdin>" for `-`, else the path with control
-/// characters and backslashes escaped (\n, \t, \xNN), so that one error is always one line.
+/// characters, backslashes and bytes that are not UTF-8 escaped (\n, \t, \xNN), so that one
+/// error is always one line of valid UTF-8.
 std::string printable_path(std::string_view path);
+
+/// A message as one line of valid UTF-8: as printable_path, but backslashes are left as they
+/// are (a message's own escapes). The CLI prints every error through it.
+std::string printable_text(std::string_view text);
 
 /// printable_path in single quotes, as IoError messages name files: "cannot open 'a\nb.txt'".
 std::string quote_path(std::string_view path);
