@@ -168,10 +168,34 @@ std::string fmt_speed(double ref, double other) {
 }
 
 std::string csv_field(const std::string& s) {
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
     std::string q = "\"";
     for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
     return q + "\"";
+}
+
+/// Text in a Markdown line outside a table (a heading, a sentence): a line break or another
+/// control character is one space, so a label cannot end the line it is on.
+std::string md_text(std::string_view s) {
+    std::string out;
+    out.reserve(s.size());
+    for (const char ch : s) {
+        const auto c = static_cast<unsigned char>(ch);
+        out += c < 0x20 || c == 0x7f ? ' ' : ch;
+    }
+    return out;
+}
+
+/// Text in a Markdown table cell: as md_text, and '|' escaped as GFM's `\|`, so a label
+/// cannot split its cell or end its row.
+std::string md_cell(std::string_view s) {
+    std::string out;
+    out.reserve(s.size());
+    for (const char ch : md_text(s)) {
+        if (ch == '|') out += '\\';
+        out += ch;
+    }
+    return out;
 }
 
 std::string csv_number(double v) {
@@ -783,7 +807,7 @@ void write_median_intervals(const Request& req, const std::vector<const GroupSum
     for (std::size_t i = 0; i < cols.size(); ++i) out << "---|";
     out << "\n";
     for (const auto* g : rows) {
-        const std::string& label = req.planners[g->planner].label;
+        const std::string label = md_cell(req.planners[g->planner].label);
         if (g->solved < g->runs) {
             out << "| " << label << " | solved " << g->solved << " |";
             for (const auto& c : cols) {
@@ -830,8 +854,8 @@ void write_comparisons(const Request& req, const Summary& sum, std::size_t map, 
         << "|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& c : sum.comparisons) {
         if (c.map != map) continue;
-        const std::string& a = req.planners[c.planner_a].label;
-        const std::string& b = req.planners[c.planner_b].label;
+        const std::string a = md_cell(req.planners[c.planner_a].label);
+        const std::string b = md_cell(req.planners[c.planner_b].label);
         std::string diff;
         if (c.metric == Metric::RuntimeMs && std::isfinite(c.median_diff)) {
             char buf[64];
@@ -878,9 +902,9 @@ void write_comparison_totals(const Request& req, const Summary& sum, std::ostrea
         << "| A vs B | metric | maps | A better | A worse | neither |\n"
         << "|---|---|---|---|---|---|\n";
     for (const auto& t : sum.comparison_totals) {
-        out << "| " << req.planners[t.planner_a].label << " vs " << req.planners[t.planner_b].label
-            << " | " << compared_name(t.metric) << " | " << t.maps << " | " << t.better << " | "
-            << t.worse << " | " << t.neither << " |\n";
+        out << "| " << md_cell(req.planners[t.planner_a].label) << " vs "
+            << md_cell(req.planners[t.planner_b].label) << " | " << compared_name(t.metric) << " | "
+            << t.maps << " | " << t.better << " | " << t.worse << " | " << t.neither << " |\n";
     }
     out << "\nMaps on which A is significantly better (worse) than B: Holm-adjusted p < "
         << fmt(kComparisonAlpha, 2)
@@ -891,7 +915,7 @@ void write_comparison_totals(const Request& req, const Summary& sum, std::ostrea
 }  // namespace
 
 void write_summary_markdown(const Request& req, const Summary& sum, std::ostream& out) {
-    out << "## " << req.name << "\n\n";
+    out << "## " << md_text(req.name) << "\n\n";
     if (!sum.complete()) {
         out << "**Interrupted: " << sum.completed_runs << " of " << sum.planned_runs
             << " runs completed.** The tables cover only those; `saco bench --resume DIR` runs "
@@ -908,8 +932,8 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
            "better).\n\n";
     for (std::size_t m = 0; m < req.maps.size(); ++m) {
         const MapSpec& map = req.maps[m];
-        out << "### Map `" << map.label << "` (" << map.map->grid.width() << "x"
-            << map.map->grid.height() << ", `" << map.file << "`";
+        out << "### Map `" << md_text(map.label) << "` (" << map.map->grid.width() << "x"
+            << map.map->grid.height() << ", `" << md_text(map.file) << "`";
         if (map.map->inflate > 0) out << ", inflated by " << map.map->inflate;
         out << "), " << map.problems.size() << " problem" << (map.problems.size() == 1 ? "" : "s");
         if (map.problems.size() == 1) {
@@ -930,7 +954,7 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
         out << "\n";
         for (const auto* g : rows) {
             const PlannerConfig& cfg = req.planners[g->planner];
-            out << "| " << cfg.label << " | " << g->solved << "/" << g->runs << " | "
+            out << "| " << md_cell(cfg.label) << " | " << g->solved << "/" << g->runs << " | "
                 << fmt_success_ci(*g) << " | " << fmt_spread((*g)[Metric::Length], 2) << " | "
                 << fmt((*g)[Metric::Length].min, 2) << " | "
                 << fmt_spread((*g)[Metric::InflectionPoints], 1) << " | "
@@ -954,7 +978,7 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
                 << "| planner | length | inflection points | turning (deg) | min clearance |\n"
                 << "|---|---|---|---|---|\n";
             for (const auto* g : rows) {
-                out << "| " << req.planners[g->planner].label << " | "
+                out << "| " << md_cell(req.planners[g->planner].label) << " | "
                     << fmt_spread((*g)[Metric::SmoothedLength], 2) << " | "
                     << fmt_spread((*g)[Metric::SmoothedInflectionPoints], 1) << " | "
                     << fmt_spread((*g)[Metric::SmoothedTurnDeg], 0) << " | "
@@ -971,7 +995,7 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
                 any_pub || published_row(req, map.label, req.planners[g->planner].label, &source);
         }
         if (any_pub) {
-            out << "Against the paper (" << source
+            out << "Against the paper (" << md_text(source)
                 << "; saco: median of the runs and the best run):\n\n"
                 << "| planner | length: paper | saco median | saco best | inflection points: "
                    "paper | saco median | best run's | turning (deg): paper | saco median | "
@@ -986,8 +1010,8 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
                 };
                 const std::string best_turns =
                     g->best_run ? std::to_string(g->best_inflection_points) : std::string("–");
-                out << "| " << cfg.label << " | " << pub(pr ? pr->length : std::nullopt, 2) << " | "
-                    << fmt((*g)[Metric::Length].median, 2) << " | "
+                out << "| " << md_cell(cfg.label) << " | " << pub(pr ? pr->length : std::nullopt, 2)
+                    << " | " << fmt((*g)[Metric::Length].median, 2) << " | "
                     << fmt((*g)[Metric::Length].min, 2) << " | "
                     << pub(pr ? pr->inflection_points : std::nullopt, 0) << " | "
                     << fmt((*g)[Metric::InflectionPoints].median, 1) << " | " << best_turns << " | "
@@ -1016,12 +1040,13 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
                 const GroupSummary* o = sum.find(p, m);
                 if (!o) continue;
                 if (!header) {
-                    out << "Improvement of " << *req.reference << " over each planner, (other - "
-                        << *req.reference
+                    const std::string reference = md_text(*req.reference);
+                    out << "Improvement of " << reference << " over each planner, (other - "
+                        << reference
                         << ") / other, on medians (best runs; the paper's figure where it has "
                            "one). Positive = "
-                        << *req.reference << " shorter / fewer / faster:\n\n"
-                        << "| " << *req.reference
+                        << reference << " shorter / fewer / faster:\n\n"
+                        << "| " << md_cell(*req.reference)
                         << " vs | shorter by | best run shorter by | paper | fewer inflection "
                            "points by | paper | less turning by | faster by | paper |\n"
                         << "|---|---|---|---|---|---|---|---|---|\n";
@@ -1032,7 +1057,7 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
                     if (!rp || !op || !(rp->*field) || !(op->*field)) return std::string("–");
                     return fmt_pct(improvement_pct(*(rp->*field), *(op->*field)));
                 };
-                out << "| " << req.planners[p].label << " | "
+                out << "| " << md_cell(req.planners[p].label) << " | "
                     << fmt_pct(improvement_pct((*r)[Metric::Length].median,
                                                (*o)[Metric::Length].median))
                     << " | "

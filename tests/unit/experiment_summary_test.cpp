@@ -421,6 +421,55 @@ TEST(ExperimentSummaryStatistics, ReferenceAgainstEachOtherPlanner) {
     EXPECT_TRUE(sum.comparisons_note.empty());
 }
 
+// A label with '|', a line break or another control character stays in its cell: every row
+// of every table of summary.md has as many cell borders as the table's header.
+TEST(ExperimentSummary, LabelsCannotBreakMarkdownTables) {
+    const std::string map = test::map_path("classic/classic10.txt");
+    const Request req = parse_request(
+        R"({"name": "n|a\nme", "planners": [{"planner": "astar", "label": "A|1"},
+            {"planner": "dijkstra", "label": "B\nrow|"}, {"planner": "astar", "label": "C\t\r\u0007"}],
+          "maps": [{"file": ")" +
+            map + R"(", "label": "m|0\n", "problems": ["corners"]}, {"file": ")" + map +
+            R"(", "label": "m1", "problems": ["corners"]}],
+          "seeds": {"count": 5}, "reference": "A|1"})",
+        "");
+    const auto records = made_up_records(req, [](const RunSpec& r) -> std::optional<double> {
+        return 10.0 + static_cast<double>(r.planner) + 0.1 * static_cast<double>(r.seed % 3);
+    });
+    std::ostringstream md;
+    write_summary_markdown(req, summarise(req, records), md);
+    const std::string text = md.str();
+    // Cell borders: '|' not escaped by a backslash.
+    const auto borders = [](const std::string& line) {
+        int n = 0;
+        for (std::size_t i = 0; i < line.size(); ++i)
+            if (line[i] == '|' && (i == 0 || line[i - 1] != '\\')) ++n;
+        return n;
+    };
+    std::istringstream in(text);
+    std::string line;
+    int header = -1, tables = 0;
+    while (std::getline(in, line)) {
+        for (const char c : line)
+            EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20) << "control character in: " << line;
+        if (line.empty() || line[0] != '|') {
+            EXPECT_EQ(line.rfind("row", 0), std::string::npos) << "a label's line break: " << line;
+            header = -1;
+            continue;
+        }
+        if (header < 0) {
+            header = borders(line);
+            ++tables;
+        } else {
+            EXPECT_EQ(borders(line), header) << line;
+        }
+    }
+    EXPECT_GE(tables, 4);
+    EXPECT_NE(text.find("| A\\|1 |"), std::string::npos) << text;
+    EXPECT_NE(text.find("| B row\\| |"), std::string::npos) << text;
+    EXPECT_NE(text.find("## n|a me\n"), std::string::npos) << text;
+}
+
 TEST(ExperimentSummary, RepresentativeRunIsTheShortest) {
     const Request req = small_request(1);
     const auto records = run_experiment(req, expand_runs(req));
