@@ -40,15 +40,49 @@ __all__ = [
 ]
 
 
+_INT32 = range(-2**31, 2**31)
+
+
 def _cell(point, what):
-    """(x, y) of integers (x = column, y = row, as the CLI) -> two ints."""
+    """(x, y) of integers (x = column, y = row, as the CLI) -> two ints; a coordinate beyond 32
+    bits is outside every map (ConfigError, as the CLI says it)."""
     try:
         x, y = point
-        return operator.index(x), operator.index(y)
+        x, y = operator.index(x), operator.index(y)
     except (TypeError, ValueError):
         raise ConfigError(
             f"{what} must be a pair of integers (x = column, y = row), not {point!r}"
         ) from None
+    if x not in _INT32 or y not in _INT32:
+        raise ConfigError(f"{what} ({x}, {y}) is outside the map")
+    return x, y
+
+
+def _integer(value, what, low, high=None):
+    """An integer argument: an int or an integral float (2.0), in low..high (high None: no
+    bound); ConfigError naming the argument for anything else (2.7, True, "2", out of range)
+    instead of truncating it."""
+    bounds = f"in {low}..{high}" if high is not None else f">= {low}"
+    problem = ConfigError(f"{what} must be an integer {bounds}, not {value!r}")
+    if isinstance(value, bool):
+        raise problem
+    if isinstance(value, float):
+        if not value.is_integer():
+            raise problem
+        value = int(value)
+    try:
+        value = operator.index(value)
+    except TypeError:
+        raise problem from None
+    if value < low or (high is not None and value > high):
+        raise problem
+    return value
+
+
+def _max_cells(max_cells):
+    """max_cells as the native module takes it (a float: any size, clamped there), checked to
+    be a whole number >= 1."""
+    return None if max_cells is None else float(_integer(max_cells, "max_cells", 1))
 
 
 class Map:
@@ -64,7 +98,7 @@ class Map:
     def __init__(self, array, inflate=0.0, *, inflation_rule="overlap", resolution=None,
                  origin=None, max_cells=None):
         self._map = _saco.map_from_array(array, float(inflate), inflation_rule, resolution,
-                                         origin, max_cells)
+                                         origin, _max_cells(max_cells))
 
     @classmethod
     def _wrap(cls, native):
@@ -90,7 +124,13 @@ class Map:
 
     def is_free(self, cell):
         """True when cell (x, y) is inside the map and free after inflation."""
-        return self._map.is_free(*_cell(cell, "cell"))
+        try:
+            x, y = _cell(cell, "cell")
+        except ConfigError:
+            if isinstance(cell, (tuple, list)) and len(cell) == 2:
+                return False  # integers beyond 32 bits: outside the map
+            raise
+        return self._map.is_free(x, y)
 
     def plan(self, start, goal, planner="saco", params=None, seed=1, threads=1, smooth="prune",
              time_budget=None):
@@ -105,7 +145,8 @@ class Map:
         """
         sx, sy = _cell(start, "start")
         gx, gy = _cell(goal, "goal")
-        return self._map.plan(sx, sy, gx, gy, planner, params, seed, int(threads), smooth,
+        return self._map.plan(sx, sy, gx, gy, planner, params, seed,
+                              _integer(threads, "threads", 1, 256), smooth,
                               None if time_budget is None else float(time_budget))
 
     def __repr__(self):
@@ -122,9 +163,10 @@ def load_map(path, inflate=None, *, format="auto", unknown="blocked", strict=Fal
     ``inflation_rule`` (overlap/centre), ``resolution`` and ``origin`` (x, y[, yaw]) for maps
     without a frame, ``robot_radius`` (map units, instead of inflate).
     """
-    native = _saco.load_map(os.fspath(path), None if inflate is None else float(inflate),
+    # As bytes (os.fsencode): a file name that is not UTF-8 reaches the file it names.
+    native = _saco.load_map(os.fsencode(path), None if inflate is None else float(inflate),
                             format, unknown, bool(strict),
-                            None if max_cells is None else float(max_cells), inflation_rule,
+                            _max_cells(max_cells), inflation_rule,
                             resolution, None if origin is None else [float(v) for v in origin],
                             robot_radius)
     return Map._wrap(native)
@@ -143,5 +185,6 @@ def bench(request, out_dir, threads=None, *, pictures=True, resume=False):
     {out_dir, runs, planned_runs, resumed_runs, complete, wall_seconds, threads, files, warning,
     summary_markdown}."""
     if request is not None and not isinstance(request, dict):
-        request = os.fspath(request)
-    return _saco.bench(request, os.fspath(out_dir), threads, bool(pictures), bool(resume))
+        request = os.fsencode(request)
+    threads = None if threads is None else _integer(threads, "threads", 1, 256)
+    return _saco.bench(request, os.fsencode(out_dir), threads, bool(pictures), bool(resume))

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <future>
@@ -59,10 +60,29 @@ PyObject* new_exception(py::module_& m, const char* name, PyObject* bases, const
     return cls;
 }
 
+/// A file name as os.fsdecode gives it (surrogateescape): passed back, it names the same file.
+py::str path_str(const std::string& s) {
+    PyObject* o = PyUnicode_DecodeFSDefaultAndSize(s.data(), static_cast<Py_ssize_t>(s.size()));
+    if (o == nullptr) throw py::error_already_set();
+    return py::reinterpret_steal<py::str>(o);
+}
+
+/// Text of a document or message: a byte that is not UTF-8 as U+FFFD, as dump_json writes it.
+py::str text_str(const std::string& s) {
+    PyObject* o = PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "replace");
+    if (o == nullptr) throw py::error_already_set();
+    return py::reinterpret_steal<py::str>(o);
+}
+
 /// Raises `cls(message)` with extra attributes.
 void raise(PyObject* cls, const char* message,
            const std::vector<std::pair<const char*, py::object>>& attrs = {}) {
-    py::object inst = py::reinterpret_steal<py::object>(PyObject_CallFunction(cls, "s", message));
+    PyObject* text =
+        PyUnicode_DecodeUTF8(message, static_cast<Py_ssize_t>(std::strlen(message)), "replace");
+    if (text == nullptr) return;  // the call set its own error
+    py::object inst =
+        py::reinterpret_steal<py::object>(PyObject_CallFunctionObjArgs(cls, text, nullptr));
+    Py_DECREF(text);
     if (!inst) return;  // the call set its own error
     for (const auto& [key, value] : attrs) inst.attr(key) = value;
     PyErr_SetObject(cls, inst.ptr());
@@ -72,7 +92,8 @@ void translate(std::exception_ptr p) {
     try {
         if (p) std::rethrow_exception(p);
     } catch (const ParseError& e) {
-        raise(g_parse_error, e.what(), {{"file", py::str(e.file())}, {"line", py::int_(e.line())}});
+        raise(g_parse_error, e.what(),
+              {{"file", path_str(e.file())}, {"line", py::int_(e.line())}});
     } catch (const ConfigError& e) {
         raise(g_config_error, e.what());
     } catch (const IoError& e) {
@@ -102,7 +123,7 @@ py::object to_python(const nlohmann::json& j) {
         case nlohmann::json::value_t::number_float:
             return py::float_(j.get<double>());
         case nlohmann::json::value_t::string:
-            return py::str(j.get_ref<const std::string&>());
+            return text_str(j.get_ref<const std::string&>());
         case nlohmann::json::value_t::array: {
             py::list out;
             for (const auto& v : j) out.append(to_python(v));
@@ -110,7 +131,7 @@ py::object to_python(const nlohmann::json& j) {
         }
         case nlohmann::json::value_t::object: {
             py::dict out;
-            for (const auto& [k, v] : j.items()) out[py::str(k)] = to_python(v);
+            for (const auto& [k, v] : j.items()) out[text_str(k)] = to_python(v);
             return out;
         }
         case nlohmann::json::value_t::binary:
@@ -480,16 +501,18 @@ py::dict bench(const py::object& request_object, const std::string& out_dir,
     std::ostringstream md;
     experiment::write_summary_markdown(*request, result.summary, md);
     py::dict out;
-    out["out_dir"] = out_dir;
+    out["out_dir"] = path_str(out_dir);
     out["runs"] = result.records.size();
     out["planned_runs"] = result.planned_runs;
     out["resumed_runs"] = result.resumed_runs;
     out["complete"] = result.complete();
     out["wall_seconds"] = result.wall_seconds;
     out["threads"] = result.threads;
-    out["files"] = result.files;
-    out["warning"] = result.warning.empty() ? py::object(py::none()) : py::str(result.warning);
-    out["summary_markdown"] = md.str();
+    py::list files;
+    for (const auto& f : result.files) files.append(path_str(f));
+    out["files"] = files;
+    out["warning"] = result.warning.empty() ? py::object(py::none()) : text_str(result.warning);
+    out["summary_markdown"] = text_str(md.str());
     return out;
 }
 
@@ -567,14 +590,16 @@ py::dict finish_bench_session(BenchSession& s, bool pictures) {
     experiment::write_summary_markdown(*s.request, result.summary, md);
     s.lock.reset();
     py::dict out;
-    out["out_dir"] = s.out_dir;
+    out["out_dir"] = path_str(s.out_dir);
     out["runs"] = result.records.size();
     out["planned_runs"] = result.planned_runs;
     out["resumed_runs"] = s.resumed;
     out["complete"] = result.complete();
-    out["files"] = result.files;
-    out["warning"] = result.warning.empty() ? py::object(py::none()) : py::str(result.warning);
-    out["summary_markdown"] = md.str();
+    py::list files;
+    for (const auto& f : result.files) files.append(path_str(f));
+    out["files"] = files;
+    out["warning"] = result.warning.empty() ? py::object(py::none()) : text_str(result.warning);
+    out["summary_markdown"] = text_str(md.str());
     return out;
 }
 
@@ -627,7 +652,8 @@ std::vector<std::pair<std::size_t, std::string>> run_runs(const std::string& tex
         experiment::run_experiment(*request, runs, options);
     std::vector<std::pair<std::size_t, std::string>> lines;
     lines.reserve(records.size());
-    for (const auto& r : records) lines.emplace_back(r.spec.index, run_json(*request, r).dump());
+    for (const auto& r : records)
+        lines.emplace_back(r.spec.index, dump_json(run_json(*request, r)));
     return lines;
 }
 
@@ -667,7 +693,7 @@ PYBIND11_MODULE(_saco, m) {
     py::class_<python::Map, std::shared_ptr<python::Map>>(m, "Map")
         .def_property_readonly("width", [](const python::Map& p) { return p.map.grid.width(); })
         .def_property_readonly("height", [](const python::Map& p) { return p.map.grid.height(); })
-        .def_property_readonly("file", [](const python::Map& p) { return p.map.file; })
+        .def_property_readonly("file", [](const python::Map& p) { return path_str(p.map.file); })
         .def_property_readonly("format", [](const python::Map& p) { return p.map.format; })
         .def_property_readonly("inflate", [](const python::Map& p) { return p.map.inflate; })
         .def_property_readonly("frame",
@@ -680,7 +706,12 @@ PYBIND11_MODULE(_saco, m) {
                                        py::make_tuple(f.origin_x, f.origin_y, f.origin_yaw);
                                    return d;
                                })
-        .def_property_readonly("warnings", [](const python::Map& p) { return p.map.warnings; })
+        .def_property_readonly("warnings",
+                               [](const python::Map& p) {
+                                   py::list out;
+                                   for (const auto& w : p.map.warnings) out.append(text_str(w));
+                                   return out;
+                               })
         .def_property_readonly("grid", [](const python::Map& p) { return grid_array(p.map.grid); })
         .def_property_readonly("original",
                                [](const python::Map& p) { return grid_array(p.map.original); })
@@ -759,7 +790,7 @@ PYBIND11_MODULE(_saco, m) {
              })
         .def("to_dict", [](const python::Result& r) { return to_python(r.doc); })
         // The bytes `saco plan --json FILE` writes.
-        .def("to_json", [](const python::Result& r) { return r.doc.dump(1) + "\n"; });
+        .def("to_json", [](const python::Result& r) { return dump_json(r.doc, 1) + "\n"; });
 
     m.def("load_map", &python::load_map, py::arg("path"), py::arg("inflate"), py::arg("format"),
           py::arg("unknown"), py::arg("strict"), py::arg("max_cells"), py::arg("inflation_rule"),

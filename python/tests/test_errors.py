@@ -1,5 +1,8 @@
 """saco's exceptions as Python classes with the CLI's one-line messages; bad arrays refused."""
 
+import json
+import os
+
 import numpy as np
 import pytest
 
@@ -135,3 +138,64 @@ def test_any_numeric_dtype_and_layout_gives_the_same_grid():
     # Lists convert; NaN is non-zero, hence blocked.
     assert saco.Map([[0, 1], [0, 0]]).grid.tolist() == [[0, 1], [0, 0]]
     assert saco.Map(np.array([[0.0, np.nan]])).grid.tolist() == [[0, 1]]
+
+
+@pytest.mark.parametrize("point", [(2**70, 0), (0, -2**40), (2**31, 0)])
+def test_points_beyond_32_bits_are_config_errors_naming_the_argument(point):
+    m = saco.load_map(PAPER20)
+    with pytest.raises(saco.ConfigError, match="start .* is outside the map"):
+        m.plan(point, (19, 19))
+    with pytest.raises(saco.ConfigError, match="goal .* is outside the map"):
+        m.plan((0, 0), point)
+    assert m.is_free(point) is False
+
+
+@pytest.mark.parametrize("kwargs, name", [({"threads": 2.7}, "threads"),
+                                          ({"threads": True}, "threads"),
+                                          ({"threads": "2"}, "threads"),
+                                          ({"threads": 2**70}, "threads")])
+def test_integer_arguments_refuse_non_integers(kwargs, name):
+    m = saco.load_map(PAPER20)
+    with pytest.raises(saco.ConfigError, match=f"^{name} must be an integer in 1..256"):
+        m.plan((0, 0), (19, 19), planner="astar", **kwargs)
+
+
+def test_integral_floats_are_integers():
+    m = saco.load_map(PAPER20)
+    assert m.plan((0, 0), (19, 19), planner="astar", threads=2.0).threads == 2
+    assert saco.load_map(PAPER20, max_cells=400.0).width == 20
+
+
+@pytest.mark.parametrize("max_cells", [2.7, True, "400", 0.5])
+def test_max_cells_refuses_non_integers(max_cells):
+    with pytest.raises(saco.ConfigError, match="^max_cells must be an integer"):
+        saco.load_map(PAPER20, max_cells=max_cells)
+    with pytest.raises(saco.ConfigError, match="^max_cells must be an integer"):
+        saco.Map(np.zeros((3, 3)), max_cells=max_cells)
+
+
+def test_bench_threads_refuse_non_integers(tmp_path):
+    with pytest.raises(saco.ConfigError, match="^threads must be an integer in 1..256"):
+        saco.bench({"planners": ["astar"], "maps": [{"file": str(PAPER20)}]}, tmp_path / "b",
+                   threads=1.5)
+
+
+def test_a_file_name_that_is_not_utf8_is_a_file_name(tmp_path):
+    """Bytes 0xff 0xfe in a file name: Map.file is the name as os.fsdecode gives it (it names the
+    file again), the JSON document has U+FFFD for each such byte, errors escape them; nothing
+    raises UnicodeDecodeError or RuntimeError."""
+    raw = os.path.join(os.fsencode(tmp_path), b"bad\xff\xfe.txt")
+    with open(raw, "wb") as f:
+        f.write(b"0 0 0\n0 1 0\n0 0 0\n")
+    for path in (raw, os.fsdecode(raw)):
+        m = saco.load_map(path)
+        assert m.file == os.fsdecode(raw)
+        assert saco.load_map(m.file).width == 3  # the name reaches the same file
+        assert "bad" in repr(m)
+        r = m.plan((0, 0), (2, 2), planner="astar")
+        doc = json.loads(r.to_json())
+        assert doc["map"]["file"].endswith("bad\ufffd\ufffd.txt")
+        assert r.to_dict()["map"]["file"] == doc["map"]["file"]
+    with pytest.raises(saco.IoError) as e:
+        saco.load_map(os.path.join(os.fsencode(tmp_path), b"missing\xff.txt"))
+    assert "missing\\xff.txt" in str(e.value)
