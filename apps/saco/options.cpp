@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "saco/core/error.hpp"
+#include "saco/core/real_text.hpp"
 
 namespace saco::cli {
 
@@ -14,13 +15,8 @@ CLI::Validator finite_number(bool positive) {
     return CLI::Validator(
         [positive](std::string& text) -> std::string {
             double v = 0.0;
-            try {
-                std::size_t used = 0;
-                v = std::stod(text, &used);
-                if (used != text.size()) return "'" + text + "' is not a number";
-            } catch (const std::exception&) {
-                return "'" + text + "' is not a number";
-            }
+            const RealText status = parse_real(text, v);
+            if (status != RealText::Ok) return real_text_problem(text, status);
             if (!std::isfinite(v)) return "'" + text + "' is not a finite number";
             if (positive ? !(v > 0.0) : v < 0.0) {
                 return "'" + text + "' must be " + (positive ? "> 0" : ">= 0");

@@ -7,6 +7,7 @@
 
 #include "saco/core/error.hpp"
 #include "saco/io/atomic_file.hpp"
+#include "saco/io/json.hpp"
 
 namespace saco {
 
@@ -80,7 +81,7 @@ void write_geojson(std::ostream& out, const std::string& frame_id,
     if (!poses.empty()) geometry = {{"type", "LineString"}, {"coordinates", std::move(coords)}};
     const nlohmann::json feature = {
         {"type", "Feature"}, {"geometry", std::move(geometry)}, {"properties", std::move(props)}};
-    out << feature.dump(1) << '\n';
+    out << dump_json(feature, 1) << '\n';
 }
 
 void write_ros_path(std::ostream& out, const std::string& frame_id,
