@@ -8,6 +8,7 @@
 
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
+#include "saco/core/real_text.hpp"
 
 namespace saco {
 
@@ -41,14 +42,15 @@ void parse_origin(std::string_view text, MapFrame& frame, std::string_view what)
     std::size_t pos = 0;
     while (pos <= t.size() && v.size() <= 3) {  // one number per comma: at most 4 are read
         const std::size_t comma = std::min(t.find(',', pos), t.size());
-        const std::string_view part = std::string_view(t).substr(pos, comma - pos);
-        std::size_t at = std::min(part.find_first_not_of(" \t"), part.size());
-        if (at < part.size() && part[at] == '+' && part.substr(at + 1, 1) != "-") ++at;
+        std::string_view part = std::string_view(t).substr(pos, comma - pos);
+        while (!part.empty() && (part.front() == ' ' || part.front() == '\t'))
+            part.remove_prefix(1);
+        while (!part.empty() && (part.back() == ' ' || part.back() == '\t')) part.remove_suffix(1);
         double d = 0.0;
-        const auto [ptr, ec] = std::from_chars(part.data() + at, part.data() + part.size(), d);
-        const std::size_t used = static_cast<std::size_t>(ptr - part.data());
-        if (ec != std::errc() || used == at ||
-            part.find_first_not_of(" \t", used) != std::string_view::npos || !std::isfinite(d))
+        const RealText status = parse_real(part, d);
+        if (status == RealText::TooLarge || status == RealText::TooSmall)
+            throw ConfigError(head + ": " + real_text_problem(part, status));
+        if (status != RealText::Ok || !std::isfinite(d))
             throw ConfigError(head + " is not of the form X,Y[,YAW] (finite numbers)");
         v.push_back(d);
         pos = comma + 1;
