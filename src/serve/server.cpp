@@ -39,7 +39,6 @@
 #include "http.hpp"
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
-#include "saco/core/frame.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/map_io.hpp"
 #include "saco/io/plan_query.hpp"
@@ -197,13 +196,8 @@ void warn_once(const std::string& text) {
 std::optional<std::string> servable_yaml_image(const fs::path& yaml, const std::string& name) {
     try {
         const std::string text = read_file_limited(yaml.string(), 1 << 20);
+        // The header's checks (resolution, origin and its yaw) are the reader's own.
         const RosMapInfo info = parse_ros_map_info(text, name);
-        MapFrame frame;
-        frame.resolution = info.resolution;
-        frame.origin_x = info.origin_x;
-        frame.origin_y = info.origin_y;
-        frame.origin_yaw = info.origin_yaw;
-        validate(frame);
         return ros_image_path(yaml.string(), info, yaml.parent_path().string());
     } catch (const Error& e) {
         warn_once("--maps: " + quote_path(name) +

@@ -60,13 +60,15 @@ json without_timings(json doc) {
     return doc;
 }
 
-long vm_rss_kib(pid_t pid) {
+/// A field of /proc/PID/status in KiB ("VmRSS:" resident now, "VmHWM:" its peak), -1 if none.
+long status_kib(pid_t pid, const std::string& field) {
     std::ifstream in("/proc/" + std::to_string(pid) + "/status");
     std::string line;
     while (std::getline(in, line))
-        if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+        if (line.rfind(field, 0) == 0) return std::stol(line.substr(field.size()));
     return -1;
 }
+long vm_rss_kib(pid_t pid) { return status_kib(pid, "VmRSS:"); }
 
 /// `saco ARGS` (a short-lived command): its exit code and outputs.
 test::CliRun saco_run(const std::string& args) {
@@ -76,14 +78,6 @@ test::CliRun saco_run(const std::string& args) {
     test::CliRun r = test::run_saco(args, scratch);
     fs::remove_all(scratch);
     return r;
-}
-
-long vm_hwm_kib(pid_t pid) {
-    std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-    std::string line;
-    while (std::getline(in, line))
-        if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
-    return -1;
 }
 
 /// A connected socket to 127.0.0.1:port, its reads timing out after `seconds`.
@@ -1037,7 +1031,7 @@ TEST(ServeProcessTest, ConcurrentGetsOfALargeMapShareOneDocument) {
         if (status[static_cast<std::size_t>(i)] == 200)
             EXPECT_GT(sizes[static_cast<std::size_t>(i)], 4096u * 4096u);
     }
-    const long peak = vm_hwm_kib(s.pid());
+    const long peak = status_kib(s.pid(), "VmHWM:");
     std::printf("20 concurrent GETs of a 16.8 M-cell map: peak resident %ld MiB\n", peak / 1024);
     if (!test::kInstrumented) EXPECT_LT(peak, 512 * 1024) << "peak " << peak / 1024 << " MiB";
     fs::remove_all(dir);
