@@ -16,7 +16,7 @@ namespace {
 
 void print_table(const PlannerInfo& info) {
     std::printf("%s%s\n  %s\n", info.name.c_str(),
-                info.optimal ? "  [optimal]" : (info.stochastic ? "  [stochastic]" : ""),
+                info.traits.optimal ? "  [optimal]" : (info.traits.stochastic ? "  [stochastic]" : ""),
                 info.summary.c_str());
     for (const auto& p : info.params) {
         std::printf("  --param %-12s default %-10s range %-16s %s\n", (p.key + "=").c_str(),

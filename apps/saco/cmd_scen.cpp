@@ -87,7 +87,7 @@ int run_scen(const ScenArgs& a) {
         s.optimal, s.suboptimal, s.failed, s.mean_ms, s.median_ms);
     flush_stdout();
     if (a.check_optimal && (s.suboptimal > 0 || s.failed > 0)) {
-        if (info.optimal) {
+        if (info.traits.optimal) {
             throw Error(info.name + ": " + std::to_string(s.suboptimal + s.failed) + " of " +
                         std::to_string(s.problems) + " problems not solved optimally");
         }

@@ -295,7 +295,7 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
             chart.x_label = "iteration";
             chart.y_label = "best path length so far (cells)";
             for (std::size_t p = 0; p < np; ++p) {
-                if (!req.planners[p].colony) continue;
+                if (!req.planners[p].iterative) continue;
                 Series s = convergence_series(req, records, p, m, q);
                 s.colour = palette_colour(p);
                 chart.series.push_back(std::move(s));
@@ -310,7 +310,7 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
             // Pheromone fields of the colony planners' pictured runs.
             if (req.outputs.heat_map) {
                 for (std::size_t p = 0; p < np; ++p) {
-                    if (!req.planners[p].colony || reps[p] == SIZE_MAX) continue;
+                    if (!req.planners[p].pheromone || reps[p] == SIZE_MAX) continue;
                     std::vector<double> field;
                     run_one(req, records[reps[p]].spec, &field);
                     // No ant reaches a blocked cell or one cut off from the start: those have

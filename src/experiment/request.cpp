@@ -244,8 +244,9 @@ void parse_planners(const Json& list, Request& req, Errors& errors) {
             cfg.planner = info->name;
             cfg.label = suffix.empty() ? label : label + " " + suffix;
             cfg.overrides = ov;
-            cfg.stochastic = info->stochastic;
-            cfg.colony = info->name == "aco" || info->name == "iaco" || info->name == "saco";
+            cfg.stochastic = info->traits.stochastic;
+            cfg.iterative = info->traits.iterative;
+            cfg.pheromone = info->traits.pheromone;
             try {
                 cfg.params = resolve_params(info->name, info->params, ov);
                 info->make(cfg.params);  // configuration checks of the planner itself

@@ -17,7 +17,6 @@
 #include "saco/core/error.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/version.hpp"
-#include "saco/planners/aco/colony.hpp"
 #include "saco/planners/registry.hpp"
 
 namespace saco::experiment {
@@ -231,27 +230,8 @@ RunRecord run_one(const Request& request, const RunSpec& spec, std::vector<doubl
     const PlannerConfig& cfg = request.planners[spec.planner];
     auto planner = find_planner(cfg.planner).make(cfg.params);
     RunRecord rec{spec, execute(request, spec, *planner), std::nullopt};
-    if (pheromone) {
-        pheromone->clear();
-        auto* colony = dynamic_cast<aco::ColonyPlanner*>(planner.get());
-        if (colony) {
-            const Grid& g = request.maps[spec.map].map->grid;
-            pheromone->assign(static_cast<std::size_t>(g.size()),
-                              std::numeric_limits<double>::quiet_NaN());
-            for (std::int32_t y = 0; y < g.height(); ++y) {
-                for (std::int32_t x = 0; x < g.width(); ++x) {
-                    const Cell c{x, y};
-                    if (!g.is_free(c)) continue;
-                    double sum = 0.0;
-                    for (int d = 0; d < kNumDirections; ++d) {
-                        if (!request.motion.can_step(g, c, d)) continue;
-                        sum += colony->colony().pheromone(c, d);
-                    }
-                    (*pheromone)[static_cast<std::size_t>(y) * g.width() + x] = sum;
-                }
-            }
-        }
-    }
+    if (pheromone)
+        *pheromone = planner->cell_pheromone(request.maps[spec.map].map->grid, request.motion);
     return rec;
 }
 

@@ -961,7 +961,7 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
                 << fmt_spread((*g)[Metric::InflectionPoints], 1) << " | "
                 << fmt_spread((*g)[Metric::TurnDeg], 0) << " | "
                 << fmt_spread_sig((*g)[Metric::RuntimeMs]) << " | "
-                << (cfg.colony ? fmt_spread((*g)[Metric::ConvergenceIter], 0) : "–") << " | "
+                << (cfg.iterative ? fmt_spread((*g)[Metric::ConvergenceIter], 0) : "–") << " | "
                 << fmt_spread((*g)[Metric::Fitness], 3) << " |";
             if (any_opt) out << " " << fmt_spread((*g)[Metric::LengthOverOptimal], 3) << " |";
             out << "\n";
@@ -1021,7 +1021,7 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
                     << pub(pr ? pr->runtime_s : std::nullopt, 1) << " | "
                     << fmt_sig((*g)[Metric::RuntimeMs].median) << " | "
                     << pub(pr ? pr->iterations : std::nullopt, 0) << " | "
-                    << (cfg.colony ? fmt((*g)[Metric::ConvergenceIter].median, 0) : "–") << " | "
+                    << (cfg.iterative ? fmt((*g)[Metric::ConvergenceIter].median, 0) : "–") << " | "
                     << pub(pr ? pr->fitness : std::nullopt, 4) << " | "
                     << fmt((*g)[Metric::Fitness].mean, 4) << " |\n";
             }

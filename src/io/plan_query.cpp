@@ -13,7 +13,6 @@
 #include "saco/core/format.hpp"
 #include "saco/core/suggest.hpp"
 #include "saco/io/json.hpp"
-#include "saco/planners/aco/colony.hpp"
 #include "saco/planners/registry.hpp"
 
 namespace saco {
@@ -254,10 +253,10 @@ json run_plan_query(const PlanningMap& map, const PlanQuery& query, const StopCo
     context.limits = query.limits;
     context.stop = stop;
 
-    const bool colony = dynamic_cast<const aco::ColonyPlanner*>(planner.get()) != nullptr;
+    const bool iterative = info.traits.iterative;  // the trace follows its iterations
     json iterations = json::array();
     IterationObserver observer;
-    if (query.trace && colony) {
+    if (query.trace && iterative) {
         const PlanTraceOptions& t = *query.trace;
         // Bounded before the run: frames x (the field + a path) numbers.
         const double total = params.values().count("iterations")
@@ -299,7 +298,7 @@ json run_plan_query(const PlanningMap& map, const PlanQuery& query, const StopCo
     run.inflate = map.inflate;
     run.frame = map.frame;
     json doc = plan_json(run, problem, report);
-    if (query.trace && colony) doc["iterations"] = std::move(iterations);
+    if (query.trace && iterative) doc["iterations"] = std::move(iterations);
     return doc;
 }
 

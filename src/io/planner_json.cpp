@@ -80,8 +80,11 @@ nlohmann::json planner_json(const PlannerInfo& info) {
     nlohmann::json p;
     p["name"] = info.name;
     p["summary"] = info.summary;
-    p["optimal"] = info.optimal;
-    p["stochastic"] = info.stochastic;
+    p["optimal"] = info.traits.optimal;
+    p["stochastic"] = info.traits.stochastic;
+    p["iterative"] = info.traits.iterative;
+    p["pheromone"] = info.traits.pheromone;
+    p["threads"] = info.traits.threads;
     p["params"] = nlohmann::json::array();
     for (const auto& spec : info.params) p["params"].push_back(param_json(info, spec));
     return p;

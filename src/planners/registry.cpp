@@ -15,7 +15,7 @@ PlannerInfo grid_search(std::string name, std::string summary, Heuristic h, bool
     PlannerInfo info;
     info.name = name;
     info.summary = std::move(summary);
-    info.optimal = optimal;
+    info.traits.optimal = optimal;
     info.make = [name, h](const ParamValues&) { return std::make_unique<GridSearch>(name, h); };
     return info;
 }
@@ -42,7 +42,7 @@ std::vector<PlannerInfo> build_registry() {
         info.summary =
             "jump point search: A* over jump points, optimal on 8-connected grids under every "
             "corner rule (4-connected and turn-limited problems: as astar)";
-        info.optimal = true;
+        info.traits.optimal = true;
         info.make = [](const ParamValues&) { return std::make_unique<JumpPointSearch>(); };
         r.push_back(std::move(info));
     }

@@ -6,7 +6,11 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
 
+#include "saco/planners/registry.hpp"
 #include "support/cli_support.hpp"
 #include "support/test_support.hpp"
 
@@ -89,6 +93,52 @@ TEST_F(Bench, WritesRunsSummaryTablesPicturesAndOmplLogs) {
     const std::string paths_svg = slurp(out / "paths_c10.svg");
     EXPECT_NE(paths_svg.find("SACO"), std::string::npos);
     EXPECT_NE(paths_svg.find("A*"), std::string::npos);
+}
+
+TEST_F(Bench, EveryIterativePlannerHasItsIterationsConvergenceAndPheromone) {
+    // Read from the planners' declared traits, so a planner registered later is covered too.
+    std::string planners = "[";
+    std::vector<std::pair<std::string, const PlannerInfo*>> iterative;
+    for (const PlannerInfo& info : planner_registry()) {
+        if (!info.traits.iterative) continue;
+        const std::string label = "L" + std::to_string(iterative.size());
+        iterative.emplace_back(label, &info);
+        planners += std::string(iterative.size() > 1 ? ", " : "") + R"({"planner": ")" + info.name +
+                    R"(", "label": ")" + label + R"(", "params": {"ants": 6, "iterations": 6}})";
+    }
+    planners += R"(, {"planner": "astar", "label": "exact"}])";
+    ASSERT_GE(iterative.size(), 4u);  // aco, iaco, saco, saco-paper
+    const std::string req =
+        file("r.json", request(planners, test::map_path("classic/classic10.txt"),
+                               R"(, "outputs": {"heat_map": true})"));
+    const fs::path out = dir_ / "out";
+    const CliRun r = saco("bench " + req + " --out " + out.string() + " --threads 2");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string md = slurp(out / "summary.md");
+    // The chart's <desc> names its axes and its series.
+    const std::string svg = slurp(out / "convergence_c10.svg");
+    const std::size_t desc = svg.find("<desc>");
+    ASSERT_NE(desc, std::string::npos);
+    const std::string convergence = svg.substr(desc, svg.find("</desc>", desc) - desc) + ";";
+    for (const auto& [label, info] : iterative) {
+        SCOPED_TRACE(info->name);
+        // The summary row's "best at iteration" column has a number, not "–".
+        const std::size_t row = md.find("| " + label + " | ");
+        ASSERT_NE(row, std::string::npos) << md;
+        std::vector<std::string> cells;
+        std::istringstream line(md.substr(row + 2, md.find('\n', row) - row - 2));
+        for (std::string cell; std::getline(line, cell, '|');) cells.push_back(cell);
+        ASSERT_GE(cells.size(), 10u) << md.substr(row, 200);
+        EXPECT_NE(cells[8].find_first_of("0123456789"), std::string::npos) << cells[8];
+        EXPECT_NE(convergence.find("; " + label + ";"), std::string::npos) << convergence;
+        if (info->traits.pheromone)
+            EXPECT_EQ(slurp(out / ("pheromone_c10_" + label + ".png")).substr(1, 3), "PNG");
+    }
+    // An exact planner has none of these.
+    const std::size_t exact = md.find("| exact | ");
+    ASSERT_NE(exact, std::string::npos);
+    EXPECT_NE(md.substr(exact, md.find('\n', exact) - exact).find("–"), std::string::npos);
+    EXPECT_FALSE(fs::exists(out / "pheromone_c10_exact.png"));
 }
 
 TEST_F(Bench, SameRequestSameRunsAtAnyThreadCount) {

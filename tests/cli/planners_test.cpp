@@ -93,8 +93,11 @@ void expect_implied(const json& j, const PlannerInfo& info,
 void expect_planner(const json& p, const PlannerInfo& info) {
     EXPECT_EQ(p.at("name"), info.name);
     EXPECT_EQ(p.at("summary"), info.summary) << info.name;
-    EXPECT_EQ(p.at("optimal"), info.optimal) << info.name;
-    EXPECT_EQ(p.at("stochastic"), info.stochastic) << info.name;
+    EXPECT_EQ(p.at("optimal"), info.traits.optimal) << info.name;
+    EXPECT_EQ(p.at("stochastic"), info.traits.stochastic) << info.name;
+    EXPECT_EQ(p.at("iterative"), info.traits.iterative) << info.name;
+    EXPECT_EQ(p.at("pheromone"), info.traits.pheromone) << info.name;
+    EXPECT_EQ(p.at("threads"), info.traits.threads) << info.name;
     const json& params = p.at("params");
     ASSERT_EQ(params.size(), info.params.size()) << info.name;
     for (std::size_t i = 0; i < info.params.size(); ++i) {

@@ -109,7 +109,7 @@ TEST_P(PlannerContract, RangeLimitJustBelowTheOptimumLeavesNoPath) {
     EXPECT_TRUE(r.status == PlanStatus::NoPath || r.status == PlanStatus::NotFound)
         << to_string(r.status);
     EXPECT_TRUE(r.path.empty());
-    if (info().optimal) {
+    if (info().traits.optimal) {
         p.constraints.max_length = optimum + 1e-6;
         const auto ok = make()->plan(p, {});
         ASSERT_EQ(ok.status, PlanStatus::Solved) << to_string(ok.status);
@@ -137,7 +137,7 @@ TEST_P(PlannerContract, DisconnectedMapIsAResultNotACrash) {
     const auto r = make()->plan(Problem{g, {0, 0}, {6, 2}}, {});
     EXPECT_TRUE(r.status == PlanStatus::NoPath || r.status == PlanStatus::NotFound);
     EXPECT_TRUE(r.path.empty());
-    if (!info().stochastic) {
+    if (!info().traits.stochastic) {
         EXPECT_EQ(r.status, PlanStatus::NoPath);
     }
 }

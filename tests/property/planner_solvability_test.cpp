@@ -64,7 +64,7 @@ std::string disagreement(const PlannerInfo& info, const Problem& p, const PlanRe
     }
     if (r.solved()) return "astar proves there is no path, " + info.name + " returns one";
     if (r.status == PlanStatus::NoPath) return "";
-    if (info.stochastic && r.status == PlanStatus::NotFound) return "";
+    if (info.traits.stochastic && r.status == PlanStatus::NotFound) return "";
     return "astar proves there is no path, " + info.name + " returns " + got;
 }
 

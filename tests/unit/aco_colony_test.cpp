@@ -108,8 +108,8 @@ const char* const kPaperLiteral =
 TEST(Colony, RegisteredWithTheirTables) {
     for (const char* name : kColony) {
         const PlannerInfo& info = find_planner(name);
-        EXPECT_TRUE(info.stochastic);
-        EXPECT_FALSE(info.optimal);
+        EXPECT_TRUE(info.traits.stochastic);
+        EXPECT_FALSE(info.traits.optimal);
         const auto has = [&](const char* key) {
             return std::any_of(info.params.begin(), info.params.end(),
                                [&](const ParamSpec& s) { return s.key == key; });

@@ -94,7 +94,7 @@
     }
     function isColony(name) {
         const p = plannerInfo(name);
-        return !!(p && p.stochastic);
+        return !!(p && p.iterative);
     }
 
     function boolOf(text) {

@@ -31,8 +31,11 @@ struct PlannerConfig {
     std::string planner;  ///< registry name
     ParamOverrides overrides;
     ParamValues params;  ///< resolved against the planner's table
+    /// The planner's declared traits (PlannerTraits): a convergence trace and iterations
+    /// columns for an iterative one, a pheromone picture for one with a field.
     bool stochastic = false;
-    bool colony = false;  ///< aco, iaco, saco: has a convergence trace and a pheromone field
+    bool iterative = false;
+    bool pheromone = false;
 };
 
 /// One start/goal query on a map.

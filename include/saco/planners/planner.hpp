@@ -90,6 +90,14 @@ class Planner {
         (void)shape;
         (void)context;
     }
+    /// After plan(), for a planner whose traits declare a pheromone field: the pheromone at each
+    /// cell of `grid` (row-major; the sum over the cell's steps that `motion` allows), NaN at
+    /// blocked cells. Empty for every other planner.
+    virtual std::vector<double> cell_pheromone(const Grid& grid, const MotionModel& motion) const {
+        (void)grid;
+        (void)motion;
+        return {};
+    }
 };
 
 /// A memory limit given in MiB (the CLI's --max-memory, a request's max_memory) in bytes; from

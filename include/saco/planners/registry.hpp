@@ -11,11 +11,24 @@
 
 namespace saco {
 
+/// What a planner is, declared where it is registered (the role of OMPL's PlannerSpecs). Every
+/// front end (bench, its reports, the viewer, Python, the docs) reads these, never a planner's
+/// name or type.
+struct PlannerTraits {
+    bool optimal = false;     ///< returns shortest paths (checked by `saco scen --check-optimal`)
+    bool stochastic = false;  ///< results depend on the seed
+    /// Runs in iterations: an iteration count and the iteration of its best path in its result,
+    /// PlanContext::observer called per iteration (convergence curves, the viewer's player).
+    bool iterative = false;
+    /// Keeps a pheromone field after a run (Planner::cell_pheromone: bench heat maps).
+    bool pheromone = false;
+    bool threads = false;  ///< uses PlanContext::threads
+};
+
 struct PlannerInfo {
     std::string name;
     std::string summary;
-    bool optimal = false;     ///< returns shortest paths (checked by `saco scen --check-optimal`)
-    bool stochastic = false;  ///< results depend on the seed
+    PlannerTraits traits;
     std::vector<ParamSpec> params;
     std::function<std::unique_ptr<Planner>(const ParamValues&)> make;
 };

@@ -586,6 +586,24 @@ void ColonyPlanner::check_limits(const Problem& problem, const PlanContext& cont
     check_resources(name_, colony_.config(), problem.grid, context.threads, context.limits);
 }
 
+std::vector<double> ColonyPlanner::cell_pheromone(const Grid& grid,
+                                                  const MotionModel& motion) const {
+    std::vector<double> out(static_cast<std::size_t>(grid.size()),
+                            std::numeric_limits<double>::quiet_NaN());
+    for (std::int32_t y = 0; y < grid.height(); ++y) {
+        for (std::int32_t x = 0; x < grid.width(); ++x) {
+            const Cell c{x, y};
+            if (!grid.is_free(c)) continue;
+            double sum = 0.0;
+            for (int d = 0; d < kNumDirections; ++d)
+                if (motion.can_step(grid, c, d)) sum += colony_.pheromone(c, d);
+            out[static_cast<std::size_t>(y) * static_cast<std::size_t>(grid.width()) +
+                static_cast<std::size_t>(x)] = sum;
+        }
+    }
+    return out;
+}
+
 PlanResult ColonyPlanner::plan(const Problem& problem, const PlanContext& context) {
     check_limits(problem, context);
     return colony_.run(problem, context);

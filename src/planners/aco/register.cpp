@@ -324,8 +324,11 @@ void register_colony_planners(std::vector<PlannerInfo>& registry) {
         PlannerInfo info;
         info.name = name;
         info.summary = std::move(summary);
-        info.optimal = false;
-        info.stochastic = true;
+        info.traits.optimal = false;
+        info.traits.stochastic = true;
+        info.traits.iterative = true;
+        info.traits.pheromone = true;
+        info.traits.threads = true;
         info.params = specs;
         info.make = [name, make](const ParamValues& p) -> std::unique_ptr<Planner> {
             return std::make_unique<aco::ColonyPlanner>(name, make(p));

@@ -97,6 +97,7 @@ class ColonyPlanner final : public Planner {
     void check_limits(const Problem& problem, const PlanContext& context) const override;
     double memory_estimate(const PlanShape& shape, const PlanContext& context) const override;
     void check_shape(const PlanShape& shape, const PlanContext& context) const override;
+    std::vector<double> cell_pheromone(const Grid& grid, const MotionModel& motion) const override;
     Colony& colony() { return colony_; }
 
   private:
