@@ -23,6 +23,11 @@ endif()
 set_target_properties(saco_python PROPERTIES OUTPUT_NAME _saco
                                              LIBRARY_OUTPUT_DIRECTORY ${SACO_PYTHON_PACKAGE_DIR})
 saco_set_warnings(saco_python)
+# pybind11 links with -flto: let GCC's link-time step use the machine's cores (plain -flto runs
+# it serially, with a warning).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_link_options(saco_python PRIVATE -flto=auto)
+endif()
 # saco::io loads the picture module from beside the library holding it (here the extension):
 # the build tree gets the layout of an installed package.
 add_custom_command(TARGET saco_python POST_BUILD

@@ -264,7 +264,8 @@ json run_plan_query(const PlanningMap& map, const PlanQuery& query, const StopCo
                                  : 1.0;
         const double frames = std::floor(total / static_cast<double>(t.every)) + 1.0;
         const std::int64_t side = std::max(map.grid.width(), map.grid.height());
-        const double cells = std::pow(std::min<double>(t.pheromone_size, side), 2.0);
+        const double cells =
+            std::pow(std::min<double>(t.pheromone_size, static_cast<double>(side)), 2.0);
         const double per_frame = cells + 2.0 * (map.grid.width() + map.grid.height());
         if (frames * per_frame > kMaxTraceValues) {
             char text[256];

@@ -131,8 +131,9 @@ TEST_F(Bench, EveryIterativePlannerHasItsIterationsConvergenceAndPheromone) {
         ASSERT_GE(cells.size(), 10u) << md.substr(row, 200);
         EXPECT_NE(cells[8].find_first_of("0123456789"), std::string::npos) << cells[8];
         EXPECT_NE(convergence.find("; " + label + ";"), std::string::npos) << convergence;
-        if (info->traits.pheromone)
+        if (info->traits.pheromone) {
             EXPECT_EQ(slurp(out / ("pheromone_c10_" + label + ".png")).substr(1, 3), "PNG");
+        }
     }
     // An exact planner has none of these.
     const std::size_t exact = md.find("| exact | ");

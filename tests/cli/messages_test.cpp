@@ -44,7 +44,7 @@ TEST_F(Messages, PlanWritesJsonAboutANonUtf8FileName) {
     const auto doc = nlohmann::json::parse(slurp(path("r.json")));
     const std::string file = doc.at("map").at("file").get<std::string>();
     EXPECT_NE(file.find(kReplaced), std::string::npos) << file;
-    EXPECT_NO_THROW((void)nlohmann::json::parse(slurp(path("p.geojson"))));
+    EXPECT_FALSE(nlohmann::json::parse(slurp(path("p.geojson")), nullptr, false).is_discarded());
     // On standard output too.
     const auto s = saco("plan '" + map + "' --planner astar --json -");
     ASSERT_EQ(s.code, 0) << s.err;

@@ -50,7 +50,8 @@ class TimeBudget : public ::testing::TestWithParam<std::string> {};
 
 ParamOverrides long_run(const PlannerInfo& info) {
     // Ten ants an iteration, no stagnation stop: only the budget ends the run.
-    if (info.traits.stochastic) return {{"ants", "10"}, {"iterations", "100000"}, {"stagnation", "0"}};
+    if (info.traits.stochastic)
+        return {{"ants", "10"}, {"iterations", "100000"}, {"stagnation", "0"}};
     return {};
 }
 
@@ -332,7 +333,9 @@ TEST(TimeBudgetMap, EveryParserIsPolled) {
             EXPECT_EQ(c.parse(&stop), full);
             EXPECT_FALSE(stop.has_fired());
             // 16 Ki cells a poll: a few polls on a 60 000-cell map, one pass or two.
-            if (full.size() > 50'000) EXPECT_GE(clock.reads, 4u);
+            if (full.size() > 50'000) {
+                EXPECT_GE(clock.reads, 4u);
+            }
         }
     }
 }
@@ -340,9 +343,9 @@ TEST(TimeBudgetMap, EveryParserIsPolled) {
 // read_map polls while it reads the file and while it parses; a map cut short comes back
 // incomplete with no grid, a ROS map with its frame.
 TEST(TimeBudgetMap, ReadMapComesBackIncomplete) {
-    for (const std::string path :
-         {test::map_path("movingai/maze512-1-0.map"), test::map_path("ros/depot.yaml"),
-          test::map_path("synthetic/office.yaml")}) {
+    for (const std::string& path : std::vector<std::string>{
+             test::map_path("movingai/maze512-1-0.map"), test::map_path("ros/depot.yaml"),
+             test::map_path("synthetic/office.yaml")}) {
         SCOPED_TRACE(path);
         const LoadedMap full = read_map(path);
         CountingClock clock;

@@ -379,7 +379,9 @@ TEST_F(ServeTest, MapsAreListedAndServed) {
     EXPECT_FALSE(has("paper_paths.json"));  // not a scene
     EXPECT_FALSE(has("out.txt"));           // a link out of the folder
     for (const json& m : doc["maps"])
-        if (m["name"] == "ros/depot.yaml") EXPECT_EQ(m["format"], "ros");
+        if (m["name"] == "ros/depot.yaml") {
+            EXPECT_EQ(m["format"], "ros");
+        }
 
     const auto m = c->Get("/api/maps/paper/paper20_recon.txt?inflate=0.5");
     ASSERT_TRUE(m);
@@ -405,8 +407,9 @@ TEST_F(ServeTest, MapsAreListedAndServed) {
         if (ch == '0' || ch == '1') row0 += ch;
     ASSERT_EQ(row0.size(), 20u);
     for (int x = 0; x < 20; ++x)
-        if (row0[static_cast<std::size_t>(x)] == '1')
+        if (row0[static_cast<std::size_t>(x)] == '1') {
             EXPECT_EQ(cells[static_cast<std::size_t>(x)], '1');
+        }
 
     const auto ros = c->Get("/api/maps/ros%2Fdepot.yaml");
     ASSERT_TRUE(ros);
@@ -1028,12 +1031,15 @@ TEST(ServeProcessTest, ConcurrentGetsOfALargeMapShareOneDocument) {
         EXPECT_TRUE(status[static_cast<std::size_t>(i)] == 200 ||
                     status[static_cast<std::size_t>(i)] == 503)
             << status[static_cast<std::size_t>(i)];
-        if (status[static_cast<std::size_t>(i)] == 200)
+        if (status[static_cast<std::size_t>(i)] == 200) {
             EXPECT_GT(sizes[static_cast<std::size_t>(i)], 4096u * 4096u);
+        }
     }
     const long peak = status_kib(s.pid(), "VmHWM:");
     std::printf("20 concurrent GETs of a 16.8 M-cell map: peak resident %ld MiB\n", peak / 1024);
-    if (!test::kInstrumented) EXPECT_LT(peak, 512 * 1024) << "peak " << peak / 1024 << " MiB";
+    if (!test::kInstrumented) {
+        EXPECT_LT(peak, 512 * 1024) << "peak " << peak / 1024 << " MiB";
+    }
     fs::remove_all(dir);
 }
 
@@ -1110,7 +1116,7 @@ TEST(ServeYaml, AnImageMustLieBesideItsYaml) {
 
     // An upload's image must be an upload, named by the name the server gave it.
     std::vector<std::string> upload_messages;
-    for (const std::string image :
+    for (const std::string& image :
          {std::string("/etc/passwd"), std::string("/root"), std::string("/nonexistent.pgm"),
           std::string("/proc/self/environ"), std::string("../x.pgm"),
           (outside / "secret.pgm").string()}) {

@@ -186,7 +186,9 @@ TEST(Colony, TurnLimitEq5HoldsOnEveryPath) {
     for (const char* name : kColony) {
         for (const char* engine : {"1", "0"}) {
             const PlanResult r = make_planner(name, {{"engine", engine}})->plan(p, {});
-            if (engine[0] == '1') ASSERT_TRUE(r.solved()) << name;
+            if (engine[0] == '1') {
+                ASSERT_TRUE(r.solved()) << name;
+            }
             if (!r.solved()) continue;
             EXPECT_TRUE(check_path(p, r.path).ok) << name;
             EXPECT_LE(compute_metrics(std::span<const Cell>(r.path)).max_turn_deg, 90.0 + 1e-9)

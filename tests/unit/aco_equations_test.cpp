@@ -269,7 +269,9 @@ TEST(AcoEquations, GreedyBranchTakesTheUniqueArgmax) {
         const auto best =
             static_cast<std::size_t>(std::max_element(w.begin(), w.end()) - w.begin());
         for (std::size_t d = 0; d < 8; ++d) {
-            if (d != best) ASSERT_LT(w[d], 0.9 * w[best]) << "argmax not unique: " << d;
+            if (d != best) {
+                ASSERT_LT(w[d], 0.9 * w[best]) << "argmax not unique: " << d;
+            }
         }
         // P(d) = q0 [d = argmax] + (1 - q0) p_d.
         auto prob = probabilities(w);

@@ -105,8 +105,8 @@ TEST_P(ObserverTest, SameResultAndCalledEveryKAndAtTheEnd) {
 
 INSTANTIATE_TEST_SUITE_P(Colony, ObserverTest,
                          ::testing::Values("aco", "iaco", "saco", "saco-paper"),
-                         [](const auto& info) {
-                             std::string n = info.param;
+                         [](const auto& param_info) {
+                             std::string n = param_info.param;
                              for (char& c : n)
                                  if (c == '-') c = '_';
                              return n;

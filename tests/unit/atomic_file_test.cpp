@@ -206,7 +206,7 @@ TEST_F(OutputFileTest, LinkLoopAndFoldersAreIoErrorsNamingThePath) {
     fs::create_symlink("loop_a", dir_ / "loop_b");
     fs::create_directories(dir_ / "folder");
     fs::create_symlink("folder", dir_ / "to_folder");
-    for (const std::string& name : {"loop_a", "folder", "to_folder", "folder/"}) {
+    for (const char* name : {"loop_a", "folder", "to_folder", "folder/"}) {
         try {
             write_text(file(name), "x");
             ADD_FAILURE() << name << ": no error";

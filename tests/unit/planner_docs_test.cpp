@@ -409,23 +409,23 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerDocs, ::testing::ValuesIn(test::pla
 
 // The checks above must be able to fail: a row with another default or range is reported.
 TEST(PlannerDocsSelfTest, ComparisonCatchesDifferences) {
-    ParamSpec real{"q", ParamType::Real, 1e9, 0, 1e12, "", {}};
+    ParamSpec real{"q", ParamType::Real, 1e9, 0, 1e12, "", {}, {}, {}};
     EXPECT_EQ(compare(real, DocRow{"q", "Q", "1e9", "[0, 1e12]", "x.md", 1}), "");
     EXPECT_EQ(compare(real, DocRow{"q", "Q", "1000000000", "[0, 1000000000000]", "x.md", 1}), "");
     EXPECT_NE(compare(real, DocRow{"q", "Q", "1e8", "[0, 1e12]", "x.md", 1}), "");
     EXPECT_NE(compare(real, DocRow{"q", "Q", "1e9", "[0, 1e9]", "x.md", 1}), "");
     EXPECT_NE(compare(real, DocRow{"q", "Q", "1e9", "any", "x.md", 1}), "");
-    ParamSpec flag{"prune", ParamType::Bool, 1, 0, 1, "", {}};
+    ParamSpec flag{"prune", ParamType::Bool, 1, 0, 1, "", {}, {}, {}};
     EXPECT_EQ(compare(flag, DocRow{"prune", "-", "1", "0/1", "x.md", 1}), "");
     EXPECT_NE(compare(flag, DocRow{"prune", "-", "0", "0/1", "x.md", 1}), "");
-    ParamSpec choice{"goal", ParamType::Choice, 1, 0, 1, "", {"euclid", "field"}};
+    ParamSpec choice{"goal", ParamType::Choice, 1, 0, 1, "", {"euclid", "field"}, {}, {}};
     EXPECT_EQ(compare(choice, DocRow{"goal", "-", "field", "euclid, field", "x.md", 1}), "");
     EXPECT_NE(compare(choice, DocRow{"goal", "-", "euclid", "euclid, field", "x.md", 1}), "");
     EXPECT_NE(compare(choice, DocRow{"goal", "-", "field", "euclid, field, line", "x.md", 1}), "");
     EXPECT_EQ(cells_of("| `a` | b `x|y` | c |"), (std::vector<std::string>{"`a`", "b `x|y`", "c"}));
 
-    ParamSpec stagnation{"stagnation", ParamType::Int, 50, 0, 1e7, "", {}};
-    ParamSpec ants{"ants", ParamType::Int, 40, 1, 1e5, "", {}};
+    ParamSpec stagnation{"stagnation", ParamType::Int, 50, 0, 1e7, "", {}, {}, {}};
+    ParamSpec ants{"ants", ParamType::Int, 40, 1, 1e5, "", {}, {}, {}};
     const std::map<std::string, const ParamSpec*> symbols = {{"K", &stagnation}, {"M", &ants}};
     int checked = 0;
     EXPECT_TRUE(

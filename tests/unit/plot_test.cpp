@@ -321,7 +321,10 @@ TEST_F(PlotTest, MissingFolderThrowsIoErrorNamingThePath) {
     EXPECT_THROW(write_map_svg(p, file("missing/map.svg")), IoError);
     EXPECT_THROW(write_line_chart_png(sample_chart(), file("missing/c.png")), IoError);
     EXPECT_THROW(write_box_plot_svg(BoxPlot{}, file("missing/b.svg")), IoError);
-    HeatMap h{&small_grid(), std::vector<double>(25, 1.0), "heat", "", false, 0.0};
+    HeatMap h;
+    h.grid = &small_grid();
+    h.values = std::vector<double>(25, 1.0);
+    h.title = "heat";
     EXPECT_THROW(write_heat_map_png(h, file("missing/h.png")), IoError);
     EXPECT_TRUE(listing().empty());
 }

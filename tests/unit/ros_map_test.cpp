@@ -560,7 +560,7 @@ TEST(RosImageFolder, AnImageOutsideTheFolderIsRefusedBeforeItIsOpened) {
     }
     // Outside, through a link, missing or not: one message, and no file is opened.
     std::vector<std::string> messages;
-    for (const std::string image :
+    for (const std::string& image :
          {(base / "out" / "c.pgm").string(), std::string("../out/c.pgm"), std::string("link.pgm"),
           std::string("/nonexistent/x.pgm"), std::string("/proc/self/environ"),
           std::string("/etc/passwd"), std::string("/root"), std::string(".")}) {
