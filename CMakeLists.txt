@@ -111,6 +111,7 @@ set_target_properties(saco_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_COD
 set(SACO_SERVE_FILE_NAME ${CMAKE_SHARED_MODULE_PREFIX}saco_serve${CMAKE_SHARED_MODULE_SUFFIX})
 target_compile_definitions(saco_io PRIVATE
   SACO_DATA_DIR="${PROJECT_SOURCE_DIR}/data/maps"
+  SACO_MAPS_INSTALL_DIR="${CMAKE_INSTALL_DATADIR}/saco/maps"
   SACO_SERVE_BUILD_PATH="${PROJECT_BINARY_DIR}/${SACO_SERVE_FILE_NAME}"
   SACO_SERVE_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/${SACO_SERVE_FILE_NAME}"
   SACO_SERVE_FILE_NAME="${SACO_SERVE_FILE_NAME}")
@@ -162,6 +163,8 @@ if(SACO_BUILD_APP)
     target_link_options(saco PRIVATE -static-libstdc++ -static-libgcc)
   endif()
   install(TARGETS saco RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # The bundled maps (3 MB): `saco serve`'s default folder in an installed tree.
+  install(DIRECTORY data/maps/ DESTINATION ${CMAKE_INSTALL_DATADIR}/saco/maps)
 endif()
 
 # --- shared libraries (BUILD_SHARED_LIBS=ON): versioned; installed, they find each other, and

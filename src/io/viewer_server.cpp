@@ -54,7 +54,17 @@ void check_number(double v, bool positive, const char* option) {
 
 }  // namespace
 
-std::string default_maps_dir() { return SACO_DATA_DIR; }
+std::string default_maps_dir() {
+    // An installed saco (PREFIX/bin/saco) has them in PREFIX/share/saco/maps, wherever the
+    // prefix was moved; a build tree has the source tree's.
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const fs::path installed = exe.parent_path().parent_path() / SACO_MAPS_INSTALL_DIR;
+        if (fs::is_directory(installed, ec)) return installed.string();
+    }
+    return SACO_DATA_DIR;
+}
 
 bool is_loopback_host(std::string_view host) {
     if (host == "localhost" || host == "::1" || host == "[::1]") return true;

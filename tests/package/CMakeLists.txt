@@ -34,6 +34,13 @@ add_test(NAME package_install
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${_prefix}
           -DCONFIG=$<CONFIG> -P ${CMAKE_CURRENT_SOURCE_DIR}/install_tree.cmake)
 set_tests_properties(package_install PROPERTIES LABELS package FIXTURES_SETUP saco_installed)
+# An installed saco serve finds the maps installed beside it, not the source tree's.
+if(SACO_BUILD_APP)
+  add_test(NAME package_installed_maps COMMAND ${_prefix}/bin/saco serve --help)
+  set_tests_properties(package_installed_maps PROPERTIES LABELS package
+    FIXTURES_REQUIRED saco_installed
+    PASS_REGULAR_EXPRESSION "default: the bundled ${_prefix}/${CMAKE_INSTALL_DATADIR}/saco/maps")
+endif()
 saco_consumer_test(package_consumer_core ${_prefix} saco_installed
   OPTIONS -DSACO_CONSUMER_ISOLATED=ON -DSACO_CONSUMER_IO=OFF RUN consumer)
 saco_consumer_test(package_consumer ${_prefix} saco_installed
