@@ -10,6 +10,7 @@
 #include "saco/planners/detail/open_entry.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
 #include "saco/planners/turn_astar.hpp"
+#include "search_poll.hpp"
 
 namespace saco {
 
@@ -85,7 +86,7 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
 
     SearchOutcome out;
     double f_level = 0.0;
-    std::uint32_t until_poll = 1;  // poll at once: an expired budget stops before any work
+    detail::SearchPoll poll_stop(context.stop, kPollEvery);
     while (true) {
         OpenEntry top;
         if (!ws.level.empty()) {
@@ -106,13 +107,9 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
             out.found = true;
             break;
         }
-        if (--until_poll == 0) {
-            until_poll = kPollEvery;
-            if (context.stop != nullptr && context.stop->reached()) {
-                out.stop =
-                    context.stop->cancelled() ? StopReason::Cancelled : StopReason::TimeBudget;
-                break;
-            }
+        if (const auto why = poll_stop()) {
+            out.stop = *why;
+            break;
         }
         const double gu = ws.nodes[u].g;
         const std::int32_t ux = u % pitch;

@@ -8,6 +8,7 @@
 #include "saco/planners/detail/open_entry.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
 #include "saco/planners/turn_astar.hpp"
+#include "search_poll.hpp"
 
 namespace saco {
 
@@ -338,7 +339,7 @@ PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& cont
     ws.open.push_back({h(start), 0.0, start});
     result.stats.generated = 1;
     bool found = false;
-    std::uint32_t until_poll = 1;
+    detail::SearchPoll poll_stop(context.stop, kPollEvery);
     result.stop_reason = StopReason::Completed;
     while (!ws.open.empty()) {
         std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
@@ -352,13 +353,9 @@ PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& cont
             found = true;
             break;
         }
-        if (--until_poll == 0) {
-            until_poll = kPollEvery;
-            if (context.stop != nullptr && context.stop->reached()) {
-                result.stop_reason =
-                    context.stop->cancelled() ? StopReason::Cancelled : StopReason::TimeBudget;
-                break;
-            }
+        if (const auto why = poll_stop()) {
+            result.stop_reason = *why;
+            break;
         }
         const double gu = ws.g[u];
         for (unsigned m = jumper.successors(u, ws.arrival[u]); m != 0; m &= m - 1) {

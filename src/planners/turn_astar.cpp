@@ -11,6 +11,7 @@
 #include "saco/planners/detail/bucket_queue.hpp"
 #include "saco/planners/detail/lazy_array.hpp"
 #include "saco/planners/detail/padded_grid.hpp"
+#include "search_poll.hpp"
 
 namespace saco {
 
@@ -185,7 +186,7 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     ws.open.push({h_of(start_cell, kNoHeading), 0.0, start_state});
     result.stats.generated = 1;
     std::int64_t found = -1;
-    std::uint32_t until_poll = 1;  // poll at once: an expired budget stops before work
+    detail::SearchPoll poll_stop(context.stop, kPollEvery);
     while (!ws.open.empty()) {
         const OpenEntry top = ws.open.pop();
         const std::int64_t s = top.state;
@@ -199,13 +200,9 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
             found = s;
             break;
         }
-        if (--until_poll == 0) {
-            until_poll = kPollEvery;
-            if (context.stop != nullptr && context.stop->reached()) {
-                result.stop_reason =
-                    context.stop->cancelled() ? StopReason::Cancelled : StopReason::TimeBudget;
-                break;
-            }
+        if (const auto why = poll_stop()) {
+            result.stop_reason = *why;
+            break;
         }
         const double gs = ws.g[s];
         const unsigned mask = pg.cached_moves(u);
