@@ -396,37 +396,6 @@ TEST_F(OutputFiles, BenchRefusesLinksInItsFolderAndDash) {
     expect_one_error_line(saco("bench " + req + " --out -"), "cannot be '-'");
 }
 
-/// Starts saco with SIGINT, SIGTERM and SIGHUP at their default actions (a test runner may
-/// start its tests with some ignored), stdout and stderr to files in `dir`.
-pid_t spawn_with_default_signals(const std::vector<std::string>& args, const fs::path& dir) {
-    std::vector<std::string> argv_s{SACO_EXE};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 1, (dir / ".stdout").c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, (dir / ".stderr").c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    sigset_t defaults, none;
-    sigemptyset(&defaults);
-    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&defaults, sig);
-    sigemptyset(&none);
-    posix_spawnattr_setsigdefault(&attr, &defaults);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
-    pid_t pid = -1;
-    const int rc = posix_spawn(&pid, SACO_EXE, &fa, &attr, argv.data(), environ);
-    posix_spawnattr_destroy(&attr);
-    posix_spawn_file_actions_destroy(&fa);
-    return rc == 0 ? pid : -1;
-}
-
 /// Names in `dir` that are a temporary output file (NAME.tmp-XXXXXX).
 std::vector<std::string> temporary_files(const fs::path& dir) {
     std::vector<std::string> found;
@@ -447,9 +416,9 @@ TEST_F(OutputFiles, SignalDuringAWriteLeavesNoTemporaryFile) {
         bool landed = false;
         for (int attempt = 0; attempt < 5 && !landed; ++attempt) {
             const pid_t pid =
-                spawn_with_default_signals({"plan", map, "--planner", "astar", "--waypoint-spacing",
-                                            "2e-5", "--json", path("big.json")},
-                                           dir_);
+                test::spawn_saco({"plan", map, "--planner", "astar", "--waypoint-spacing", "2e-5",
+                                  "--json", path("big.json")},
+                                 dir_ / ".stdout", dir_ / ".stderr", {}, true);
             ASSERT_GT(pid, 0);
             const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
             int status = 0;

@@ -50,7 +50,7 @@ class TimeBudget : public ::testing::TestWithParam<std::string> {};
 
 ParamOverrides long_run(const PlannerInfo& info) {
     // Ten ants an iteration, no stagnation stop: only the budget ends the run.
-    if (info.traits.stochastic)
+    if (info.traits.iterative)
         return {{"ants", "10"}, {"iterations", "100000"}, {"stagnation", "0"}};
     return {};
 }
@@ -112,7 +112,7 @@ TEST_P(TimeBudget, StopsAtTheFirstPollPastTheBudgetAndReadsTheClockNoMore) {
     const std::uint64_t set_up = set_up_polls(info);
     // Nine search polls past the set-up's; for a colony its poll before the first ant, then one
     // after each ant and each iteration: the fourth iteration's first ant is the last.
-    const std::uint64_t budget = set_up + (info.traits.stochastic ? 35 : 10);
+    const std::uint64_t budget = set_up + (info.traits.iterative ? 35 : 10);
     auto planner = info.make(resolve_params(info.name, info.params, long_run(info)));
     CountingClock clock;
     const StopCondition stop = clock.make(static_cast<double>(budget));
@@ -124,12 +124,12 @@ TEST_P(TimeBudget, StopsAtTheFirstPollPastTheBudgetAndReadsTheClockNoMore) {
 
     EXPECT_EQ(r.stop_reason, StopReason::TimeBudget);
     // A search cut short has no path; a colony returns the best it found so far, if any.
-    if (!info.traits.stochastic) {
+    if (!info.traits.iterative) {
         EXPECT_EQ(r.status, PlanStatus::NotFound);
     }
     // Polls 1..budget, the last one sees the budget spent; no read (and no work) after it.
     EXPECT_EQ(clock.reads, 1 + budget);
-    if (info.traits.stochastic) {
+    if (info.traits.iterative) {
         // 3 iterations completed, the unfinished fourth was discarded.
         EXPECT_EQ(r.stats.iterations, 3u);
         EXPECT_EQ(r.trace.size(), 3u);
@@ -144,7 +144,7 @@ TEST_P(TimeBudget, StopsAtTheFirstPollPastTheBudgetAndReadsTheClockNoMore) {
 TEST_P(TimeBudget, AGenerousBudgetChangesNothing) {
     const PlannerInfo& info = find_planner(GetParam());
     ParamOverrides overrides;
-    if (info.traits.stochastic) overrides = {{"ants", "10"}, {"iterations", "5"}};
+    if (info.traits.iterative) overrides = {{"ants", "10"}, {"iterations", "5"}};
     const auto params = resolve_params(info.name, info.params, overrides);
     const Grid g = test::random_grid(24, 24, 0.2, 5);
     const Problem p{g, {0, 0}, {23, 23}};
@@ -177,7 +177,7 @@ TEST_P(TimeBudget, AStopInTheSetUpLeavesNoHalfBuiltTables) {
     // the result is that of a fresh planner.
     const PlannerInfo& info = find_planner(GetParam());
     ParamOverrides overrides;
-    if (info.traits.stochastic) overrides = {{"ants", "10"}, {"iterations", "3"}};
+    if (info.traits.iterative) overrides = {{"ants", "10"}, {"iterations", "3"}};
     const auto params = resolve_params(info.name, info.params, overrides);
     const Grid g = test::random_grid(300, 300, 0.2, 9);
     const Problem p{g, {0, 0}, {299, 299}};

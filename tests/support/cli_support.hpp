@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -22,8 +23,12 @@ namespace saco::test {
 
 /// Starts `saco ARGS` without a shell: no standard input, stdout and stderr into the given
 /// files, in folder `cwd` when it is not empty. Returns the child's pid, or -errno.
+/// Starts `saco ARGS` (no shell): no standard input, stdout and stderr to files, in `cwd` when
+/// given. `default_signals`: SIGINT, SIGTERM and SIGHUP at their default actions and unblocked
+/// (a test runner may start its tests with some of them ignored). The pid, or -errno.
 inline pid_t spawn_saco(const std::vector<std::string>& args, const std::filesystem::path& out,
-                        const std::filesystem::path& err, const std::filesystem::path& cwd = {}) {
+                        const std::filesystem::path& err, const std::filesystem::path& cwd = {},
+                        bool default_signals = false) {
     std::vector<std::string> argv_s{SACO_EXE};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
     std::vector<char*> argv;
@@ -35,8 +40,20 @@ inline pid_t spawn_saco(const std::vector<std::string>& args, const std::filesys
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    if (default_signals) {
+        sigset_t defaults, none;
+        sigemptyset(&defaults);
+        for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&defaults, sig);
+        sigemptyset(&none);
+        posix_spawnattr_setsigdefault(&attr, &defaults);
+        posix_spawnattr_setsigmask(&attr, &none);
+        posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+    }
     pid_t pid = -1;
-    const int rc = posix_spawn(&pid, SACO_EXE, &fa, nullptr, argv.data(), environ);
+    const int rc = posix_spawn(&pid, SACO_EXE, &fa, &attr, argv.data(), environ);
+    posix_spawnattr_destroy(&attr);
     posix_spawn_file_actions_destroy(&fa);
     return rc == 0 ? pid : -rc;
 }
