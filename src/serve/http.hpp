@@ -103,6 +103,11 @@ class RequestParser {
     ParseFailure failure_;
 };
 
+/// `s` with ASCII letters in lower case (header names, tokens, host names).
+std::string lower_ascii(std::string_view s);
+/// `s` without leading and trailing spaces and tabs (HTTP's optional whitespace).
+std::string_view trim_ows(std::string_view s);
+
 /// Percent-decodes `text` ('+' as a space when `plus_is_space`); nullopt for a bad escape.
 std::optional<std::string> percent_decode(std::string_view text, bool plus_is_space);
 /// True when `text` is well-formed UTF-8 (no overlong forms, surrogates or code points past

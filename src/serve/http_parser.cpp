@@ -23,7 +23,18 @@ bool is_token(std::string_view s) {
     });
 }
 
-std::string lower(std::string_view s) {
+int hex_value(char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
+constexpr std::size_t kMaxChunkLine = 1024;
+
+}  // namespace
+
+std::string lower_ascii(std::string_view s) {
     std::string out(s);
     for (char& c : out)
         if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
@@ -35,17 +46,6 @@ std::string_view trim_ows(std::string_view s) {
     while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
     return s;
 }
-
-int hex_value(char c) {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-}
-
-constexpr std::size_t kMaxChunkLine = 1024;
-
-}  // namespace
 
 const std::string* Request::header(std::string_view name) const {
     for (const auto& [k, v] : headers)
@@ -404,7 +404,7 @@ RequestParser::State RequestParser::parse_head(std::string_view head) {
         if (request_.headers.size() >= limits_.max_headers)
             return fail(431, "the request has more than " + std::to_string(limits_.max_headers) +
                                  " header fields");
-        request_.headers.emplace_back(lower(line.substr(0, colon)), std::string(value));
+        request_.headers.emplace_back(lower_ascii(line.substr(0, colon)), std::string(value));
     }
 
     // What the fields mean for the message.
@@ -421,14 +421,14 @@ RequestParser::State RequestParser::parse_head(std::string_view head) {
             length_text = value;
         } else if (name == "transfer-encoding") {
             ++encodings;
-            if (lower(value) != "chunked")
+            if (lower_ascii(value) != "chunked")
                 return fail(501, "only the chunked transfer coding is accepted");
             chunked = true;
         } else if (name == "connection") {
             std::string_view rest = value;
             while (!rest.empty()) {
                 const std::size_t comma = rest.find(',');
-                const std::string token = lower(trim_ows(rest.substr(0, comma)));
+                const std::string token = lower_ascii(trim_ows(rest.substr(0, comma)));
                 rest =
                     comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
                 if (token == "close") request_.keep_alive = false;
@@ -456,7 +456,7 @@ RequestParser::State RequestParser::parse_head(std::string_view head) {
             return fail(413, "the request body is over the server's --max-body");
     }
     if (const std::string* expect = request_.header("expect")) {
-        if (lower(*expect) != "100-continue")
+        if (lower_ascii(*expect) != "100-continue")
             return fail(417, "the only expectation served is 100-continue");
         wants_continue_ = request_.version_minor == 1 && (chunked || length > 0);
     }

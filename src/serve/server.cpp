@@ -118,10 +118,7 @@ struct Admitted {
 // --- map names -------------------------------------------------------------------------------
 
 std::string extension_of(const std::string& name) {
-    const std::string ext = fs::path(name).extension().string();
-    std::string lower;
-    for (char c : ext) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return lower;
+    return http::lower_ascii(fs::path(name).extension().string());
 }
 
 /// The format a listed file is read as, or empty when it is not listed.
@@ -610,12 +607,6 @@ class Server {
 
 // --- who may ask -------------------------------------------------------------------------------
 
-std::string lower(std::string s) {
-    for (char& c : s)
-        if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-    return s;
-}
-
 bool is_ipv4_literal(std::string_view s) {
     int parts = 0;
     std::size_t i = 0;
@@ -645,10 +636,10 @@ class Access {
   public:
     Access(const std::string& host, int port, const std::vector<std::string>& extra) {
         std::vector<std::string> names{"localhost", "127.0.0.1", "[::1]"};
-        std::string h = lower(host);
+        std::string h = http::lower_ascii(host);
         if (h.find(':') != std::string::npos && h.front() != '[') h = "[" + h + "]";
         names.push_back(h);
-        for (const std::string& e : extra) names.push_back(lower(e));
+        for (const std::string& e : extra) names.push_back(http::lower_ascii(e));
         wildcard_ = h == "0.0.0.0" || h == "[::]";
         port_ = std::to_string(port);
         for (const std::string& n : names) {
@@ -665,7 +656,7 @@ class Access {
             return "Host " + quote_path(*host) + " is not a name of this server (" + names_ +
                    "; more with --allow-host)";
         if (const std::string* origin = req.header("origin")) {
-            const std::string o = lower(*origin);
+            const std::string o = http::lower_ascii(*origin);
             if (o.rfind("http://", 0) != 0 || !allowed(o.substr(7)))
                 return "a request from the page of another site (Origin " + quote_path(*origin) +
                        ") is refused";
@@ -683,7 +674,7 @@ class Access {
 
   private:
     bool allowed(const std::string& value) const {
-        const std::string v = lower(value);
+        const std::string v = http::lower_ascii(value);
         if (hosts_.count(v) != 0) return true;
         if (!wildcard_) return false;
         // Bound to every address: any IP literal with the port (no name can be rebound).
@@ -702,10 +693,7 @@ class Access {
 /// The media type of a Content-Type value, in lower case, without parameters.
 std::string media_type(const std::string* value) {
     if (value == nullptr) return {};
-    std::string t = lower(value->substr(0, value->find(';')));
-    while (!t.empty() && (t.back() == ' ' || t.back() == '\t')) t.pop_back();
-    while (!t.empty() && (t.front() == ' ' || t.front() == '\t')) t.erase(0, 1);
-    return t;
+    return http::lower_ascii(http::trim_ows(std::string_view(*value).substr(0, value->find(';'))));
 }
 
 // --- answers -----------------------------------------------------------------------------------
