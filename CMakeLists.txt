@@ -68,7 +68,7 @@ else()
     set(SACO_YAML_CPP_IS_STATIC ON)
   endif()
 endif()
-file(GLOB SACO_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp src/experiment/*.cpp)
+file(GLOB SACO_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp src/setup/*.cpp src/experiment/*.cpp)
 add_library(saco_io ${SACO_IO_SOURCES})
 add_library(saco::io ALIAS saco_io)
 target_link_libraries(saco_io PUBLIC saco_core nlohmann_json::nlohmann_json

@@ -16,7 +16,7 @@
 #include "saco/io/atomic_file.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/path_export.hpp"
-#include "saco/io/plan_query.hpp"
+#include "saco/setup/plan_request.hpp"
 #include "saco/io/plot.hpp"
 #include "saco/planners/registry.hpp"
 

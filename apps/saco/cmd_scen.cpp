@@ -8,7 +8,7 @@
 #include "options.hpp"
 #include "saco/core/error.hpp"
 #include "saco/experiment/scenario.hpp"
-#include "saco/io/planning_map.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "saco/planners/registry.hpp"
 
 namespace saco::cli {

@@ -9,7 +9,7 @@
 
 #include "saco/core/params.hpp"
 #include "saco/core/problem.hpp"
-#include "saco/io/planning_map.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "saco/planners/planner.hpp"
 
 namespace saco::cli {

@@ -34,7 +34,7 @@
 #include "saco/experiment/runner.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/planner_json.hpp"
-#include "saco/io/planning_map.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "saco/io/version.hpp"
 #include "saco/planners/registry.hpp"
 

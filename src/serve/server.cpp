@@ -41,9 +41,9 @@
 #include "saco/core/format.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/map_io.hpp"
-#include "saco/io/plan_query.hpp"
+#include "saco/setup/plan_request.hpp"
 #include "saco/io/planner_json.hpp"
-#include "saco/io/planning_map.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "saco/planners/registry.hpp"
 #include "serve_api.hpp"
 #include "viewer_assets.hpp"  // generated: kViewerAssets (cmake/SacoEmbed.cmake)

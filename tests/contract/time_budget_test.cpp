@@ -18,7 +18,7 @@
 
 #include "saco/core/error.hpp"
 #include "saco/io/map_io.hpp"
-#include "saco/io/planning_map.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "saco/map/distance_field.hpp"
 #include "saco/map/inflation.hpp"
 #include "saco/planners/aco/colony.hpp"

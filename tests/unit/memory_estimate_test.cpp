@@ -20,7 +20,7 @@
 
 #include "saco/core/error.hpp"
 #include "saco/io/map_io.hpp"
-#include "saco/io/planning_map.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "saco/planners/registry.hpp"
 #include "support/test_support.hpp"
 

@@ -16,7 +16,7 @@
 #include "saco/core/params.hpp"
 #include "saco/core/problem.hpp"
 #include "saco/io/movingai.hpp"
-#include "saco/io/planning_map.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "saco/planners/aco/heuristics.hpp"
 #include "saco/planners/planner.hpp"
 #include "saco/smoothing/smoothing.hpp"

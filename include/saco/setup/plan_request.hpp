@@ -10,7 +10,7 @@
 
 #include "saco/core/params.hpp"
 #include "saco/core/problem.hpp"
-#include "saco/io/planning_map.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "saco/planners/plan_report.hpp"
 #include "saco/planners/planner.hpp"
 #include "saco/planners/stop_condition.hpp"

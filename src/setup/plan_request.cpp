@@ -1,4 +1,4 @@
-#include "saco/io/plan_query.hpp"
+#include "saco/setup/plan_request.hpp"
 
 #include <algorithm>
 #include <charconv>

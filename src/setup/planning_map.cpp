@@ -1,4 +1,4 @@
-#include "saco/io/planning_map.hpp"
+#include "saco/setup/planning_map.hpp"
 
 #include <algorithm>
 #include <charconv>
