@@ -16,31 +16,19 @@
 #include "saco/io/atomic_file.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/path_export.hpp"
-#include "saco/setup/plan_request.hpp"
 #include "saco/io/plot.hpp"
 #include "saco/planners/registry.hpp"
+#include "saco/setup/plan_request.hpp"
 
 namespace saco::cli {
 namespace {
 
 struct PlanArgs {
-    std::string map;
-    std::string start, goal;
-    long long start_index = 0, goal_index = 0;
-    MapOptions map_options;
-    MotionOptions motion_options;
-    PlannerOptions planner_options;
-    std::string smooth = "prune";
+    RequestOptions options;
     std::string json_file, png_file, svg_file;
-    std::string frame = "grid";
     std::string path_out;
-    double waypoint_spacing = 0.0;
     int picture_size = 1600;
     bool print_indices = false;
-    CLI::Option* start_opt = nullptr;
-    CLI::Option* goal_opt = nullptr;
-    CLI::Option* start_index_opt = nullptr;
-    CLI::Option* goal_index_opt = nullptr;
 };
 
 std::string format_metrics(const PathMetrics& m) {
@@ -55,13 +43,13 @@ std::string format_metrics(const PathMetrics& m) {
     return text;
 }
 
-void print_summary(const PlanArgs& a, const PlanningMap& map, const Problem& problem,
-                   const PlanReport& report) {
+void print_summary(const PlanArgs& a, const PlanRequest& request, const PlanningMap& map,
+                   const Problem& problem, const PlanReport& report) {
     const PlanResult& r = report.result;
     const int w = map.width();
-    std::printf("planner %s, seed %llu, map %s (%dx%d, %s", a.planner_options.planner.c_str(),
-                static_cast<unsigned long long>(a.planner_options.seed), map.file.c_str(), w,
-                map.height(), map.format.c_str());
+    std::printf("planner %s, seed %llu, map %s (%dx%d, %s", request.planner.c_str(),
+                static_cast<unsigned long long>(request.seed), map.file.c_str(), w, map.height(),
+                map.format.c_str());
     if (map.inflate > 0) std::printf(", inflated by %g", map.inflate);
     std::printf(")\n");
     std::printf("start %s [index %lld] -> goal %s [index %lld]\n", to_string(problem.start).c_str(),
@@ -87,7 +75,7 @@ void print_summary(const PlanArgs& a, const PlanningMap& map, const Problem& pro
                     std::string(to_string(report.smoothing)).c_str(), report.waypoints.size(),
                     format_metrics(*report.smoothed_metrics).c_str());
     }
-    if (a.frame == "map") {
+    if (request.frame == "map") {
         const MapFrame& f = map.frame;
         const Point s = cell_to_world(f, map.height(), problem.start);
         const Point g = cell_to_world(f, map.height(), problem.goal);
@@ -109,8 +97,8 @@ void print_summary(const PlanArgs& a, const PlanningMap& map, const Problem& pro
 }
 
 /// False when there is no map to draw (its read was cut short by the time budget).
-bool write_pictures(const PlanArgs& a, const PlanningMap& map, const Problem& problem,
-                    const PlanReport& report) {
+bool write_pictures(const PlanArgs& a, const PlanRequest& request, const PlanningMap& map,
+                    const Problem& problem, const PlanReport& report) {
     if (a.png_file.empty() && a.svg_file.empty()) return true;
     if (!map.complete) {
         std::fprintf(stderr, "warning: no picture: the time budget ended while the map was read\n");
@@ -125,7 +113,7 @@ bool write_pictures(const PlanArgs& a, const PlanningMap& map, const Problem& pr
     if (map.frame_given) pic.frame = map.frame;
     if (!map.unknown.empty()) pic.unknown = &map.unknown;
     std::ostringstream title;
-    title << a.planner_options.planner << "  seed " << a.planner_options.seed;
+    title << request.planner << "  seed " << request.seed;
     if (report.metrics) {
         char buf[128];
         std::snprintf(buf, sizeof buf, "  length %.2f  turns %d", report.metrics->length,
@@ -137,7 +125,7 @@ bool write_pictures(const PlanArgs& a, const PlanningMap& map, const Problem& pr
     pic.title = title.str();
     if (report.result.solved()) {
         PathLayer raw;
-        raw.label = a.planner_options.planner + " (grid path)";
+        raw.label = request.planner + " (grid path)";
         raw.points = to_points(report.result.path);
         raw.markers = report.result.path.size() <= 200;
         pic.paths.push_back(std::move(raw));
@@ -196,116 +184,56 @@ bool check_outputs(const PlanArgs& a) {
 }
 
 int run_plan(const PlanArgs& a) {
-    // The budget covers the whole command: reading and preparing the map counts against it.
-    StopCondition stop;
-    if (a.planner_options.time_budget > 0) stop.set_time_budget(a.planner_options.time_budget);
-    // Validate everything that can be checked before the map is read or the planner runs.
-    const PlannerInfo& info = find_planner(a.planner_options.planner);
-    const ParamValues params =
-        resolve_params(info.name, info.params, a.planner_options.overrides());
-    const SmoothMode smooth_mode = parse_smooth_mode(a.smooth);
-    const MotionModel motion = a.motion_options.motion();
-    const Constraints constraints = a.motion_options.constraints();
-    PlanningMapOptions map_options = a.map_options.resolve();
-    map_options.stop = &stop;
+    PlanRequest request = a.options.request();
+    if (!a.png_file.empty() || !a.svg_file.empty()) request.picture_px = a.picture_size;
+    // Everything that can be checked before the map is read or the planner runs.
+    const PlanSetup setup = check_plan_request(request);
     // With an output on stdout, the summary is not printed (it would mix into that output).
     const bool to_stdout = check_outputs(a);
-
-    const bool map_frame = a.frame == "map";
-    if (a.frame != "grid" && !map_frame)
-        throw ConfigError("--frame '" + a.frame + "' is not one of grid, map");
-    if (map_frame && (a.start_index_opt->count() || a.goal_index_opt->count()))
-        throw ConfigError(
-            "--start-index and --goal-index are grid indices: with --frame map "
-            "give --start X,Y and --goal X,Y in map units");
     const bool path_out = !a.path_out.empty();
     const PathFileFormat path_format =
         path_out ? path_file_format(a.path_out) : PathFileFormat::Csv;
-    if (!(a.waypoint_spacing >= 0.0) || !std::isfinite(a.waypoint_spacing))
-        throw ConfigError("--waypoint-spacing must be a finite distance >= 0 (map units)");
 
-    // --max-memory covers the whole run: the readers check it from the map's header.
-    auto planner = info.make(params);
-    {
-        PlanContext sizing;
-        sizing.threads = a.planner_options.threads;
-        sizing.limits = a.planner_options.limits();
-        RunMemoryPlan memory;
-        memory.planner = planner_memory(*planner, sizing, motion, constraints);
-        if (!a.png_file.empty() || !a.svg_file.empty()) memory.picture_px = a.picture_size;
-        map_options.read.memory = run_memory_budget(sizing.limits.max_memory_bytes, memory);
-    }
-    const PlanningMap map = load_planning_map(a.map, map_options);
+    // The budget covers the whole command: reading and preparing the map counts against it.
+    StopCondition stop;
+    if (request.time_budget > 0) stop.set_time_budget(request.time_budget);
+    auto planner = setup.make_planner();
+    const PlanningMap map = prepare_plan_map(setup, *planner, &stop);
     for (const std::string& w : map.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    const auto endpoint = [&](CLI::Option* opt, const std::string& text, CLI::Option* index_opt,
-                              long long index, Cell fallback, const char* what) {
-        if (map_frame && opt->count())
-            return world_endpoint(map, parse_world_point(text, what), what);
-        return resolve_endpoint(opt->count() ? std::optional<std::string>(text) : std::nullopt,
-                                index_opt->count() ? std::optional<long long>(index) : std::nullopt,
-                                map.grid, fallback, what);
-    };
-    const Cell start =
-        endpoint(a.start_opt, a.start, a.start_index_opt, a.start_index, Cell{0, 0}, "start");
-    const Cell goal = endpoint(a.goal_opt, a.goal, a.goal_index_opt, a.goal_index,
-                               Cell{map.width() - 1, map.height() - 1}, "goal");
-    Constraints limits = constraints;
-    // --max-length is in map units in the map frame.
-    if (map_frame && std::isfinite(limits.max_length)) limits.max_length /= map.frame.resolution;
-    const Problem problem{map.grid, start, goal, motion, limits};
-    if (a.waypoint_spacing > 0.0) {
+    const Problem problem = plan_problem(setup, map);
+    if (request.waypoint_spacing > 0.0) {
         // No path is shorter than the straight line: a spacing that gives too many waypoints
         // along it is refused before planning (the path itself is checked once known).
-        const double line =
-            std::hypot(double(goal.x) - start.x, double(goal.y) - start.y) * map.frame.resolution;
-        check_output_waypoints(line / a.waypoint_spacing, line, a.waypoint_spacing,
-                               a.planner_options.limits().max_memory_bytes, true);
+        const double line = std::hypot(double(problem.goal.x) - problem.start.x,
+                                       double(problem.goal.y) - problem.start.y) *
+                            map.frame.resolution;
+        check_output_waypoints(line / request.waypoint_spacing, line, request.waypoint_spacing,
+                               setup.limits.max_memory_bytes, true);
     }
-
-    PlanContext context;
-    context.seed = a.planner_options.seed;
-    context.threads = a.planner_options.threads;
-    context.limits = a.planner_options.limits();
-    context.stop = &stop;
     // Endpoint errors are input errors (ConfigError): nothing is written.
-    const PlanReport report = plan_on_map(map, *planner, problem, context, smooth_mode);
-
-    RunDescription run;
-    run.planner = info.name;
-    run.params = params;
-    run.seed = a.planner_options.seed;
-    run.threads = a.planner_options.threads;
-    run.map_file = map.file;
-    run.map_format = map.format;
-    run.inflate = map.inflate;
-    run.frame = map.frame;
-    run.waypoint_spacing = a.waypoint_spacing;
-    run.max_memory_bytes = context.limits.max_memory_bytes;
-    if (!map.complete) {
-        run.map_width = map.width();
-        run.map_height = map.height();
-    }
-    const nlohmann::json doc = plan_json(run, problem, report);
-    const bool drawn = write_pictures(a, map, problem, report);
+    const PlanOutcome outcome = run_plan_request(setup, map, *planner, &stop);
+    const PlanReport& report = outcome.report;
+    const nlohmann::json doc = plan_document(outcome, map);
+    const bool drawn = write_pictures(a, request, map, problem, report);
     if (path_out) {
         // Without a path, an empty path: a file from an earlier run must not pass for this one.
-        nlohmann::json props = {{"planner", info.name},
-                                {"seed", run.seed},
+        nlohmann::json props = {{"planner", outcome.run.planner},
+                                {"seed", outcome.run.seed},
                                 {"status", doc["status"]},
                                 {"metrics", doc["metrics"]},
                                 {"smoothed_metrics", doc["smoothed_metrics"]},
                                 {"smoothing", doc["smoothing"]}};
         write_path_file(a.path_out, path_format, map.frame.name,
-                        report.result.solved()
-                            ? map_poses(map.frame, map.grid.height(), output_waypoints(run, report))
-                            : std::vector<MapPose>{},
+                        report.result.solved() ? map_poses(map.frame, map.grid.height(),
+                                                           output_waypoints(outcome.run, report))
+                                               : std::vector<MapPose>{},
                         props);
     }
     if (!a.json_file.empty()) {
         write_text_file(a.json_file, [&](std::ostream& o) { o << dump_json(doc, 1) << "\n"; });
     }
     if (!to_stdout) {
-        print_summary(a, map, problem, report);
+        print_summary(a, request, map, problem, report);
         if (drawn && !a.png_file.empty()) std::printf("wrote %s\n", a.png_file.c_str());
         if (drawn && !a.svg_file.empty()) std::printf("wrote %s\n", a.svg_file.c_str());
         if (!a.json_file.empty()) std::printf("wrote %s\n", a.json_file.c_str());
@@ -324,35 +252,16 @@ int run_plan(const PlanArgs& a) {
 void add_plan_command(CLI::App& app, int& exit_code) {
     auto args = std::make_shared<PlanArgs>();
     CLI::App* cmd = app.add_subcommand("plan", "plan a path on a map and report its metrics");
-    cmd->add_option("map", args->map,
+    args->options.add_map_file(*cmd,
                     "map file: 0/1 matrix text, MovingAI .map, ROS .yaml (+ image), .pgm, .png, "
                     "or a .json scene of obstacles; '-' reads a map from standard input (format "
                     "by content or --format)")
         ->required();
-    args->start_opt = cmd->add_option(
-        "--start", args->start,
-        "start X,Y: a cell (0-based column,row; default 0,0), or a point in map units with "
-        "--frame map");
-    args->goal_opt = cmd->add_option(
-        "--goal", args->goal,
-        "goal X,Y: a cell (default: the bottom-right cell), or a point in map units with --frame "
-        "map");
-    cmd->add_option("--frame", args->frame,
-                    "grid: --start/--goal/--max-length in cells, row 0 at the top; map: in map "
-                    "units with y up, as the map's frame (ROS yaml, scene, --resolution/--origin) "
-                    "and Navigation2's Costmap2D; the JSON always has both")
-        ->check(CLI::IsMember({"grid", "map"}))
-        ->capture_default_str();
-    args->start_index_opt = cmd->add_option("--start-index", args->start_index,
-                                            "start as the paper's 1-based row-major index");
-    args->goal_index_opt = cmd->add_option("--goal-index", args->goal_index,
-                                           "goal as the paper's 1-based row-major index");
-    args->planner_options.add_to(*cmd, "saco");
-    args->map_options.add_to(*cmd);
-    args->motion_options.add_to(*cmd);
-    cmd->add_option("--smooth", args->smooth,
-                    "smoothing of the best path: none, prune (line of sight), curve")
-        ->capture_default_str();
+    args->options.add_endpoint_options(*cmd);
+    args->options.add_planner_options(*cmd, "saco");
+    args->options.add_map_options(*cmd);
+    args->options.add_motion_options(*cmd);
+    args->options.add_result_options(*cmd);
     cmd->add_option("--json", args->json_file,
                     "write the result as JSON to FILE ('-' = stdout; a file is replaced "
                     "atomically, a link followed, a FIFO or device written through)")
@@ -375,16 +284,8 @@ void add_plan_command(CLI::App& app, int& exit_code) {
                     "echo prints it); the smoothed waypoints, else the grid path's cells; "
                     "without a path, an empty path (no rows, a null geometry, no poses)")
         ->check(output_file());
-    cmd->add_option("--waypoint-spacing", args->waypoint_spacing,
-                    "resample the output waypoints (JSON waypoints_map, --path-out) every D map "
-                    "units (0 = as smoothed); refused when that makes more waypoints than "
-                    "--max-memory allows at 512 bytes each (at most 10 million)")
-        ->check(finite_number(false));
     cmd->add_flag("--indices", args->print_indices, "print the path as the paper's cell indices");
-    cmd->callback([args, &exit_code] {
-        args->planner_options.resolve();
-        exit_code = run_plan(*args);
-    });
+    cmd->callback([args, &exit_code] { exit_code = run_plan(*args); });
 }
 
 }  // namespace saco::cli

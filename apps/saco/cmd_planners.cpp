@@ -15,9 +15,10 @@ namespace saco::cli {
 namespace {
 
 void print_table(const PlannerInfo& info) {
-    std::printf("%s%s\n  %s\n", info.name.c_str(),
-                info.traits.optimal ? "  [optimal]" : (info.traits.stochastic ? "  [stochastic]" : ""),
-                info.summary.c_str());
+    std::printf(
+        "%s%s\n  %s\n", info.name.c_str(),
+        info.traits.optimal ? "  [optimal]" : (info.traits.stochastic ? "  [stochastic]" : ""),
+        info.summary.c_str());
     for (const auto& p : info.params) {
         std::printf("  --param %-12s default %-10s range %-16s %s\n", (p.key + "=").c_str(),
                     p.default_text().c_str(), p.range_text().c_str(), p.description.c_str());

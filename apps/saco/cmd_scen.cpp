@@ -8,8 +8,8 @@
 #include "options.hpp"
 #include "saco/core/error.hpp"
 #include "saco/experiment/scenario.hpp"
-#include "saco/setup/planning_map.hpp"
 #include "saco/planners/registry.hpp"
+#include "saco/setup/plan_request.hpp"
 
 namespace saco::cli {
 namespace {
@@ -21,8 +21,7 @@ struct ScenArgs {
     long long limit = 0;
     long long bucket = -1;
     bool quiet = false;
-    MotionOptions motion_options;
-    PlannerOptions planner_options;
+    RequestOptions options;
     long long max_cells = kDefaultMaxCells;
 };
 
@@ -46,21 +45,19 @@ CLI::Validator integer_at_least(long long min) {
 }
 
 int run_scen(const ScenArgs& a) {
-    const PlannerInfo& info = find_planner(a.planner_options.planner);
-    const ParamValues params =
-        resolve_params(info.name, info.params, a.planner_options.overrides());
+    // The planner, motion and limit options are checked as `saco plan` checks them.
+    const PlanSetup setup = check_plan_request(a.options.request());
+    const PlannerInfo& info = *setup.info;
     experiment::ScenOptions options;
     options.map_override = a.map;
     if (a.bucket >= 0) options.bucket = static_cast<int>(a.bucket);
     options.limit = static_cast<std::size_t>(a.limit);
     options.read.max_cells = a.max_cells;
-    options.motion = a.motion_options.motion();
-    options.constraints = a.motion_options.constraints();
-    options.context.seed = a.planner_options.seed;
-    options.context.threads = a.planner_options.threads;
-    options.context.limits = a.planner_options.limits();
-    options.time_budget = a.planner_options.time_budget;
-    auto planner = info.make(params);
+    options.motion = setup.motion;
+    options.constraints = setup.constraints;
+    options.context = setup.context(nullptr);
+    options.time_budget = setup.request.time_budget;
+    auto planner = setup.make_planner();
     {
         // --max-memory covers each map read and its runs: checked from the map's header.
         RunMemoryPlan memory;
@@ -83,7 +80,7 @@ int run_scen(const ScenArgs& a) {
     std::printf(
         "summary\tplanner %s\tseed %llu\tproblems %zu\toptimal %zu\tsuboptimal %zu\tfailed "
         "%zu\tmean %.4f ms\tmedian %.4f ms\n",
-        info.name.c_str(), static_cast<unsigned long long>(a.planner_options.seed), s.problems,
+        info.name.c_str(), static_cast<unsigned long long>(setup.request.seed), s.problems,
         s.optimal, s.suboptimal, s.failed, s.mean_ms, s.median_ms);
     flush_stdout();
     if (a.check_optimal && (s.suboptimal > 0 || s.failed > 0)) {
@@ -117,12 +114,9 @@ void add_scen_command(CLI::App& app, int& exit_code) {
     cmd->add_flag("--quiet", args->quiet, "print only the summary line");
     cmd->add_option("--max-cells", args->max_cells, "refuse maps with more cells than this")
         ->check(integer_at_least(1));
-    args->planner_options.add_to(*cmd, "astar");
-    args->motion_options.add_to(*cmd);
-    cmd->callback([args, &exit_code] {
-        args->planner_options.resolve();
-        exit_code = run_scen(*args);
-    });
+    args->options.add_planner_options(*cmd, "astar");
+    args->options.add_motion_options(*cmd);
+    cmd->callback([args, &exit_code] { exit_code = run_scen(*args); });
 }
 
 }  // namespace saco::cli

@@ -1,5 +1,7 @@
 #pragma once
-// Options shared by the subcommands that plan: map reading, inflation, motion model, planner.
+// The planning options of `saco plan` and `saco scen`, bound into a PlanRequest
+// (saco/setup/plan_request.hpp), which checks them: the CLI checks only the syntax CLI11 needs
+// to convert a value, so its messages about values are the HTTP API's and Python's.
 
 #include <cstdint>
 #include <string>
@@ -7,65 +9,52 @@
 
 #include <CLI/CLI.hpp>
 
-#include "saco/core/params.hpp"
-#include "saco/core/problem.hpp"
-#include "saco/setup/planning_map.hpp"
-#include "saco/planners/planner.hpp"
+#include "saco/setup/plan_request.hpp"
 
 namespace saco::cli {
 
-/// Validators with one-line messages: a finite number >= 0 (> 0 when `positive`).
+/// A number as text (parse_real's syntax: no locale, no hex); its range is the request's check.
+CLI::Validator real_number();
+/// A finite number >= 0 (> 0 when `positive`), for options outside a plan request.
 CLI::Validator finite_number(bool positive);
 
 /// Parses a seed: a decimal integer in [0, 2^64 - 1]. Throws ConfigError otherwise.
 std::uint64_t parse_seed(const std::string& text);
 
-struct MapOptions {
-    std::string format = "auto";
-    std::string unknown = "blocked";
-    bool strict = false;
-    long long max_cells = kDefaultMaxCells;
-    double inflate = 0.0;
-    std::string inflation_rule = "overlap";
-    CLI::Option* inflate_opt = nullptr;
-    CLI::Option* rule_opt = nullptr;
-    double resolution = 1.0;
-    std::string origin;
-    double robot_radius = 0.0;
-    CLI::Option* resolution_opt = nullptr;
-    CLI::Option* origin_opt = nullptr;
-    CLI::Option* robot_radius_opt = nullptr;
+/// The options a command registers, and the request they fill (request(): after parsing).
+class RequestOptions {
+  public:
+    RequestOptions();
+    /// The positional map file.
+    CLI::Option* add_map_file(CLI::App& cmd, const std::string& description);
+    void add_map_options(CLI::App& cmd);
+    void add_motion_options(CLI::App& cmd);
+    void add_planner_options(CLI::App& cmd, const std::string& default_planner);
+    /// `saco plan`'s endpoints (--start, --goal, --start-index, --goal-index, --frame) and
+    /// results (--smooth, --waypoint-spacing).
+    void add_endpoint_options(CLI::App& cmd);
+    void add_result_options(CLI::App& cmd);
 
-    void add_to(CLI::App& cmd);
-    PlanningMapOptions resolve() const;
-};
+    /// The request as parsed, endpoints read in its frame. Throws ConfigError.
+    PlanRequest request() const;
 
-struct MotionOptions {
-    int connectivity = 8;
-    std::string corner = "no-corner-cutting";
-    double max_turn_deg = 180.0;
-    double max_length = 0.0;  // 0 = no range limit
-
-    void add_to(CLI::App& cmd);
-    MotionModel motion() const;
-    Constraints constraints() const;
-};
-
-struct PlannerOptions {
-    std::string planner;
-    std::vector<std::string> params;
-    std::string seed_text = "1";
-    std::uint64_t seed = 1;  ///< set by resolve()
-    int threads = 1;
-    double time_budget = 0.0;  // 0 = none
-    double max_memory_mib = static_cast<double>(kDefaultMaxPlannerMemory >> 20);
-    double max_work = kDefaultMaxWork;
-
-    void add_to(CLI::App& cmd, const std::string& default_planner);
-    ResourceLimits limits() const;
-    ParamOverrides overrides() const;
-    /// Checks the values CLI11 cannot (seed range); call before using `seed`.
-    void resolve();
+  private:
+    PlanRequest r_;
+    std::string seed_text_ = "1";
+    std::vector<std::string> params_;
+    double inflate_ = 0.0, resolution_ = 1.0, robot_radius_ = 0.0;
+    std::string inflation_rule_ = "overlap", origin_;
+    std::string start_, goal_;
+    long long start_index_ = 0, goal_index_ = 0;
+    CLI::Option* inflate_opt_ = nullptr;
+    CLI::Option* rule_opt_ = nullptr;
+    CLI::Option* resolution_opt_ = nullptr;
+    CLI::Option* origin_opt_ = nullptr;
+    CLI::Option* robot_radius_opt_ = nullptr;
+    CLI::Option* start_opt_ = nullptr;
+    CLI::Option* goal_opt_ = nullptr;
+    CLI::Option* start_index_opt_ = nullptr;
+    CLI::Option* goal_index_opt_ = nullptr;
 };
 
 }  // namespace saco::cli

@@ -1,6 +1,6 @@
 // The viewer server (libsaco_serve.so, loaded by saco::io's run_viewer_server): saco's own
 // HTTP layer (http.hpp) with routes over the map readers, a bounded map cache and
-// run_plan_query. Every bound is enforced here or in the HTTP layer: who may ask (the Host and
+// run_plan_request. Every bound is enforced here or in the HTTP layer: who may ask (the Host and
 // Origin of a request, the content types a web page cannot send across origins), each
 // request's sizes and deadline, the connections, the plans running and waiting, each plan's
 // and each map load's time and memory. docs/viewer.md has the threat model.
@@ -41,10 +41,10 @@
 #include "saco/core/format.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/map_io.hpp"
-#include "saco/setup/plan_request.hpp"
 #include "saco/io/planner_json.hpp"
-#include "saco/setup/planning_map.hpp"
 #include "saco/planners/registry.hpp"
+#include "saco/setup/plan_request.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "serve_api.hpp"
 #include "viewer_assets.hpp"  // generated: kViewerAssets (cmake/SacoEmbed.cmake)
 
@@ -483,8 +483,7 @@ class Server {
     /// A read runs under a worker (unless the caller holds one: `admitted`) and under `stop`
     /// (null: the server's own time budget); a read cut short by it comes back incomplete for
     /// a plan (`stop` given) and is TimeUp otherwise. Incomplete maps are not cached.
-    std::shared_ptr<const CachedMap> map(const std::string& name, std::optional<double> inflate,
-                                         std::optional<InflationRule> rule,
+    std::shared_ptr<const CachedMap> map(const std::string& name, const PlanningMapOptions& prep,
                                          const StopCondition* stop, bool admitted) {
         fs::path path;
         std::string image_folder;
@@ -498,10 +497,7 @@ class Server {
             path = resolve_name(cfg_, name);
             image_folder = path.parent_path().string();
         }
-        char key_tail[64];
-        std::snprintf(key_tail, sizeof key_tail, "\n%.17g\n%d", inflate ? *inflate : -1.0,
-                      rule ? static_cast<int>(*rule) : -1);
-        const std::string key = path.string() + key_tail;
+        const std::string key = path.string() + "\n" + preparation_key(prep);
         auto entry = cache_.get(key, [&] {
             std::optional<Admitted> gate;
             if (!admitted) gate.emplace(gate_);
@@ -509,9 +505,7 @@ class Server {
             own.set_time_budget(cfg_.time_budget);
             own.set_cancel_flag(&stopping_);
             const StopCondition* budget = stop != nullptr ? stop : &own;
-            PlanningMapOptions o;
-            o.inflate = inflate;
-            o.rule = rule;
+            PlanningMapOptions o = prep;
             o.stop = budget;
             o.read.stop = budget;
             o.read.image_folder = image_folder;
@@ -549,6 +543,27 @@ class Server {
         return entry;
     }
 
+    /// What makes two preparations of one file differ, as text: the cache's key.
+    static std::string preparation_key(const PlanningMapOptions& o) {
+        char text[320];
+        const MapFrame f = o.frame.value_or(MapFrame{});
+        saco::format_c(text, sizeof text, "%d %d %d %lld %.17g %d %.17g %d %.17g %.17g %.17g %.17g",
+                       static_cast<int>(o.read.format), o.read.unknown_is_blocked ? 1 : 0,
+                       o.read.strict ? 1 : 0, static_cast<long long>(o.read.max_cells),
+                       o.inflate.value_or(-1.0), o.rule ? static_cast<int>(*o.rule) : -1,
+                       o.robot_radius.value_or(-1.0), o.frame ? 1 : 0, f.resolution, f.origin_x,
+                       f.origin_y, f.origin_yaw);
+        return text;
+    }
+
+    /// GET /api/maps/NAME's and an upload's ?inflate= and ?inflation_rule=.
+    static PlanningMapOptions preparation_params(const http::Request& req) {
+        PlanningMapOptions o;
+        o.inflate = inflate_param(req);
+        o.rule = rule_param(req);
+        return o;
+    }
+
     static std::optional<double> inflate_param(const http::Request& req) {
         const std::string* t = req.param("inflate");
         if (t == nullptr) return std::nullopt;
@@ -566,22 +581,36 @@ class Server {
     }
 
     json plan(const std::string& body) {
-        const json request = parse_json(body, "plan request");
-        PlanQuery q = plan_query_from_json(request);
-        if (q.threads > cfg_.max_threads)
-            throw ConfigError("threads " + std::to_string(q.threads) +
+        const json body_json = parse_json(body, "plan request");
+        PlanRequest request = plan_request_from_json(body_json);
+        // The server's own limits: a request may lower them, not raise them.
+        if (request.threads > cfg_.max_threads && request.threads <= 256)
+            throw ConfigError("threads " + std::to_string(request.threads) +
                               " is over this server's limit of " +
                               std::to_string(cfg_.max_threads) + " (its hardware threads)");
+        const double server_mib = static_cast<double>(cfg_.max_memory_bytes) / (1024.0 * 1024.0);
+        if (!body_json.contains("max_memory")) {
+            request.max_memory = server_mib;
+        } else if (request.max_memory > server_mib) {
+            char text[160];
+            saco::format_c(text, sizeof text,
+                           "max_memory %g MiB is over this server's limit of %g MiB (--max-memory)",
+                           request.max_memory, server_mib);
+            throw ConfigError(text);
+        }
+        const PlanSetup setup = check_plan_request(request);
         // One budget for the whole request, from when a worker takes it: reading the map (when
         // it is not cached), preparing it and planning.
         Admitted admitted(gate_);
         StopCondition stop;
-        stop.set_time_budget(q.time_budget > 0.0 ? std::min(q.time_budget, cfg_.time_budget)
-                                                 : cfg_.time_budget);
+        stop.set_time_budget(request.time_budget > 0.0
+                                 ? std::min(request.time_budget, cfg_.time_budget)
+                                 : cfg_.time_budget);
         stop.set_cancel_flag(&stopping_);
-        const auto entry = map(q.map, q.inflate, q.inflation_rule, &stop, true);
-        q.limits.max_memory_bytes = cfg_.max_memory_bytes;
-        return run_plan_query(*entry->map, q, &stop);
+        const auto entry = map(request.map, setup.map_options, &stop, true);
+        const auto planner = setup.make_planner();
+        const PlanOutcome outcome = run_plan_request(setup, *entry->map, *planner, &stop);
+        return plan_document(outcome, *entry->map);
     }
 
     std::shared_ptr<const std::string> upload(const http::Request& req) {
@@ -595,7 +624,7 @@ class Server {
                               ": the extension must be one of .txt, .map, .yaml, .pgm, .png, "
                               ".json");
         const auto [name, path] = uploads_.add(req.body, ext);
-        return map(name, inflate_param(req), rule_param(req), nullptr, false)->document();
+        return map(name, preparation_params(req), nullptr, false)->document();
     }
 
     const Config& cfg_;
@@ -840,10 +869,10 @@ void serve(const ViewerServerOptions& options) {
             if (req.path.rfind("/api/maps/", 0) == 0 && req.path.size() > 10) {
                 if (!get) return method_not_allowed("GET, HEAD");
                 http::Response r;
-                r.shared_body = server
-                                    .map(req.path.substr(10), Server::inflate_param(req),
-                                         Server::rule_param(req), nullptr, false)
-                                    ->document();
+                r.shared_body =
+                    server
+                        .map(req.path.substr(10), Server::preparation_params(req), nullptr, false)
+                        ->document();
                 return r;
             }
             if (req.path == "/api/plan") {

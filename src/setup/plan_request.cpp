@@ -12,35 +12,124 @@
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
 #include "saco/core/suggest.hpp"
-#include "saco/io/json.hpp"
-#include "saco/planners/registry.hpp"
 
 namespace saco {
 namespace {
 
 using nlohmann::json;
 
+// --- checking a request -------------------------------------------------------------------
+
+/// Messages name the option as the asking front-end spells it.
+struct Namer {
+    OptionSpelling spelling;
+    std::string operator()(std::string_view key) const { return option_name(key, spelling); }
+};
+
+std::string g6(double v) {
+    char buf[32];
+    saco::format_c(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
+void require_finite(double v, const std::string& name, const char* what) {
+    if (!std::isfinite(v)) throw ConfigError(name + " must be " + what);
+}
+
+/// A finite number >= 0 (> 0 when `positive`), `what` describing it ("a margin >= 0 cells").
+void check_number(double v, const std::string& name, bool positive, const char* what) {
+    if (!std::isfinite(v) || (positive ? !(v > 0.0) : v < 0.0))
+        throw ConfigError(name + " " + g6(v) + " must be " + what);
+}
+
+MapFrame checked_frame(const PlanRequest& r, const Namer& name) {
+    MapFrame f;
+    if (r.resolution) {
+        check_number(*r.resolution, name("resolution"), true,
+                     "a finite number > 0 (map units per cell)");
+        f.resolution = *r.resolution;
+    }
+    if (r.origin) {
+        const std::vector<double>& o = *r.origin;
+        if (o.size() != 2 && o.size() != 3)
+            throw ConfigError(name("origin") + " must be X,Y or X,Y,YAW");
+        for (double v : o) require_finite(v, name("origin"), "X,Y[,YAW] of finite numbers");
+        f.origin_x = o[0];
+        f.origin_y = o[1];
+        if (o.size() == 3) f.origin_yaw = o[2];
+        if (const std::string p = yaw_problem(f.origin_yaw); !p.empty())
+            throw ConfigError(name("origin") + ": " + p);
+    }
+    validate(f);
+    return f;
+}
+
+// --- running it ---------------------------------------------------------------------------
+
+/// The pheromone field of `view` downsampled to at most `size` cells a side (block maxima).
+json pheromone_json(const IterationView& view, const Grid& grid, int size) {
+    const std::int64_t w = grid.width(), h = grid.height();
+    const std::int64_t block = std::max<std::int64_t>(1, (std::max(w, h) + size - 1) / size);
+    const std::int64_t ow = (w + block - 1) / block, oh = (h + block - 1) / block;
+    std::vector<double> values(static_cast<std::size_t>(ow * oh), 0.0);
+    for (std::int64_t y = 0; y < h; ++y) {
+        for (std::int64_t x = 0; x < w; ++x) {
+            double& v = values[static_cast<std::size_t>((y / block) * ow + x / block)];
+            v = std::max(
+                v, view.pheromone({static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)}));
+        }
+    }
+    double m = 0.0;
+    json out_values = json::array();
+    for (double v : values) {
+        m = std::max(m, v);
+        out_values.push_back(json_number(v));
+    }
+    return {
+        {"width", ow}, {"height", oh}, {"max", json_number(m)}, {"values", std::move(out_values)}};
+}
+
+/// Refuses a trace that would hold too many numbers, before the run.
+void check_trace_size(const PlanSetup& setup, const Grid& grid) {
+    const PlanTraceOptions& t = *setup.request.trace;
+    const double total = setup.params.values().count("iterations")
+                             ? static_cast<double>(setup.params.integer("iterations"))
+                             : 1.0;
+    const double frames = std::floor(total / static_cast<double>(t.every)) + 1.0;
+    const std::int64_t side = std::max(grid.width(), grid.height());
+    const double cells =
+        std::pow(std::min<double>(t.pheromone_size, static_cast<double>(side)), 2.0);
+    const double per_frame = cells + 2.0 * (grid.width() + grid.height());
+    if (frames * per_frame > kMaxTraceValues) {
+        char text[256];
+        saco::format_c(text, sizeof text,
+                       "%s: the trace would hold %.0f frames of about %.0f numbers, over the "
+                       "limit of %.0f; raise trace.every or lower trace.pheromone_size",
+                       option_name("trace", setup.request.spelling).c_str(), frames, per_frame,
+                       kMaxTraceValues);
+        throw LimitError(text);
+    }
+}
+
+// --- reading a JSON body ------------------------------------------------------------------
+
 [[noreturn]] void bad(const std::string& key, const std::string& what) {
     throw ConfigError("plan request: '" + key + "' " + what);
 }
-
-const json& field(const json& j, const char* key) { return j.at(key); }
 
 std::string text_of(const json& j, const std::string& key) {
     if (!j.is_string()) bad(key, "must be a string");
     return j.get<std::string>();
 }
 
-/// A finite number in [lo, hi].
-double number_of(const json& j, const std::string& key, double lo, double hi) {
+double number_of(const json& j, const std::string& key) {
     if (!j.is_number()) bad(key, "must be a number");
-    const double v = j.get<double>();
-    if (!std::isfinite(v) || v < lo || v > hi) {
-        char range[96];
-        saco::format_c(range, sizeof range, "must be a finite number in [%g, %g]", lo, hi);
-        bad(key, range);
-    }
-    return v;
+    return j.get<double>();
+}
+
+bool bool_of(const json& j, const std::string& key) {
+    if (!j.is_boolean()) bad(key, "must be true or false");
+    return j.get<bool>();
 }
 
 long long integer_of(const json& j, const std::string& key, long long lo, long long hi) {
@@ -56,12 +145,30 @@ long long integer_of(const json& j, const std::string& key, long long lo, long l
     bad(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
-Cell cell_of(const json& j, const std::string& key) {
-    constexpr long long kMax = std::numeric_limits<std::int32_t>::max();
-    if (!j.is_array() || j.size() != 2 || !j[0].is_number_integer() || !j[1].is_number_integer())
-        bad(key, "must be a cell [x, y] of two integers");
-    return {static_cast<std::int32_t>(integer_of(j[0], key, -kMax, kMax)),
-            static_cast<std::int32_t>(integer_of(j[1], key, -kMax, kMax))};
+/// Any integer as a whole number (the range is check_plan_request's).
+long long whole_of(const json& j, const std::string& key) {
+    if (j.is_number_integer() &&
+        !(j.is_number_unsigned() &&
+          j.get<std::uint64_t>() >
+              static_cast<std::uint64_t>(std::numeric_limits<long long>::max())))
+        return j.get<long long>();
+    bad(key, "must be an integer");
+}
+
+EndpointInput point_of(const json& j, const std::string& key) {
+    if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
+        bad(key, "must be a point [x, y] of two numbers");
+    return EndpointInput::cell(j[0].get<double>(), j[1].get<double>());
+}
+
+std::vector<double> numbers_of(const json& j, const std::string& key) {
+    if (!j.is_array()) bad(key, "must be an array of numbers");
+    std::vector<double> out;
+    for (const json& v : j) {
+        if (!v.is_number()) bad(key, "must be an array of numbers");
+        out.push_back(v.get<double>());
+    }
+    return out;
 }
 
 std::uint64_t seed_of(const json& j) {
@@ -90,101 +197,140 @@ std::string param_text(const json& j, const std::string& key) {
     bad("params." + key, "must be a number, a boolean or a string");
 }
 
-/// The pheromone field of `view` downsampled to at most `size` cells a side (block maxima).
-json pheromone_json(const IterationView& view, const Grid& grid, int size) {
-    const std::int64_t w = grid.width(), h = grid.height();
-    const std::int64_t block = std::max<std::int64_t>(1, (std::max(w, h) + size - 1) / size);
-    const std::int64_t ow = (w + block - 1) / block, oh = (h + block - 1) / block;
-    std::vector<double> values(static_cast<std::size_t>(ow * oh), 0.0);
-    for (std::int64_t y = 0; y < h; ++y) {
-        for (std::int64_t x = 0; x < w; ++x) {
-            double& v = values[static_cast<std::size_t>((y / block) * ow + x / block)];
-            v = std::max(
-                v, view.pheromone({static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)}));
-        }
-    }
-    double m = 0.0;
-    json out_values = json::array();
-    for (double v : values) {
-        m = std::max(m, v);
-        out_values.push_back(json_number(v));
-    }
-    return {
-        {"width", ow}, {"height", oh}, {"max", json_number(m)}, {"values", std::move(out_values)}};
-}
-
 }  // namespace
 
-PlanQuery plan_query_from_json(const json& request) {
-    if (!request.is_object()) throw ConfigError("plan request: the body must be a JSON object");
-    static const std::vector<std::string> kKeys = {
-        "map",          "start",      "goal",        "planner",        "params",       "seed",
-        "threads",      "smooth",     "inflate",     "inflation_rule", "connectivity", "corner",
-        "max_turn_deg", "max_length", "time_budget", "trace"};
-    for (const auto& [key, value] : request.items()) {
-        if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end()) {
-            const std::string hint = did_you_mean(key, kKeys);
-            throw ConfigError("plan request: unknown key '" + key + "'" +
-                              (hint.empty() ? "" : ": " + hint));
+std::string option_name(std::string_view key, OptionSpelling spelling) {
+    std::string out(key);
+    if (spelling == OptionSpelling::Key) return out;
+    std::replace(out.begin(), out.end(), '_', '-');
+    return "--" + out;
+}
+
+PlanContext PlanSetup::context(const StopCondition* stop) const {
+    PlanContext c;
+    c.seed = request.seed;
+    c.threads = static_cast<int>(request.threads);
+    c.limits = limits;
+    c.stop = stop;
+    return c;
+}
+
+PlanSetup check_plan_request(const PlanRequest& r) {
+    const Namer name{r.spelling};
+    PlanSetup s;
+    s.request = r;
+    // The map's reading and preparation.
+    PlanningMapOptions& o = s.map_options;
+    o.read.format = parse_map_format(r.format);
+    if (r.unknown != "blocked" && r.unknown != "free")
+        throw ConfigError(name("unknown") + " '" + r.unknown + "' is not one of blocked, free");
+    o.read.unknown_is_blocked = r.unknown == "blocked";
+    o.read.strict = r.strict;
+    check_number(r.max_cells, name("max_cells"), true, "a finite number > 0 (cells)");
+    o.read.max_cells = static_cast<std::int64_t>(std::min(r.max_cells, 9.0e18));
+    if (r.inflate) {
+        check_number(*r.inflate, name("inflate"), false, "a finite margin >= 0 cells");
+        o.inflate = r.inflate;
+    }
+    if (r.inflation_rule) o.rule = parse_inflation_rule(*r.inflation_rule);
+    if (r.resolution || r.origin) o.frame = checked_frame(r, name);
+    if (r.robot_radius) {
+        check_number(*r.robot_radius, name("robot_radius"), false,
+                     "a finite distance >= 0 (map units)");
+        o.robot_radius = r.robot_radius;
+    }
+    // The endpoints.
+    if (r.frame != "grid" && r.frame != "map")
+        throw ConfigError(name("frame") + " '" + r.frame + "' is not one of grid, map");
+    s.map_frame = r.frame == "map";
+    for (const auto& [e, what] : {std::pair{&r.start, "start"}, std::pair{&r.goal, "goal"}}) {
+        if (!*e) continue;
+        if ((*e)->index) {
+            if (s.map_frame)
+                throw ConfigError(name(std::string(what) + "_index") + " is a grid index: with " +
+                                  name("frame") + " map give " + name(what) + " X,Y in map units");
+            continue;
         }
+        const double x = (*e)->x, y = (*e)->y;
+        if (!std::isfinite(x) || !std::isfinite(y))
+            throw ConfigError(std::string(what) + " must be a point of finite numbers");
+        if (!s.map_frame && (x != std::floor(x) || y != std::floor(y)))
+            throw ConfigError(
+                std::string(what) + " (" + g6(x) + ", " + g6(y) +
+                ") is not a cell: give integers (0-based column, row), or map units with " +
+                name("frame") + " map");
     }
-    PlanQuery q;
-    if (!request.contains("map")) throw ConfigError("plan request: 'map' is required");
-    q.map = text_of(field(request, "map"), "map");
-    if (request.contains("start")) q.start = cell_of(request["start"], "start");
-    if (request.contains("goal")) q.goal = cell_of(request["goal"], "goal");
-    if (request.contains("planner")) q.planner = text_of(request["planner"], "planner");
-    if (request.contains("params")) {
-        const json& p = request["params"];
-        if (!p.is_object()) bad("params", "must be an object of KEY: VALUE");
-        for (const auto& [key, value] : p.items())
-            q.params.emplace_back(key, param_text(value, key));
+    // The motion model and the limits.
+    if (r.connectivity != 4 && r.connectivity != 8)
+        throw ConfigError(name("connectivity") + " " + std::to_string(r.connectivity) +
+                          " must be 4 or 8");
+    s.motion.connectivity = r.connectivity == 4 ? Connectivity::Four : Connectivity::Eight;
+    s.motion.corner = parse_corner_rule(r.corner);
+    if (!std::isfinite(r.max_turn) || r.max_turn < 0.0 || r.max_turn > 180.0)
+        throw ConfigError(name("max_turn") + " " + g6(r.max_turn) + " must be in [0, 180] degrees");
+    s.constraints.max_turn_deg = r.max_turn;
+    check_number(r.max_length, name("max_length"), false, "a finite length >= 0 (0 = no limit)");
+    if (r.max_length > 0.0) s.constraints.max_length = r.max_length;
+    // The planner and its run.
+    s.info = &find_planner(r.planner);
+    s.params = resolve_params(s.info->name, s.info->params, r.params);
+    if (r.threads < 1 || r.threads > 256)
+        throw ConfigError(name("threads") + " " + std::to_string(r.threads) + " must be in 1..256");
+    check_number(r.time_budget, name("time_budget"), false,
+                 "a finite number of seconds >= 0 (0 = none)");
+    check_number(r.max_memory, name("max_memory"), true, "a finite number of MiB > 0");
+    check_number(r.max_work, name("max_work"), true, "a finite number > 0");
+    s.limits.max_memory_bytes = memory_limit_bytes(r.max_memory);
+    s.limits.max_work = r.max_work;
+    // What comes back.
+    s.smoothing = parse_smooth_mode(r.smooth);
+    check_number(r.waypoint_spacing, name("waypoint_spacing"), false,
+                 "a finite distance >= 0 (map units)");
+    if (r.trace) {
+        if (r.trace->every < 1 || r.trace->every > 10000000)
+            throw ConfigError(name("trace") + ".every must be in 1..10000000");
+        if (r.trace->pheromone_size < 1 || r.trace->pheromone_size > kMaxTracePheromoneSize)
+            throw ConfigError(name("trace") + ".pheromone_size must be in 1.." +
+                              std::to_string(kMaxTracePheromoneSize));
     }
-    if (request.contains("seed")) q.seed = seed_of(request["seed"]);
-    if (request.contains("threads"))
-        q.threads = static_cast<int>(integer_of(request["threads"], "threads", 1, 256));
-    if (request.contains("smooth")) {
-        q.smooth = text_of(request["smooth"], "smooth");
-        (void)parse_smooth_mode(q.smooth);
-    }
-    if (request.contains("inflate")) q.inflate = number_of(request["inflate"], "inflate", 0.0, 1e9);
-    if (request.contains("inflation_rule"))
-        q.inflation_rule =
-            parse_inflation_rule(text_of(request["inflation_rule"], "inflation_rule"));
-    if (request.contains("connectivity")) {
-        const long long c = integer_of(request["connectivity"], "connectivity", 4, 8);
-        if (c != 4 && c != 8) bad("connectivity", "must be 4 or 8");
-        q.motion.connectivity = c == 4 ? Connectivity::Four : Connectivity::Eight;
-    }
-    if (request.contains("corner"))
-        q.motion.corner = parse_corner_rule(text_of(request["corner"], "corner"));
-    if (request.contains("max_turn_deg"))
-        q.constraints.max_turn_deg = number_of(request["max_turn_deg"], "max_turn_deg", 0, 180);
-    if (request.contains("max_length")) {
-        const double l = number_of(request["max_length"], "max_length", 0, 1e300);
-        if (l > 0.0) q.constraints.max_length = l;
-    }
-    if (request.contains("time_budget"))
-        q.time_budget = number_of(request["time_budget"], "time_budget", 0, 1e9);
-    if (request.contains("trace")) {
-        const json& t = request["trace"];
-        if (!t.is_object()) bad("trace", "must be an object {\"every\": K, \"pheromone_size\": P}");
-        PlanTraceOptions trace;
-        for (const auto& [key, value] : t.items()) {
-            if (key == "every") {
-                trace.every =
-                    static_cast<std::uint64_t>(integer_of(value, "trace.every", 1, 10000000));
-            } else if (key == "pheromone_size") {
-                trace.pheromone_size = static_cast<int>(
-                    integer_of(value, "trace.pheromone_size", 1, kMaxTracePheromoneSize));
-            } else {
-                throw ConfigError("plan request: unknown key 'trace." + key +
-                                  "' (valid: every, pheromone_size)");
-            }
-        }
-        q.trace = trace;
-    }
-    return q;
+    return s;
+}
+
+PlanningMap prepare_plan_map(const PlanSetup& setup, const Planner& planner,
+                             const StopCondition* stop, const std::string& image_folder) {
+    PlanningMapOptions o = setup.map_options;
+    o.stop = stop;
+    o.read.stop = stop;
+    o.read.image_folder = image_folder;
+    // The whole run's memory limit: the readers check it from the map's header.
+    RunMemoryPlan memory;
+    memory.planner =
+        planner_memory(planner, setup.context(nullptr), setup.motion, setup.constraints);
+    memory.picture_px = setup.request.picture_px;
+    o.read.memory = run_memory_budget(setup.limits.max_memory_bytes, memory);
+    return load_planning_map(setup.request.map, o);
+}
+
+Problem plan_problem(const PlanSetup& setup, const PlanningMap& map) {
+    const PlanRequest& r = setup.request;
+    const auto endpoint = [&](const std::optional<EndpointInput>& e, Cell fallback,
+                              const char* what) -> Cell {
+        if (!e) return fallback;
+        if (e->index) return resolve_endpoint(std::nullopt, e->index, map.grid, fallback, what);
+        if (setup.map_frame) return world_endpoint(map, Point{e->x, e->y}, what);
+        // Beyond 32 bits: outside every map, said as for any cell outside this one.
+        const auto clamp = [](double v) {
+            return static_cast<std::int32_t>(std::clamp<double>(v, INT32_MIN, INT32_MAX));
+        };
+        return Cell{clamp(e->x), clamp(e->y)};
+    };
+    const Cell start = endpoint(r.start, Cell{0, 0}, "start");
+    const Cell goal = endpoint(r.goal, Cell{map.width() - 1, map.height() - 1}, "goal");
+    Constraints limits = setup.constraints;
+    // max_length is in map units in the map frame.
+    if (setup.map_frame && std::isfinite(limits.max_length))
+        limits.max_length /= map.frame.resolution;
+    return Problem{map.grid, start, goal, setup.motion, limits};
 }
 
 PlanReport plan_on_map(const PlanningMap& map, Planner& planner, const Problem& problem,
@@ -231,76 +377,159 @@ PlanReport plan_on_map(const PlanningMap& map, Planner& planner, const Problem& 
     return report;
 }
 
-json run_plan_query(const PlanningMap& map, const PlanQuery& query, const StopCondition* stop) {
-    const PlannerInfo& info = find_planner(query.planner);
-    const ParamValues params = resolve_params(info.name, info.params, query.params);
-    const SmoothMode smooth_mode = parse_smooth_mode(query.smooth);
-    auto planner = info.make(params);
-    const auto endpoint = [&](const std::optional<Cell>& c, Cell fallback, const char* what) {
-        return resolve_endpoint(
-            c ? std::optional<std::string>(std::to_string(c->x) + "," + std::to_string(c->y))
-              : std::nullopt,
-            std::nullopt, map.grid, fallback, what);
-    };
-    const Cell start = endpoint(query.start, Cell{0, 0}, "start");
-    const Cell goal =
-        endpoint(query.goal, Cell{map.grid.width() - 1, map.grid.height() - 1}, "goal");
-    const Problem problem{map.grid, start, goal, query.motion, query.constraints};
-
-    PlanContext context;
-    context.seed = query.seed;
-    context.threads = query.threads;
-    context.limits = query.limits;
-    context.stop = stop;
-
-    const bool iterative = info.traits.iterative;  // the trace follows its iterations
-    json iterations = json::array();
+PlanOutcome run_plan_request(const PlanSetup& setup, const PlanningMap& map, Planner& planner,
+                             const StopCondition* stop) {
+    const PlanRequest& r = setup.request;
+    const Problem problem = plan_problem(setup, map);
+    PlanContext context = setup.context(stop);
+    PlanOutcome out;
+    // The trace follows the iterations of an iterative planner (its traits).
     IterationObserver observer;
-    if (query.trace && iterative) {
-        const PlanTraceOptions& t = *query.trace;
-        // Bounded before the run: frames x (the field + a path) numbers.
-        const double total = params.values().count("iterations")
-                                 ? static_cast<double>(params.integer("iterations"))
-                                 : 1.0;
-        const double frames = std::floor(total / static_cast<double>(t.every)) + 1.0;
-        const std::int64_t side = std::max(map.grid.width(), map.grid.height());
-        const double cells =
-            std::pow(std::min<double>(t.pheromone_size, static_cast<double>(side)), 2.0);
-        const double per_frame = cells + 2.0 * (map.grid.width() + map.grid.height());
-        if (frames * per_frame > kMaxTraceValues) {
-            char text[256];
-            saco::format_c(text, sizeof text,
-                           "plan request: the trace would hold %.0f frames of about %.0f numbers, "
-                           "over the limit of %.0f; raise trace.every or lower "
-                           "trace.pheromone_size",
-                           frames, per_frame, kMaxTraceValues);
-            throw LimitError(text);
-        }
-        observer.every = t.every;
-        observer.on_iteration = [&](const IterationView& v) {
+    const bool traced = r.trace && setup.info->traits.iterative;
+    if (traced) {
+        check_trace_size(setup, map.grid);
+        out.iterations = json::array();
+        observer.every = r.trace->every;
+        observer.on_iteration = [&out, &map,
+                                 size = r.trace->pheromone_size](const IterationView& v) {
             json path = json::array();
             for (Cell c : *v.best_path) path.push_back(to_json(c));
-            iterations.push_back({{"iteration", v.iteration},
-                                  {"best_path", std::move(path)},
-                                  {"best_length", json_number(v.best_length)},
-                                  {"pheromone", pheromone_json(v, map.grid, t.pheromone_size)}});
+            out.iterations.push_back({{"iteration", v.iteration},
+                                      {"best_path", std::move(path)},
+                                      {"best_length", json_number(v.best_length)},
+                                      {"pheromone", pheromone_json(v, map.grid, size)}});
         };
         context.observer = &observer;
     }
-    const PlanReport report = plan_on_map(map, *planner, problem, context, smooth_mode);
-
-    RunDescription run;
-    run.planner = info.name;
-    run.params = params;
-    run.seed = query.seed;
-    run.threads = query.threads;
+    out.report = plan_on_map(map, planner, problem, context, setup.smoothing);
+    out.start = problem.start;
+    out.goal = problem.goal;
+    out.motion = problem.motion;
+    out.constraints = problem.constraints;
+    RunDescription& run = out.run;
+    run.planner = setup.info->name;
+    run.params = setup.params;
+    run.seed = r.seed;
+    run.threads = static_cast<int>(r.threads);
     run.map_file = map.file;
     run.map_format = map.format;
     run.inflate = map.inflate;
     run.frame = map.frame;
-    json doc = plan_json(run, problem, report);
-    if (query.trace && iterative) doc["iterations"] = std::move(iterations);
+    run.waypoint_spacing = r.waypoint_spacing;
+    run.max_memory_bytes = setup.limits.max_memory_bytes;
+    if (!map.complete) {
+        run.map_width = map.width();
+        run.map_height = map.height();
+    }
+    return out;
+}
+
+json plan_document(const PlanOutcome& outcome, const PlanningMap& map) {
+    json doc = plan_json(outcome.run, outcome.problem(map.grid), outcome.report);
+    if (!outcome.iterations.is_null()) doc["iterations"] = outcome.iterations;
     return doc;
+}
+
+PlanRequest plan_request_from_json(const json& body) {
+    if (!body.is_object()) throw ConfigError("plan request: the body must be a JSON object");
+    static const std::vector<std::string> kKeys = {
+        "map",          "format",         "unknown",    "strict",           "max_cells",
+        "inflate",      "inflation_rule", "resolution", "origin",           "robot_radius",
+        "frame",        "start",          "goal",       "start_index",      "goal_index",
+        "connectivity", "corner",         "max_turn",   "max_turn_deg",     "max_length",
+        "planner",      "params",         "seed",       "threads",          "time_budget",
+        "max_memory",   "max_work",       "smooth",     "waypoint_spacing", "trace"};
+    for (const auto& [key, value] : body.items()) {
+        if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end()) {
+            const std::string hint = did_you_mean(key, kKeys);
+            throw ConfigError("plan request: unknown key '" + key + "'" +
+                              (hint.empty() ? "" : ": " + hint));
+        }
+    }
+    if (!body.contains("map")) throw ConfigError("plan request: 'map' is required");
+    if (body.contains("max_turn") && body.contains("max_turn_deg"))
+        throw ConfigError("plan request: give 'max_turn' or its old name 'max_turn_deg', not both");
+    PlanRequest r;
+    r.spelling = OptionSpelling::Key;
+    r.map = text_of(body["map"], "map");
+    for (const auto& [key, value] : body.items()) {
+        if (key == "format") {
+            r.format = text_of(value, key);
+        } else if (key == "unknown") {
+            r.unknown = text_of(value, key);
+        } else if (key == "strict") {
+            r.strict = bool_of(value, key);
+        } else if (key == "max_cells") {
+            r.max_cells = number_of(value, key);
+        } else if (key == "inflate") {
+            r.inflate = number_of(value, key);
+        } else if (key == "inflation_rule") {
+            r.inflation_rule = text_of(value, key);
+        } else if (key == "resolution") {
+            r.resolution = number_of(value, key);
+        } else if (key == "origin") {
+            r.origin = numbers_of(value, key);
+        } else if (key == "robot_radius") {
+            r.robot_radius = number_of(value, key);
+        } else if (key == "frame") {
+            r.frame = text_of(value, key);
+        } else if (key == "start" || key == "goal") {
+            std::optional<EndpointInput>& e = key == "start" ? r.start : r.goal;
+            if (e) bad(key, "is given twice (as " + key + " and " + key + "_index)");
+            e = point_of(value, key);
+        } else if (key == "start_index" || key == "goal_index") {
+            const std::string what = key.substr(0, key.find('_'));
+            std::optional<EndpointInput>& e = what == "start" ? r.start : r.goal;
+            if (e)
+                throw ConfigError("give the " + what + " either as X,Y or as an index, not both");
+            e = EndpointInput::paper_index(whole_of(value, key));
+        } else if (key == "connectivity") {
+            r.connectivity = whole_of(value, key);
+        } else if (key == "corner") {
+            r.corner = text_of(value, key);
+        } else if (key == "max_turn" || key == "max_turn_deg") {
+            r.max_turn = number_of(value, key);
+        } else if (key == "max_length") {
+            r.max_length = number_of(value, key);
+        } else if (key == "planner") {
+            r.planner = text_of(value, key);
+        } else if (key == "params") {
+            if (!value.is_object()) bad("params", "must be an object of KEY: VALUE");
+            for (const auto& [k, v] : value.items()) r.params.emplace_back(k, param_text(v, k));
+        } else if (key == "seed") {
+            r.seed = seed_of(value);
+        } else if (key == "threads") {
+            r.threads = whole_of(value, key);
+        } else if (key == "time_budget") {
+            r.time_budget = number_of(value, key);
+        } else if (key == "max_memory") {
+            r.max_memory = number_of(value, key);
+        } else if (key == "max_work") {
+            r.max_work = number_of(value, key);
+        } else if (key == "smooth") {
+            r.smooth = text_of(value, key);
+        } else if (key == "waypoint_spacing") {
+            r.waypoint_spacing = number_of(value, key);
+        } else if (key == "trace") {
+            if (!value.is_object())
+                bad("trace", "must be an object {\"every\": K, \"pheromone_size\": P}");
+            PlanTraceOptions trace;
+            for (const auto& [k, v] : value.items()) {
+                if (k == "every") {
+                    trace.every =
+                        static_cast<std::uint64_t>(integer_of(v, "trace.every", 1, 10000000));
+                } else if (k == "pheromone_size") {
+                    trace.pheromone_size = static_cast<int>(
+                        integer_of(v, "trace.pheromone_size", 1, kMaxTracePheromoneSize));
+                } else {
+                    throw ConfigError("plan request: unknown key 'trace." + k +
+                                      "' (valid: every, pheromone_size)");
+                }
+            }
+            r.trace = trace;
+        }
+    }
+    return r;
 }
 
 }  // namespace saco

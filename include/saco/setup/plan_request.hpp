@@ -1,21 +1,52 @@
 #pragma once
-// One plan request as data: `saco plan`'s options (the viewer server's POST /api/plan body,
-// docs/viewer.md) and the run that answers it with `saco plan --json`'s document.
+// One plan request, one path (the role of OMPL's SimpleSetup): everything `saco plan` takes as
+// data, checked once with one set of messages, and run by one function. The CLI (`saco plan`),
+// the viewer server's POST /api/plan and Python's Map.plan are adapters that fill a PlanRequest;
+// what they say about a bad value is what check_plan_request says (docs/architecture: the setup
+// layer).
+//
+// Names: each field is the CLI long option with '-' as '_' (`--max-turn` -> max_turn), which is
+// also the HTTP JSON key and the Python keyword. Messages name options in the spelling of the
+// front-end that asked (OptionSpelling).
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "saco/core/frame.hpp"
 #include "saco/core/params.hpp"
 #include "saco/core/problem.hpp"
-#include "saco/setup/planning_map.hpp"
+#include "saco/io/json.hpp"
 #include "saco/planners/plan_report.hpp"
 #include "saco/planners/planner.hpp"
+#include "saco/planners/registry.hpp"
 #include "saco/planners/stop_condition.hpp"
+#include "saco/setup/planning_map.hpp"
 
 namespace saco {
+
+/// How a front-end names an option in messages: `--max-turn` (Cli) or `max_turn` (Key: the
+/// HTTP JSON key and the Python keyword).
+enum class OptionSpelling { Cli, Key };
+
+/// The option `key` (snake case, e.g. "max_turn") as `spelling` writes it.
+std::string option_name(std::string_view key, OptionSpelling spelling);
+
+/// A start or goal as given: a point (x, y) (a cell in the grid frame, which must then be
+/// integers; map units in the map frame), or the paper's 1-based row-major index (grid frame).
+struct EndpointInput {
+    double x = 0.0;
+    double y = 0.0;
+    std::optional<long long> index;  ///< set: the paper's index, x and y unused
+
+    static EndpointInput cell(double cx, double cy) { return {cx, cy, std::nullopt}; }
+    static EndpointInput paper_index(long long i) { return {0.0, 0.0, i}; }
+};
 
 /// The colony trace of a request: the best path and the pheromone every `every` iterations.
 struct PlanTraceOptions {
@@ -26,44 +57,123 @@ inline constexpr int kMaxTracePheromoneSize = 256;
 /// Most numbers a trace may hold (frames x (pheromone cells + path cells)): about 100 MB of JSON.
 inline constexpr double kMaxTraceValues = 8e6;
 
-struct PlanQuery {
-    std::string map;  ///< the map's name (the caller loads it; run_plan_query does not read it)
-    std::optional<double> inflate;                ///< for the caller's map load
-    std::optional<InflationRule> inflation_rule;  ///< for the caller's map load
+/// Everything `saco plan` takes (its outputs' file names aside), with the CLI's defaults.
+struct PlanRequest {
+    OptionSpelling spelling = OptionSpelling::Key;
+
+    // --- the map: read from `map` and prepared (unused when a prepared map is given)
+    std::string map;
+    std::string format = "auto";      ///< auto, matrix, movingai, ros, pgm, png
+    std::string unknown = "blocked";  ///< ROS unknown cells: blocked or free
+    bool strict = false;
+    double max_cells = static_cast<double>(kDefaultMaxCells);
+    std::optional<double> inflate;  ///< cells; unset: a scene's own, else 0
+    std::optional<std::string>
+        inflation_rule;                ///< overlap or centre; unset: a scene's, else overlap
+    std::optional<double> resolution;  ///< map units per cell (maps without a frame)
+    std::optional<std::vector<double>> origin;  ///< x, y[, yaw] (maps without a frame)
+    std::optional<double> robot_radius;         ///< map units (instead of inflate)
+
+    // --- the endpoints
+    std::string frame = "grid";          ///< grid: cells, row 0 at the top; map: map units, y up
+    std::optional<EndpointInput> start;  ///< unset: 0,0
+    std::optional<EndpointInput> goal;   ///< unset: the bottom-right cell
+
+    // --- the motion model and the path's limits
+    long long connectivity = 8;
+    std::string corner = "no-corner-cutting";
+    double max_turn = 180.0;  ///< degrees (Eq. 5; 180 = none)
+    double max_length = 0.0;  ///< Eq. 4's L_max in cells, map units in the map frame (0 = none)
+
+    // --- the planner and its run
     std::string planner = "saco";
     ParamOverrides params;
     std::uint64_t seed = 1;
-    int threads = 1;
+    long long threads = 1;
+    double time_budget = 0.0;  ///< seconds for the whole request, reading the map included
+    double max_memory = static_cast<double>(kDefaultMaxPlannerMemory >> 20);  ///< MiB
+    double max_work = kDefaultMaxWork;
+
+    // --- what comes back
     std::string smooth = "prune";
-    std::optional<Cell> start;  ///< unset: 0,0 (as the CLI)
-    std::optional<Cell> goal;   ///< unset: the bottom-right cell (as the CLI)
-    MotionModel motion;
-    Constraints constraints;
-    double time_budget = 0.0;  ///< seconds, 0 = none
-    ResourceLimits limits;
+    double waypoint_spacing = 0.0;  ///< map units (0 = as smoothed)
     std::optional<PlanTraceOptions> trace;
+    /// The longest side of a picture the caller draws after planning (0: none), for the
+    /// memory estimate.
+    int picture_px = 0;
 };
 
-/// Reads a request {"map", "start": [x, y], "goal", "planner", "params": {key: value}, "seed",
-/// "threads", "smooth", "inflate", "inflation_rule", "connectivity", "corner", "max_turn_deg",
-/// "max_length" (0 = none), "time_budget", "trace": {"every", "pheromone_size"}}; "map" is
-/// required. Throws ConfigError naming the bad or unknown key. Does not check the planner, its
-/// parameters or the endpoints (run_plan_query does, with the CLI's messages).
-PlanQuery plan_query_from_json(const nlohmann::json& request);
+/// A request checked: everything that can be resolved without the map.
+struct PlanSetup {
+    PlanRequest request;
+    const PlannerInfo* info = nullptr;
+    ParamValues params;
+    SmoothMode smoothing = SmoothMode::Prune;
+    MotionModel motion;
+    Constraints constraints;  ///< max_length still in the request's frame (see plan_problem)
+    bool map_frame = false;
+    PlanningMapOptions map_options;  ///< stop and memory are set by prepare_plan_map
+    ResourceLimits limits;
 
-/// The planning step of `saco plan` once the map is loaded and the endpoints resolved: the
-/// planner and the smoothing (run_planner with the map's clearance), or, when context.stop
-/// already fired while the map was prepared, a not_found report saying so. An endpoint outside
-/// the map or blocked is a ConfigError (describe_endpoint_problem).
+    /// The planner object this request runs (a new one each call).
+    std::unique_ptr<Planner> make_planner() const { return info->make(params); }
+    /// The context of the run: seed, threads, limits and `stop`.
+    PlanContext context(const StopCondition* stop) const;
+};
+
+/// Checks every field that can be checked before the map is read and resolves the planner, its
+/// parameters, the motion model and the map options. Throws ConfigError with the message the
+/// front-ends share.
+PlanSetup check_plan_request(const PlanRequest& request);
+
+/// Reads and prepares the request's map (`setup.request.map`) under `stop` (may be null), with
+/// the whole run's memory budget checked from the map's header (`planner`'s estimate
+/// included). `image_folder`: MapReadOptions::image_folder. Throws as load_planning_map.
+PlanningMap prepare_plan_map(const PlanSetup& setup, const Planner& planner,
+                             const StopCondition* stop, const std::string& image_folder = {});
+
+/// The endpoints and limits on `map`: start and goal resolved (map units converted in the map
+/// frame), max_length in cells. The returned Problem refers to map.grid. Throws ConfigError for
+/// an endpoint outside the map or given twice.
+Problem plan_problem(const PlanSetup& setup, const PlanningMap& map);
+
+/// What a request's run gives: the description its documents echo, the problem's endpoints and
+/// the report (metrics computed outside the planner, as for every planner).
+struct PlanOutcome {
+    RunDescription run;
+    Cell start;
+    Cell goal;
+    MotionModel motion;
+    Constraints constraints;
+    PlanReport report;
+    /// With request.trace on an iterative planner: [{"iteration", "best_path", "best_length",
+    /// "pheromone": {"width", "height", "max", "values"}}]; else null.
+    nlohmann::json iterations;
+
+    Problem problem(const Grid& grid) const { return {grid, start, goal, motion, constraints}; }
+};
+
+/// Plans `setup` on the prepared `map` with `planner` (from setup.make_planner(), or one reused
+/// for the same configuration) under `stop` (may be null: the request's time budget is the
+/// caller's to arm on it). An endpoint outside the map or blocked is a ConfigError
+/// (describe_endpoint_problem); a map cut short by `stop` gives a not_found report saying so.
+PlanOutcome run_plan_request(const PlanSetup& setup, const PlanningMap& map, Planner& planner,
+                             const StopCondition* stop);
+
+/// `saco plan --json`'s document of an outcome on `map` (and "iterations" when traced).
+nlohmann::json plan_document(const PlanOutcome& outcome, const PlanningMap& map);
+
+/// The request of a POST /api/plan body (docs/viewer.md): the keys are PlanRequest's field
+/// names; "start" and "goal" are [x, y] (or "start_index", "goal_index"), "origin" [x, y] or
+/// [x, y, yaw], "params" {KEY: number | bool | string}, "trace" {"every", "pheromone_size"};
+/// "max_turn_deg" is kept as an alias of "max_turn". "map" is required. Throws ConfigError
+/// naming the bad or unknown key; values are checked by check_plan_request.
+PlanRequest plan_request_from_json(const nlohmann::json& body);
+
+/// The planning step once the map is loaded and the endpoints resolved (run_plan_request's
+/// core, for callers with their own Problem): the planner and the smoothing, or, when
+/// context.stop already fired while the map was prepared, a not_found report saying so.
 PlanReport plan_on_map(const PlanningMap& map, Planner& planner, const Problem& problem,
                        const PlanContext& context, SmoothMode smoothing);
-
-/// Runs `query` on `map` under `stop` (may be null; the query's time_budget is the caller's to
-/// arm on it): `saco plan --json`'s document for the same options, and with query.trace on a
-/// colony planner one more key "iterations": [{"iteration", "best_path", "best_length",
-/// "pheromone": {"width", "height", "max", "values"}}]. Throws ConfigError (planner, parameters,
-/// endpoints), LimitError.
-nlohmann::json run_plan_query(const PlanningMap& map, const PlanQuery& query,
-                              const StopCondition* stop);
 
 }  // namespace saco
