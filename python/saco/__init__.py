@@ -79,6 +79,14 @@ def _integer(value, what, low, high=None):
     return value
 
 
+def _whole(value):
+    """An integral float (2.0) as the int it is; anything else as given (the library says what
+    is wrong with it)."""
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
+
+
 def _max_cells(max_cells):
     """max_cells as the native module takes it (a float: any size, clamped there), checked to
     be a whole number >= 1."""
@@ -132,22 +140,36 @@ class Map:
             raise
         return self._map.is_free(x, y)
 
-    def plan(self, start, goal, planner="saco", params=None, seed=1, threads=1, smooth="prune",
-             time_budget=None):
-        """Plans from start to goal (cells (x, y)) and returns a Result.
+    def plan(self, start=None, goal=None, planner="saco", params=None, seed=1, threads=1,
+             smooth="prune", time_budget=None, *, frame="grid", start_index=None,
+             goal_index=None, connectivity=8, corner="no-corner-cutting", max_turn=180.0,
+             max_length=0.0, max_memory=None, max_work=None, waypoint_spacing=0.0, trace=None):
+        """Plans from start to goal and returns a Result: ``saco plan`` on this map, each keyword
+        its option with ``-`` as ``_`` (``max_turn`` is ``--max-turn``), checked by the same
+        code with the same messages.
 
-        ``params`` is a dict {name: value} checked against the planner's table
-        (``saco.planners()``); ``smooth`` is none, prune or curve; ``time_budget`` is in seconds
-        (None or 0: none) and covers the planner only (the map is ready). The GIL is released
-        while the planner runs. Raises ConfigError for an unknown planner or parameter, a bad
-        value, or a start or goal outside the map or blocked (as ``saco plan``); LimitError when
-        the plan would exceed saco's resource limits.
+        ``start``, ``goal``: (x, y) cells (x = column, y = row; defaults 0,0 and the bottom-right
+        cell), or points in map units with ``frame="map"``; ``start_index``/``goal_index``: the
+        paper's 1-based cell index instead. ``params`` is a dict {name: value} checked against
+        the planner's table (``saco.planners()``); ``smooth`` is none, prune or curve;
+        ``connectivity`` 4 or 8; ``corner`` no-corner-cutting, allow-if-one-side-free or allow;
+        ``max_turn`` degrees (Eq. 5); ``max_length`` cells, map units with ``frame="map"``
+        (Eq. 4; 0 = none); ``time_budget`` seconds (None or 0: none), covering the planner only
+        (the map is ready); ``max_memory`` MiB and ``max_work``: saco's resource limits;
+        ``waypoint_spacing`` map units; ``trace`` {"every": K, "pheromone_size": P} records a
+        colony's iterations (``Result.iterations``). The GIL is released while the planner runs.
+        Raises ConfigError for an unknown planner or parameter, a bad value, or a start or goal
+        outside the map or blocked (as ``saco plan``); LimitError when the plan would exceed
+        saco's resource limits.
         """
-        sx, sy = _cell(start, "start")
-        gx, gy = _cell(goal, "goal")
-        return self._map.plan(sx, sy, gx, gy, planner, params, seed,
-                              _integer(threads, "threads", 1, 256), smooth,
-                              None if time_budget is None else float(time_budget))
+        options = {"start": start, "goal": goal, "start_index": start_index,
+                   "goal_index": goal_index, "frame": frame, "planner": planner,
+                   "params": params, "seed": seed, "threads": _whole(threads),
+                   "smooth": smooth, "time_budget": time_budget,
+                   "connectivity": _whole(connectivity), "corner": corner,
+                   "max_turn": max_turn, "max_length": max_length, "max_memory": max_memory,
+                   "max_work": max_work, "waypoint_spacing": waypoint_spacing, "trace": trace}
+        return self._map.plan(options)
 
     def __repr__(self):
         return (f"saco.Map({self.file!r}, {self.width}x{self.height}, {self.format}, "

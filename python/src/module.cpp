@@ -9,12 +9,14 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <filesystem>
 #include <future>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -34,9 +36,9 @@
 #include "saco/experiment/runner.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/planner_json.hpp"
-#include "saco/setup/planning_map.hpp"
 #include "saco/io/version.hpp"
 #include "saco/planners/registry.hpp"
+#include "saco/setup/plan_request.hpp"
 
 namespace py = pybind11;
 
@@ -191,48 +193,66 @@ std::uint64_t to_seed(const py::object& seed) {
     return v;
 }
 
-Cell to_cell(long long x, long long y, const char* what) {
-    if (x < INT32_MIN || x > INT32_MAX || y < INT32_MIN || y > INT32_MAX)
-        throw ConfigError(std::string(what) + " (" + std::to_string(x) + ", " + std::to_string(y) +
-                          ") is outside the map");
-    return {static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)};
+/// The cancel flag of the work running under on_interrupt (null: none) and the SIGINT handler
+/// it replaced (Python's), which it calls in turn.
+std::atomic<std::atomic<bool>*> g_interrupt_cancel{nullptr};
+struct sigaction g_python_sigint;
+
+extern "C" void on_interrupt(int sig, siginfo_t* info, void* context) {
+    if (std::atomic<bool>* cancel = g_interrupt_cancel.load()) cancel->store(true);
+    // Python's handler trips its flag: KeyboardInterrupt is raised once the GIL is back.
+    if ((g_python_sigint.sa_flags & SA_SIGINFO) != 0) {
+        g_python_sigint.sa_sigaction(sig, info, context);
+    } else if (g_python_sigint.sa_handler != SIG_DFL && g_python_sigint.sa_handler != SIG_IGN) {
+        g_python_sigint.sa_handler(sig);
+    }
 }
 
-/// Runs `work` with the GIL released. From the main thread, Ctrl-C still works: the work runs
-/// on a helper thread while this one checks for signals every 50 ms; on one, `cancel` is set
-/// (the work's StopCondition or bench sees it), the work is joined and KeyboardInterrupt raised.
+/// Runs `work` with the GIL released, on this thread (a query costs no thread hand-off). From
+/// the main thread, Ctrl-C still works: while the work runs, a SIGINT handler sets `cancel` (the
+/// work's StopCondition or bench sees it) before handing the signal to Python's handler, and
+/// KeyboardInterrupt is raised when the work returns.
 template <class Work>
 auto interruptible(std::atomic<bool>& cancel, Work work) -> decltype(work()) {
-    using R = decltype(work());
     const bool main_thread = PyGILState_Check() && _PyOS_IsMainThread();
-    if (!main_thread) {
-        py::gil_scoped_release release;
-        return work();
+    struct sigaction python {};
+    bool hooked = false;
+    if (main_thread && g_interrupt_cancel.load() == nullptr &&
+        ::sigaction(SIGINT, nullptr, &python) == 0 && python.sa_handler != SIG_IGN &&
+        python.sa_handler != SIG_DFL) {
+        g_python_sigint = python;
+        g_interrupt_cancel.store(&cancel);
+        struct sigaction ours {};
+        ours.sa_sigaction = on_interrupt;
+        ours.sa_flags = SA_SIGINFO | SA_ONSTACK;
+        sigemptyset(&ours.sa_mask);
+        hooked = ::sigaction(SIGINT, &ours, nullptr) == 0;
+        if (!hooked) g_interrupt_cancel.store(nullptr);
     }
-    std::packaged_task<R()> task(std::move(work));
-    std::future<R> done = task.get_future();
-    bool interrupted = false;
-    {
-        py::gil_scoped_release release;
-        std::thread worker(std::move(task));
-        while (done.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
-            py::gil_scoped_acquire acquire;
-            if (!interrupted && PyErr_CheckSignals() != 0) {
-                interrupted = true;
-                cancel.store(true, std::memory_order_relaxed);
-            }
+    struct Unhook {
+        bool on;
+        const struct sigaction& python;
+        ~Unhook() {
+            if (!on) return;
+            ::sigaction(SIGINT, &python, nullptr);
+            g_interrupt_cancel.store(nullptr);
         }
-        worker.join();
+    };
+    std::optional<decltype(work())> out;
+    {
+        const Unhook unhook{hooked, python};
+        py::gil_scoped_release release;
+        out.emplace(work());
     }
-    if (interrupted) throw py::error_already_set();
-    return done.get();
+    if (hooked && PyErr_CheckSignals() != 0) throw py::error_already_set();
+    return std::move(*out);
 }
 
 // --- maps --------------------------------------------------------------------------------------
 
 /// A prepared map: its inflated grid and clearance field, and the planner objects that ran on it
 /// (idle ones per configuration, reused so repeated queries allocate and set up nothing).
-struct Map {
+struct Map : std::enable_shared_from_this<Map> {
     PlanningMap map;
     std::mutex mutex;
     std::map<std::string, std::vector<std::unique_ptr<Planner>>> idle;
@@ -366,11 +386,47 @@ py::array_t<std::uint8_t> grid_array(const Grid& g) {
 
 // --- planning ----------------------------------------------------------------------------------
 
+/// A plan's outcome, typed: attributes are converted from it on access, and the whole document
+/// (to_dict, to_json) is built once, on the first demand. An unpickled Result has no map: it
+/// answers from the document it was pickled with.
 struct Result {
-    nlohmann::json doc;  ///< plan_json's document, the CLI's --json
-    std::vector<Cell> path;
-    std::vector<Point> waypoints;
+    std::shared_ptr<const Map> map;
+    PlanOutcome outcome;
+    mutable std::optional<nlohmann::json> doc;
+
+    const nlohmann::json& document() const {
+        if (!doc) doc = plan_document(outcome, map->map);
+        return *doc;
+    }
+    const PlanResult& result() const { return outcome.report.result; }
 };
+
+/// One key of the result document, without building the rest of it.
+nlohmann::json part(const Result& r, std::string_view key) {
+    using nlohmann::json;
+    if (!r.map) return r.doc->at(std::string(key));
+    const PlanResult& p = r.result();
+    const PlanReport& report = r.outcome.report;
+    const double resolution = r.outcome.run.frame.resolution;
+    if (key == "status") return std::string(to_string(p.status));
+    if (key == "stop_reason") return std::string(to_string(p.stop_reason));
+    if (key == "diagnosis") return p.diagnosis.empty() ? json(nullptr) : json(p.diagnosis);
+    if (key == "planner") return r.outcome.run.planner;
+    if (key == "params") return params_json(r.outcome.run.params);
+    if (key == "seed") return r.outcome.run.seed;
+    if (key == "threads") return r.outcome.run.threads;
+    if (key == "cost") return p.solved() ? json_number(p.cost) : json(nullptr);
+    if (key == "metrics")
+        return report.metrics ? metrics_json(*report.metrics, resolution) : json(nullptr);
+    if (key == "smoothed_metrics")
+        return report.smoothed_metrics ? metrics_json(*report.smoothed_metrics, resolution)
+                                       : json(nullptr);
+    if (key == "stats") return to_json(p.stats);
+    if (key == "iterations") return r.outcome.iterations;
+    return r.document().at(std::string(key));
+}
+
+py::object member(const Result& r, const char* key) { return to_python(part(r, key)); }
 
 std::string config_key(const std::string& planner, const ParamValues& params) {
     std::string key = planner;
@@ -378,25 +434,140 @@ std::string config_key(const std::string& planner, const ParamValues& params) {
     return key;
 }
 
-Result plan(Map& m, long long sx, long long sy, long long gx, long long gy,
-            const std::string& planner_name, const py::object& params_object,
-            const py::object& seed_object, int threads, const std::string& smooth,
-            std::optional<double> time_budget) {
-    const PlannerInfo& info = find_planner(planner_name);
-    const ParamValues params = resolve_params(info.name, info.params, to_overrides(params_object));
-    const std::uint64_t seed = to_seed(seed_object);
-    if (threads < 1 || threads > 256) throw ConfigError("threads must be in 1..256");
-    const SmoothMode smooth_mode = parse_smooth_mode(smooth);
-    if (time_budget && (!std::isfinite(*time_budget) || *time_budget < 0.0))
-        throw ConfigError("time_budget must be a finite number of seconds >= 0 (0 = none)");
-    const Cell start = to_cell(sx, sy, "start");
-    const Cell goal = to_cell(gx, gy, "goal");
-    const std::string key = config_key(info.name, params);
+// --- the plan request: Map.plan's keywords are saco plan's options ------------------------------
 
+std::string type_name(const py::handle& v) { return py::str(py::type::of(v).attr("__name__")); }
+
+double to_number(const py::handle& v, const char* key) {
+    if (py::isinstance<py::bool_>(v) ||
+        !(py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v) ||
+          py::hasattr(v, "__float__")))
+        throw ConfigError(std::string(key) + " must be a number, not " + type_name(v));
+    return py::float_(py::reinterpret_borrow<py::object>(v));
+}
+
+long long to_integer(const py::handle& v, const char* key) {
+    if (py::isinstance<py::bool_>(v) || !py::hasattr(v, "__index__"))
+        throw ConfigError(std::string(key) + " must be an integer, not " + type_name(v));
+    const py::int_ i = py::reinterpret_borrow<py::object>(v);
+    int overflow = 0;
+    const long long out = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+    if (PyErr_Occurred()) throw py::error_already_set();
+    // Beyond 64 bits: the nearest 64-bit value, which is out of every range the request checks.
+    if (overflow != 0)
+        return overflow > 0 ? std::numeric_limits<long long>::max()
+                            : std::numeric_limits<long long>::min();
+    return out;
+}
+
+std::string to_text(const py::handle& v, const char* key) {
+    if (!py::isinstance<py::str>(v))
+        throw ConfigError(std::string(key) + " must be a string, not " + type_name(v));
+    return v.cast<std::string>();
+}
+
+/// (x, y): integers (cells) or, in the map frame, numbers.
+EndpointInput to_point(const py::handle& v, const char* key) {
+    const auto problem = [&] {
+        return ConfigError(std::string(key) + " must be a pair (x, y) of numbers, not " +
+                           std::string(py::repr(v)));
+    };
+    if (py::isinstance<py::str>(v) || !py::hasattr(v, "__len__") || py::len(v) != 2)
+        throw problem();
+    const py::sequence seq = py::reinterpret_borrow<py::sequence>(v);
+    double xy[2];
+    for (int i = 0; i < 2; ++i) {
+        const py::object c = seq[static_cast<std::size_t>(i)];
+        if (py::isinstance<py::bool_>(c)) throw problem();
+        if (py::hasattr(c, "__index__")) {
+            // Beyond 2^53 a double rounds: such a cell is outside every map anyway.
+            xy[i] = static_cast<double>(
+                std::clamp<long long>(to_integer(c, key), -(1LL << 53), 1LL << 53));
+        } else if (py::isinstance<py::float_>(c) || py::hasattr(c, "__float__")) {
+            xy[i] = py::float_(c);
+        } else {
+            throw problem();
+        }
+    }
+    return EndpointInput::cell(xy[0], xy[1]);
+}
+
+/// The request of Map.plan(**options): each key is a PlanRequest field (saco plan's option).
+PlanRequest to_request(const py::dict& options) {
+    PlanRequest r;
+    r.spelling = OptionSpelling::Key;
+    for (const auto& [k, v] : options) {
+        const std::string key = k.cast<std::string>();
+        if (v.is_none()) continue;
+        const char* name = key.c_str();
+        if (key == "start" || key == "goal") {
+            (key == "start" ? r.start : r.goal) = to_point(v, name);
+        } else if (key == "start_index" || key == "goal_index") {
+            std::optional<EndpointInput>& e = key == "start_index" ? r.start : r.goal;
+            const std::string what = key.substr(0, key.find('_'));
+            if (e)
+                throw ConfigError("give the " + what + " either as X,Y or as an index, not both");
+            e = EndpointInput::paper_index(to_integer(v, name));
+        } else if (key == "frame") {
+            r.frame = to_text(v, name);
+        } else if (key == "connectivity") {
+            r.connectivity = to_integer(v, name);
+        } else if (key == "corner") {
+            r.corner = to_text(v, name);
+        } else if (key == "max_turn") {
+            r.max_turn = to_number(v, name);
+        } else if (key == "max_length") {
+            r.max_length = to_number(v, name);
+        } else if (key == "planner") {
+            r.planner = to_text(v, name);
+        } else if (key == "params") {
+            r.params = to_overrides(py::reinterpret_borrow<py::object>(v));
+        } else if (key == "seed") {
+            r.seed = to_seed(py::reinterpret_borrow<py::object>(v));
+        } else if (key == "threads") {
+            r.threads = to_integer(v, name);
+        } else if (key == "time_budget") {
+            r.time_budget = to_number(v, name);
+        } else if (key == "max_memory") {
+            r.max_memory = to_number(v, name);
+        } else if (key == "max_work") {
+            r.max_work = to_number(v, name);
+        } else if (key == "smooth") {
+            r.smooth = to_text(v, name);
+        } else if (key == "waypoint_spacing") {
+            r.waypoint_spacing = to_number(v, name);
+        } else if (key == "trace") {
+            PlanTraceOptions t;
+            if (!py::isinstance<py::dict>(v))
+                throw ConfigError("trace must be a dict {every, pheromone_size}");
+            for (const auto& [tk, tv] : v.cast<py::dict>()) {
+                const std::string sub = tk.cast<std::string>();
+                if (sub == "every") {
+                    t.every = static_cast<std::uint64_t>(
+                        std::max<long long>(0, to_integer(tv, "trace.every")));
+                } else if (sub == "pheromone_size") {
+                    t.pheromone_size = static_cast<int>(
+                        std::clamp<long long>(to_integer(tv, "trace.pheromone_size"), 0, 1 << 20));
+                } else {
+                    throw ConfigError("unknown key 'trace." + sub +
+                                      "' (valid: every, pheromone_size)");
+                }
+            }
+            r.trace = t;
+        } else {
+            throw ConfigError("unknown plan option '" + key + "'");
+        }
+    }
+    return r;
+}
+
+Result plan(Map& m, const py::dict& options) {
+    const PlanSetup setup = check_plan_request(to_request(options));
+    const std::string key = config_key(setup.info->name, setup.params);
     std::atomic<bool> cancel{false};
-    const PlanningMap& map = m.map;
-    const Problem problem{map.grid, start, goal, MotionModel{}, Constraints{}};
-    PlanReport report = interruptible(cancel, [&]() -> PlanReport {
+    Result r;
+    r.map = m.shared_from_this();
+    r.outcome = interruptible(cancel, [&]() -> PlanOutcome {
         std::unique_ptr<Planner> planner;
         {
             std::lock_guard lock(m.mutex);
@@ -406,7 +577,7 @@ Result plan(Map& m, long long sx, long long sy, long long gx, long long gy,
                 pool.pop_back();
             }
         }
-        if (!planner) planner = info.make(params);
+        if (!planner) planner = setup.make_planner();
         // Back to the pool whatever happens (a LimitError leaves the object reusable).
         struct Return {
             Map& m;
@@ -418,37 +589,27 @@ Result plan(Map& m, long long sx, long long sy, long long gx, long long gy,
             }
         } give_back{m, key, planner};
         StopCondition stop;
-        if (time_budget && *time_budget > 0) stop.set_time_budget(*time_budget);
+        if (setup.request.time_budget > 0) stop.set_time_budget(setup.request.time_budget);
         stop.set_cancel_flag(&cancel);
-        PlanContext context;
-        context.seed = seed;
-        context.threads = threads;
-        context.stop = &stop;
-        return run_planner(*planner, problem, context, smooth_mode, &map.clearance);
+        return run_plan_request(setup, m.map, *planner, &stop);
     });
-    // Endpoint errors are input errors, as in `saco plan`.
-    if (report.result.status == PlanStatus::InvalidStart)
-        throw ConfigError(describe_endpoint_problem(map, start, "start"));
-    if (report.result.status == PlanStatus::InvalidGoal)
-        throw ConfigError(describe_endpoint_problem(map, goal, "goal"));
-
-    RunDescription run;
-    run.planner = info.name;
-    run.params = params;
-    run.seed = seed;
-    run.threads = threads;
-    run.map_file = map.file;
-    run.map_format = map.format;
-    run.inflate = map.inflate;
-    run.frame = map.frame;
-    Result r;
-    r.doc = plan_json(run, problem, report);
-    r.path = std::move(report.result.path);
-    if (report.result.solved()) r.waypoints = std::move(report.waypoints);
     return r;
 }
 
-py::object member(const Result& r, const char* key) { return to_python(r.doc.at(key)); }
+/// The state of a pickled Result: its document.
+std::string result_state(const Result& r) { return dump_json(r.document()); }
+
+Result result_from_state(const std::string& text) {
+    Result r;
+    r.doc = parse_json(text, "pickled saco.Result");
+    PlanResult& p = r.outcome.report.result;
+    for (const auto& c : r.doc->at("path"))
+        p.path.push_back({c.at(0).get<std::int32_t>(), c.at(1).get<std::int32_t>()});
+    if (r.doc->at("waypoints").is_array())
+        for (const auto& w : r.doc->at("waypoints"))
+            r.outcome.report.waypoints.push_back({w.at(0).get<double>(), w.at(1).get<double>()});
+    return r;
+}
 
 // --- bench -------------------------------------------------------------------------------------
 
@@ -731,9 +892,7 @@ PYBIND11_MODULE(_saco, m) {
                  for (const auto& [k, pool] : p.idle) n += pool.size();
                  return n;
              })
-        .def("plan", &python::plan, py::arg("sx"), py::arg("sy"), py::arg("gx"), py::arg("gy"),
-             py::arg("planner"), py::arg("params"), py::arg("seed"), py::arg("threads"),
-             py::arg("smooth"), py::arg("time_budget"));
+        .def("plan", &python::plan, py::arg("options"));
 
     py::class_<python::Result>(m, "Result")
         .def_property_readonly("status",
@@ -757,43 +916,52 @@ PYBIND11_MODULE(_saco, m) {
             [](const python::Result& r) { return member(r, "smoothed_metrics"); })
         .def_property_readonly("stats", [](const python::Result& r) { return member(r, "stats"); })
         .def_property_readonly("trace", [](const python::Result& r) { return member(r, "trace"); })
+        .def_property_readonly("iterations",
+                               [](const python::Result& r) { return member(r, "iterations"); })
         .def_property_readonly(
-            "solved", [](const python::Result& r) { return r.doc.at("status") == "solved"; })
+            "solved", [](const python::Result& r) { return part(r, "status") == "solved"; })
         .def_property_readonly("path",
                                [](const python::Result& r) {
+                                   const std::vector<Cell>& path = r.result().path;
                                    py::array_t<std::int32_t> out(
-                                       {static_cast<py::ssize_t>(r.path.size()), py::ssize_t{2}});
+                                       {static_cast<py::ssize_t>(path.size()), py::ssize_t{2}});
                                    auto v = out.mutable_unchecked<2>();
-                                   for (std::size_t i = 0; i < r.path.size(); ++i) {
-                                       v(i, 0) = r.path[i].x;
-                                       v(i, 1) = r.path[i].y;
+                                   for (std::size_t i = 0; i < path.size(); ++i) {
+                                       v(i, 0) = path[i].x;
+                                       v(i, 1) = path[i].y;
                                    }
                                    return out;
                                })
         .def_property_readonly(
             "waypoints",
             [](const python::Result& r) {
-                py::array_t<double> out(
-                    {static_cast<py::ssize_t>(r.waypoints.size()), py::ssize_t{2}});
+                // The smoothed waypoints of a solved plan, else none.
+                static const std::vector<Point> kNone;
+                const std::vector<Point>& wp =
+                    r.result().solved() || !r.map ? r.outcome.report.waypoints : kNone;
+                py::array_t<double> out({static_cast<py::ssize_t>(wp.size()), py::ssize_t{2}});
                 auto v = out.mutable_unchecked<2>();
-                for (std::size_t i = 0; i < r.waypoints.size(); ++i) {
-                    v(i, 0) = r.waypoints[i].x;
-                    v(i, 1) = r.waypoints[i].y;
+                for (std::size_t i = 0; i < wp.size(); ++i) {
+                    v(i, 0) = wp[i].x;
+                    v(i, 1) = wp[i].y;
                 }
                 return out;
             })
         .def("__repr__",
              [](const python::Result& r) {
-                 std::string text = "<saco.Result " + r.doc.at("planner").get<std::string>() + " " +
-                                    r.doc.at("status").get<std::string>() + ", " +
-                                    std::to_string(r.path.size()) + " cells";
-                 if (r.doc.at("metrics").is_object())
-                     text += ", length " + real_text(r.doc["metrics"]["length"].get<double>());
+                 const nlohmann::json metrics = part(r, "metrics");
+                 std::string text = "<saco.Result " + part(r, "planner").get<std::string>() + " " +
+                                    part(r, "status").get<std::string>() + ", " +
+                                    std::to_string(r.result().path.size()) + " cells";
+                 if (metrics.is_object())
+                     text += ", length " + real_text(metrics["length"].get<double>());
                  return text + ">";
              })
-        .def("to_dict", [](const python::Result& r) { return to_python(r.doc); })
+        .def("to_dict", [](const python::Result& r) { return to_python(r.document()); })
         // The bytes `saco plan --json FILE` writes.
-        .def("to_json", [](const python::Result& r) { return dump_json(r.doc, 1) + "\n"; });
+        .def("to_json", [](const python::Result& r) { return dump_json(r.document(), 1) + "\n"; })
+        .def(py::pickle([](const python::Result& r) { return python::result_state(r); },
+                        [](const std::string& state) { return python::result_from_state(state); }));
 
     m.def("load_map", &python::load_map, py::arg("path"), py::arg("inflate"), py::arg("format"),
           py::arg("unknown"), py::arg("strict"), py::arg("max_cells"), py::arg("inflation_rule"),

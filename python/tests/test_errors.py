@@ -93,11 +93,17 @@ def test_bad_plan_arguments_are_config_errors(kwargs):
         m.plan((0, 0), (19, 19), planner="aco", **kwargs)
 
 
-@pytest.mark.parametrize("point", [(0,), (0, 1, 2), (0.5, 1), "0,0", None])
+@pytest.mark.parametrize("point", [(0,), (0, 1, 2), (0.5, 1), "0,0", 7])
 def test_bad_points_are_config_errors(point):
     m = saco.load_map(PAPER20)
     with pytest.raises(saco.ConfigError):
         m.plan(point, (19, 19))
+
+
+def test_endpoints_default_as_the_cli():
+    # None: saco plan's default, 0,0 and the bottom-right cell.
+    r = saco.load_map(PAPER20).plan(planner="astar")
+    assert r.path[0].tolist() == [0, 0] and r.path[-1].tolist() == [19, 19]
 
 
 @pytest.mark.parametrize("kwargs", [{"inflate": -1}, {"inflate": float("inf")},
@@ -156,7 +162,9 @@ def test_points_beyond_32_bits_are_config_errors_naming_the_argument(point):
                                           ({"threads": 2**70}, "threads")])
 def test_integer_arguments_refuse_non_integers(kwargs, name):
     m = saco.load_map(PAPER20)
-    with pytest.raises(saco.ConfigError, match=f"^{name} must be an integer in 1..256"):
+    # A wrong type is named by type, an integer out of range by value, as the CLI says it.
+    with pytest.raises(saco.ConfigError,
+                       match=f"^{name} (must be an integer, not|[0-9]+ must be in 1..256)"):
         m.plan((0, 0), (19, 19), planner="astar", **kwargs)
 
 

@@ -277,7 +277,6 @@ std::vector<Point> output_waypoints(const RunDescription& run, const PlanReport&
     return pts;
 }
 
-namespace {
 json metrics_json(const PathMetrics& m, double resolution) {
     json j = to_json(m);
     j["length_m"] = json_number(m.length * resolution);
@@ -285,7 +284,6 @@ json metrics_json(const PathMetrics& m, double resolution) {
         m.min_clearance ? json_number(*m.min_clearance * resolution) : json(nullptr);
     return j;
 }
-}  // namespace
 
 namespace {
 /// The map's size as the run description or the grid gives it; null when neither knows it (a

@@ -8,14 +8,10 @@
 namespace saco {
 namespace {
 
-std::optional<double> clearance_at(const DistanceField& field, Point p) {
-    const Cell c{static_cast<std::int32_t>(std::floor(p.x + 0.5)),
-                 static_cast<std::int32_t>(std::floor(p.y + 0.5))};
-    return field.at(c);
-}
-
-void take_min(std::optional<double>& acc, std::optional<double> v) {
-    if (v && (!acc || *v < *acc)) acc = v;
+/// The cell a point on the path falls in (cell centres are at integer coordinates).
+Cell sample_cell(Point p) {
+    return {static_cast<std::int32_t>(std::floor(p.x + 0.5)),
+            static_cast<std::int32_t>(std::floor(p.y + 0.5))};
 }
 
 }  // namespace
@@ -57,17 +53,29 @@ PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* f
         }
     }
     if (field != nullptr && field->has_obstacles() && !pts.empty()) {
-        take_min(m.min_clearance, clearance_at(*field, pts.front()));
+        // The minimum over samples every 0.1 cells of the cell each falls in. Squared distances
+        // are exact integers and sqrt is monotone: the square root of the least one is the least
+        // distance, bit for bit, and a sample in the cell just looked at is skipped.
+        long long least = -1;
+        Cell last{INT32_MIN, INT32_MIN};
+        const auto visit = [&](Point p) {
+            const Cell c = sample_cell(p);
+            if (c == last) return;
+            last = c;
+            const long long sq = field->squared_at(c);
+            if (sq >= 0 && (least < 0 || sq < least)) least = sq;
+        };
+        visit(pts.front());
         for (std::size_t i = 1; i < pts.size(); ++i) {
             const double len = std::hypot(pts[i].x - pts[i - 1].x, pts[i].y - pts[i - 1].y);
             const int samples = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
             for (int s = 1; s <= samples; ++s) {
                 const double t = static_cast<double>(s) / samples;
-                take_min(m.min_clearance,
-                         clearance_at(*field, {pts[i - 1].x + t * (pts[i].x - pts[i - 1].x),
-                                               pts[i - 1].y + t * (pts[i].y - pts[i - 1].y)}));
+                visit({pts[i - 1].x + t * (pts[i].x - pts[i - 1].x),
+                       pts[i - 1].y + t * (pts[i].y - pts[i - 1].y)});
             }
         }
+        if (least >= 0) m.min_clearance = std::sqrt(static_cast<double>(least));
     }
     return m;
 }

@@ -131,6 +131,8 @@ nlohmann::json json_number(double value);
 nlohmann::json to_json(Cell c);
 nlohmann::json to_json(Point p);
 nlohmann::json to_json(const PathMetrics& m);
+/// A result document's "metrics": to_json(m) and the lengths in map units (`_m`).
+nlohmann::json metrics_json(const PathMetrics& m, double resolution);
 nlohmann::json to_json(const SearchStats& s);
 nlohmann::json to_json(const TracePoint& t);
 nlohmann::json params_json(const ParamValues& params);
