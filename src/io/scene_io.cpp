@@ -1,7 +1,6 @@
 #include "saco/io/scene_io.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -10,6 +9,7 @@
 
 #include "saco/core/error.hpp"
 #include "saco/io/json.hpp"
+#include "saco/io/json_reader.hpp"
 #include "saco/io/map_io.hpp"
 
 namespace saco {
@@ -25,72 +25,34 @@ constexpr std::int64_t kMaxValues = 8'000'000;
 /// Problems listed in one error; past this the read stops at once.
 constexpr std::size_t kMaxIssues = 50;
 
-/// Shortens user-supplied text quoted in messages.
-std::string quote_text(std::string_view s) {
-    constexpr std::size_t kMax = 40;
-    std::string out(s.substr(0, kMax));
-    for (char& c : out) {
-        if (static_cast<unsigned char>(c) < 0x20) c = '?';
-    }
-    return "'" + out + (s.size() > kMax ? "...'" : "'");
-}
-
 class SceneParser {
   public:
-    SceneParser(std::string_view text, const std::string& name) : text_(text), name_(name) {}
+    SceneParser(std::string_view text, const std::string& name)
+        : text_(text),
+          name_(name),
+          doc_(
+              name, JsonDocument::Mode::Collect,
+              [this](const JsonDocument& d, bool stopped) { raise(d, stopped); }, kMaxIssues) {
+        // Located when reported: an obstacle's lines are dropped once it has been read.
+        doc_.locate_with([this](const std::string& path) { return line_of(path); });
+    }
 
     Scene parse(std::int64_t max_cells) {
-        const json doc = parse_json();
+        const json parsed = parse_json();
         Scene scene;
-        if (!doc.is_object()) {
-            fail(1, "a scene must be a JSON object");
-        }
-        check_keys(doc, "",
-                   {"cell_size", "bounds", "obstacles", "margin", "inflation", "description"});
-        if (auto v = required_number(doc, "cell_size")) {
-            if (*v > 0.0) {
-                scene.cell_size = *v;
-            } else {
-                issue("cell_size", "cell_size must be > 0");
-            }
-        }
+        const JsonReader doc(parsed, doc_);
+        if (!doc.object("a JSON object")) doc_.raise_if_any();
+        doc.check_keys({"cell_size", "bounds", "obstacles", "margin", "inflation", "description"});
+        if (auto v = doc.required("cell_size").number(JsonRange::above(0.0))) scene.cell_size = *v;
         read_bounds(doc, scene);
-        if (doc.contains("obstacles") && !doc.at("obstacles").is_array()) {
-            issue("obstacles", "obstacles must be an array");
-        }
+        doc.at("obstacles").array();
         // The obstacles were read as they streamed by (parse_json).
         scene.polygons = std::move(streamed_.polygons);
         scene.circles = std::move(streamed_.circles);
-        if (doc.contains("margin")) {
-            if (auto m = number(doc.at("margin"), "margin")) {
-                if (*m >= 0.0) {
-                    scene.margin = *m;
-                } else {
-                    issue("margin", "margin must be >= 0");
-                }
-            }
-        }
-        if (doc.contains("inflation")) {
-            const json& j = doc.at("inflation");
-            if (!j.is_string()) {
-                issue("inflation", "inflation must be a string (overlap or centre)");
-            } else {
-                try {
-                    scene.inflation = parse_inflation_rule(j.get<std::string>());
-                } catch (const ConfigError& e) {
-                    issue("inflation", std::string("inflation: ") + e.what());
-                }
-            }
-        }
-        if (doc.contains("description")) {
-            const json& j = doc.at("description");
-            if (j.is_string()) {
-                scene.description = j.get<std::string>();
-            } else {
-                issue("description", "description must be a string");
-            }
-        }
-        throw_issues();
+        if (auto m = doc.at("margin").number(JsonRange::at_least(0.0))) scene.margin = *m;
+        if (auto r = doc.at("inflation").parsed(parse_inflation_rule)) scene.inflation = *r;
+        if (auto d = doc.at("description").string()) scene.description = *d;
+        doc_.raise_if_any();
 
         // The size limit in cells, with the figure readable ("1e+301", where scene_grid_size's
         // message would print all 302 digits of a tiny cell_size's quotient).
@@ -131,7 +93,7 @@ class SceneParser {
                    stack[1].path == "obstacles";
         };
         const auto take_obstacle = [&](const json& o, const std::string& path) {
-            read_obstacle(o, path, streamed_);
+            read_obstacle(JsonReader(o, doc_, path), streamed_);
             lines_.erase(lines_.lower_bound(path), lines_.lower_bound(path + "\xff"));
         };
         const auto filter = [&](int /*depth*/, JsonEvent event, json& parsed,
@@ -190,168 +152,77 @@ class SceneParser {
         }
     }
 
-    [[noreturn]] void fail(std::int64_t line, const std::string& problem) const {
-        throw ParseError(name_, line, problem);
-    }
-
-    void issue(const std::string& path, std::string problem) {
-        issues_.emplace_back(line_of(path), std::move(problem));
-        // A scene wrong in every obstacle is reported without reading (or keeping) the rest.
-        if (issues_.size() >= kMaxIssues) {
-            throw_issues(" (stopped after " + std::to_string(kMaxIssues) + " problems)");
-        }
-    }
-
-    void throw_issues(const std::string& note = "") {
-        if (issues_.empty()) return;
-        std::stable_sort(issues_.begin(), issues_.end(),
+    /// Every problem with its line, in the order of the file: "FILE:LINE: p1; line N: p2".
+    [[noreturn]] void raise(const JsonDocument& d, bool stopped) const {
+        std::vector<std::pair<std::int64_t, std::string>> issues;
+        for (const JsonProblem& p : d.problems()) issues.emplace_back(p.line, p.message);
+        std::stable_sort(issues.begin(), issues.end(),
                          [](const auto& a, const auto& b) { return a.first < b.first; });
-        std::string msg = issues_.front().second;
-        for (std::size_t i = 1; i < issues_.size(); ++i) {
-            msg += "; line " + std::to_string(issues_[i].first) + ": " + issues_[i].second;
+        std::string msg = issues.front().second;
+        for (std::size_t i = 1; i < issues.size(); ++i) {
+            msg += "; line " + std::to_string(issues[i].first) + ": " + issues[i].second;
         }
-        throw ParseError(name_, issues_.front().first, msg + note);
+        // A scene wrong in every obstacle is reported without reading (or keeping) the rest.
+        if (stopped) msg += " (stopped after " + std::to_string(kMaxIssues) + " problems)";
+        throw ParseError(name_, issues.front().first, msg);
     }
 
-    static std::string join(const std::string& parent, const std::string& key) {
-        return parent.empty() ? key : parent + "." + key;
+    static std::optional<Point> point(const JsonReader& j) {
+        const auto xy = j.numbers(2, JsonRange::any(), "a point [x, y]");
+        if (!xy) return std::nullopt;
+        return Point{(*xy)[0], (*xy)[1]};
     }
 
-    void check_keys(const json& obj, const std::string& path,
-                    std::initializer_list<std::string_view> known) {
-        for (const auto& [key, value] : obj.items()) {
-            if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-            std::string valid;
-            for (auto k : known) valid += (valid.empty() ? "" : ", ") + std::string(k);
-            issue(join(path, key),
-                  (path.empty() ? std::string("unknown key ") : path + ": unknown key ") +
-                      quote_text(key) + " (valid: " + valid + ")");
-        }
+    static void read_bounds(const JsonReader& doc, Scene& scene) {
+        const JsonReader b = doc.required("bounds");
+        const auto v = b.numbers(4, JsonRange::any(), "[min_x, min_y, max_x, max_y]");
+        if (!v) return;
+        scene.min_x = (*v)[0];
+        scene.min_y = (*v)[1];
+        scene.max_x = (*v)[2];
+        scene.max_y = (*v)[3];
+        if (!(scene.max_x > scene.min_x)) b.fail("max_x must be > min_x");
+        if (!(scene.max_y > scene.min_y)) b.fail("max_y must be > min_y");
     }
 
-    /// A finite number at `path`, or nullopt after recording an issue.
-    std::optional<double> number(const json& j, const std::string& path) {
-        if (!j.is_number()) {
-            issue(path, path + " must be a number");
-            return std::nullopt;
-        }
-        const double v = j.get<double>();
-        if (!std::isfinite(v)) {
-            issue(path, path + " must be finite");
-            return std::nullopt;
-        }
-        return v;
-    }
-
-    std::optional<double> required_number(const json& obj, const std::string& key) {
-        if (!obj.contains(key)) {
-            issue("", "missing required key '" + key + "'");
-            return std::nullopt;
-        }
-        return number(obj.at(key), key);
-    }
-
-    std::optional<Point> point(const json& j, const std::string& path) {
-        if (!j.is_array() || j.size() != 2) {
-            issue(path, path + " must be a point [x, y]");
-            return std::nullopt;
-        }
-        const auto x = number(j[0], path + "[0]");
-        const auto y = number(j[1], path + "[1]");
-        if (!x || !y) return std::nullopt;
-        return Point{*x, *y};
-    }
-
-    void read_bounds(const json& doc, Scene& scene) {
-        if (!doc.contains("bounds")) {
-            issue("", "missing required key 'bounds'");
-            return;
-        }
-        const json& b = doc.at("bounds");
-        if (!b.is_array() || b.size() != 4) {
-            issue("bounds", "bounds must be [min_x, min_y, max_x, max_y]");
-            return;
-        }
-        double v[4];
-        for (std::size_t i = 0; i < 4; ++i) {
-            const auto n = number(b[i], "bounds[" + std::to_string(i) + "]");
-            if (!n) return;
-            v[i] = *n;
-        }
-        scene.min_x = v[0];
-        scene.min_y = v[1];
-        scene.max_x = v[2];
-        scene.max_y = v[3];
-        if (!(v[2] > v[0])) issue("bounds", "bounds: max_x must be > min_x");
-        if (!(v[3] > v[1])) issue("bounds", "bounds: max_y must be > min_y");
-    }
-
-    void read_obstacle(const json& o, const std::string& path, Scene& scene) {
-        if (!o.is_object()) {
-            issue(path, path + " must be an object");
-            return;
-        }
-        if (!o.contains("type") || !o.at("type").is_string()) {
-            issue(path, path + ".type must be \"polygon\" or \"circle\"");
-            return;
-        }
-        const std::string type = o.at("type").get<std::string>();
-        if (type == "polygon") {
-            check_keys(o, path, {"type", "points"});
-            read_polygon(o, path, scene);
-        } else if (type == "circle") {
-            check_keys(o, path, {"type", "center", "centre", "radius"});
-            read_circle(o, path, scene);
+    static void read_obstacle(const JsonReader& o, Scene& scene) {
+        if (!o.object()) return;
+        const auto type = o.required("type").one_of({"polygon", "circle"});
+        if (!type) return;
+        if (*type == 0) {
+            o.check_keys({"type", "points"});
+            read_polygon(o, scene);
         } else {
-            issue(path + ".type",
-                  path + ".type " + quote_text(type) + " is unknown (valid: polygon, circle)");
+            o.check_keys({"type", "center", "centre", "radius"});
+            read_circle(o, scene);
         }
     }
 
-    void read_polygon(const json& o, const std::string& path, Scene& scene) {
-        const std::string pp = path + ".points";
-        if (!o.contains("points") || !o.at("points").is_array()) {
-            issue(path, pp + " must be an array of points [[x, y], ...]");
-            return;
-        }
-        const json& pts = o.at("points");
-        if (pts.size() < 3) {
-            issue(pp, pp + " needs at least 3 points (has " + std::to_string(pts.size()) + ")");
-            return;
-        }
+    static void read_polygon(const JsonReader& o, Scene& scene) {
+        const auto points =
+            o.required("points").elements(3, "an array of at least 3 points [[x, y], ...]");
+        if (points.empty()) return;
         Polygon poly;
-        poly.vertices.reserve(pts.size());
-        bool ok = true;
-        for (std::size_t k = 0; k < pts.size(); ++k) {
-            const auto p = point(pts[k], pp + "[" + std::to_string(k) + "]");
-            if (!p) {
-                ok = false;
-                break;  // one bad vertex is enough to report for this polygon
-            }
+        poly.vertices.reserve(points.size());
+        for (const JsonReader& pt : points) {
+            const auto p = point(pt);
+            if (!p) return;  // one bad vertex is enough to report for this polygon
             poly.vertices.push_back(*p);
         }
-        if (ok) scene.polygons.push_back(std::move(poly));
+        scene.polygons.push_back(std::move(poly));
     }
 
-    void read_circle(const json& o, const std::string& path, Scene& scene) {
-        const bool british = o.contains("centre");
-        if (british && o.contains("center")) {
-            issue(path, path + " has both center and centre");
+    static void read_circle(const JsonReader& o, Scene& scene) {
+        const bool british = o.has("centre");
+        if (british && o.has("center")) {
+            o.fail("has both center and centre");
             return;
         }
-        const std::string ck = british ? "centre" : "center";
-        if (!o.contains(ck)) {
-            issue(path, path + ".center is missing");
-            return;
-        }
-        const auto c = point(o.at(ck), path + "." + ck);
-        if (!o.contains("radius")) {
-            issue(path, path + ".radius is missing");
-            return;
-        }
-        const auto r = number(o.at("radius"), path + ".radius");
-        if (r && !(*r > 0.0)) issue(path + ".radius", path + ".radius must be > 0");
-        if (c && r && *r > 0.0) scene.circles.push_back({*c, *r});
+        const JsonReader centre = o.required(british ? "centre" : "center");
+        if (!centre.present()) return;
+        const auto c = point(centre);
+        const auto r = o.required("radius").number(JsonRange::above(0.0));
+        if (c && r) scene.circles.push_back({*c, *r});
     }
 
     struct Frame {
@@ -364,8 +235,8 @@ class SceneParser {
     std::string_view text_;
     const std::string& name_;
     std::map<std::string, std::int64_t> lines_;
-    std::vector<std::pair<std::int64_t, std::string>> issues_;
-    Scene streamed_;  // the obstacles read while parsing
+    JsonDocument doc_;  // collects every problem, each with its path
+    Scene streamed_;    // the obstacles read while parsing
 };
 
 }  // namespace

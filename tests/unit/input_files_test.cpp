@@ -265,7 +265,8 @@ TEST(SceneStreaming, ObstaclesAreReadAndWrongKeysFoundWithTheirLines) {
         parse_scene(text, "big.json");
         FAIL() << "no error";
     } catch (const ParseError& e) {
-        EXPECT_EQ(std::string(e.what()), "big.json:4003: margin must be a number");
+        EXPECT_EQ(std::string(e.what()),
+                  "big.json:4003: 'margin' must be a number >= 0, not 'wide'");
     }
     text.replace(text.rfind("\"wide\""), 6, "0.5");
     const Scene s = parse_scene(text, "big.json");
@@ -283,8 +284,11 @@ TEST(SceneStreaming, ManyBadObstaclesStopTheReadEarly) {
         FAIL() << "no error";
     } catch (const ParseError& e) {
         const std::string msg = e.what();
-        EXPECT_EQ(msg.rfind("bad.json:2: obstacles[0].type 'square' is unknown", 0), 0u) << msg;
-        EXPECT_TRUE(contains(msg, "line 51: obstacles[49].type")) << msg;
+        EXPECT_EQ(
+            msg.rfind("bad.json:2: 'obstacles[0].type' must be polygon or circle, not 'square'", 0),
+            0u)
+            << msg;
+        EXPECT_TRUE(contains(msg, "line 51: 'obstacles[49].type'")) << msg;
         EXPECT_FALSE(contains(msg, "obstacles[50]")) << msg;
         EXPECT_TRUE(contains(msg, "(stopped after 50 problems)")) << msg;
     }

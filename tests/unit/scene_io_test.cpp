@@ -91,7 +91,8 @@ TEST(SceneIo, ValueErrorsNameTheLineAndLocation) {
         FAIL();
     } catch (const ParseError& e) {
         EXPECT_EQ(e.line(), 7) << e.what();
-        EXPECT_TRUE(contains(e.what(), "obstacles[1].radius must be > 0")) << e.what();
+        EXPECT_TRUE(contains(e.what(), "'obstacles[1].radius' must be a number > 0, not -2"))
+            << e.what();
     }
 }
 
@@ -106,7 +107,7 @@ TEST(SceneIo, UnknownKeysAreNamed) {
     }
     EXPECT_TRUE(contains(message(R"({"cell_size": 1, "bounds": [0, 0, 1, 1], "obstacles": [
         {"type": "circle", "center": [0, 0], "radius": 1, "colour": "red"}]})"),
-                         "obstacles[0]: unknown key 'colour'"));
+                         "unknown key 'obstacles[0].colour'"));
 }
 
 TEST(SceneIo, RejectsBadValues) {
@@ -115,22 +116,23 @@ TEST(SceneIo, RejectsBadValues) {
         std::string body;
         std::string expect;
     } cases[] = {
-        {R"("obstacles": [{"type": "square"}]})", "obstacles[0].type 'square' is unknown"},
+        {R"("obstacles": [{"type": "square"}]})",
+         "'obstacles[0].type' must be polygon or circle, not 'square'"},
         {R"("obstacles": [{"type": "polygon", "points": [[0, 0], [1, 1]]}]})",
-         "obstacles[0].points needs at least 3 points"},
+         "'obstacles[0].points' must be an array of at least 3 points"},
         {R"("obstacles": [{"type": "polygon", "points": [[0, 0], [1, 1], [1e999, 2]]}]})",
          "number overflow"},  // nlohmann refuses it; values are checked for finiteness too
         {R"("obstacles": [{"type": "polygon", "points": [[0, 0], [1, 1], [true, 2]]}]})",
-         "obstacles[0].points[2][0] must be a number"},
+         "'obstacles[0].points[2][0]' must be a number, not true"},
         {R"("obstacles": [{"type": "polygon", "points": [[0, 0], [1, 1], [2]]}]})",
-         "obstacles[0].points[2] must be a point"},
+         "'obstacles[0].points[2]' must be a point [x, y], not an array [2]"},
         {R"("obstacles": [{"type": "circle", "center": [1, 1], "radius": 0}]})",
-         "obstacles[0].radius must be > 0"},
-        {R"("obstacles": [{"type": "circle", "radius": 1}]})", "obstacles[0].center is missing"},
-        {R"("obstacles": [7]})", "obstacles[0] must be an object"},
-        {R"("obstacles": {}})", "obstacles must be an array"},
-        {R"("margin": -1})", "margin must be >= 0"},
-        {R"("margin": "big"})", "margin must be a number"},
+         "'obstacles[0].radius' must be a number > 0, not 0"},
+        {R"("obstacles": [{"type": "circle", "radius": 1}]})", "'obstacles[0].center' is required"},
+        {R"("obstacles": [7]})", "'obstacles[0]' must be an object, not 7"},
+        {R"("obstacles": {}})", "'obstacles' must be an array, not an empty object"},
+        {R"("margin": -1})", "'margin' must be a number >= 0, not -1"},
+        {R"("margin": "big"})", "'margin' must be a number >= 0, not 'big'"},
         {R"("inflation": "round"})", "unknown inflation rule 'round'"},
         {R"("obstacles": [{"type": "polygon", "points": [[0, 0], [1, 1], [1e200, 2]]}]})",
          "too far from the map"},
@@ -139,13 +141,13 @@ TEST(SceneIo, RejectsBadValues) {
         const std::string msg = message(head + c.body);
         EXPECT_TRUE(contains(msg, c.expect)) << c.body << "\n  -> " << msg;
     }
-    EXPECT_TRUE(
-        contains(message(R"({"cell_size": 0, "bounds": [0, 0, 1, 1]})"), "cell_size must be > 0"));
+    EXPECT_TRUE(contains(message(R"({"cell_size": 0, "bounds": [0, 0, 1, 1]})"),
+                         "'cell_size' must be a number > 0, not 0"));
     EXPECT_TRUE(contains(message(R"({"cell_size": 1, "bounds": [0, 0, 1]})"),
-                         "bounds must be [min_x, min_y, max_x, max_y]"));
+                         "'bounds' must be [min_x, min_y, max_x, max_y], not an array [0,0,1]"));
     EXPECT_TRUE(
         contains(message(R"({"cell_size": 1, "bounds": [5, 0, 1, 1]})"), "max_x must be > min_x"));
-    EXPECT_TRUE(contains(message(R"({"bounds": [0, 0, 1, 1]})"), "missing required key"));
+    EXPECT_TRUE(contains(message(R"({"bounds": [0, 0, 1, 1]})"), "'cell_size' is required"));
     EXPECT_TRUE(contains(message("[1, 2]"), "must be a JSON object"));
 }
 
@@ -154,8 +156,8 @@ TEST(SceneIo, ListsEveryViolation) {
         "bounds": [0, 0, 10, 10],
         "obstacles": [{"type": "circle", "center": [1, 1], "radius": -1}],
         "typo": 1})");
-    EXPECT_TRUE(contains(msg, "t.json:1: cell_size must be > 0")) << msg;
-    EXPECT_TRUE(contains(msg, "line 3: obstacles[0].radius")) << msg;
+    EXPECT_TRUE(contains(msg, "t.json:1: 'cell_size' must be a number > 0, not -1")) << msg;
+    EXPECT_TRUE(contains(msg, "line 3: 'obstacles[0].radius'")) << msg;
     EXPECT_TRUE(contains(msg, "line 4: unknown key 'typo'")) << msg;
 }
 

@@ -14,9 +14,10 @@
 // }
 //
 // Unknown keys (top level and in obstacles) are errors, so typos do not pass silently. Errors are
-// ParseErrors naming the file, the line and the JSON location, e.g.
-// "dam.json:12: obstacles[3].radius must be > 0"; every violation is listed. A grid above
-// max_cells is a LimitError, raised before anything is allocated.
+// ParseErrors naming the file, the line and the JSON location in the style of
+// saco/io/json_reader.hpp, e.g. "dam.json:12: 'obstacles[3].radius' must be a number > 0, not
+// -1"; every violation is listed (up to 50). A grid above max_cells is a LimitError, raised
+// before anything is allocated.
 
 #include <cstdint>
 #include <string>
