@@ -5,67 +5,54 @@
 
 #include "saco/core/error.hpp"
 #include "saco/io/json.hpp"
+#include "saco/io/json_reader.hpp"
 #include "saco/io/map_io.hpp"
 
 namespace saco::experiment {
 namespace {
 
 using nlohmann::json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// Larger than any runs log saco writes for kMaxRuns runs of reasonable size.
 constexpr std::int64_t kMaxRunLogBytes = std::int64_t{1} << 36;
 constexpr std::int64_t kMaxRunLineValues = std::int64_t{1} << 26;
 
-/// A number field; null (how non-finite values are written) is NaN.
-double number(const json& obj, const char* key) {
-    const json& v = obj.at(key);
-    if (v.is_null()) return kNaN;
-    if (!v.is_number()) throw ConfigError(std::string(key) + " must be a number or null");
-    return v.get<double>();
+/// A run record's value: the reader has thrown (FirstProblem) if it is absent or wrong.
+template <class T>
+T got(const std::optional<T>& v, const JsonReader& at) {
+    if (!v) at.fail_expected("present");  // throws: only a required() key can be absent here
+    return *v;
 }
 
-std::optional<double> optional_number(const json& obj, const char* key) {
-    const json& v = obj.at(key);
+/// A number; null (how non-finite values are written) is NaN.
+double number(const JsonReader& obj, const char* key) {
+    const JsonReader v = obj.required(key);
+    return got(v.number_or_null(), v);
+}
+
+std::optional<double> optional_number(const JsonReader& obj, const char* key) {
+    const JsonReader v = obj.required(key);
     if (v.is_null()) return std::nullopt;
-    return number(obj, key);
+    return got(v.number(), v);
 }
 
-std::uint64_t count(const json& obj, const char* key) {
-    const json& v = obj.at(key);
-    if (!v.is_number_unsigned()) throw ConfigError(std::string(key) + " must be an integer >= 0");
-    return v.get<std::uint64_t>();
+std::uint64_t count(const JsonReader& obj, const char* key) {
+    const JsonReader v = obj.required(key);
+    return got(v.uint64(), v);
 }
 
-const json& array(const json& obj, const char* key) {
-    const json& v = obj.at(key);
-    if (!v.is_array()) throw ConfigError(std::string(key) + " must be a list");
-    return v;
+Point point(const JsonReader& v) {
+    if (!v.is_array() || v.size() != 2) v.fail_expected("a point [x, y]");
+    return {got(v[0].number_or_null(), v[0]), got(v[1].number_or_null(), v[1])};
 }
 
-Cell cell(const json& v) {
-    if (!v.is_array() || v.size() != 2 || !v[0].is_number_integer() || !v[1].is_number_integer()) {
-        throw ConfigError("a cell must be [x, y]");
-    }
-    return {v[0].get<std::int32_t>(), v[1].get<std::int32_t>()};
-}
-
-Point point(const json& v) {
-    if (!v.is_array() || v.size() != 2) throw ConfigError("a point must be [x, y]");
-    const auto coord = [](const json& c) {
-        if (c.is_null()) return kNaN;
-        if (!c.is_number()) throw ConfigError("a point must be [x, y]");
-        return c.get<double>();
-    };
-    return {coord(v[0]), coord(v[1])};
-}
-
-std::optional<PathMetrics> metrics(const json& v) {
+std::optional<PathMetrics> metrics(const JsonReader& v) {
     if (v.is_null()) return std::nullopt;
+    v.object();
     PathMetrics m;
     m.length = number(v, "length");
-    const json& ip = v.at("inflection_points");
-    if (!ip.is_number_integer()) throw ConfigError("inflection_points must be an integer");
-    m.inflection_points = ip.get<int>();
+    const JsonReader ip = v.required("inflection_points");
+    m.inflection_points = static_cast<int>(
+        got(ip.integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()), ip));
     m.turn_deg = number(v, "turn_deg");
     m.max_turn_deg = number(v, "max_turn_deg");
     m.min_clearance = optional_number(v, "min_clearance");
@@ -73,13 +60,10 @@ std::optional<PathMetrics> metrics(const json& v) {
 }
 
 template <class Enum, std::size_t N>
-Enum enum_value(const json& v, const Enum (&values)[N], const char* what) {
-    if (v.is_string()) {
-        for (Enum e : values) {
-            if (to_string(e) == v.get<std::string>()) return e;
-        }
-    }
-    throw ConfigError(std::string("unknown ") + what + " " + v.dump());
+Enum enum_value(const JsonReader& v, const Enum (&values)[N]) {
+    std::vector<std::string> names;
+    for (Enum e : values) names.emplace_back(to_string(e));
+    return values[got(v.one_of(names), v)];
 }
 
 }  // namespace
@@ -207,50 +191,52 @@ RunRecord run_from_json(const Request& request, const RunSpec& spec, const json&
     rec.spec = spec;
     PlanReport& rep = rec.report;
     PlanResult& r = rep.result;
-    try {
-        r.status = enum_value(line.at("status"), kStatuses, "status");
-        r.stop_reason = enum_value(line.at("stop_reason"), kReasons, "stop_reason");
-        r.seed = spec.seed;
-        for (const json& c : array(line, "path")) r.path.push_back(cell(c));
-        r.cost = r.solved() ? number(line, "cost") : 0.0;
-        const json& st = line.at("stats");
-        r.stats.runtime_ms = number(st, "runtime_ms");
-        // Logs written before these figures existed lack them.
-        if (st.contains("setup_ms")) r.stats.setup_ms = number(st, "setup_ms");
-        if (st.contains("region_cells")) r.stats.region_cells = count(st, "region_cells");
-        if (line.contains("diagnosis") && line.at("diagnosis").is_string())
-            r.diagnosis = line.at("diagnosis").get<std::string>();
-        if (line.contains("cold_runtime_ms") && line.at("cold_runtime_ms").is_number())
-            rec.cold_runtime_ms = line.at("cold_runtime_ms").get<double>();
-        r.stats.expansions = count(st, "expansions");
-        r.stats.generated = count(st, "generated");
-        r.stats.iterations = count(st, "iterations");
-        r.stats.ant_steps = count(st, "ant_steps");
-        r.stats.dead_end_ants = count(st, "dead_end_ants");
-        if (!st.at("best_found_at_iteration").is_null()) {
-            r.stats.best_found_at_iteration = count(st, "best_found_at_iteration");
-        }
-        for (const json& t : array(line, "trace")) {
-            TracePoint p;
-            p.iteration = count(t, "iteration");
-            p.best_fitness = number(t, "best_fitness");
-            p.mean_fitness = number(t, "mean_fitness");
-            p.best_so_far_fitness = number(t, "best_so_far_fitness");
-            p.best_length = optional_number(t, "best_length");
-            p.successful_ants = static_cast<std::uint32_t>(count(t, "successful_ants"));
-            r.trace.push_back(p);
-        }
-        rep.metrics = metrics(line.at("metrics"));
-        const json& sm = line.at("smoothing");
-        if (!sm.is_string()) throw ConfigError("smoothing must be a name");
-        rep.smoothing = parse_smooth_mode(sm.get<std::string>());
-        for (const json& p : array(line, "waypoints")) rep.waypoints.push_back(point(p));
-        rep.smoothed_metrics = metrics(line.at("smoothed_metrics"));
-    } catch (const json::exception& e) {
-        throw ConfigError(std::string("not a run record: ") + e.what());
-    } catch (const Error& e) {
-        throw ConfigError(std::string("not a run record: ") + e.what());
+    JsonDocument doc("run record");  // the first problem throws: the runs log adds its line
+    const JsonReader in(line, doc);
+    in.object();
+    r.status = enum_value(in.required("status"), kStatuses);
+    r.stop_reason = enum_value(in.required("stop_reason"), kReasons);
+    r.seed = spec.seed;
+    const auto path = in.required("path").elements();
+    r.path.reserve(path.size());
+    for (const JsonReader& c : path) r.path.push_back(got(c.cell(), c));
+    r.cost = r.solved() ? number(in, "cost") : 0.0;
+    const JsonReader st = in.required("stats");
+    st.object();
+    r.stats.runtime_ms = number(st, "runtime_ms");
+    // Logs written before these figures existed lack them.
+    if (st.has("setup_ms")) r.stats.setup_ms = number(st, "setup_ms");
+    if (st.has("region_cells")) r.stats.region_cells = count(st, "region_cells");
+    if (in.at("diagnosis").is_string()) r.diagnosis = *in.at("diagnosis").string();
+    if (in.at("cold_runtime_ms").is_number())
+        rec.cold_runtime_ms = *in.at("cold_runtime_ms").number();
+    r.stats.expansions = count(st, "expansions");
+    r.stats.generated = count(st, "generated");
+    r.stats.iterations = count(st, "iterations");
+    r.stats.ant_steps = count(st, "ant_steps");
+    r.stats.dead_end_ants = count(st, "dead_end_ants");
+    if (!st.required("best_found_at_iteration").is_null()) {
+        r.stats.best_found_at_iteration = count(st, "best_found_at_iteration");
     }
+    for (const JsonReader& t : in.required("trace").elements()) {
+        t.object();
+        TracePoint p;
+        p.iteration = count(t, "iteration");
+        p.best_fitness = number(t, "best_fitness");
+        p.mean_fitness = number(t, "mean_fitness");
+        p.best_so_far_fitness = number(t, "best_so_far_fitness");
+        p.best_length = optional_number(t, "best_length");
+        const JsonReader ants = t.required("successful_ants");
+        p.successful_ants =
+            static_cast<std::uint32_t>(got(ants.uint64(0, std::uint32_t(-1)), ants));
+        r.trace.push_back(p);
+    }
+    rep.metrics = metrics(in.required("metrics"));
+    const JsonReader sm = in.required("smoothing");
+    rep.smoothing = got(sm.parsed(parse_smooth_mode), sm);
+    for (const JsonReader& p : in.required("waypoints").elements())
+        rep.waypoints.push_back(point(p));
+    rep.smoothed_metrics = metrics(in.required("smoothed_metrics"));
     return rec;
 }
 

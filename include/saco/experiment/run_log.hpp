@@ -62,8 +62,8 @@ class RunKeyIndex {
 };
 
 /// The record a run line holds (the inverse of run_json) for the run `spec`. Non-finite numbers,
-/// written as null, come back as NaN. Throws ConfigError naming the field when the line is not
-/// a run record.
+/// written as null, come back as NaN. Throws ConfigError "run record: '<path>' must be ..."
+/// (saco/io/json_reader.hpp) at the first field that is absent or wrong.
 RunRecord run_from_json(const Request& request, const RunSpec& spec, const nlohmann::json& line);
 
 }  // namespace saco::experiment
