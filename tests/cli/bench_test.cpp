@@ -197,7 +197,7 @@ TEST_F(Bench, MistakesAreRefusedBeforeAnyRun) {
     expect_refused(
         saco("bench " + file("h.json", request(R"(["astar"])", map, R"(, "fitness": [1, 2])")) +
              " --out " + out.string()),
-        "fitness must be an object, not array");
+        "'fitness' must be an object, not an array [1,2]");
     // A sweep's product is refused before any of it is built (7^6 configurations here).
     std::string sweep;
     for (const char* key : {"alpha", "beta", "rho", "q", "tau0", "epsilon"}) {

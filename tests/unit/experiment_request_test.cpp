@@ -139,12 +139,13 @@ TEST(ExperimentRequest, MistakesAreRefusedWithTheirNames) {
     EXPECT_NE(
         error_of(request_text(R"(["astar"])", R"(, "colour": 1)")).find("unknown key 'colour'"),
         std::string::npos);
-    EXPECT_NE(error_of(request_text(R"(["astar"])", R"(, "reference": "X")")).find("reference 'X'"),
+    EXPECT_NE(error_of(request_text(R"(["astar"])", R"(, "reference": "X")"))
+                  .find("'reference' must be a planner label (astar), not 'X'"),
               std::string::npos);
     EXPECT_NE(error_of(R"({"planners": ["astar"], "maps": [{"file": "/no/such/map.txt"}]})")
                   .find("/no/such/map.txt"),
               std::string::npos);
-    EXPECT_NE(error_of(R"({"planners": ["astar"]})").find("missing \"maps\""), std::string::npos);
+    EXPECT_NE(error_of(R"({"planners": ["astar"]})").find("'maps' is required"), std::string::npos);
     EXPECT_NE(error_of(R"([1, 2])").find("JSON object"), std::string::npos);
 }
 
@@ -158,10 +159,11 @@ TEST(ExperimentRequest, InvalidProblemsAreRefused) {
         std::string::npos);
     EXPECT_NE(error_of(with_problems(R"([{"start": [0, 0]}])")).find("needs a start and a goal"),
               std::string::npos);
-    EXPECT_NE(
-        error_of(with_problems(R"([{"start_index": 0, "goal_index": 400}])")).find("start_index 0"),
-        std::string::npos);
-    EXPECT_NE(error_of(with_problems(R"(["diagonal"])")).find("unknown problem 'diagonal'"),
+    EXPECT_NE(error_of(with_problems(R"([{"start_index": 0, "goal_index": 400}])"))
+                  .find("start_index' (paper20_recon) must be an integer in [1, 400], not 0"),
+              std::string::npos);
+    EXPECT_NE(error_of(with_problems(R"(["diagonal"])"))
+                  .find("must be \"corners\", {\"start\", \"goal\"}"),
               std::string::npos);
     // A blocked cell of the 20x20 map: (19, 0) is an obstacle in the reconstruction.
     const std::string blocked =
@@ -179,6 +181,16 @@ TEST(ExperimentRequest, AllViolationsAreListedTogether) {
     EXPECT_NE(e.find("astra"), std::string::npos) << e;
     EXPECT_NE(e.find("seeds[0]"), std::string::npos) << e;
     EXPECT_NE(e.find("threads"), std::string::npos) << e;
+    // One message style (saco/io/json_reader.hpp): the path to the key, what was expected, what
+    // was found.
+    EXPECT_EQ(error_of(request_text(R"(["astar"])",
+                                    R"(, "seeds": [1, -2], "threads": 300, "motion": {"corne": 1},
+                                        "sort_by": "len", "outputs": {"formats": [7]})")),
+              "bench request req.json: unknown key 'motion.corne' (did you mean 'corner'? valid: "
+              "connectivity, corner, max_turn_deg, max_length); 'seeds[1]' must be an integer >= "
+              "0, not -2; 'threads' must be an integer in [0, 256], not 300; 'sort_by' must be "
+              "request, fitness or length, not 'len' (did you mean 'length'?); "
+              "'outputs.formats[0]' must be png or svg, not 7");
 }
 
 TEST(ExperimentRequest, ResourceLimitsAreCheckedBeforeAnyRun) {
