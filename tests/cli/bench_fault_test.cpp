@@ -508,11 +508,24 @@ TEST(RunLog, RunRecordsReadBackAsWritten) {
         index.find(json{{"planner", "aco"}, {"map", "c10"}, {"problem", "p"}, {"seed", 3}}));
     EXPECT_FALSE(index.find(json("aco")));
     json broken = experiment::run_json(req, records[0]);
-    broken["status"] = "lost";
-    EXPECT_THROW(experiment::run_from_json(req, runs[0], broken), ConfigError);
+    broken["status"] = "solvd";
+    const auto error_of = [&](const json& record) {
+        try {
+            experiment::run_from_json(req, runs[0], record);
+        } catch (const ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(error_of(broken),
+              "run record: 'status' must be solved, no_path, not_found, invalid_start or "
+              "invalid_goal, not 'solvd' (did you mean 'solved'?)");
     broken = experiment::run_json(req, records[0]);
     broken.erase("stats");
-    EXPECT_THROW(experiment::run_from_json(req, runs[0], broken), ConfigError);
+    EXPECT_EQ(error_of(broken), "run record: 'stats' is required");
+    broken = experiment::run_json(req, records[0]);
+    broken["trace"][0]["iteration"] = -1;
+    EXPECT_EQ(error_of(broken), "run record: 'trace[0].iteration' must be an integer >= 0, not -1");
 }
 
 TEST(RunLog, HeaderMustBeOfTheSameRequest) {
