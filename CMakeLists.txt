@@ -121,8 +121,10 @@ set_target_properties(saco_http_parser PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_features(saco_http_parser PUBLIC cxx_std_20)
 saco_set_warnings(saco_http_parser)
 include(cmake/SacoEmbed.cmake)
+# The page and every ES module of web/viewer/ (a new module is embedded without listing it here).
+file(GLOB _saco_viewer_modules CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/viewer/*.js)
 set(_saco_viewer_files ${PROJECT_SOURCE_DIR}/web/viewer/index.html
-    ${PROJECT_SOURCE_DIR}/web/viewer/viewer.js ${PROJECT_SOURCE_DIR}/web/viewer/viewer.css)
+    ${PROJECT_SOURCE_DIR}/web/viewer/viewer.css ${_saco_viewer_modules})
 saco_embed_files(${PROJECT_BINARY_DIR}/generated/viewer_assets.hpp ${_saco_viewer_files})
 add_library(saco_serve MODULE src/serve/server.cpp src/serve/http_server.cpp
                               ${PROJECT_BINARY_DIR}/generated/viewer_assets.hpp)

@@ -62,7 +62,9 @@ function readMap(m) {
 }
 
 function send(res, code, body, type = 'application/json') {
-    res.writeHead(code, {'Content-Type': type, 'Cache-Control': 'no-store'});
+    res.writeHead(
+        code,
+        {'Content-Type': type, 'Cache-Control': 'no-store', 'X-Content-Type-Options': 'nosniff'});
     res.end(typeof body === 'string' ? body : JSON.stringify(body));
 }
 
@@ -121,11 +123,12 @@ function plan(req, res, body) {
     });
 }
 
+// The page, its style and its ES modules: every file of web/viewer/ at /NAME, as saco serve has
+// them.
 const statics = {
-    '/': 'index.html',
-    '/viewer.js': 'viewer.js',
-    '/viewer.css': 'viewer.css'
+    '/': 'index.html'
 };
+for (const f of readdirSync(webDir)) statics['/' + f] = f;
 const types = {
     html: 'text/html',
     js: 'text/javascript',

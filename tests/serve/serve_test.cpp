@@ -494,18 +494,31 @@ TEST_F(ServeTest, ErrorsAreJsonWithTheirStatus) {
 
 TEST_F(ServeTest, PageIsServedFromTheBinary) {
     auto c = server_->client();
-    const std::pair<const char*, const char*> files[] = {
-        {"/", "index.html"}, {"/viewer.js", "viewer.js"}, {"/viewer.css", "viewer.css"}};
-    const std::pair<const char*, const char*> types[] = {
-        {"/", "text/html"}, {"/viewer.js", "text/javascript"}, {"/viewer.css", "text/css"}};
-    for (std::size_t i = 0; i < 3; ++i) {
-        const auto r = c->Get(files[i].first);
+    // Every file of web/viewer/ (the page, its style and each of its ES modules), byte for byte.
+    const fs::path web = fs::path(SACO_SOURCE_DIR) / "web" / "viewer";
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(web))
+        if (e.is_regular_file()) files.push_back(e.path().filename().string());
+    std::sort(files.begin(), files.end());
+    ASSERT_GT(files.size(), 3u);  // index.html, viewer.css and the modules
+    const auto type_of = [](const std::string& file) {
+        const std::string ext = fs::path(file).extension().string();
+        return ext == ".html" ? "text/html" : ext == ".js" ? "text/javascript" : "text/css";
+    };
+    for (const std::string& file : files) {
+        SCOPED_TRACE(file);
+        const auto r = c->Get("/" + file);
         ASSERT_TRUE(r);
         EXPECT_EQ(r->status, 200);
-        EXPECT_EQ(r->get_header_value("Content-Type").rfind(types[i].second, 0), 0u);
-        EXPECT_EQ(r->body,
-                  test::slurp(fs::path(SACO_SOURCE_DIR) / "web" / "viewer" / files[i].second));
+        EXPECT_EQ(r->get_header_value("Content-Type").rfind(type_of(file), 0), 0u);
+        EXPECT_EQ(r->get_header_value("X-Content-Type-Options"), "nosniff");
+        EXPECT_EQ(r->body, test::slurp(web / file));
     }
+    const auto root = c->Get("/");
+    ASSERT_TRUE(root);
+    EXPECT_EQ(root->status, 200);
+    EXPECT_EQ(root->get_header_value("Content-Type").rfind("text/html", 0), 0u);
+    EXPECT_EQ(root->body, test::slurp(web / "index.html"));
 }
 
 TEST_F(ServeTest, LargeBodyIsRefusedWithoutBeingHeld) {
