@@ -73,8 +73,25 @@ export async function openViewer(browser, server, query = '') {
         d.dismiss();
     });
     page.viewerErrors = errors;
+    // What the page fetched and what the console reported as errors (a failed request is one).
+    page.viewerResponses = [];
+    page.viewerConsoleErrors = [];
+    page.on('response', (r) => page.viewerResponses.push(r));
+    page.on('console', (m) => {
+        // The browser's own request of /favicon.ico (the page names no icon) is not the page's.
+        const at = m.location().url || '';
+        if (m.type() === 'error' && !at.endsWith('/favicon.ico'))
+            page.viewerConsoleErrors.push(m.text() + (at ? ' (' + at + ')' : ''));
+    });
     await page.goto(new URL(query, server.url).href);
-    await waitIdle(page);
+    try {
+        await waitIdle(page);
+    } catch (e) {
+        // A page that never gets ready (a module not loaded, say) names why.
+        e.message += `; console errors: ${JSON.stringify(page.viewerConsoleErrors)}` +
+            `; page errors: ${JSON.stringify(errors)}`;
+        throw e;
+    }
     return page;
 }
 

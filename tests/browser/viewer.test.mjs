@@ -2,7 +2,10 @@
 // the URL state, the colony player, drawn pixels against the JSON path, errors in #error.
 //   SACO=build/release/saco node --test tests/browser/
 import assert from 'node:assert/strict';
+import {readdirSync} from 'node:fs';
+import {dirname, join} from 'node:path';
 import {after, before, test} from 'node:test';
+import {fileURLToPath} from 'node:url';
 
 import {clickCell, decodePng, hexToRgb, launch, near, openViewer, startServer, state, table, waitIdle,} from './lib.mjs';
 
@@ -59,6 +62,37 @@ function distToPolyline(p, pts) {
     }
     return best;
 }
+
+test(
+    'the page loads its ES modules from the server: each 200 as JavaScript, no errors', LIMIT,
+    async () => {
+        await withServer(async (server) => {
+            // A colony run on load, so every module (the player and its chart too) has run.
+            const page = await openViewer(browser, server, `/?map=${MAP}&planner=saco&seed=1`);
+            await waitIdle(page, 1);
+            const web = join(dirname(fileURLToPath(import.meta.url)), '..', '..', 'web', 'viewer');
+            const modules = readdirSync(web).filter((f) => f.endsWith('.js')).sort();
+            assert.ok(modules.includes('viewer.js') && modules.length > 1, modules.join(' '));
+            const scripts =
+                page.viewerResponses.filter((r) => r.request().resourceType() === 'script');
+            assert.deepEqual(
+                scripts.map((r) => new URL(r.url()).pathname.slice(1)).sort(), modules);
+            for (const r of scripts) {
+                assert.equal(r.status(), 200, r.url());
+                assert.match(r.headers()['content-type'], /^text\/javascript\b/, r.url());
+                assert.equal(r.headers()['x-content-type-options'], 'nosniff', r.url());
+            }
+            // One entry module from this origin and no inline script.
+            assert.deepEqual(
+                await page.$$eval('script', (all) => all.map((e) => [e.type, e.src, e.text])),
+                [['module', new URL('/viewer.js', server.url).href, '']]);
+            assert.equal((await table(page))[0].length, '28.63');
+            assert.equal(await page.locator('#player').isVisible(), true);
+            assert.deepEqual(page.viewerConsoleErrors, []);
+            assert.deepEqual(page.viewerErrors, []);
+            await page.close();
+        });
+    });
 
 test(
     'clicks set start and goal, Run and Add overlay saco and astar, the table has their metrics',
