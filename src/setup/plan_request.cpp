@@ -12,6 +12,7 @@
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
 #include "saco/core/suggest.hpp"
+#include "saco/io/json_reader.hpp"
 
 namespace saco {
 namespace {
@@ -109,92 +110,6 @@ void check_trace_size(const PlanSetup& setup, const Grid& grid) {
                        kMaxTraceValues);
         throw LimitError(text);
     }
-}
-
-// --- reading a JSON body ------------------------------------------------------------------
-
-[[noreturn]] void bad(const std::string& key, const std::string& what) {
-    throw ConfigError("plan request: '" + key + "' " + what);
-}
-
-std::string text_of(const json& j, const std::string& key) {
-    if (!j.is_string()) bad(key, "must be a string");
-    return j.get<std::string>();
-}
-
-double number_of(const json& j, const std::string& key) {
-    if (!j.is_number()) bad(key, "must be a number");
-    return j.get<double>();
-}
-
-bool bool_of(const json& j, const std::string& key) {
-    if (!j.is_boolean()) bad(key, "must be true or false");
-    return j.get<bool>();
-}
-
-long long integer_of(const json& j, const std::string& key, long long lo, long long hi) {
-    if (j.is_number_integer()) {
-        if (j.is_number_unsigned() ? j.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
-                                   : true) {
-            const long long v = j.is_number_unsigned()
-                                    ? static_cast<long long>(j.get<std::uint64_t>())
-                                    : j.get<long long>();
-            if (v >= lo && v <= hi) return v;
-        }
-    }
-    bad(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-}
-
-/// Any integer as a whole number (the range is check_plan_request's).
-long long whole_of(const json& j, const std::string& key) {
-    if (j.is_number_integer() &&
-        !(j.is_number_unsigned() &&
-          j.get<std::uint64_t>() >
-              static_cast<std::uint64_t>(std::numeric_limits<long long>::max())))
-        return j.get<long long>();
-    bad(key, "must be an integer");
-}
-
-EndpointInput point_of(const json& j, const std::string& key) {
-    if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
-        bad(key, "must be a point [x, y] of two numbers");
-    return EndpointInput::cell(j[0].get<double>(), j[1].get<double>());
-}
-
-std::vector<double> numbers_of(const json& j, const std::string& key) {
-    if (!j.is_array()) bad(key, "must be an array of numbers");
-    std::vector<double> out;
-    for (const json& v : j) {
-        if (!v.is_number()) bad(key, "must be an array of numbers");
-        out.push_back(v.get<double>());
-    }
-    return out;
-}
-
-std::uint64_t seed_of(const json& j) {
-    if (j.is_number_unsigned()) return j.get<std::uint64_t>();
-    if (j.is_string()) {
-        const std::string t = j.get<std::string>();
-        std::uint64_t v = 0;
-        const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-        if (!t.empty() && ec == std::errc() && ptr == t.data() + t.size()) return v;
-    }
-    bad("seed", "must be an integer in [0, 18446744073709551615]");
-}
-
-/// A parameter value as `--param KEY=VALUE` would give it.
-std::string param_text(const json& j, const std::string& key) {
-    if (j.is_boolean()) return j.get<bool>() ? "1" : "0";
-    if (j.is_string()) return j.get<std::string>();
-    if (j.is_number_integer())
-        return j.is_number_unsigned() ? std::to_string(j.get<std::uint64_t>())
-                                      : std::to_string(j.get<long long>());
-    if (j.is_number()) {
-        char buf[40];
-        saco::format_c(buf, sizeof buf, "%.17g", j.get<double>());
-        return buf;
-    }
-    bad("params." + key, "must be a number, a boolean or a string");
 }
 
 }  // namespace
@@ -431,7 +346,10 @@ json plan_document(const PlanOutcome& outcome, const PlanningMap& map) {
 }
 
 PlanRequest plan_request_from_json(const json& body) {
-    if (!body.is_object()) throw ConfigError("plan request: the body must be a JSON object");
+    // Types here, in the JSON reader's words; values in check_plan_request's, as for the CLI.
+    JsonDocument doc("plan request");
+    const JsonReader top(body, doc);
+    top.object();
     static const std::vector<std::string> kKeys = {
         "map",          "format",         "unknown",    "strict",           "max_cells",
         "inflate",      "inflation_rule", "resolution", "origin",           "robot_radius",
@@ -439,95 +357,81 @@ PlanRequest plan_request_from_json(const json& body) {
         "connectivity", "corner",         "max_turn",   "max_turn_deg",     "max_length",
         "planner",      "params",         "seed",       "threads",          "time_budget",
         "max_memory",   "max_work",       "smooth",     "waypoint_spacing", "trace"};
-    for (const auto& [key, value] : body.items()) {
-        if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end()) {
-            const std::string hint = did_you_mean(key, kKeys);
-            throw ConfigError("plan request: unknown key '" + key + "'" +
-                              (hint.empty() ? "" : ": " + hint));
-        }
-    }
-    if (!body.contains("map")) throw ConfigError("plan request: 'map' is required");
-    if (body.contains("max_turn") && body.contains("max_turn_deg"))
-        throw ConfigError("plan request: give 'max_turn' or its old name 'max_turn_deg', not both");
+    top.check_keys(kKeys);
+    if (top.has("max_turn") && top.has("max_turn_deg"))
+        top.fail("give 'max_turn' or its old name 'max_turn_deg', not both");
     PlanRequest r;
     r.spelling = OptionSpelling::Key;
-    r.map = text_of(body["map"], "map");
-    for (const auto& [key, value] : body.items()) {
-        if (key == "format") {
-            r.format = text_of(value, key);
-        } else if (key == "unknown") {
-            r.unknown = text_of(value, key);
-        } else if (key == "strict") {
-            r.strict = bool_of(value, key);
-        } else if (key == "max_cells") {
-            r.max_cells = number_of(value, key);
-        } else if (key == "inflate") {
-            r.inflate = number_of(value, key);
-        } else if (key == "inflation_rule") {
-            r.inflation_rule = text_of(value, key);
-        } else if (key == "resolution") {
-            r.resolution = number_of(value, key);
-        } else if (key == "origin") {
-            r.origin = numbers_of(value, key);
-        } else if (key == "robot_radius") {
-            r.robot_radius = number_of(value, key);
-        } else if (key == "frame") {
-            r.frame = text_of(value, key);
-        } else if (key == "start" || key == "goal") {
-            std::optional<EndpointInput>& e = key == "start" ? r.start : r.goal;
-            if (e) bad(key, "is given twice (as " + key + " and " + key + "_index)");
-            e = point_of(value, key);
-        } else if (key == "start_index" || key == "goal_index") {
-            const std::string what = key.substr(0, key.find('_'));
-            std::optional<EndpointInput>& e = what == "start" ? r.start : r.goal;
-            if (e)
-                throw ConfigError("give the " + what + " either as X,Y or as an index, not both");
-            e = EndpointInput::paper_index(whole_of(value, key));
-        } else if (key == "connectivity") {
-            r.connectivity = whole_of(value, key);
-        } else if (key == "corner") {
-            r.corner = text_of(value, key);
-        } else if (key == "max_turn" || key == "max_turn_deg") {
-            r.max_turn = number_of(value, key);
-        } else if (key == "max_length") {
-            r.max_length = number_of(value, key);
-        } else if (key == "planner") {
-            r.planner = text_of(value, key);
-        } else if (key == "params") {
-            if (!value.is_object()) bad("params", "must be an object of KEY: VALUE");
-            for (const auto& [k, v] : value.items()) r.params.emplace_back(k, param_text(v, k));
-        } else if (key == "seed") {
-            r.seed = seed_of(value);
-        } else if (key == "threads") {
-            r.threads = whole_of(value, key);
-        } else if (key == "time_budget") {
-            r.time_budget = number_of(value, key);
-        } else if (key == "max_memory") {
-            r.max_memory = number_of(value, key);
-        } else if (key == "max_work") {
-            r.max_work = number_of(value, key);
-        } else if (key == "smooth") {
-            r.smooth = text_of(value, key);
-        } else if (key == "waypoint_spacing") {
-            r.waypoint_spacing = number_of(value, key);
-        } else if (key == "trace") {
-            if (!value.is_object())
-                bad("trace", "must be an object {\"every\": K, \"pheromone_size\": P}");
-            PlanTraceOptions trace;
-            for (const auto& [k, v] : value.items()) {
-                if (k == "every") {
-                    trace.every =
-                        static_cast<std::uint64_t>(integer_of(v, "trace.every", 1, 10000000));
-                } else if (k == "pheromone_size") {
-                    trace.pheromone_size = static_cast<int>(
-                        integer_of(v, "trace.pheromone_size", 1, kMaxTracePheromoneSize));
-                } else {
-                    throw ConfigError("plan request: unknown key 'trace." + k +
-                                      "' (valid: every, pheromone_size)");
-                }
-            }
-            r.trace = trace;
+    r.map = *top.required("map").string();
+    const auto text = [&](const char* key, std::string& out) {
+        if (auto v = top.at(key).string()) out = *v;
+    };
+    const auto number = [&](const char* key, double& out) {
+        if (auto v = top.at(key).number()) out = *v;
+    };
+    const auto optional_number = [&](const char* key, std::optional<double>& out) {
+        if (auto v = top.at(key).number()) out = *v;
+    };
+    const auto whole = [&](const char* key, long long& out) {
+        if (auto v = top.at(key).integer()) out = *v;
+    };
+    text("format", r.format);
+    text("unknown", r.unknown);
+    if (auto v = top.at("strict").boolean()) r.strict = *v;
+    number("max_cells", r.max_cells);
+    optional_number("inflate", r.inflate);
+    if (auto v = top.at("inflation_rule").string()) r.inflation_rule = *v;
+    optional_number("resolution", r.resolution);
+    if (top.has("origin")) {
+        const JsonReader o = top.at("origin");
+        if (o.size() == 3) {
+            r.origin = o.numbers(3, JsonRange::any(), "[x, y] or [x, y, yaw]");
+        } else {
+            r.origin = o.numbers(2, JsonRange::any(), "[x, y] or [x, y, yaw]");
         }
+    }
+    optional_number("robot_radius", r.robot_radius);
+    text("frame", r.frame);
+    for (const char* what : {"start", "goal"}) {
+        std::optional<EndpointInput>& e = std::string_view(what) == "start" ? r.start : r.goal;
+        const std::string index_key = std::string(what) + "_index";
+        if (top.has(what) && top.has(index_key))
+            throw ConfigError("give the " + std::string(what) +
+                              " either as X,Y or as an index, not both");
+        if (top.has(what)) {
+            if (auto p = top.at(what).numbers(2, JsonRange::any(), "a point [x, y]"))
+                e = EndpointInput::cell((*p)[0], (*p)[1]);
+        } else if (auto i = top.at(index_key).integer()) {
+            e = EndpointInput::paper_index(*i);
+        }
+    }
+    whole("connectivity", r.connectivity);
+    text("corner", r.corner);
+    number("max_turn", r.max_turn);
+    number("max_turn_deg", r.max_turn);
+    number("max_length", r.max_length);
+    text("planner", r.planner);
+    for (const auto& [key, value] : top.at("params").members("an object of KEY: VALUE")) {
+        if (auto t = value.scalar_text()) r.params.emplace_back(key, *t);
+    }
+    if (auto v = top.at("seed").uint64(0, std::numeric_limits<std::uint64_t>::max(),
+                                       DecimalText::Accepted))
+        r.seed = *v;
+    whole("threads", r.threads);
+    number("time_budget", r.time_budget);
+    number("max_memory", r.max_memory);
+    number("max_work", r.max_work);
+    text("smooth", r.smooth);
+    number("waypoint_spacing", r.waypoint_spacing);
+    if (top.has("trace")) {
+        const JsonReader t = top.at("trace");
+        t.check_keys({"every", "pheromone_size"});
+        PlanTraceOptions trace;
+        if (auto v = t.at("every").integer(1, 10000000))
+            trace.every = static_cast<std::uint64_t>(*v);
+        if (auto v = t.at("pheromone_size").integer(1, kMaxTracePheromoneSize))
+            trace.pheromone_size = static_cast<int>(*v);
+        r.trace = trace;
     }
     return r;
 }
