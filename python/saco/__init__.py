@@ -89,22 +89,36 @@ class Map:
     """A map prepared for planning: its inflated grid, clearance field and planner objects are
     kept, so repeated queries pay no set-up.
 
-    ``Map(array, inflate=0.0)`` takes a 2-D array (rows = y, columns = x; non-zero = blocked) of
-    any bool, integer or real dtype; ``load_map(path)`` reads any map ``saco plan`` reads.
+    ``Map(array, inflate=None, *, robot_radius=None, ...)`` takes a 2-D array (rows = y,
+    columns = x; non-zero = blocked) of any bool, integer or real dtype; ``load_map(path)`` reads
+    any map ``saco plan`` reads. A Map never changes once made: ``grid`` and ``original`` are
+    read-only views, several threads may plan on one Map, and it pickles (to Dask workers) with
+    its prepared grids and frame, not its file.
     """
 
     __slots__ = ("_map",)
 
-    def __init__(self, array, inflate=0.0, *, inflation_rule="overlap", resolution=None,
-                 origin=None, max_cells=None):
-        self._map = _saco.map_from_array(array, float(inflate), inflation_rule, resolution,
-                                         origin, _max_cells(max_cells))
+    def __init__(self, array, inflate=None, *, inflation_rule="overlap", resolution=None,
+                 origin=None, max_cells=None, robot_radius=None):
+        """Prepares ``array`` with a margin of ``inflate`` cells (None: none) or of
+        ``robot_radius`` map units (radius / resolution cells; not both), the inflation rule
+        (overlap/centre), and the frame ``resolution`` (map units per cell) and ``origin``
+        (x, y[, yaw]) of the lower-left corner; ``max_cells`` caps the map's size."""
+        self._map = _saco.map_from_array(
+            array, None if inflate is None else float(inflate), inflation_rule, resolution,
+            None if origin is None else [float(v) for v in origin], _max_cells(max_cells),
+            None if robot_radius is None else float(robot_radius))
 
     @classmethod
     def _wrap(cls, native):
         self = cls.__new__(cls)
         self._map = native
         return self
+
+    def __reduce__(self):
+        # The native map pickles its own state (grids, mask, frame); the pool of planners is not
+        # state: the copy starts with none.
+        return (_restore_map, (self._map,))
 
     width = property(lambda self: self._map.width, doc="columns (x)")
     height = property(lambda self: self._map.height, doc="rows (y)")
@@ -118,9 +132,31 @@ class Map:
     warnings = property(lambda self: self._map.warnings,
                         doc="problems that did not stop the read (the CLI prints them)")
     grid = property(lambda self: self._map.grid,
-                    doc="uint8 array (height, width), 1 = blocked: what planners see (inflated)")
+                    doc="read-only uint8 array (height, width), 1 = blocked: what planners see "
+                        "(inflated); a view of the map's own cells (copy it to edit)")
     original = property(lambda self: self._map.original,
-                        doc="uint8 array (height, width): the obstacles as read, not inflated")
+                        doc="read-only uint8 array (height, width): the obstacles as read, not "
+                            "inflated")
+
+    def world_to_cell(self, point):
+        """The cell (x, y) holding map-frame point (x, y) (map units, e.g. metres), as
+        ``saco plan --frame map`` reads ``--start`` (Costmap2D's worldToMap, the origin's yaw
+        honoured). ConfigError for a point outside the map, naming the map's extent."""
+        try:
+            x, y = point
+            x, y = float(x), float(y)
+        except (TypeError, ValueError):
+            raise ConfigError(
+                f"point must be a pair of numbers (x, y) in the map frame, not {point!r}"
+            ) from None
+        return self._map.world_to_cell(x, y)
+
+    def cell_to_world(self, cell):
+        """The map-frame position (x, y) (map units) of the centre of cell (x, y) (x = column,
+        y = row): the inverse of ``world_to_cell`` for cell centres. ConfigError for a cell
+        outside the map."""
+        x, y = _cell(cell, "cell")
+        return self._map.cell_to_world(x, y)
 
     def is_free(self, cell):
         """True when cell (x, y) is inside the map and free after inflation."""
@@ -152,6 +188,16 @@ class Map:
     def __repr__(self):
         return (f"saco.Map({self.file!r}, {self.width}x{self.height}, {self.format}, "
                 f"inflate={self.inflate:g})")
+
+
+def _native_map_from_state(state):
+    """Unpickles a native map from its state (the native map's __reduce__ names this)."""
+    return _saco._map_from_state(state)
+
+
+def _restore_map(native):
+    """Unpickles a Map (its native part already restored)."""
+    return Map._wrap(native)
 
 
 def load_map(path, inflate=None, *, format="auto", unknown="blocked", strict=False,

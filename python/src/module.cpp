@@ -34,9 +34,9 @@
 #include "saco/experiment/runner.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/planner_json.hpp"
-#include "saco/setup/planning_map.hpp"
 #include "saco/io/version.hpp"
 #include "saco/planners/registry.hpp"
+#include "saco/setup/planning_map.hpp"
 
 namespace py = pybind11;
 
@@ -261,6 +261,11 @@ void check_margin(const std::optional<double>& inflate) {
         throw ConfigError("inflate must be a finite margin >= 0 cells");
 }
 
+void check_robot_radius(const std::optional<double>& robot_radius) {
+    if (robot_radius && (!std::isfinite(*robot_radius) || *robot_radius < 0.0))
+        throw ConfigError("robot_radius must be a finite distance >= 0 (map units)");
+}
+
 std::int64_t to_max_cells(const std::optional<double>& max_cells) {
     if (!max_cells) return kDefaultMaxCells;
     if (!(*max_cells > 0.0) || !std::isfinite(*max_cells))
@@ -286,11 +291,8 @@ std::shared_ptr<Map> load_map(const std::string& path, std::optional<double> inf
     o.inflate = inflate;
     if (inflation_rule) o.rule = parse_inflation_rule(*inflation_rule);
     o.frame = to_frame(resolution, origin);
-    if (robot_radius) {
-        if (!std::isfinite(*robot_radius) || *robot_radius < 0.0)
-            throw ConfigError("robot_radius must be a finite distance >= 0 (map units)");
-        o.robot_radius = robot_radius;
-    }
+    check_robot_radius(robot_radius);
+    o.robot_radius = robot_radius;
     auto m = std::make_shared<Map>();
     py::gil_scoped_release release;
     m->map = load_planning_map(path, o);
@@ -299,11 +301,12 @@ std::shared_ptr<Map> load_map(const std::string& path, std::optional<double> inf
 
 /// A 2-D array (rows = y, columns = x; non-zero = blocked) of any bool, integer or real dtype,
 /// in any memory layout; NaN is non-zero, hence blocked.
-std::shared_ptr<Map> map_from_array(const py::object& object, double inflate,
+std::shared_ptr<Map> map_from_array(const py::object& object, std::optional<double> inflate,
                                     const std::string& inflation_rule,
                                     std::optional<double> resolution,
                                     std::optional<std::vector<double>> origin,
-                                    std::optional<double> max_cells) {
+                                    std::optional<double> max_cells,
+                                    std::optional<double> robot_radius) {
     const py::module_ np = py::module_::import("numpy");
     const py::array array = np.attr("asarray")(object);
     const char kind = array.dtype().kind();
@@ -321,6 +324,12 @@ std::shared_ptr<Map> map_from_array(const py::object& object, double inflate,
         throw ConfigError("map array is empty (shape " + std::string(py::str(array.attr("shape"))) +
                           ")");
     check_margin(inflate);
+    check_robot_radius(robot_radius);
+    // As load_planning_map says it for a file.
+    if (inflate && robot_radius)
+        throw ConfigError(
+            "give the margin either as --inflate (cells) or as --robot-radius (map units), not "
+            "both");
     const InflationRule rule = parse_inflation_rule(inflation_rule);
     const std::optional<MapFrame> frame = to_frame(resolution, origin);
     check_grid_size(cols, rows, to_max_cells(max_cells));
@@ -333,11 +342,12 @@ std::shared_ptr<Map> map_from_array(const py::object& object, double inflate,
     PlanningMap& map = m->map;
     map.file = "<array>";
     map.format = "array";
-    map.inflate = inflate;
     if (frame) {
         map.frame = *frame;
         map.frame_given = true;
     }
+    // A radius in map units is radius / resolution cells, as load_planning_map has it.
+    map.inflate = robot_radius ? *robot_radius / map.frame.resolution : inflate.value_or(0.0);
     map.original = Grid(static_cast<std::int32_t>(cols), static_cast<std::int32_t>(rows));
     const std::uint8_t* cells = blocked.data();
     {
@@ -357,11 +367,98 @@ std::shared_ptr<Map> map_from_array(const py::object& object, double inflate,
     return m;
 }
 
-py::array_t<std::uint8_t> grid_array(const Grid& g) {
-    py::array_t<std::uint8_t> out(
-        {static_cast<py::ssize_t>(g.height()), static_cast<py::ssize_t>(g.width())});
-    std::copy(g.data().begin(), g.data().end(), out.mutable_data());
+/// A read-only (height, width) uint8 view of one of the map's grids; `owner` (the Python Map)
+/// stays alive as long as the view. A map never changes once made, so no copy is needed, and a
+/// write raises instead of being silently lost.
+py::array grid_view(const py::object& owner, const Grid& g) {
+    const auto w = static_cast<py::ssize_t>(g.width());
+    const auto h = static_cast<py::ssize_t>(g.height());
+    py::array out(py::dtype::of<std::uint8_t>(), {h, w}, {w, py::ssize_t{1}}, g.data().data(),
+                  owner);
+    out.attr("setflags")(py::arg("write") = false);
     return out;
+}
+
+/// Cell (x, y) of map point (wx, wy) in the map frame (Costmap2D's worldToMap); the error of
+/// `saco plan --frame map --start X,Y` for a point outside the map.
+py::tuple world_to_cell(const Map& m, double wx, double wy) {
+    const Cell c = world_endpoint(m.map, Point{wx, wy}, "point");
+    return py::make_tuple(c.x, c.y);
+}
+
+/// The centre of cell (x, y) in the map frame; ConfigError (the library's message for an
+/// endpoint outside the map) for a cell outside it.
+py::tuple cell_to_world(const Map& m, long long x, long long y) {
+    const PlanningMap& map = m.map;
+    if (x < 0 || y < 0 || x >= map.width() || y >= map.height()) {
+        const Cell c = to_cell(x, y, "cell");
+        throw ConfigError(describe_endpoint_problem(map, c, "cell"));
+    }
+    const Point p = saco::cell_to_world(
+        map.frame, map.height(), Cell{static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)});
+    return py::make_tuple(p.x, p.y);
+}
+
+// Pickling (a Map sent to Dask workers): the prepared grids, the mask and the frame travel, not
+// the file (a worker may not have it); the clearance field is recomputed from the grid as read
+// (a pure function of it), the planner pool starts empty.
+constexpr int kMapPickleVersion = 1;
+
+py::bytes grid_bytes(const std::vector<std::uint8_t>& cells) {
+    return py::bytes(reinterpret_cast<const char*>(cells.data()), cells.size());
+}
+
+py::tuple map_state(const Map& m) {
+    const PlanningMap& map = m.map;
+    const MapFrame& f = map.frame;
+    py::list warnings;
+    for (const auto& w : map.warnings) warnings.append(py::bytes(w));
+    return py::make_tuple(
+        kMapPickleVersion, py::bytes(map.file), map.format, map.inflate,
+        py::make_tuple(f.name, f.resolution, f.origin_x, f.origin_y, f.origin_yaw), map.frame_given,
+        map.original.width(), map.original.height(), grid_bytes(map.original.data()),
+        grid_bytes(map.grid.data()), grid_bytes(map.unknown), warnings);
+}
+
+std::shared_ptr<Map> map_from_state(const py::tuple& state) {
+    const char* bad = "not the state of a pickled saco.Map (made by another saco version?)";
+    if (state.size() != 12 || !py::isinstance<py::int_>(state[0]) ||
+        state[0].cast<int>() != kMapPickleVersion)
+        throw ConfigError(bad);
+    auto m = std::make_shared<Map>();
+    PlanningMap& map = m->map;
+    try {
+        map.file = state[1].cast<std::string>();
+        map.format = state[2].cast<std::string>();
+        map.inflate = state[3].cast<double>();
+        const auto frame = state[4].cast<std::tuple<std::string, double, double, double, double>>();
+        std::tie(map.frame.name, map.frame.resolution, map.frame.origin_x, map.frame.origin_y,
+                 map.frame.origin_yaw) = frame;
+        map.frame_given = state[5].cast<bool>();
+        const auto width = state[6].cast<std::int32_t>();
+        const auto height = state[7].cast<std::int32_t>();
+        auto cells = [&](int i) {
+            const std::string b = state[static_cast<std::size_t>(i)].cast<std::string>();
+            return std::vector<std::uint8_t>(b.begin(), b.end());
+        };
+        const std::int64_t size = std::int64_t{width} * height;
+        std::vector<std::uint8_t> original = cells(8), grid = cells(9), unknown = cells(10);
+        if (width < 1 || height < 1 || static_cast<std::int64_t>(original.size()) != size ||
+            static_cast<std::int64_t>(grid.size()) != size ||
+            (!unknown.empty() && static_cast<std::int64_t>(unknown.size()) != size))
+            throw ConfigError(bad);
+        map.original = Grid(width, height, std::move(original));
+        map.grid = Grid(width, height, std::move(grid));
+        map.unknown = std::move(unknown);
+        for (const auto& w : state[11].cast<py::list>())
+            map.warnings.push_back(w.cast<std::string>());
+    } catch (const py::cast_error&) {
+        throw ConfigError(bad);
+    }
+    validate(map.frame);
+    py::gil_scoped_release release;
+    map.clearance = DistanceField(map.original);
+    return m;
 }
 
 // --- planning ----------------------------------------------------------------------------------
@@ -715,9 +812,25 @@ PYBIND11_MODULE(_saco, m) {
                                    for (const auto& w : p.map.warnings) out.append(text_str(w));
                                    return out;
                                })
-        .def_property_readonly("grid", [](const python::Map& p) { return grid_array(p.map.grid); })
+        .def_property_readonly("grid",
+                               [](const py::object& self) {
+                                   return grid_view(self, self.cast<const python::Map&>().map.grid);
+                               })
         .def_property_readonly("original",
-                               [](const python::Map& p) { return grid_array(p.map.original); })
+                               [](const py::object& self) {
+                                   return grid_view(self,
+                                                    self.cast<const python::Map&>().map.original);
+                               })
+        .def("world_to_cell", &python::world_to_cell, py::arg("x"), py::arg("y"))
+        .def("cell_to_world", &python::cell_to_world, py::arg("x"), py::arg("y"))
+        // Not py::pickle: its __setstate__ protocol crashes pickle protocols 0 and 1. The
+        // reconstructor is the package's Python function (a pybind11 function does not
+        // pickle by reference).
+        .def("__reduce__",
+             [](const py::object& self) {
+                 return py::make_tuple(py::module_::import("saco").attr("_native_map_from_state"),
+                                       py::make_tuple(map_state(self.cast<const python::Map&>())));
+             })
         .def("is_free",
              [](const python::Map& p, long long x, long long y) {
                  return x >= INT32_MIN && x <= INT32_MAX && y >= INT32_MIN && y <= INT32_MAX &&
@@ -799,8 +912,9 @@ PYBIND11_MODULE(_saco, m) {
           py::arg("unknown"), py::arg("strict"), py::arg("max_cells"), py::arg("inflation_rule"),
           py::arg("resolution"), py::arg("origin"), py::arg("robot_radius"));
     m.def("map_from_array", &python::map_from_array, py::arg("array"), py::arg("inflate"),
-          py::arg("inflation_rule"), py::arg("resolution"), py::arg("origin"),
-          py::arg("max_cells"));
+          py::arg("inflation_rule"), py::arg("resolution"), py::arg("origin"), py::arg("max_cells"),
+          py::arg("robot_radius"));
+    m.def("_map_from_state", &python::map_from_state, py::arg("state"));
     m.def(
         "planners",
         [](std::optional<std::string> name) {

@@ -131,3 +131,32 @@ def test_folder_owned_and_errors(tmp_path, client):
     with pytest.raises(saco.ConfigError, match="no-such-planner"):
         saco.distributed.bench(bad, tmp_path / "y", client)
     assert not (tmp_path / "y" / "runs.jsonl.part").exists()
+
+
+def plan_on_worker(m, start, goal, planner, params, seed):
+    """A custom query on a worker: a Map sent as an argument (pickled), its result as a dict."""
+    r = m.plan(start, goal, planner=planner, params=params, seed=seed)
+    return os.getpid(), r.to_dict()
+
+
+def test_a_map_sent_to_workers_plans_there_as_here(tmp_path, client):
+    # The map's file exists only on the driver's side: the workers get the prepared map.
+    local = tmp_path / "paper30.txt"
+    local.write_bytes((MAPS / "paper" / "paper30_recon.txt").read_bytes())
+    m = saco.load_map(local)
+    local.unlink()
+    queries = [((0, 0), (29, 29), "astar", None, 1),
+               ((0, 0), (29, 29), "saco", {"ants": 8, "iterations": 10}, 5),
+               ((6, 5), (23, 24), "iaco", {"ants": 6, "iterations": 8}, 2)]
+    futures = [client.submit(plan_on_worker, m, *q, pure=False) for q in queries]
+    worker_pids = set(client.run(os.getpid).values())
+    for q, future in zip(queries, futures):
+        pid, doc = future.result()
+        assert pid in worker_pids and pid != os.getpid()
+        here = m.plan(q[0], q[1], planner=q[2], params=q[3], seed=q[4]).to_dict()
+        assert untimed_plan(doc) == untimed_plan(here)
+
+
+def untimed_plan(doc):
+    doc["stats"] = {k: v for k, v in doc["stats"].items() if not k.endswith("_ms")}
+    return doc
