@@ -8,6 +8,9 @@ packages=(g++ cmake ninja-build pkg-config libcli11-dev nlohmann-json3-dev libgt
 # The Python package saco (python/, docs/python.md) for Debian's /usr/bin/python3.
 packages+=(python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest
            python3-matplotlib python3-distributed)
+# `pip install --no-build-isolation .` in a virtual environment (pyproject.toml): the build
+# backend (setuptools, wheel) and venv with the pip it seeds.
+packages+=(python3-setuptools python3-wheel python3-venv)
 
 # The locale tests need a locale with a decimal comma (they skip without one).
 packages+=(locales)
