@@ -258,41 +258,6 @@ struct Map : std::enable_shared_from_this<Map> {
     std::map<std::string, std::vector<std::unique_ptr<Planner>>> idle;
 };
 
-std::optional<MapFrame> to_frame(const std::optional<double>& resolution,
-                                 const std::optional<std::vector<double>>& origin) {
-    if (!resolution && !origin) return std::nullopt;
-    MapFrame f;
-    if (resolution) f.resolution = *resolution;
-    if (origin) {
-        if (origin->size() != 2 && origin->size() != 3)
-            throw ConfigError("origin must be (x, y) or (x, y, yaw)");
-        f.origin_x = (*origin)[0];
-        f.origin_y = (*origin)[1];
-        if (origin->size() == 3) f.origin_yaw = (*origin)[2];
-        if (const std::string p = yaw_problem(f.origin_yaw); !p.empty())
-            throw ConfigError("origin (x, y, yaw): " + p);
-    }
-    validate(f);
-    return f;
-}
-
-void check_margin(const std::optional<double>& inflate) {
-    if (inflate && (!std::isfinite(*inflate) || *inflate < 0.0))
-        throw ConfigError("inflate must be a finite margin >= 0 cells");
-}
-
-void check_robot_radius(const std::optional<double>& robot_radius) {
-    if (robot_radius && (!std::isfinite(*robot_radius) || *robot_radius < 0.0))
-        throw ConfigError("robot_radius must be a finite distance >= 0 (map units)");
-}
-
-std::int64_t to_max_cells(const std::optional<double>& max_cells) {
-    if (!max_cells) return kDefaultMaxCells;
-    if (!(*max_cells > 0.0) || !std::isfinite(*max_cells))
-        throw ConfigError("max_cells must be a finite number > 0");
-    return static_cast<std::int64_t>(std::min(*max_cells, 9.0e18));
-}
-
 std::shared_ptr<Map> load_map(const std::string& path, std::optional<double> inflate,
                               const std::string& format, const std::string& unknown, bool strict,
                               std::optional<double> max_cells,
@@ -300,19 +265,20 @@ std::shared_ptr<Map> load_map(const std::string& path, std::optional<double> inf
                               std::optional<double> resolution,
                               std::optional<std::vector<double>> origin,
                               std::optional<double> robot_radius) {
-    check_margin(inflate);
-    if (unknown != "blocked" && unknown != "free")
-        throw ConfigError("unknown '" + unknown + "' is not one of blocked, free");
-    PlanningMapOptions o;
-    o.read.format = parse_map_format(format);
-    o.read.unknown_is_blocked = unknown == "blocked";
-    o.read.max_cells = to_max_cells(max_cells);
-    o.read.strict = strict;
-    o.inflate = inflate;
-    if (inflation_rule) o.rule = parse_inflation_rule(*inflation_rule);
-    o.frame = to_frame(resolution, origin);
-    check_robot_radius(robot_radius);
-    o.robot_radius = robot_radius;
+    // Checked as saco plan's map options are, with the same messages.
+    PlanRequest r;
+    r.spelling = OptionSpelling::Key;
+    r.map = path;
+    r.format = format;
+    r.unknown = unknown;
+    r.strict = strict;
+    if (max_cells) r.max_cells = *max_cells;
+    r.inflate = inflate;
+    r.inflation_rule = inflation_rule;
+    r.resolution = resolution;
+    r.origin = origin;
+    r.robot_radius = robot_radius;
+    const PlanningMapOptions o = check_plan_request(r).map_options;
     auto m = std::make_shared<Map>();
     py::gil_scoped_release release;
     m->map = load_planning_map(path, o);
@@ -343,16 +309,24 @@ std::shared_ptr<Map> map_from_array(const py::object& object, std::optional<doub
     if (rows == 0 || cols == 0)
         throw ConfigError("map array is empty (shape " + std::string(py::str(array.attr("shape"))) +
                           ")");
-    check_margin(inflate);
-    check_robot_radius(robot_radius);
+    // Checked as saco plan's map options are, with the same messages.
+    PlanRequest r;
+    r.spelling = OptionSpelling::Key;
+    r.inflate = inflate;
+    r.inflation_rule = inflation_rule;
+    r.resolution = resolution;
+    r.origin = origin;
+    r.robot_radius = robot_radius;
+    if (max_cells) r.max_cells = *max_cells;
+    const PlanningMapOptions checked = check_plan_request(r).map_options;
     // As load_planning_map says it for a file.
     if (inflate && robot_radius)
         throw ConfigError(
             "give the margin either as --inflate (cells) or as --robot-radius (map units), not "
             "both");
-    const InflationRule rule = parse_inflation_rule(inflation_rule);
-    const std::optional<MapFrame> frame = to_frame(resolution, origin);
-    check_grid_size(cols, rows, to_max_cells(max_cells));
+    const InflationRule rule = checked.rule.value_or(InflationRule::Overlap);
+    const std::optional<MapFrame> frame = checked.frame;
+    check_grid_size(cols, rows, checked.read.max_cells);
     // One byte per cell, C order, whatever the input's dtype and strides.
     const auto blocked =
         py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(

@@ -56,7 +56,7 @@ def test_array_robot_radius_and_inflate_are_exclusive_as_for_files():
         saco.Map(obstacle_block(), 1, robot_radius=1)
     assert str(from_array.value) == str(from_file.value)
     for bad in (-1, float("nan"), float("inf")):
-        with pytest.raises(saco.ConfigError, match="robot_radius must be a finite distance"):
+        with pytest.raises(saco.ConfigError, match="robot_radius .* must be a finite distance"):
             saco.Map(obstacle_block(), robot_radius=bad)
 
 

@@ -54,7 +54,8 @@ MapFrame checked_frame(const PlanRequest& r, const Namer& name) {
         const std::vector<double>& o = *r.origin;
         if (o.size() != 2 && o.size() != 3)
             throw ConfigError(name("origin") + " must be X,Y or X,Y,YAW");
-        for (double v : o) require_finite(v, name("origin"), "X,Y[,YAW] of finite numbers");
+        require_finite(o[0], name("origin"), "X,Y[,YAW] of finite numbers");
+        require_finite(o[1], name("origin"), "X,Y[,YAW] of finite numbers");
         f.origin_x = o[0];
         f.origin_y = o[1];
         if (o.size() == 3) f.origin_yaw = o[2];
