@@ -26,21 +26,86 @@ include(cmake/SacoWarnings.cmake)
 
 find_package(Threads REQUIRED)
 
-# --- saco::core: grid, motion model, inflation, planners, smoothing, metrics. Standard library only.
-file(GLOB SACO_CORE_SOURCES CONFIGURE_DEPENDS
-     src/core/*.cpp src/map/*.cpp src/planners/*.cpp src/planners/aco/*.cpp
-     src/smoothing/*.cpp src/metrics/*.cpp)
-add_library(saco_core ${SACO_CORE_SOURCES})
-add_library(saco::core ALIAS saco_core)
-target_include_directories(saco_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(saco_core PUBLIC cxx_std_20)
-target_link_libraries(saco_core PUBLIC Threads::Threads)
-saco_set_warnings(saco_core)
-set_target_properties(saco_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+# --- the layers. Layer table (scripts/check-layers.py reads it; the test
+# layers_no_upward_includes fails on an include or a link of a layer target that runs against it):
+# one layer a row, lowest first; each may use the layers it names and, in turn, theirs.
+#
+#   layer       folders                                   : uses
+#   core        include/saco/core src/core                :
+#   statistics  include/saco/statistics src/statistics    :
+#   search      src/search                                : core
+#   map         include/saco/map src/map                  : search
+#   metrics     include/saco/metrics src/metrics          : map
+#   smoothing   include/saco/smoothing src/smoothing      : metrics
+#   planners    include/saco/planners src/planners        : smoothing
+#   io          include/saco/io src/io                    : planners
+#   setup       include/saco/setup src/setup              : io
+#   experiment  include/saco/experiment src/experiment    : setup statistics
+#   plot        src/plot                                  : io
+#   serve       src/serve                                 : setup
+#   top         apps python/src bench fuzz tests          : experiment plot serve
+#
+# Why this order: the grid, motion model, stop condition and cancellation (core) are what every
+# step polls; the search primitives (bucket queue, bucket Dijkstra, padded grid, lazy array,
+# open-list entry) serve the map's far-apart sampling and the planners, private (not installed);
+# the metrics read the map's clearance field; smoothing measures with the metrics; a planner's
+# report holds its metrics and smoothed path; io writes those reports and reads maps (inflated
+# by the map layer); setup assembles a plan request from them; the experiment runner runs
+# requests and ranks them with statistics (standard library only). The picture and server
+# modules are loaded at run time by io (plot_loader.cpp, viewer_server.cpp), never linked.
+#
+# One target per layer, saco_layer_<name> (libsaco_<name>; exported as saco::layer_<name>), linked
+# only downward. Users link the two umbrellas: saco::core (core..planners) and saco::io
+# (io..experiment, and saco::core).
 
-# --- saco::io: map formats, scene files, JSON, pictures, experiment runner.
+# saco_layer(<name> SOURCES <globs>... [EXCLUDE <files>...] [PUBLIC|PRIVATE <targets>...])
+function(saco_layer name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;EXCLUDE;PUBLIC;PRIVATE")
+  file(GLOB sources CONFIGURE_DEPENDS ${arg_SOURCES})
+  if(arg_EXCLUDE)
+    list(REMOVE_ITEM sources ${arg_EXCLUDE})
+  endif()
+  set(t saco_layer_${name})
+  add_library(${t} ${sources})
+  target_include_directories(${t} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${t} PUBLIC cxx_std_20)
+  target_link_libraries(${t} PUBLIC ${arg_PUBLIC} PRIVATE ${arg_PRIVATE})
+  saco_set_warnings(${t})
+  # Position independent in a static build too: the Python extension and the modules take the
+  # archives. Shared (BUILD_SHARED_LIBS=ON): versioned; installed, they find each other beside
+  # themselves. Symbols keep the default visibility.
+  set_target_properties(${t} PROPERTIES OUTPUT_NAME saco_${name} EXPORT_NAME layer_${name}
+    POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  if(BUILD_SHARED_LIBS)
+    set_target_properties(${t} PROPERTIES INSTALL_RPATH "$ORIGIN")
+  endif()
+endfunction()
+
+saco_layer(core       SOURCES src/core/*.cpp       PUBLIC Threads::Threads)
+saco_layer(statistics SOURCES src/statistics/*.cpp)
+saco_layer(search     SOURCES src/search/*.cpp     PUBLIC saco_layer_core)
+# Its headers are private: reached from src/ in the build tree, never installed.
+target_include_directories(saco_layer_search PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
+saco_layer(map        SOURCES src/map/*.cpp        PUBLIC saco_layer_core PRIVATE saco_layer_search)
+saco_layer(metrics    SOURCES src/metrics/*.cpp    PUBLIC saco_layer_map)
+saco_layer(smoothing  SOURCES src/smoothing/*.cpp
+                      PUBLIC saco_layer_core PRIVATE saco_layer_metrics)
+saco_layer(planners   SOURCES src/planners/*.cpp src/planners/aco/*.cpp
+                      PUBLIC saco_layer_smoothing saco_layer_metrics PRIVATE saco_layer_search)
+
+# --- saco::core: grid, motion model, inflation, planners, smoothing, metrics. Standard library only.
+add_library(saco_core INTERFACE)
+add_library(saco::core ALIAS saco_core)
+target_link_libraries(saco_core INTERFACE saco_layer_planners)
+set_target_properties(saco_core PROPERTIES EXPORT_NAME core)
+set(SACO_CORE_LAYERS saco_layer_core saco_layer_search saco_layer_map saco_layer_metrics
+    saco_layer_smoothing saco_layer_planners)
+
+# --- io (map formats, scene files, JSON, result documents, output files), setup (the plan
+# request), experiment (the runner, summaries, reports) and statistics.
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -53,7 +118,8 @@ else()
   set(SACO_YAML_CPP_TARGET yaml-cpp)
 endif()
 # The saco executable links its C++ runtime statically (start-up, below); a shared yaml-cpp would
-# load the shared runtime beside it, so a static saco_io takes yaml-cpp's archive when there is one.
+# load the shared runtime beside it, so a static io layer takes yaml-cpp's archive when there is
+# one.
 option(SACO_STATIC_YAML_CPP "Link yaml-cpp's static archive into a static saco_io if present" ON)
 find_library(SACO_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a)
 mark_as_advanced(SACO_YAML_CPP_ARCHIVE)
@@ -68,27 +134,45 @@ else()
     set(SACO_YAML_CPP_IS_STATIC ON)
   endif()
 endif()
-file(GLOB SACO_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp src/setup/*.cpp src/experiment/*.cpp)
-add_library(saco_io ${SACO_IO_SOURCES})
-add_library(saco::io ALIAS saco_io)
-target_link_libraries(saco_io PUBLIC saco_core nlohmann_json::nlohmann_json
-                              PRIVATE PNG::PNG ${SACO_YAML_CPP_LINK} ${CMAKE_DL_LIBS})
+# The output-file sources the picture module needs as well (atomic writes, palette and axis
+# numbers), compiled once: their objects go into the io layer and, as an archive whose symbols
+# the module does not export, into the module.
+set(SACO_IO_MODULE_SOURCES ${PROJECT_SOURCE_DIR}/src/io/atomic_file.cpp
+    ${PROJECT_SOURCE_DIR}/src/io/plot.cpp)
+add_library(saco_io_module_objects OBJECT ${SACO_IO_MODULE_SOURCES})
+target_link_libraries(saco_io_module_objects PUBLIC saco_layer_core)
+set_target_properties(saco_io_module_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+saco_set_warnings(saco_io_module_objects)
+add_library(saco_io_module_archive STATIC $<TARGET_OBJECTS:saco_io_module_objects>)
+saco_layer(io         SOURCES src/io/*.cpp EXCLUDE ${SACO_IO_MODULE_SOURCES}
+                      PUBLIC saco_layer_planners nlohmann_json::nlohmann_json
+                      PRIVATE PNG::PNG ${SACO_YAML_CPP_LINK} ${CMAKE_DL_LIBS})
+target_sources(saco_layer_io PRIVATE $<TARGET_OBJECTS:saco_io_module_objects>)
 # The archive has no target to carry its headers: take the target's (Debian: /usr/include).
-target_include_directories(saco_io SYSTEM PRIVATE
+target_include_directories(saco_layer_io SYSTEM PRIVATE
   $<TARGET_PROPERTY:${SACO_YAML_CPP_TARGET},INTERFACE_INCLUDE_DIRECTORIES>)
-saco_set_warnings(saco_io)
-target_compile_definitions(saco_io PRIVATE SACO_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(saco_layer_io PRIVATE SACO_VERSION="${PROJECT_VERSION}")
+saco_layer(setup      SOURCES src/setup/*.cpp      PUBLIC saco_layer_io)
+saco_layer(experiment SOURCES src/experiment/*.cpp
+                      PUBLIC saco_layer_setup saco_layer_statistics)
+
+add_library(saco_io INTERFACE)
+add_library(saco::io ALIAS saco_io)
+target_link_libraries(saco_io INTERFACE saco_layer_experiment)
+set_target_properties(saco_io PROPERTIES EXPORT_NAME io)
+set(SACO_IO_LAYERS saco_layer_io saco_layer_setup saco_layer_statistics saco_layer_experiment)
 # The packages a user of the installed saco::io must find (cmake/sacoConfig.cmake.in): the ones
-# its interface needs, and for a static saco::io the ones it links privately too. A new package
-# linked to saco_io goes here as well ("name [version]"); tests/package builds a consumer of it.
+# its interface needs, and for a static io layer the ones it links privately too. A new package
+# linked to an io..experiment layer goes here as well ("name [version]"); tests/package builds a
+# consumer of it.
 set(SACO_IO_PUBLIC_PACKAGES "nlohmann_json 3.10")
 set(SACO_IO_PRIVATE_PACKAGES "PNG" "yaml-cpp")
 
-# --- the picture module: the cairo drawing code, loaded by saco::io on the first picture, so
+# --- the picture module: the cairo drawing code, loaded by the io layer on the first picture, so
 # that a program that draws nothing does not load cairo and its libraries (src/io/plot_api.hpp).
 file(GLOB SACO_PLOT_SOURCES CONFIGURE_DEPENDS src/plot/*.cpp)
-add_library(saco_plot MODULE ${SACO_PLOT_SOURCES} src/io/plot.cpp src/io/atomic_file.cpp)
-target_link_libraries(saco_plot PRIVATE saco_core PkgConfig::cairo)
+add_library(saco_plot MODULE ${SACO_PLOT_SOURCES})
+target_link_libraries(saco_plot PRIVATE saco_io_module_archive saco_layer_core PkgConfig::cairo)
 target_link_options(saco_plot PRIVATE -Wl,--exclude-libs,ALL)
 # Every symbol resolved at link time, except under the sanitizers: clang leaves their runtime to
 # the program that loads the module.
@@ -97,19 +181,18 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
 endif()
 set_target_properties(saco_plot PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 saco_set_warnings(saco_plot)
-add_dependencies(saco_io saco_plot)
-target_compile_definitions(saco_io PRIVATE
+add_dependencies(saco_layer_io saco_plot)
+target_compile_definitions(saco_layer_io PRIVATE
   SACO_PLOT_BUILD_PATH="$<TARGET_FILE:saco_plot>"
   SACO_PLOT_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/$<TARGET_FILE_NAME:saco_plot>"
   SACO_PLOT_FILE_NAME="$<TARGET_FILE_NAME:saco_plot>")
 install(TARGETS saco_plot LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-set_target_properties(saco_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 
 # --- the viewer server module (saco serve, docs/viewer.md): saco's own HTTP layer (src/serve/
 # http*.cpp, POSIX sockets and epoll), saco::io and the page of web/viewer/ compiled in, loaded by
-# saco::io's run_viewer_server (src/io/viewer_server.cpp) so that no other command carries it.
+# the io layer's run_viewer_server (src/io/viewer_server.cpp) so that no other command carries it.
 set(SACO_SERVE_FILE_NAME ${CMAKE_SHARED_MODULE_PREFIX}saco_serve${CMAKE_SHARED_MODULE_SUFFIX})
-target_compile_definitions(saco_io PRIVATE
+target_compile_definitions(saco_layer_io PRIVATE
   SACO_DATA_DIR="${PROJECT_SOURCE_DIR}/data/maps"
   SACO_MAPS_INSTALL_DIR="${CMAKE_INSTALL_DATADIR}/saco/maps"
   SACO_SERVE_BUILD_PATH="${PROJECT_BINARY_DIR}/${SACO_SERVE_FILE_NAME}"
@@ -127,9 +210,10 @@ saco_embed_files(${PROJECT_BINARY_DIR}/generated/viewer_assets.hpp ${_saco_viewe
 add_library(saco_serve MODULE src/serve/server.cpp src/serve/http_server.cpp
                               ${PROJECT_BINARY_DIR}/generated/viewer_assets.hpp)
 target_include_directories(saco_serve PRIVATE ${PROJECT_BINARY_DIR}/generated)
-# The shared yaml-cpp ahead of saco_io's archive of it, whose objects are not position
-# independent.
-target_link_libraries(saco_serve PRIVATE saco_http_parser saco_io ${SACO_YAML_CPP_TARGET}
+# The shared yaml-cpp right after the io layer (whose ros_map.cpp uses it) and ahead of the io
+# layer's archive of yaml-cpp, whose objects are not position independent.
+target_link_libraries(saco_serve PRIVATE saco_http_parser saco_layer_setup saco_layer_io
+                                         ${SACO_YAML_CPP_TARGET}
                                          Threads::Threads)
 target_link_options(saco_serve PRIVATE -Wl,--exclude-libs,ALL)
 if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
@@ -167,32 +251,32 @@ if(SACO_BUILD_APP)
   install(DIRECTORY data/maps/ DESTINATION ${CMAKE_INSTALL_DATADIR}/saco/maps)
 endif()
 
-# --- shared libraries (BUILD_SHARED_LIBS=ON): versioned; installed, they find each other, and
-# saco::io the picture module, beside themselves. Symbols keep the default visibility.
-set_target_properties(saco_core saco_io PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+# --- shared libraries (BUILD_SHARED_LIBS=ON): the layers find each other beside themselves
+# (saco_layer above), the io layer the picture module too, the tool them in its lib folder.
 if(BUILD_SHARED_LIBS)
-  set_target_properties(saco_io saco_plot PROPERTIES INSTALL_RPATH "$ORIGIN")
+  set_target_properties(saco_plot saco_serve PROPERTIES INSTALL_RPATH "$ORIGIN")
   if(TARGET saco)
     set_target_properties(saco PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
   endif()
 endif()
 
 # --- install + export: find_package(saco [COMPONENTS core io]) gives saco::core and saco::io,
-# one targets file per component, each with only its own dependencies (cmake/sacoConfig.cmake.in).
+# one targets file per component (its layers and its umbrella), each with only its own
+# dependencies (cmake/sacoConfig.cmake.in). The search layer's archive or library is installed
+# for the link; its headers are not.
 include(CMakePackageConfigHelpers)
-install(TARGETS saco_core EXPORT sacoCoreTargets
+install(TARGETS saco_core ${SACO_CORE_LAYERS} EXPORT sacoCoreTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS saco_io EXPORT sacoIoTargets
+install(TARGETS saco_io ${SACO_IO_LAYERS} EXPORT sacoIoTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/saco DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT sacoCoreTargets NAMESPACE saco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saco)
 install(EXPORT sacoIoTargets NAMESPACE saco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saco)
-get_target_property(_saco_io_type saco_io TYPE)
+get_target_property(_saco_io_type saco_layer_io TYPE)
 set(SACO_IO_CONFIG_DEPENDENCIES ${SACO_IO_PUBLIC_PACKAGES})
 if(_saco_io_type STREQUAL "STATIC_LIBRARY")
   list(APPEND SACO_IO_CONFIG_DEPENDENCIES ${SACO_IO_PRIVATE_PACKAGES})

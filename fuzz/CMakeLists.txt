@@ -1,7 +1,7 @@
 # libFuzzer targets, one per input parser (maps, scenarios, scenes, parameters, bench requests,
 # the map frame) plus one that plans on fuzzed maps (SACO_FUZZ=ON).
 # Use the `fuzz` preset: it builds the whole project with clang and
-# -fsanitize=fuzzer-no-link,address,undefined, so saco_core and saco_io are instrumented too;
+# -fsanitize=fuzzer-no-link,address,undefined, so the saco libraries are instrumented too;
 # the targets here add -fsanitize=fuzzer (libFuzzer's main). scripts/fuzz.sh builds and runs them.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "SACO_FUZZ=ON needs clang (libFuzzer): use `cmake --preset fuzz`")

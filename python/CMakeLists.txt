@@ -10,16 +10,10 @@ set(SACO_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR})
 set(SACO_PYTHON_PACKAGE_DIR ${SACO_PYTHON_DIR}/saco)
 
 pybind11_add_module(saco_python MODULE src/module.cpp)
-if(SACO_YAML_CPP_ARCHIVE AND SACO_YAML_CPP_LINK STREQUAL SACO_YAML_CPP_ARCHIVE)
-  # A static saco_io carries yaml-cpp's archive for the CLI, and Debian's is not position
-  # independent: the extension takes saco_io's archive (PIC) and the shared yaml-cpp instead.
-  target_link_libraries(saco_python PRIVATE $<TARGET_FILE:saco_io> saco_core
-                        nlohmann_json::nlohmann_json PNG::PNG ${SACO_YAML_CPP_TARGET}
-                        ${CMAKE_DL_LIBS})
-  add_dependencies(saco_python saco_io)
-else()
-  target_link_libraries(saco_python PRIVATE saco::io)
-endif()
+# A static io layer carries yaml-cpp's archive for the CLI, and Debian's is not position
+# independent: the shared yaml-cpp, right after the io layer and ahead of that archive, resolves
+# the symbols first (as in the server module), so the archive adds nothing.
+target_link_libraries(saco_python PRIVATE saco::io saco_layer_io ${SACO_YAML_CPP_TARGET})
 set_target_properties(saco_python PROPERTIES OUTPUT_NAME _saco
                                              LIBRARY_OUTPUT_DIRECTORY ${SACO_PYTHON_PACKAGE_DIR})
 saco_set_warnings(saco_python)

@@ -30,6 +30,10 @@ endforeach()
 target_link_libraries(memory_estimate_test PRIVATE PNG::PNG)
 # saco serve's HTTP request parser (src/serve/http_parser.cpp).
 target_link_libraries(http_parser_test PRIVATE saco_http_parser)
+# The private search primitives (src/search).
+foreach(t bucket_queue_test far_apart_test)
+  target_link_libraries(${t} PRIVATE saco_layer_search)
+endforeach()
 foreach(kind contract golden property realmap)
   file(GLOB srcs CONFIGURE_DEPENDS ${kind}/*_test.cpp)
   foreach(src ${srcs})
@@ -76,5 +80,10 @@ if(SACO_BUILD_APP AND TARGET saco_serve AND httplib_FOUND)
   target_link_libraries(serve_test PRIVATE PkgConfig::httplib)
   add_dependencies(serve_test saco saco_serve)
 endif()
+
+# The layers (the table in CMakeLists.txt): no include or layer link runs upward.
+add_test(NAME layers_no_upward_includes
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers_no_upward_includes PROPERTIES LABELS unit)
 
 add_subdirectory(package)

@@ -14,9 +14,9 @@
 
 #include "commands.hpp"
 #include "saco/core/error.hpp"
+#include "saco/core/stop_condition.hpp"
 #include "saco/experiment/bench_lock.hpp"
 #include "saco/experiment/report.hpp"
-#include "saco/planners/stop_condition.hpp"
 
 namespace saco::cli {
 namespace {

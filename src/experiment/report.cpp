@@ -18,13 +18,13 @@
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
 #include "saco/core/motion.hpp"
+#include "saco/core/stop_condition.hpp"
 #include "saco/experiment/run_log.hpp"
 #include "saco/io/atomic_file.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/map_io.hpp"
 #include "saco/io/plot.hpp"
 #include "saco/metrics/path_metrics.hpp"
-#include "saco/planners/stop_condition.hpp"
 
 namespace saco::experiment {
 namespace {

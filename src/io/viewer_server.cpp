@@ -15,10 +15,10 @@
 #include <system_error>
 #include <vector>
 
-#include "../serve/serve_api.hpp"
 #include "module_loader.hpp"
 #include "saco/core/error.hpp"
 #include "saco/io/map_io.hpp"
+#include "serve_api.hpp"
 
 namespace saco {
 namespace {

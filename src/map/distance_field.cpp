@@ -5,7 +5,7 @@
 
 #include "lower_envelope.hpp"
 #include "saco/core/error.hpp"
-#include "saco/planners/stop_condition.hpp"
+#include "saco/core/stop_condition.hpp"
 
 namespace saco {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "saco/core/rng.hpp"
-#include "saco/planners/detail/bucket_dijkstra.hpp"
-#include "saco/planners/detail/padded_grid.hpp"
+#include "search/bucket_dijkstra.hpp"
+#include "search/padded_grid.hpp"
 
 namespace saco {
 

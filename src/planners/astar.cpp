@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "saco/planners/detail/bucket_queue.hpp"
-#include "saco/planners/detail/lazy_array.hpp"
-#include "saco/planners/detail/open_entry.hpp"
-#include "saco/planners/detail/padded_grid.hpp"
 #include "saco/planners/turn_astar.hpp"
+#include "search/bucket_queue.hpp"
+#include "search/lazy_array.hpp"
+#include "search/open_entry.hpp"
+#include "search/padded_grid.hpp"
 #include "search_poll.hpp"
 
 namespace saco {

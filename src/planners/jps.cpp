@@ -4,10 +4,10 @@
 #include <cmath>
 
 #include "saco/planners/astar.hpp"
-#include "saco/planners/detail/lazy_array.hpp"
-#include "saco/planners/detail/open_entry.hpp"
-#include "saco/planners/detail/padded_grid.hpp"
 #include "saco/planners/turn_astar.hpp"
+#include "search/lazy_array.hpp"
+#include "search/open_entry.hpp"
+#include "search/padded_grid.hpp"
 #include "search_poll.hpp"
 
 namespace saco {

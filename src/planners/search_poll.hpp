@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <optional>
 
+#include "saco/core/stop_condition.hpp"
 #include "saco/planners/plan_result.hpp"
-#include "saco/planners/stop_condition.hpp"
 
 namespace saco::detail {
 

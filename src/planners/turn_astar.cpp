@@ -7,10 +7,10 @@
 #include <limits>
 #include <vector>
 
-#include "saco/planners/detail/bucket_dijkstra.hpp"
-#include "saco/planners/detail/bucket_queue.hpp"
-#include "saco/planners/detail/lazy_array.hpp"
-#include "saco/planners/detail/padded_grid.hpp"
+#include "search/bucket_dijkstra.hpp"
+#include "search/bucket_queue.hpp"
+#include "search/lazy_array.hpp"
+#include "search/padded_grid.hpp"
 #include "search_poll.hpp"
 
 namespace saco {

@@ -36,16 +36,16 @@
 #include <utility>
 #include <vector>
 
+#include "../io/serve_api.hpp"
 #include "http.hpp"
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/map_io.hpp"
-#include "saco/setup/plan_request.hpp"
 #include "saco/io/planner_json.hpp"
-#include "saco/setup/planning_map.hpp"
 #include "saco/planners/registry.hpp"
-#include "serve_api.hpp"
+#include "saco/setup/plan_request.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "viewer_assets.hpp"  // generated: kViewerAssets (cmake/SacoEmbed.cmake)
 
 namespace saco::serve_detail {

@@ -1,4 +1,4 @@
-#include "saco/planners/detail/bucket_queue.hpp"
+#include "search/bucket_queue.hpp"
 
 #include <gtest/gtest.h>
 

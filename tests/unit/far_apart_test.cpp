@@ -7,9 +7,9 @@
 #include <limits>
 
 #include "saco/map/far_apart.hpp"
-#include "saco/planners/detail/bucket_dijkstra.hpp"
-#include "saco/planners/detail/padded_grid.hpp"
 #include "saco/planners/registry.hpp"
+#include "search/bucket_dijkstra.hpp"
+#include "search/padded_grid.hpp"
 #include "support/test_support.hpp"
 
 namespace saco {

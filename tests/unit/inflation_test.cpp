@@ -7,7 +7,7 @@
 
 #include "saco/core/error.hpp"
 #include "saco/core/rng.hpp"
-#include "saco/planners/stop_condition.hpp"
+#include "saco/core/stop_condition.hpp"
 #include "support/test_support.hpp"
 
 namespace saco {

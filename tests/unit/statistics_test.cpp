@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "saco/experiment/statistics.hpp"
+#include "saco/statistics/statistics.hpp"
 
 namespace saco::experiment::stats {
 namespace {

@@ -18,7 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "saco/experiment/runner.hpp"
-#include "saco/experiment/statistics.hpp"
+#include "saco/statistics/statistics.hpp"
 
 namespace saco::experiment {
 

@@ -8,7 +8,7 @@
 
 #include "saco/core/grid.hpp"
 
-#include "saco/planners/stop_condition.hpp"
+#include "saco/core/stop_condition.hpp"
 
 namespace saco {
 

@@ -4,10 +4,9 @@
 #include <vector>
 
 #include "saco/core/grid.hpp"
+#include "saco/core/stop_condition.hpp"
 
 namespace saco {
-
-class StopCondition;
 
 /// Clearance field: for every cell, the Euclidean distance (in cells) from its centre to the
 /// centre of the nearest blocked cell; 0 on blocked cells. Exact (Felzenszwalb-Huttenlocher

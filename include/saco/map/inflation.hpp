@@ -18,10 +18,9 @@
 
 #include "saco/core/cell.hpp"
 #include "saco/core/grid.hpp"
+#include "saco/core/stop_condition.hpp"
 
 namespace saco {
-
-class StopCondition;
 
 /// A simple polygon (may be non-convex), vertices in map units, either orientation, not closed
 /// (the last vertex connects back to the first). A degenerate polygon (zero area) still blocks

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "saco/core/problem.hpp"
+#include "saco/core/stop_condition.hpp"
 #include "saco/planners/plan_result.hpp"
-#include "saco/planners/stop_condition.hpp"
 
 namespace saco {
 

@@ -10,10 +10,10 @@
 
 #include "saco/core/params.hpp"
 #include "saco/core/problem.hpp"
-#include "saco/setup/planning_map.hpp"
+#include "saco/core/stop_condition.hpp"
 #include "saco/planners/plan_report.hpp"
 #include "saco/planners/planner.hpp"
-#include "saco/planners/stop_condition.hpp"
+#include "saco/setup/planning_map.hpp"
 
 namespace saco {
 

@@ -10,11 +10,11 @@
 
 #include "saco/core/frame.hpp"
 #include "saco/core/problem.hpp"
+#include "saco/core/stop_condition.hpp"
 #include "saco/io/map_io.hpp"
 #include "saco/map/distance_field.hpp"
 #include "saco/map/inflation.hpp"
 #include "saco/planners/planner.hpp"
-#include "saco/planners/stop_condition.hpp"
 
 namespace saco {
 

@@ -15,7 +15,7 @@
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
 #include "saco/planners/aco/heuristics.hpp"
-#include "saco/planners/detail/bucket_dijkstra.hpp"
+#include "search/bucket_dijkstra.hpp"
 #include "worker_pool.hpp"
 
 namespace saco::aco {

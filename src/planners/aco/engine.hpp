@@ -21,11 +21,11 @@
 #include <vector>
 
 #include "saco/core/problem.hpp"
+#include "saco/core/stop_condition.hpp"
 #include "saco/planners/aco/config.hpp"
 #include "saco/planners/aco/heuristics.hpp"
-#include "saco/planners/detail/lazy_array.hpp"
-#include "saco/planners/detail/padded_grid.hpp"
-#include "saco/planners/stop_condition.hpp"
+#include "search/lazy_array.hpp"
+#include "search/padded_grid.hpp"
 
 namespace saco::aco::detail {
 

@@ -17,7 +17,7 @@
 #include "engine.hpp"
 #include "saco/core/error.hpp"
 #include "saco/planners/aco/heuristics.hpp"
-#include "saco/planners/detail/bucket_dijkstra.hpp"
+#include "search/bucket_dijkstra.hpp"
 
 namespace saco::aco::detail {
 

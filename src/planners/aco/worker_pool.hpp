@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "saco/core/error.hpp"
-#include "saco/planners/stop_condition.hpp"
+#include "saco/core/stop_condition.hpp"
 
 namespace saco::aco::detail {
 

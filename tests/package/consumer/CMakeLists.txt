@@ -61,8 +61,9 @@ if(SACO_CONSUMER_ISOLATED)
   endforeach()
 endif()
 
+# saco::core and saco::io are umbrellas (INTERFACE targets) over the layer libraries.
 if(SACO_EXPECT_SHARED)
-  foreach(t saco::core saco::io)
+  foreach(t saco::layer_core saco::layer_planners saco::layer_io saco::layer_experiment)
     if(TARGET ${t})
       get_target_property(type ${t} TYPE)
       if(NOT type STREQUAL "SHARED_LIBRARY")

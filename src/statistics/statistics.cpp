@@ -1,4 +1,4 @@
-#include "saco/experiment/statistics.hpp"
+#include "saco/statistics/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>

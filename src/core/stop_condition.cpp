@@ -1,4 +1,4 @@
-#include "saco/planners/stop_condition.hpp"
+#include "saco/core/stop_condition.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "saco/planners/detail/padded_grid.hpp"
+#include "search/padded_grid.hpp"
 
 #include <algorithm>
 

@@ -15,7 +15,7 @@
 #include <limits>
 #include <vector>
 
-#include "saco/planners/stop_condition.hpp"
+#include "saco/core/stop_condition.hpp"
 
 namespace saco::detail {
 
