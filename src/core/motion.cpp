@@ -15,25 +15,10 @@ int direction_between(Cell a, Cell b) {
     return -1;
 }
 
-std::string_view to_string(CornerRule rule) {
-    switch (rule) {
-        case CornerRule::NoCornerCutting:
-            return "no-corner-cutting";
-        case CornerRule::AllowIfOneSideFree:
-            return "allow-if-one-side-free";
-        case CornerRule::Allow:
-            return "allow";
-    }
-    return "?";
-}
+std::string_view to_string(CornerRule rule) { return enum_name(kCornerRuleNames, rule); }
 
 CornerRule parse_corner_rule(std::string_view text) {
-    for (auto rule :
-         {CornerRule::NoCornerCutting, CornerRule::AllowIfOneSideFree, CornerRule::Allow}) {
-        if (text == to_string(rule)) return rule;
-    }
-    throw ConfigError("unknown corner rule '" + std::string(text) +
-                      "' (valid: no-corner-cutting, allow-if-one-side-free, allow)");
+    return parse_enum_name(kCornerRuleNames, text, "corner rule");
 }
 
 }  // namespace saco

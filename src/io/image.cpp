@@ -17,23 +17,14 @@
 namespace saco {
 
 std::string_view to_string(OccupancyMode mode) {
-    switch (mode) {
-        case OccupancyMode::Trinary:
-            return "trinary";
-        case OccupancyMode::Scale:
-            return "scale";
-        case OccupancyMode::Raw:
-            return "raw";
-    }
-    return "trinary";
+    return enum_name(kOccupancyModeNames, mode, "trinary");
 }
 
 OccupancyMode parse_occupancy_mode(std::string_view text) {
-    for (const auto m : {OccupancyMode::Trinary, OccupancyMode::Scale, OccupancyMode::Raw}) {
-        if (text == to_string(m)) return m;
-    }
+    if (const auto mode = find_enum_name(kOccupancyModeNames, text)) return *mode;
+    // Quoted with escapes: the name comes from a map's YAML file.
     throw ConfigError("unknown occupancy mode " + detail::quote(text) +
-                      " (valid: trinary, scale, raw)");
+                      " (valid: " + enum_name_list(kOccupancyModeNames) + ")");
 }
 
 PixelClass classify_pixel(double value, std::uint32_t maxval, std::optional<double> alpha,

@@ -176,20 +176,11 @@ using Envelope = detail::LowerEnvelope;
 }  // namespace
 
 std::string_view to_string(InflationRule rule) {
-    switch (rule) {
-        case InflationRule::Overlap:
-            return "overlap";
-        case InflationRule::Centre:
-            return "centre";
-    }
-    return "overlap";
+    return enum_name(kInflationRuleNames, rule, "overlap");
 }
 
 InflationRule parse_inflation_rule(std::string_view text) {
-    if (text == "overlap") return InflationRule::Overlap;
-    if (text == "centre" || text == "center") return InflationRule::Centre;
-    throw ConfigError("unknown inflation rule '" + std::string(text) +
-                      "' (valid: overlap, centre)");
+    return parse_enum_name(kInflationRuleNames, text, "inflation rule");
 }
 
 void validate_scene(const Scene& scene) {

@@ -176,20 +176,16 @@ void GridSearch::check_limits(const Problem& problem, const PlanContext& context
 PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) {
     const double t0 = steady_seconds();
     PlanResult result;
-    result.seed = context.seed;
-    result.status = check_endpoints(problem);
-    if (result.status != PlanStatus::Solved) return result;
+    if (!open_plan(problem, context, result)) return result;
     if (needs_headings(problem)) {
         // Cell-space search cannot see headings; zero turn weights make this a shortest path.
         if (!heading_search_) heading_search_ = std::make_unique<TurnAStar>(TurnCostWeights{0, 0});
         return heading_search_->plan(problem, context);
     }
-    check_limits(problem, context);
-    if (!ws_) ws_ = std::make_unique<Workspace>();
-    Workspace& ws = *ws_;
     WorkPoll poll(context.stop);
-    if (!ws.prepare(problem.grid, problem.motion, poll))
-        return stopped_in_setup(result, context, t0);
+    Workspace* prepared = detail::prepare_workspace(*this, ws_, problem, context, poll);
+    if (prepared == nullptr) return stopped_in_setup(result, context, t0);
+    Workspace& ws = *prepared;
     result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
     const MotionModel motion = problem.motion;
     const double w = weight_;

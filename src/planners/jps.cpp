@@ -114,17 +114,7 @@ class Jumper {
     // The diagonal step from i in direction d (odd) under the corner rule.
     bool diagonal_ok(std::int32_t i, int d) const {
         if (!free(i + off_[d])) return false;
-        const bool a = free(i + off_[(d + 7) & 7]);
-        const bool b = free(i + off_[(d + 1) & 7]);
-        switch (rule_) {
-            case CornerRule::NoCornerCutting:
-                return a && b;
-            case CornerRule::AllowIfOneSideFree:
-                return a || b;
-            case CornerRule::Allow:
-                return true;
-        }
-        return false;
+        return corner_allows(rule_, free(i + off_[(d + 7) & 7]), free(i + off_[(d + 1) & 7]));
     }
     bool step_ok(std::int32_t i, int d) const {
         return (d & 1) ? diagonal_ok(i, d) : free(i + off_[d]);
@@ -306,19 +296,15 @@ void JumpPointSearch::check_limits(const Problem& problem, const PlanContext& co
 PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& context) {
     const double t0 = steady_seconds();
     PlanResult result;
-    result.seed = context.seed;
-    result.status = check_endpoints(problem);
-    if (result.status != PlanStatus::Solved) return result;
+    if (!open_plan(problem, context, result)) return result;
     if (needs_fallback(problem)) {
         if (!fallback_) fallback_ = std::make_unique<GridSearch>("jps", Heuristic::Octile);
         return fallback_->plan(problem, context);
     }
-    check_limits(problem, context);
-    if (!ws_) ws_ = std::make_unique<Workspace>();
-    Workspace& ws = *ws_;
     WorkPoll poll(context.stop);
-    if (!ws.prepare(problem.grid, problem.motion, poll))
-        return stopped_in_setup(result, context, t0);
+    Workspace* prepared = detail::prepare_workspace(*this, ws_, problem, context, poll);
+    if (prepared == nullptr) return stopped_in_setup(result, context, t0);
+    Workspace& ws = *prepared;
     result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
     const detail::PaddedGrid& pg = ws.grid;
     const std::int32_t pitch = pg.pitch();

@@ -9,37 +9,9 @@
 
 namespace saco {
 
-std::string_view to_string(PlanStatus status) {
-    switch (status) {
-        case PlanStatus::Solved:
-            return "solved";
-        case PlanStatus::NoPath:
-            return "no_path";
-        case PlanStatus::NotFound:
-            return "not_found";
-        case PlanStatus::InvalidStart:
-            return "invalid_start";
-        case PlanStatus::InvalidGoal:
-            return "invalid_goal";
-    }
-    return "?";
-}
+std::string_view to_string(PlanStatus status) { return enum_name(kPlanStatusNames, status); }
 
-std::string_view to_string(StopReason reason) {
-    switch (reason) {
-        case StopReason::Completed:
-            return "completed";
-        case StopReason::IterationLimit:
-            return "iteration_limit";
-        case StopReason::Stagnation:
-            return "stagnation";
-        case StopReason::TimeBudget:
-            return "time_budget";
-        case StopReason::Cancelled:
-            return "cancelled";
-    }
-    return "?";
-}
+std::string_view to_string(StopReason reason) { return enum_name(kStopReasonNames, reason); }
 
 PlanShape plan_shape(const Problem& problem, bool count_free) {
     const Grid& g = problem.grid;
@@ -51,6 +23,12 @@ PlanStatus check_endpoints(const Problem& problem) {
     if (!problem.grid.is_free(problem.start)) return PlanStatus::InvalidStart;
     if (!problem.grid.is_free(problem.goal)) return PlanStatus::InvalidGoal;
     return PlanStatus::Solved;
+}
+
+bool open_plan(const Problem& problem, const PlanContext& context, PlanResult& result) {
+    result.seed = context.seed;
+    result.status = check_endpoints(problem);
+    return result.status == PlanStatus::Solved;
 }
 
 PlanResult stopped_in_setup(PlanResult result, const PlanContext& context, double t0) {

@@ -118,15 +118,11 @@ void TurnAStar::check_limits(const Problem& problem, const PlanContext& context)
 PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     const double t0 = steady_seconds();
     PlanResult result;
-    result.seed = context.seed;
-    result.status = check_endpoints(problem);
-    if (result.status != PlanStatus::Solved) return result;
-    check_limits(problem, context);
-    if (!ws_) ws_ = std::make_unique<Workspace>();
-    Workspace& ws = *ws_;
+    if (!open_plan(problem, context, result)) return result;
     WorkPoll poll(context.stop);
-    if (!ws.prepare(problem.grid, problem.motion, poll))
-        return stopped_in_setup(result, context, t0);
+    Workspace* prepared = detail::prepare_workspace(*this, ws_, problem, context, poll);
+    if (prepared == nullptr) return stopped_in_setup(result, context, t0);
+    Workspace& ws = *prepared;
     const detail::PaddedGrid& pg = ws.grid;
     const MotionModel motion = problem.motion;
     const Cell gc = problem.goal;

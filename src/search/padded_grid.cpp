@@ -52,14 +52,9 @@ void row_moves(const std::uint8_t* up, const std::uint8_t* c, const std::uint8_t
         unsigned m = e | s << 2 | w << 4 | n << 6;
         if constexpr (kEight) {
             const unsigned se = dn[x + 1], sw = dn[x - 1], nw = up[x - 1], ne = up[x + 1];
-            unsigned a1, a3, a5, a7;  // side conditions of the four diagonals
-            if constexpr (kRule == CornerRule::NoCornerCutting) {
-                a1 = e & s, a3 = s & w, a5 = w & n, a7 = n & e;
-            } else if constexpr (kRule == CornerRule::AllowIfOneSideFree) {
-                a1 = e | s, a3 = s | w, a5 = w | n, a7 = n | e;
-            } else {
-                a1 = a3 = a5 = a7 = 1;
-            }
+            // Side conditions of the four diagonals.
+            const unsigned a1 = corner_allows(kRule, e, s), a3 = corner_allows(kRule, s, w),
+                           a5 = corner_allows(kRule, w, n), a7 = corner_allows(kRule, n, e);
             m |= (se & a1) << 1 | (sw & a3) << 3 | (nw & a5) << 5 | (ne & a7) << 7;
         }
         o[x] = static_cast<std::uint8_t>(m & (0u - c[x]));  // blocked cells have no moves

@@ -13,18 +13,9 @@ namespace saco {
 namespace {
 
 bool corner_passable(const Grid& grid, Cell side_a, Cell side_b, const MotionModel& motion) {
-    const bool a = grid.is_free(side_a), b = grid.is_free(side_b);
     const CornerRule rule =
         motion.connectivity == Connectivity::Four ? CornerRule::NoCornerCutting : motion.corner;
-    switch (rule) {
-        case CornerRule::NoCornerCutting:
-            return a && b;
-        case CornerRule::AllowIfOneSideFree:
-            return a || b;
-        case CornerRule::Allow:
-            return true;
-    }
-    return false;
+    return corner_allows(rule, grid.is_free(side_a), grid.is_free(side_b));
 }
 
 double distance(Point a, Point b) { return std::hypot(b.x - a.x, b.y - a.y); }
@@ -289,24 +280,10 @@ std::vector<Point> smooth_curve(const Problem& problem, std::span<const Point> w
     return out;
 }
 
-std::string_view to_string(SmoothMode mode) {
-    switch (mode) {
-        case SmoothMode::None:
-            return "none";
-        case SmoothMode::Prune:
-            return "prune";
-        case SmoothMode::Curve:
-            return "curve";
-    }
-    return "none";
-}
+std::string_view to_string(SmoothMode mode) { return enum_name(kSmoothModeNames, mode, "none"); }
 
 SmoothMode parse_smooth_mode(std::string_view text) {
-    if (text == "none") return SmoothMode::None;
-    if (text == "prune") return SmoothMode::Prune;
-    if (text == "curve") return SmoothMode::Curve;
-    throw ConfigError("unknown smoothing mode '" + std::string(text) +
-                      "' (valid: none, prune, curve)");
+    return parse_enum_name(kSmoothModeNames, text, "smoothing mode");
 }
 
 std::vector<Point> smooth(const Problem& problem, std::span<const Cell> path, SmoothMode mode,

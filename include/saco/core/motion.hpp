@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "saco/core/enum_names.hpp"
 #include "saco/core/grid.hpp"
 
 namespace saco {
@@ -17,6 +18,27 @@ enum class CornerRule {
     AllowIfOneSideFree,  ///< at least one side cell free
     Allow,               ///< any diagonal between free cells
 };
+
+inline constexpr EnumNames<CornerRule, 3> kCornerRuleNames = {{
+    {CornerRule::NoCornerCutting, "no-corner-cutting"},
+    {CornerRule::AllowIfOneSideFree, "allow-if-one-side-free"},
+    {CornerRule::Allow, "allow"},
+}};
+
+/// The corner rule itself: whether a diagonal step may pass between its two side cells, given
+/// whether each is free. T is bool, or an unsigned 0/1 in the move-mask loops (padded_grid.cpp).
+template <class T>
+constexpr T corner_allows(CornerRule rule, T side_a, T side_b) {
+    switch (rule) {
+        case CornerRule::NoCornerCutting:
+            return static_cast<T>(side_a & side_b);
+        case CornerRule::AllowIfOneSideFree:
+            return static_cast<T>(side_a | side_b);
+        case CornerRule::Allow:
+            return T{1};
+    }
+    return T{0};
+}
 
 /// The eight move directions. Even = straight, odd = diagonal; y grows southwards (down the file).
 /// Direction d + 1 (mod 8) is 45 degrees clockwise on screen from d.
@@ -53,17 +75,7 @@ struct MotionModel {
         const Cell to = step(from, dir);
         if (!grid.is_free(to)) return false;
         if (!is_diagonal(dir)) return true;
-        const bool side_a = grid.is_free({to.x, from.y});
-        const bool side_b = grid.is_free({from.x, to.y});
-        switch (corner) {
-            case CornerRule::NoCornerCutting:
-                return side_a && side_b;
-            case CornerRule::AllowIfOneSideFree:
-                return side_a || side_b;
-            case CornerRule::Allow:
-                return true;
-        }
-        return false;
+        return corner_allows(corner, grid.is_free({to.x, from.y}), grid.is_free({from.x, to.y}));
     }
     friend bool operator==(const MotionModel&, const MotionModel&) = default;
 };

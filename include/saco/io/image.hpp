@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "saco/core/enum_names.hpp"
 #include "saco/core/grid.hpp"
 #include "saco/io/memory_budget.hpp"
 #include "saco/io/read_stop.hpp"
@@ -20,6 +21,12 @@ enum class OccupancyMode {
               ///< translucent pixels are unknown
     Raw,      ///< the pixel value (0..255 scale) is the occupancy percent; above 100 = unknown
 };
+
+inline constexpr EnumNames<OccupancyMode, 3> kOccupancyModeNames = {{
+    {OccupancyMode::Trinary, "trinary"},
+    {OccupancyMode::Scale, "scale"},
+    {OccupancyMode::Raw, "raw"},
+}};
 
 std::string_view to_string(OccupancyMode mode);  ///< "trinary", "scale", "raw"
 /// Parses "trinary", "scale" or "raw"; throws ConfigError listing them.

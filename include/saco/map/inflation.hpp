@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "saco/core/cell.hpp"
+#include "saco/core/enum_names.hpp"
 #include "saco/core/grid.hpp"
 #include "saco/core/stop_condition.hpp"
 
@@ -46,6 +47,12 @@ enum class InflationRule {
     /// but not the diagonal ones.
     Centre,
 };
+
+inline constexpr EnumNames<InflationRule, 3> kInflationRuleNames = {{
+    {InflationRule::Overlap, "overlap"},
+    {InflationRule::Centre, "centre"},
+    {InflationRule::Centre, "center", false},
+}};
 
 std::string_view to_string(InflationRule rule);
 /// Parses "overlap" or "centre" (also "center"); throws ConfigError listing the valid names.

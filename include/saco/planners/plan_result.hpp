@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "saco/core/cell.hpp"
+#include "saco/core/enum_names.hpp"
 
 namespace saco {
 
@@ -25,6 +26,22 @@ enum class StopReason {
     TimeBudget,
     Cancelled,
 };
+
+inline constexpr EnumNames<PlanStatus, 5> kPlanStatusNames = {{
+    {PlanStatus::Solved, "solved"},
+    {PlanStatus::NoPath, "no_path"},
+    {PlanStatus::NotFound, "not_found"},
+    {PlanStatus::InvalidStart, "invalid_start"},
+    {PlanStatus::InvalidGoal, "invalid_goal"},
+}};
+
+inline constexpr EnumNames<StopReason, 5> kStopReasonNames = {{
+    {StopReason::Completed, "completed"},
+    {StopReason::IterationLimit, "iteration_limit"},
+    {StopReason::Stagnation, "stagnation"},
+    {StopReason::TimeBudget, "time_budget"},
+    {StopReason::Cancelled, "cancelled"},
+}};
 
 std::string_view to_string(PlanStatus status);
 std::string_view to_string(StopReason reason);

@@ -107,6 +107,11 @@ std::int64_t memory_limit_bytes(double mib);
 /// InvalidStart / InvalidGoal when the endpoint is outside the map or blocked, Solved otherwise.
 PlanStatus check_endpoints(const Problem& problem);
 
+/// The opening of every plan(): `result` gets the run's seed and the endpoints' status
+/// (check_endpoints). False when an endpoint is outside the map or blocked: plan() then returns
+/// `result` as it is.
+bool open_plan(const Problem& problem, const PlanContext& context, PlanResult& result);
+
 /// The result of a run whose stop condition was reached in its set-up, before the search:
 /// not_found, stop_reason time_budget or cancelled, runtime since `t0` (steady_seconds()).
 PlanResult stopped_in_setup(PlanResult result, const PlanContext& context, double t0);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "saco/core/cell.hpp"
+#include "saco/core/enum_names.hpp"
 #include "saco/core/grid.hpp"
 #include "saco/core/motion.hpp"
 #include "saco/core/problem.hpp"
@@ -60,6 +61,12 @@ enum class SmoothMode {
     Prune,  ///< line-of-sight pruning
     Curve,  ///< pruning, then the sampled curve
 };
+
+inline constexpr EnumNames<SmoothMode, 3> kSmoothModeNames = {{
+    {SmoothMode::None, "none"},
+    {SmoothMode::Prune, "prune"},
+    {SmoothMode::Curve, "curve"},
+}};
 
 std::string_view to_string(SmoothMode mode);
 /// Parses "none", "prune" or "curve"; throws ConfigError listing the valid names.

@@ -183,14 +183,12 @@ std::string Colony::diagnose(const PlanResult& r, std::uint64_t over_length,
 PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
     const double t0 = steady_seconds();
     PlanResult result;
-    result.seed = context.seed;
     const auto finish = [&](PlanResult& r) -> PlanResult {
         r.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
         r.stats.expansions = r.stats.ant_steps;
         return std::move(r);
     };
-    result.status = check_endpoints(problem);
-    if (result.status != PlanStatus::Solved) return finish(result);
+    if (!open_plan(problem, context, result)) return finish(result);
     if (problem.start == problem.goal) {
         result.path = {problem.start};
         return finish(result);
