@@ -11,7 +11,6 @@ namespace saco::experiment::stats {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The median of two middle order statistics a <= b, as quantile_type7 computes it for finite
 /// values; (x, +inf) gives +inf and (+inf, +inf) stays +inf instead of inf - inf = NaN.
