@@ -36,6 +36,7 @@
 #include <utility>
 #include <vector>
 
+#include "../io/serve_api.hpp"
 #include "http.hpp"
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
@@ -45,7 +46,6 @@
 #include "saco/planners/registry.hpp"
 #include "saco/setup/plan_request.hpp"
 #include "saco/setup/planning_map.hpp"
-#include "serve_api.hpp"
 #include "viewer_assets.hpp"  // generated: kViewerAssets (cmake/SacoEmbed.cmake)
 
 namespace saco::serve_detail {

@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "saco/core/cell.hpp"
+#include "saco/core/enum_names.hpp"
 #include "saco/core/grid.hpp"
+#include "saco/core/stop_condition.hpp"
 
 namespace saco {
-
-class StopCondition;
 
 /// A simple polygon (may be non-convex), vertices in map units, either orientation, not closed
 /// (the last vertex connects back to the first). A degenerate polygon (zero area) still blocks
@@ -47,6 +47,12 @@ enum class InflationRule {
     /// but not the diagonal ones.
     Centre,
 };
+
+inline constexpr EnumNames<InflationRule, 3> kInflationRuleNames = {{
+    {InflationRule::Overlap, "overlap"},
+    {InflationRule::Centre, "centre"},
+    {InflationRule::Centre, "center", false},
+}};
 
 std::string_view to_string(InflationRule rule);
 /// Parses "overlap" or "centre" (also "center"); throws ConfigError listing the valid names.

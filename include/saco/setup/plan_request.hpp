@@ -21,11 +21,11 @@
 #include "saco/core/frame.hpp"
 #include "saco/core/params.hpp"
 #include "saco/core/problem.hpp"
+#include "saco/core/stop_condition.hpp"
 #include "saco/io/json.hpp"
 #include "saco/planners/plan_report.hpp"
 #include "saco/planners/planner.hpp"
 #include "saco/planners/registry.hpp"
-#include "saco/planners/stop_condition.hpp"
 #include "saco/setup/planning_map.hpp"
 
 namespace saco {
