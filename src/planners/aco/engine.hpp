@@ -7,8 +7,9 @@
 //   construct.cpp  one ant's walk: the transition rule (Eqs. 12 / 28) with Eqs. 4-5
 //   pheromone.cpp  deposit and update (Eqs. 15-17 / 20-21), the tables the ants read
 //   straighten.cpp procedure step (5): the iteration best straightened on the grid
-//   colony.cpp     the loop: initial path, construct (local update), reduce, fitness
-//                  (Eqs. 18-19, 22-23), update, stop
+//   colony.cpp     the loop as the paper's procedure, one method per step: initial path,
+//                  construct (local update), fitness (Eqs. 18-19, 22-23) and the best,
+//                  update, stop
 //
 // Tables live on "rows": one row per cell that has a legal move, eight edges per row. Cells
 // outside the corridor or without moves have no row, so a map's size costs a few bytes per

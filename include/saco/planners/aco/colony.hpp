@@ -1,15 +1,17 @@
 #pragma once
-// The colony engine: one canonical ant colony loop shared by aco, iaco and saco.
+// The colony engine: one canonical ant colony loop shared by aco, iaco and saco, written as the
+// paper's procedure (Section 4, steps (1)-(6)):
 //
-//   prepare (once per plan): move masks (motion model, corner rule, Eq. 26 pockets, dead-end
+//   (1) prepare (once per plan): move masks (motion model, corner rule, Eq. 26 pockets, dead-end
 //     pruning), guidance (cost-to-go field, corridor), heuristic tables (Eqs. 13/25, 24, 27),
-//     pheromone tau0, reachability check
+//     pheromone tau0, reachability check; optionally a random initial path
 //   per iteration k = 1..T:
-//     construct all M ants in parallel (pheromone read-only, one RNG stream per (seed, k, ant))
-//     evaluate fitness (Eqs. 18-19, 22-23 or length), reduce in ant order: iteration best,
-//       best so far
-//     evaporate + deposit (Eqs. 15-17 or 20-21), refresh the tau^alpha eta^beta cache
-//     trace, then stop on T, stagnation K, time budget or cancellation
+//     (2) construct all M ants in parallel (pheromone read-only, one RNG stream per (seed, k,
+//       ant)), or one after another with (3)'s local update
+//     (4) evaluate fitness (Eqs. 18-19, 22-23 or length), reduce in ant order: iteration best,
+//       (5) optionally straightened, best so far
+//     (3) evaporate + deposit (Eqs. 15-17 or 20-21), refresh the tau^alpha eta^beta cache
+//     trace, then (6) stop on T, stagnation K, time budget or cancellation
 
 #include <array>
 #include <memory>
@@ -23,7 +25,8 @@ namespace saco::aco {
 
 namespace detail {
 struct Engine;
-}
+struct RunState;
+}  // namespace detail
 
 class Colony {
   public:
@@ -62,6 +65,18 @@ class Colony {
     void update_pheromone(const std::vector<std::vector<Cell>>& paths);
 
   private:
+    // The steps of the paper's procedure as run() calls them (colony.cpp, "The procedure");
+    // `run` is the state of one call.
+    bool initial_path(detail::RunState& run);               // (1)
+    bool move_ants(detail::RunState& run);                  // (2), with (3)'s local update
+    void evaluate_ants(detail::RunState& run);              // (4): Eqs. 18-19, 22-23
+    void select_best(detail::RunState& run);                // (4)
+    void smooth_iteration_best(detail::RunState& run);      // (5)
+    void update_pheromone_globally(detail::RunState& run);  // (3): Eqs. 15-17 / 20-21
+    void record_iteration(detail::RunState& run);           // the trace, the observer
+    bool termination_reached(detail::RunState& run) const;  // (6)
+    PlanResult finish_run(detail::RunState& run) const;     // (6)
+    void observe(detail::RunState& run, std::uint64_t iteration) const;
     std::string diagnose(const PlanResult& result, std::uint64_t over_length,
                          std::uint64_t step_limited) const;
     ColonyConfig config_;
