@@ -314,7 +314,9 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
                     std::vector<double> field;
                     run_one(req, records[reps[p]].spec, &field);
                     // No ant reaches a blocked cell or one cut off from the start: those have
-                    // no pheromone to show (grey, "unreachable"), not a pheromone of zero.
+                    // no pheromone to show (grey, "unreachable"), not a pheromone of zero. A cell
+                    // without an edge of the colony (pruned, outside the corridor) is 0, grey on
+                    // the log scale too.
                     const std::vector<std::uint8_t> reach =
                         reachable_from(map.map->grid, req.motion, prob.start);
                     for (std::size_t i = 0; i < field.size() && i < reach.size(); ++i) {
@@ -328,7 +330,7 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
                     hm.no_value_label = "unreachable";
                     hm.title = req.planners[p].label + " pheromone after seed " +
                                std::to_string(records[reps[p]].spec.seed) + " on " + map.label;
-                    hm.value_label = "pheromone (sum over outgoing edges, log scale)";
+                    hm.value_label = "pheromone (largest on a cell's outgoing edges, log scale)";
                     hm.log_scale = true;
                     both(
                         req,

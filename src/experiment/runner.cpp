@@ -230,8 +230,7 @@ RunRecord run_one(const Request& request, const RunSpec& spec, std::vector<doubl
     const PlannerConfig& cfg = request.planners[spec.planner];
     auto planner = find_planner(cfg.planner).make(cfg.params);
     RunRecord rec{spec, execute(request, spec, *planner), std::nullopt};
-    if (pheromone)
-        *pheromone = planner->cell_pheromone(request.maps[spec.map].map->grid, request.motion);
+    if (pheromone) *pheromone = planner->cell_pheromone(request.maps[spec.map].map->grid);
     return rec;
 }
 

@@ -103,6 +103,40 @@ TEST_P(ObserverTest, SameResultAndCalledEveryKAndAtTheEnd) {
     }
 }
 
+// One meaning of the pheromone at a cell: the bench's pictures (Planner::cell_pheromone, after
+// the run) show what the viewer's last frame (after the last iteration) shows, at every cell.
+TEST_P(ObserverTest, BenchPictureShowsTheTracesLastPheromone) {
+    const Grid grid = test::random_grid(16, 16, 0.08, 3);
+    const Problem problem{grid, {0, 0}, {15, 15}};
+    const PlannerInfo& info = find_planner(GetParam());
+    auto planner =
+        info.make(resolve_params(info.name, info.params, {{"ants", "20"}, {"iterations", "23"}}));
+    std::vector<double> last;
+    IterationObserver observer;
+    observer.every = 1000;  // the last iteration only
+    observer.on_iteration = [&](const IterationView& v) {
+        last.clear();
+        for (std::int32_t y = 0; y < grid.height(); ++y)
+            for (std::int32_t x = 0; x < grid.width(); ++x) last.push_back(v.pheromone({x, y}));
+    };
+    PlanContext context;
+    context.seed = 7;
+    context.observer = &observer;
+    ASSERT_TRUE(planner->plan(problem, context).solved());
+    const std::vector<double> picture = planner->cell_pheromone(grid);
+    ASSERT_EQ(picture.size(), last.size());
+    for (std::int32_t y = 0; y < grid.height(); ++y) {
+        for (std::int32_t x = 0; x < grid.width(); ++x) {
+            const auto i = static_cast<std::size_t>(y * grid.width() + x);
+            if (grid.is_blocked({x, y})) {
+                EXPECT_TRUE(std::isnan(picture[i])) << x << "," << y;
+            } else {
+                EXPECT_EQ(picture[i], last[i]) << GetParam() << " at " << x << "," << y;
+            }
+        }
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Colony, ObserverTest,
                          ::testing::Values("aco", "iaco", "saco", "saco-paper"),
                          [](const auto& param_info) {

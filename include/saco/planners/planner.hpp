@@ -28,8 +28,8 @@ struct IterationView {
     std::uint64_t iteration = 0;                   ///< iterations done (0: the initial path only)
     const std::vector<Cell>* best_path = nullptr;  ///< best so far; empty when none yet
     double best_length = 0.0;                      ///< its length in cells; infinity when none
-    /// The pheromone at a cell of the grid: the largest on its outgoing edges, 0 for a cell
-    /// without a legal move.
+    /// The pheromone at a cell of the grid: the largest on its legal outgoing edges, 0 for a
+    /// cell without a legal move (aco::Colony::cell_pheromone, as Planner::cell_pheromone).
     std::function<double(Cell)> pheromone;
 };
 
@@ -90,12 +90,12 @@ class Planner {
         (void)shape;
         (void)context;
     }
-    /// After plan(), for a planner whose traits declare a pheromone field: the pheromone at each
-    /// cell of `grid` (row-major; the sum over the cell's steps that `motion` allows), NaN at
-    /// blocked cells. Empty for every other planner.
-    virtual std::vector<double> cell_pheromone(const Grid& grid, const MotionModel& motion) const {
+    /// After plan() on `grid`, for a planner whose traits declare a pheromone field: the
+    /// pheromone at each cell (row-major; as IterationView::pheromone: the largest on the cell's
+    /// legal outgoing edges, 0 for a free cell without one), NaN at blocked cells. Empty for
+    /// every other planner.
+    virtual std::vector<double> cell_pheromone(const Grid& grid) const {
         (void)grid;
-        (void)motion;
         return {};
     }
 };

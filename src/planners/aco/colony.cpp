@@ -70,6 +70,10 @@ double Colony::pheromone(Cell at, int dir) const {
     return engine_->pheromone_at(engine_->pg.index(at), dir);
 }
 
+double Colony::cell_pheromone(Cell at) const {
+    return engine_ ? engine_->cell_pheromone(engine_->pg.index(at)) : 0.0;
+}
+
 void Colony::set_pheromone(Cell at, int dir, double value) {
     engine_->set_pheromone_at(engine_->pg.index(at), dir, value);
 }
@@ -630,15 +634,7 @@ void Colony::observe(RunState& run, std::uint64_t iteration) const {
     view.iteration = iteration;
     view.best_path = &path;
     view.best_length = run.have_best ? run.best.length : std::numeric_limits<double>::infinity();
-    view.pheromone = [&e](Cell c) {
-        const std::int32_t u = e.pg.index(c);
-        if (e.row_of[static_cast<std::size_t>(u)] < 0) return 0.0;
-        double m = 0.0;
-        for (int d = 0; d < 8; ++d)
-            if ((e.mask[static_cast<std::size_t>(u)] >> d) & 1u)
-                m = std::max(m, e.pheromone_at(u, d));
-        return m;
-    };
+    view.pheromone = [&e](Cell c) { return e.cell_pheromone(e.pg.index(c)); };
     run.observer->on_iteration(view);
     run.observed = iteration;
 }
@@ -720,19 +716,15 @@ void ColonyPlanner::check_limits(const Problem& problem, const PlanContext& cont
     check_resources(name_, colony_.config(), problem.grid, context.threads, context.limits);
 }
 
-std::vector<double> ColonyPlanner::cell_pheromone(const Grid& grid,
-                                                  const MotionModel& motion) const {
+std::vector<double> ColonyPlanner::cell_pheromone(const Grid& grid) const {
     std::vector<double> out(static_cast<std::size_t>(grid.size()),
                             std::numeric_limits<double>::quiet_NaN());
     for (std::int32_t y = 0; y < grid.height(); ++y) {
         for (std::int32_t x = 0; x < grid.width(); ++x) {
             const Cell c{x, y};
             if (!grid.is_free(c)) continue;
-            double sum = 0.0;
-            for (int d = 0; d < kNumDirections; ++d)
-                if (motion.can_step(grid, c, d)) sum += colony_.pheromone(c, d);
             out[static_cast<std::size_t>(y) * static_cast<std::size_t>(grid.width()) +
-                static_cast<std::size_t>(x)] = sum;
+                static_cast<std::size_t>(x)] = colony_.cell_pheromone(c);
         }
     }
     return out;

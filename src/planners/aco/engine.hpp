@@ -203,6 +203,11 @@ struct Engine {
         }
     }
     double pheromone_at(std::int32_t u, int d) const;
+    /// The pheromone at padded cell u: the largest on its legal outgoing edges, 0 for a cell
+    /// without a row (blocked, no legal move, outside the corridor). The one definition behind
+    /// the viewer's trace (IterationView::pheromone) and the bench's pictures
+    /// (Planner::cell_pheromone); pheromone.cpp says why the largest.
+    double cell_pheromone(std::int32_t u) const;
     void set_pheromone_at(std::int32_t u, int d, double value);
     /// Eqs. 16-17 on the path from padded cell `from` along dirs[0..steps).
     void deposit_path(std::int32_t from, const std::uint8_t* dirs, std::int64_t steps,

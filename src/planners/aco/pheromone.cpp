@@ -85,6 +85,23 @@ double Engine::pheromone_at(std::int32_t u, int d) const {
     return ex < 0 ? tau_bg : tau[static_cast<std::size_t>(ex) * 8 + d];
 }
 
+// The pheromone at a cell, for the viewer's trace and the bench's pictures alike. A reader of a
+// pheromone picture looks for the colony's trail, so a cell is as bright as the strongest trail
+// leaving it: on a reinforced path each cell has one strong edge (the move the path makes there)
+// beside edges near the background, and the picture draws the path at the strength of its
+// edges. A sum over the edges would add the background of every legal move: open cells (8
+// moves) would outshine cells by walls and in corridors (2-5 moves) where no ant ever passed,
+// and a trail would be weighed by its cell's number of moves. The paper prints no pheromone
+// figure (Figs. 6-12 are paths and fitness curves), so nothing there to match. The edges are
+// the colony's own (motion model, corner rule, pockets, pruning, corridor): those the ants walk.
+double Engine::cell_pheromone(std::int32_t u) const {
+    if (row_of[static_cast<std::size_t>(u)] < 0) return 0.0;
+    double m = 0.0;
+    for (int d = 0; d < 8; ++d)
+        if ((mask[static_cast<std::size_t>(u)] >> d) & 1u) m = std::max(m, pheromone_at(u, d));
+    return m;
+}
+
 void Engine::set_pheromone_at(std::int32_t u, int d, double value) {
     const std::int32_t row = row_of[static_cast<std::size_t>(u)];
     if (row < 0) return;  // a cell without moves has no edges

@@ -49,6 +49,10 @@ class Colony {
     /// `prev_dir` (-1 = first move), ignoring the taboo list; 0 for refused moves.
     std::array<double, 8> transition_weights(Cell at, int prev_dir) const;
     double pheromone(Cell at, int dir) const;
+    /// The pheromone at a cell: the largest on its legal outgoing edges, 0 for a cell without a
+    /// legal move (the one meaning of the viewer's trace and the bench's pictures); 0 before
+    /// the first run.
+    double cell_pheromone(Cell at) const;
     void set_pheromone(Cell at, int dir, double tau);
     /// Constructs one ant of iteration `iteration` (1-based) with the current pheromone, as
     /// run() would; returns the number of moves made (steps back included). The path
@@ -112,7 +116,7 @@ class ColonyPlanner final : public Planner {
     void check_limits(const Problem& problem, const PlanContext& context) const override;
     double memory_estimate(const PlanShape& shape, const PlanContext& context) const override;
     void check_shape(const PlanShape& shape, const PlanContext& context) const override;
-    std::vector<double> cell_pheromone(const Grid& grid, const MotionModel& motion) const override;
+    std::vector<double> cell_pheromone(const Grid& grid) const override;
     Colony& colony() { return colony_; }
 
   private:
