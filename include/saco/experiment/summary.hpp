@@ -6,7 +6,9 @@
 // figures, what a reviewer asks for (statistics.hpp, docs/bench.md "Statistics"): a Wilson
 // interval of each success rate, bootstrap intervals of the medians, a median over all runs
 // that counts a failed run instead of dropping it, and paired comparisons of the planners
-// (Wilcoxon signed-rank, Holm-corrected, with A12).
+// (Wilcoxon signed-rank, Holm-corrected, with A12). The aggregation is src/experiment/summary.cpp;
+// each output format has its file: summary_json.cpp, summary_markdown.cpp, summary_csv.cpp and
+// summary_ompl.cpp.
 
 #include <cstdint>
 #include <iosfwd>
