@@ -150,8 +150,9 @@ TEST_F(Cli, NoPathExitsWithTwo) {
 
 // The reported case: the matrix map "1 0 / 0 1 / 0 1" (3 rows, 2 columns), from (0,2) to (1,0).
 // The only way is north to (0,1), then the diagonal past two blocked corners: legal under
-// `--corner allow` only. astar finds it, and so must every colony planner (aco, iaco, saco and
-// any other registered one: exit 0, solved); under the default rule there is no path (exit 2).
+// `--corner allow` only. astar finds it, and so must every colony planner (aco, iaco, saco,
+// saco-paper and any other registered one: exit 0, solved); under the default rule there is
+// no path (exit 2).
 TEST_F(Cli, CornerAllowReproIsSolvedByEveryPlanner) {
     const std::string m = file("repro.txt", "1 0\n0 1\n0 1\n");
     std::vector<std::string> planners = {"astar", "aco", "iaco", "saco"};

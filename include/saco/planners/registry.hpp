@@ -43,6 +43,6 @@ std::unique_ptr<Planner> make_planner(std::string_view name, const ParamOverride
 }  // namespace saco
 
 namespace saco {
-/// Appends the ant colony planners (aco, iaco, saco); defined with the colony engine.
+/// Appends the ant colony planners (aco, iaco, saco, saco-paper); defined with the colony engine.
 void register_colony_planners(std::vector<PlannerInfo>& registry);
 }  // namespace saco

@@ -1,7 +1,8 @@
-// The colony loop shared by aco, iaco and saco, written as the paper's procedure, one method per
-// step (below, "The procedure"): construct every ant (construct.cpp), fitness (Eqs. 18-19,
-// 22-23) and the best, evaporate and deposit (pheromone.cpp), stop on T, stagnation K, a time
-// budget or cancellation. Preparation is in guidance.cpp and moves.cpp.
+// The colony loop shared by every colony planner (aco, iaco, saco, saco-paper: register.cpp),
+// written as the paper's procedure, one method per step (below, "The procedure"): construct
+// every ant (construct.cpp), fitness (Eqs. 18-19, 22-23) and the best, evaporate and deposit
+// (pheromone.cpp), stop on T, stagnation K, a time budget or cancellation. Preparation is in
+// guidance.cpp and moves.cpp.
 
 #include "saco/planners/aco/colony.hpp"
 

@@ -1,7 +1,7 @@
-// Parameter tables and registration of the colony planners (aco, iaco, saco). Keys follow the
-// paper's symbols; defaults are Table 2's, plus documented choices where the paper is silent or
-// where its literal rule missed the quality targets (docs/planners/{aco,iaco,saco}.md,
-// docs/aco-experiments.md).
+// Parameter tables and registration of the colony planners (aco, iaco, saco, saco-paper: the
+// calls of register_colony_planners at the end). Keys follow the paper's symbols; defaults are
+// Table 2's, plus documented choices where the paper is silent or where its literal rule missed
+// the quality targets (docs/planners/{aco,iaco,saco,saco-paper}.md, docs/aco-experiments.md).
 
 #include <cmath>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
-// The colony engine: one canonical ant colony loop shared by aco, iaco and saco, written as the
-// paper's procedure (Section 4, steps (1)-(6)):
+// The colony engine: one canonical ant colony loop shared by every colony planner (aco, iaco,
+// saco, saco-paper: register.cpp), written as the paper's procedure (Section 4, steps (1)-(6)):
 //
 //   (1) prepare (once per plan): move masks (motion model, corner rule, Eq. 26 pockets, dead-end
 //     pruning), guidance (cost-to-go field, corridor), heuristic tables (Eqs. 13/25, 24, 27),

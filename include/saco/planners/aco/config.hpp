@@ -1,7 +1,7 @@
 #pragma once
-// Configuration of the colony engine. The three planners (aco, iaco, saco) are one engine with
-// different configs: the transition-rule terms, the pseudo-random schedule, the pheromone rule,
-// the fitness and the pocket rules. Parameter tables live in register.cpp.
+// Configuration of the colony engine. The colony planners (aco, iaco, saco, saco-paper) are one
+// engine with different configs: the transition-rule terms, the pseudo-random schedule, the
+// pheromone rule, the fitness and the pocket rules. Parameter tables live in register.cpp.
 
 #include <cstdint>
 #include <vector>
@@ -138,7 +138,7 @@ struct ColonyConfig {
 /// Throws ConfigError listing every inconsistency (e.g. w_d = lambda = 0).
 void validate(const ColonyConfig& config);
 
-/// Parameter tables of the three planners (key, type, default, range, meaning).
+/// Parameter tables of the colony planners (key, type, default, range, meaning).
 const std::vector<ParamSpec>& aco_params();
 const std::vector<ParamSpec>& iaco_params();
 const std::vector<ParamSpec>& saco_params();
