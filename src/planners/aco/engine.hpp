@@ -7,8 +7,9 @@
 //   construct.cpp  one ant's walk: the transition rule (Eqs. 12 / 28) with Eqs. 4-5
 //   pheromone.cpp  deposit and update (Eqs. 15-17 / 20-21), the tables the ants read
 //   straighten.cpp procedure step (5): the iteration best straightened on the grid
-//   colony.cpp     the loop: initial path, construct (local update), reduce, fitness
-//                  (Eqs. 18-19, 22-23), update, stop
+//   colony.cpp     the loop as the paper's procedure, one method per step: initial path,
+//                  construct (local update), fitness (Eqs. 18-19, 22-23) and the best,
+//                  update, stop
 //
 // Tables live on "rows": one row per cell that has a legal move, eight edges per row. Cells
 // outside the corridor or without moves have no row, so a map's size costs a few bytes per
@@ -202,6 +203,11 @@ struct Engine {
         }
     }
     double pheromone_at(std::int32_t u, int d) const;
+    /// The pheromone at padded cell u: the largest on its legal outgoing edges, 0 for a cell
+    /// without a row (blocked, no legal move, outside the corridor). The one definition behind
+    /// the viewer's trace (IterationView::pheromone) and the bench's pictures
+    /// (Planner::cell_pheromone); pheromone.cpp says why the largest.
+    double cell_pheromone(std::int32_t u) const;
     void set_pheromone_at(std::int32_t u, int d, double value);
     /// Eqs. 16-17 on the path from padded cell `from` along dirs[0..steps).
     void deposit_path(std::int32_t from, const std::uint8_t* dirs, std::int64_t steps,
