@@ -123,3 +123,23 @@ def test_planners_lists_the_cli_registry(cli_json):
     assert saco.planners("astar") == cli_json("planners", "astar", "--json")["planners"]
     saco_params = {p["key"]: p for p in saco.planners("saco")[0]["params"]}
     assert saco_params["ants"]["default_value"] == 40
+
+
+def test_a_typed_result_says_what_its_document_says_and_pickles():
+    import pickle
+    m = saco.load_map(PAPER20)
+    for planner, kwargs in (("astar", {}), ("saco", {"seed": 5, "trace": {"every": 10}}),
+                            ("astar", {"max_length": 20})):
+        r = m.plan((0, 0), (19, 19), planner=planner, **kwargs)
+        doc = r.to_dict()
+        for key in ("status", "stop_reason", "diagnosis", "planner", "params", "seed", "threads",
+                    "cost", "metrics", "smoothed_metrics", "stats", "trace"):
+            assert getattr(r, key) == doc[key], key
+        assert r.path.tolist() == doc["path"]
+        assert r.solved == (doc["status"] == "solved")
+        assert (r.iterations is None) == ("trace" not in kwargs)
+        back = pickle.loads(pickle.dumps(r))
+        assert back.to_json() == r.to_json()
+        assert back.path.tolist() == r.path.tolist()
+        assert back.waypoints.tolist() == r.waypoints.tolist()
+        assert back.metrics == r.metrics and back.status == r.status
