@@ -13,7 +13,7 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
 endif()
 
 set(SACO_FUZZ_TARGETS matrix movingai_map scen ros_yaml pgm png scene params plan bench_request
-    frame http)
+    frame http plan_request)
 foreach(t ${SACO_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE saco::io)

@@ -122,7 +122,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         FUZZ_CHECK(reference.status == PlanStatus::Solved, "path found where dijkstra found none");
         const double best = compute_metrics(std::span<const Cell>(reference.path)).length;
         FUZZ_CHECK(length >= best - 1e-9, "path shorter than dijkstra's");
-        if (info.traits.optimal) FUZZ_CHECK(std::abs(length - best) <= 1e-9, "optimal planner is not");
+        if (info.traits.optimal)
+            FUZZ_CHECK(std::abs(length - best) <= 1e-9, "optimal planner is not");
         if (start == goal) FUZZ_CHECK(result.path.size() == 1, "start == goal is not one cell");
     } else if (info.traits.optimal) {
         FUZZ_CHECK(result.status == reference.status, "optimal planner disagrees with dijkstra");

@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 root=$PWD
 seconds=${1:-30}
 [ $# -gt 0 ] && shift
-all_targets=(matrix movingai_map scen ros_yaml pgm png scene params plan bench_request frame http)
+all_targets=(matrix movingai_map scen ros_yaml pgm png scene params plan bench_request frame http plan_request)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 jobs=${FUZZ_JOBS:-1}
@@ -96,6 +96,15 @@ make_seeds() {
         >"$out/seeds/bench_request/deep64.json"
     printf '{"planners": %s%s}' "$deep65" "${deep65//[/]}" >"$out/seeds/bench_request/deep65.json"
     printf '%s1%s' "$deep2000" "$(printf '%.0s}' {1..2000})" >"$out/seeds/bench_request/deep2000.json"
+    mkdir -p "$out/seeds/plan_request"
+    printf '{"map": "x", "planner": "astar", "start": [0, 0], "goal": [11, 0], "corner": "allow"}' \
+        >"$out/seeds/plan_request/astar"
+    printf '{"map": "x", "planner": "saco", "seed": "7", "params": {"ants": 4, "iterations": 3}, "trace": {"every": 1, "pheromone_size": 4}, "max_turn": 90}' \
+        >"$out/seeds/plan_request/saco"
+    printf '{"map": "x", "frame": "map", "start": [0.5, 9.5], "goal": [11.5, 0.5], "resolution": 1, "origin": [0, 0, 0], "max_length": 40, "smooth": "curve", "waypoint_spacing": 0.5}' \
+        >"$out/seeds/plan_request/frame"
+    printf '{"map": "x", "start_index": 1, "goal_index": 120, "connectivity": 4, "threads": 2, "max_turn_deg": 180}' \
+        >"$out/seeds/plan_request/index"
     mkdir -p "$out/seeds/http"
     # The first byte: the size of the pieces the request arrives in.
     printf '\x07GET /api/maps/paper%%2Fpaper20_recon.txt?inflate=0.5 HTTP/1.1\r\nHost: localhost:8080\r\n\r\n' \

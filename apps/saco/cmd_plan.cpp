@@ -252,10 +252,11 @@ int run_plan(const PlanArgs& a) {
 void add_plan_command(CLI::App& app, int& exit_code) {
     auto args = std::make_shared<PlanArgs>();
     CLI::App* cmd = app.add_subcommand("plan", "plan a path on a map and report its metrics");
-    args->options.add_map_file(*cmd,
-                    "map file: 0/1 matrix text, MovingAI .map, ROS .yaml (+ image), .pgm, .png, "
-                    "or a .json scene of obstacles; '-' reads a map from standard input (format "
-                    "by content or --format)")
+    args->options
+        .add_map_file(*cmd,
+                      "map file: 0/1 matrix text, MovingAI .map, ROS .yaml (+ image), .pgm, .png, "
+                      "or a .json scene of obstacles; '-' reads a map from standard input (format "
+                      "by content or --format)")
         ->required();
     args->options.add_endpoint_options(*cmd);
     args->options.add_planner_options(*cmd, "saco");

@@ -1,7 +1,7 @@
 #pragma once
 // Loading saco's optional modules (the picture module, the server module): shared libraries
-// opened on first use, so that what they link (cairo; cpp-httplib with OpenSSL) is loaded only by
-// the commands that need it. Private to saco::io.
+// opened on first use, so that what they link (cairo and its libraries; the HTTP server) is loaded
+// only by the commands that need it. Private to saco::io.
 
 #include <dlfcn.h>
 

@@ -18,11 +18,11 @@
 
 #include "saco/core/error.hpp"
 #include "saco/io/map_io.hpp"
-#include "saco/setup/planning_map.hpp"
 #include "saco/map/distance_field.hpp"
 #include "saco/map/inflation.hpp"
 #include "saco/planners/aco/colony.hpp"
 #include "saco/planners/registry.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "support/test_support.hpp"
 
 namespace saco {

@@ -20,8 +20,8 @@
 
 #include "saco/core/error.hpp"
 #include "saco/io/map_io.hpp"
-#include "saco/setup/planning_map.hpp"
 #include "saco/planners/registry.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "support/test_support.hpp"
 
 namespace saco {

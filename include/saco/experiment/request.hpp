@@ -16,9 +16,9 @@
 #include "saco/core/params.hpp"
 #include "saco/core/problem.hpp"
 #include "saco/io/movingai.hpp"
-#include "saco/setup/planning_map.hpp"
 #include "saco/planners/aco/heuristics.hpp"
 #include "saco/planners/planner.hpp"
+#include "saco/setup/planning_map.hpp"
 #include "saco/smoothing/smoothing.hpp"
 
 namespace saco::experiment {

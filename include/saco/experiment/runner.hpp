@@ -49,7 +49,8 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
 
 /// Runs one run on the calling thread with a fresh planner (used to re-run a representative run
 /// for its pheromone field). `pheromone`, when given, receives the colony's pheromone per cell
-/// (the sum over the eight outgoing edges; NaN on blocked cells) after the run.
+/// (the largest on its legal outgoing edges, Planner::cell_pheromone; NaN on blocked cells) after
+/// the run.
 RunRecord run_one(const Request& request, const RunSpec& spec,
                   std::vector<double>* pheromone = nullptr);
 

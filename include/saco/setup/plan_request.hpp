@@ -2,7 +2,7 @@
 // One plan request, one path (the role of OMPL's SimpleSetup): everything `saco plan` takes as
 // data, checked once with one set of messages, and run by one function. The CLI (`saco plan`),
 // the viewer server's POST /api/plan and Python's Map.plan are adapters that fill a PlanRequest;
-// what they say about a bad value is what check_plan_request says (docs/architecture: the setup
+// what they say about a bad value is what check_plan_request says (ARCHITECTURE.md: the setup
 // layer).
 //
 // Names: each field is the CLI long option with '-' as '_' (`--max-turn` -> max_turn), which is
