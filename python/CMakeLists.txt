@@ -9,7 +9,10 @@ endif()
 set(SACO_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR})
 set(SACO_PYTHON_PACKAGE_DIR ${SACO_PYTHON_DIR}/saco)
 
-pybind11_add_module(saco_python MODULE src/module.cpp)
+# One source a concern (src/bindings.hpp lists them); each file's helpers stay in its own
+# unnamed namespace, the shared ones are declared once in convert.hpp and map.hpp.
+pybind11_add_module(saco_python MODULE src/module.cpp src/errors.cpp src/convert.cpp src/map.cpp
+                    src/plan.cpp src/bench.cpp)
 # A static io layer carries yaml-cpp's archive for the CLI, and Debian's is not position
 # independent: the shared yaml-cpp, right after the io layer and ahead of that archive, resolves
 # the symbols first (as in the server module), so the archive adds nothing.
