@@ -21,6 +21,22 @@
 namespace saco::python {
 namespace {
 
+/// The map options load_map and Map(array) share, as a plan request: checked as saco plan's
+/// are, with the same messages.
+PlanRequest map_request(std::optional<double> inflate, std::optional<std::string> inflation_rule,
+                        std::optional<double> resolution, std::optional<std::vector<double>> origin,
+                        std::optional<double> max_cells, std::optional<double> robot_radius) {
+    PlanRequest r;
+    r.spelling = OptionSpelling::Key;
+    r.inflate = inflate;
+    r.inflation_rule = std::move(inflation_rule);
+    r.resolution = resolution;
+    r.origin = std::move(origin);
+    r.robot_radius = robot_radius;
+    if (max_cells) r.max_cells = *max_cells;
+    return r;
+}
+
 std::shared_ptr<Map> load_map(const std::string& path, std::optional<double> inflate,
                               const std::string& format, const std::string& unknown, bool strict,
                               std::optional<double> max_cells,
@@ -28,19 +44,12 @@ std::shared_ptr<Map> load_map(const std::string& path, std::optional<double> inf
                               std::optional<double> resolution,
                               std::optional<std::vector<double>> origin,
                               std::optional<double> robot_radius) {
-    // Checked as saco plan's map options are, with the same messages.
-    PlanRequest r;
-    r.spelling = OptionSpelling::Key;
+    PlanRequest r =
+        map_request(inflate, inflation_rule, resolution, origin, max_cells, robot_radius);
     r.map = path;
     r.format = format;
     r.unknown = unknown;
     r.strict = strict;
-    if (max_cells) r.max_cells = *max_cells;
-    r.inflate = inflate;
-    r.inflation_rule = inflation_rule;
-    r.resolution = resolution;
-    r.origin = origin;
-    r.robot_radius = robot_radius;
     const PlanningMapOptions o = check_plan_request(r).map_options;
     auto m = std::make_shared<Map>();
     py::gil_scoped_release release;
@@ -72,21 +81,10 @@ std::shared_ptr<Map> map_from_array(const py::object& object, std::optional<doub
     if (rows == 0 || cols == 0)
         throw ConfigError("map array is empty (shape " + std::string(py::str(array.attr("shape"))) +
                           ")");
-    // Checked as saco plan's map options are, with the same messages.
-    PlanRequest r;
-    r.spelling = OptionSpelling::Key;
-    r.inflate = inflate;
-    r.inflation_rule = inflation_rule;
-    r.resolution = resolution;
-    r.origin = origin;
-    r.robot_radius = robot_radius;
-    if (max_cells) r.max_cells = *max_cells;
-    const PlanningMapOptions checked = check_plan_request(r).map_options;
-    // As load_planning_map says it for a file.
-    if (inflate && robot_radius)
-        throw ConfigError(
-            "give the margin either as --inflate (cells) or as --robot-radius (map units), not "
-            "both");
+    const PlanningMapOptions checked =
+        check_plan_request(
+            map_request(inflate, inflation_rule, resolution, origin, max_cells, robot_radius))
+            .map_options;
     const InflationRule rule = checked.rule.value_or(InflationRule::Overlap);
     const std::optional<MapFrame> frame = checked.frame;
     check_grid_size(cols, rows, checked.read.max_cells);

@@ -558,26 +558,18 @@ class Server {
 
     /// GET /api/maps/NAME's and an upload's ?inflate= and ?inflation_rule=.
     static PlanningMapOptions preparation_params(const http::Request& req) {
-        PlanningMapOptions o;
-        o.inflate = inflate_param(req);
-        o.rule = rule_param(req);
-        return o;
-    }
-
-    static std::optional<double> inflate_param(const http::Request& req) {
-        const std::string* t = req.param("inflate");
-        if (t == nullptr) return std::nullopt;
-        double v = 0.0;
-        const auto [end, ec] = std::from_chars(t->data(), t->data() + t->size(), v);
-        if (ec != std::errc() || end != t->data() + t->size() || !std::isfinite(v) || v < 0.0 ||
-            v > 1e9)
-            throw ConfigError("inflate '" + *t + "' must be a finite margin >= 0 cells");
-        return v;
-    }
-    static std::optional<InflationRule> rule_param(const http::Request& req) {
-        const std::string* t = req.param("inflation_rule");
-        if (t == nullptr) return std::nullopt;
-        return parse_inflation_rule(*t);
+        // Checked as a plan request's are, with the same messages.
+        PlanRequest r;
+        r.spelling = OptionSpelling::Key;
+        if (const std::string* t = req.param("inflate")) {
+            double v = 0.0;
+            const auto [end, ec] = std::from_chars(t->data(), t->data() + t->size(), v);
+            if (ec != std::errc() || end != t->data() + t->size())
+                throw ConfigError("inflate '" + *t + "' is not a number");
+            r.inflate = v;
+        }
+        if (const std::string* t = req.param("inflation_rule")) r.inflation_rule = *t;
+        return check_plan_request(r).map_options;
     }
 
     json plan(const std::string& body) {

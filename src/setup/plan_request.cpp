@@ -149,6 +149,9 @@ PlanSetup check_plan_request(const PlanRequest& r) {
         o.inflate = r.inflate;
     }
     if (r.inflation_rule) o.rule = parse_inflation_rule(*r.inflation_rule);
+    if (r.inflate && r.robot_radius)
+        throw ConfigError("give the margin either as " + name("inflate") + " (cells) or as " +
+                          name("robot_radius") + " (map units), not both");
     if (r.resolution || r.origin) o.frame = checked_frame(r, name);
     if (r.robot_radius) {
         check_number(*r.robot_radius, name("robot_radius"), false,
