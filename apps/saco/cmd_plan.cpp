@@ -201,15 +201,6 @@ int run_plan(const PlanArgs& a) {
     const PlanningMap map = prepare_plan_map(setup, *planner, &stop);
     for (const std::string& w : map.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const Problem problem = plan_problem(setup, map);
-    if (request.waypoint_spacing > 0.0) {
-        // No path is shorter than the straight line: a spacing that gives too many waypoints
-        // along it is refused before planning (the path itself is checked once known).
-        const double line = std::hypot(double(problem.goal.x) - problem.start.x,
-                                       double(problem.goal.y) - problem.start.y) *
-                            map.frame.resolution;
-        check_output_waypoints(line / request.waypoint_spacing, line, request.waypoint_spacing,
-                               setup.limits.max_memory_bytes, true);
-    }
     // Endpoint errors are input errors (ConfigError): nothing is written.
     const PlanOutcome outcome = run_plan_request(setup, map, *planner, &stop);
     const PlanReport& report = outcome.report;

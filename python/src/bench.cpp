@@ -27,6 +27,28 @@
 namespace saco::python {
 namespace {
 
+/// What saco.bench and a distributed bench return (docs/python.md); `timing` adds the wall
+/// seconds and threads of a bench run here (a distributed one has its workers').
+py::dict bench_dict(const std::string& out_dir, const experiment::BenchResult& result,
+                    std::size_t resumed, const std::string& markdown, bool timing) {
+    py::dict out;
+    out["out_dir"] = path_str(out_dir);
+    out["runs"] = result.records.size();
+    out["planned_runs"] = result.planned_runs;
+    out["resumed_runs"] = resumed;
+    out["complete"] = result.complete();
+    if (timing) {
+        out["wall_seconds"] = result.wall_seconds;
+        out["threads"] = result.threads;
+    }
+    py::list files;
+    for (const auto& f : result.files) files.append(path_str(f));
+    out["files"] = files;
+    out["warning"] = result.warning.empty() ? py::object(py::none()) : text_str(result.warning);
+    out["summary_markdown"] = text_str(markdown);
+    return out;
+}
+
 /// A bench folder and its request, taken as `saco bench` takes them: the folder is locked
 /// before a resumed bench reads it, a fresh one once the request is valid (a refused request
 /// leaves nothing behind). request_object: a dict, a path, or None to resume.
@@ -78,20 +100,7 @@ py::dict bench(const py::object& request_object, const std::string& out_dir,
         interruptible(cancel, [&] { return experiment::run_bench(*request, options); });
     std::ostringstream md;
     experiment::write_summary_markdown(*request, result.summary, md);
-    py::dict out;
-    out["out_dir"] = path_str(out_dir);
-    out["runs"] = result.records.size();
-    out["planned_runs"] = result.planned_runs;
-    out["resumed_runs"] = result.resumed_runs;
-    out["complete"] = result.complete();
-    out["wall_seconds"] = result.wall_seconds;
-    out["threads"] = result.threads;
-    py::list files;
-    for (const auto& f : result.files) files.append(path_str(f));
-    out["files"] = files;
-    out["warning"] = result.warning.empty() ? py::object(py::none()) : text_str(result.warning);
-    out["summary_markdown"] = text_str(md.str());
-    return out;
+    return bench_dict(out_dir, result, result.resumed_runs, md.str(), true);
 }
 
 // --- distributed benches (saco.distributed): a driver session and the workers' runs -----------
@@ -167,18 +176,7 @@ py::dict finish_bench_session(BenchSession& s, bool pictures) {
     std::ostringstream md;
     experiment::write_summary_markdown(*s.request, result.summary, md);
     s.lock.reset();
-    py::dict out;
-    out["out_dir"] = path_str(s.out_dir);
-    out["runs"] = result.records.size();
-    out["planned_runs"] = result.planned_runs;
-    out["resumed_runs"] = s.resumed;
-    out["complete"] = result.complete();
-    py::list files;
-    for (const auto& f : result.files) files.append(path_str(f));
-    out["files"] = files;
-    out["warning"] = result.warning.empty() ? py::object(py::none()) : text_str(result.warning);
-    out["summary_markdown"] = text_str(md.str());
-    return out;
+    return bench_dict(s.out_dir, result, s.resumed, md.str(), false);
 }
 
 /// Parsed requests a worker process keeps (their maps loaded and inflated once), by

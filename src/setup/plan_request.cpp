@@ -300,6 +300,15 @@ PlanOutcome run_plan_request(const PlanSetup& setup, const PlanningMap& map, Pla
                              const StopCondition* stop) {
     const PlanRequest& r = setup.request;
     const Problem problem = plan_problem(setup, map);
+    if (r.waypoint_spacing > 0.0) {
+        // No path is shorter than the straight line: a spacing that gives too many waypoints
+        // along it is refused before planning (the path itself is checked once known).
+        const double line = std::hypot(double(problem.goal.x) - problem.start.x,
+                                       double(problem.goal.y) - problem.start.y) *
+                            map.frame.resolution;
+        check_output_waypoints(line / r.waypoint_spacing, line, r.waypoint_spacing,
+                               setup.limits.max_memory_bytes, true);
+    }
     PlanContext context = setup.context(stop);
     PlanOutcome out;
     // The trace follows the iterations of an iterative planner (its traits).
