@@ -313,7 +313,7 @@ void parse_maps(const Reader& list, Request& req, const RequestFiles& files) {
     std::set<std::string> labels;
     for (const Reader& e : entries) {
         if (!e.object("an object {\"file\": PATH, ...}")) continue;
-        e.check_keys({"file", "label", "format", "inflate", "inflation_rule", "unknown",
+        e.check_keys({"file", "label", "group", "format", "inflate", "inflation_rule", "unknown",
                       "max_cells", "strict", "problems"});
         const auto file = e.required("file").string();
         if (!file) continue;
@@ -321,6 +321,7 @@ void parse_maps(const Reader& list, Request& req, const RequestFiles& files) {
         m.file_given = *file;
         m.file = resolve_path(*file, req.file);
         m.label = e.at("label").string().value_or(fs::path(*file).stem().string());
+        m.group = e.at("group").string().value_or(m.label);
         const Reader em = e.noted(m.label);
         const ProblemCount problems{e.document()};
         if (const auto f = em.at("format").parsed(parse_map_format)) m.options.read.format = *f;
@@ -487,6 +488,48 @@ void parse_published(const Reader& v, Request& req) {
     }
 }
 
+/// The metrics a claim may name (lower is better on each; summary.cpp compares them).
+const std::vector<std::string>& claim_metric_names() {
+    static const std::vector<std::string> names = {
+        "length", "inflection_points", "turn_deg", "runtime_ms", "convergence_iteration",
+        "fitness"};
+    return names;
+}
+
+void parse_claims(const Reader& v, Request& req) {
+    std::string labels;
+    for (const auto& p : req.planners) labels += (labels.empty() ? "" : ", ") + p.label;
+    const auto planner = [&](const Reader& r) -> std::optional<std::size_t> {
+        const auto label = r.string();
+        if (!label) return std::nullopt;
+        for (std::size_t i = 0; i < req.planners.size(); ++i) {
+            if (req.planners[i].label == *label) return i;
+        }
+        if (!req.planners.empty()) r.fail_expected("a planner label (" + labels + ")");
+        return std::nullopt;
+    };
+    for (const Reader& c : v.elements(0, "a list of {\"claim\", \"planner\", \"baseline\", "
+                                        "\"metric\"}")) {
+        if (!c.object("an object {\"claim\", \"planner\", \"baseline\", \"metric\"}")) continue;
+        c.check_keys({"claim", "planner", "baseline", "metric"});
+        ClaimSpec spec;
+        const auto text = c.required("claim").string();
+        const auto a = planner(c.required("planner"));
+        const auto b = planner(c.required("baseline"));
+        const auto m = c.required("metric").one_of(claim_metric_names());
+        if (!text || !a || !b || !m) continue;
+        if (*a == *b) {
+            c.at("baseline").fail("a claim compares two different planners");
+            continue;
+        }
+        spec.claim = *text;
+        spec.planner = *a;
+        spec.baseline = *b;
+        spec.metric = claim_metric_names()[*m];
+        req.claims.push_back(std::move(spec));
+    }
+}
+
 /// Every planner configuration on every map within the request's resource limits, so that a
 /// bench is refused before its first run rather than stopped in the middle. The estimates
 /// depend on the map and the configuration, not on the problem: the first one stands for all.
@@ -532,7 +575,7 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
     doc.check_keys({"schema_version", "name", "description", "planners", "maps", "seeds", "threads",
                     "planner_threads", "time_budget", "warmup", "max_memory", "max_work",
                     "smoothing", "motion", "reference", "sort_by", "fitness", "outputs",
-                    "published"});
+                    "published", "claims"});
     const Reader schema = doc.at("schema_version");
     if (const auto v = schema.integer()) {
         if (*v != kRequestSchemaVersion)
@@ -579,6 +622,7 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
     }
     if (doc.has("outputs")) parse_outputs(doc.at("outputs"), req);
     if (doc.has("published")) parse_published(doc.at("published"), req);
+    if (doc.has("claims")) parse_claims(doc.at("claims"), req);
 
     if (req.reference) {
         bool found = false;

@@ -24,14 +24,24 @@ bool run_solved(const RunRecord& r) { return r.report.result.solved() && r.repor
 
 /// A compared metric's value of one run: a failed run is +inf on the path metrics (worse than
 /// any path), its own runtime on runtime.
-double compared_value(Metric m, const RunRecord& r) {
+double compared_value(Metric m, const RunRecord& r, double fitness = kNaN) {
     switch (m) {
         case Metric::Length:
             return run_solved(r) ? r.report.metrics->length : kInf;
         case Metric::InflectionPoints:
             return run_solved(r) ? double(r.report.metrics->inflection_points) : kInf;
+        case Metric::TurnDeg:
+            return run_solved(r) ? r.report.metrics->turn_deg : kInf;
         case Metric::RuntimeMs:
             return r.report.result.stats.runtime_ms;
+        case Metric::ConvergenceIter: {
+            // A run without iterations (an exact planner) cannot be compared on it.
+            const auto& at = r.report.result.stats.best_found_at_iteration;
+            if (!run_solved(r)) return kInf;
+            return at ? double(*at) : kNaN;
+        }
+        case Metric::Fitness:
+            return run_solved(r) && std::isfinite(fitness) ? fitness : kInf;
         default:
             return kNaN;
     }
@@ -179,6 +189,130 @@ void compare_pair(const std::vector<RunRecord>& records,
     }
 }
 
+/// (planner - baseline) / baseline in percent; equal values are 0 (two zero-turn paths).
+double relative_pct(double a, double b) {
+    if (a == b) return 0.0;
+    if (b == 0.0) return a > 0.0 ? kInf : -kInf;
+    return (a - b) / std::fabs(b) * 100.0;
+}
+
+/// One claim over `maps` (indices into the request's maps).
+ClaimTest test_claim(const Request& req, const std::vector<RunRecord>& records,
+                     const std::vector<double>& fitness, const ClaimSpec& claim, Metric metric,
+                     const std::vector<std::size_t>& maps, std::string group) {
+    ClaimTest t;
+    t.group = std::move(group);
+    t.maps = maps.size();
+    // (map, problem, seed) -> record, per side.
+    using Key = std::tuple<std::size_t, std::size_t, std::uint64_t>;
+    std::map<Key, std::size_t> a_runs, b_runs;
+    std::vector<bool> wanted(req.maps.size(), false);
+    for (const std::size_t m : maps) wanted[m] = true;
+    for (std::size_t i = 0; i < records.size(); ++i) {
+        const auto& s = records[i].spec;
+        if (s.map >= wanted.size() || !wanted[s.map]) continue;
+        if (s.planner == claim.planner) a_runs[{s.map, s.problem, s.seed}] = i;
+        if (s.planner == claim.baseline) b_runs[{s.map, s.problem, s.seed}] = i;
+    }
+    std::vector<double> va, vb;
+    std::vector<std::pair<std::size_t, std::size_t>> cell;  // (map, problem) of each pair
+    for (const auto& [key, ia] : a_runs) {
+        const auto it = b_runs.find(key);
+        if (it == b_runs.end()) continue;
+        const double x = compared_value(metric, records[ia], fitness[ia]);
+        const double y = compared_value(metric, records[it->second], fitness[it->second]);
+        if (std::isnan(x) || std::isnan(y)) continue;
+        va.push_back(x);
+        vb.push_back(y);
+        cell.emplace_back(std::get<0>(key), std::get<1>(key));
+        t.planner_solved += run_solved(records[ia]);
+        t.baseline_solved += run_solved(records[it->second]);
+    }
+    merge_close_values(va, vb);
+    std::vector<double> diffs, effects;
+    std::map<std::pair<std::size_t, std::size_t>, std::pair<std::vector<double>, std::vector<double>>>
+        by_cell;
+    for (std::size_t i = 0; i < va.size(); ++i) {
+        ++t.n_pairs;
+        ++(va[i] < vb[i] ? t.wins : va[i] > vb[i] ? t.losses : t.ties);
+        diffs.push_back(va[i] == vb[i] ? 0.0 : va[i] - vb[i]);
+        if (std::isfinite(va[i]) && std::isfinite(vb[i])) effects.push_back(relative_pct(va[i], vb[i]));
+        by_cell[cell[i]].first.push_back(va[i]);
+        by_cell[cell[i]].second.push_back(vb[i]);
+    }
+    t.test = stats::wilcoxon_signed_rank(diffs);
+    double weighted = 0.0;
+    for (const auto& [c, v] : by_cell)
+        weighted += stats::a12_lower_is_better(v.first, v.second) * double(v.first.size());
+    t.a12 = t.n_pairs ? weighted / double(t.n_pairs) : kNaN;
+    t.magnitude = stats::a12_magnitude(t.n_pairs ? t.a12 : 0.5);
+    if (t.n_pairs == 0) t.test.p = kNaN;
+    t.n_effect = effects.size();
+    if (!effects.empty()) {
+        t.effect_pct = stats::median(effects);
+        t.effect_ci = stats::bootstrap_median_interval(effects);
+    }
+    return t;
+}
+
+/// Request::claims over every map and per group, Holm-corrected within each family.
+std::vector<ClaimResult> test_claims(const Request& req, const std::vector<RunRecord>& records,
+                                     const std::vector<double>& fitness) {
+    std::vector<ClaimResult> out;
+    std::vector<std::string> groups;
+    std::vector<std::vector<std::size_t>> group_maps;
+    std::vector<std::size_t> all;
+    for (std::size_t m = 0; m < req.maps.size(); ++m) {
+        all.push_back(m);
+        const std::string& g = req.maps[m].group.empty() ? req.maps[m].label : req.maps[m].group;
+        const auto it = std::find(groups.begin(), groups.end(), g);
+        if (it == groups.end()) {
+            groups.push_back(g);
+            group_maps.push_back({m});
+        } else {
+            group_maps[static_cast<std::size_t>(it - groups.begin())].push_back(m);
+        }
+    }
+    for (std::size_t c = 0; c < req.claims.size(); ++c) {
+        const ClaimSpec& spec = req.claims[c];
+        ClaimResult r;
+        r.claim = c;
+        for (const Metric m : kClaimMetrics) {
+            if (spec.metric == metric_key(m)) r.metric = m;
+        }
+        r.pooled = test_claim(req, records, fitness, spec, r.metric, all, "");
+        for (std::size_t g = 0; g < groups.size(); ++g)
+            r.groups.push_back(test_claim(req, records, fitness, spec, r.metric, group_maps[g],
+                                          groups[g]));
+        out.push_back(std::move(r));
+    }
+    // Holm: the pooled tests are one family, the group tests another.
+    std::vector<double> p;
+    for (const auto& r : out) p.push_back(r.pooled.test.p);
+    auto adjusted = stats::holm_adjust(p);
+    for (std::size_t i = 0; i < out.size(); ++i) out[i].pooled.p_holm = adjusted[i];
+    p.clear();
+    for (const auto& r : out) {
+        for (const auto& g : r.groups) p.push_back(g.test.p);
+    }
+    adjusted = stats::holm_adjust(p);
+    std::size_t k = 0;
+    for (auto& r : out) {
+        bool some_for = false, some_against = false;
+        for (auto& g : r.groups) {
+            g.p_holm = adjusted[k++];
+            some_for = some_for || g.verdict() > 0;
+            some_against = some_against || g.verdict() < 0;
+        }
+        const int v = r.pooled.verdict();
+        r.verdict = some_for && some_against ? "mixed"
+                    : v > 0                  ? "supported"
+                    : v < 0                  ? "reversed"
+                                             : "not supported";
+    }
+    return out;
+}
+
 }  // namespace
 
 const char* metric_key(Metric m) {
@@ -223,6 +357,13 @@ bool is_quality_metric(Metric m) {
         default:
             return false;
     }
+}
+
+int ClaimTest::verdict() const {
+    if (n_pairs == 0 || !(p_holm < kComparisonAlpha)) return 0;
+    if (a12 > 0.5) return 1;
+    if (a12 < 0.5) return -1;
+    return 0;
 }
 
 int Comparison::verdict() const {
@@ -401,6 +542,7 @@ Summary summarise(const Request& request, const std::vector<RunRecord>& records)
             sum.comparison_totals.push_back(t);
         }
     }
+    sum.claims = test_claims(request, records, sum.fitness);
     return sum;
 }
 

@@ -153,6 +153,40 @@ json summary_json(const Request& request, const Summary& summary) {
                           {"worse_maps", std::move(worse)}});
     }
     doc["comparison_totals"] = std::move(totals);
+    const auto claim_test = [&](const ClaimTest& t) {
+        return json{{"group", t.group.empty() ? json(nullptr) : json(t.group)},
+                    {"maps", t.maps},
+                    {"n_pairs", t.n_pairs},
+                    {"wins", t.wins},
+                    {"ties", t.ties},
+                    {"losses", t.losses},
+                    {"planner_solved", t.planner_solved},
+                    {"baseline_solved", t.baseline_solved},
+                    {"n_nonzero", t.test.n},
+                    {"p", json_number(t.test.p)},
+                    {"p_holm", json_number(t.p_holm)},
+                    {"a12", json_number(t.a12)},
+                    {"magnitude", t.n_pairs ? json(stats::to_string(t.magnitude)) : json(nullptr)},
+                    {"effect_pct", json_number(t.effect_pct)},
+                    {"effect_ci", {{"low", json_number(t.effect_ci.low)},
+                                   {"high", json_number(t.effect_ci.high)}}},
+                    {"n_effect", t.n_effect},
+                    {"verdict", t.verdict()}};
+    };
+    json claims = json::array();
+    for (const auto& c : summary.claims) {
+        const ClaimSpec& spec = request.claims[c.claim];
+        json by_group = json::array();
+        for (const auto& g : c.groups) by_group.push_back(claim_test(g));
+        claims.push_back({{"claim", spec.claim},
+                          {"planner", request.planners[spec.planner].label},
+                          {"baseline", request.planners[spec.baseline].label},
+                          {"metric", metric_key(c.metric)},
+                          {"verdict", c.verdict},
+                          {"pooled", claim_test(c.pooled)},
+                          {"groups", std::move(by_group)}});
+    }
+    doc["claims"] = std::move(claims);
     doc["comparisons_note"] =
         summary.comparisons_note.empty() ? json(nullptr) : json(summary.comparisons_note);
     doc["statistics"] = {
@@ -191,7 +225,23 @@ json summary_json(const Request& request, const Summary& summary) {
           {"verdict", "1: planner_a better (p_holm < 0.05 and a12 > 0.5), -1: worse, 0: neither"},
           {"median_diff",
            "null when not finite: half or more of the pairs have one side failed (wins and "
-           "losses say which)"}}}};
+           "losses say which)"}}},
+        {"claims",
+         {{"pairing", "runs of the same map, problem and seed, over every map (pooled) and over "
+                      "the maps of each group"},
+          {"values",
+           "a failed run is +inf on every metric but runtime_ms (its own runtime); "
+           "convergence_iteration: the iteration the run's best path was found"},
+          {"test", "as comparisons: Wilcoxon signed-rank, A12 within each (map, problem)"},
+          {"p_holm",
+           "Holm over the pooled tests of every claim; the group tests are a second family"},
+          {"effect_pct",
+           "median over the pairs of (planner - baseline) / baseline * 100 (negative: the "
+           "planner lower), path metrics over the pairs both solved (n_effect), runtime over "
+           "all; effect_ci its percentile bootstrap 95% interval"},
+          {"verdict",
+           "supported: pooled p_holm < 0.05 with a12 > 0.5; reversed: the same with a12 < 0.5; "
+           "mixed: one group supported and another reversed; not supported otherwise"}}}};
     for (int k = 0; k < kMetricCount; ++k) {
         if (is_quality_metric(static_cast<Metric>(k))) {
             doc["statistics"]["quality_metrics"].push_back(metric_key(static_cast<Metric>(k)));

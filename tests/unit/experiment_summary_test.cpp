@@ -337,6 +337,116 @@ TEST(ExperimentSummaryStatistics, OneFailureInAPairIsALossAndTwoAreATie) {
     EXPECT_EQ(c0["losses"], 2);
 }
 
+Request claims_request(const std::string& claims) {
+    const std::string map = test::map_path("classic/classic10.txt");
+    const std::string problems = R"("problems": ["corners", {"start": [0, 0], "goal": [9, 0]}])";
+    std::string maps;
+    for (const auto& [label, group] : {std::pair{"m0", "g1"}, {"m1", "g1"}, {"m2", "g2"}}) {
+        maps += std::string(maps.empty() ? "" : ", ") + R"({"file": ")" + map +
+                R"(", "label": ")" + label + R"(", "group": ")" + group + R"(", )" + problems + "}";
+    }
+    return parse_request(R"({"name": "c", "planners": [{"planner": "astar", "label": "A"},
+            {"planner": "dijkstra", "label": "B"}], "maps": [)" +
+                             maps + R"(], "seeds": {"count": 5}, "claims": )" + claims + "}",
+                         "");
+}
+
+TEST(ExperimentSummaryClaims, PooledAndPerGroupWithAVerdict) {
+    const Request req = claims_request(
+        R"([{"claim": "shorter", "planner": "A", "baseline": "B", "metric": "length"},
+            {"claim": "faster", "planner": "A", "baseline": "B", "metric": "runtime_ms"},
+            {"claim": "B shorter", "planner": "B", "baseline": "A", "metric": "length"}])");
+    ASSERT_EQ(req.claims.size(), 3u);
+    EXPECT_EQ(req.maps[2].group, "g2");
+    // Group g1 (m0, m1): A is 10, B is 11 + seed, but A fails m0 problem 0 seed 5. Group g2
+    // (m2): A is 20 + seed, B is 10. Runtimes all tie.
+    const auto records = made_up_records(req, [](const RunSpec& s) -> std::optional<double> {
+        if (s.map == 2) return s.planner == 0 ? 20.0 + double(s.seed) : 10.0;
+        if (s.planner == 0) {
+            if (s.map == 0 && s.problem == 0 && s.seed == 5) return std::nullopt;
+            return 10.0;
+        }
+        return 11.0 + double(s.seed);
+    });
+    const Summary sum = summarise(req, records);
+    ASSERT_EQ(sum.claims.size(), 3u);
+    const ClaimResult& shorter = sum.claims[0];
+    EXPECT_EQ(shorter.pooled.n_pairs, 30u);
+    EXPECT_EQ(shorter.pooled.wins, 19u);
+    EXPECT_EQ(shorter.pooled.losses, 11u);  // the failure and all of g2
+    EXPECT_EQ(shorter.pooled.planner_solved, 29u);
+    EXPECT_EQ(shorter.pooled.n_effect, 29u);  // the pair with a failure has no size
+    ASSERT_EQ(shorter.groups.size(), 2u);
+    const ClaimTest& g1 = shorter.groups[0];
+    EXPECT_EQ(g1.group, "g1");
+    EXPECT_EQ(g1.maps, 2u);
+    EXPECT_EQ(g1.n_pairs, 20u);
+    EXPECT_EQ(g1.wins, 19u);
+    EXPECT_EQ(g1.verdict(), 1);
+    // (10 - B) / B over the 19 solved pairs: the 10th smallest is seed 3's -2/7.
+    EXPECT_NEAR(g1.effect_pct, -200.0 / 7.0, 1e-12);
+    EXPECT_LE(g1.effect_ci.low, g1.effect_pct);
+    EXPECT_GE(g1.effect_ci.high, g1.effect_pct);
+    const ClaimTest& g2 = shorter.groups[1];
+    EXPECT_EQ(g2.losses, 10u);
+    EXPECT_EQ(g2.verdict(), -1);
+    EXPECT_DOUBLE_EQ(g2.a12, 0.0);
+    // One group for the claim and one against it: mixed, whatever the pooled test says.
+    EXPECT_EQ(shorter.verdict, "mixed");
+    EXPECT_EQ(sum.claims[1].verdict, "not supported");  // every runtime ties
+    EXPECT_EQ(sum.claims[1].pooled.ties, 30u);
+    EXPECT_EQ(sum.claims[2].verdict, "mixed");
+    // Holm: the pooled p of the two length claims are equal, one family of three tests.
+    EXPECT_GE(shorter.pooled.p_holm, shorter.pooled.test.p);
+
+    const auto j = summary_json(req, sum);
+    ASSERT_EQ(j["claims"].size(), 3u);
+    EXPECT_EQ(j["claims"][0]["planner"], "A");
+    EXPECT_EQ(j["claims"][0]["baseline"], "B");
+    EXPECT_EQ(j["claims"][0]["metric"], "length");
+    EXPECT_EQ(j["claims"][0]["verdict"], "mixed");
+    EXPECT_TRUE(j["claims"][0]["pooled"]["group"].is_null());
+    EXPECT_EQ(j["claims"][0]["groups"][1]["group"], "g2");
+    EXPECT_EQ(j["claims"][0]["groups"][0]["verdict"], 1);
+}
+
+TEST(ExperimentSummaryClaims, OneGroupDecidesWhenTheOtherTies) {
+    const Request req = claims_request(
+        R"([{"claim": "shorter", "planner": "A", "baseline": "B", "metric": "length"}])");
+    // A shorter on g1, equal on g2: supported; then A longer on g1: reversed.
+    for (const double a : {10.0, 30.0}) {
+        const auto records = made_up_records(req, [a](const RunSpec& s) -> std::optional<double> {
+            if (s.map == 2) return 10.0;
+            return s.planner == 0 ? a : 11.0 + double(s.seed);
+        });
+        const Summary sum = summarise(req, records);
+        EXPECT_EQ(sum.claims[0].verdict, a < 11.0 ? "supported" : "reversed");
+        EXPECT_EQ(sum.claims[0].groups[1].verdict(), 0);
+    }
+}
+
+TEST(ExperimentSummaryClaims, BadClaimsAreRefusedWithTheirKey) {
+    const auto message = [](const std::string& claims) {
+        try {
+            claims_request(claims);
+        } catch (const std::exception& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_NE(message(R"([{"claim": "x", "planner": "Z", "baseline": "B", "metric": "length"}])")
+                  .find("a planner label (A, B)"),
+              std::string::npos);
+    EXPECT_NE(message(R"([{"claim": "x", "planner": "A", "baseline": "A", "metric": "length"}])")
+                  .find("two different planners"),
+              std::string::npos);
+    EXPECT_NE(message(R"([{"claim": "x", "planner": "A", "baseline": "B", "metric": "speed"}])")
+                  .find("convergence_iteration"),
+              std::string::npos);
+    EXPECT_NE(message(R"([{"claim": "x", "planner": "A", "baseline": "B"}])").find("metric"),
+              std::string::npos);
+}
+
 TEST(ExperimentSummaryStatistics, HolmIsAppliedOverEachMetricsFamily) {
     const Request req = stats_request();
     // On m0, A is shorter than B and C in all 10 pairs, by 10 distinct amounts; B and C tie.

@@ -49,6 +49,9 @@ struct ProblemSpec {
 
 struct MapSpec {
     std::string label;       ///< unique within the request
+    /// The class the map belongs to (e.g. "random 30x30 20%"): claims are also tested per
+    /// group. Defaults to the label.
+    std::string group;
     std::string file;        ///< as resolved (relative paths: against the request's folder)
     std::string file_given;  ///< as written in the request
     PlanningMapOptions options;
@@ -79,6 +82,16 @@ struct Published {
     std::vector<PublishedRow> rows;
 };
 
+/// A claim the experiment puts to the test: `planner` is better (lower) than `baseline` on
+/// `metric`, over the runs of every map paired by (map, problem, seed), and within each map
+/// group (summary.hpp ClaimResult).
+struct ClaimSpec {
+    std::string claim;     ///< the claim in words, e.g. "fewer turns"
+    std::size_t planner = 0;   ///< index into Request::planners
+    std::size_t baseline = 0;  ///< index into Request::planners
+    std::string metric;    ///< a metric key of kClaimMetrics (summary.hpp)
+};
+
 struct Request {
     std::string file;  ///< the request file ("" when parsed from text)
     std::string name;
@@ -102,6 +115,7 @@ struct Request {
     aco::FitnessWeights weights;           ///< Eq. 23 weights for the cross-planner fitness
     OutputOptions outputs;
     std::vector<Published> published;
+    std::vector<ClaimSpec> claims;
     nlohmann::json echo;  ///< the request as read, for the header record
     std::string text;     ///< the request as written: the copy a bench folder keeps for --resume
 };

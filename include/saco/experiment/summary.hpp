@@ -130,6 +130,47 @@ struct ComparisonTotal {
     std::size_t neither = 0;
 };
 
+/// The metrics a claim may name (ClaimSpec::metric), lower is better on each: a failed run is
+/// +inf on all but runtime (which counts its own time, as in Comparison).
+inline constexpr Metric kClaimMetrics[] = {Metric::Length,    Metric::InflectionPoints,
+                                           Metric::TurnDeg,   Metric::RuntimeMs,
+                                           Metric::ConvergenceIter, Metric::Fitness};
+
+/// A claim tested over a set of maps: the claim's planner against its baseline on its metric,
+/// paired by (map, problem, seed), with the statistics of Comparison.
+struct ClaimTest {
+    std::string group;  ///< the map group; "" = every map of the request
+    std::size_t maps = 0;
+    std::size_t n_pairs = 0, wins = 0, ties = 0, losses = 0;  ///< wins: the planner is lower
+    std::size_t planner_solved = 0, baseline_solved = 0;     ///< of the paired runs
+    stats::WilcoxonResult test;                               ///< on planner - baseline
+    /// Holm over the summary's family: the pooled tests of every claim, or the group tests of
+    /// every claim and group. NaN when n_pairs = 0.
+    double p_holm = std::numeric_limits<double>::quiet_NaN();
+    double a12 = std::numeric_limits<double>::quiet_NaN();  ///< within (map, problem), weighted
+    stats::Magnitude magnitude = stats::Magnitude::Negligible;
+    /// The size of the effect: the median over the pairs of (planner - baseline) / baseline in
+    /// percent (negative: the planner is lower), with its bootstrap 95% interval. Path metrics
+    /// count the pairs that both solved (n_effect of n_pairs); runtime counts every pair.
+    double effect_pct = std::numeric_limits<double>::quiet_NaN();
+    stats::Interval effect_ci;
+    std::size_t n_effect = 0;
+    /// +1: the planner significantly lower (p_holm < kComparisonAlpha, a12 > 0.5); -1: the
+    /// baseline significantly lower; 0: neither.
+    int verdict() const;
+};
+
+/// One claim of the request (Request::claims) put to the test over every map and per group.
+struct ClaimResult {
+    std::size_t claim = 0;  ///< index into Request::claims
+    Metric metric = Metric::Length;
+    ClaimTest pooled;
+    std::vector<ClaimTest> groups;  ///< in the order the groups first appear among the maps
+    /// "supported" (pooled +1), "reversed" (pooled -1), "not supported" (pooled 0), or "mixed"
+    /// when one group supports the claim significantly and another reverses it.
+    std::string verdict;
+};
+
 struct Summary {
     std::vector<GroupSummary> groups;  ///< planner-major, request order
     /// Map-major, then pair (the reference against each planner in request order, else every
@@ -137,6 +178,7 @@ struct Summary {
     std::vector<Comparison> comparisons;
     std::vector<ComparisonTotal> comparison_totals;  ///< pair-major, then metric
     std::string comparisons_note;                    ///< why there are none; "" otherwise
+    std::vector<ClaimResult> claims;                 ///< Request::claims' order
     /// Eq. 23 fitness of each record (same order as the records), NaN when unsolved.
     std::vector<double> fitness;
     std::size_t planned_runs = 0;    ///< runs the request expands to
