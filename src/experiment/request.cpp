@@ -314,7 +314,7 @@ void parse_maps(const Reader& list, Request& req, const RequestFiles& files) {
     for (const Reader& e : entries) {
         if (!e.object("an object {\"file\": PATH, ...}")) continue;
         e.check_keys({"file", "label", "group", "format", "inflate", "inflation_rule", "unknown",
-                      "max_cells", "strict", "problems"});
+                      "max_cells", "strict", "params", "problems"});
         const auto file = e.required("file").string();
         if (!file) continue;
         MapSpec m;
@@ -333,6 +333,38 @@ void parse_maps(const Reader& list, Request& req, const RequestFiles& files) {
             m.options.read.unknown_is_blocked = *u == 0;
         if (const auto mc = em.at("max_cells").integer(1)) m.options.read.max_cells = *mc;
         if (const auto st = em.at("strict").boolean()) m.options.read.strict = *st;
+        if (const Reader params = em.at("params"); params.present()) {
+            if (!params.object("an object {\"key\": value}")) continue;
+            for (const auto& [key, value] : params.members()) {
+                if (const auto text = value.scalar_text()) m.params.emplace_back(key, *text);
+            }
+            m.planner_params.resize(req.planners.size());
+            std::set<std::string> used;
+            for (std::size_t p = 0; p < req.planners.size(); ++p) {
+                const PlannerConfig& cfg = req.planners[p];
+                const PlannerInfo& info = find_planner(cfg.planner);
+                ParamOverrides ov = cfg.overrides;
+                bool touched = false;
+                for (const auto& [key, value] : m.params) {
+                    const bool has = std::any_of(info.params.begin(), info.params.end(),
+                                                 [&](const ParamSpec& s) { return s.key == key; });
+                    if (!has) continue;
+                    ov.emplace_back(key, value);
+                    used.insert(key);
+                    touched = true;
+                }
+                if (!touched) continue;
+                try {
+                    m.planner_params[p] = resolve_params(info.name, info.params, ov);
+                    info.make(*m.planner_params[p]);
+                } catch (const Error& err) {
+                    params.fail("planner '" + cfg.label + "': " + err.what());
+                }
+            }
+            for (const auto& [key, value] : m.params) {
+                if (!used.count(key)) params.at(key).fail("no planner of the request has it");
+            }
+        }
         if (problems.grew()) continue;
         if (!labels.insert(m.label).second) {
             em.fail("duplicate map label '" + m.label + "' (give it a \"label\")");
@@ -340,10 +372,19 @@ void parse_maps(const Reader& list, Request& req, const RequestFiles& files) {
         }
         RunMemoryPlan memory;
         memory.held_bytes = held;
-        memory.planner = [&sizers, &sizing, &req, label = m.label](std::int64_t w, std::int64_t h,
-                                                                   std::int64_t free) {
+        // A map with its own planner params is sized with the planners it runs.
+        auto own_sizers =
+            std::make_shared<std::vector<std::pair<std::string, std::unique_ptr<Planner>>>>();
+        for (std::size_t p = 0; p < m.planner_params.size(); ++p) {
+            const PlannerConfig& cfg = req.planners[p];
+            own_sizers->emplace_back(
+                cfg.label, find_planner(cfg.planner)
+                               .make(m.planner_params[p] ? *m.planner_params[p] : cfg.params));
+        }
+        memory.planner = [&sizers, own_sizers, &sizing, &req, label = m.label](
+                             std::int64_t w, std::int64_t h, std::int64_t free) {
             double most = 0.0;
-            for (const auto& [name, planner] : sizers) {
+            for (const auto& [name, planner] : own_sizers->empty() ? sizers : *own_sizers) {
                 const PlanShape shape{w, h, free, req.motion, req.constraints};
                 const double bytes = planner->memory_estimate(shape, sizing);
                 try {
@@ -491,8 +532,8 @@ void parse_published(const Reader& v, Request& req) {
 /// The metrics a claim may name (lower is better on each; summary.cpp compares them).
 const std::vector<std::string>& claim_metric_names() {
     static const std::vector<std::string> names = {
-        "length", "inflection_points", "turn_deg", "runtime_ms", "convergence_iteration",
-        "fitness"};
+        "length",     "inflection_points",     "turn_deg",
+        "runtime_ms", "convergence_iteration", "fitness"};
     return names;
 }
 
@@ -508,8 +549,9 @@ void parse_claims(const Reader& v, Request& req) {
         if (!req.planners.empty()) r.fail_expected("a planner label (" + labels + ")");
         return std::nullopt;
     };
-    for (const Reader& c : v.elements(0, "a list of {\"claim\", \"planner\", \"baseline\", "
-                                        "\"metric\"}")) {
+    for (const Reader& c : v.elements(0,
+                                      "a list of {\"claim\", \"planner\", \"baseline\", "
+                                      "\"metric\"}")) {
         if (!c.object("an object {\"claim\", \"planner\", \"baseline\", \"metric\"}")) continue;
         c.check_keys({"claim", "planner", "baseline", "metric"});
         ClaimSpec spec;
@@ -537,10 +579,16 @@ void check_limits(const Request& req, JsonDocument& doc) {
     PlanContext ctx;
     ctx.threads = req.planner_threads;
     ctx.limits = req.limits;
-    for (const auto& cfg : req.planners) {
-        const auto planner = find_planner(cfg.planner).make(cfg.params);
-        for (const auto& m : req.maps) {
+    for (std::size_t pi = 0; pi < req.planners.size(); ++pi) {
+        const PlannerConfig& cfg = req.planners[pi];
+        const auto own = find_planner(cfg.planner).make(cfg.params);
+        for (std::size_t mi = 0; mi < req.maps.size(); ++mi) {
+            const MapSpec& m = req.maps[mi];
             if (m.problems.empty()) continue;
+            std::unique_ptr<Planner> on_map;
+            if (pi < m.planner_params.size() && m.planner_params[pi])
+                on_map = find_planner(cfg.planner).make(*m.planner_params[pi]);
+            Planner* planner = on_map ? on_map.get() : own.get();
             const Problem p{m.map->grid, m.problems[0].start, m.problems[0].goal, req.motion,
                             req.constraints};
             try {
@@ -572,10 +620,10 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
     JsonDocument problems(file.empty() ? "bench request" : "bench request " + name,
                           JsonDocument::Mode::Collect);
     const Reader doc(parsed, problems);
-    doc.check_keys({"schema_version", "name", "description", "planners", "maps", "seeds", "threads",
-                    "planner_threads", "time_budget", "warmup", "max_memory", "max_work",
-                    "smoothing", "motion", "reference", "sort_by", "fitness", "outputs",
-                    "published", "claims"});
+    doc.check_keys({"schema_version", "name",     "description",     "planners",    "maps",
+                    "seeds",          "threads",  "planner_threads", "time_budget", "warmup",
+                    "max_memory",     "max_work", "smoothing",       "motion",      "reference",
+                    "sort_by",        "fitness",  "outputs",         "published",   "claims"});
     const Reader schema = doc.at("schema_version");
     if (const auto v = schema.integer()) {
         if (*v != kRequestSchemaVersion)
@@ -654,6 +702,13 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
     if (!problems.has_problems()) check_limits(req, problems);
     problems.raise_if_any();
     return req;
+}
+
+const ParamValues& planner_params(const Request& request, std::size_t planner, std::size_t map) {
+    const MapSpec& m = request.maps[map];
+    if (planner < m.planner_params.size() && m.planner_params[planner])
+        return *m.planner_params[planner];
+    return request.planners[planner].params;
 }
 
 Request read_request(const std::string& path) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -157,6 +158,8 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
         // Planner objects owned by this worker, created on first use, and the (planner, map)
         // pairs it has warmed up.
         std::vector<std::unique_ptr<Planner>> planners(request.planners.size());
+        // A map with its own planner params runs planner objects of its own.
+        std::map<std::pair<std::size_t, std::size_t>, std::unique_ptr<Planner>> on_map;
         std::set<std::pair<std::size_t, std::size_t>> warmed;
         for (;;) {
             if (cancelled()) return;
@@ -164,10 +167,14 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
             if (i >= runs.size()) return;
             const RunSpec& spec = runs[i];
             try {
-                auto& planner = planners[spec.planner];
+                const MapSpec& map = request.maps[spec.map];
+                const bool own = spec.planner < map.planner_params.size() &&
+                                 map.planner_params[spec.planner].has_value();
+                auto& planner = own ? on_map[{spec.planner, spec.map}] : planners[spec.planner];
                 if (!planner) {
                     const PlannerConfig& cfg = request.planners[spec.planner];
-                    planner = find_planner(cfg.planner).make(cfg.params);
+                    planner = find_planner(cfg.planner)
+                                  .make(planner_params(request, spec.planner, spec.map));
                 }
                 // The first run of a planner object on a map builds its tables: with warm-up on,
                 // it runs twice and the second is recorded, the first kept as the cold time.
@@ -228,7 +235,7 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
 
 RunRecord run_one(const Request& request, const RunSpec& spec, std::vector<double>* pheromone) {
     const PlannerConfig& cfg = request.planners[spec.planner];
-    auto planner = find_planner(cfg.planner).make(cfg.params);
+    auto planner = find_planner(cfg.planner).make(planner_params(request, spec.planner, spec.map));
     RunRecord rec{spec, execute(request, spec, *planner), std::nullopt};
     if (pheromone) *pheromone = planner->cell_pheromone(request.maps[spec.map].map->grid);
     return rec;
@@ -247,7 +254,7 @@ json run_json(const Request& request, const RunRecord& record) {
     j["index"] = s.index;
     j["planner"] = cfg.planner;
     j["label"] = cfg.label;
-    j["params"] = params_json(cfg.params);
+    j["params"] = params_json(planner_params(request, s.planner, s.map));
     j["map"] = {{"label", map.label},
                 {"file", map.file},
                 {"width", map.map->grid.width()},

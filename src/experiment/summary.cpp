@@ -230,13 +230,15 @@ ClaimTest test_claim(const Request& req, const std::vector<RunRecord>& records,
     }
     merge_close_values(va, vb);
     std::vector<double> diffs, effects;
-    std::map<std::pair<std::size_t, std::size_t>, std::pair<std::vector<double>, std::vector<double>>>
+    std::map<std::pair<std::size_t, std::size_t>,
+             std::pair<std::vector<double>, std::vector<double>>>
         by_cell;
     for (std::size_t i = 0; i < va.size(); ++i) {
         ++t.n_pairs;
         ++(va[i] < vb[i] ? t.wins : va[i] > vb[i] ? t.losses : t.ties);
         diffs.push_back(va[i] == vb[i] ? 0.0 : va[i] - vb[i]);
-        if (std::isfinite(va[i]) && std::isfinite(vb[i])) effects.push_back(relative_pct(va[i], vb[i]));
+        if (std::isfinite(va[i]) && std::isfinite(vb[i]))
+            effects.push_back(relative_pct(va[i], vb[i]));
         by_cell[cell[i]].first.push_back(va[i]);
         by_cell[cell[i]].second.push_back(vb[i]);
     }
@@ -282,8 +284,8 @@ std::vector<ClaimResult> test_claims(const Request& req, const std::vector<RunRe
         }
         r.pooled = test_claim(req, records, fitness, spec, r.metric, all, "");
         for (std::size_t g = 0; g < groups.size(); ++g)
-            r.groups.push_back(test_claim(req, records, fitness, spec, r.metric, group_maps[g],
-                                          groups[g]));
+            r.groups.push_back(
+                test_claim(req, records, fitness, spec, r.metric, group_maps[g], groups[g]));
         out.push_back(std::move(r));
     }
     // Holm: the pooled tests are one family, the group tests another.

@@ -154,24 +154,25 @@ json summary_json(const Request& request, const Summary& summary) {
     }
     doc["comparison_totals"] = std::move(totals);
     const auto claim_test = [&](const ClaimTest& t) {
-        return json{{"group", t.group.empty() ? json(nullptr) : json(t.group)},
-                    {"maps", t.maps},
-                    {"n_pairs", t.n_pairs},
-                    {"wins", t.wins},
-                    {"ties", t.ties},
-                    {"losses", t.losses},
-                    {"planner_solved", t.planner_solved},
-                    {"baseline_solved", t.baseline_solved},
-                    {"n_nonzero", t.test.n},
-                    {"p", json_number(t.test.p)},
-                    {"p_holm", json_number(t.p_holm)},
-                    {"a12", json_number(t.a12)},
-                    {"magnitude", t.n_pairs ? json(stats::to_string(t.magnitude)) : json(nullptr)},
-                    {"effect_pct", json_number(t.effect_pct)},
-                    {"effect_ci", {{"low", json_number(t.effect_ci.low)},
-                                   {"high", json_number(t.effect_ci.high)}}},
-                    {"n_effect", t.n_effect},
-                    {"verdict", t.verdict()}};
+        return json{
+            {"group", t.group.empty() ? json(nullptr) : json(t.group)},
+            {"maps", t.maps},
+            {"n_pairs", t.n_pairs},
+            {"wins", t.wins},
+            {"ties", t.ties},
+            {"losses", t.losses},
+            {"planner_solved", t.planner_solved},
+            {"baseline_solved", t.baseline_solved},
+            {"n_nonzero", t.test.n},
+            {"p", json_number(t.test.p)},
+            {"p_holm", json_number(t.p_holm)},
+            {"a12", json_number(t.a12)},
+            {"magnitude", t.n_pairs ? json(stats::to_string(t.magnitude)) : json(nullptr)},
+            {"effect_pct", json_number(t.effect_pct)},
+            {"effect_ci",
+             {{"low", json_number(t.effect_ci.low)}, {"high", json_number(t.effect_ci.high)}}},
+            {"n_effect", t.n_effect},
+            {"verdict", t.verdict()}};
     };
     json claims = json::array();
     for (const auto& c : summary.claims) {
@@ -227,8 +228,9 @@ json summary_json(const Request& request, const Summary& summary) {
            "null when not finite: half or more of the pairs have one side failed (wins and "
            "losses say which)"}}},
         {"claims",
-         {{"pairing", "runs of the same map, problem and seed, over every map (pooled) and over "
-                      "the maps of each group"},
+         {{"pairing",
+           "runs of the same map, problem and seed, over every map (pooled) and over "
+           "the maps of each group"},
           {"values",
            "a failed run is +inf on every metric but runtime_ms (its own runtime); "
            "convergence_iteration: the iteration the run's best path was found"},

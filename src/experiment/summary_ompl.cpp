@@ -65,13 +65,14 @@ void write_ompl_log(const Request& req, const std::vector<RunRecord>& records, s
     for (std::size_t k = 0; k < req.planners.size(); ++k) {
         const PlannerConfig& cfg = req.planners[k];
         out << "geometric_" << sanitize(cfg.label) << "\n";
-        const auto& specs = cfg.params.specs();
+        const ParamValues& params = planner_params(req, k, map);  // this map's
+        const auto& specs = params.specs();
         out << specs.size() + 1 << " common properties\n";
         out << "planner = " << cfg.planner << "\n";
         for (const auto& spec : specs) {
             out << spec.key << " = "
-                << (spec.type == ParamType::Choice ? cfg.params.choice(spec.key)
-                                                   : csv_number(cfg.params.real(spec.key)))
+                << (spec.type == ParamType::Choice ? params.choice(spec.key)
+                                                   : csv_number(params.real(spec.key)))
                 << "\n";
         }
         static const char* kProps[] = {"time REAL",

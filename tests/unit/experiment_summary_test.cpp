@@ -342,8 +342,8 @@ Request claims_request(const std::string& claims) {
     const std::string problems = R"("problems": ["corners", {"start": [0, 0], "goal": [9, 0]}])";
     std::string maps;
     for (const auto& [label, group] : {std::pair{"m0", "g1"}, {"m1", "g1"}, {"m2", "g2"}}) {
-        maps += std::string(maps.empty() ? "" : ", ") + R"({"file": ")" + map +
-                R"(", "label": ")" + label + R"(", "group": ")" + group + R"(", )" + problems + "}";
+        maps += std::string(maps.empty() ? "" : ", ") + R"({"file": ")" + map + R"(", "label": ")" +
+                label + R"(", "group": ")" + group + R"(", )" + problems + "}";
     }
     return parse_request(R"({"name": "c", "planners": [{"planner": "astar", "label": "A"},
             {"planner": "dijkstra", "label": "B"}], "maps": [)" +
@@ -445,6 +445,55 @@ TEST(ExperimentSummaryClaims, BadClaimsAreRefusedWithTheirKey) {
               std::string::npos);
     EXPECT_NE(message(R"([{"claim": "x", "planner": "A", "baseline": "B"}])").find("metric"),
               std::string::npos);
+}
+
+TEST(ExperimentRunner, AMapsParamsOverrideEachPlannerThatHasThem) {
+    const std::string map = test::map_path("classic/classic10.txt");
+    const auto request = [&](const std::string& m1_params) {
+        return parse_request(R"({"name": "p", "planners": [
+            {"planner": "saco", "label": "S", "params": {"ants": 8, "iterations": 10}},
+            {"planner": "astar", "label": "A"}],
+          "maps": [{"file": ")" + map +
+                                 R"(", "label": "m0"},
+                   {"file": ")" + map +
+                                 R"(", "label": "m1")" + m1_params + "}]," +
+                                 R"("seeds": {"count": 3}, "threads": 2})",
+                             "");
+    };
+    const Request req = request(R"(, "params": {"iterations": 3, "ants": 5})");
+    EXPECT_EQ(planner_params(req, 0, 0).integer("ants"), 8);
+    EXPECT_EQ(planner_params(req, 0, 1).integer("ants"), 5);
+    EXPECT_EQ(planner_params(req, 0, 1).integer("iterations"), 3);
+    EXPECT_FALSE(req.maps[1].planner_params[1].has_value());  // astar has neither key
+    // The runs on m1 are those of a planner configured so, with the same seeds.
+    const Request plain = parse_request(
+        R"({"planners": [{"planner": "saco", "params": {"ants": 5, "iterations": 3}}],
+            "maps": [{"file": ")" +
+            map + R"("}], "seeds": {"count": 3}})",
+        "");
+    const auto records = run_experiment(req, expand_runs(req));
+    const auto expected = run_experiment(plain, expand_runs(plain));
+    std::size_t compared = 0;
+    for (const RunRecord& r : records) {
+        if (r.spec.planner != 0) continue;
+        EXPECT_EQ(r.report.result.stats.iterations, r.spec.map == 1 ? 3 : 10);
+        if (r.spec.map != 1) continue;
+        EXPECT_EQ(r.report.result.path, expected[r.spec.seed - 1].report.result.path);
+        EXPECT_EQ(run_json(req, r)["params"]["ants"], 5);
+        ++compared;
+    }
+    EXPECT_EQ(compared, 3u);
+    const auto error = [&](const std::string& params) {
+        try {
+            request(params);
+        } catch (const std::exception& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_NE(error(R"(, "params": {"antz": 5})").find("no planner of the request has it"),
+              std::string::npos);
+    EXPECT_NE(error(R"(, "params": {"ants": 0})").find("planner 'S'"), std::string::npos);
 }
 
 TEST(ExperimentSummaryStatistics, HolmIsAppliedOverEachMetricsFamily) {

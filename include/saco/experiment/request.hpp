@@ -48,7 +48,7 @@ struct ProblemSpec {
 };
 
 struct MapSpec {
-    std::string label;       ///< unique within the request
+    std::string label;  ///< unique within the request
     /// The class the map belongs to (e.g. "random 30x30 20%"): claims are also tested per
     /// group. Defaults to the label.
     std::string group;
@@ -57,6 +57,12 @@ struct MapSpec {
     PlanningMapOptions options;
     std::vector<ProblemSpec> problems;
     std::shared_ptr<const PlanningMap> map;  ///< loaded and inflated while validating
+    /// The map's "params": planner parameters for the runs on this map, over each planner's own,
+    /// for every planner whose table has the key (a larger map given a larger colony).
+    ParamOverrides params;
+    /// Per planner (Request::planners' order): its resolved parameters on this map, or nullopt
+    /// when the map's params touch none of its keys (then PlannerConfig::params).
+    std::vector<std::optional<ParamValues>> planner_params;
 };
 
 struct OutputOptions {
@@ -86,10 +92,10 @@ struct Published {
 /// `metric`, over the runs of every map paired by (map, problem, seed), and within each map
 /// group (summary.hpp ClaimResult).
 struct ClaimSpec {
-    std::string claim;     ///< the claim in words, e.g. "fewer turns"
+    std::string claim;         ///< the claim in words, e.g. "fewer turns"
     std::size_t planner = 0;   ///< index into Request::planners
     std::size_t baseline = 0;  ///< index into Request::planners
-    std::string metric;    ///< a metric key of kClaimMetrics (summary.hpp)
+    std::string metric;        ///< a metric key of kClaimMetrics (summary.hpp)
 };
 
 struct Request {
@@ -138,6 +144,9 @@ struct RequestFiles {
 /// syntax) and anchors relative map and scenario paths. Loads every map and checks every
 /// problem, planner, parameter and seed: throws ConfigError, ParseError, IoError or LimitError
 /// naming the mistake, so nothing runs unless the whole request is sound.
+/// The parameters planner `planner` runs with on map `map`: the map's params over its own.
+const ParamValues& planner_params(const Request& request, std::size_t planner, std::size_t map);
+
 Request parse_request(std::string_view text, const std::string& file,
                       const RequestFiles& files = {});
 /// Reads the file and parses it (parse_request).

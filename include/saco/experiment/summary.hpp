@@ -132,8 +132,8 @@ struct ComparisonTotal {
 
 /// The metrics a claim may name (ClaimSpec::metric), lower is better on each: a failed run is
 /// +inf on all but runtime (which counts its own time, as in Comparison).
-inline constexpr Metric kClaimMetrics[] = {Metric::Length,    Metric::InflectionPoints,
-                                           Metric::TurnDeg,   Metric::RuntimeMs,
+inline constexpr Metric kClaimMetrics[] = {Metric::Length,          Metric::InflectionPoints,
+                                           Metric::TurnDeg,         Metric::RuntimeMs,
                                            Metric::ConvergenceIter, Metric::Fitness};
 
 /// A claim tested over a set of maps: the claim's planner against its baseline on its metric,
@@ -142,7 +142,7 @@ struct ClaimTest {
     std::string group;  ///< the map group; "" = every map of the request
     std::size_t maps = 0;
     std::size_t n_pairs = 0, wins = 0, ties = 0, losses = 0;  ///< wins: the planner is lower
-    std::size_t planner_solved = 0, baseline_solved = 0;     ///< of the paired runs
+    std::size_t planner_solved = 0, baseline_solved = 0;      ///< of the paired runs
     stats::WilcoxonResult test;                               ///< on planner - baseline
     /// Holm over the summary's family: the pooled tests of every claim, or the group tests of
     /// every claim and group. NaN when n_pairs = 0.
