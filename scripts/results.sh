@@ -17,7 +17,7 @@ if [[ -z "${SACO:-}" ]]; then
 fi
 OUT=${OUT:-out/results}
 FIG=docs/results
-PRESETS=(paper_table1_orthogonal paper_table4_20x20 paper_table6_30x30 paper_table8_40x40
+PRESETS=(paper_claims fair_maps fair_maps_heldback paper_table1_orthogonal paper_table4_20x20 paper_table6_30x30 paper_table8_40x40
          paper_fig12_astar_10x10 classic20_all movingai_all evaluation_set ablation)
 PYTHON=${PYTHON:-/usr/bin/python3}
 

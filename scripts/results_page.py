@@ -267,6 +267,200 @@ def evaluation_section(preset):
     print()
 
 
+# --- the paper's claims -------------------------------------------------------------------------
+
+PAPER_SACO = "SACO (paper)"
+ENGINEERED = "saco (engineered)"
+PAPER_LITERAL = ["ACO (paper)", "IACO (paper)", "SACO (paper)"]
+
+
+def fmt_pct(v):
+    if v is None:
+        return "∞"
+    return "%+.1f%%" % v
+
+
+def fmt_effect(t):
+    if t["n_effect"] == 0 or t["effect_pct"] is None and t["n_effect"] == 0:
+        return "– (no pair both solved)"
+    ci = t["effect_ci"]
+    both = "" if t["n_effect"] == t["n_pairs"] else ", %d of %d pairs both solved" % (
+        t["n_effect"], t["n_pairs"])
+    return "%s [%s, %s]%s" % (fmt_pct(t["effect_pct"]), fmt_pct(ci["low"]), fmt_pct(ci["high"]),
+                              both)
+
+
+def fmt_holm(p):
+    if p is None:
+        return "n/a"
+    if p < 1e-4:
+        return "< 1e-4"
+    return "%.2g" % p
+
+
+def claims_of(preset):
+    if preset not in PRESETS:
+        return []
+    return load(preset, "summary.json").get("claims", [])
+
+
+def claim_key(c):
+    return (c["claim"], c["planner"], c["baseline"], c["metric"])
+
+
+def claims_table(fair, recon, planners):
+    """One row per claim of `planners`: the fair maps' pooled test and the two verdicts."""
+    by_key = {claim_key(c): c for c in claims_of(recon)}
+    print("| claim | planner | baseline | effect on fair maps [95% CI] | Holm p | A12 | "
+          "verdict (fair maps) | verdict (reconstructed maps) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for c in claims_of(fair):
+        if c["planner"] not in planners:
+            continue
+        t = c["pooled"]
+        r = by_key.get(claim_key(c))
+        print("| %s | %s | %s | %s | %s | %s | **%s** | %s |" % (
+            c["claim"], c["planner"], c["baseline"], fmt_effect(t), fmt_holm(t["p_holm"]),
+            "–" if t["a12"] is None else "%.2f" % t["a12"], c["verdict"],
+            r["verdict"] if r else "–"))
+    print()
+
+
+def claims_section(fair, heldback, recon):
+    if fair not in PRESETS:
+        return
+    s = load(fair, "summary.json")
+    maps = maps_of(s)
+    groups = []
+    for c in s.get("claims", [])[:1]:
+        groups = [g["group"] for g in c["groups"]]
+    print("## The paper's claims\n")
+    print("Each row is one claim of the paper for one baseline, put to the test on the **fair "
+          "maps** (`bench/experiments/%s.json`: %d maps in %d classes, made by `saco generate` "
+          "and not built around any published path, data/maps/fair/) and on the paper's "
+          "**reconstructed maps** (`bench/experiments/%s.json`). The planner's runs and the "
+          "baseline's are paired by map, problem and seed over all maps of the preset; "
+          "*effect* is the median of (planner − baseline) / baseline over the pairs (negative: "
+          "the planner is lower; path metrics over the pairs both solved), with its bootstrap "
+          "95%% interval; *Holm p* is the Wilcoxon signed-rank test's p, Holm-corrected over "
+          "every claim of the preset; *A12* is the probability that the planner's run is the "
+          "better one (a failed run is worse than every path, on every metric but runtime). "
+          "**Supported**: Holm p < 0.05 and A12 > 0.5; **reversed**: Holm p < 0.05 and A12 < "
+          "0.5; **mixed**: one class of maps supports the claim significantly and another "
+          "reverses it; **not supported**: otherwise (docs/bench.md, \"Claims\"). *Smoother* and "
+          "*fewer turns* count the returned path's inflection points; *more stable over "
+          "iterations* reads the paper's \"iteration stability\" as converging in fewer "
+          "iterations (the iteration at which a run's best path was found); *faster* is the "
+          "runtime of the same number of iterations (the paper's stop on unchanged results is a "
+          "reading measured in docs/planners/saco-paper.md).\n" % (
+              fair, len(maps), len(groups), recon))
+    print("### %s: the paper's SACO as printed (`saco-paper`)\n" % PAPER_SACO)
+    claims_table(fair, recon, ["SACO (paper)", "IACO (paper)"])
+    print("### %s: saco's default, not the paper's algorithm (`saco`), for comparison\n"
+          % ENGINEERED)
+    claims_table(fair, recon, [ENGINEERED])
+    if heldback in PRESETS:
+        hb = {claim_key(c): c for c in claims_of(heldback)}
+        rows = [(c, hb.get(claim_key(c))) for c in claims_of(fair)]
+        same = sum(1 for c, h in rows if h and h["verdict"] == c["verdict"])
+        print("**Replication on held-back maps.** `bench/experiments/%s.json` holds other "
+              "instances of the same classes (drawn with other seeds, never used to tune or to "
+              "choose anything): %d of %d verdicts are the same there." % (
+                  heldback, same, len(rows)))
+        differ = [(c, h) for c, h in rows if h and h["verdict"] != c["verdict"]]
+        if differ:
+            print(" The ones that differ:\n")
+            print("| claim | planner | baseline | fair maps | held-back maps |")
+            print("|---|---|---|---|---|")
+            for c, h in differ:
+                print("| %s | %s | %s | %s (%s) | %s (%s) |" % (
+                    c["claim"], c["planner"], c["baseline"], c["verdict"],
+                    fmt_effect(c["pooled"]), h["verdict"], fmt_effect(h["pooled"])))
+        print()
+    per_class_verdicts(fair)
+    random_classes(fair, heldback)
+
+
+def per_class_verdicts(fair):
+    """The paper-literal SACO's claims per class of fair map: where the verdict comes from."""
+    cs = [c for c in claims_of(fair) if c["planner"] in ("SACO (paper)", "IACO (paper)")]
+    if not cs:
+        return
+    groups = [g["group"] for g in cs[0]["groups"]]
+    mark = {1: "+", -1: "−", 0: "·"}
+    print("**Per class of map** (%s's claims; + supported, − reversed, · neither, each class "
+          "tested on its own, Holm over all class tests):\n" % PAPER_SACO)
+    print("| claim | baseline | " + " | ".join(groups) + " |")
+    print("|---|---|" + "---|" * len(groups))
+    for c in cs:
+        print("| %s%s | %s | %s |" % (
+            "" if c["planner"] == PAPER_SACO else c["planner"] + ": ", c["claim"],
+            c["baseline"], " | ".join(mark[g["verdict"]] for g in c["groups"])))
+    print()
+
+
+def group_of_maps(preset):
+    req = load(preset, "request.json")
+    return {m.get("label"): m.get("group", m.get("label")) for m in req["maps"]}
+
+
+def random_classes(fair, heldback):
+    """Solve rate, length over the optimum and turns of the paper-literal planners per class."""
+    print("### The random maps, class by class\n")
+    print("Each paper-literal planner on the random maps of each class (size and share of "
+          "blocked cells): runs solved of runs, the median over the solved runs of raw length / "
+          "the optimum (A* octile on the same map), and the median inflection points of the "
+          "solved runs. Held-back instances of the same classes in the second line of each "
+          "class, where they were run.\n")
+    print("| class | set | " + " | ".join(
+        "%s solved | %s length / optimum | %s turns" % (l, l, l) for l in PAPER_LITERAL) + " |")
+    print("|---|---|" + "---|---|---|" * len(PAPER_LITERAL))
+    for preset, name in ((fair, "evaluation"), (heldback, "held-back")):
+        if preset not in PRESETS:
+            continue
+        rs = runs(preset)
+        groups = group_of_maps(preset)
+        opt = optimum_by_problem(rs)
+        classes = []
+        for g in groups.values():
+            if g not in classes and g.startswith("random"):
+                classes.append(g)
+        for g in classes:
+            cells = []
+            for l in PAPER_LITERAL:
+                mine = [r for r in rs if r["key"]["planner"] == l
+                        and groups.get(r["key"]["map"]) == g]
+                ok = [r for r in mine if r["status"] == "solved"]
+                rat = [r["metrics"]["length"] / opt[(r["key"]["map"], r["key"]["problem"])]
+                       for r in ok if (r["key"]["map"], r["key"]["problem"]) in opt]
+                turns = [r["metrics"]["inflection_points"] for r in ok]
+                cells += ["%d/%d" % (len(ok), len(mine)),
+                          fmt_num(statistics.median(rat), 3) if rat else "–",
+                          fmt_num(statistics.median(turns), 1) if turns else "–"]
+            print("| %s | %s | %s |" % (g, name, " | ".join(cells)))
+    print()
+
+
+def reconstructed_density():
+    """How much of each reconstructed paper map is blocked, and of the cells off its paths."""
+    paths = json.load(open("data/maps/paper_paths.json"))["maps"]
+    rows = []
+    for key, m in paths.items():
+        n = m["size"]
+        f = "data/maps/paper/paper%d_recon.txt" % n
+        if not os.path.exists(f):
+            continue
+        grid = [line.split() for line in open(f) if line.strip() and not line.startswith("#")]
+        on_path = set()
+        for p in m["paths"].values():
+            on_path.update(p["indices"])
+        blocked = sum(1 for y in range(n) for x in range(n) if grid[y][x] != "0")
+        off = [(x, y) for y in range(n) for x in range(n) if y * n + x + 1 not in on_path]
+        blocked_off = sum(1 for x, y in off if grid[y][x] != "0")
+        rows.append((key, n * n, blocked, len(off), blocked_off))
+    return rows
+
+
 ABLATION_WHAT = {
     "- penalty": "Eq. 19's penalty, 0 instead of 10000",
     "- adjusted update": "Eqs. 20-21, the classic Eq. 15 instead",
@@ -351,10 +545,29 @@ def ablation_section(preset):
     figure(preset, "box_length", "Raw length per variant on room-32-32-4, where the variants differ most")
 
 
+def density_lines():
+    rows = reconstructed_density()
+    if not rows:
+        return
+    print("**How dense the reconstructed maps are.** " + "; ".join(
+        "%s: %d of %d cells blocked (%.0f%%), %d of the %d cells off the published paths "
+        "(%.0f%%)" % (k, b, n, 100.0 * b / n, bo, off, 100.0 * bo / off)
+        for k, n, b, off, bo in rows) + ". So few free cells are left beside the published "
+          "paths that any planner that seeks the goal finds them or better (their optimum is at "
+          "most the paper's SACO figure), while ACO and IACO, which have no goal term, die in "
+          "dead ends: the reconstructed maps cannot tell the planners apart the way fair maps "
+          "do.\n")
+
+
 def main():
-    for line in open("scripts/results_intro.md"):
-        print(line, end="")
+    # The intro's first part (up to the marker), then the claims, then the rest of the intro.
+    intro = open("scripts/results_intro.md").read()
+    head, _, rest = intro.partition("<!-- claims -->\n")
+    print(head, end="")
+    claims_section("fair_maps", "fair_maps_heldback", "paper_claims")
+    print(rest, end="")
     print()
+    density_lines()
     header_lines()
     print("## Claims and their tests\n")
     print("Each sentence below is generated from the summaries of this run: a comparison of two "
@@ -364,7 +577,8 @@ def main():
           "is better). A failed run counts as worse than every path. *Better* needs p < 0.05 "
           "after Holm and A12 on that side.\n")
     for p in PRESETS:
-        if p in ("ablation", "evaluation_set", "paper_table1_orthogonal"):
+        if p in ("ablation", "evaluation_set", "paper_table1_orthogonal", "fair_maps",
+                 "fair_maps_heldback", "paper_claims"):
             continue
         s = load(p, "summary.json")
         lines = totals_claims(p) + paper_claims(p)
