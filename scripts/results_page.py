@@ -222,12 +222,16 @@ def evaluation_section(preset):
     maps = maps_of(s)
     labels = [g["planner"] for g in s["groups"] if g["map"] == maps[0]]
     colony = [l for l in labels if l not in ("A*", "turn-A*")]
-    print("## The evaluation set: maps and seeds tuning never touched\n")
+    print("## The evaluation set: maps and seeds no tuning round ran\n")
     print("saco's defaults were chosen on the tuning set declared in "
           "`bench/tuning/tuning_set.json` (maps, problems and run seeds of every tuning round, "
           "docs/aco-experiments.md). The preset `bench/experiments/evaluation_set.json` holds "
-          "only maps that no tuning round looked at and run seeds no round used "
-          "(`TuningSet.EvaluationMapsAndSeedsWereNeverTuned` checks both). Length / optimum is "
+          "only maps that no tuning round ran and run seeds no round used "
+          "(`TuningSet.EvaluationMapsAndSeedsWereNeverTuned` checks both), but it has a "
+          "history: 4 of its 6 maps were in an earlier evaluation suite whose results led to "
+          "the retune of lambda from 4 to 12 (docs/aco-experiments.md), so it is not a "
+          "held-out set that no one has looked at; the fair maps' evaluation instances (the "
+          "claims at the top of this page) are. Length / optimum is "
           "each run's raw grid path over the problem's optimum (the scenario's, else A*'s); "
           "the median counts a failed run as +inf.\n")
     print("| map | problems x seeds | " + " | ".join(
