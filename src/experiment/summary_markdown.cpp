@@ -297,6 +297,44 @@ void write_comparison_totals(const Request& req, const Summary& sum, std::ostrea
            "the maps with at least one pair of runs.\n\n";
 }
 
+/// The request's claims: the pooled test and the verdict, then each group's verdict.
+void write_claims(const Request& req, const Summary& sum, std::ostream& out) {
+    if (sum.claims.empty()) return;
+    out << "### Claims\n\n"
+        << "| claim | planner | baseline | metric | effect [95% CI] | pairs (both solved) | Holm p "
+           "| A12 | verdict | by group |\n"
+        << "|---|---|---|---|---|---|---|---|---|---|\n";
+    const auto signed_pct = [](double v) {
+        if (std::isinf(v)) return std::string(v > 0 ? "+∞" : "-∞");
+        return fmt_diff(v, 1) + (std::isfinite(v) ? "%" : "");
+    };
+    for (const auto& c : sum.claims) {
+        const ClaimSpec& spec = req.claims[c.claim];
+        const ClaimTest& t = c.pooled;
+        std::string groups;
+        for (const auto& g : c.groups) {
+            groups += (groups.empty() ? "" : ", ") + md_cell(g.group) + " " +
+                      (g.verdict() > 0   ? "+"
+                       : g.verdict() < 0 ? "−"
+                                         : "·");
+        }
+        out << "| " << md_cell(spec.claim) << " | " << md_cell(req.planners[spec.planner].label)
+            << " | " << md_cell(req.planners[spec.baseline].label) << " | " << metric_key(c.metric)
+            << " | "
+            << (t.n_effect ? signed_pct(t.effect_pct) + " [" + signed_pct(t.effect_ci.low) + ", " +
+                                 signed_pct(t.effect_ci.high) + "]"
+                           : std::string("–"))
+            << " | " << t.n_pairs << " (" << t.n_effect << ") | " << fmt_p(t.p_holm) << " | "
+            << (t.n_pairs ? fmt(t.a12, 2) : std::string("–")) << " | " << c.verdict << " | "
+            << groups << " |\n";
+    }
+    out << "\nEach claim: the planner's runs against the baseline's, paired by map, problem and "
+           "seed over every map (per group: over the group's maps; + supported, − reversed, · "
+           "neither); effect = median of (planner − baseline) / baseline over the pairs (negative: "
+           "the planner is lower); Holm over the claims; verdicts as docs/bench.md, "
+           "\"Claims\".\n\n";
+}
+
 }  // namespace
 
 void write_summary_markdown(const Request& req, const Summary& sum, std::ostream& out) {
@@ -471,6 +509,7 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
         }
     }
     write_comparison_totals(req, sum, out);
+    write_claims(req, sum, out);
 }
 
 }  // namespace saco::experiment

@@ -408,6 +408,12 @@ TEST(ExperimentSummaryClaims, PooledAndPerGroupWithAVerdict) {
     EXPECT_TRUE(j["claims"][0]["pooled"]["group"].is_null());
     EXPECT_EQ(j["claims"][0]["groups"][1]["group"], "g2");
     EXPECT_EQ(j["claims"][0]["groups"][0]["verdict"], 1);
+    // Pooled: the 10th to 15th smallest of the 29 sizes are g1's, the 15th is seed 4's -3/13.
+    std::ostringstream md;
+    write_summary_markdown(req, sum, md);
+    EXPECT_NE(md.str().find("| shorter | A | B | length | -23.1% ["), std::string::npos) << md.str();
+    EXPECT_NE(md.str().find("| 30 (29) |"), std::string::npos);
+    EXPECT_NE(md.str().find("| mixed | g1 +, g2 − |"), std::string::npos);
 }
 
 TEST(ExperimentSummaryClaims, OneGroupDecidesWhenTheOtherTies) {
