@@ -81,6 +81,12 @@ if(SACO_BUILD_APP AND TARGET saco_serve AND httplib_FOUND)
   add_dependencies(serve_test saco saco_serve)
 endif()
 
+# docs/results.md's generator on small benches: the claims table says what the summaries say.
+add_test(NAME results_page_claims
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/results/results_page_test.py
+                 $<TARGET_FILE:saco> ${PROJECT_SOURCE_DIR})
+set_tests_properties(results_page_claims PROPERTIES LABELS cli)
+
 # The layers (the table in CMakeLists.txt): no include or layer link runs upward.
 add_test(NAME layers_no_upward_includes
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers.py ${PROJECT_SOURCE_DIR})
