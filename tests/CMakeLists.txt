@@ -4,9 +4,10 @@ include(GoogleTest)
 set(SACO_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 # Shared test helpers (random maps, data paths).
-add_library(saco_test_support STATIC support/test_support.cpp)
+add_library(saco_test_support STATIC support/test_support.cpp support/colony_replay.cpp)
 target_include_directories(saco_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(saco_test_support PUBLIC saco::io GTest::gtest)
+saco_set_warnings(saco_test_support)
 target_compile_definitions(saco_test_support PUBLIC
   SACO_TEST_DATA_DIR="${SACO_TEST_DATA_DIR}"
   SACO_MAPS_DIR="${PROJECT_SOURCE_DIR}/data/maps"

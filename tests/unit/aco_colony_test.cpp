@@ -13,8 +13,10 @@
 
 #include "saco/io/map_io.hpp"
 #include "saco/metrics/path_metrics.hpp"
+#include "saco/planners/aco/colony.hpp"
 #include "saco/planners/aco/heuristics.hpp"
 #include "saco/planners/registry.hpp"
+#include "support/colony_replay.hpp"
 #include "support/test_support.hpp"
 
 namespace saco {
@@ -216,37 +218,77 @@ TEST(Colony, StopsOnStagnationAndCancellation) {
     EXPECT_EQ(cancelled.status, PlanStatus::NotFound);
 }
 
+// A run's statistics and trace against an independent account of the same run: the procedure
+// done again through the hooks with its own bookkeeping of Eq. 22's bounds, Eq. 23's fitness,
+// the bests and the counts (support/colony_replay.hpp), for the paper's planners and the
+// engineered saco; then what the trace and the path alone must show.
 TEST(Colony, StatsAndTraceAreConsistent) {
     const Grid g = read_matrix("paper/paper20_recon.txt");
-    const PlanResult r =
-        make_planner("saco", {{"stagnation", "0"}, {"iterations", "60"}})->plan(corners(g), {});
-    ASSERT_TRUE(r.solved());
-    EXPECT_EQ(r.stop_reason, StopReason::IterationLimit);
-    EXPECT_EQ(r.stats.iterations, 60u);
-    ASSERT_EQ(r.trace.size(), 60u);
-    EXPECT_EQ(r.stats.expansions, r.stats.ant_steps);
-    EXPECT_GT(r.stats.ant_steps, 40u * 60u * 20u);
-    std::uint64_t succ = 0;
-    for (std::size_t i = 0; i < r.trace.size(); ++i) {
-        const TracePoint& t = r.trace[i];
-        EXPECT_EQ(t.iteration, i + 1);
-        // The best so far is re-evaluated under the iteration's bounds (Eq. 22), then kept
-        // only if no ant of the iteration beats it.
-        EXPECT_LE(t.best_so_far_fitness, t.best_fitness) << i;
-        if (t.successful_ants == 0) {
-            EXPECT_EQ(t.best_fitness, 10000.0) << i;  // Eq. 19's penalty
-            EXPECT_FALSE(t.best_length.has_value()) << i;
-        } else {
-            EXPECT_TRUE(t.best_length.has_value()) << i;
+    const Problem p = corners(g);
+    const std::vector<std::pair<std::string, ParamOverrides>> runs = {
+        {"saco-paper", {}}, {"aco", {}},
+        {"iaco", {}},       {"saco", {{"stagnation", "0"}, {"iterations", "60"}}},
+        {"saco", {}},  // the stagnation stop
+    };
+    for (const auto& [planner, o] : runs) {
+        const std::string what = planner + (o.empty() ? "" : " " + o[0].first + "=" + o[0].second);
+        auto pl = make_planner(planner, o);
+        auto* colony_planner = dynamic_cast<aco::ColonyPlanner*>(pl.get());
+        ASSERT_NE(colony_planner, nullptr);
+        const aco::ColonyConfig& c = colony_planner->colony().config();
+        PlanContext ctx;
+        ctx.seed = 5;
+        const PlanResult r = pl->plan(p, ctx);
+        ASSERT_TRUE(r.solved()) << what;
+        aco::Colony reference(c);
+        test::expect_run_matches_replay(r, test::replay_colony(reference, p, ctx.seed), what);
+
+        // From the trace and the path alone.
+        ASSERT_EQ(r.trace.size(), r.stats.iterations) << what;
+        std::uint64_t succeeded = 0;
+        for (std::size_t i = 0; i < r.trace.size(); ++i) {
+            const TracePoint& t = r.trace[i];
+            EXPECT_EQ(t.iteration, i + 1) << what;
+            EXPECT_EQ(t.best_length.has_value(), t.successful_ants > 0) << what << " " << i;
+            if (t.successful_ants == 0) {
+                EXPECT_EQ(t.best_fitness, c.penalty) << what << " " << i;  // Eq. 19
+            }
+            succeeded += t.successful_ants;
         }
-        succ += t.successful_ants;
+        // No step or range limit: an ant that missed the goal dead-ended.
+        EXPECT_EQ(succeeded + r.stats.dead_end_ants,
+                  r.stats.iterations * static_cast<std::uint64_t>(c.ants))
+            << what;
+        EXPECT_EQ(r.stats.expansions, r.stats.ant_steps) << what;
+        // A successful ant made at least the 19 moves from corner to corner.
+        EXPECT_GE(r.stats.ant_steps, 19 * succeeded) << what;
+        const std::uint64_t at = *r.stats.best_found_at_iteration;
+        ASSERT_LE(at, r.stats.iterations) << what;
+        if (c.stagnation > 0) {
+            EXPECT_EQ(r.stop_reason, StopReason::Stagnation) << what;
+            EXPECT_EQ(r.stats.iterations, at + static_cast<std::uint64_t>(c.stagnation)) << what;
+        } else {
+            EXPECT_EQ(r.stop_reason, StopReason::IterationLimit) << what;
+            EXPECT_EQ(r.stats.iterations, static_cast<std::uint64_t>(c.iterations)) << what;
+        }
+        // Found in iteration `at` (0: step (1)'s initial path): without step (5) it is that
+        // iteration's best ant; in that iteration it became the best so far.
+        if (at > 0) {
+            const TracePoint& found = r.trace[at - 1];
+            ASSERT_TRUE(found.best_length.has_value()) << what;
+            if (!c.iteration_smoothing) {
+                EXPECT_EQ(*found.best_length, compute_metrics(std::span<const Cell>(r.path)).length)
+                    << what;
+                EXPECT_EQ(found.best_so_far_fitness, found.best_fitness) << what;
+            }
+        }
+        if (c.fitness == aco::FitnessRule::Length) {
+            EXPECT_NEAR(r.cost, compute_metrics(std::span<const Cell>(r.path)).length, 1e-9)
+                << what;
+        }
+        // The reported cost is the best path's fitness under the final bounds.
+        EXPECT_EQ(r.cost, r.trace.back().best_so_far_fitness) << what;
     }
-    EXPECT_EQ(succ + r.stats.dead_end_ants, 40u * 60u);  // no step or range limit here
-    const std::uint64_t at = *r.stats.best_found_at_iteration;
-    ASSERT_GE(at, 1u);
-    EXPECT_EQ(r.trace[at - 1].best_length, compute_metrics(std::span<const Cell>(r.path)).length);
-    // The reported cost is the best path's fitness under the final bounds: the last trace point.
-    EXPECT_EQ(r.cost, r.trace.back().best_so_far_fitness);
 }
 
 // With the classic objective (fitness = length) the trace must agree exactly with the path: the
@@ -365,8 +407,39 @@ TEST(Colony, SeededGoldenResults) {
     }
 }
 
-// The paper's Tables 4, 6, 8 (published SACO figures) on the reconstructed maps, 20 seeds.
-TEST(ColonyStatistics, SacoMatchesThePaperOnItsMaps) {
+// The paper's Tables 4, 6, 8 (published SACO figures, data/maps/paper_paths.json) against
+// saco-paper, the paper's SACO as printed, on the reconstructed maps at the paper's M and T, 20
+// seeds. The maps keep the published paths free (the published figures are reachable; the
+// optimum is 28.63, 42.77 and 56.91) and are the tuning maps of the engineered saco
+// (bench/tuning/tuning_set.json); saco-paper's values are the paper's tables and neutral
+// readings, none tuned there. Measured: 28.63, 44.53, 56.91 with 5 inflection points each.
+TEST(ColonyStatistics, SacoPaperAgainstThePaperOnItsMaps) {
+    const struct {
+        int n;
+        double length;       // published
+        double inflections;  // published
+        bool meets_length;   // saco-paper's median length at or below the published one
+    } table[] = {{20, 28.63, 5, true}, {30, 43.94, 12, false}, {40, 58.08, 10, true}};
+    for (const auto& row : table) {
+        const Grid g = read_matrix("paper/paper" + std::to_string(row.n) + "_recon.txt");
+        const Summary s = run_seeds("saco-paper", corners(g), paper_config(row.n), 20);
+        EXPECT_EQ(s.solved, 20) << row.n;
+        EXPECT_LE(median(s.inflections), row.inflections) << row.n;
+        if (row.meets_length) {
+            EXPECT_LE(median(s.length), row.length + 1e-6) << row.n;
+        } else {
+            // 30x30: saco-paper misses the published 43.94 (median 44.53, 1.3% over; the
+            // optimum is 42.77). Should it meet the figure one day, this fails: then say so in
+            // docs/planners/saco.md and here.
+            EXPECT_GT(median(s.length), row.length) << row.n << ": saco-paper meets the figure now";
+            EXPECT_LE(median(s.length), 1.02 * row.length) << row.n;
+        }
+    }
+}
+
+// The engineered saco (not the paper's procedure: its defaults were tuned on these very maps,
+// bench/tuning/tuning_set.json) meets the published SACO figures there.
+TEST(ColonyStatistics, EngineeredSacoMeetsThePaperOnItsTuningMaps) {
     const struct {
         int n;
         double length;
@@ -381,28 +454,36 @@ TEST(ColonyStatistics, SacoMatchesThePaperOnItsMaps) {
     }
 }
 
-TEST(ColonyStatistics, SacoBeatsAcoAndIacoOnThePaperFitness) {
-    const Grid g = read_matrix("paper/paper20_recon.txt");
-    const Problem p = corners(g);
-    const Summary all[] = {run_seeds("aco", p, paper_config(20), 20),
-                           run_seeds("iaco", p, paper_config(20), 20),
-                           run_seeds("saco", p, paper_config(20), 20)};
-    // Eq. 23 over one set of bounds: every path of the three planners.
-    aco::FitnessBounds bounds;
-    for (const Summary& s : all)
-        for (std::size_t i = 0; i < s.length.size(); ++i) bounds.add(s.length[i], s.turn_deg[i]);
-    // A seed that found no path counts as worse than every path (aco and iaco ants die in dead
-    // ends: that is their result, not a run to drop).
-    std::vector<double> med;
-    for (const Summary& s : all) {
-        std::vector<double> fit(20, std::numeric_limits<double>::infinity());
-        for (std::size_t i = 0; i < s.length.size(); ++i)
-            fit[i] = aco::paper_fitness(true, s.length[i], s.turn_deg[i], bounds, {});
-        med.push_back(median(fit));
+// The paper's claim (Tables 4, 6, 8): SACO's paths are better than ACO's and IACO's. Here the
+// paper-literal planners (saco-paper, aco, iaco) at the paper's M and T, 20 seeds, on the
+// reconstructed maps (the tuning maps of the engineered saco, not of these planners), on
+// Eq. 23's fitness over one set of bounds per map: every path of the three planners. Measured
+// medians (aco, iaco, saco-paper): 1.20, 1.35, 0 on 20x20; 1.52, 1.36, 0 on 30x30; on 40x40 aco
+// and iaco solve 7 and 4 of 20 (median +inf), saco-paper 20.
+TEST(ColonyStatistics, SacoPaperBeatsAcoAndIacoOnThePaperFitness) {
+    for (int n : {20, 30, 40}) {
+        const Grid g = read_matrix("paper/paper" + std::to_string(n) + "_recon.txt");
+        const Problem p = corners(g);
+        const Summary all[] = {run_seeds("aco", p, paper_config(n), 20),
+                               run_seeds("iaco", p, paper_config(n), 20),
+                               run_seeds("saco-paper", p, paper_config(n), 20)};
+        aco::FitnessBounds bounds;
+        for (const Summary& s : all)
+            for (std::size_t i = 0; i < s.length.size(); ++i)
+                bounds.add(s.length[i], s.turn_deg[i]);
+        // A seed that found no path counts as worse than every path (aco and iaco ants die in
+        // dead ends: that is their result, not a run to drop).
+        std::vector<double> med;
+        for (const Summary& s : all) {
+            std::vector<double> fit(20, std::numeric_limits<double>::infinity());
+            for (std::size_t i = 0; i < s.length.size(); ++i)
+                fit[i] = aco::paper_fitness(true, s.length[i], s.turn_deg[i], bounds, {});
+            med.push_back(median(fit));
+        }
+        EXPECT_EQ(all[2].solved, 20) << n;
+        EXPECT_LT(med[2], med[0]) << n;
+        EXPECT_LT(med[2], med[1]) << n;
     }
-    EXPECT_EQ(all[2].solved, 20);
-    EXPECT_LT(med[2], med[0]);
-    EXPECT_LT(med[2], med[1]);
 }
 
 TEST(ColonyStatistics, SacoNearTheOptimumOnSmallMaps) {

@@ -83,6 +83,109 @@ TEST(AcoEquations, FitnessNormalisationEq22And23) {
     EXPECT_DOUBLE_EQ(paper_fitness(true, 28.0, 180.0, one, w), 0.0);
 }
 
+// Eq. 22 inside the loop: K(PL) and K(Ptheta) are normalised with the running bounds over every
+// successful path so far (this iteration's ants and the iterations' before), and the engine picks
+// the best by those values. Two iterations of saco-paper's ants reproduced with construct_one
+// (no initial path, local update or straightening: iteration 1 walks on tau0, iteration 2 after
+// one global update), the bounds and the fitness worked out here, against the run's trace, path
+// and cost. Iteration 2's own bounds differ from the running ones, so the readings part.
+TEST(AcoEquations, FitnessBoundsInsideTheLoopEq22) {
+    const Grid g = test::random_grid(10, 8, 0.15, 2);
+    const Problem p{g, {0, 0}, {9, 7}};
+    const PlannerInfo& info = find_planner("saco-paper");
+    const ColonyConfig c = saco_config(resolve_params(info.name, info.params,
+                                                      {{"ants", "8"},
+                                                       {"iterations", "2"},
+                                                       {"initial_path", "0"},
+                                                       {"xi", "0"},
+                                                       {"iter_smooth", "0"}}));
+    constexpr std::uint64_t kSeed = 9;
+    Colony colony(c);
+    PlanContext ctx;
+    ctx.seed = kSeed;
+    const PlanResult r = colony.run(p, ctx);
+    ASSERT_TRUE(r.solved());
+    ASSERT_EQ(r.trace.size(), 2u);
+
+    struct Walk {
+        std::vector<Cell> path;
+        double length = 0, turn = 0;
+    };
+    struct Bounds {
+        double lo_l = 1e300, hi_l = -1e300, lo_t = 1e300, hi_t = -1e300;
+        void add(const Walk& w) {
+            lo_l = std::min(lo_l, w.length);
+            hi_l = std::max(hi_l, w.length);
+            lo_t = std::min(lo_t, w.turn);
+            hi_t = std::max(hi_t, w.turn);
+        }
+        // Eq. 23 with Eq. 22's K: (x - min) / (max - min), 0 when max = min.
+        double fit(const Walk& w, double w_l, double w_t) const {
+            const double kl = hi_l > lo_l ? (w.length - lo_l) / (hi_l - lo_l) : 0.0;
+            const double kt = hi_t > lo_t ? (w.turn - lo_t) / (hi_t - lo_t) : 0.0;
+            return w_l * kl + w_t * kt;
+        }
+    };
+    Colony hand(c);
+    hand.prepare(p);
+    Bounds running;
+    Walk best;
+    std::uint64_t best_at = 0;
+    for (std::uint64_t k = 1; k <= 2; ++k) {
+        std::vector<Walk> reached;
+        for (int a = 0; a < c.ants; ++a) {
+            Walk w;
+            hand.construct_one(kSeed, k, a, &w.path);
+            if (w.path.back() != p.goal) continue;
+            const WalkShape s = walk_shape(w.path);
+            w.length = s.length;
+            w.turn = s.turn_deg;
+            reached.push_back(w);
+        }
+        ASSERT_GE(reached.size(), 3u) << "iteration " << k;
+        Bounds own;
+        for (const Walk& w : reached) {
+            running.add(w);
+            own.add(w);
+        }
+        double top = 1e300, sum = 0, sum_own = 0;
+        const Walk* iteration_best = nullptr;
+        for (const Walk& w : reached) {
+            const double f = running.fit(w, c.w_length, c.w_turn);
+            sum += f;
+            sum_own += own.fit(w, c.w_length, c.w_turn);
+            if (f < top) {
+                top = f;
+                iteration_best = &w;
+            }
+        }
+        const double n = static_cast<double>(reached.size());
+        const TracePoint& t = r.trace[k - 1];
+        EXPECT_EQ(t.successful_ants, reached.size()) << k;
+        EXPECT_DOUBLE_EQ(t.best_fitness, top) << k;
+        EXPECT_DOUBLE_EQ(t.mean_fitness, sum / n) << k;
+        EXPECT_DOUBLE_EQ(*t.best_length, iteration_best->length) << k;
+        // The best so far, re-scored under the widened bounds, against the iteration best.
+        double best_so_far = best_at > 0 ? running.fit(best, c.w_length, c.w_turn) : c.penalty;
+        if (best_at == 0 || top < best_so_far) {
+            best = *iteration_best;
+            best_at = k;
+            best_so_far = top;
+        }
+        EXPECT_DOUBLE_EQ(t.best_so_far_fitness, best_so_far) << k;
+        if (k == 2) {
+            ASSERT_GT(std::abs(sum_own - sum) / n, 0.01) << "iteration 2's own bounds give the "
+                                                            "same mean: the test cannot tell";
+        }
+        std::vector<std::vector<Cell>> deposits;
+        for (const Walk& w : reached) deposits.push_back(w.path);
+        hand.update_pheromone(deposits);  // Eqs. 20-21, every successful ant
+    }
+    EXPECT_EQ(r.path, best.path);
+    EXPECT_EQ(*r.stats.best_found_at_iteration, best_at);
+    EXPECT_DOUBLE_EQ(r.cost, running.fit(best, c.w_length, c.w_turn));
+}
+
 TEST(AcoEquations, WalkShapeEq7And9) {
     const std::vector<Cell> path = {{0, 0}, {1, 0}, {2, 1}, {2, 2}, {1, 3}};
     const WalkShape s = walk_shape(path);
@@ -252,6 +355,49 @@ TEST(AcoEquations, SampledMovesFollowEq28) {
     const auto q = probabilities(without.transition_weights({1, 1}, 0));
     EXPECT_GT(std::abs(prob[0] - q[0]), 0.05);
     expect_frequencies(sampled_moves(colony, 1), prob);
+}
+
+// Eq. 24's L_j is the number of allowed, unvisited candidates: a visited neighbour other than
+// the cell just left lowers it, and with it raises every turn's phi = (1 - zeta) r / L_j.
+// Pheromone next to nothing on the other edges of (0,0) and (1,0) makes every ant walk (0,0) E
+// (1,0) S (1,1): there, heading south under a 135-degree limit, seven moves are allowed (all but
+// back north) and the start (0,0), north-west, is on the taboo list, so L_j = 6, not 7. The
+// third moves' frequencies must follow Eq. 28 with L_j = 6, worked out here from the equations.
+TEST(AcoEquations, AVisitedNeighbourLowersLjEq24) {
+    const Grid g = test::grid_from_rows({"....", "....", "....", "...."});
+    Problem p{g, {0, 0}, {3, 3}};
+    p.constraints.max_turn_deg = 135;
+    const ColonyConfig c = eq28_config();
+    Colony colony(c);
+    colony.prepare(p);
+    colony.set_pheromone({0, 0}, 1, 1e-9);  // SE
+    colony.set_pheromone({0, 0}, 2, 1e-9);  // S
+    colony.set_pheromone({1, 0}, 0, 1e-9);  // E
+    colony.set_pheromone({1, 0}, 1, 1e-9);  // SE
+    colony.set_pheromone({1, 0}, 3, 1e-9);  // SW
+    const auto expected = [&](int candidates) {
+        std::array<double, 8> w{};
+        for (int d = 0; d < 8; ++d) {
+            const Cell j = step({1, 1}, d);
+            if (d == 6 || d == 5) continue;  // back north: the turn limit; north-west: visited
+            const double eta =
+                1.0 / (c.w_d * step_length(d) + c.lambda * std::hypot(j.x - 3, j.y - 3));
+            const double mu = std::exp(1.0 - turn_units(2, d) / 4.0);  // Eq. 27, theta / pi
+            const double phi = d == 2 ? c.zeta : (1.0 - c.zeta) / candidates;
+            w[static_cast<std::size_t>(d)] = std::pow(c.tau0, c.alpha) * std::pow(eta, c.beta) *
+                                             std::pow(mu, c.gamma) * std::pow(phi, c.epsilon);
+        }
+        return probabilities(w);
+    };
+    const auto six = expected(6);
+    const auto seven = expected(7);
+    ASSERT_GT(std::abs(six[2] - seven[2]), 0.02) << "L_j = 6 and 7 too close to tell apart";
+    std::vector<Cell> path;
+    colony.construct_one(2024, 1, 0, &path);
+    ASSERT_GE(path.size(), 4u);
+    ASSERT_EQ(path[1], (Cell{1, 0}));
+    ASSERT_EQ(path[2], (Cell{1, 1}));
+    expect_frequencies(sampled_moves(colony, 2), six);
 }
 
 // Ant Colony System's greedy branch: with probability q0 the ant takes the move of largest

@@ -140,36 +140,62 @@ TEST(AcoGuidance, TheCorridorHoldsFewerCellsThanTheMap) {
     EXPECT_GT(a.stats.region_cells, 119u);
 }
 
-// A comb: the straight line to the goal leads into the teeth, every ant of the paper's ACO
-// dead-ends there; the engine features get the same planner through.
+// A comb: the straight line to the goal leads into the teeth. Eq. 13 has no goal term, so the
+// paper's ACO ants walk into a tooth (or back against the wall) and stop there: on this comb of
+// 15 teeth all 50 ants of each of seeds 1-20 do. The engine features get the same planner
+// through.
 const std::vector<std::string> kComb = {
-    "...................",  //
-    ".#.#.#.#.#.#.#.#.#.",  //
-    ".#.#.#.#.#.#.#.#.#.",  //
-    ".#.#.#.#.#.#.#.#.#.",  //
-    "##################.",  //
-    "...................",
+    "...............................",  //
+    ".#.#.#.#.#.#.#.#.#.#.#.#.#.#.#.",  //
+    ".#.#.#.#.#.#.#.#.#.#.#.#.#.#.#.",  //
+    ".#.#.#.#.#.#.#.#.#.#.#.#.#.#.#.",  //
+    "##############################.",  //
+    "...............................",
 };
 
 TEST(AcoGuidance, PaperAcoDeadEndsAndSaysWhyAndWhatHelps) {
     const Grid g = test::grid_from_rows(kComb);
     const Problem p{g, {0, 5}, {0, 3}};
     auto aco = make_planner("aco", {{"iterations", "5"}, {"ants", "10"}});
-    const PlanResult r = aco->plan(p, {});
-    if (!r.solved()) {
-        EXPECT_EQ(r.status, PlanStatus::NotFound);
-        EXPECT_NE(r.diagnosis.find("dead-ended"), std::string::npos) << r.diagnosis;
-        EXPECT_NE(r.diagnosis.find("backtrack=1"), std::string::npos) << r.diagnosis;
-        EXPECT_NE(r.diagnosis.find("goal=field"), std::string::npos) << r.diagnosis;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+        PlanContext ctx;
+        ctx.seed = seed;
+        const PlanResult r = aco->plan(p, ctx);
+        ASSERT_EQ(r.status, PlanStatus::NotFound) << "seed " << seed;
+        EXPECT_EQ(r.stats.dead_end_ants, 50u) << "seed " << seed;
+        // Why: the counts of the ants' fates.
+        EXPECT_EQ(r.diagnosis.rfind("no ant reached the goal in 5 iterations: 50 of 50 ants "
+                                    "dead-ended (every move taboo or refused), 0 over the range "
+                                    "limit, 0 at the step limit; ",
+                                    0),
+                  0u)
+            << r.diagnosis;
+        // What helps: the wording and order of the advice are not pinned here, only that it
+        // names a switch that solves this map (below).
+        EXPECT_TRUE(r.diagnosis.find("engine=1") != std::string::npos ||
+                    r.diagnosis.find("backtrack=1") != std::string::npos)
+            << r.diagnosis;
     }
     for (const char* name : {"aco", "iaco"}) {
         const std::string weight = std::string(name) == "aco" ? "lambda" : "omega2";
-        const ParamOverrides o = {
-            {"iterations", "5"}, {"ants", "10"}, {"goal", "field"}, {"goal_form", "detour"},
-            {"backtrack", "1"},  {"prune", "1"}, {weight, "4"}};
-        const PlanResult f = make_planner(name, o)->plan(p, {});
-        EXPECT_TRUE(f.solved()) << name << ": " << f.diagnosis;
-        EXPECT_TRUE(f.diagnosis.empty());
+        const std::vector<ParamOverrides> helps = {{{"engine", "1"}},
+                                                   {{"backtrack", "1"}},
+                                                   {{"goal", "field"},
+                                                    {"goal_form", "detour"},
+                                                    {"backtrack", "1"},
+                                                    {"prune", "1"},
+                                                    {weight, "4"}}};
+        for (ParamOverrides o : helps) {
+            o.emplace_back("iterations", "5");
+            o.emplace_back("ants", "10");
+            for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+                PlanContext ctx;
+                ctx.seed = seed;
+                const PlanResult f = make_planner(name, o)->plan(p, ctx);
+                EXPECT_TRUE(f.solved()) << name << " " << o[0].first << ": " << f.diagnosis;
+                EXPECT_TRUE(f.diagnosis.empty());
+            }
+        }
     }
 }
 
