@@ -176,7 +176,12 @@ ColonyReplay replay_colony(aco::Colony& colony, const Problem& problem, std::uin
 void expect_run_matches_replay(const PlanResult& run, const ColonyReplay& replay,
                                const std::string& what) {
     EXPECT_EQ(run.solved(), !replay.path.empty()) << what;
-    EXPECT_EQ(run.path, replay.path) << what;
+    // Cells print as bytes: the lengths say more.
+    EXPECT_TRUE(run.path == replay.path)
+        << what << ": the paths differ (" << run.path.size() << " cells, length "
+        << aco::walk_shape(std::span<const Cell>(run.path)).length << ", against "
+        << replay.path.size() << ", " << aco::walk_shape(std::span<const Cell>(replay.path)).length
+        << ")";
     EXPECT_EQ(run.cost, replay.cost) << what;
     EXPECT_EQ(run.stop_reason, replay.stop_reason) << what;
     EXPECT_EQ(run.stats.iterations, replay.iterations) << what;

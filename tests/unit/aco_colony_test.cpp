@@ -486,6 +486,29 @@ TEST(ColonyStatistics, SacoPaperBeatsAcoAndIacoOnThePaperFitness) {
     }
 }
 
+// The same comparison for the engineered saco (not the paper's procedure) on paper20, one of the
+// maps its defaults were tuned on: docs/planners/saco.md, "Paper maps".
+TEST(ColonyStatistics, EngineeredSacoBeatsAcoAndIacoOnItsTuningMap) {
+    const Grid g = read_matrix("paper/paper20_recon.txt");
+    const Problem p = corners(g);
+    const Summary all[] = {run_seeds("aco", p, paper_config(20), 20),
+                           run_seeds("iaco", p, paper_config(20), 20),
+                           run_seeds("saco", p, paper_config(20), 20)};
+    aco::FitnessBounds bounds;
+    for (const Summary& s : all)
+        for (std::size_t i = 0; i < s.length.size(); ++i) bounds.add(s.length[i], s.turn_deg[i]);
+    std::vector<double> med;
+    for (const Summary& s : all) {
+        std::vector<double> fit(20, std::numeric_limits<double>::infinity());
+        for (std::size_t i = 0; i < s.length.size(); ++i)
+            fit[i] = aco::paper_fitness(true, s.length[i], s.turn_deg[i], bounds, {});
+        med.push_back(median(fit));
+    }
+    EXPECT_EQ(all[2].solved, 20);
+    EXPECT_LT(med[2], med[0]);
+    EXPECT_LT(med[2], med[1]);
+}
+
 TEST(ColonyStatistics, SacoNearTheOptimumOnSmallMaps) {
     const Grid g = read_matrix("classic/classic10.txt");
     const Problem p = corners(g);

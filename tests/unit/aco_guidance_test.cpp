@@ -161,7 +161,7 @@ TEST(AcoGuidance, PaperAcoDeadEndsAndSaysWhyAndWhatHelps) {
         PlanContext ctx;
         ctx.seed = seed;
         const PlanResult r = aco->plan(p, ctx);
-        ASSERT_EQ(r.status, PlanStatus::NotFound) << "seed " << seed;
+        ASSERT_EQ(to_string(r.status), to_string(PlanStatus::NotFound)) << "seed " << seed;
         EXPECT_EQ(r.stats.dead_end_ants, 50u) << "seed " << seed;
         // Why: the counts of the ants' fates.
         EXPECT_EQ(r.diagnosis.rfind("no ant reached the goal in 5 iterations: 50 of 50 ants "
