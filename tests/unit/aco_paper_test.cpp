@@ -341,12 +341,13 @@ TEST(SacoPaper, IterationSmoothingStraightensTheBestAndLeavesTheAntsAlone) {
         if (const auto l = ant_length(without)) {
             EXPECT_EQ(length_of(without.path), *l) << seed;
         }
-        // With it: no longer than that ant's path, and its straightened copy is itself.
+        // With it: no longer than that ant's path, and mostly shorter.
         if (const auto l = ant_length(with)) {
             EXPECT_LE(length_of(with.path), *l + 1e-9) << seed;
             shorter += length_of(with.path) < *l - 1e-9;
         }
-        // And here shorter than the best without it (40.14 against 44.14-56.00).
+        // And on this map and these seeds shorter than the best without it (40.14 against
+        // 44.14-56.00).
         EXPECT_LT(length_of(with.path), length_of(without.path)) << seed;
     }
     EXPECT_GE(shorter, 6) << "the best so far is rarely a straightened path";
