@@ -39,18 +39,20 @@ find_package(Threads REQUIRED)
 #   smoothing   include/saco/smoothing src/smoothing      : metrics
 #   planners    include/saco/planners src/planners        : smoothing
 #   io          include/saco/io src/io                    : planners
+#   generate    include/saco/generate src/generate        : io
 #   setup       include/saco/setup src/setup              : io
 #   experiment  include/saco/experiment src/experiment    : setup statistics
 #   plot        src/plot                                  : io
 #   serve       src/serve                                 : setup
-#   top         apps python/src bench fuzz tests          : experiment plot serve
+#   top         apps python/src bench fuzz tests          : experiment plot serve generate
 #
 # Why this order: the grid, motion model, stop condition and cancellation (core) are what every
 # step polls; the search primitives (bucket queue, bucket Dijkstra, padded grid, lazy array,
 # open-list entry) serve the map's far-apart sampling and the planners, private (not installed);
 # the metrics read the map's clearance field; smoothing measures with the metrics; a planner's
 # report holds its metrics and smoothed path; io writes those reports and reads maps (inflated
-# by the map layer); setup assembles a plan request from them; the experiment runner runs
+# by the map layer); the generator of benchmark maps (fair maps) writes map and scene files and
+# checks them as io reads them; setup assembles a plan request from them; the experiment runner runs
 # requests and ranks them with statistics (standard library only). The picture and server
 # modules are loaded at run time by io (plot_loader.cpp, viewer_server.cpp), never linked.
 #
@@ -152,15 +154,16 @@ target_sources(saco_layer_io PRIVATE $<TARGET_OBJECTS:saco_io_module_objects>)
 target_include_directories(saco_layer_io SYSTEM PRIVATE
   $<TARGET_PROPERTY:${SACO_YAML_CPP_TARGET},INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_definitions(saco_layer_io PRIVATE SACO_VERSION="${PROJECT_VERSION}")
+saco_layer(generate   SOURCES src/generate/*.cpp   PUBLIC saco_layer_io)
 saco_layer(setup      SOURCES src/setup/*.cpp      PUBLIC saco_layer_io)
 saco_layer(experiment SOURCES src/experiment/*.cpp
                       PUBLIC saco_layer_setup saco_layer_statistics)
 
 add_library(saco_io INTERFACE)
 add_library(saco::io ALIAS saco_io)
-target_link_libraries(saco_io INTERFACE saco_layer_experiment)
+target_link_libraries(saco_io INTERFACE saco_layer_experiment saco_layer_generate)
 set_target_properties(saco_io PROPERTIES EXPORT_NAME io)
-set(SACO_IO_LAYERS saco_layer_io saco_layer_setup saco_layer_statistics saco_layer_experiment)
+set(SACO_IO_LAYERS saco_layer_io saco_layer_generate saco_layer_setup saco_layer_statistics saco_layer_experiment)
 # The packages a user of the installed saco::io must find (cmake/sacoConfig.cmake.in): the ones
 # its interface needs, and for a static io layer the ones it links privately too. A new package
 # linked to an io..experiment layer goes here as well ("name [version]"); tests/package builds a

@@ -29,5 +29,6 @@ void add_scen_command(CLI::App& app, int& exit_code);
 void add_planners_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
 void add_serve_command(CLI::App& app, int& exit_code);
+void add_generate_command(CLI::App& app, int& exit_code);
 
 }  // namespace saco::cli

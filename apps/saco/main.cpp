@@ -159,6 +159,7 @@ int run(int argc, char** argv) {
     add_planners_command(app, exit_code);
     add_bench_command(app, exit_code);
     add_serve_command(app, exit_code);
+    add_generate_command(app, exit_code);
     try {
         const std::string first = argc > 1 ? argv[1] : "-";
         const std::vector<std::string> commands = subcommand_names(app);
