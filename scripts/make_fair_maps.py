@@ -4,7 +4,7 @@
 Writes every map of the family and data/maps/fair/manifest.json, which lists each instance's
 class, number, set (tuning, evaluation or held-back), seed, the exact command that makes it, its
 file and its start and goal. tests/unit/fair_maps_test.cpp checks that each file is what the
-generator makes from its entry; scripts/make_fair_presets.py makes the bench presets from it.
+generator makes from its entry; scripts/make_claims_presets.py makes the bench presets from it.
 
     scripts/make_fair_maps.py [--saco build/release/saco]
 
@@ -101,9 +101,9 @@ def main():
             "sizes and dam-site scenes, none built around a published path, each made by the "
             "command given (scripts/make_fair_maps.py writes them all). 'set': tuning (the only "
             "instances tuning may look at), evaluation (the fresh held-out set of "
-            "bench/experiments/fair_random.json and fair_dam.json) or held-back (the same "
-            "classes, never used for tuning or for choosing anything: "
-            "fair_random_heldback.json checks that the evaluation's verdicts replicate). "
+            "bench/experiments/fair_maps.json) or held-back (the same classes, never used for "
+            "tuning or for choosing anything: fair_maps_heldback.json checks that the "
+            "evaluation's verdicts replicate). "
             "'start' and 'goal' are grid cells [x, y] (random maps: the corners); 'attempt' is "
             "the draw that connected them."),
         "instances": instances,

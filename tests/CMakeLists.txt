@@ -82,6 +82,11 @@ if(SACO_BUILD_APP AND TARGET saco_serve AND httplib_FOUND)
   add_dependencies(serve_test saco saco_serve)
 endif()
 
+# The claims presets are what scripts/make_claims_presets.py makes from the fair maps' manifest.
+add_test(NAME claims_presets_up_to_date
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/make_claims_presets.py --check)
+set_tests_properties(claims_presets_up_to_date PROPERTIES LABELS unit)
+
 # docs/results.md's generator on small benches: the claims table says what the summaries say.
 add_test(NAME results_page_claims
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/results/results_page_test.py
