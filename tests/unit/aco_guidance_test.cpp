@@ -159,8 +159,8 @@ TEST(AcoGuidance, PaperAcoDeadEndsAndSaysWhyAndWhatHelps) {
     if (!r.solved()) {
         EXPECT_EQ(r.status, PlanStatus::NotFound);
         EXPECT_NE(r.diagnosis.find("dead-ended"), std::string::npos) << r.diagnosis;
-        EXPECT_NE(r.diagnosis.find("backtrack=1"), std::string::npos) << r.diagnosis;
-        EXPECT_NE(r.diagnosis.find("goal=field"), std::string::npos) << r.diagnosis;
+        // The feature set measured to help (saco-paper.md, "When it finds nothing").
+        EXPECT_NE(r.diagnosis.find("engine=1"), std::string::npos) << r.diagnosis;
     }
     for (const char* name : {"aco", "iaco"}) {
         const std::string weight = std::string(name) == "aco" ? "lambda" : "omega2";

@@ -165,12 +165,16 @@ std::string Colony::diagnose(const PlanResult& r, std::uint64_t over_length,
     const auto add = [&](const char* what) {
         help += help.empty() ? what : std::string("; ") + what;
     };
-    if (r.stats.dead_end_ants > 0 && !c.backtrack)
-        add("backtrack=1 lets an ant step back out of a dead end");
-    if (r.stats.dead_end_ants > 0 && !(c.goal_distance == GoalDistance::Field && c.lambda > 0))
-        add("goal=field with lambda>0 steers the ants along the exact cost-to-go");
-    if (r.stats.dead_end_ants > 0 && !c.prune_dead_ends)
-        add("prune=1 removes dead-end cells before the search");
+    // Only what was measured to help (docs/planners/saco-paper.md, "When it finds nothing"):
+    // on the maps where the paper's procedure finds nothing, the features together solved every
+    // run near the optimum; one at a time they mostly still failed (goal=field, prune=1) or took
+    // minutes for paths several times the optimum (backtrack=1).
+    const bool engine_on = c.backtrack && c.prune_dead_ends &&
+                           c.goal_distance == GoalDistance::Field && c.lambda > 0 &&
+                           c.goal_form == GoalForm::Detour && c.corridor >= 0;
+    if (r.stats.dead_end_ants > 0 && !engine_on)
+        add("engine=1 (backtracking, pruning, the exact cost-to-go in the detour form and the "
+            "corridor together) solved every map measured where the ants dead-ended");
     if (over_length > 0) add("a larger --max-length (Eq. 4)");
     if (step_limited > 0) add("a larger max_steps (0 = none)");
     if (help.empty()) add("more iterations");

@@ -119,6 +119,11 @@ struct Engine {
     double eta_pow(std::int32_t u, int d) const;
     /// eta_pow of every legal move of u into out[d] (other entries untouched).
     void eta_row(std::int32_t u, double* out) const;
+    void eta_row_plain(std::int32_t u, double* out) const;  // eta_row without Eq. 27's start mu
+    /// Eq. 27's mu^gamma with s = the path's start (ThetaFrom::Start), for the move u -> d.
+    double start_mu_pow(std::int32_t u, int d) const;
+    bool mu_start = false;  // ThetaFrom::Start with gamma != 0
+    Cell start_cell{};
     /// Eq. 25's eta^beta from d_ij, d_je and (detour form) d_ie: 1 / (w_d d_ij + lambda term),
     /// term = d_je as printed, or the detour d_ij + d_je - d_ie >= 0. 0 when d_je is infinite
     /// (the goal is unreachable from j).

@@ -5,7 +5,8 @@
 //           d_je = the straight line to the goal (as printed) or the exact cost-to-go
 //           (goal_distance = field), used as printed or as the move's detour (goal_form)
 //   Eq. 24  phi = zeta r (straight on) or (1 - zeta) r / L_j
-//   Eq. 27  mu = exp(1 - theta / pi)
+//   Eq. 27  mu = exp(1 - theta / pi), theta from the previous move, or from the line
+//           start -> i (theta_from = start: a factor of the cell and the move, in eta's rows)
 //
 // The corridor keeps the cells c with d_start(c) + d_goal(c) <= (1 + delta) d*: every path
 // within (1 + delta) of the optimum uses only such cells, so it loses none of them.
@@ -109,9 +110,28 @@ double Engine::goal_distance_of(std::int32_t c) const {
 }
 
 double Engine::eta_pow(std::int32_t u, int d) const {
-    if (!(cfg.lambda > 0.0)) return eta_of(step_length(d), 0.0, 0.0);
+    const double mu = mu_start ? start_mu_pow(u, d) : 1.0;
+    if (!(cfg.lambda > 0.0)) return eta_of(step_length(d), 0.0, 0.0) * mu;
     return eta_of(step_length(d), goal_distance_of(u + off[static_cast<std::size_t>(d)]),
-                  eta_detour ? goal_distance_of(u) : 0.0);
+                  eta_detour ? goal_distance_of(u) : 0.0) *
+           mu;
+}
+
+// Eq. 27 with s = the path's start: theta is the angle between the line s -> i and the move
+// i -> j, a property of the cell and the move like eta, so it is folded into eta's rows. At the
+// start itself the line has no direction: theta = 0 for every move (a common factor).
+double Engine::start_mu_pow(std::int32_t u, int d) const {
+    const Cell c = pg.cell(u);
+    const double ax = c.x - start_cell.x;
+    const double ay = c.y - start_cell.y;
+    if (ax == 0.0 && ay == 0.0) return det_pow(mu_turn(0), cfg.gamma);
+    const double bx = kDx[static_cast<std::size_t>(d)];
+    const double by = kDy[static_cast<std::size_t>(d)];
+    // atan2 of the cross and dot products: exact for parallel lines, where acos of a rounded
+    // cosine is off by 1e-8.
+    const double theta = std::atan2(std::fabs(ax * by - ay * bx), ax * bx + ay * by);
+    constexpr double kPi = 3.14159265358979323846;
+    return det_pow(std::exp(1.0 - theta / kPi), cfg.gamma);
 }
 
 template <class Pow>
@@ -146,8 +166,17 @@ void Engine::eta_row_with(std::int32_t u, double* out, Pow&& pow) const {
     }
 }
 
-// The exponent is fixed for a run: the common integral ones get their products unrolled.
 void Engine::eta_row(std::int32_t u, double* out) const {
+    eta_row_plain(u, out);
+    if (!mu_start) return;
+    for (unsigned m = mask[static_cast<std::size_t>(u)]; m != 0; m &= m - 1) {
+        const int d = std::countr_zero(m);
+        out[d] *= start_mu_pow(u, d);
+    }
+}
+
+// The exponent is fixed for a run: the common integral ones get their products unrolled.
+void Engine::eta_row_plain(std::int32_t u, double* out) const {
     switch (beta_int) {
         case 1:
             return eta_row_with(u, out, [](double x) { return pow_n<1>(x); });
@@ -204,7 +233,8 @@ void Engine::build_factors() {
     for (int u = 0; u < 5; ++u) {
         for (int c = 0; c < 9; ++c) {
             factor[0][u][c] = 1.0;
-            const double mu = det_pow(mu_turn(u), cfg.gamma);
+            // With s = the path's start, mu is in eta's rows instead (start_mu_pow).
+            const double mu = mu_start ? 1.0 : det_pow(mu_turn(u), cfg.gamma);
             const double phi = c == 0 ? 0.0
                                       : det_pow(phi_safety(u == 0, c, cfg.r, cfg.zeta,
                                                            cfg.phi_form == PhiForm::StraightMax),
@@ -237,6 +267,8 @@ bool Engine::prepare(const Problem& problem, int threads, const StopCondition* s
     start = pg.index(problem.start);
     goal = pg.index(problem.goal);
     goal_cell = problem.goal;
+    start_cell = problem.start;
+    mu_start = cfg.theta_from == ThetaFrom::Start && cfg.gamma != 0.0;
     free_cells = problem.grid.size() - problem.grid.blocked_count();
     for (int d = 0; d < 8; ++d) off[static_cast<std::size_t>(d)] = pg.offset(d);
     max_turn_units = std::clamp(

@@ -19,10 +19,12 @@ double Engine::tau_pow(double t) const {
 }
 
 // Eq. 15 capped at tau_max, or Eqs. 20-21 clamped to [tau_min, tau_max] (heuristics.hpp).
+// With AdjustWhere::Deposited an edge without a deposit takes Eq. 15 instead: tau* lifts only
+// the edges the ants marked, so the others fall away from them and the trail shows.
 double Engine::update_rule(double t, double d) const {
-    return cfg.rule == PheromoneRule::Adjusted
-               ? adjusted_update(t, d, cfg.rho, cfg.tau_min, cfg.tau_max)
-               : std::min(cfg.tau_max, classic_update(t, d, cfg.rho, cfg.tau_min));
+    if (cfg.rule == PheromoneRule::Adjusted && (cfg.adjust == AdjustWhere::Every || d != 0.0))
+        return adjusted_update(t, d, cfg.rho, cfg.tau_min, cfg.tau_max);
+    return std::min(cfg.tau_max, classic_update(t, d, cfg.rho, cfg.tau_min));
 }
 
 void Engine::reset_pheromone() {
@@ -128,16 +130,20 @@ void Engine::deposit_path(std::int32_t from, const std::uint8_t* dirs, std::int6
 }
 
 // Ant Colony System's local update: each edge an ant took moves towards tau0, so the ants
-// after it are drawn less to the same edges.
+// after it are drawn less to the same edges (where tau is above tau0). LocalRule::Deposit
+// reads step (2)'s "ants deposit pheromones during the movement" with a deposit's sign: xi tau0
+// added, capped at Eq. 21's tau_max, so the ants after it are drawn more to the same edges.
 void Engine::local_update(const std::uint8_t* dirs, std::int64_t steps) {
     const double xi = cfg.local_xi;
+    const bool add = cfg.local_rule == LocalRule::Deposit;
     std::int32_t cell = start;
     for (std::int64_t i = 0; i < steps; ++i) {
         const std::int32_t row = row_of[static_cast<std::size_t>(cell)];
         std::int32_t ex = explicit_of[static_cast<std::size_t>(row)];
         if (ex < 0) ex = materialise(row);
         double& t = tau[static_cast<std::size_t>(ex) * 8 + dirs[i]];
-        t = std::clamp((1.0 - xi) * t + xi * cfg.tau0, cfg.tau_min, cfg.tau_max);
+        t = std::clamp(add ? t + xi * cfg.tau0 : (1.0 - xi) * t + xi * cfg.tau0, cfg.tau_min,
+                       cfg.tau_max);
         refresh_weights(ex);
         make_live(ex);
         cell += off[dirs[i]];

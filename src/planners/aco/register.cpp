@@ -196,6 +196,11 @@ std::vector<ParamSpec> saco_like_params(const SacoDefaults& d) {
     s.push_back(real("w_d", 1, 0, kBig, "varpi: weight of d_ij in Eq. 25"));
     s.push_back(
         real("lambda", d.lambda, 0, kBig, "weight of d_je (distance to the goal) in Eq. 25"));
+    s.push_back(choice("theta_from", 0,
+                       "Eq. 27's s: theta is the turn from the previous move (previous: s = the "
+                       "cell before i) or the angle between the line from the path's start s to "
+                       "i and the move i -> j (start)",
+                       {"previous", "start"}));
     s.push_back(real("r", 1, 1e-12, kBig, "heuristic constant of Eq. 24 (cancels in Eq. 28)"));
     s.push_back(real("zeta", d.zeta, 0, 1, "safety degree constant of Eq. 24"));
     s.push_back(choice("phi", 0,
@@ -226,9 +231,19 @@ std::vector<ParamSpec> saco_like_params(const SacoDefaults& d) {
                        "pheromone rule: the paper's adjusted rule (Eqs. 20-21) or the classic one "
                        "(Eq. 15)",
                        {"adjusted", "classic"}));
+    s.push_back(choice("adjust", 0,
+                       "where Eq. 21's tau* applies under update=adjusted: on every edge (every: "
+                       "without deposits tau rests at sqrt(tau_max)) or only on edges with a "
+                       "deposit, the others evaporating as Eq. 15 (deposited)",
+                       {"every", "deposited"}));
     s.push_back(real("xi", d.xi, 0, 1,
                      "local update of procedure steps 2-3 (Ant Colony System's): after each ant, "
                      "tau = (1 - xi) tau + xi tau0 on its edges; 0 = off"));
+    s.push_back(choice("local", 0,
+                       "the sign of step 2's 'ants deposit pheromones during the movement': Ant "
+                       "Colony System's update towards tau0 (acs: tau = (1 - xi) tau + xi tau0) "
+                       "or a deposit (deposit: tau = min(tau_max, tau + xi tau0))",
+                       {"acs", "deposit"}));
     s.push_back(flag("initial_path", d.procedure,
                      "procedure step 1: a random initial path (an ant on the initial pheromone) "
                      "is the first best and adds Q / L to its edges"));
@@ -299,6 +314,9 @@ ColonyConfig saco_config(const ParamValues& p) {
     c.q0 = p.real("q0");
     c.phi_form = p.choice("phi") == "straight-max" ? PhiForm::StraightMax : PhiForm::Printed;
     c.local_xi = p.real("xi");
+    c.local_rule = p.choice("local") == "deposit" ? LocalRule::Deposit : LocalRule::TowardTau0;
+    c.adjust = p.choice("adjust") == "deposited" ? AdjustWhere::Deposited : AdjustWhere::Every;
+    c.theta_from = p.choice("theta_from") == "start" ? ThetaFrom::Start : ThetaFrom::Previous;
     c.initial_path = p.flag("initial_path");
     c.iteration_smoothing = p.flag("iter_smooth");
     c.pocket_rule = p.flag("pocket");

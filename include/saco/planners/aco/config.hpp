@@ -21,6 +21,26 @@ enum class PheromoneRule {
     Adjusted,  ///< Eqs. 20-21: tau = (1 - rho) tau + rho (dtau + (tau_max - dtau) / tau)
 };
 
+/// Where Eq. 21's adjustment tau* applies. The text: "tau* effectively adjusts the pheromones at
+/// that location", the location whose increment dtau grew.
+enum class AdjustWhere {
+    Every,      ///< every edge, each iteration: without deposits tau rests at sqrt(tau_max)
+    Deposited,  ///< only edges that received a deposit; the others evaporate as Eq. 15
+};
+
+/// The sign of procedure step (2)'s "ants deposit pheromones during the movement".
+enum class LocalRule {
+    TowardTau0,  ///< Ant Colony System's local update: tau = (1 - xi) tau + xi tau0
+    Deposit,     ///< a deposit: tau = min(tau_max, tau + xi tau0)
+};
+
+/// Eq. 27's theta: "the angle between the line connecting the starting grid s and the current
+/// grid i, and the line connecting i and the candidate j".
+enum class ThetaFrom {
+    Previous,  ///< s = the cell before i: the turn from the previous move (0 on the first move)
+    Start,     ///< s = the path's start: the angle between s->i and i->j (0 at the start)
+};
+
 /// Which ants deposit pheromone after an iteration (Eqs. 16 / 20 sum over "the ants").
 enum class Depositors {
     AllSuccessful,  ///< every ant that reached the goal (the paper's sum over k)
@@ -76,6 +96,7 @@ struct ColonyConfig {
     /// Eq. 25 (and IACO's eta): eta = 1 / (w_d d_ij + lambda d_je). w_d = 1, lambda = 0 is Eq. 13.
     double w_d = 1.0;
     double lambda = 0.0;
+    ThetaFrom theta_from = ThetaFrom::Previous;  ///< Eq. 27's s
     double r = 1.0;     ///< Eq. 24 heuristic constant (cancels out of Eq. 28; kept for the record)
     double zeta = 0.5;  ///< Eq. 24 safety degree constant
     PhiForm phi_form = PhiForm::Printed;
@@ -95,6 +116,7 @@ struct ColonyConfig {
     double tau0 = 1.0;
     double tau_min = 1e-12;  ///< floor (keeps tau positive and away from subnormals)
     double tau_max = 1e300;  ///< Eq. 21's tau_max; also the ceiling of the Adjusted rule
+    AdjustWhere adjust = AdjustWhere::Every;  ///< the Adjusted rule's tau*: where it applies
 
     // Fitness (Eqs. 18-19, 22-23).
     FitnessRule fitness = FitnessRule::Length;
@@ -108,6 +130,7 @@ struct ColonyConfig {
     /// 0 = off. On: the ants of an iteration walk one after another on the calling thread
     /// (each sees its predecessors' updates), so the result is the same at any thread count.
     double local_xi = 0.0;
+    LocalRule local_rule = LocalRule::TowardTau0;  ///< the sign of the local update
     /// Step (1): "randomly generate an initial path": before iteration 1, up to M ants drawn by
     /// the transition rule on the initial pheromone; the first that reaches the goal is the
     /// first best path and adds Q / L (Eq. 17) to the pheromone of its edges.
