@@ -41,7 +41,8 @@ std::vector<ParamSpec> common_params(double tau0, double tau_min, double stagnat
         real("tau0", tau0, 1e-12, kBig, "initial pheromone on every edge"),
         real("tau_min", tau_min, 1e-300, kBig, "pheromone floor (keeps tau positive)"),
         integer("stagnation", stagnation, 0, 10000000,
-                "K: stop when the best is unchanged for K iterations (0 = off)"),
+                "K: stop when the best is unchanged for K iterations, procedure step 6's "
+                "'results the same for multiple generations' (0 = off: T iterations)"),
         integer("max_steps", 0, 0, 1e12, "per-ant step limit (0 = bounded by the taboo list)"),
     };
 }
