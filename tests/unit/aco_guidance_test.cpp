@@ -170,11 +170,10 @@ TEST(AcoGuidance, PaperAcoDeadEndsAndSaysWhyAndWhatHelps) {
                                     0),
                   0u)
             << r.diagnosis;
-        // What helps: the wording and order of the advice are not pinned here, only that it
-        // names a switch that solves this map (below).
-        EXPECT_TRUE(r.diagnosis.find("engine=1") != std::string::npos ||
-                    r.diagnosis.find("backtrack=1") != std::string::npos)
-            << r.diagnosis;
+        // What helps: the feature set measured to solve such maps (saco-paper.md, "When it
+        // finds nothing"), not the single features measured not to.
+        EXPECT_NE(r.diagnosis.find("engine=1"), std::string::npos) << r.diagnosis;
+        EXPECT_EQ(r.diagnosis.find("goal=field"), std::string::npos) << r.diagnosis;
     }
     for (const char* name : {"aco", "iaco"}) {
         const std::string weight = std::string(name) == "aco" ? "lambda" : "omega2";
