@@ -267,6 +267,44 @@ std::string Summary::interrupted_note() const {
            std::to_string(planned_runs) + " runs";
 }
 
+Convergence convergence(const std::vector<RunRecord>& records, std::size_t planner, std::size_t map,
+                        std::optional<std::size_t> problem) {
+    // Each run's shortest length so far per iteration, +inf before its first path.
+    std::vector<std::vector<double>> per_run;
+    std::vector<double> without_trace;  // runs without a trace: their result throughout
+    std::size_t longest = 0;
+    for (const auto& r : records) {
+        if (r.spec.planner != planner || r.spec.map != map) continue;
+        if (problem && r.spec.problem != *problem) continue;
+        if (r.report.result.trace.empty()) {
+            without_trace.push_back(run_solved(r) ? r.report.metrics->length : kInf);
+            continue;
+        }
+        std::vector<double> curve;
+        double best = kInf;
+        for (const auto& t : r.report.result.trace) {
+            if (t.best_length && *t.best_length < best) best = *t.best_length;
+            curve.push_back(best);
+        }
+        longest = std::max(longest, curve.size());
+        per_run.push_back(std::move(curve));
+    }
+    Convergence c;
+    c.runs = per_run.size() + without_trace.size();
+    for (std::size_t k = 0; k < longest; ++k) {
+        std::vector<double> values = without_trace;
+        for (const auto& run : per_run) {
+            // A run that stopped early (stagnation, time budget) keeps its final best.
+            values.push_back(k < run.size() ? run[k] : run.back());
+        }
+        c.iteration.push_back(k + 1);
+        c.median_best_length.push_back(stats::median(values));
+        c.solved.push_back(static_cast<std::size_t>(
+            std::count_if(values.begin(), values.end(), [](double v) { return v < kInf; })));
+    }
+    return c;
+}
+
 Summary summarise(const Request& request, const std::vector<RunRecord>& records) {
     Summary sum;
     sum.completed_runs = records.size();
@@ -349,6 +387,7 @@ Summary summarise(const Request& request, const std::vector<RunRecord>& records)
                     g.best_inflection_points = r.report.metrics->inflection_points;
                 }
             }
+            if (request.planners[p].iterative) g.convergence = convergence(records, p, m);
             sum.groups.push_back(std::move(g));
         }
     }

@@ -75,6 +75,15 @@ json summary_json(const Request& request, const Summary& summary) {
         }
         j["metrics"] = std::move(metrics);
         j["metrics_all_runs"] = std::move(all_runs);
+        if (g.convergence) {
+            const Convergence& c = *g.convergence;
+            json lengths = json::array();
+            for (double v : c.median_best_length) lengths.push_back(json_number(v));
+            j["convergence"] = {{"iteration", c.iteration},
+                                {"median_best_length", std::move(lengths)},
+                                {"solved", c.solved},
+                                {"runs", c.runs}};
+        }
         groups.push_back(std::move(j));
     }
     doc["groups"] = std::move(groups);

@@ -282,6 +282,66 @@ TEST(ExperimentSummaryStatistics, FailedRunsAreCountedNotDropped) {
     EXPECT_NE(text.find(",inf,"), std::string::npos);
 }
 
+TEST(ExperimentSummaryConvergence, CountsEverySeedSoTheMedianNeverRises) {
+    // One iterative planner, one problem, 5 seeds, 6 iterations; traces made by hand. Seed 1
+    // finds 20 in iteration 1; seeds 2 and 3 find 40 in iteration 3 (seed 3 then 30 in 5);
+    // seed 4 finds 50 in iteration 6; seed 5 never finds a path. Counting only the seeds with a
+    // path, the median would rise from 20 to 40.
+    const Request req = parse_request(
+        R"({"name": "c", "planners": [{"planner": "aco", "label": "A"}, {"planner": "astar",
+            "label": "exact"}], "maps": [{"file": ")" +
+            test::map_path("classic/classic10.txt") +
+            R"(", "label": "m", "problems": ["corners"]}], "seeds": {"count": 5}})",
+        "");
+    ASSERT_TRUE(req.planners[0].iterative);
+    const std::optional<double> none;
+    const std::vector<std::vector<std::optional<double>>> lengths = {
+        {20, none, 25, none, none, none},
+        {none, none, 40, none, none, none},
+        {none, none, 40, none, 30, none},
+        {none, none, none, none, none, 50},
+        {none, none, none, none, none, none}};
+    auto records = made_up_records(req, [](const RunSpec& s) -> std::optional<double> {
+        if (s.planner == 0 && s.seed == 5) return std::nullopt;
+        return 10.0;
+    });
+    for (RunRecord& r : records) {
+        if (r.spec.planner != 0) continue;
+        for (std::size_t k = 0; k < 6; ++k) {
+            TracePoint t;
+            t.iteration = k + 1;
+            t.best_length = lengths[r.spec.seed - 1][k];
+            r.report.result.trace.push_back(t);
+        }
+    }
+    const Summary sum = summarise(req, records);
+    const GroupSummary* g = sum.find(0, 0);
+    ASSERT_NE(g, nullptr);
+    ASSERT_TRUE(g->convergence);
+    const Convergence& c = *g->convergence;
+    const double inf = std::numeric_limits<double>::infinity();
+    EXPECT_EQ(c.runs, 5u);
+    EXPECT_EQ(c.iteration, (std::vector<std::uint64_t>{1, 2, 3, 4, 5, 6}));
+    EXPECT_EQ(c.solved, (std::vector<std::size_t>{1, 1, 3, 3, 3, 4}));
+    // Best so far per seed at iteration 3: 20, 40, 40, inf, inf; at 5: 20, 40, 30, inf, inf;
+    // at 6: 20, 40, 30, 50, inf. Over the solved seeds only it would be 20, 20, 40, 40, 30, 35.
+    EXPECT_EQ(c.median_best_length, (std::vector<double>{inf, inf, 40, 40, 40, 40}));
+    for (std::size_t k = 1; k < c.median_best_length.size(); ++k) {
+        EXPECT_LE(c.median_best_length[k], c.median_best_length[k - 1]) << k;
+        EXPECT_GE(c.solved[k], c.solved[k - 1]) << k;
+    }
+    EXPECT_FALSE(sum.find(1, 0)->convergence);  // an exact planner has none
+
+    const auto j = summary_json(req, sum);
+    const auto& jc = j["groups"][0]["convergence"];
+    EXPECT_EQ(jc["iteration"], nlohmann::json({1, 2, 3, 4, 5, 6}));
+    EXPECT_EQ(jc["solved"], nlohmann::json({1, 1, 3, 3, 3, 4}));
+    EXPECT_EQ(jc["median_best_length"],
+              nlohmann::json::parse("[null, null, 40.0, 40.0, 40.0, 40.0]"));
+    EXPECT_EQ(jc["runs"], 5);
+    EXPECT_FALSE(j["groups"][1].contains("convergence"));
+}
+
 TEST(ExperimentSummaryStatistics, OneFailureInAPairIsALossAndTwoAreATie) {
     const Request req = stats_request();
     // B and C solve every run with length 10. A as well, but on m0 problem 0 it fails seeds 1

@@ -66,6 +66,25 @@ struct AllRunsMedian {
     stats::Interval ci;  ///< bootstrap 95%; high is +inf when enough resamples draw failures
 };
 
+/// Convergence of an iterative planner (the paper's Figs. 7, 9, 11): at each recorded iteration
+/// k = 1, 2, ..., the median over every run of its best-so-far raw path length, a run without a
+/// path by then counted as +inf (so the median never rises, and is +inf until more than half
+/// the runs have a path), beside the number of runs with a path by then. A run that stopped
+/// before k (stagnation, time budget) keeps its final best; a run without a trace counts by its
+/// result at every iteration.
+struct Convergence {
+    std::vector<std::uint64_t> iteration;    ///< 1, 2, ..., the longest trace's length
+    std::vector<double> median_best_length;  ///< +inf where half or more have no path yet
+    std::vector<std::size_t> solved;         ///< runs with a path by that iteration
+    std::size_t runs = 0;                    ///< runs counted
+};
+
+/// The convergence of `planner`'s runs on `map`: over the runs of one problem, or with no
+/// problem given over every run of the map (every problem and seed pooled, as the group's
+/// other medians are).
+Convergence convergence(const std::vector<RunRecord>& records, std::size_t planner, std::size_t map,
+                        std::optional<std::size_t> problem = std::nullopt);
+
 struct GroupSummary {
     std::size_t planner = 0;  ///< index into Request::planners
     std::size_t map = 0;      ///< index into Request::maps
@@ -80,6 +99,8 @@ struct GroupSummary {
     std::optional<std::size_t> best_run;   ///< index into the records: shortest, fewest turns
     double best_length = 0.0;
     int best_inflection_points = 0;
+    /// Iterative planners only (PlannerConfig::iterative), over every run of the group.
+    std::optional<Convergence> convergence;
     const Stat& operator[](Metric m) const { return stats[static_cast<int>(m)]; }
     double success_rate() const { return runs ? double(solved) / double(runs) : 0.0; }
 };
