@@ -30,7 +30,6 @@ namespace saco::experiment {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::int64_t kMaxRunLogBytes = std::int64_t{1} << 36;
 constexpr std::int64_t kMaxRequestBytes = 16 << 20;
 /// A runs log's header line: the request's echo and a few fields.
@@ -162,47 +161,25 @@ void both(const Request& req, const std::string& base, PngFn png, SvgFn svg,
     }
 }
 
-/// Median over seeds of the best-so-far path length at each iteration (1-based).
-Series convergence_series(const Request& req, const std::vector<RunRecord>& records,
-                          std::size_t planner, std::size_t map, std::size_t problem) {
-    std::vector<std::vector<double>> per_run;
-    std::size_t longest = 0;
-    for (const auto& r : records) {
-        if (r.spec.planner != planner || r.spec.map != map || r.spec.problem != problem) continue;
-        std::vector<double> curve;
-        double best = kNaN;
-        for (const auto& t : r.report.result.trace) {
-            if (t.best_length && (std::isnan(best) || *t.best_length < best)) best = *t.best_length;
-            curve.push_back(best);
-        }
-        longest = std::max(longest, curve.size());
-        per_run.push_back(std::move(curve));
-    }
-    Series s;
-    s.label = req.planners[planner].label;
-    for (std::size_t k = 0; k < longest; ++k) {
-        std::vector<double> values;
-        for (const auto& c : per_run) {
-            if (c.empty()) continue;
-            // A run that stopped early (stagnation) keeps its final best.
-            const double v = k < c.size() ? c[k] : c.back();
-            if (std::isfinite(v)) values.push_back(v);
-        }
-        s.x.push_back(double(k + 1));
-        s.y.push_back(values.empty() ? kNaN : make_stat(values).median);
-    }
-    return s;
-}
-
 }  // namespace
 
 std::string file_stem(const std::string& label) {
     std::string out;
+    bool replaced = false;  // the last character of out stands for unsafe ones
     for (char c : label) {
         const bool ok =
             std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_';
-        out += ok ? c : '_';
+        if (ok) {
+            out += c;
+            replaced = false;
+        } else if (!replaced) {
+            // A run of unsafe characters is one '_': "SACO (paper)" is SACO_paper, not
+            // SACO__paper_.
+            out += '_';
+            replaced = true;
+        }
     }
+    if (replaced && out.size() > 1) out.pop_back();
     return out.empty() ? std::string("_") : out;
 }
 
@@ -238,6 +215,16 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
     std::vector<std::string> files;
     if (!req.outputs.png && !req.outputs.svg) return files;
     const std::size_t np = req.planners.size();
+    // Each planner's part of a file name; two labels with the same stem ("A*" and "A") are told
+    // apart by the later one's index.
+    std::vector<std::string> planner_stem;
+    for (std::size_t p = 0; p < np; ++p) {
+        std::string stem = file_stem(req.planners[p].label);
+        if (std::find(planner_stem.begin(), planner_stem.end(), stem) != planner_stem.end()) {
+            stem += "_" + std::to_string(p + 1);
+        }
+        planner_stem.push_back(std::move(stem));
+    }
     for (std::size_t m = 0; m < req.maps.size(); ++m) {
         const MapSpec& map = req.maps[m];
         const std::string mstem = file_stem(map.label);
@@ -287,24 +274,50 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
                 [&](const std::string& f) { write_map_png(pic, f); },
                 [&](const std::string& f) { write_map_svg(pic, f); }, files);
 
-            // Convergence: median best-so-far length per iteration (Figs. 7, 9, 11).
+            // Convergence: median best-so-far length per iteration (Figs. 7, 9, 11), every seed
+            // counted (no path yet = +inf, a gap), and under it the seeds solved by then.
             LineChart chart;
-            chart.title = req.name + ": convergence on " + map.label +
-                          (map.problems.size() == 1 ? "" : " " + prob.id) + " (median of " +
-                          std::to_string(req.seeds.size()) + " seeds)";
             chart.x_label = "iteration";
             chart.y_label = "best path length so far (cells)";
+            LinePanel solved_panel;
+            solved_panel.y_label = "seeds solved";
+            std::size_t runs = 0;
+            std::size_t fewest = SIZE_MAX, most = 0;  // seeds solved by the last iteration
             for (std::size_t p = 0; p < np; ++p) {
                 if (!req.planners[p].iterative) continue;
-                Series s = convergence_series(req, records, p, m, q);
-                s.colour = palette_colour(p);
+                const Convergence c = convergence(records, p, m, q);
+                const std::size_t last = c.solved.empty() ? 0 : c.solved.back();
+                runs = std::max(runs, c.runs);
+                fewest = std::min(fewest, last);
+                most = std::max(most, last);
+                Series s, n;
+                s.label = req.planners[p].label + ": " + std::to_string(last) + " of " +
+                          std::to_string(c.runs) + " solved";
+                n.label = req.planners[p].label + " seeds solved";
+                for (std::size_t k = 0; k < c.iteration.size(); ++k) {
+                    s.x.push_back(static_cast<double>(c.iteration[k]));
+                    s.y.push_back(c.median_best_length[k]);
+                    n.x.push_back(static_cast<double>(c.iteration[k]));
+                    n.y.push_back(static_cast<double>(c.solved[k]));
+                }
+                s.colour = n.colour = palette_colour(p);
                 chart.series.push_back(std::move(s));
+                solved_panel.series.push_back(std::move(n));
             }
+            solved_panel.y_max = static_cast<double>(runs);
+            chart.lower = std::move(solved_panel);
+            // "7 solved", or with planners that differ "4-20 solved" (each in the legend).
+            const std::string solved = most == fewest
+                                           ? std::to_string(most)
+                                           : std::to_string(fewest) + "–" + std::to_string(most);
+            chart.title = req.name + ": convergence on " + map.label +
+                          (map.problems.size() == 1 ? "" : " " + prob.id) + " (median of " +
+                          std::to_string(runs) + " seeds, " + solved + " solved)";
             if (!chart.series.empty()) {
                 both(
                     req, join(dir, "convergence_" + stem),
-                    [&](const std::string& f) { write_line_chart_png(chart, f); },
-                    [&](const std::string& f) { write_line_chart_svg(chart, f); }, files);
+                    [&](const std::string& f) { write_line_chart_png(chart, f, 900, 640); },
+                    [&](const std::string& f) { write_line_chart_svg(chart, f, 900, 640); }, files);
             }
 
             // Pheromone fields of the colony planners' pictured runs.
@@ -333,8 +346,7 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
                     hm.value_label = "pheromone (largest on a cell's outgoing edges, log scale)";
                     hm.log_scale = true;
                     both(
-                        req,
-                        join(dir, "pheromone_" + stem + "_" + file_stem(req.planners[p].label)),
+                        req, join(dir, "pheromone_" + stem + "_" + planner_stem[p]),
                         [&](const std::string& f) { write_heat_map_png(hm, f); },
                         [&](const std::string& f) { write_heat_map_svg(hm, f); }, files);
                 }

@@ -11,7 +11,7 @@
 
 namespace saco::plot_detail {
 
-inline constexpr int kPlotApiVersion = 3;
+inline constexpr int kPlotApiVersion = 4;
 
 /// What a call of the table reports: no exception crosses the module boundary (the module and
 /// the program may each carry their own C++ runtime: saco links it statically), so the module

@@ -165,48 +165,92 @@ bool usable(double x, double y, bool log_y) {
 
 struct LinePlan {
     Axis x, y;
-    ChartFrame frame;
+    ChartFrame frame;  ///< the chart's plot area (the upper panel when there is a lower one)
     bool any = false;
     std::vector<LegendEntry> legend;
     double legend_x = 0.0, legend_y = 0.0;
+    bool has_lower = false;
+    Axis lower_y;
+    ChartFrame lower_frame;
+};
+
+constexpr double kPanelGap = 16.0;
+
+/// The data ranges of some series (x and y), over the points usable on the axis.
+struct Extent {
+    double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo;
+    double ylo = xlo, yhi = -xlo;
+    bool any = false;
+    void add(const std::vector<Series>& series, bool log_y) {
+        for (const Series& s : series) {
+            const std::size_t n = std::min(s.x.size(), s.y.size());
+            for (std::size_t i = 0; i < n; ++i) {
+                if (!usable(s.x[i], s.y[i], log_y)) continue;
+                any = true;
+                xlo = std::min(xlo, s.x[i]);
+                xhi = std::max(xhi, s.x[i]);
+                ylo = std::min(ylo, s.y[i]);
+                yhi = std::max(yhi, s.y[i]);
+            }
+        }
+    }
 };
 
 LinePlan plan_line_chart(const LineChart& chart, int width, int height) {
     LinePlan plan;
-    double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo;
-    double ylo = xlo, yhi = -xlo;
-    for (const Series& s : chart.series) {
-        const std::size_t n = std::min(s.x.size(), s.y.size());
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!usable(s.x[i], s.y[i], chart.log_y)) continue;
-            plan.any = true;
-            xlo = std::min(xlo, s.x[i]);
-            xhi = std::max(xhi, s.x[i]);
-            ylo = std::min(ylo, s.y[i]);
-            yhi = std::max(yhi, s.y[i]);
-        }
-    }
+    Extent upper, lower;
+    upper.add(chart.series, chart.log_y);
+    plan.has_lower = chart.lower.has_value();
+    if (plan.has_lower) lower.add(chart.lower->series, false);
+    plan.any = upper.any;
+    const bool any_x = upper.any || lower.any;
+    const double xlo = std::min(upper.xlo, lower.xlo);
+    const double xhi = std::max(upper.xhi, lower.xhi);
     const int x_target = std::clamp(width / 110, 3, 12);
-    const int y_target = std::clamp(height / 70, 3, 10);
-    plan.x = linear_axis(xlo, xhi, plan.any, x_target);
-    plan.y = chart.log_y ? log_axis(ylo, yhi, plan.any)
-                         : linear_axis(ylo, yhi, plan.any, y_target, 0.03);
+    const int y_target = std::clamp((plan.has_lower ? height * 2 / 3 : height) / 70, 3, 10);
+    plan.x = linear_axis(xlo, xhi, any_x, x_target);
+    plan.y = chart.log_y ? log_axis(upper.ylo, upper.yhi, upper.any)
+                         : linear_axis(upper.ylo, upper.yhi, upper.any, y_target, 0.03);
+    if (plan.has_lower) {
+        const LinePanel& p = *chart.lower;
+        const bool fixed = p.y_max > p.y_min;
+        plan.lower_y = fixed ? linear_axis(p.y_min, p.y_max, true, 3)
+                             : linear_axis(lower.ylo, lower.yhi, lower.any, 3, 0.03);
+        // Room above the top tick, so lines at the maximum (every run solved) and their nested
+        // borders are not cut by the frame.
+        plan.lower_y.hi += 0.12 * (plan.lower_y.hi - plan.lower_y.lo);
+    }
 
     Measurer m;
     const double title_h = chart.title.empty() ? 0.0 : kTitleSize + 14.0;
-    const double ylabel_w = max_label_width(m.get(), plan.y);
+    double ylabel_w = max_label_width(m.get(), plan.y);
+    if (plan.has_lower) ylabel_w = std::max(ylabel_w, max_label_width(m.get(), plan.lower_y));
+    const bool any_caption =
+        !chart.y_label.empty() || (plan.has_lower && !chart.lower->y_label.empty());
     set_font(m.get(), kTickSize);
     const double last_x_w =
         plan.x.ticks.empty() ? 0.0 : text_width(m.get(), plan.x.label(plan.x.ticks.back()));
     ChartFrame& f = plan.frame;
-    f.x0 = std::round(kPad + (chart.y_label.empty() ? 0.0 : kLabelSize + 10.0) + ylabel_w + 4.0 +
-                      kTickLen);
+    f.x0 = std::round(kPad + (any_caption ? kLabelSize + 10.0 : 0.0) + ylabel_w + 4.0 + kTickLen);
     f.x1 = std::round(width - kPad - std::max(4.0, last_x_w / 2.0));
     f.y0 = std::round(kPad + title_h);
     f.y1 = std::round(height - kPad - (chart.x_label.empty() ? 0.0 : kLabelSize + 8.0) - kTickSize -
                       4.0 - kTickLen);
     if (f.x1 - f.x0 < 20.0) f.x1 = f.x0 + 20.0;
     if (f.y1 - f.y0 < 20.0) f.y1 = f.y0 + 20.0;
+    if (plan.has_lower) {
+        // The lower panel takes about a third of the plot height, below a gap.
+        const double room = std::max(20.0, f.y1 - f.y0 - kPanelGap);
+        const double lower_h = std::max(10.0, std::round(room * 0.36));
+        ChartFrame& l = plan.lower_frame;
+        l.x0 = f.x0;
+        l.x1 = f.x1;
+        l.y1 = f.y1;
+        l.y0 = l.y1 - lower_h;
+        f.y1 = std::max(f.y0 + 10.0, l.y0 - kPanelGap);
+        plan.lower_y.p0 = l.y1;
+        plan.lower_y.p1 = l.y0;
+    }
     plan.x.p0 = f.x0;
     plan.x.p1 = f.x1;
     plan.y.p0 = f.y1;
@@ -269,70 +313,122 @@ LinePlan plan_line_chart(const LineChart& chart, int width, int height) {
     return plan;
 }
 
-void draw_line_chart(cairo_t* cr, const LineChart& chart, const LinePlan& plan, int width) {
-    const ChartFrame& f = plan.frame;
-    draw_chart_title(cr, chart.title, width);
-    draw_y_axis(cr, plan.y, f, chart.y_label, true);
-    // x grid and ticks.
+/// Vertical grid lines at the x ticks; with `labels`, the ticks and their labels under the frame.
+void draw_x_ticks(cairo_t* cr, const Axis& x, const ChartFrame& f, bool labels) {
     cairo_set_line_width(cr, 1.0);
     set_font(cr, kTickSize);
-    for (double t : plan.x.ticks) {
-        const double px = std::round(plan.x.map(t)) + 0.5;
+    for (double t : x.ticks) {
+        const double px = std::round(x.map(t)) + 0.5;
         set_colour(cr, kGridLine);
         cairo_move_to(cr, px, f.y0);
         cairo_line_to(cr, px, f.y1);
         cairo_stroke(cr);
+        if (!labels) continue;
         set_colour(cr, kInk);
         cairo_move_to(cr, px, f.y1);
         cairo_line_to(cr, px, f.y1 + kTickLen);
         cairo_stroke(cr);
-        draw_text(cr, plan.x.label(t), px, f.y1 + kTickLen + 4.0, 0.5, 0.0);
+        draw_text(cr, x.label(t), px, f.y1 + kTickLen + 4.0, 0.5, 0.0);
     }
-    if (!chart.x_label.empty()) {
-        set_font(cr, kLabelSize);
-        draw_text(cr, chart.x_label, (f.x0 + f.x1) / 2.0, f.y1 + kTickLen + 4.0 + kTickSize + 8.0,
-                  0.5, 0.0);
-    }
-    draw_axis_lines(cr, f);
-    if (!plan.any) draw_no_data(cr, f);
+}
 
+/// The series' lines in the frame; where several run the same segment, each earlier one is
+/// wider there, so it shows as a border around the later ones.
+void draw_series(cairo_t* cr, const std::vector<Series>& series, const Axis& x, const Axis& y,
+                 const ChartFrame& f, bool log_y) {
+    constexpr double kWidth = 2.2;
+    constexpr double kWidest = 16.0;
+    std::vector<std::vector<Point>> lines;
+    for (const Series& s : series) {
+        const std::size_t n = std::min(s.x.size(), s.y.size());
+        std::vector<Point> line;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double nan = std::numeric_limits<double>::quiet_NaN();
+            line.push_back(usable(s.x[i], s.y[i], log_y) ? Point{s.x[i], s.y[i]} : Point{nan, nan});
+        }
+        lines.push_back(std::move(line));
+    }
+    const std::vector<std::vector<int>> later = later_overlaps(lines);
+    // 1.2 px of each earlier line beside a later one, less where so many coincide that the band
+    // would pass kWidest.
+    int most = 0;
+    for (const auto& l : later) {
+        for (int r : l) most = std::max(most, r);
+    }
+    const double step = most > 0 ? std::min(2.4, (kWidest - kWidth) / most) : 0.0;
     cairo_save(cr);
     cairo_rectangle(cr, f.x0 - 5.0, f.y0 - 5.0, f.x1 - f.x0 + 10.0, f.y1 - f.y0 + 10.0);
     cairo_clip(cr);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    for (std::size_t si = 0; si < chart.series.size(); ++si) {
-        const Series& s = chart.series[si];
-        const Rgb colour = s.colour.value_or(palette_colour(si));
-        const std::size_t n = std::min(s.x.size(), s.y.size());
-        std::vector<std::array<double, 2>> dots;
-        std::size_t run = 0;
-        double lx = 0.0, ly = 0.0;
-        cairo_new_path(cr);
-        for (std::size_t i = 0; i <= n; ++i) {
-            if (i < n && usable(s.x[i], s.y[i], chart.log_y)) {
-                lx = plan.x.map(s.x[i]);
-                ly = plan.y.map(s.y[i]);
-                if (run == 0) {
-                    cairo_move_to(cr, lx, ly);
-                } else {
-                    cairo_line_to(cr, lx, ly);
-                }
-                ++run;
-            } else {
-                if (run == 1) dots.push_back({lx, ly});
-                run = 0;
+    for (std::size_t si = 0; si < series.size(); ++si) {
+        set_colour(cr, series[si].colour.value_or(palette_colour(si)));
+        const std::vector<Point>& line = lines[si];
+        const auto ok = [&](std::size_t i) {
+            return i < line.size() && std::isfinite(line[i].x) && std::isfinite(line[i].y);
+        };
+        int open = -1;  // width rank of the piece being built; -1: none
+        for (std::size_t i = 0; i < line.size(); ++i) {
+            const double px = x.map(line[i].x), py = ok(i) ? y.map(line[i].y) : 0.0;
+            if (!ok(i)) {
+                open = -1;
+                continue;
             }
-        }
-        set_colour(cr, colour);
-        cairo_set_line_width(cr, 2.2);
-        cairo_stroke(cr);
-        for (const auto& d : dots) {
-            cairo_arc(cr, d[0], d[1], 3.5, 0.0, 6.2831853);
-            cairo_fill(cr);
+            if (!ok(i + 1)) {
+                // A point between gaps is a dot.
+                if (open < 0) {
+                    cairo_new_path(cr);
+                    cairo_arc(cr, px, py, 3.5, 0.0, 6.2831853);
+                    cairo_fill(cr);
+                } else {
+                    cairo_line_to(cr, px, py);
+                    cairo_stroke(cr);
+                }
+                open = -1;
+                continue;
+            }
+            const int rank = later[si][i];
+            if (open >= 0 && rank != open) {
+                cairo_line_to(cr, px, py);
+                cairo_stroke(cr);
+                open = -1;
+            }
+            if (open < 0) {
+                cairo_new_path(cr);
+                cairo_move_to(cr, px, py);
+                cairo_set_line_width(cr, kWidth + step * rank);
+                open = rank;
+            } else {
+                cairo_line_to(cr, px, py);
+            }
         }
     }
     cairo_restore(cr);
+}
+
+void draw_line_chart(cairo_t* cr, const LineChart& chart, const LinePlan& plan, int width) {
+    const ChartFrame& f = plan.frame;
+    draw_chart_title(cr, chart.title, width);
+    draw_y_axis(cr, plan.y, f, chart.y_label, true);
+    draw_x_ticks(cr, plan.x, f, !plan.has_lower);
+    // The x caption under the lowest panel.
+    const ChartFrame& bottom = plan.has_lower ? plan.lower_frame : f;
+    if (!chart.x_label.empty()) {
+        set_colour(cr, kInk);
+        set_font(cr, kLabelSize);
+        draw_text(cr, chart.x_label, (bottom.x0 + bottom.x1) / 2.0,
+                  bottom.y1 + kTickLen + 4.0 + kTickSize + 8.0, 0.5, 0.0);
+    }
+    draw_axis_lines(cr, f);
+    if (!plan.any) draw_no_data(cr, f);
+    draw_series(cr, chart.series, plan.x, plan.y, f, chart.log_y);
+    if (plan.has_lower) {
+        const ChartFrame& l = plan.lower_frame;
+        draw_y_axis(cr, plan.lower_y, l, chart.lower->y_label, true);
+        draw_x_ticks(cr, plan.x, l, true);
+        draw_axis_lines(cr, l);
+        draw_series(cr, chart.lower->series, plan.x, plan.lower_y, l, false);
+    }
     draw_legend(cr, plan.legend, plan.legend_x, plan.legend_y);
 }
 
@@ -351,6 +447,10 @@ void write_line_chart(const LineChart& chart, const std::string& path, int width
     meta.labels.push_back(chart.x_label);
     meta.labels.push_back(chart.y_label);
     for (const Series& s : chart.series) meta.labels.push_back(s.label);
+    if (chart.lower) {
+        meta.labels.push_back(chart.lower->y_label);
+        for (const Series& s : chart.lower->series) meta.labels.push_back(s.label);
+    }
     render(
         path, format, {width, height},
         [&](cairo_t* cr) { draw_line_chart(cr, chart, plan, width); }, meta);

@@ -100,7 +100,14 @@ struct LegendEntry {
 };
 /// One of four dash patterns (style modulo 4: dashes, dots, dash-dot, long dashes), scaled by
 /// the line width, so several dashed paths over each other stay apart.
-void set_dash_style(cairo_t* cr, int style, double line_width);
+/// `offset` (pixels into the pattern) continues a pattern over separately stroked pieces.
+void set_dash_style(cairo_t* cr, int style, double line_width, double offset = 0.0);
+
+/// For each segment (points k, k + 1) of each line, how many later lines draw the same segment
+/// (either direction, exactly equal endpoints; 0 where an endpoint is not finite). A line drawn
+/// that many steps wider there lies under every later line on it as a visible border, so where
+/// lines coincide none hides another, and elsewhere each keeps its own width.
+std::vector<std::vector<int>> later_overlaps(const std::vector<std::vector<Point>>& lines);
 /// Size of a legend box with these entries.
 ImageSize legend_size(cairo_t* cr, const std::vector<LegendEntry>& entries);
 /// Draws the legend box with its top-left corner at (x, y).

@@ -265,33 +265,6 @@ void draw_grid_lines(cairo_t* cr, const Frame& f) {
     cairo_restore(cr);
 }
 
-/// Adds a polyline for the finite points of `points`, broken at non-finite ones.
-/// Returns the isolated points (segments of length one) to be drawn as dots.
-std::vector<Point> add_polyline(cairo_t* cr, const Frame& f, const std::vector<Point>& points) {
-    std::vector<Point> dots;
-    std::size_t run = 0;
-    Point last{};
-    for (std::size_t i = 0; i <= points.size(); ++i) {
-        const bool ok =
-            i < points.size() && std::isfinite(points[i].x) && std::isfinite(points[i].y);
-        if (ok) {
-            const double x = cell_x(f, points[i].x);
-            const double y = cell_y(f, points[i].y);
-            if (run == 0) {
-                cairo_move_to(cr, x, y);
-            } else {
-                cairo_line_to(cr, x, y);
-            }
-            last = {x, y};
-            ++run;
-        } else {
-            if (run == 1) dots.push_back(last);
-            run = 0;
-        }
-    }
-    return dots;
-}
-
 /// "(x, y)" (saco::to_string(Cell) trips a GCC 12 -Wrestrict false positive when inlined here).
 std::string cell_text(Cell c) {
     std::string s = "(";
@@ -412,42 +385,98 @@ MapPlan plan_map(const MapPicture& p) {
     return plan;
 }
 
+/// One layer's line in pixels, stroked in pieces of equal width: where later layers run the
+/// same segment, this one is `step` wider per later layer, so it shows as a border around them.
+struct PathStroke {
+    std::vector<std::vector<Point>> pieces;  ///< pixel polylines
+    std::vector<double> widths;              ///< one per piece
+    std::vector<double> offsets;             ///< dash offset at each piece's start (pixels)
+    std::vector<Point> dots;                 ///< single finite points between gaps
+};
+
+PathStroke path_stroke(const Frame& f, const std::vector<Point>& points,
+                       const std::vector<int>& later, double base, double step) {
+    PathStroke out;
+    const auto finite = [](Point p) { return std::isfinite(p.x) && std::isfinite(p.y); };
+    const auto px = [&](Point p) { return Point{cell_x(f, p.x), cell_y(f, p.y)}; };
+    double along = 0.0;
+    int current = -1;  // rank of the open piece; -1: none open
+    for (std::size_t k = 0; k < points.size(); ++k) {
+        const bool seg = k + 1 < points.size() && finite(points[k]) && finite(points[k + 1]);
+        if (!seg) {
+            const bool alone = finite(points[k]) && (k == 0 || !finite(points[k - 1])) &&
+                               (k + 1 >= points.size() || !finite(points[k + 1]));
+            if (alone) out.dots.push_back(px(points[k]));
+            current = -1;
+            continue;
+        }
+        const Point a = px(points[k]);
+        const Point b = px(points[k + 1]);
+        if (later[k] != current) {
+            out.pieces.push_back({a});
+            out.widths.push_back(base + step * later[k]);
+            out.offsets.push_back(along);
+            current = later[k];
+        }
+        out.pieces.back().push_back(b);
+        along += std::hypot(b.x - a.x, b.y - a.y);
+    }
+    return out;
+}
+
 void draw_paths(cairo_t* cr, const Frame& f, const std::vector<PathLayer>& paths) {
     const std::size_t n = paths.size();
     const double base = std::clamp(f.cp * 0.2, 2.0, 6.0);
-    auto width_of = [&](std::size_t i) {
-        // Earlier layers slightly wider, so a later layer on top of one stays visible inside it.
-        return n <= 1 ? base
-                      : base * (1.0 +
-                                0.6 * static_cast<double>(n - 1 - i) / static_cast<double>(n - 1));
+    std::vector<std::vector<Point>> lines;
+    for (const PathLayer& layer : paths) lines.push_back(layer.points);
+    const std::vector<std::vector<int>> later = later_overlaps(lines);
+    // 1.5 px or more of each earlier line on both sides of a later one over it, less where so
+    // many coincide that their band would pass about a cell (and 48 px).
+    int most = 0;
+    for (const auto& l : later) {
+        for (int r : l) most = std::max(most, r);
+    }
+    const double widest = std::max(base + 2.0 * most, std::min(48.0, 1.2 * f.cp));
+    const double step =
+        most > 0 ? std::min(std::max(3.0, 0.8 * base), (widest - base) / most) : 0.0;
+    std::vector<PathStroke> strokes;
+    for (std::size_t i = 0; i < n; ++i) {
+        strokes.push_back(path_stroke(f, paths[i].points, later[i], base, step));
+    }
+    const std::vector<int> styles = dash_styles(paths);
+    const auto stroke_pieces = [&](std::size_t i, double extra, bool casing) {
+        const PathStroke& s = strokes[i];
+        for (std::size_t k = 0; k < s.pieces.size(); ++k) {
+            cairo_new_path(cr);
+            cairo_move_to(cr, s.pieces[k][0].x, s.pieces[k][0].y);
+            for (std::size_t j = 1; j < s.pieces[k].size(); ++j) {
+                cairo_line_to(cr, s.pieces[k][j].x, s.pieces[k][j].y);
+            }
+            const double w = s.widths[k];
+            cairo_set_line_width(cr, casing ? w + extra * std::max(1.0, 0.35 * base) : w);
+            if (paths[i].dashed) set_dash_style(cr, styles[i], base, s.offsets[k]);
+            cairo_stroke(cr);
+            cairo_set_dash(cr, nullptr, 0, 0.0);
+        }
     };
     cairo_save(cr);
     cairo_rectangle(cr, f.map_x, f.map_y, f.map_w, f.map_h);
     cairo_clip(cr);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-    const std::vector<int> styles = dash_styles(paths);
     // White casings first, under every line, to lift paths off dark obstacles.
     for (std::size_t i = 0; i < n; ++i) {
-        const double w = width_of(i);
-        add_polyline(cr, f, paths[i].points);
-        cairo_set_line_width(cr, w + 2.0 * std::max(1.0, 0.35 * w));
         set_colour(cr, kWhite, 0.85);
-        if (paths[i].dashed) set_dash_style(cr, styles[i], w);
-        cairo_stroke(cr);
-        cairo_set_dash(cr, nullptr, 0, 0.0);
+        stroke_pieces(i, 2.0, true);
     }
     for (std::size_t i = 0; i < n; ++i) {
         const PathLayer& layer = paths[i];
         const Rgb colour = layer.colour.value_or(palette_colour(i));
-        const double w = width_of(i);
-        const std::vector<Point> dots = add_polyline(cr, f, layer.points);
+        const double w = base;
         set_colour(cr, colour);
-        cairo_set_line_width(cr, w);
-        if (layer.dashed) set_dash_style(cr, styles[i], w);
-        cairo_stroke(cr);
-        cairo_set_dash(cr, nullptr, 0, 0.0);
-        for (const Point& d : dots) {
+        stroke_pieces(i, 0.0, false);
+        for (const Point& d : strokes[i].dots) {
+            cairo_new_path(cr);
             cairo_arc(cr, d.x, d.y, w * 1.2, 0.0, 6.2831853);
             cairo_fill(cr);
         }

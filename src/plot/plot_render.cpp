@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 
 #include "plot_draw.hpp"
@@ -297,13 +298,42 @@ void draw_disc(cairo_t* cr, double x, double y, double radius, Rgb colour,
     }
 }
 
-void set_dash_style(cairo_t* cr, int style, double line_width) {
+void set_dash_style(cairo_t* cr, int style, double line_width, double offset) {
     static constexpr double kPatterns[4][4] = {
         {2.0, 1.5, 2.0, 1.5}, {0.6, 1.6, 0.6, 1.6}, {4.0, 1.5, 0.6, 1.5}, {5.0, 2.5, 5.0, 2.5}};
     const double w = std::max(line_width, 1.0);
     const auto& p = kPatterns[static_cast<unsigned>(style) % 4];
     const double dash[4] = {p[0] * w, p[1] * w, p[2] * w, p[3] * w};
-    cairo_set_dash(cr, dash, 4, 0.0);
+    cairo_set_dash(cr, dash, 4, offset);
+}
+
+std::vector<std::vector<int>> later_overlaps(const std::vector<std::vector<Point>>& lines) {
+    using Key = std::array<double, 4>;
+    const auto key_of = [](Point a, Point b) {
+        if (std::make_pair(b.x, b.y) < std::make_pair(a.x, a.y)) std::swap(a, b);
+        return Key{a.x, a.y, b.x, b.y};
+    };
+    const auto finite = [](Point a) { return std::isfinite(a.x) && std::isfinite(a.y); };
+    // Each segment's lines, in order (a line that runs a segment twice counts once).
+    std::map<Key, std::vector<std::size_t>> users;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        for (std::size_t k = 0; k + 1 < lines[i].size(); ++k) {
+            if (!finite(lines[i][k]) || !finite(lines[i][k + 1])) continue;
+            auto& u = users[key_of(lines[i][k], lines[i][k + 1])];
+            if (u.empty() || u.back() != i) u.push_back(i);
+        }
+    }
+    std::vector<std::vector<int>> out(lines.size());
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        const std::size_t n = lines[i].size();
+        out[i].assign(n > 0 ? n - 1 : 0, 0);
+        for (std::size_t k = 0; k + 1 < n; ++k) {
+            if (!finite(lines[i][k]) || !finite(lines[i][k + 1])) continue;
+            const auto& u = users[key_of(lines[i][k], lines[i][k + 1])];
+            out[i][k] = static_cast<int>(u.end() - std::upper_bound(u.begin(), u.end(), i));
+        }
+    }
+    return out;
 }
 
 void draw_legend(cairo_t* cr, const std::vector<LegendEntry>& entries, double x, double y) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -140,6 +141,35 @@ TEST_F(Bench, EveryIterativePlannerHasItsIterationsConvergenceAndPheromone) {
     ASSERT_NE(exact, std::string::npos);
     EXPECT_NE(md.substr(exact, md.find('\n', exact) - exact).find("–"), std::string::npos);
     EXPECT_FALSE(fs::exists(out / "pheromone_c10_exact.png"));
+    // summary.json: each iterative planner's group has its convergence series, one entry per
+    // iteration, never rising, with the seeds solved; the exact planner's has none.
+    const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+    for (const auto& g : summary["groups"]) {
+        SCOPED_TRACE(g["planner"].get<std::string>());
+        if (g["planner"] == "exact") {
+            EXPECT_FALSE(g.contains("convergence"));
+            continue;
+        }
+        ASSERT_TRUE(g.contains("convergence")) << g.dump();
+        const auto& c = g["convergence"];
+        ASSERT_EQ(c["iteration"].size(), 6u) << c.dump();
+        ASSERT_EQ(c["median_best_length"].size(), 6u);
+        ASSERT_EQ(c["solved"].size(), 6u);
+        EXPECT_EQ(c["runs"], g["runs"]);
+        double previous = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < 6; ++k) {
+            EXPECT_EQ(c["iteration"][k], k + 1);
+            const auto& m = c["median_best_length"][k];
+            const double v =
+                m.is_null() ? std::numeric_limits<double>::infinity() : m.get<double>();
+            EXPECT_LE(v, previous) << k;
+            previous = v;
+            if (k > 0) {
+                EXPECT_GE(c["solved"][k], c["solved"][k - 1]);
+            }
+        }
+        EXPECT_EQ(c["solved"][5], g["solved"]);  // every seed's path is found by the last one
+    }
 }
 
 TEST_F(Bench, SameRequestSameRunsAtAnyThreadCount) {

@@ -80,7 +80,8 @@ std::vector<std::string> write_pictures(const Request& request,
                                         const std::vector<RunRecord>& records,
                                         const Summary& summary, const std::string& dir);
 
-/// A file-name-safe form of a label: [A-Za-z0-9._-], others become '_'.
+/// A file-name-safe form of a label: [A-Za-z0-9._-] kept, each run of other characters one '_',
+/// dropped at the end ("SACO (paper)": "SACO_paper", "A*": "A"); never empty ("_").
 std::string file_stem(const std::string& label);
 
 }  // namespace saco::experiment

@@ -100,12 +100,29 @@ struct Series {
     std::optional<Rgb> colour;  ///< default: palette_colour(series index)
 };
 
+/// A second panel under a line chart, on the chart's x axis (e.g. the runs that have solved by
+/// each iteration, under a convergence curve). Its series take the palette by index as the
+/// chart's do; their labels go into the SVG's <desc> but not into the legend, so give them the
+/// colours of the chart's series they belong to.
+struct LinePanel {
+    std::string y_label;
+    std::vector<Series> series;
+    /// The y range when y_max > y_min (e.g. 0 to the number of runs); else the data's.
+    double y_min = 0.0;
+    double y_max = 0.0;
+};
+
+/// Where lines coincide (the same segment between the same two points), an earlier line is
+/// drawn wider there, so each later line lies inside it and none hides another.
 struct LineChart {
     std::string title;
     std::string x_label;
     std::string y_label;
     std::vector<Series> series;
     bool log_y = false;
+    /// Drawn under the chart, about a third of the plot height, sharing the x axis and its range
+    /// (the x range covers both panels' data).
+    std::optional<LinePanel> lower;
 };
 
 /// Width and height in pixels (SVG: pt), each 64..16384, else ConfigError.
