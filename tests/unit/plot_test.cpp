@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -375,6 +376,109 @@ TEST_F(PlotTest, DegenerateLineChartsDoNotThrow) {
         log.log_y = true;
         EXPECT_NO_THROW(write_line_chart_png(log, file("l.png"))) << i;
     }
+}
+
+/// The stroke widths an SVG draws in each colour ("rgb(100%,0%,0%)" -> widths), from cairo's
+/// style attributes.
+std::map<std::string, std::vector<double>> stroke_widths(const std::string& svg) {
+    std::map<std::string, std::vector<double>> out;
+    for (std::size_t at = svg.find("stroke-width:"); at != std::string::npos;
+         at = svg.find("stroke-width:", at + 1)) {
+        const std::size_t end = svg.find('"', at);
+        const std::string style = svg.substr(at, end - at);
+        const std::size_t colour = style.find(";stroke:");
+        if (colour == std::string::npos) continue;
+        const std::size_t stop = style.find(';', colour + 8);
+        out[style.substr(colour + 8, stop - colour - 8)].push_back(std::stod(style.substr(13)));
+    }
+    return out;
+}
+
+const std::vector<std::pair<Rgb, std::string>>& pure_colours() {
+    static const std::vector<std::pair<Rgb, std::string>> c = {{{1, 0, 0}, "rgb(100%,0%,0%)"},
+                                                               {{0, 1, 0}, "rgb(0%,100%,0%)"},
+                                                               {{0, 0, 1}, "rgb(0%,0%,100%)"},
+                                                               {{1, 0, 1}, "rgb(100%,0%,100%)"}};
+    return c;
+}
+
+TEST_F(PlotTest, CoincidingPathsAreNestedSoNoneHidesAnother) {
+    // Four paths along the top row; the last one then turns down alone. Each earlier path is
+    // wider than every later one on the shared row by 2 px or more (1 px showing on each side);
+    // the last path keeps one width throughout, the same as where it runs alone.
+    const Grid g =
+        test::grid_from_rows({"......", "......", "......", "......", "......", "......"});
+    MapPicture p;
+    p.grid = &g;
+    p.cell_px = 20;
+    for (std::size_t i = 0; i < 4; ++i) {
+        PathLayer layer;  // no label: the legend's samples would add their own strokes
+        layer.colour = pure_colours()[i].first;
+        for (int x = 0; x <= 5; ++x) layer.points.push_back({double(x), 0.0});
+        if (i == 3) {
+            for (int y = 1; y <= 5; ++y) layer.points.push_back({5.0, double(y)});
+        }
+        p.paths.push_back(layer);
+    }
+    write_map_svg(p, file("paths.svg"));
+    const auto widths = stroke_widths(read_all(file("paths.svg")));
+    std::vector<double> widest;
+    for (const auto& [rgb, name] : pure_colours()) {
+        ASSERT_TRUE(widths.count(name)) << name;
+        widest.push_back(*std::max_element(widths.at(name).begin(), widths.at(name).end()));
+    }
+    for (std::size_t i = 1; i < widest.size(); ++i) {
+        EXPECT_GE(widest[i - 1], widest[i] + 2.0) << i;
+    }
+    const auto& last = widths.at(pure_colours()[3].second);
+    EXPECT_EQ(*std::min_element(last.begin(), last.end()), widest[3]);
+    // Apart, two paths have the same width.
+    MapPicture apart = p;
+    apart.paths.resize(2);
+    for (auto& q : apart.paths[1].points) q.y = 3.0;
+    write_map_svg(apart, file("apart.svg"));
+    const auto w2 = stroke_widths(read_all(file("apart.svg")));
+    EXPECT_EQ(w2.at(pure_colours()[0].second), w2.at(pure_colours()[1].second));
+}
+
+TEST_F(PlotTest, CoincidingCurvesAreNestedAndTheLowerPanelIsDrawn) {
+    LineChart c;
+    c.title = "convergence";
+    c.x_label = "iteration";
+    c.y_label = "best length";
+    LinePanel lower;
+    lower.y_label = "seeds solved";
+    lower.y_max = 20;
+    for (std::size_t i = 0; i < 3; ++i) {
+        // Three curves equal from iteration 5 on.
+        // No labels: the legend's samples would add their own strokes.
+        Series s{"", {}, {}, pure_colours()[i].first};
+        Series n{"", {}, {}, pure_colours()[i].first};
+        for (int k = 1; k <= 10; ++k) {
+            s.x.push_back(k);
+            s.y.push_back(k < 5 ? 40.0 + double(i) - k : 30.0);
+            n.x.push_back(k);
+            n.y.push_back(k < 5 ? double(k + i) : 20.0);
+        }
+        c.series.push_back(s);
+        lower.series.push_back(n);
+    }
+    c.lower = lower;
+    write_line_chart_svg(c, file("c.svg"));
+    const std::string svg = read_all(file("c.svg"));
+    EXPECT_NE(svg.find("seeds solved"), std::string::npos);
+    const auto widths = stroke_widths(svg);
+    std::vector<double> widest;
+    for (std::size_t i = 0; i < 3; ++i) {
+        const auto& w = widths.at(pure_colours()[i].second);
+        // Each curve in both panels, apart and (from iteration 5) together.
+        EXPECT_GE(w.size(), i == 2 ? 2u : 4u) << i;
+        widest.push_back(*std::max_element(w.begin(), w.end()));
+    }
+    EXPECT_GE(widest[0], widest[1] + 2.0);
+    EXPECT_GE(widest[1], widest[2] + 2.0);
+    write_line_chart_png(c, file("c.png"), 900, 640);
+    EXPECT_EQ(png_size(file("c.png")), (ImageSize{900, 640}));
 }
 
 TEST_F(PlotTest, ChartSizeOutOfRangeIsAConfigError) {
