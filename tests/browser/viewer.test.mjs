@@ -293,6 +293,71 @@ test('the colony player steps through iterations, drawing each best path and the
     });
 });
 
+test('saco-paper: the curve is the shortest length so far and the overlay states its range', LIMIT,
+     async () => {
+         await withServer(async (server) => {
+             const page = await openViewer(
+                 browser, server, '/?map=paper20_recon.txt&planner=saco-paper&seed=2');
+             await waitIdle(page, 1);
+             const s = await state(page);
+             const r = s.runs[0].result;
+             const its = r.iterations;
+             assert.ok(its.length >= 2, `frames: ${its.length}`);
+             // Never rising: SVG y grows downwards, so each point's y is at least the one before.
+             const points = await page.getAttribute('#convergence polyline.best-so-far', 'points');
+             const ys = points.trim().split(/\s+/).map((p) => Number(p.split(',')[1]));
+             assert.ok(ys.length >= 2, points);
+             for (let i = 1; i < ys.length; i++)
+                 assert.ok(ys[i] >= ys[i - 1] - 1e-6, `point ${i}: ${ys[i]} above ${ys[i - 1]}`);
+             // The legend states the shown frame's range over the cells with pheromone, and the
+             // overlay uses it: the strongest and the faintest of those cells differ in colour.
+             const ph = its[s.player.frame].pheromone;
+             const positive = ph.values.filter((v) => v > 0);
+             const lo = Math.min(...positive), hi = Math.max(...positive);
+             const legend = await page.textContent('#heat-range');
+             assert.match(legend, /^pheromone \d+\.\d+ \(faint\) to \d+\.\d+ \(strong\)$/);
+             const [a, b] = legend.match(/\d+\.\d+/g).map(Number);
+             const digits = legend.match(/\d+\.(\d+)/)[1].length;
+             assert.ok(Math.abs(a - lo) <= 0.6 * 10 ** -digits, `${legend} vs ${lo}`);
+             assert.ok(Math.abs(b - hi) <= 0.6 * 10 ** -digits, `${legend} vs ${hi}`);
+             assert.ok(hi < 1.2 * lo, `saco-paper's field spans ${lo}..${hi}: not the narrow case`);
+             // The faintest and the strongest free cells away from the drawn paths.
+             const ends = await page.evaluate(async () => {
+                 const st = window.sacoViewer.state();
+                 const cells = (await (await fetch('/api/maps/' + st.map)).json()).cells;
+                 const r = st.runs[0].result;
+                 const ph = r.iterations[st.player.frame].pheromone;
+                 const shown = r.path.concat(r.iterations[st.player.frame].best_path);
+                 let low = null, high = null;
+                 for (let y = 0; y < st.height; y++) {
+                     for (let x = 0; x < st.width; x++) {
+                         const v = ph.values[Math.floor(y * ph.height / st.height) * ph.width +
+                                             Math.floor(x * ph.width / st.width)];
+                         if (!(v > 0) || cells[y * st.width + x] !== '0' ||
+                             shown.some((p) => Math.abs(p[0] - x) + Math.abs(p[1] - y) < 2))
+                             continue;
+                         if (!low || v < low.v) low = {v, x, y};
+                         if (!high || v > high.v) high = {v, x, y};
+                     }
+                 }
+                 const px = (c) =>
+                     window.sacoViewer.pixel(...window.sacoViewer.cellToCanvas(c.x, c.y));
+                 return low && {low: low.v, high: high.v, faint: px(low), strong: px(high)};
+             });
+             assert.ok(ends, 'no free cell with pheromone away from the paths');
+             const t = (v) => (v - lo) / (hi - lo);
+             assert.ok(t(ends.high) - t(ends.low) >= 0.3,
+                       `cells ${ends.low}..${ends.high} of ${lo}..${hi}`);
+             // Scaled from 0 these two would differ by a few alpha levels; over the range, by many.
+             const diff =
+                 ends.faint.slice(0, 3).reduce((d, v, i) => d + Math.abs(v - ends.strong[i]), 0);
+             assert.ok(diff > 40, `faint ${ends.faint} and strong ${ends.strong} look alike`);
+             await page.uncheck('#show-heat');
+             assert.equal(await page.textContent('#heat-range'), 'pheromone');
+             await page.close();
+         });
+     });
+
 test(
     'drawn pixels: the screenshot shows the path colour on every JSON path cell, not far from it',
     LIMIT, async () => {

@@ -131,11 +131,17 @@ TEST_F(Bench, EveryIterativePlannerHasItsIterationsConvergenceAndPheromone) {
         for (std::string cell; std::getline(line, cell, '|');) cells.push_back(cell);
         ASSERT_GE(cells.size(), 10u) << md.substr(row, 200);
         EXPECT_NE(cells[8].find_first_of("0123456789"), std::string::npos) << cells[8];
-        EXPECT_NE(convergence.find("; " + label + ";"), std::string::npos) << convergence;
+        // The legend names the planner with the seeds it solved ("L0: 3 of 3 solved").
+        const std::size_t entry = convergence.find("; " + label + ": ");
+        ASSERT_NE(entry, std::string::npos) << convergence;
+        const std::string text =
+            convergence.substr(entry, convergence.find(';', entry + 1) - entry);
+        EXPECT_NE(text.find(" solved"), std::string::npos) << text;
         if (info->traits.pheromone) {
             EXPECT_EQ(slurp(out / ("pheromone_c10_" + label + ".png")).substr(1, 3), "PNG");
         }
     }
+    EXPECT_NE(convergence.find("; seeds solved;"), std::string::npos) << convergence;
     // An exact planner has none of these.
     const std::size_t exact = md.find("| exact | ");
     ASSERT_NE(exact, std::string::npos);

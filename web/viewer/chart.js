@@ -1,5 +1,8 @@
-// The convergence chart of the colony player: an SVG of the best length so far per traced
-// iteration (the run's colour), each iteration's best (grey) and the shown frame (dashed).
+// The convergence chart of the colony player: an SVG of the shortest length so far per traced
+// iteration (the run's colour; it never rises), each iteration's best (grey) and the shown frame
+// (dashed). A planner's own "best" is by its fitness (saco-paper's weighs turning too), so the
+// frames' best_length can rise; the curve is the running minimum of the lengths instead, as the
+// bench's convergence series is.
 import {fmt} from './format.js';
 import {$} from './state.js';
 
@@ -24,7 +27,17 @@ export function drawConvergence(run, frameIndex) {
     const line = (pts) => pts.filter((p) => typeof p[1] === 'number')
                               .map((p) => `${sx(p[0]).toFixed(1)},${sy(p[1]).toFixed(1)}`)
                               .join(' ');
+    // The shortest length seen by each frame: the frames' and every traced iteration's up to it.
+    const shortest = [];
+    let low = Infinity, t = 0;
+    for (const f of its) {
+        for (; t < trace.length && trace[t].iteration <= f.iteration; t++)
+            if (typeof trace[t].best_length === 'number') low = Math.min(low, trace[t].best_length);
+        if (typeof f.best_length === 'number') low = Math.min(low, f.best_length);
+        shortest.push([f.iteration, Number.isFinite(low) ? low : null]);
+    }
     const cur = its[frameIndex];
+    const curShortest = shortest[frameIndex][1];
     const parts = [
         `<line x1="${L}" y1="${H - B}" x2="${W - R}" y2="${H - B}" stroke="#889"/>`,
         `<line x1="${L}" y1="${T}" x2="${L}" y2="${H - B}" stroke="#889"/>`,
@@ -37,14 +50,15 @@ export function drawConvergence(run, frameIndex) {
         `<polyline class="iteration-best" fill="none" stroke="#b8c0cc" stroke-width="1" points="${
             line(trace.map((t) => [t.iteration, t.best_length]))}"/>`,
         `<polyline class="best-so-far" fill="none" stroke="${run.color}" stroke-width="2" points="${
-            line(its.map((f) => [f.iteration, f.best_length]))}"/>`,
+            line(shortest)}"/>`,
         `<line class="current" data-iteration="${cur.iteration}" x1="${sx(cur.iteration)}" y1="${
             T}" x2="${sx(cur.iteration)}" y2="${H - B}" stroke="#000" stroke-dasharray="3,2"/>`,
     ];
-    if (typeof cur.best_length === 'number') {
-        parts.push(`<circle cx="${sx(cur.iteration)}" cy="${sy(cur.best_length)}" r="3" fill="${
+    if (typeof curShortest === 'number') {
+        parts.push(`<circle cx="${sx(cur.iteration)}" cy="${sy(curShortest)}" r="3" fill="${
             run.color}"/>`);
     }
-    parts.push(`<title>best length so far (colour) and per iteration (grey)</title>`);
+    parts.push(`<title>shortest length so far (colour, never rising) and each iteration's ${
+        'best (grey)'}</title>`);
     svg.innerHTML = parts.join('');
 }

@@ -1,6 +1,6 @@
 // The map canvas: the cells as one pixel per cell scaled to the view, the overlays of overlay.js,
 // cell borders when zoomed in, start and goal; fitting and zooming the view.
-import {drawPheromone, drawRuns, resetHeat} from './overlay.js';
+import {drawPheromone, drawRuns, heatLegend, resetHeat} from './overlay.js';
 import {$, BACKGROUND, CELL_RGB, currentFrame, S} from './state.js';
 import {canvasSize, cellToCanvas} from './view.js';
 
@@ -74,7 +74,10 @@ export function draw() {
     ctx.drawImage(mapImage, ox, oy, W, H);
 
     const frame = currentFrame();
-    if (frame && frame.pheromone && $('show-heat').checked) {
+    // The legend states the overlay's range: the frame's smallest to largest pheromone.
+    const heatShown = !!(frame && frame.pheromone && $('show-heat').checked);
+    $('heat-range').textContent = heatLegend(heatShown ? frame.pheromone : null);
+    if (heatShown) {
         drawPheromone(ctx, frame.pheromone);
         ctx.drawImage(obstacleImage, ox, oy, W, H);
     }

@@ -33,6 +33,29 @@ function polyline(ctx, pts, color, width, dash) {
     ctx.setLineDash([]);
 }
 
+// The colour range of a field: its smallest and largest value over the cells with pheromone
+// (value > 0: blocked cells, cells no ant reaches and cells without an edge of the colony have
+// none). From 0, a field that stays within a few percent of tau0 (saco-paper's) would look flat.
+export function heatRange(ph) {
+    let lo = Infinity, hi = -Infinity;
+    for (const v of ph.values) {
+        if (!(v > 0)) continue;
+        if (v < lo) lo = v;
+        if (v > hi) hi = v;
+    }
+    return Number.isFinite(lo) ? {lo, hi} : null;
+}
+
+// The legend's words for a field: its colour range, with enough digits to tell lo from hi.
+export function heatLegend(ph) {
+    const range = ph ? heatRange(ph) : null;
+    if (!range) return 'pheromone';
+    const span = range.hi - range.lo;
+    const digits = span > 0 ? Math.min(6, Math.max(2, Math.ceil(-Math.log10(span)) + 1)) : 2;
+    if (span <= 0) return `pheromone ${range.lo.toFixed(digits)} (even)`;
+    return `pheromone ${range.lo.toFixed(digits)} (faint) to ${range.hi.toFixed(digits)} (strong)`;
+}
+
 function heatCanvas(ph) {
     const key = ph;
     if (heatCache.key === key) return heatCache.canvas;
@@ -41,11 +64,18 @@ function heatCanvas(ph) {
     c.height = ph.height;
     const ctx = c.getContext('2d');
     const img = ctx.createImageData(ph.width, ph.height);
-    const max = ph.max > 0 ? ph.max : 1;
+    const range = heatRange(ph);
     for (let i = 0; i < ph.width * ph.height; i++) {
-        const t = Math.max(0, Math.min(1, ph.values[i] / max));
+        const v = ph.values[i];
         img.data.set(HEAT_RGB, 4 * i);
-        img.data[4 * i + 3] = Math.round(Math.sqrt(t) * 170);
+        if (!range || !(v > 0)) {
+            img.data[4 * i + 3] = 0;
+            continue;
+        }
+        // The range's low end faint but visible, its high end strong; an even field mid-way.
+        const span = range.hi - range.lo;
+        const t = span > 0 ? Math.max(0, Math.min(1, (v - range.lo) / span)) : 0.5;
+        img.data[4 * i + 3] = Math.round(20 + Math.sqrt(t) * 160);
     }
     ctx.putImageData(img, 0, 0);
     heatCache = {key, canvas: c};
