@@ -297,12 +297,15 @@ test('saco-paper: the curve is the shortest length so far and the overlay states
      async () => {
          await withServer(async (server) => {
              const page = await openViewer(
-                 browser, server, '/?map=paper20_recon.txt&planner=saco-paper&seed=2');
+                 browser, server, '/?map=classic20.txt&planner=saco-paper&seed=4');
              await waitIdle(page, 1);
              const s = await state(page);
              const r = s.runs[0].result;
              const its = r.iterations;
              assert.ok(its.length >= 2, `frames: ${its.length}`);
+             // This run's best by fitness gets longer at some frame (what the curve must not show).
+             const own = its.map((f) => f.best_length).filter((v) => typeof v === 'number');
+             assert.ok(own.some((v, i) => i > 0 && v > own[i - 1]), `frames' lengths ${own}`);
              // Never rising: SVG y grows downwards, so each point's y is at least the one before.
              const points = await page.getAttribute('#convergence polyline.best-so-far', 'points');
              const ys = points.trim().split(/\s+/).map((p) => Number(p.split(',')[1]));
