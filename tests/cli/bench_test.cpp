@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -130,16 +131,51 @@ TEST_F(Bench, EveryIterativePlannerHasItsIterationsConvergenceAndPheromone) {
         for (std::string cell; std::getline(line, cell, '|');) cells.push_back(cell);
         ASSERT_GE(cells.size(), 10u) << md.substr(row, 200);
         EXPECT_NE(cells[8].find_first_of("0123456789"), std::string::npos) << cells[8];
-        EXPECT_NE(convergence.find("; " + label + ";"), std::string::npos) << convergence;
+        // The legend names the planner with the seeds it solved ("L0: 3 of 3 solved").
+        const std::size_t entry = convergence.find("; " + label + ": ");
+        ASSERT_NE(entry, std::string::npos) << convergence;
+        const std::string text =
+            convergence.substr(entry, convergence.find(';', entry + 1) - entry);
+        EXPECT_NE(text.find(" solved"), std::string::npos) << text;
         if (info->traits.pheromone) {
             EXPECT_EQ(slurp(out / ("pheromone_c10_" + label + ".png")).substr(1, 3), "PNG");
         }
     }
+    EXPECT_NE(convergence.find("; seeds solved;"), std::string::npos) << convergence;
     // An exact planner has none of these.
     const std::size_t exact = md.find("| exact | ");
     ASSERT_NE(exact, std::string::npos);
     EXPECT_NE(md.substr(exact, md.find('\n', exact) - exact).find("–"), std::string::npos);
     EXPECT_FALSE(fs::exists(out / "pheromone_c10_exact.png"));
+    // summary.json: each iterative planner's group has its convergence series, one entry per
+    // iteration, never rising, with the seeds solved; the exact planner's has none.
+    const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+    for (const auto& g : summary["groups"]) {
+        SCOPED_TRACE(g["planner"].get<std::string>());
+        if (g["planner"] == "exact") {
+            EXPECT_FALSE(g.contains("convergence"));
+            continue;
+        }
+        ASSERT_TRUE(g.contains("convergence")) << g.dump();
+        const auto& c = g["convergence"];
+        ASSERT_EQ(c["iteration"].size(), 6u) << c.dump();
+        ASSERT_EQ(c["median_best_length"].size(), 6u);
+        ASSERT_EQ(c["solved"].size(), 6u);
+        EXPECT_EQ(c["runs"], g["runs"]);
+        double previous = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < 6; ++k) {
+            EXPECT_EQ(c["iteration"][k], k + 1);
+            const auto& m = c["median_best_length"][k];
+            const double v =
+                m.is_null() ? std::numeric_limits<double>::infinity() : m.get<double>();
+            EXPECT_LE(v, previous) << k;
+            previous = v;
+            if (k > 0) {
+                EXPECT_GE(c["solved"][k], c["solved"][k - 1]);
+            }
+        }
+        EXPECT_EQ(c["solved"][5], g["solved"]);  // every seed's path is found by the last one
+    }
 }
 
 TEST_F(Bench, SameRequestSameRunsAtAnyThreadCount) {
