@@ -19,7 +19,7 @@ FIG = "docs/results"
 
 # The paper's presets compare the paper's algorithms as printed (labels ACO, IACO, SACO), the
 # same with the engine features (+engine) and saco's engineered default (saco).
-PAPER_ROWS = ["ACO", "IACO", "SACO"]
+PAPER_ROWS = ["ACO (paper)", "IACO (paper)", "SACO (paper)"]
 # metric: (comparative when better, when worse, the metric's name, verb before the comparative)
 METRIC_WORDS = {
     "length": ("shorter", "longer", "path length", "is"),
@@ -185,13 +185,13 @@ def paper_claims(preset):
     lines = []
     labels = {g["planner"] for g in s["groups"]}
     for metric in ("length", "inflection_points"):
-        for other in ("ACO", "IACO"):
-            for c in comparisons(s, "SACO", other, metric):
+        for other in ("ACO (paper)", "IACO (paper)"):
+            for c in comparisons(s, "SACO (paper)", other, metric):
                 lines.append("%s: %s." % (c["map"], claim(c)))
     for metric in ("length", "inflection_points"):
-        for other in ("SACO+engine", "saco"):
+        for other in ("SACO+engine", "saco (engineered)"):
             if other in labels:
-                for c in comparisons(s, "SACO", other, metric):
+                for c in comparisons(s, "SACO (paper)", other, metric):
                     lines.append("%s: %s." % (c["map"], claim(c)))
     return lines
 
@@ -203,12 +203,12 @@ def totals_claims(preset):
         return []
     lines = []
     for metric in ("length", "inflection_points"):
-        for other in ("ACO", "IACO", "SACO+engine", "saco"):
-            t = totals(s, "SACO", other, metric)
+        for other in ("ACO (paper)", "IACO (paper)", "SACO+engine", "saco (engineered)"):
+            t = totals(s, "SACO (paper)", other, metric)
             if not t:
                 continue
             good, bad, name, _ = METRIC_WORDS[metric]
-            lines.append("SACO against %s, %s: %s on %d of %d maps, %s on %d, no significant "
+            lines.append("SACO (paper) against %s, %s: %s on %d of %d maps, %s on %d, no significant "
                          "difference on %d (each map: Wilcoxon signed-rank over paired runs, "
                          "p < 0.05 after Holm, A12 on that side)." % (
                              other, name, good, t["better"], t["maps"], bad, t["worse"],
@@ -249,7 +249,7 @@ def evaluation_section(preset):
             med = median_inf(rt)
             cells += ["%d/%d" % tuple(sv), "%s (%s)" % (fmt_num(med, 3), fmt_num(max(rt), 3)),
                       fmt_num(statistics.median(inflections(rs, l).get(m, [math.nan])), 1)]
-            if l == "saco":
+            if l == "saco (engineered)":
                 ok.append((m, med))
         for l in ("A*", "turn-A*"):
             cells.append(fmt_num(statistics.median(inflections(rs, l).get(m, [math.nan])), 1))
@@ -261,10 +261,10 @@ def evaluation_section(preset):
                                          fmt_num(max(v for _, v in ok), 3)))
     for metric in ("length", "inflection_points"):
         for other in ("A*", "turn-A*", "SACO+engine"):
-            t = totals(s, "saco", other, metric)
+            t = totals(s, "saco (engineered)", other, metric)
             if t:
                 good, bad, name, _ = METRIC_WORDS[metric]
-                print("- saco against %s, %s: %s on %d of %d maps, %s on %d, no significant "
+                print("- saco (engineered) against %s, %s: %s on %d of %d maps, %s on %d, no significant "
                       "difference on %d (Wilcoxon, Holm, A12)." % (
                           other, name, good, t["better"], t["maps"], bad, t["worse"],
                           t["neither"]))
@@ -494,7 +494,7 @@ def ablation_section(preset):
     print("`bench/experiments/ablation.json`: the paper's SACO with the engine features "
           "(saco-paper `engine=1`, M 40, T 60, Table 2 and Table 1's parameters) and the same with "
           "one component removed in turn; beside them the paper's SACO as printed (SACO) and "
-          "saco's engineered default (saco). %d maps, %s seeds each. Cells: median over the "
+          "saco's engineered default (saco (engineered)). %d maps, %s seeds each. Cells: median over the "
           "map's runs of raw length / optimum (a failed run counts as +inf) and, after the "
           "slash, the median inflection points. The last two columns: on how many maps the "
           "variant is significantly worse / better than %s (Wilcoxon signed-rank over runs "
@@ -519,8 +519,8 @@ def ablation_section(preset):
             verdict.append("–" if not t or l == ref else "%d / %d" % (t["better"], t["worse"]))
         what = ABLATION_WHAT.get(l) or {
             ref: "nothing (the reference)",
-            "SACO": "the engine features (the paper's SACO as printed)",
-            "saco": "(saco's engineered default, for comparison)"}.get(l, "")
+            "SACO (paper)": "the engine features (the paper's SACO as printed)",
+            "saco (engineered)": "(saco's engineered default, for comparison)"}.get(l, "")
         print("| %s | %s | %s | %s |" % (l, what,
                                           " | ".join(cells), " | ".join(verdict)))
     print()
