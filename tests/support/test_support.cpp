@@ -1,5 +1,9 @@
 #include "support/test_support.hpp"
 
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 #include "saco/core/rng.hpp"
@@ -9,6 +13,14 @@ namespace saco::test {
 
 std::string data_path(const std::string& relative) {
     return std::string(SACO_TEST_DATA_DIR) + "/" + relative;
+}
+
+std::string read_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    EXPECT_TRUE(in.good()) << path;
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
 }
 
 std::string map_path(const std::string& relative) {

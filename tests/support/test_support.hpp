@@ -31,6 +31,9 @@ std::string data_path(const std::string& relative);
 /// Absolute path of a bundled map under data/maps (e.g. "movingai/arena.map").
 std::string map_path(const std::string& relative);
 
+/// The bytes of a file (a failed expectation when it cannot be read).
+std::string read_bytes(const std::string& path);
+
 /// A random map with the given obstacle density; start (0,0) and goal (w-1,h-1) kept free.
 Grid random_grid(std::int32_t width, std::int32_t height, double density, std::uint64_t seed);
 

@@ -454,6 +454,23 @@ TEST(ColonyStatistics, EngineeredSacoMeetsThePaperOnItsTuningMaps) {
     }
 }
 
+/// Each planner's median Eq. 23 fitness over its 20 seeds, with one set of bounds over every
+/// path of the three. A seed that found no path counts as worse than every path (aco and iaco
+/// ants die in dead ends: that is their result, not a run to drop).
+std::vector<double> median_fitness(const Summary (&all)[3]) {
+    aco::FitnessBounds bounds;
+    for (const Summary& s : all)
+        for (std::size_t i = 0; i < s.length.size(); ++i) bounds.add(s.length[i], s.turn_deg[i]);
+    std::vector<double> med;
+    for (const Summary& s : all) {
+        std::vector<double> fit(20, std::numeric_limits<double>::infinity());
+        for (std::size_t i = 0; i < s.length.size(); ++i)
+            fit[i] = aco::paper_fitness(true, s.length[i], s.turn_deg[i], bounds, {});
+        med.push_back(median(fit));
+    }
+    return med;
+}
+
 // The paper's claim (Tables 4, 6, 8): SACO's paths are better than ACO's and IACO's. Here the
 // paper-literal planners (saco-paper, aco, iaco) at the paper's M and T, 20 seeds, on the
 // reconstructed maps (the tuning maps of the engineered saco, not of these planners), on
@@ -467,19 +484,7 @@ TEST(ColonyStatistics, SacoPaperBeatsAcoAndIacoOnThePaperFitness) {
         const Summary all[] = {run_seeds("aco", p, paper_config(n), 20),
                                run_seeds("iaco", p, paper_config(n), 20),
                                run_seeds("saco-paper", p, paper_config(n), 20)};
-        aco::FitnessBounds bounds;
-        for (const Summary& s : all)
-            for (std::size_t i = 0; i < s.length.size(); ++i)
-                bounds.add(s.length[i], s.turn_deg[i]);
-        // A seed that found no path counts as worse than every path (aco and iaco ants die in
-        // dead ends: that is their result, not a run to drop).
-        std::vector<double> med;
-        for (const Summary& s : all) {
-            std::vector<double> fit(20, std::numeric_limits<double>::infinity());
-            for (std::size_t i = 0; i < s.length.size(); ++i)
-                fit[i] = aco::paper_fitness(true, s.length[i], s.turn_deg[i], bounds, {});
-            med.push_back(median(fit));
-        }
+        const std::vector<double> med = median_fitness(all);
         EXPECT_EQ(all[2].solved, 20) << n;
         EXPECT_LT(med[2], med[0]) << n;
         EXPECT_LT(med[2], med[1]) << n;
@@ -494,16 +499,7 @@ TEST(ColonyStatistics, EngineeredSacoBeatsAcoAndIacoOnItsTuningMap) {
     const Summary all[] = {run_seeds("aco", p, paper_config(20), 20),
                            run_seeds("iaco", p, paper_config(20), 20),
                            run_seeds("saco", p, paper_config(20), 20)};
-    aco::FitnessBounds bounds;
-    for (const Summary& s : all)
-        for (std::size_t i = 0; i < s.length.size(); ++i) bounds.add(s.length[i], s.turn_deg[i]);
-    std::vector<double> med;
-    for (const Summary& s : all) {
-        std::vector<double> fit(20, std::numeric_limits<double>::infinity());
-        for (std::size_t i = 0; i < s.length.size(); ++i)
-            fit[i] = aco::paper_fitness(true, s.length[i], s.turn_deg[i], bounds, {});
-        med.push_back(median(fit));
-    }
+    const std::vector<double> med = median_fitness(all);
     EXPECT_EQ(all[2].solved, 20);
     EXPECT_LT(med[2], med[0]);
     EXPECT_LT(med[2], med[1]);

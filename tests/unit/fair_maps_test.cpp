@@ -16,6 +16,7 @@
 #include "saco/generate/fair_maps.hpp"
 #include "saco/io/scene_io.hpp"
 #include "saco/setup/planning_map.hpp"
+#include "support/test_support.hpp"
 
 namespace saco {
 namespace {
@@ -24,13 +25,7 @@ std::string fair_path(const std::string& relative) {
     return std::string(SACO_SOURCE_DIR) + "/data/maps/fair/" + relative;
 }
 
-std::string read_bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    EXPECT_TRUE(in.good()) << path;
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using test::read_bytes;
 
 nlohmann::json manifest() { return nlohmann::json::parse(read_bytes(fair_path("manifest.json"))); }
 

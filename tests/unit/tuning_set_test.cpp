@@ -18,19 +18,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/test_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
 const fs::path kSource = SACO_SOURCE_DIR;
 
-std::string read_bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    EXPECT_TRUE(in.good()) << path;
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+std::string read_bytes(const fs::path& path) { return saco::test::read_bytes(path.string()); }
 
 nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(read_bytes(path)); }
 
