@@ -367,13 +367,12 @@ def claims_section(fair, heldback, recon):
         hb = {claim_key(c): c for c in claims_of(heldback)}
         rows = [(c, hb.get(claim_key(c))) for c in claims_of(fair)]
         same = sum(1 for c, h in rows if h and h["verdict"] == c["verdict"])
+        differ = [(c, h) for c, h in rows if h and h["verdict"] != c["verdict"]]
         print("**Replication on held-back maps.** `bench/experiments/%s.json` holds other "
               "instances of the same classes (drawn with other seeds, never used to tune or to "
-              "choose anything): %d of %d verdicts are the same there." % (
-                  heldback, same, len(rows)))
-        differ = [(c, h) for c, h in rows if h and h["verdict"] != c["verdict"]]
+              "choose anything): %d of %d verdicts are the same there.%s\n" % (
+                  heldback, same, len(rows), " The ones that differ:" if differ else ""))
         if differ:
-            print(" The ones that differ:\n")
             print("| claim | planner | baseline | fair maps | held-back maps |")
             print("|---|---|---|---|---|")
             for c, h in differ:
@@ -419,17 +418,18 @@ def random_classes(fair, heldback):
     print("| class | set | " + " | ".join(
         "%s solved | %s length / optimum | %s turns" % (l, l, l) for l in PAPER_LITERAL) + " |")
     print("|---|---|" + "---|---|---|" * len(PAPER_LITERAL))
+    sets = []
     for preset, name in ((fair, "evaluation"), (heldback, "held-back")):
-        if preset not in PRESETS:
-            continue
-        rs = runs(preset)
-        groups = group_of_maps(preset)
-        opt = optimum_by_problem(rs)
-        classes = []
+        if preset in PRESETS:
+            rs = runs(preset)
+            sets.append((name, rs, group_of_maps(preset), optimum_by_problem(rs)))
+    classes = []
+    for _, _, groups, _ in sets:
         for g in groups.values():
             if g not in classes and g.startswith("random"):
                 classes.append(g)
-        for g in classes:
+    for g in classes:
+        for name, rs, groups, opt in sets:
             cells = []
             for l in PAPER_LITERAL:
                 mine = [r for r in rs if r["key"]["planner"] == l
@@ -556,11 +556,32 @@ def density_lines():
     print("**How dense the reconstructed maps are.** " + "; ".join(
         "%s: %d of %d cells blocked (%.0f%%), %d of the %d cells off the published paths "
         "(%.0f%%)" % (k, b, n, 100.0 * b / n, bo, off, 100.0 * bo / off)
-        for k, n, b, off, bo in rows) + ". So few free cells are left beside the published "
-          "paths that any planner that seeks the goal finds them or better (their optimum is at "
-          "most the paper's SACO figure), while ACO and IACO, which have no goal term, die in "
-          "dead ends: the reconstructed maps cannot tell the planners apart the way fair maps "
-          "do.\n")
+        for k, n, b, off, bo in rows) + "." + optimum_words() + " ACO and IACO, which have no "
+          "goal term, die in the dead ends of such maps: the reconstructed maps cannot tell the "
+          "planners apart the way fair maps do.\n")
+
+
+def optimum_words():
+    """The reconstructions' optima (A* in the paper-claims preset) against the paper's SACO."""
+    if "paper_claims" not in PRESETS:
+        return ""
+    best = {}
+    for r in runs("paper_claims"):
+        if r["key"]["planner"] == "A* (optimal)" and r["status"] == "solved":
+            best[r["key"]["map"]] = r["metrics"]["length"]
+    paths = json.load(open("data/maps/paper_paths.json"))["maps"]
+    pairs = []
+    for key, m in paths.items():
+        label = "paper%d" % m["size"]
+        saco = m["paths"].get("SACO", {}).get("published", {}).get("length")
+        if label in best and saco:
+            pairs.append((label, best[label], saco))
+    if not pairs:
+        return ""
+    return (" Their optimal lengths (A*) are %s against the paper's SACO figures %s: any "
+            "planner that seeks the goal can match or beat the paper there." % (
+                " / ".join("%.2f" % o for _, o, _ in pairs),
+                " / ".join("%.2f" % p for _, _, p in pairs)))
 
 
 def main():
@@ -600,6 +621,8 @@ def main():
     print("Each preset's own tables as `saco bench` writes them (summary.md), with the paper's "
           "published figures where it has them.\n")
     for p in PRESETS:
+        if p in ("fair_maps", "fair_maps_heldback"):
+            continue  # one table per map of 50: their classes are summed up above
         with open(os.path.join(OUT, p, "summary.md")) as f:
             for line in f:
                 print(line.replace("## ", "## Preset: ", 1) if line.startswith("## ") else line,
