@@ -493,7 +493,7 @@ def ablation_section(preset):
     print("## Ablation: what each part of SACO contributes\n")
     print("`bench/experiments/ablation.json`: the paper's SACO with the engine features "
           "(saco-paper `engine=1`, M 40, T 60, Table 2 and Table 1's parameters) and the same with "
-          "one component removed in turn; beside them the paper's SACO as printed (SACO) and "
+          "one component removed in turn; beside them the paper's SACO as printed (SACO (paper)) and "
           "saco's engineered default (saco (engineered)). %d maps, %s seeds each. Cells: median over the "
           "map's runs of raw length / optimum (a failed run counts as +inf) and, after the "
           "slash, the median inflection points. The last two columns: on how many maps the "
