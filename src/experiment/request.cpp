@@ -10,6 +10,7 @@
 
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
+#include "saco/experiment/summary.hpp"
 #include "saco/io/json.hpp"
 #include "saco/io/json_reader.hpp"
 #include "saco/io/map_io.hpp"
@@ -529,11 +530,13 @@ void parse_published(const Reader& v, Request& req) {
     }
 }
 
-/// The metrics a claim may name (lower is better on each; summary.cpp compares them).
+/// The names of the metrics a claim may name (summary.hpp's kClaimMetrics).
 const std::vector<std::string>& claim_metric_names() {
-    static const std::vector<std::string> names = {
-        "length",     "inflection_points",     "turn_deg",
-        "runtime_ms", "convergence_iteration", "fitness"};
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> out;
+        for (const Metric m : kClaimMetrics) out.emplace_back(metric_key(m));
+        return out;
+    }();
     return names;
 }
 
