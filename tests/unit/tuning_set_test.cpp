@@ -94,7 +94,8 @@ Tuned tuned() {
     t.seeds.insert(earlier.begin(), earlier.end());
     // The fair family's tuning instances: tuning may look at them, evaluation must not.
     const fs::path fair = kSource / "data/maps/fair";
-    for (const auto& e : read_json(fair / "manifest.json").at("instances")) {
+    const nlohmann::json manifest = read_json(fair / "manifest.json");  // outlives the loop
+    for (const auto& e : manifest.at("instances")) {
         if (e.at("set") != "tuning") continue;
         const std::string file = e.at("file").get<std::string>();
         t.maps.emplace(content_hash(fair / file), "data/maps/fair/" + file);
