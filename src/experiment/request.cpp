@@ -346,12 +346,13 @@ void parse_maps(const Reader& list, Request& req, const RequestFiles& files) {
                 const PlannerInfo& info = find_planner(cfg.planner);
                 ParamOverrides ov = cfg.overrides;
                 bool touched = false;
-                for (const auto& [key, value] : m.params) {
-                    const bool has = std::any_of(info.params.begin(), info.params.end(),
-                                                 [&](const ParamSpec& s) { return s.key == key; });
+                for (const auto& kv : m.params) {
+                    const bool has =
+                        std::any_of(info.params.begin(), info.params.end(),
+                                    [&kv](const ParamSpec& s) { return s.key == kv.first; });
                     if (!has) continue;
-                    ov.emplace_back(key, value);
-                    used.insert(key);
+                    ov.push_back(kv);
+                    used.insert(kv.first);
                     touched = true;
                 }
                 if (!touched) continue;
