@@ -139,6 +139,31 @@ void merge_close_values(std::vector<double>& a, std::vector<double>& b) {
     }
 }
 
+/// The paired statistics of a Comparison or a ClaimTest: wins, ties and losses of A, the
+/// Wilcoxon test of A - B, and A12 within each `key` (a problem) weighted by its pairs. Returns
+/// the differences.
+template <class Key, class Out>
+std::vector<double> paired_test(const std::vector<double>& a, const std::vector<double>& b,
+                                const std::vector<Key>& key, Out& out) {
+    std::vector<double> diffs;
+    std::map<Key, std::pair<std::vector<double>, std::vector<double>>> by_key;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ++out.n_pairs;
+        ++(a[i] < b[i] ? out.wins : a[i] > b[i] ? out.losses : out.ties);
+        diffs.push_back(a[i] == b[i] ? 0.0 : a[i] - b[i]);  // both failed: a tie, not inf - inf
+        by_key[key[i]].first.push_back(a[i]);
+        by_key[key[i]].second.push_back(b[i]);
+    }
+    out.test = stats::wilcoxon_signed_rank(diffs);
+    double weighted = 0.0;
+    for (const auto& [k, v] : by_key)
+        weighted += stats::a12_lower_is_better(v.first, v.second) * double(v.first.size());
+    out.a12 = out.n_pairs ? weighted / double(out.n_pairs) : kNaN;
+    out.magnitude = stats::a12_magnitude(out.n_pairs ? out.a12 : 0.5);
+    if (out.n_pairs == 0) out.test.p = kNaN;  // nothing tested: outside the Holm family
+    return diffs;
+}
+
 /// The comparisons of A and B on one map: one per kComparedMetrics entry. `a_runs`, `b_runs`:
 /// (problem, seed) -> record index of each planner's runs on the map.
 void compare_pair(const std::vector<RunRecord>& records,
@@ -158,32 +183,7 @@ void compare_pair(const std::vector<RunRecord>& records,
             problem.push_back(key.first);
         }
         merge_close_values(values_a, values_b);
-        std::vector<double> diffs;
-        // Per problem, the two planners' values of the paired runs, for the within-problem A12.
-        std::map<std::size_t, std::pair<std::vector<double>, std::vector<double>>> by_problem;
-        for (std::size_t i = 0; i < values_a.size(); ++i) {
-            const double va = values_a[i], vb = values_b[i];
-            ++c.n_pairs;
-            if (va < vb) {
-                ++c.wins;
-            } else if (va > vb) {
-                ++c.losses;
-            } else {
-                ++c.ties;
-            }
-            diffs.push_back(va == vb ? 0.0 : va - vb);  // both failed: a tie, not inf - inf
-            by_problem[problem[i]].first.push_back(va);
-            by_problem[problem[i]].second.push_back(vb);
-        }
-        c.median_diff = stats::median(diffs);
-        c.test = stats::wilcoxon_signed_rank(diffs);
-        double weighted = 0.0;
-        for (const auto& [prob, v] : by_problem) {
-            weighted += stats::a12_lower_is_better(v.first, v.second) * double(v.first.size());
-        }
-        c.a12 = c.n_pairs ? weighted / double(c.n_pairs) : kNaN;
-        c.magnitude = stats::a12_magnitude(c.n_pairs ? c.a12 : 0.5);
-        if (c.n_pairs == 0) c.test.p = kNaN;  // nothing tested: outside the Holm family
+        c.median_diff = stats::median(paired_test(values_a, values_b, problem, c));
         c.p_holm = kNaN;
         out.push_back(std::move(c));
     }
@@ -229,26 +229,12 @@ ClaimTest test_claim(const Request& req, const std::vector<RunRecord>& records,
         t.baseline_solved += run_solved(records[it->second]);
     }
     merge_close_values(va, vb);
-    std::vector<double> diffs, effects;
-    std::map<std::pair<std::size_t, std::size_t>,
-             std::pair<std::vector<double>, std::vector<double>>>
-        by_cell;
+    paired_test(va, vb, cell, t);
+    std::vector<double> effects;
     for (std::size_t i = 0; i < va.size(); ++i) {
-        ++t.n_pairs;
-        ++(va[i] < vb[i] ? t.wins : va[i] > vb[i] ? t.losses : t.ties);
-        diffs.push_back(va[i] == vb[i] ? 0.0 : va[i] - vb[i]);
         if (std::isfinite(va[i]) && std::isfinite(vb[i]))
             effects.push_back(relative_pct(va[i], vb[i]));
-        by_cell[cell[i]].first.push_back(va[i]);
-        by_cell[cell[i]].second.push_back(vb[i]);
     }
-    t.test = stats::wilcoxon_signed_rank(diffs);
-    double weighted = 0.0;
-    for (const auto& [c, v] : by_cell)
-        weighted += stats::a12_lower_is_better(v.first, v.second) * double(v.first.size());
-    t.a12 = t.n_pairs ? weighted / double(t.n_pairs) : kNaN;
-    t.magnitude = stats::a12_magnitude(t.n_pairs ? t.a12 : 0.5);
-    if (t.n_pairs == 0) t.test.p = kNaN;
     t.n_effect = effects.size();
     if (!effects.empty()) {
         t.effect_pct = stats::median(effects);
