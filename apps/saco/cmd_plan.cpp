@@ -40,6 +40,14 @@ std::string format_metrics(const PathMetrics& m) {
         std::snprintf(buf, sizeof buf, ", min clearance %.2f", *m.min_clearance);
         text += buf;
     }
+    if (m.mean_clearance) {
+        std::snprintf(buf, sizeof buf, ", mean clearance %.2f", *m.mean_clearance);
+        text += buf;
+    }
+    if (m.path_cost) {
+        std::snprintf(buf, sizeof buf, ", path cost %.4f", *m.path_cost);
+        text += buf;
+    }
     return text;
 }
 
@@ -86,6 +94,11 @@ void print_summary(const PlanArgs& a, const PlanRequest& request, const Planning
             std::printf("; length %.4f", report.metrics->length * f.resolution);
             if (report.metrics->min_clearance)
                 std::printf(", min clearance %.3f", *report.metrics->min_clearance * f.resolution);
+            if (report.metrics->mean_clearance)
+                std::printf(", mean clearance %.3f",
+                            *report.metrics->mean_clearance * f.resolution);
+            if (report.metrics->path_cost)
+                std::printf(", path cost %.4f", *report.metrics->path_cost * f.resolution);
         }
         std::printf(" (map units)\n");
     }

@@ -87,6 +87,25 @@ void RequestOptions::add_map_options(CLI::App& cmd) {
                        "the vehicle's radius in map units: inflate by radius / resolution cells "
                        "(instead of --inflate)")
             ->check(real_number());
+    inflation_radius_opt_ =
+        cmd.add_option("--inflation-radius", inflation_radius_,
+                       "Nav2's inflation layer: cells within this distance (map units) of an "
+                       "obstacle get a cost 252 exp(-K (d - robot radius)); see "
+                       "docs/environment.md")
+            ->check(real_number());
+    cost_scaling_factor_opt_ =
+        cmd.add_option("--cost-scaling-factor", cost_scaling_factor_,
+                       "Nav2's cost_scaling_factor K, per map unit (default 10, Nav2's)")
+            ->check(real_number());
+    costmap_opt_ = cmd.add_option("--costmap", costmap_,
+                                  "a PGM or PNG of Nav2 costs (0-252 free, 253 inscribed, 254 "
+                                  "lethal, 255 unknown) of the map's size; give the same file as "
+                                  "the map to plan on the costmap alone");
+    cmd.add_option("--cost-travel-multiplier", r_.cost_travel_multiplier,
+                   "Smac 2D's cost_travel_multiplier W: a move of length l into a cell of cost c "
+                   "costs l (1 + W c / 252); 0 = every free cell alike (dijkstra, astar)")
+        ->check(real_number())
+        ->capture_default_str();
 }
 
 void RequestOptions::add_motion_options(CLI::App& cmd) {
@@ -176,6 +195,9 @@ PlanRequest RequestOptions::request() const {
             r.origin = std::vector<double>{f.origin_x, f.origin_y, f.origin_yaw};
         }
         if (robot_radius_opt_->count() > 0) r.robot_radius = robot_radius_;
+        if (inflation_radius_opt_->count() > 0) r.inflation_radius = inflation_radius_;
+        if (cost_scaling_factor_opt_->count() > 0) r.cost_scaling_factor = cost_scaling_factor_;
+        if (costmap_opt_->count() > 0) r.costmap = costmap_;
     }
     if (start_opt_ != nullptr) {
         const bool map_frame = r.frame == "map";

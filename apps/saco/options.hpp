@@ -51,6 +51,11 @@ class RequestOptions {
     CLI::Option* resolution_opt_ = nullptr;
     CLI::Option* origin_opt_ = nullptr;
     CLI::Option* robot_radius_opt_ = nullptr;
+    double inflation_radius_ = 0.0, cost_scaling_factor_ = 0.0;
+    std::string costmap_;
+    CLI::Option* inflation_radius_opt_ = nullptr;
+    CLI::Option* cost_scaling_factor_opt_ = nullptr;
+    CLI::Option* costmap_opt_ = nullptr;
     CLI::Option* start_opt_ = nullptr;
     CLI::Option* goal_opt_ = nullptr;
     CLI::Option* start_index_opt_ = nullptr;

@@ -56,6 +56,9 @@ std::optional<PathMetrics> metrics(const JsonReader& v) {
     m.turn_deg = number(v, "turn_deg");
     m.max_turn_deg = number(v, "max_turn_deg");
     m.min_clearance = optional_number(v, "min_clearance");
+    // Logs written before these metrics existed lack them.
+    if (v.has("mean_clearance")) m.mean_clearance = optional_number(v, "mean_clearance");
+    if (v.has("path_cost")) m.path_cost = optional_number(v, "path_cost");
     return m;
 }
 

@@ -64,11 +64,20 @@ namespace {
 /// Fills an OccupancyImage cell by cell; the masks are allocated on their first cell.
 class OccupancyWriter {
   public:
-    OccupancyWriter(OccupancyImage& image, const OccupancyThresholds& t) : image_(image), t_(t) {}
+    OccupancyWriter(OccupancyImage& image, const OccupancyThresholds& t,
+                    std::vector<std::uint8_t>* values = nullptr)
+        : image_(image), t_(t), values_(values) {}
 
-    /// Never throws: a mask that cannot be allocated sets failed().
-    void set(std::int32_t x, std::int32_t y, PixelClass c) noexcept {
+    /// Never throws: a mask that cannot be allocated sets failed(). `value`, the pixel in
+    /// 0..maxval, is kept on the 0..255 scale when the writer keeps values (cost images).
+    void set(std::int32_t x, std::int32_t y, PixelClass c, double value = 0.0,
+             std::uint32_t maxval = 255) noexcept {
         const Cell cell{x, y};
+        if (values_ != nullptr) {
+            (*values_)[static_cast<std::size_t>(y) * static_cast<std::size_t>(image_.grid.width()) +
+                       static_cast<std::size_t>(x)] =
+                static_cast<std::uint8_t>(std::lround(value * 255.0 / maxval));
+        }
         if (c == PixelClass::Occupied || (c == PixelClass::Unknown && t_.unknown_is_blocked)) {
             image_.grid.set_blocked(cell);
         }
@@ -93,6 +102,7 @@ class OccupancyWriter {
 
     OccupancyImage& image_;
     const OccupancyThresholds& t_;
+    std::vector<std::uint8_t>* values_;
     bool failed_ = false;
 };
 
@@ -194,9 +204,11 @@ double image_read_bytes(std::string_view bytes, std::int64_t width, std::int64_t
 }
 }  // namespace
 
-OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& name,
-                                   const OccupancyThresholds& t, std::int64_t max_cells,
-                                   const MemoryBudget* memory, const StopCondition* stop) {
+namespace {
+OccupancyImage read_pgm(std::string_view bytes, const std::string& name,
+                        const OccupancyThresholds& t, std::int64_t max_cells,
+                        const MemoryBudget* memory, const StopCondition* stop,
+                        std::vector<std::uint8_t>* values) {
     ReadPoll poll(stop);
     if (bytes.size() < 2 || bytes[0] != 'P') {
         throw ParseError(name, 0, "not a PGM image (expected 'P2' or 'P5' at the start)");
@@ -241,7 +253,8 @@ OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& na
         if (memory != nullptr)
             memory->check(width, height, 0, image_read_bytes(bytes, width, height, 0), name);
         OccupancyImage image{poll.grid(width, height), {}, {}};
-        OccupancyWriter out(image, t);
+        if (values != nullptr) values->assign(static_cast<std::size_t>(image.grid.size()), 0);
+        OccupancyWriter out(image, t, values);
         const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + data);
         for (std::int32_t y = 0; y < image.grid.height(); ++y) {
             poll(width);
@@ -254,7 +267,7 @@ OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& na
                                          ") has value " + std::to_string(v) + " above maxval " +
                                          std::to_string(maxval));
                 }
-                out.set(x, y, classify_pixel(v, mv, std::nullopt, t));
+                out.set(x, y, classify_pixel(v, mv, std::nullopt, t), v, mv);
             }
         }
         check_masks(out, name);
@@ -276,17 +289,25 @@ OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& na
         r.number("pixel value", maxval, false, "the maxval");
     }
     OccupancyImage image{poll.grid(width, height), {}, {}};
-    OccupancyWriter out(image, t);
+    if (values != nullptr) values->assign(static_cast<std::size_t>(image.grid.size()), 0);
+    OccupancyWriter out(image, t, values);
     r = samples_start;
     for (std::int32_t y = 0; y < image.grid.height(); ++y) {
         poll(width);
         for (std::int32_t x = 0; x < image.grid.width(); ++x) {
             const auto v = static_cast<std::uint32_t>(r.number("pixel value", maxval));
-            out.set(x, y, classify_pixel(v, mv, std::nullopt, t));
+            out.set(x, y, classify_pixel(v, mv, std::nullopt, t), v, mv);
         }
     }
     check_masks(out, name);
     return image;
+}
+}  // namespace
+
+OccupancyImage parse_pgm_occupancy(std::string_view bytes, const std::string& name,
+                                   const OccupancyThresholds& t, std::int64_t max_cells,
+                                   const MemoryBudget* memory, const StopCondition* stop) {
+    return read_pgm(bytes, name, t, max_cells, memory, stop, nullptr);
 }
 
 Grid parse_pgm(std::string_view bytes, const std::string& name, const OccupancyThresholds& t,
@@ -425,7 +446,7 @@ class GridRowSink final : public PngRowSink {
                 has_alpha ? std::optional<double>(sample(colours)) : std::nullopt;
             const double value = static_cast<double>(sum) / colours;
             out_.set(static_cast<std::int32_t>(x), static_cast<std::int32_t>(y),
-                     classify_pixel(value, maxval, alpha, t_));
+                     classify_pixel(value, maxval, alpha, t_), value, maxval);
         }
     }
 
@@ -457,9 +478,11 @@ constexpr double kMaxDeflateRatio = 1032.0;
 
 }  // namespace
 
-OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& name,
-                                    const OccupancyThresholds& t, std::int64_t max_cells,
-                                    const MemoryBudget* memory, const StopCondition* stop) {
+namespace {
+OccupancyImage read_png(std::string_view bytes, const std::string& name,
+                        const OccupancyThresholds& t, std::int64_t max_cells,
+                        const MemoryBudget* memory, const StopCondition* stop,
+                        std::vector<std::uint8_t>* values) {
     if (bytes.size() < 8 ||
         png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
         throw ParseError(name, 0, "not a PNG image (bad signature)");
@@ -516,7 +539,8 @@ OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& n
     OccupancyImage image{poll.grid(layout.width, layout.height), {}, {}};
     std::vector<unsigned char> buffer(layout.rowbytes *
                                       (layout.passes > 1 ? std::size_t{layout.height} : 1));
-    OccupancyWriter out(image, t);
+    if (values != nullptr) values->assign(static_cast<std::size_t>(image.grid.size()), 0);
+    OccupancyWriter out(image, t, values);
     GridRowSink sink(out, layout, t, stop);
     switch (png_read_rows(h.png, &layout, buffer.data(), &sink)) {
         case PngRead::Failed:
@@ -528,6 +552,24 @@ OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& n
     }
     check_masks(out, name);
     return image;
+}
+}  // namespace
+
+OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& name,
+                                    const OccupancyThresholds& t, std::int64_t max_cells,
+                                    const MemoryBudget* memory, const StopCondition* stop) {
+    return read_png(bytes, name, t, max_cells, memory, stop, nullptr);
+}
+
+CostImage decode_cost_image(std::string_view bytes, const std::string& name, std::int64_t max_cells,
+                            const MemoryBudget* memory, const StopCondition* stop) {
+    std::vector<std::uint8_t> values;
+    const bool png = bytes.size() >= 8 &&
+                     png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) == 0;
+    const OccupancyImage image =
+        png ? read_png(bytes, name, OccupancyThresholds{}, max_cells, memory, stop, &values)
+            : read_pgm(bytes, name, OccupancyThresholds{}, max_cells, memory, stop, &values);
+    return CostImage{CostLayer(image.grid.width(), image.grid.height(), std::move(values))};
 }
 
 Grid decode_png(std::string_view bytes, const std::string& name, const OccupancyThresholds& t,

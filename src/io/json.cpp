@@ -157,7 +157,9 @@ json to_json(const PathMetrics& m) {
             {"inflection_points", m.inflection_points},
             {"turn_deg", json_number(m.turn_deg)},
             {"max_turn_deg", json_number(m.max_turn_deg)},
-            {"min_clearance", m.min_clearance ? json_number(*m.min_clearance) : json(nullptr)}};
+            {"min_clearance", m.min_clearance ? json_number(*m.min_clearance) : json(nullptr)},
+            {"mean_clearance", m.mean_clearance ? json_number(*m.mean_clearance) : json(nullptr)},
+            {"path_cost", m.path_cost ? json_number(*m.path_cost) : json(nullptr)}};
 }
 
 json to_json(const SearchStats& s) {
@@ -282,6 +284,9 @@ json metrics_json(const PathMetrics& m, double resolution) {
     j["length_m"] = json_number(m.length * resolution);
     j["min_clearance_m"] =
         m.min_clearance ? json_number(*m.min_clearance * resolution) : json(nullptr);
+    j["mean_clearance_m"] =
+        m.mean_clearance ? json_number(*m.mean_clearance * resolution) : json(nullptr);
+    j["path_cost_m"] = m.path_cost ? json_number(*m.path_cost * resolution) : json(nullptr);
     return j;
 }
 

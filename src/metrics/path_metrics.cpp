@@ -58,12 +58,21 @@ PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* f
         // distance, bit for bit, and a sample in the cell just looked at is skipped.
         long long least = -1;
         Cell last{INT32_MIN, INT32_MIN};
+        long long last_sq = -1;
+        double sum = 0.0;
+        long long samples_seen = 0;
         const auto visit = [&](Point p) {
             const Cell c = sample_cell(p);
-            if (c == last) return;
-            last = c;
-            const long long sq = field->squared_at(c);
-            if (sq >= 0 && (least < 0 || sq < least)) least = sq;
+            if (!(c == last)) {
+                last = c;
+                last_sq = field->squared_at(c);
+                if (last_sq >= 0 && (least < 0 || last_sq < least)) least = last_sq;
+            }
+            // The mean weighs every sample: each stands for 0.1 cell of the path or less.
+            if (last_sq >= 0) {
+                sum += std::sqrt(static_cast<double>(last_sq));
+                ++samples_seen;
+            }
         };
         visit(pts.front());
         for (std::size_t i = 1; i < pts.size(); ++i) {
@@ -76,6 +85,7 @@ PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* f
             }
         }
         if (least >= 0) m.min_clearance = std::sqrt(static_cast<double>(least));
+        if (samples_seen > 0) m.mean_clearance = sum / static_cast<double>(samples_seen);
     }
     return m;
 }
@@ -83,6 +93,16 @@ PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* f
 PathMetrics compute_metrics(std::span<const Cell> cells, const DistanceField* field) {
     const auto pts = to_points(cells);
     return compute_metrics(std::span<const Point>(pts), field);
+}
+
+double path_cost(std::span<const Cell> cells, const CostLayer& costs, double multiplier) {
+    double total = 0.0;
+    for (std::size_t i = 1; i < cells.size(); ++i) {
+        const bool diagonal = cells[i].x != cells[i - 1].x && cells[i].y != cells[i - 1].y;
+        const double step = diagonal ? kSqrt2 : 1.0;
+        total += step * cost_travel_factor(costs.at(cells[i]), multiplier);
+    }
+    return total;
 }
 
 PathCheck check_path(const Problem& problem, std::span<const Cell> path) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "saco/core/error.hpp"
+#include "saco/planners/registry.hpp"
 #include "saco/planners/turn_astar.hpp"
 #include "search/bucket_queue.hpp"
 #include "search/lazy_array.hpp"
@@ -65,8 +67,10 @@ struct SearchOutcome {
 };
 
 // The search loop, instantiated per heuristic so the heuristic inlines. `h(dx, dy)` takes the
-// offset to the goal in cells.
-template <class H>
+// offset to the goal in cells. Costed: a move pays its length times cost_travel_factor of the
+// cell it enters (problem.costs, W = problem.cost_travel_multiplier); the heuristics stay
+// admissible since that factor is at least 1.
+template <bool Costed, class H>
 SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
                          const PlanContext& context, SearchStats& stats, H h) {
     const detail::PaddedGrid& pg = ws.grid;
@@ -86,6 +90,10 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
 
     SearchOutcome out;
     double f_level = 0.0;
+    // Costed path lengths differ by arbitrarily little: only exact ties skip the heap.
+    const double level_epsilon = Costed ? 0.0 : kLevelEpsilon;
+    [[maybe_unused]] const CostLayer* costs = problem.costs;
+    [[maybe_unused]] const double multiplier = problem.cost_travel_multiplier;
     detail::SearchPoll poll_stop(context.stop, kPollEvery);
     while (true) {
         OpenEntry top;
@@ -118,7 +126,14 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
         for (int d = 0; d < kNumDirections; ++d) {
             if (((mask >> d) & 1u) == 0) continue;
             const std::int32_t v = u + pg.offset(d);
-            const double gv = gu + step_length(d);
+            double gv;
+            if constexpr (Costed) {
+                const std::uint8_t cv = costs->at({ux + kDx[d] - 1, uy + kDy[d] - 1});
+                if (is_obstacle_cost(cv)) continue;
+                gv = gu + step_length(d) * cost_travel_factor(cv, multiplier);
+            } else {
+                gv = gu + step_length(d);
+            }
             const std::uint32_t sv = ws.nodes[v].stamp;
             if (sv == closed) continue;
             if (sv == seen && gv >= ws.nodes[v].g) continue;
@@ -127,7 +142,7 @@ SearchOutcome best_first(GridSearch::Workspace& ws, const Problem& problem,
             ws.nodes[v].parent = u;
             const double fv = gv + h(ux + kDx[d] - gx, uy + kDy[d] - gy);
             ++stats.generated;
-            if (fv <= f_level + kLevelEpsilon) {
+            if (fv <= f_level + level_epsilon) {
                 ws.level.emplace_back(fv, gv, v);
             } else {
                 ws.open.push({fv, gv, v});
@@ -174,6 +189,26 @@ void GridSearch::check_limits(const Problem& problem, const PlanContext& context
 }
 
 PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) {
+    const bool costed = weighs_costs(problem);
+    if (costed) {
+        // Only the octile heuristic times 1 (or none) is known admissible under every cost.
+        const bool admissible =
+            heuristic_ == Heuristic::Zero || (heuristic_ == Heuristic::Octile && weight_ == 1.0);
+        check_cost_support(name_, admissible, problem.cost_travel_multiplier);
+        if (needs_headings(problem))
+            throw ConfigError(name_ +
+                              " with a turn limit (max_turn) does not take cell costs yet "
+                              "(cost_travel_multiplier > 0)");
+        if (problem.costs->width() != problem.grid.width() ||
+            problem.costs->height() != problem.grid.height())
+            throw ConfigError("the cost layer's size differs from the map's");
+        // Eq. 4 bounds the length, the search the cost: the cheapest path being too long would
+        // not prove that no short enough path exists.
+        if (std::isfinite(problem.constraints.max_length))
+            throw ConfigError(name_ +
+                              " with a range limit (max_length) does not take cell costs yet "
+                              "(cost_travel_multiplier > 0)");
+    }
     const double t0 = steady_seconds();
     PlanResult result;
     if (!open_plan(problem, context, result)) return result;
@@ -191,34 +226,38 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
     const double w = weight_;
     const bool four = motion.connectivity == Connectivity::Four;
     const auto absd = [](int v) { return static_cast<double>(v < 0 ? -v : v); };
+    const auto search = [&](GridSearch::Workspace& w_s, const Problem& p, const PlanContext& c,
+                            SearchStats& s, auto h) {
+        return costed ? best_first<true>(w_s, p, c, s, h) : best_first<false>(w_s, p, c, s, h);
+    };
     SearchOutcome out;
     switch (heuristic_) {
         case Heuristic::Zero:
-            out = best_first(ws, problem, context, result.stats, [](int, int) { return 0.0; });
+            out = search(ws, problem, context, result.stats, [](int, int) { return 0.0; });
             break;
         case Heuristic::Octile:
             if (four) {
-                out = best_first(ws, problem, context, result.stats,
-                                 [&](int dx, int dy) { return w * (absd(dx) + absd(dy)); });
+                out = search(ws, problem, context, result.stats,
+                             [&](int dx, int dy) { return w * (absd(dx) + absd(dy)); });
             } else {
-                out = best_first(ws, problem, context, result.stats, [&](int dx, int dy) {
+                out = search(ws, problem, context, result.stats, [&](int dx, int dy) {
                     const double ax = absd(dx), ay = absd(dy);
                     return w * (ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax);
                 });
             }
             break;
         case Heuristic::Manhattan:
-            out = best_first(ws, problem, context, result.stats,
-                             [&](int dx, int dy) { return w * (absd(dx) + absd(dy)); });
+            out = search(ws, problem, context, result.stats,
+                         [&](int dx, int dy) { return w * (absd(dx) + absd(dy)); });
             break;
         case Heuristic::Euclidean:
-            out = best_first(ws, problem, context, result.stats, [&](int dx, int dy) {
+            out = search(ws, problem, context, result.stats, [&](int dx, int dy) {
                 return w * std::sqrt(absd(dx) * absd(dx) + absd(dy) * absd(dy));
             });
             break;
         case Heuristic::Chebyshev:
-            out = best_first(ws, problem, context, result.stats,
-                             [&](int dx, int dy) { return w * std::max(absd(dx), absd(dy)); });
+            out = search(ws, problem, context, result.stats,
+                         [&](int dx, int dy) { return w * std::max(absd(dx), absd(dy)); });
             break;
     }
     result.stop_reason = out.stop;

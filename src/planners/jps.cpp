@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "saco/planners/astar.hpp"
+#include "saco/planners/registry.hpp"
 #include "saco/planners/turn_astar.hpp"
 #include "search/lazy_array.hpp"
 #include "search/open_entry.hpp"
@@ -294,6 +295,8 @@ void JumpPointSearch::check_limits(const Problem& problem, const PlanContext& co
 }
 
 PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& context) {
+    // Jumps assume every free cell costs the same.
+    check_cost_support("jps", false, problem.cost_travel_multiplier);
     const double t0 = steady_seconds();
     PlanResult result;
     if (!open_plan(problem, context, result)) return result;

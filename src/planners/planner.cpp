@@ -20,8 +20,13 @@ PlanShape plan_shape(const Problem& problem, bool count_free) {
 }
 
 PlanStatus check_endpoints(const Problem& problem) {
-    if (!problem.grid.is_free(problem.start)) return PlanStatus::InvalidStart;
-    if (!problem.grid.is_free(problem.goal)) return PlanStatus::InvalidGoal;
+    const auto enterable = [&problem](Cell c) {
+        if (!problem.grid.is_free(c)) return false;
+        const CostLayer* costs = problem.costs;
+        return costs == nullptr || !costs->in_bounds(c) || !is_obstacle_cost(costs->at(c));
+    };
+    if (!enterable(problem.start)) return PlanStatus::InvalidStart;
+    if (!enterable(problem.goal)) return PlanStatus::InvalidGoal;
     return PlanStatus::Solved;
 }
 

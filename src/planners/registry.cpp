@@ -11,11 +11,13 @@
 namespace saco {
 namespace {
 
-PlannerInfo grid_search(std::string name, std::string summary, Heuristic h, bool optimal) {
+PlannerInfo grid_search(std::string name, std::string summary, Heuristic h, bool optimal,
+                        bool cost_aware = false) {
     PlannerInfo info;
     info.name = name;
     info.summary = std::move(summary);
     info.traits.optimal = optimal;
+    info.traits.cost_aware = cost_aware;
     info.make = [name, h](const ParamValues&) { return std::make_unique<GridSearch>(name, h); };
     return info;
 }
@@ -23,9 +25,9 @@ PlannerInfo grid_search(std::string name, std::string summary, Heuristic h, bool
 std::vector<PlannerInfo> build_registry() {
     std::vector<PlannerInfo> r;
     r.push_back(grid_search("dijkstra", "Dijkstra's algorithm: uniform-cost search, optimal",
-                            Heuristic::Zero, true));
-    r.push_back(
-        grid_search("astar", "A* with the octile heuristic: optimal", Heuristic::Octile, true));
+                            Heuristic::Zero, true, true));
+    r.push_back(grid_search("astar", "A* with the octile heuristic: optimal", Heuristic::Octile,
+                            true, true));
     r.push_back(grid_search("astar-manhattan",
                             "A* with the Manhattan heuristic (the paper's A*M): inadmissible with "
                             "diagonal moves, may return longer paths",
@@ -92,6 +94,21 @@ const PlannerInfo& find_planner(std::string_view name) {
     const std::string hint = did_you_mean(name, known);
     throw ConfigError("unknown planner '" + std::string(name) + "' (" +
                       (hint.empty() ? "" : hint + " ") + "valid: " + names + ")");
+}
+
+std::string cost_aware_planner_names() {
+    std::string names;
+    for (const auto& info : planner_registry())
+        if (info.traits.cost_aware) names += (names.empty() ? "" : ", ") + info.name;
+    return names;
+}
+
+void check_cost_support(std::string_view planner, bool cost_aware, double multiplier) {
+    if (cost_aware || !(multiplier > 0.0)) return;
+    throw ConfigError("planner '" + std::string(planner) +
+                      "' does not take cell costs (cost_travel_multiplier > 0); planners "
+                      "that do: " +
+                      cost_aware_planner_names());
 }
 
 std::unique_ptr<Planner> make_planner(std::string_view name, const ParamOverrides& overrides) {

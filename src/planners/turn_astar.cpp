@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "saco/planners/registry.hpp"
 #include "search/bucket_dijkstra.hpp"
 #include "search/bucket_queue.hpp"
 #include "search/lazy_array.hpp"
@@ -116,6 +117,7 @@ void TurnAStar::check_limits(const Problem& problem, const PlanContext& context)
 }
 
 PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
+    check_cost_support(name(), false, problem.cost_travel_multiplier);
     const double t0 = steady_seconds();
     PlanResult result;
     if (!open_plan(problem, context, result)) return result;

@@ -158,6 +158,31 @@ PlanSetup check_plan_request(const PlanRequest& r) {
                      "a finite distance >= 0 (map units)");
         o.robot_radius = r.robot_radius;
     }
+    // The cost layer.
+    if (r.inflation_radius && r.costmap)
+        throw ConfigError("give the costs either as " + name("inflation_radius") + " or as " +
+                          name("costmap") + ", not both");
+    if (r.cost_scaling_factor && !r.inflation_radius)
+        throw ConfigError(name("cost_scaling_factor") + " needs " + name("inflation_radius"));
+    if (r.inflation_radius) {
+        check_number(*r.inflation_radius, name("inflation_radius"), false,
+                     "a finite distance >= 0 (map units)");
+        CostInflation c;
+        c.inflation_radius = *r.inflation_radius;
+        c.cost_scaling_factor = r.cost_scaling_factor.value_or(kNav2CostScalingFactor);
+        check_number(c.cost_scaling_factor, name("cost_scaling_factor"), false,
+                     "a finite number >= 0 (per map unit)");
+        o.cost_inflation = c;
+    }
+    if (r.costmap) {
+        if (r.costmap->empty()) throw ConfigError(name("costmap") + " needs a file");
+        o.costmap = *r.costmap;
+    }
+    check_number(r.cost_travel_multiplier, name("cost_travel_multiplier"), false,
+                 "a finite number >= 0 (0 = binary planning)");
+    if (r.cost_travel_multiplier > 0.0 && !r.inflation_radius && !r.costmap)
+        throw ConfigError(name("cost_travel_multiplier") + " needs a cost layer: " +
+                          name("inflation_radius") + " or " + name("costmap"));
     // The endpoints.
     if (r.frame != "grid" && r.frame != "map")
         throw ConfigError(name("frame") + " '" + r.frame + "' is not one of grid, map");
@@ -193,6 +218,7 @@ PlanSetup check_plan_request(const PlanRequest& r) {
     // The planner and its run.
     s.info = &find_planner(r.planner);
     s.params = resolve_params(s.info->name, s.info->params, r.params);
+    check_cost_support(s.info->name, s.info->traits.cost_aware, r.cost_travel_multiplier);
     if (r.threads < 1 || r.threads > 256)
         throw ConfigError(name("threads") + " " + std::to_string(r.threads) + " must be in 1..256");
     check_number(r.time_budget, name("time_budget"), false,
@@ -249,7 +275,12 @@ Problem plan_problem(const PlanSetup& setup, const PlanningMap& map) {
     // max_length is in map units in the map frame.
     if (setup.map_frame && std::isfinite(limits.max_length))
         limits.max_length /= map.frame.resolution;
-    return Problem{map.grid, start, goal, setup.motion, limits};
+    Problem problem{map.grid, start, goal, setup.motion, limits};
+    if (!map.costs.empty()) {
+        problem.costs = &map.costs;
+        problem.cost_travel_multiplier = r.cost_travel_multiplier;
+    }
+    return problem;
 }
 
 PlanReport plan_on_map(const PlanningMap& map, Planner& planner, const Problem& problem,
@@ -363,13 +394,39 @@ PlanRequest plan_request_from_json(const json& body) {
     JsonDocument doc("plan request");
     const JsonReader top(body, doc);
     top.object();
-    static const std::vector<std::string> kKeys = {
-        "map",          "format",         "unknown",    "strict",           "max_cells",
-        "inflate",      "inflation_rule", "resolution", "origin",           "robot_radius",
-        "frame",        "start",          "goal",       "start_index",      "goal_index",
-        "connectivity", "corner",         "max_turn",   "max_turn_deg",     "max_length",
-        "planner",      "params",         "seed",       "threads",          "time_budget",
-        "max_memory",   "max_work",       "smooth",     "waypoint_spacing", "trace"};
+    static const std::vector<std::string> kKeys = {"map",
+                                                   "format",
+                                                   "unknown",
+                                                   "strict",
+                                                   "max_cells",
+                                                   "inflate",
+                                                   "inflation_rule",
+                                                   "resolution",
+                                                   "origin",
+                                                   "robot_radius",
+                                                   "frame",
+                                                   "start",
+                                                   "goal",
+                                                   "start_index",
+                                                   "goal_index",
+                                                   "connectivity",
+                                                   "corner",
+                                                   "max_turn",
+                                                   "max_turn_deg",
+                                                   "max_length",
+                                                   "planner",
+                                                   "params",
+                                                   "seed",
+                                                   "threads",
+                                                   "time_budget",
+                                                   "max_memory",
+                                                   "max_work",
+                                                   "smooth",
+                                                   "waypoint_spacing",
+                                                   "trace",
+                                                   "inflation_radius",
+                                                   "cost_scaling_factor",
+                                                   "cost_travel_multiplier"};
     top.check_keys(kKeys);
     if (top.has("max_turn") && top.has("max_turn_deg"))
         top.fail("give 'max_turn' or its old name 'max_turn_deg', not both");
@@ -404,6 +461,9 @@ PlanRequest plan_request_from_json(const json& body) {
         }
     }
     optional_number("robot_radius", r.robot_radius);
+    optional_number("inflation_radius", r.inflation_radius);
+    optional_number("cost_scaling_factor", r.cost_scaling_factor);
+    number("cost_travel_multiplier", r.cost_travel_multiplier);
     text("frame", r.frame);
     for (const char* what : {"start", "goal"}) {
         std::optional<EndpointInput>& e = std::string_view(what) == "start" ? r.start : r.goal;

@@ -8,6 +8,7 @@
 
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
+#include "saco/io/image.hpp"
 #include "saco/io/scene_io.hpp"
 
 namespace saco {
@@ -24,6 +25,13 @@ bool parse_int(std::string_view text, long long& out) {
     if (first != last && *first == '+') ++first;
     auto [ptr, ec] = std::from_chars(first, last, out);
     return ec == std::errc() && ptr == last && first != last;
+}
+
+// A cost image's bytes: at most what a P2 PGM of max_cells cells can take (about 4 bytes a
+// sample, values up to 255 and a separator) with room for its header.
+std::string read_cost_file(const std::string& path, std::int64_t max_cells) {
+    const double cap = std::min(4.0 * static_cast<double>(max_cells) + (1 << 20), 9.0e18);
+    return read_file_limited(path, static_cast<std::int64_t>(cap));
 }
 
 }  // namespace
@@ -84,7 +92,31 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
                               "MovingAI, PGM and PNG maps");
         map.frame_given = true;
     };
-    if (ends_with(path, ".json")) {
+    const bool costmap_alone =
+        !options.costmap.empty() && (path.empty() || path == options.costmap);
+    if (costmap_alone) {
+        const std::string bytes = read_cost_file(options.costmap, options.read.max_cells);
+        map.file = options.costmap;
+        map.format = "costmap";
+        CostImage image = decode_cost_image(bytes, printable_path(options.costmap),
+                                            options.read.max_cells, &options.read.memory);
+        map.costs = std::move(image.costs);
+        map.original = Grid(map.costs.width(), map.costs.height());
+        for (CellIndex i = 0; i < map.original.size(); ++i) {
+            const std::uint8_t c = map.costs.data()[static_cast<std::size_t>(i)];
+            if (c == kUnknownCost) {
+                if (map.unknown.empty())
+                    map.unknown.assign(static_cast<std::size_t>(map.original.size()), 0);
+                map.unknown[static_cast<std::size_t>(i)] = 1;
+            }
+            if (c == kLethalCost || (c == kUnknownCost && options.read.unknown_is_blocked))
+                map.original.set_blocked(map.original.cell(i));
+        }
+        if (options.frame) {
+            map.frame = *options.frame;
+            map.frame_given = true;
+        }
+    } else if (ends_with(path, ".json")) {
         const Scene scene = read_scene(path, options.read.max_cells);
         const GridSize size = scene_grid_size(scene, options.read.max_cells);
         options.read.memory.check(size.width, size.height, 0,
@@ -145,6 +177,31 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
     }
     map.grid =
         map.inflate > 0.0 ? inflate(map.original, map.inflate, rule, options.stop) : map.original;
+    if (!costmap_alone && !options.costmap.empty()) {
+        CostImage image = decode_cost_image(read_cost_file(options.costmap, options.read.max_cells),
+                                            printable_path(options.costmap), options.read.max_cells,
+                                            &options.read.memory);
+        if (image.costs.width() != map.grid.width() || image.costs.height() != map.grid.height())
+            throw ConfigError("the costmap " + printable_path(options.costmap) + " is " +
+                              std::to_string(image.costs.width()) + "x" +
+                              std::to_string(image.costs.height()) + ", the map " +
+                              std::to_string(map.grid.width()) + "x" +
+                              std::to_string(map.grid.height()));
+        map.costs = std::move(image.costs);
+    } else if (options.cost_inflation) {
+        CostInflation params = *options.cost_inflation;
+        params.resolution = map.frame.resolution;
+        params.inscribed_radius = options.robot_radius.value_or(0.0);
+        map.costs = inflate_costs(map.original, map.unknown, params, options.stop);
+    }
+    if (!map.costs.empty()) {
+        // Cells a cost-aware move never enters are obstacles for every planner and rule.
+        for (CellIndex i = 0; i < map.grid.size(); ++i) {
+            const std::uint8_t c = map.costs.data()[static_cast<std::size_t>(i)];
+            if (is_obstacle_cost(c) || (c == kUnknownCost && options.read.unknown_is_blocked))
+                map.grid.set_blocked(map.grid.cell(i));
+        }
+    }
     if (options.stop == nullptr || !options.stop->has_fired())
         map.clearance = DistanceField(map.original, options.stop);
     return map;

@@ -42,6 +42,20 @@ TEST(PathMetrics, EmptyAndSingleCellPaths) {
     EXPECT_EQ(m.inflection_points, 0);
 }
 
+TEST(PathMetrics, MeanClearanceWeighsEverySample) {
+    const Grid g = test::grid_from_rows({"#...."});
+    const DistanceField field(g);
+    // (1,0) -> (3,0): the start and 20 samples every 0.1 cell, which fall in cells 1 (x 1.1 to
+    // 1.4), 2 (1.5 to 2.4) and 3 (2.5 to 3.0): (1 * 5 + 2 * 10 + 3 * 6) / 21.
+    const std::vector<Cell> path = {{1, 0}, {2, 0}, {3, 0}};
+    const PathMetrics m = compute_metrics(std::span<const Cell>(path), &field);
+    ASSERT_TRUE(m.mean_clearance.has_value());
+    EXPECT_NEAR(*m.mean_clearance, 43.0 / 21.0, 1e-12);
+    EXPECT_EQ(*m.min_clearance, 1.0);
+    EXPECT_FALSE(m.path_cost.has_value());
+    EXPECT_FALSE(compute_metrics(std::span<const Cell>(path)).mean_clearance.has_value());
+}
+
 TEST(PathMetrics, MinClearanceFromTheDistanceField) {
     const Grid g = test::grid_from_rows({
         ".....",

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "saco/core/cost_layer.hpp"
 #include "saco/core/enum_names.hpp"
 #include "saco/core/grid.hpp"
 #include "saco/io/memory_budget.hpp"
@@ -109,6 +110,21 @@ OccupancyImage decode_png_occupancy(std::string_view bytes, const std::string& n
                                     std::int64_t max_cells = kDefaultMaxCells,
                                     const MemoryBudget* memory = nullptr,
                                     const StopCondition* stop = nullptr);
+/// A cost image: each pixel's value is a Nav2 cost (0-252 traversable, 253 inscribed, 254
+/// lethal, 255 unknown), as a costmap is saved (e.g. NavFn's Willow Garage test costmap).
+struct CostImage {
+    CostLayer costs;
+};
+
+/// Decodes a PNG (by its signature) or a PGM (P2 or P5) as a cost image: each pixel's value on
+/// the 0..255 scale (a colour pixel's mean of R, G and B, alpha ignored; a 16-bit sample
+/// rescaled, rounded) is its cell's cost; image row 0 is map row 0. Throws as the occupancy
+/// readers.
+CostImage decode_cost_image(std::string_view bytes, const std::string& name,
+                            std::int64_t max_cells = kDefaultMaxCells,
+                            const MemoryBudget* memory = nullptr,
+                            const StopCondition* stop = nullptr);
+
 /// decode_png_occupancy's grid.
 Grid decode_png(std::string_view bytes, const std::string& name,
                 const OccupancyThresholds& thresholds = {},

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "saco/core/cell.hpp"
+#include "saco/core/cost_layer.hpp"
 #include "saco/core/problem.hpp"
 #include "saco/map/distance_field.hpp"
 
@@ -18,6 +19,12 @@ struct PathMetrics {
     double turn_deg = 0.0;                ///< Eq. 9: sum of the turning angles theta_i, degrees
     double max_turn_deg = 0.0;            ///< largest theta_i, degrees
     std::optional<double> min_clearance;  ///< smallest distance-field value along the path
+    /// Mean distance-field value over the same samples as min_clearance (every 0.1 cell along
+    /// the path, the first point included): the clearance along the path per unit of length.
+    std::optional<double> mean_clearance;
+    /// path_cost() of a grid path on the problem's cost layer; absent without a cost layer and
+    /// for smoothed polylines.
+    std::optional<double> path_cost;
 };
 
 /// Turning angles below this (degrees) are straight continuation, not an inflection point.
@@ -33,6 +40,12 @@ PathMetrics compute_metrics(std::span<const Point> points, const DistanceField* 
 PathMetrics compute_metrics(std::span<const Cell> cells, const DistanceField* field = nullptr);
 
 std::vector<Point> to_points(std::span<const Cell> cells);
+
+/// The cost-aware objective of a grid path (Smac 2D's traversal cost): the sum over its moves
+/// of the move's length (1 or sqrt 2) times cost_travel_factor(cost of the cell entered,
+/// multiplier), in cells; equal to the length when multiplier is 0. Summed in path order, as a
+/// search accumulates it. The cells must be in `costs`' bounds.
+double path_cost(std::span<const Cell> cells, const CostLayer& costs, double multiplier);
 
 /// Result of a grid path check: ok, or the first violation.
 struct PathCheck {

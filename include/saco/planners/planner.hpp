@@ -104,7 +104,8 @@ class Planner {
 /// 2^42 MiB on, no limit.
 std::int64_t memory_limit_bytes(double mib);
 
-/// InvalidStart / InvalidGoal when the endpoint is outside the map or blocked, Solved otherwise.
+/// InvalidStart / InvalidGoal when the endpoint is outside the map, blocked or (with a cost layer)
+/// of cost 253 or 254; Solved otherwise.
 PlanStatus check_endpoints(const Problem& problem);
 
 /// The opening of every plan(): `result` gets the run's seed and the endpoints' status

@@ -23,6 +23,8 @@ struct PlannerTraits {
     /// Keeps a pheromone field after a run (Planner::cell_pheromone: bench heat maps).
     bool pheromone = false;
     bool threads = false;  ///< uses PlanContext::threads
+    /// Minimises Problem::cost_travel_multiplier's objective (cell costs); others refuse W > 0.
+    bool cost_aware = false;
 };
 
 struct PlannerInfo {
@@ -39,6 +41,13 @@ const std::vector<PlannerInfo>& planner_registry();
 const PlannerInfo& find_planner(std::string_view name);
 /// Resolves `overrides` against the planner's table (ConfigError on unknown keys, bad values).
 std::unique_ptr<Planner> make_planner(std::string_view name, const ParamOverrides& overrides = {});
+
+/// The registered planners whose traits declare cost_aware, comma-separated.
+std::string cost_aware_planner_names();
+/// The one rule for cell costs: ConfigError naming the planners that take them when
+/// `multiplier` (cost_travel_multiplier) is > 0 and `cost_aware` is false. Called by the front
+/// ends with a planner's traits, and by every planner that is not cost-aware on its problem.
+void check_cost_support(std::string_view planner, bool cost_aware, double multiplier);
 
 }  // namespace saco
 

@@ -73,6 +73,17 @@ struct PlanRequest {
     std::optional<double> resolution;  ///< map units per cell (maps without a frame)
     std::optional<std::vector<double>> origin;  ///< x, y[, yaw] (maps without a frame)
     std::optional<double> robot_radius;         ///< map units (instead of inflate)
+    /// Nav2's inflation layer (map units): a cost layer from the map's lethal cells.
+    std::optional<double> inflation_radius;
+    /// Nav2's cost_scaling_factor (per map unit); unset: Nav2's default, 10. Needs
+    /// inflation_radius.
+    std::optional<double> cost_scaling_factor;
+    /// A cost image (PGM or PNG of Nav2 costs) beside the map, or the map itself when it is
+    /// the map's own path (or the map is empty). Exclusive with inflation_radius.
+    std::optional<std::string> costmap;
+    /// Smac 2D's cost_travel_multiplier W >= 0: with a cost layer, a move of length l into a
+    /// cell of cost c costs l * (1 + W c / 252). 0: binary planning.
+    double cost_travel_multiplier = 0.0;
 
     // --- the endpoints
     std::string frame = "grid";          ///< grid: cells, row 0 at the top; map: map units, y up

@@ -12,6 +12,7 @@
 #include "saco/core/problem.hpp"
 #include "saco/core/stop_condition.hpp"
 #include "saco/io/map_io.hpp"
+#include "saco/map/cost_inflation.hpp"
 #include "saco/map/distance_field.hpp"
 #include "saco/map/inflation.hpp"
 #include "saco/planners/planner.hpp"
@@ -30,6 +31,14 @@ struct PlanningMapOptions {
     /// The vehicle's radius in map units: the margin is radius / resolution cells (exclusive
     /// with `inflate`).
     std::optional<double> robot_radius;
+    /// Nav2's inflation layer over the map's lethal cells (inflation_radius and
+    /// cost_scaling_factor in map units; the inscribed radius is robot_radius, else 0; the
+    /// resolution the map's). Unset: no cost layer from inflation.
+    std::optional<CostInflation> cost_inflation;
+    /// A cost image (PGM or PNG of Nav2 costs) of the map's size; exclusive with
+    /// cost_inflation. Equal to the map's path, or with an empty path, the cost image is the
+    /// map: its lethal cells (254) are the obstacles, its 255 cells unknown.
+    std::string costmap;
     /// Polled by the readers, the inflation and the clearance field (null: none). When it is
     /// reached there, the map comes back incomplete (stop->has_fired()): plan nothing on it.
     const StopCondition* stop = nullptr;
@@ -41,6 +50,9 @@ struct PlanningMap {
     Grid original;            ///< obstacles as read (scene: after the first expansion)
     Grid grid;                ///< what planners see: original inflated by the margin
     DistanceField clearance;  ///< distance to the original obstacles, for min_clearance
+    /// Per-cell Nav2 costs (empty: none). When present, `grid` also blocks its cells of cost
+    /// 253 and 254, and its 255 cells unless the map's unknown cells are free.
+    CostLayer costs;
     double inflate = 0.0;
     /// Where the grid lies in the world: the yaml's (ROS), the scene's, the options' or the
     /// default (resolution 1, origin 0, 0, 0: the grid in cells with y up from the last row).

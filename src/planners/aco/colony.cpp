@@ -17,6 +17,7 @@
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
 #include "saco/planners/aco/heuristics.hpp"
+#include "saco/planners/registry.hpp"
 #include "search/bucket_dijkstra.hpp"
 #include "worker_pool.hpp"
 
@@ -734,6 +735,7 @@ std::vector<double> ColonyPlanner::cell_pheromone(const Grid& grid) const {
 }
 
 PlanResult ColonyPlanner::plan(const Problem& problem, const PlanContext& context) {
+    check_cost_support(name(), false, problem.cost_travel_multiplier);
     check_limits(problem, context);
     return colony_.run(problem, context);
 }

@@ -1,0 +1,86 @@
+// Cell costs through `saco plan`: a cost image plans alone and beside a map, Nav2's inflation
+// layer from the options, the cost-aware objective in the JSON, and the refusals.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "support/cli_support.hpp"
+#include "support/test_support.hpp"
+
+namespace saco {
+namespace {
+
+using nlohmann::json;
+
+class Costs : public test::CliTest {};
+
+// 5 x 3 costs (P2): a lethal column with a gap in the middle row, whose cell costs 200.
+const char* kCostImage =
+    "P2\n5 3\n255\n"
+    "0 0 254 0 0\n"
+    "0 0 200 0 0\n"
+    "0 0 254 0 0\n";
+
+TEST_F(Costs, CostImageAlonePlansWithTheObjective) {
+    const std::string pgm = file("costs.pgm", kCostImage);
+    const auto r = saco("plan " + pgm + " --costmap " + pgm +
+                        " --planner astar --start 0,1 --goal 4,1 --cost-travel-multiplier 2 "
+                        "--json -");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json doc = json::parse(r.out);
+    const json& m = doc["metrics"];
+    // Four straight moves, one into the 200 cell: 4 + 2 * 200 / 252.
+    EXPECT_NEAR(m["path_cost"].get<double>(), 4.0 + 2.0 * 200.0 / 252.0, 1e-12) << r.out;
+    EXPECT_NEAR(m["length"].get<double>(), 4.0, 1e-12);
+    EXPECT_TRUE(m.contains("mean_clearance"));
+}
+
+TEST_F(Costs, CostImageBesideAMapMustMatchItsSize) {
+    const std::string pgm = file("costs.pgm", kCostImage);
+    const std::string map = file("map.txt", "0 0 0\n0 0 0\n");
+    const auto r = saco("plan " + map + " --costmap " + pgm + " --planner astar");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("5x3"), std::string::npos) << r.err;
+}
+
+TEST_F(Costs, InflationLayerFromTheOptions) {
+    const std::string map = file("map.txt",
+                                 "0 0 0 0 0 0 0\n"
+                                 "0 0 0 1 0 0 0\n"
+                                 "0 0 0 0 0 0 0\n"
+                                 "0 0 0 0 0 0 0\n");
+    const auto binary = saco("plan " + map + " --planner astar --start 0,1 --goal 6,1 --json -");
+    ASSERT_EQ(binary.code, 0) << binary.err;
+    const auto costed = saco("plan " + map +
+                             " --planner astar --start 0,1 --goal 6,1 --inflation-radius 2 "
+                             "--cost-scaling-factor 1 --cost-travel-multiplier 5 --json -");
+    ASSERT_EQ(costed.code, 0) << costed.err;
+    const json b = json::parse(binary.out)["metrics"];
+    const json c = json::parse(costed.out)["metrics"];
+    EXPECT_TRUE(b["path_cost"].is_null());
+    ASSERT_TRUE(c["path_cost"].is_number());
+    // Costs push the path away from the obstacle.
+    EXPECT_GE(c["mean_clearance"].get<double>(), b["mean_clearance"].get<double>());
+    EXPECT_GE(c["length"].get<double>(), b["length"].get<double>());
+}
+
+TEST_F(Costs, RefusalsNameTheRule) {
+    const std::string map = file("map.txt", "0 0 0\n0 0 0\n");
+    auto r = saco("plan " + map + " --planner jps --inflation-radius 1 --cost-travel-multiplier 1");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("planners that do: dijkstra, astar"), std::string::npos) << r.err;
+    r = saco("plan " + map + " --planner astar --cost-travel-multiplier 1");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("--cost-travel-multiplier needs a cost layer"), std::string::npos)
+        << r.err;
+    r = saco("plan " + map + " --planner astar --cost-scaling-factor 3");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("--cost-scaling-factor needs --inflation-radius"), std::string::npos)
+        << r.err;
+}
+
+}  // namespace
+}  // namespace saco
