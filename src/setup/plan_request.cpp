@@ -361,6 +361,7 @@ PlanOutcome run_plan_request(const PlanSetup& setup, const PlanningMap& map, Pla
         context.observer = &observer;
     }
     out.report = plan_on_map(map, planner, problem, context, setup.smoothing);
+    out.cost_travel_multiplier = problem.cost_travel_multiplier;
     out.start = problem.start;
     out.goal = problem.goal;
     out.motion = problem.motion;
@@ -386,6 +387,20 @@ PlanOutcome run_plan_request(const PlanSetup& setup, const PlanningMap& map, Pla
 json plan_document(const PlanOutcome& outcome, const PlanningMap& map) {
     json doc = plan_json(outcome.run, outcome.problem(map.grid), outcome.report);
     if (!outcome.iterations.is_null()) doc["iterations"] = outcome.iterations;
+    if (map.costs.empty()) {
+        doc["costs"] = nullptr;
+    } else {
+        const std::optional<CostInflation>& c = map.cost_inflation;
+        const auto value = [&c](double CostInflation::*field) {
+            return c ? json_number((*c).*field) : json(nullptr);
+        };
+        doc["costs"] = {{"source", c ? "inflation" : "costmap"},
+                        {"inflation_radius", value(&CostInflation::inflation_radius)},
+                        {"cost_scaling_factor", value(&CostInflation::cost_scaling_factor)},
+                        {"inscribed_radius", value(&CostInflation::inscribed_radius)},
+                        {"costmap", c ? json(nullptr) : json(printable_path(map.costmap))},
+                        {"cost_travel_multiplier", json_number(outcome.cost_travel_multiplier)}};
+    }
     return doc;
 }
 

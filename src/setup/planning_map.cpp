@@ -101,6 +101,7 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
         CostImage image = decode_cost_image(bytes, printable_path(options.costmap),
                                             options.read.max_cells, &options.read.memory);
         map.costs = std::move(image.costs);
+        map.costmap = options.costmap;
         map.original = Grid(map.costs.width(), map.costs.height());
         for (CellIndex i = 0; i < map.original.size(); ++i) {
             const std::uint8_t c = map.costs.data()[static_cast<std::size_t>(i)];
@@ -188,11 +189,13 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
                               std::to_string(map.grid.width()) + "x" +
                               std::to_string(map.grid.height()));
         map.costs = std::move(image.costs);
+        map.costmap = options.costmap;
     } else if (options.cost_inflation) {
         CostInflation params = *options.cost_inflation;
         params.resolution = map.frame.resolution;
         params.inscribed_radius = options.robot_radius.value_or(0.0);
         map.costs = inflate_costs(map.original, map.unknown, params, options.stop);
+        map.cost_inflation = params;
     }
     if (!map.costs.empty()) {
         // Cells a cost-aware move never enters are obstacles for every planner and rule.

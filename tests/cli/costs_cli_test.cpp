@@ -36,6 +36,8 @@ TEST_F(Costs, CostImageAlonePlansWithTheObjective) {
     EXPECT_NEAR(m["path_cost"].get<double>(), 4.0 + 2.0 * 200.0 / 252.0, 1e-12) << r.out;
     EXPECT_NEAR(m["length"].get<double>(), 4.0, 1e-12);
     EXPECT_TRUE(m.contains("mean_clearance"));
+    EXPECT_EQ(doc["costs"]["source"], "costmap");
+    EXPECT_EQ(doc["costs"]["cost_travel_multiplier"], 2.0);
 }
 
 TEST_F(Costs, CostImageBesideAMapMustMatchItsSize) {
@@ -61,6 +63,12 @@ TEST_F(Costs, InflationLayerFromTheOptions) {
     const json b = json::parse(binary.out)["metrics"];
     const json c = json::parse(costed.out)["metrics"];
     EXPECT_TRUE(b["path_cost"].is_null());
+    EXPECT_TRUE(json::parse(binary.out)["costs"].is_null());
+    const json settings = json::parse(costed.out)["costs"];
+    EXPECT_EQ(settings["source"], "inflation");
+    EXPECT_EQ(settings["inflation_radius"], 2.0);
+    EXPECT_EQ(settings["cost_scaling_factor"], 1.0);
+    EXPECT_EQ(settings["inscribed_radius"], 0.0);
     ASSERT_TRUE(c["path_cost"].is_number());
     // Costs push the path away from the obstacle.
     EXPECT_GE(c["mean_clearance"].get<double>(), b["mean_clearance"].get<double>());

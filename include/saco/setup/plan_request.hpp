@@ -157,6 +157,7 @@ struct PlanOutcome {
     MotionModel motion;
     Constraints constraints;
     PlanReport report;
+    double cost_travel_multiplier = 0.0;  ///< the problem's W (0 without a cost layer)
     /// With request.trace on an iterative planner: [{"iteration", "best_path", "best_length",
     /// "pheromone": {"width", "height", "max", "values"}}]; else null.
     nlohmann::json iterations;
@@ -171,7 +172,10 @@ struct PlanOutcome {
 PlanOutcome run_plan_request(const PlanSetup& setup, const PlanningMap& map, Planner& planner,
                              const StopCondition* stop);
 
-/// `saco plan --json`'s document of an outcome on `map` (and "iterations" when traced).
+/// `saco plan --json`'s document of an outcome on `map` (and "iterations" when traced), with
+/// "costs": null without a cost layer, else {"source": "inflation" | "costmap",
+/// "inflation_radius", "cost_scaling_factor", "inscribed_radius" (map units; null for a cost
+/// image), "costmap" (its path; null for inflation), "cost_travel_multiplier"}.
 nlohmann::json plan_document(const PlanOutcome& outcome, const PlanningMap& map);
 
 /// The request of a POST /api/plan body (docs/viewer.md): the keys are PlanRequest's field

@@ -53,6 +53,10 @@ struct PlanningMap {
     /// Per-cell Nav2 costs (empty: none). When present, `grid` also blocks its cells of cost
     /// 253 and 254, and its 255 cells unless the map's unknown cells are free.
     CostLayer costs;
+    /// Where `costs` came from: the inflation layer's parameters as applied (resolution and
+    /// inscribed radius filled in), or the cost image's path; neither without a layer.
+    std::optional<CostInflation> cost_inflation;
+    std::string costmap;
     double inflate = 0.0;
     /// Where the grid lies in the world: the yaml's (ROS), the scene's, the options' or the
     /// default (resolution 1, origin 0, 0, 0: the grid in cells with y up from the last row).
