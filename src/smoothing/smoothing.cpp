@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "saco/core/error.hpp"
+#include "saco/map/segment_clearance.hpp"
 #include "saco/metrics/path_metrics.hpp"
 
 namespace saco {
@@ -19,6 +20,13 @@ bool corner_passable(const Grid& grid, Cell side_a, Cell side_b, const MotionMod
 }
 
 double distance(Point a, Point b) { return std::hypot(b.x - a.x, b.y - a.y); }
+
+/// A segment smoothing may add: free cells only, and the clearance kept. The exact clearance
+/// is asked only of segments the grid walk passed (it reads a band of cells around them).
+bool segment_ok(const Problem& problem, Point a, Point b, const KeepClearance& keep) {
+    if (!segment_is_free(problem.grid, a, b, problem.motion)) return false;
+    return !keep.active() || segment_keeps_clearance(*keep.obstacles, a, b, keep.radius);
+}
 
 /// Drops repeated points and vertices where the path goes straight on.
 std::vector<Point> compress(std::vector<Point> pts) {
@@ -166,7 +174,8 @@ bool segment_is_free(const Grid& grid, Point a, Point b, const MotionModel& moti
     }
 }
 
-std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path) {
+std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path,
+                              const KeepClearance& keep) {
     std::vector<Point> raw = to_points(path);
     const std::size_t n = raw.size();
     if (n <= 2) return raw;
@@ -198,7 +207,7 @@ std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path
                     continue;
                 }
             }
-            if (segment_is_free(problem.grid, raw[k], raw[j], problem.motion)) break;
+            if (segment_ok(problem, raw[k], raw[j], keep)) break;
         }
         kept.push_back(raw[j]);
         prev = k;
@@ -214,7 +223,7 @@ std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path
 }
 
 std::vector<Point> smooth_curve(const Problem& problem, std::span<const Point> waypoints,
-                                const CurveOptions& options) {
+                                const CurveOptions& options, const KeepClearance& keep) {
     if (!(std::isfinite(options.sample_step) && options.sample_step > 0.0)) {
         throw ConfigError("curve sample_step must be finite and > 0");
     }
@@ -253,7 +262,7 @@ std::vector<Point> smooth_curve(const Problem& problem, std::span<const Point> w
                 bool ok = true;
                 Point last = ta;
                 for (Point s : samples) {
-                    if (!segment_is_free(problem.grid, last, s, problem.motion)) {
+                    if (!segment_ok(problem, last, s, keep)) {
                         ok = false;
                         break;
                     }
@@ -287,15 +296,15 @@ SmoothMode parse_smooth_mode(std::string_view text) {
 }
 
 std::vector<Point> smooth(const Problem& problem, std::span<const Cell> path, SmoothMode mode,
-                          const CurveOptions& options) {
+                          const CurveOptions& options, const KeepClearance& keep) {
     switch (mode) {
         case SmoothMode::None:
             return to_points(path);
         case SmoothMode::Prune:
-            return prune_path(problem, path);
+            return prune_path(problem, path, keep);
         case SmoothMode::Curve: {
-            const std::vector<Point> waypoints = prune_path(problem, path);
-            return smooth_curve(problem, waypoints, options);
+            const std::vector<Point> waypoints = prune_path(problem, path, keep);
+            return smooth_curve(problem, waypoints, options, keep);
         }
     }
     return to_points(path);

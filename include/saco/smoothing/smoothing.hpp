@@ -31,6 +31,21 @@ namespace saco {
 /// Cost: O(cells crossed).
 bool segment_is_free(const Grid& grid, Point a, Point b, const MotionModel& motion);
 
+/// A clearance the smoothed path keeps besides crossing only free cells: every point of every
+/// segment a shortcut or a curve adds is at least `radius` cells (exact Euclidean distance,
+/// segment_keeps_clearance) from every blocked cell of `obstacles`. With the map as read and
+/// the inflation margin, this keeps the vehicle's radius along the smoothed path: a segment
+/// through cells free after a `centre` inflation can pass within the margin of an obstacle at
+/// the cells' corners (an `overlap` inflation already keeps it: its free cells' squares are
+/// the margin away). Raw path steps are not checked (they are the planner's). No obstacles or
+/// radius <= 0: no such check.
+struct KeepClearance {
+    const Grid* obstacles = nullptr;
+    double radius = 0.0;
+
+    bool active() const { return obstacles != nullptr && radius > 0.0; }
+};
+
 /// Line-of-sight pruning (greedy string pulling): from each kept waypoint jump to the farthest
 /// later path cell that is visible (segment_is_free) and keep it. Guarantees: the first and last
 /// points are the path's first and last cells (start and goal); the result is never longer and
@@ -38,7 +53,9 @@ bool segment_is_free(const Grid& grid, Point a, Point b, const MotionModel& moti
 /// turns by more than problem.constraints.max_turn_deg (Eq. 5) unless the raw path already turned
 /// more at that cell (a shortcut that would need a sharper turn is not taken). Raw path steps
 /// are always accepted, so an invalid raw path degrades to its own vertices.
-std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path);
+/// With `keep` active, a shortcut must also keep its clearance.
+std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path,
+                              const KeepClearance& keep = {});
 
 struct CurveOptions {
     double sample_step = 0.1;      ///< distance between samples along the curve, cells (> 0)
@@ -51,10 +68,11 @@ struct CurveOptions {
 /// every sample_step; every sampled sub-segment of a corner is checked with segment_is_free, and
 /// a colliding corner is retried with smaller fractions (1/2, 1/4, 1/8 of it) and finally kept
 /// as the sharp polyline corner. The straight pieces are parts of the waypoint segments and are
-/// free when those are. Endpoints are unchanged. Throws ConfigError for bad options, LimitError
-/// above 10^8 samples.
+/// free when those are. With `keep` active, the corner's sub-segments must also keep its
+/// clearance. Endpoints are unchanged. Throws ConfigError for bad options, LimitError above
+/// 10^8 samples.
 std::vector<Point> smooth_curve(const Problem& problem, std::span<const Point> waypoints,
-                                const CurveOptions& options = {});
+                                const CurveOptions& options = {}, const KeepClearance& keep = {});
 
 enum class SmoothMode {
     None,   ///< the raw cell centres
@@ -72,9 +90,9 @@ std::string_view to_string(SmoothMode mode);
 /// Parses "none", "prune" or "curve"; throws ConfigError listing the valid names.
 SmoothMode parse_smooth_mode(std::string_view text);
 
-/// The path in the requested form (see SmoothMode).
+/// The path in the requested form (see SmoothMode), keeping `keep`'s clearance.
 std::vector<Point> smooth(const Problem& problem, std::span<const Cell> path, SmoothMode mode,
-                          const CurveOptions& options = {});
+                          const CurveOptions& options = {}, const KeepClearance& keep = {});
 
 /// The polyline `points` resampled at arc-length spacing `spacing` (> 0): the first point, a
 /// point every `spacing` along the line, and the last point (closer than `spacing` to the one
