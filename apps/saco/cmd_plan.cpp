@@ -204,6 +204,7 @@ int run_plan(const PlanArgs& a) {
     // Endpoint errors are input errors (ConfigError): nothing is written.
     const PlanOutcome outcome = run_plan_request(setup, map, *planner, &stop);
     const PlanReport& report = outcome.report;
+    for (const std::string& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const nlohmann::json doc = plan_document(outcome, map);
     const bool drawn = write_pictures(a, request, map, problem, report);
     if (path_out) {

@@ -149,6 +149,11 @@ void RequestOptions::add_endpoint_options(CLI::App& cmd) {
                                       "start as the paper's 1-based row-major index");
     goal_index_opt_ =
         cmd.add_option("--goal-index", goal_index_, "goal as the paper's 1-based row-major index");
+    cmd.add_option("--in-margin", r_.in_margin,
+                   "a start or goal inside the inflation margin (free in the map as read): escape "
+                   "(the path leaves the margin by its shortest way out through cells free in the "
+                   "map, with a warning) or refuse (an error); one on an obstacle is an error")
+        ->capture_default_str();
 }
 
 void RequestOptions::add_result_options(CLI::App& cmd) {

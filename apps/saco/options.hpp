@@ -30,8 +30,8 @@ class RequestOptions {
     void add_map_options(CLI::App& cmd);
     void add_motion_options(CLI::App& cmd);
     void add_planner_options(CLI::App& cmd, const std::string& default_planner);
-    /// `saco plan`'s endpoints (--start, --goal, --start-index, --goal-index, --frame) and
-    /// results (--smooth, --waypoint-spacing).
+    /// `saco plan`'s endpoints (--start, --goal, --start-index, --goal-index, --frame,
+    /// --in-margin) and results (--smooth, --waypoint-spacing).
     void add_endpoint_options(CLI::App& cmd);
     void add_result_options(CLI::App& cmd);
 

@@ -178,7 +178,7 @@ class Map:
 
     def plan(self, start=None, goal=None, planner="saco", params=None, seed=1, threads=1,
              smooth="prune", time_budget=None, *, frame="grid", start_index=None,
-             goal_index=None, connectivity=8, corner="no-corner-cutting", max_turn=180.0,
+             goal_index=None, in_margin="escape", connectivity=8, corner="no-corner-cutting", max_turn=180.0,
              max_length=0.0, max_memory=None, max_work=None, waypoint_spacing=0.0, trace=None):
         """Plans from start to goal and returns a Result: ``saco plan`` on this map, each keyword
         its option with ``-`` as ``_`` (``max_turn`` is ``--max-turn``), checked by the same
@@ -186,7 +186,9 @@ class Map:
 
         ``start``, ``goal``: (x, y) cells (x = column, y = row; defaults 0,0 and the bottom-right
         cell), or points in map units with ``frame="map"``; ``start_index``/``goal_index``: the
-        paper's 1-based cell index instead. ``params`` is a dict {name: value} checked against
+        paper's 1-based cell index instead; ``in_margin``: a start or goal inside the
+        inflation margin (free in the map as read) leaves it by its shortest way out ("escape",
+        named in ``Result.warnings``) or is refused ("refuse": ConfigError). ``params`` is a dict {name: value} checked against
         the planner's table (``saco.planners()``); ``smooth`` is none, prune or curve;
         ``connectivity`` 4 or 8; ``corner`` no-corner-cutting, allow-if-one-side-free or allow;
         ``max_turn`` degrees (Eq. 5); ``max_length`` cells, map units with ``frame="map"``
@@ -195,11 +197,12 @@ class Map:
         ``waypoint_spacing`` map units; ``trace`` {"every": K, "pheromone_size": P} records a
         colony's iterations (``Result.iterations``). The GIL is released while the planner runs.
         Raises ConfigError for an unknown planner or parameter, a bad value, or a start or goal
-        outside the map or blocked (as ``saco plan``); LimitError when the plan would exceed
+        outside the map or on an obstacle (as ``saco plan``); LimitError when the plan would exceed
         saco's resource limits.
         """
         options = {"start": start, "goal": goal, "start_index": start_index,
-                   "goal_index": goal_index, "frame": frame, "planner": planner,
+                   "goal_index": goal_index, "frame": frame, "in_margin": in_margin,
+                   "planner": planner,
                    "params": params, "seed": seed, "threads": _whole(threads),
                    "smooth": smooth, "time_budget": time_budget,
                    "connectivity": _whole(connectivity), "corner": corner,

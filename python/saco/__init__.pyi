@@ -87,6 +87,7 @@ class Map:
         frame: str = ...,
         start_index: Optional[int] = ...,
         goal_index: Optional[int] = ...,
+        in_margin: str = ...,
         connectivity: int = ...,
         corner: str = ...,
         max_turn: float = ...,

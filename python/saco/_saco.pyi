@@ -43,6 +43,10 @@ class Result:
     def diagnosis(self) -> Any:
         """what was found wrong when no path was found (None when solved)"""
     @property
+    def warnings(self) -> List[str]:
+        """what the run tells the user (a start or goal that left the inflation margin), as
+        saco plan prints them"""
+    @property
     def solved(self) -> bool:
         """status == "solved\""""
     @property

@@ -53,6 +53,7 @@ nlohmann::json part(const Result& r, std::string_view key) {
     if (key == "status") return std::string(to_string(p.status));
     if (key == "stop_reason") return std::string(to_string(p.stop_reason));
     if (key == "diagnosis") return p.diagnosis.empty() ? json(nullptr) : json(p.diagnosis);
+    if (key == "warnings") return report.warnings;
     if (key == "planner") return r.outcome.run.planner;
     if (key == "params") return params_json(r.outcome.run.params);
     if (key == "seed") return r.outcome.run.seed;
@@ -122,6 +123,8 @@ PlanRequest to_request(const py::dict& options) {
             e = EndpointInput::paper_index(to_integer(v, name));
         } else if (key == "frame") {
             r.frame = to_text(v, name);
+        } else if (key == "in_margin") {
+            r.in_margin = to_text(v, name);
         } else if (key == "connectivity") {
             r.connectivity = to_integer(v, name);
         } else if (key == "corner") {
@@ -242,6 +245,10 @@ void bind_plan(py::module_& m, MapClass& map_class) {
         .def_property_readonly(
             "diagnosis", [](const Result& r) { return member(r, "diagnosis"); },
             "what was found wrong when no path was found (None when solved)")
+        .def_property_readonly(
+            "warnings", [](const Result& r) { return member(r, "warnings"); },
+            "what the run tells the user (a start or goal that left the inflation margin), as "
+            "saco plan prints them")
         .def_property_readonly(
             "planner", [](const Result& r) { return member(r, "planner"); }, "the planner's name")
         .def_property_readonly(

@@ -21,9 +21,9 @@ MAP_OPTIONS = {"format", "unknown", "strict", "max_cells", "inflate", "inflation
                "resolution", "origin", "robot_radius"}
 # What a result is: everything but the map's name (a path to the CLI, a name to the server) and
 # times.
-COMPARED = ("status", "stop_reason", "planner", "params", "seed", "threads", "motion",
-            "constraints", "start", "goal", "path", "path_map", "metrics", "cost", "smoothing",
-            "waypoints", "waypoints_map", "smoothed_metrics", "frame")
+COMPARED = ("status", "stop_reason", "warnings", "planner", "params", "seed", "threads",
+            "motion", "constraints", "start", "goal", "path", "path_map", "metrics", "cost",
+            "smoothing", "waypoints", "waypoints_map", "smoothed_metrics", "frame")
 
 
 def tb3_points():
@@ -36,6 +36,18 @@ def tb3_points():
 
 
 TB3_START, TB3_GOAL = tb3_points()
+
+
+def tb3_margin_point():
+    """A point of the TurtleBot3 sandbox in metres, free as read, inside a 0.1 m radius's
+    margin."""
+    m = saco.load_map(MAPS / TB3, robot_radius=0.1)
+    assert not m.is_free((183, 165)) and m.original[165, 183] == 0
+    x, y = m.cell_to_world((183, 165))
+    return [x + 0.01, y - 0.02]
+
+
+TB3_NEAR_WALL = tb3_margin_point()
 
 # (map, options): each option in its HTTP/Python spelling.
 CASES = [
@@ -53,6 +65,9 @@ CASES = [
     (PAPER20, {"planner": "astar", "inflate": 0.5, "inflation_rule": "centre",
                "goal": [2, 4]}),
     (PAPER20, {"planner": "astar", "inflate": 0.4, "goal": [2, 3]}),
+    (PAPER20, {"planner": "astar", "inflate": 0.5}),  # the goal leaves the margin
+    (TB3, {"planner": "saco", "frame": "map", "start": TB3_NEAR_WALL, "goal": TB3_GOAL,
+           "robot_radius": 0.1, "in_margin": "escape", "seed": 2}),
     (PAPER20, {"planner": "astar", "resolution": 0.5, "origin": [1.0, 2.0, 0.0],
                "frame": "map", "start": [1.25, 11.75], "goal": [10.75, 2.25],
                "max_length": 20.0, "waypoint_spacing": 0.5}),
@@ -92,7 +107,9 @@ ERRORS = [
     (PAPER20, {"start": [25, 3]}),
     (PAPER20, {"goal": [19, -1]}),
     (PAPER20, {"start": [5, 0]}),  # on an obstacle
-    (PAPER20, {"inflate": 0.5}),  # the goal inside the margin
+    (PAPER20, {"inflate": 0.5, "in_margin": "refuse"}),  # the goal inside the margin
+    (PAPER20, {"in_margin": "sometimes"}),
+    (TB3, {"frame": "map", "start": TB3_NEAR_WALL, "robot_radius": 0.1, "in_margin": "refuse"}),
     (PAPER20, {"start_index": 401}),
     (PAPER20, {"frame": "map", "start_index": 3}),
     (PAPER20, {"frame": "map", "start": [30.5, 1.0]}),

@@ -109,6 +109,26 @@ def test_no_path_is_a_status_not_an_error():
     assert r.metrics is None
 
 
+def test_a_start_inside_the_margin_leaves_it_with_a_warning():
+    grid = np.zeros((6, 8), dtype=np.uint8)
+    grid[2, 2:6] = 1  # a wall; (3, 3) is under it, inside a 1-cell margin
+    m = saco.Map(grid, 1)
+    assert not m.is_free((3, 3)) and m.original[3, 3] == 0
+    r = m.plan((3, 3), (7, 5), planner="astar")
+    assert r.solved
+    assert r.path[:2].tolist() == [[3, 3], [3, 4]]
+    assert r.warnings == ["start (3,3) is inside the inflation margin of an obstacle: planned "
+                          "from (3,4), the end of its shortest way out through cells free in the "
+                          "map as read (1 cell)"]
+    assert r.to_dict()["warnings"] == r.warnings
+    assert m.plan((3, 4), (7, 5), planner="astar").warnings == []
+    with pytest.raises(saco.ConfigError, match=r"start \(3,3\) is inside the inflation margin .*"
+                                               r"refused by in_margin refuse"):
+        m.plan((3, 3), (7, 5), planner="astar", in_margin="refuse")
+    with pytest.raises(saco.ConfigError, match="on an obstacle"):
+        m.plan((3, 2), (7, 5))
+
+
 def test_time_budget_stops_the_planner(paper20):
     r = paper20.plan((0, 0), (19, 19), planner="saco", params={"iterations": 1000000,
                                                                "stagnation": 0},
@@ -132,8 +152,8 @@ def test_a_typed_result_says_what_its_document_says_and_pickles():
                             ("astar", {"max_length": 20})):
         r = m.plan((0, 0), (19, 19), planner=planner, **kwargs)
         doc = r.to_dict()
-        for key in ("status", "stop_reason", "diagnosis", "planner", "params", "seed", "threads",
-                    "cost", "metrics", "smoothed_metrics", "stats", "trace"):
+        for key in ("status", "stop_reason", "diagnosis", "warnings", "planner", "params",
+                    "seed", "threads", "cost", "metrics", "smoothed_metrics", "stats", "trace"):
             assert getattr(r, key) == doc[key], key
         assert r.path.tolist() == doc["path"]
         assert r.solved == (doc["status"] == "solved")

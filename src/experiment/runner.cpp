@@ -42,7 +42,12 @@ PlanReport execute(const Request& request, const RunSpec& spec, Planner& planner
     ctx.limits = request.limits;
     ctx.stop = &stop;
     stop.arm();
-    return run_planner(planner, problem, ctx, request.smoothing, &map.map->clearance);
+    RunOptions options;
+    options.smoothing = request.smoothing;
+    options.clearance = &map.map->clearance;
+    // As saco plan: the smoothed path keeps the margin from the obstacles as read.
+    options.keep = {&map.map->original, map.map->inflate};
+    return run_planner(planner, problem, ctx, options);
 }
 
 /// First line of `cmd`'s output, or nullopt when it fails. Only read-only commands are run.

@@ -324,6 +324,7 @@ json plan_json(const RunDescription& run, const Problem& problem, const PlanRepo
     doc["status"] = std::string(to_string(r.status));
     doc["stop_reason"] = std::string(to_string(r.stop_reason));
     doc["diagnosis"] = r.diagnosis.empty() ? json(nullptr) : json(r.diagnosis);
+    doc["warnings"] = report.warnings;
     doc["path"] = std::move(path);
     const std::int32_t h = problem.grid.height();
     json path_map = json::array();

@@ -1,18 +1,111 @@
 #include "saco/planners/plan_report.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+
 namespace saco {
+namespace {
+
+/// A run whose endpoint cannot leave the margin: no path, with why, and the endpoint's escape
+/// without a route.
+void no_way_out(const PlanContext& context, bool goal, PlanReport& report) {
+    PlanResult& r = report.result;
+    r = PlanResult{};
+    r.status = PlanStatus::NoPath;
+    r.stop_reason = StopReason::Completed;
+    r.seed = context.seed;
+    r.diagnosis = std::string(goal ? "the goal " : "the start ") + std::string(kNoWayOut);
+    report.escapes = {EndpointEscape{goal, EscapeRoute{}, false}};
+}
+
+/// Plans between the exits of the endpoints inside the margin and joins the routes to the
+/// planned path (see run_planner). False when neither endpoint is inside the margin, or one is
+/// invalid anyway (outside the map, on an obstacle): the planner then runs as always.
+bool plan_with_escapes(Planner& planner, const Problem& problem, const PlanContext& context,
+                       const RunOptions& options, PlanReport& report) {
+    const Grid& read = *options.escape_through;
+    const Grid& grid = problem.grid;
+    const auto in_margin = [&](Cell c) {
+        return grid.in_bounds(c) && read.in_bounds(c) && !grid.is_free(c) && read.is_free(c);
+    };
+    const bool start_in = in_margin(problem.start), goal_in = in_margin(problem.goal);
+    if (!start_in && !goal_in) return false;
+    if ((!start_in && !grid.is_free(problem.start)) || (!goal_in && !grid.is_free(problem.goal)))
+        return false;
+    EscapeRoute out, in;
+    if (start_in) {
+        out = escape_route(read, grid, problem.start, problem.motion, options.escape_cost,
+                           goal_in ? std::optional<Cell>(problem.goal) : std::nullopt, false);
+        if (!out.found()) {
+            no_way_out(context, false, report);
+            return true;
+        }
+        if (out.exit(false) == problem.goal) {
+            // Both in one part of the margin, the goal nearer than its edge: the route is the
+            // path.
+            PlanResult& r = report.result;
+            r.status = PlanStatus::Solved;
+            r.stop_reason = StopReason::Completed;
+            r.seed = context.seed;
+            r.path = out.cells;
+            r.cost = out.length;
+            report.escapes.push_back({false, std::move(out), true});
+            return true;
+        }
+        report.escapes.push_back({false, out, false});
+    }
+    if (goal_in) {
+        in = escape_route(read, grid, problem.goal, problem.motion, options.escape_cost,
+                          std::nullopt, true);
+        if (!in.found()) {
+            no_way_out(context, true, report);
+            return true;
+        }
+        report.escapes.push_back({true, in, false});
+    }
+    Constraints limits = problem.constraints;
+    if (std::isfinite(limits.max_length))
+        limits.max_length = std::max(0.0, limits.max_length - out.length - in.length);
+    const Problem part{grid, start_in ? out.exit(false) : problem.start,
+                       goal_in ? in.exit(true) : problem.goal, problem.motion, limits};
+    report.result = planner.plan(part, context);
+    PlanResult& r = report.result;
+    if (!r.solved()) return true;
+    std::vector<Cell> path;
+    path.reserve(out.cells.size() + r.path.size() + in.cells.size());
+    if (start_in) path.insert(path.end(), out.cells.begin(), out.cells.end() - 1);
+    path.insert(path.end(), r.path.begin(), r.path.end());
+    if (goal_in) path.insert(path.end(), in.cells.begin() + 1, in.cells.end());
+    r.path = std::move(path);
+    r.cost += out.length + in.length;
+    return true;
+}
+
+}  // namespace
 
 PlanReport run_planner(Planner& planner, const Problem& problem, const PlanContext& context,
                        SmoothMode smoothing, const DistanceField* clearance) {
+    RunOptions options;
+    options.smoothing = smoothing;
+    options.clearance = clearance;
+    return run_planner(planner, problem, context, options);
+}
+
+PlanReport run_planner(Planner& planner, const Problem& problem, const PlanContext& context,
+                       const RunOptions& options) {
     PlanReport report;
-    report.result = planner.plan(problem, context);
-    report.smoothing = smoothing;
+    report.smoothing = options.smoothing;
+    if (options.escape_through == nullptr ||
+        !plan_with_escapes(planner, problem, context, options, report))
+        report.result = planner.plan(problem, context);
     if (!report.result.solved()) return report;
-    report.metrics = compute_metrics(std::span<const Cell>(report.result.path), clearance);
-    if (smoothing != SmoothMode::None) {
-        report.waypoints = smooth(problem, report.result.path, smoothing);
+    report.metrics = compute_metrics(std::span<const Cell>(report.result.path), options.clearance);
+    if (options.smoothing != SmoothMode::None) {
+        report.waypoints = smooth(problem, report.result.path, options.smoothing, {}, options.keep);
         report.smoothed_metrics =
-            compute_metrics(std::span<const Point>(report.waypoints), clearance);
+            compute_metrics(std::span<const Point>(report.waypoints), options.clearance);
     }
     return report;
 }

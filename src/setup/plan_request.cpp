@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
+#include "saco/core/frame.hpp"
 #include "saco/core/suggest.hpp"
 #include "saco/io/json_reader.hpp"
 
@@ -67,6 +69,65 @@ MapFrame checked_frame(const PlanRequest& r, const Namer& name) {
 }
 
 // --- running it ---------------------------------------------------------------------------
+
+/// Free in the map as read, blocked after inflation (and not unknown).
+bool in_margin(const PlanningMap& map, Cell c) {
+    return map.complete && map.grid.in_bounds(c) && map.original.is_free(c) &&
+           !map.grid.is_free(c) && !map.is_unknown(c);
+}
+
+/// The words of plan_on_map's messages: points and lengths in the units the request used.
+struct EndpointWords {
+    const PlanningMap& map;
+    const EndpointHandling& h;
+
+    /// A cell: "(3,4)", or its centre in map units "(1.25, 2.5)".
+    std::string place(Cell c) const {
+        if (!h.map_frame) return to_string(c);
+        return point(cell_to_world(map.frame, map.height(), c));
+    }
+    static std::string point(Point p) {
+        char text[80];
+        saco::format_c(text, sizeof text, "(%.6g, %.6g)", p.x, p.y);
+        return text;
+    }
+    /// "start (3,4)", or the point as given in map units.
+    std::string endpoint(Cell c, bool goal) const {
+        const std::string what = goal ? "goal " : "start ";
+        const std::optional<Point>& given = goal ? h.goal_point : h.start_point;
+        if (h.map_frame && given) return what + point(*given);
+        return what + place(c);
+    }
+    /// "1.414 cells", or "0.0707 map units".
+    std::string length(double cells) const {
+        char text[64];
+        if (h.map_frame) {
+            saco::format_c(text, sizeof text, "%.4g map units", cells * map.frame.resolution);
+        } else {
+            saco::format_c(text, sizeof text, "%.4g %s", cells, cells == 1.0 ? "cell" : "cells");
+        }
+        return text;
+    }
+    std::string escape(const EndpointEscape& e, const Problem& problem) const {
+        const EscapeRoute& r = e.route;
+        if (e.direct) {
+            return endpoint(problem.start, false) + " is inside the inflation margin of an " +
+                   "obstacle: the path reaches the " + endpoint(problem.goal, true) +
+                   " without leaving it, " + length(r.length) +
+                   " through cells free in the map as read";
+        }
+        if (e.goal) {
+            return endpoint(problem.goal, true) + " is inside the inflation margin of an " +
+                   "obstacle: planned to " + place(r.exit(true)) +
+                   ", the end of its shortest way in through cells free in the map as read (" +
+                   length(r.length) + ")";
+        }
+        return endpoint(problem.start, false) + " is inside the inflation margin of an " +
+               "obstacle: planned from " + place(r.exit(false)) +
+               ", the end of its shortest way out through cells free in the map as read (" +
+               length(r.length) + ")";
+    }
+};
 
 /// The pheromone field of `view` downsampled to at most `size` cells a side (block maxima).
 json pheromone_json(const IterationView& view, const Grid& grid, int size) {
@@ -162,6 +223,12 @@ PlanSetup check_plan_request(const PlanRequest& r) {
     if (r.frame != "grid" && r.frame != "map")
         throw ConfigError(name("frame") + " '" + r.frame + "' is not one of grid, map");
     s.map_frame = r.frame == "map";
+    if (const auto policy = find_enum_name(kInMarginNames, r.in_margin)) {
+        s.in_margin = *policy;
+    } else {
+        throw ConfigError(name("in_margin") + " '" + r.in_margin + "' is not one of " +
+                          enum_name_list(kInMarginNames));
+    }
     for (const auto& [e, what] : {std::pair{&r.start, "start"}, std::pair{&r.goal, "goal"}}) {
         if (!*e) continue;
         if ((*e)->index) {
@@ -253,7 +320,8 @@ Problem plan_problem(const PlanSetup& setup, const PlanningMap& map) {
 }
 
 PlanReport plan_on_map(const PlanningMap& map, Planner& planner, const Problem& problem,
-                       const PlanContext& context, SmoothMode smoothing) {
+                       const PlanContext& context, SmoothMode smoothing,
+                       const EndpointHandling& endpoints) {
     PlanReport report;
     report.smoothing = smoothing;
     const StopCondition* stop = context.stop;
@@ -286,13 +354,37 @@ PlanReport plan_on_map(const PlanningMap& map, Planner& planner, const Problem& 
                                "planner started; a longer time budget would help";
         }
     } else {
-        report = run_planner(planner, problem, context, smoothing, &map.clearance);
+        RunOptions options;
+        options.smoothing = smoothing;
+        options.clearance = &map.clearance;
+        // The smoothed path keeps the margin from the obstacles as read, in exact distance.
+        options.keep = {&map.original, map.inflate};
+        if (endpoints.in_margin == InMargin::Escape) options.escape_through = &map.original;
+        report = run_planner(planner, problem, context, options);
     }
+    const EndpointWords words{map, endpoints};
     // Endpoint errors are input errors: reported as such.
-    if (report.result.status == PlanStatus::InvalidStart)
-        throw ConfigError(describe_endpoint_problem(map, problem.start, "start"));
-    if (report.result.status == PlanStatus::InvalidGoal)
-        throw ConfigError(describe_endpoint_problem(map, problem.goal, "goal"));
+    for (const auto& [status, c, goal] :
+         {std::tuple{PlanStatus::InvalidStart, problem.start, false},
+          std::tuple{PlanStatus::InvalidGoal, problem.goal, true}}) {
+        if (report.result.status != status) continue;
+        std::string text = describe_named_endpoint_problem(map, c, words.endpoint(c, goal));
+        if (in_margin(map, c)) {
+            const std::string option = option_name("in_margin", endpoints.spelling);
+            text +=
+                " (refused by " + option + " refuse; " + option + " escape lets the path leave it)";
+        }
+        throw ConfigError(text);
+    }
+    for (const EndpointEscape& e : report.escapes) {
+        if (e.route.found()) {
+            report.warnings.push_back(words.escape(e, problem));
+        } else {
+            // No way out of the margin: the diagnosis names the point as it was given.
+            const Cell c = e.goal ? problem.goal : problem.start;
+            report.result.diagnosis = words.endpoint(c, e.goal) + " " + std::string(kNoWayOut);
+        }
+    }
     return report;
 }
 
@@ -329,7 +421,15 @@ PlanOutcome run_plan_request(const PlanSetup& setup, const PlanningMap& map, Pla
         };
         context.observer = &observer;
     }
-    out.report = plan_on_map(map, planner, problem, context, setup.smoothing);
+    EndpointHandling endpoints;
+    endpoints.in_margin = setup.in_margin;
+    endpoints.map_frame = setup.map_frame;
+    endpoints.spelling = r.spelling;
+    if (setup.map_frame) {
+        if (r.start && !r.start->index) endpoints.start_point = Point{r.start->x, r.start->y};
+        if (r.goal && !r.goal->index) endpoints.goal_point = Point{r.goal->x, r.goal->y};
+    }
+    out.report = plan_on_map(map, planner, problem, context, setup.smoothing, endpoints);
     out.start = problem.start;
     out.goal = problem.goal;
     out.motion = problem.motion;
@@ -364,12 +464,13 @@ PlanRequest plan_request_from_json(const json& body) {
     const JsonReader top(body, doc);
     top.object();
     static const std::vector<std::string> kKeys = {
-        "map",          "format",         "unknown",    "strict",           "max_cells",
-        "inflate",      "inflation_rule", "resolution", "origin",           "robot_radius",
-        "frame",        "start",          "goal",       "start_index",      "goal_index",
-        "connectivity", "corner",         "max_turn",   "max_turn_deg",     "max_length",
-        "planner",      "params",         "seed",       "threads",          "time_budget",
-        "max_memory",   "max_work",       "smooth",     "waypoint_spacing", "trace"};
+        "map",         "format",         "unknown",    "strict",      "max_cells",
+        "inflate",     "inflation_rule", "resolution", "origin",      "robot_radius",
+        "frame",       "start",          "goal",       "start_index", "goal_index",
+        "in_margin",   "connectivity",   "corner",     "max_turn",    "max_turn_deg",
+        "max_length",  "planner",        "params",     "seed",        "threads",
+        "time_budget", "max_memory",     "max_work",   "smooth",      "waypoint_spacing",
+        "trace"};
     top.check_keys(kKeys);
     if (top.has("max_turn") && top.has("max_turn_deg"))
         top.fail("give 'max_turn' or its old name 'max_turn_deg', not both");
@@ -405,6 +506,7 @@ PlanRequest plan_request_from_json(const json& body) {
     }
     optional_number("robot_radius", r.robot_radius);
     text("frame", r.frame);
+    text("in_margin", r.in_margin);
     for (const char* what : {"start", "goal"}) {
         std::optional<EndpointInput>& e = std::string_view(what) == "start" ? r.start : r.goal;
         const std::string index_key = std::string(what) + "_index";

@@ -227,7 +227,11 @@ Cell resolve_endpoint(const std::optional<std::string>& cell_text,
 }
 
 std::string describe_endpoint_problem(const PlanningMap& map, Cell c, std::string_view what) {
-    const std::string where = std::string(what) + " " + to_string(c);
+    return describe_named_endpoint_problem(map, c, std::string(what) + " " + to_string(c));
+}
+
+std::string describe_named_endpoint_problem(const PlanningMap& map, Cell c, std::string_view name) {
+    const std::string where(name);
     if (c.x < 0 || c.y < 0 || c.x >= map.width() || c.y >= map.height()) {
         return where + " is outside the map (" + std::to_string(map.width()) + "x" +
                std::to_string(map.height()) + ", x in 0.." + std::to_string(map.width() - 1) +

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "saco/core/motion.hpp"
 #include "saco/planners/registry.hpp"
 #include "support/cli_support.hpp"
 #include "support/test_support.hpp"
@@ -217,6 +218,46 @@ TEST_F(Cli, NothingIsWrittenOnFailure) {
     const CliRun g = saco("plan " + ok + " --goal 1,1 --json " + path("g.json"));
     expect_one_error_line(g, "goal");
     EXPECT_EQ(leftovers({"ok.txt"}), std::vector<std::string>{});
+}
+
+// A start inside the inflation margin (free as read) leaves it by its shortest way out: a warning
+// on stderr and in the JSON, named in the units the start was given in; refused on request.
+TEST_F(Cli, AStartInsideTheMarginLeavesIt) {
+    const std::string m = file("wall.txt",
+                               "0 0 0 0 0 0 0 0\n0 0 0 0 0 0 0 0\n0 0 1 1 1 1 0 0\n"
+                               "0 0 0 0 0 0 0 0\n0 0 0 0 0 0 0 0\n0 0 0 0 0 0 0 0\n");
+    const CliRun r =
+        saco("plan " + m + " --inflate 1 --start 3,3 --goal 7,5 --planner astar" + " --json -");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string warning =
+        "start (3,3) is inside the inflation margin of an obstacle: planned from (3,4), the end "
+        "of its shortest way out through cells free in the map as read (1 cell)";
+    EXPECT_EQ(r.err, "warning: " + warning + "\n");
+    const auto doc = nlohmann::json::parse(r.out);
+    EXPECT_EQ(doc["warnings"], nlohmann::json::array({warning}));
+    EXPECT_EQ(doc["start"], nlohmann::json::array({3, 3}));
+    EXPECT_EQ(doc["path"][0], nlohmann::json::array({3, 3}));
+    EXPECT_EQ(doc["path"][1], nlohmann::json::array({3, 4}));
+    EXPECT_DOUBLE_EQ(doc["metrics"]["length"].get<double>(), 1.0 + 3.0 + kSqrt2);
+    EXPECT_DOUBLE_EQ(doc["cost"].get<double>(), 1.0 + 3.0 + kSqrt2);
+    // In the map frame: the point as given and the way out in map units.
+    const CliRun world = saco("plan " + m + " --inflate 1 --resolution 0.5 --frame map" +
+                              " --start 1.6,1.2 --goal 3.7,0.2 --planner astar --json -");
+    ASSERT_EQ(world.code, 0) << world.err;
+    EXPECT_EQ(world.err,
+              "warning: start (1.6, 1.2) is inside the inflation margin of an obstacle: planned "
+              "from (1.75, 0.75), the end of its shortest way out through cells free in the map "
+              "as read (0.5 map units)\n");
+    // Plans that needed no escape say nothing.
+    const CliRun plain = saco("plan " + m + " --inflate 1 --start 3,4 --goal 7,5 --json -");
+    ASSERT_EQ(plain.code, 0) << plain.err;
+    EXPECT_EQ(plain.err, "");
+    EXPECT_EQ(nlohmann::json::parse(plain.out)["warnings"], nlohmann::json::array());
+    expect_one_error_line(saco("plan " + m + " --inflate 1 --start 3,3 --in-margin refuse"),
+                          "start (3,3) is inside the inflation margin of an obstacle (refused by "
+                          "--in-margin refuse; --in-margin escape lets the path leave it)");
+    expect_one_error_line(saco("plan " + m + " --inflate 1 --start 3,2"),
+                          "start (3,2) is on an obstacle");
 }
 
 TEST_F(Cli, ScenCheckOptimal) {

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "saco/core/enum_names.hpp"
 #include "saco/core/frame.hpp"
 #include "saco/core/params.hpp"
 #include "saco/core/problem.hpp"
@@ -47,6 +48,17 @@ struct EndpointInput {
     static EndpointInput cell(double cx, double cy) { return {cx, cy, std::nullopt}; }
     static EndpointInput paper_index(long long i) { return {0.0, 0.0, i}; }
 };
+
+/// What a start or goal inside the inflation margin (free in the map as read, blocked after
+/// inflation) does: leave it by its cheapest way out through cells free in the map as read, with
+/// a warning (Escape, the default, as Navigation2's planners tolerate), or make the request an
+/// error (Refuse, saco's behaviour before). An endpoint on an obstacle is an error either way.
+enum class InMargin { Escape, Refuse };
+
+inline constexpr EnumNames<InMargin, 2> kInMarginNames = {{
+    {InMargin::Escape, "escape"},
+    {InMargin::Refuse, "refuse"},
+}};
 
 /// The colony trace of a request: the best path and the pheromone every `every` iterations.
 struct PlanTraceOptions {
@@ -78,6 +90,7 @@ struct PlanRequest {
     std::string frame = "grid";          ///< grid: cells, row 0 at the top; map: map units, y up
     std::optional<EndpointInput> start;  ///< unset: 0,0
     std::optional<EndpointInput> goal;   ///< unset: the bottom-right cell
+    std::string in_margin = "escape";    ///< an endpoint inside the margin: escape or refuse
 
     // --- the motion model and the path's limits
     long long connectivity = 8;
@@ -112,6 +125,7 @@ struct PlanSetup {
     MotionModel motion;
     Constraints constraints;  ///< max_length still in the request's frame (see plan_problem)
     bool map_frame = false;
+    InMargin in_margin = InMargin::Escape;
     PlanningMapOptions map_options;  ///< stop and memory are set by prepare_plan_map
     ResourceLimits limits;
 
@@ -155,8 +169,10 @@ struct PlanOutcome {
 
 /// Plans `setup` on the prepared `map` with `planner` (from setup.make_planner(), or one reused
 /// for the same configuration) under `stop` (may be null: the request's time budget is the
-/// caller's to arm on it). An endpoint outside the map or blocked is a ConfigError
-/// (describe_endpoint_problem); a map cut short by `stop` gives a not_found report saying so.
+/// caller's to arm on it). An endpoint outside the map or on an obstacle is a ConfigError
+/// (describe_endpoint_problem, naming the point as the request gave it); one inside the margin
+/// escapes it or is refused as setup.in_margin says; a map cut short by `stop` gives a
+/// not_found report saying so.
 PlanOutcome run_plan_request(const PlanSetup& setup, const PlanningMap& map, Planner& planner,
                              const StopCondition* stop);
 
@@ -170,10 +186,26 @@ nlohmann::json plan_document(const PlanOutcome& outcome, const PlanningMap& map)
 /// naming the bad or unknown key; values are checked by check_plan_request.
 PlanRequest plan_request_from_json(const nlohmann::json& body);
 
+/// How plan_on_map treats an endpoint inside the margin and names the endpoints in its messages
+/// and warnings.
+struct EndpointHandling {
+    InMargin in_margin = InMargin::Escape;
+    /// Name points and lengths in map units (the map's frame) instead of cells.
+    bool map_frame = false;
+    /// The endpoints as given, in map units (map frame); unset: their cells' centres.
+    std::optional<Point> start_point, goal_point;
+    OptionSpelling spelling = OptionSpelling::Cli;  ///< how the messages name --in-margin
+};
+
 /// The planning step once the map is loaded and the endpoints resolved (run_plan_request's
 /// core, for callers with their own Problem): the planner and the smoothing, or, when
-/// context.stop already fired while the map was prepared, a not_found report saying so.
+/// context.stop already fired while the map was prepared, a not_found report saying so. The
+/// smoothing keeps the margin (map.inflate) from the map as read (KeepClearance). An endpoint
+/// inside the margin escapes it (run_planner's RunOptions::escape_through) with a warning in
+/// report.warnings naming the point and the route's length, or, with InMargin::Refuse, is a
+/// ConfigError.
 PlanReport plan_on_map(const PlanningMap& map, Planner& planner, const Problem& problem,
-                       const PlanContext& context, SmoothMode smoothing);
+                       const PlanContext& context, SmoothMode smoothing,
+                       const EndpointHandling& endpoints = {});
 
 }  // namespace saco

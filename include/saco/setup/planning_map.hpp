@@ -136,5 +136,8 @@ Cell resolve_endpoint(const std::optional<std::string>& cell_text,
 /// ConfigError naming the endpoint and the reason when it is outside the map or blocked
 /// (including blocked by inflation); used to report invalid_start / invalid_goal clearly.
 std::string describe_endpoint_problem(const PlanningMap& map, Cell c, std::string_view what);
+/// The same with the endpoint named `name` (e.g. "start (1.25, 2.5)", the point as given in map
+/// units) instead of `what` and the cell.
+std::string describe_named_endpoint_problem(const PlanningMap& map, Cell c, std::string_view name);
 
 }  // namespace saco
