@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -27,16 +28,40 @@ bool plan_with_escapes(Planner& planner, const Problem& problem, const PlanConte
                        const RunOptions& options, PlanReport& report) {
     const Grid& read = *options.escape_through;
     const Grid& grid = problem.grid;
-    const auto in_margin = [&](Cell c) {
-        return grid.in_bounds(c) && read.in_bounds(c) && !grid.is_free(c) && read.is_free(c);
+    const CostLayer* costs = problem.costs;
+    // A lethal cell of a cost layer is an obstacle even where the map as read is free there
+    // (a costmap beside the map): it is never escaped from nor through.
+    const auto lethal = [costs](Cell c) {
+        return costs != nullptr && costs->in_bounds(c) && costs->at(c) == kLethalCost;
     };
+    const auto in_margin = [&](Cell c) {
+        return grid.in_bounds(c) && read.in_bounds(c) && !grid.is_free(c) && read.is_free(c) &&
+               !lethal(c);
+    };
+    // With a weighed cost layer the way out is the cheapest by the planners' own objective
+    // (Smac 2D's length x (1 + W cost / 252)), so the inscribed cells are left soonest.
+    const bool weighed = weighs_costs(problem);
+    EscapeMoveCost move_cost = options.escape_cost;
+    if (!move_cost && weighed) {
+        move_cost = [costs, w = problem.cost_travel_multiplier](Cell, Cell to, double length) {
+            const std::uint8_t c = costs->at(to);
+            return c == kLethalCost ? std::numeric_limits<double>::infinity()
+                                    : length * cost_travel_factor(c, w);
+        };
+    } else if (!move_cost && costs != nullptr) {
+        move_cost = [costs](Cell, Cell to, double length) {
+            return costs->at(to) == kLethalCost ? std::numeric_limits<double>::infinity() : length;
+        };
+    }
+    // The planners' cost of a route: its objective when costs are weighed, else its length.
+    const auto route_cost = [weighed](const EscapeRoute& e) { return weighed ? e.cost : e.length; };
     const bool start_in = in_margin(problem.start), goal_in = in_margin(problem.goal);
     if (!start_in && !goal_in) return false;
     if ((!start_in && !grid.is_free(problem.start)) || (!goal_in && !grid.is_free(problem.goal)))
         return false;
     EscapeRoute out, in;
     if (start_in) {
-        out = escape_route(read, grid, problem.start, problem.motion, options.escape_cost,
+        out = escape_route(read, grid, problem.start, problem.motion, move_cost,
                            goal_in ? std::optional<Cell>(problem.goal) : std::nullopt, false);
         if (!out.found()) {
             no_way_out(context, false, report);
@@ -50,15 +75,14 @@ bool plan_with_escapes(Planner& planner, const Problem& problem, const PlanConte
             r.stop_reason = StopReason::Completed;
             r.seed = context.seed;
             r.path = out.cells;
-            r.cost = out.length;
+            r.cost = route_cost(out);
             report.escapes.push_back({false, std::move(out), true});
             return true;
         }
         report.escapes.push_back({false, out, false});
     }
     if (goal_in) {
-        in = escape_route(read, grid, problem.goal, problem.motion, options.escape_cost,
-                          std::nullopt, true);
+        in = escape_route(read, grid, problem.goal, problem.motion, move_cost, std::nullopt, true);
         if (!in.found()) {
             no_way_out(context, true, report);
             return true;
@@ -68,8 +92,10 @@ bool plan_with_escapes(Planner& planner, const Problem& problem, const PlanConte
     Constraints limits = problem.constraints;
     if (std::isfinite(limits.max_length))
         limits.max_length = std::max(0.0, limits.max_length - out.length - in.length);
-    const Problem part{grid, start_in ? out.exit(false) : problem.start,
-                       goal_in ? in.exit(true) : problem.goal, problem.motion, limits};
+    Problem part{grid, start_in ? out.exit(false) : problem.start,
+                 goal_in ? in.exit(true) : problem.goal, problem.motion, limits};
+    part.costs = problem.costs;
+    part.cost_travel_multiplier = problem.cost_travel_multiplier;
     report.result = planner.plan(part, context);
     PlanResult& r = report.result;
     if (!r.solved()) return true;
@@ -79,7 +105,7 @@ bool plan_with_escapes(Planner& planner, const Problem& problem, const PlanConte
     path.insert(path.end(), r.path.begin(), r.path.end());
     if (goal_in) path.insert(path.end(), in.cells.begin() + 1, in.cells.end());
     r.path = std::move(path);
-    r.cost += out.length + in.length;
+    r.cost += route_cost(out) + route_cost(in);
     return true;
 }
 

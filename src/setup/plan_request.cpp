@@ -73,7 +73,8 @@ MapFrame checked_frame(const PlanRequest& r, const Namer& name) {
 /// Free in the map as read, blocked after inflation (and not unknown).
 bool in_margin(const PlanningMap& map, Cell c) {
     return map.complete && map.grid.in_bounds(c) && map.original.is_free(c) &&
-           !map.grid.is_free(c) && !map.is_unknown(c);
+           !map.grid.is_free(c) && !map.is_unknown(c) &&
+           (map.costs.empty() || map.costs.at(c) != kLethalCost);
 }
 
 /// The words of plan_on_map's messages: points and lengths in the units the request used.
@@ -108,6 +109,10 @@ struct EndpointWords {
         }
         return text;
     }
+    /// Weighed costs make the way out the cheapest by the objective, not the shortest.
+    static std::string way(const Problem& problem) {
+        return weighs_costs(problem) ? "cheapest" : "shortest";
+    }
     std::string escape(const EndpointEscape& e, const Problem& problem) const {
         const EscapeRoute& r = e.route;
         if (e.direct) {
@@ -118,13 +123,13 @@ struct EndpointWords {
         }
         if (e.goal) {
             return endpoint(problem.goal, true) + " is inside the inflation margin of an " +
-                   "obstacle: planned to " + place(r.exit(true)) +
-                   ", the end of its shortest way in through cells free in the map as read (" +
+                   "obstacle: planned to " + place(r.exit(true)) + ", the end of its " +
+                   way(problem) + " way in through cells free in the map as read (" +
                    length(r.length) + ")";
         }
         return endpoint(problem.start, false) + " is inside the inflation margin of an " +
-               "obstacle: planned from " + place(r.exit(false)) +
-               ", the end of its shortest way out through cells free in the map as read (" +
+               "obstacle: planned from " + place(r.exit(false)) + ", the end of its " +
+               way(problem) + " way out through cells free in the map as read (" +
                length(r.length) + ")";
     }
 };
@@ -509,14 +514,40 @@ PlanRequest plan_request_from_json(const json& body) {
     JsonDocument doc("plan request");
     const JsonReader top(body, doc);
     top.object();
-    static const std::vector<std::string> kKeys = {
-        "map",         "format",         "unknown",    "strict",      "max_cells",
-        "inflate",     "inflation_rule", "resolution", "origin",      "robot_radius",
-        "frame",       "start",          "goal",       "start_index", "goal_index",
-        "in_margin",   "connectivity",   "corner",     "max_turn",    "max_turn_deg",
-        "max_length",  "planner",        "params",     "seed",        "threads",
-        "time_budget", "max_memory",     "max_work",   "smooth",      "waypoint_spacing",
-        "trace",       "inflation_radius", "cost_scaling_factor", "cost_travel_multiplier"};
+    static const std::vector<std::string> kKeys = {"map",
+                                                   "format",
+                                                   "unknown",
+                                                   "strict",
+                                                   "max_cells",
+                                                   "inflate",
+                                                   "inflation_rule",
+                                                   "resolution",
+                                                   "origin",
+                                                   "robot_radius",
+                                                   "frame",
+                                                   "start",
+                                                   "goal",
+                                                   "start_index",
+                                                   "goal_index",
+                                                   "in_margin",
+                                                   "connectivity",
+                                                   "corner",
+                                                   "max_turn",
+                                                   "max_turn_deg",
+                                                   "max_length",
+                                                   "planner",
+                                                   "params",
+                                                   "seed",
+                                                   "threads",
+                                                   "time_budget",
+                                                   "max_memory",
+                                                   "max_work",
+                                                   "smooth",
+                                                   "waypoint_spacing",
+                                                   "trace",
+                                                   "inflation_radius",
+                                                   "cost_scaling_factor",
+                                                   "cost_travel_multiplier"};
     top.check_keys(kKeys);
     if (top.has("max_turn") && top.has("max_turn_deg"))
         top.fail("give 'max_turn' or its old name 'max_turn_deg', not both");

@@ -300,7 +300,13 @@ std::string describe_named_endpoint_problem(const PlanningMap& map, Cell c, std:
     if (!map.complete) return {};  // the obstacles were not read
     if (map.is_unknown(c)) return where + " is in an unknown cell (the map does not know it)";
     if (map.original.is_blocked(c)) return where + " is on an obstacle";
-    if (map.grid.is_blocked(c)) return where + " is inside the inflation margin of an obstacle";
+    if (!map.costs.empty() && map.costs.at(c) == kLethalCost)
+        return where + " is on a lethal cell of the costmap (cost 254)";
+    if (map.grid.is_blocked(c)) {
+        if (!map.costs.empty() && map.costs.at(c) == kInscribedCost)
+            return where + " is inside the inscribed radius of an obstacle (cost 253)";
+        return where + " is inside the inflation margin of an obstacle";
+    }
     return {};
 }
 

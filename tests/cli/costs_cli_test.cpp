@@ -90,5 +90,41 @@ TEST_F(Costs, RefusalsNameTheRule) {
         << r.err;
 }
 
+// A start on an inscribed cell (253) of a costmap leaves it the cheapest way, with a warning;
+// one on a lethal cell (254) is an error even where the map beside it is free.
+TEST_F(Costs, AStartOnAnInscribedCellEscapesTheCheapestWay) {
+    const std::string pgm = file("costs.pgm",
+                                 "P2\n5 3\n255\n"
+                                 "253 253 254 0 0\n"
+                                 "253 100 254 0 0\n"
+                                 "0 0 0 0 0\n");
+    const auto r = saco("plan " + pgm + " --costmap " + pgm +
+                        " --planner astar --start 0,0 --goal 4,0 --cost-travel-multiplier 2 "
+                        "--json -");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json doc = json::parse(r.out);
+    ASSERT_EQ(doc["warnings"].size(), 1u) << r.out;
+    EXPECT_NE(doc["warnings"][0].get<std::string>().find("cheapest way out"), std::string::npos)
+        << doc["warnings"];
+    // Out through the 100 cell (1 + 2 * 100 / 252 for a diagonal, the shortest being through a
+    // 253 cell), then along the bottom row and up: the objective counts the way out.
+    const json& m = doc["metrics"];
+    EXPECT_NEAR(m["path_cost"].get<double>(), doc["cost"].get<double>(), 1e-9) << r.out;
+    EXPECT_EQ(doc["path"][1], json::array({1, 1})) << doc["path"];
+
+    const auto refused = saco("plan " + pgm + " --costmap " + pgm +
+                              " --planner astar --start 0,0 --goal 4,0 --in-margin refuse");
+    EXPECT_EQ(refused.code, 1);
+    EXPECT_NE(refused.err.find("inscribed radius of an obstacle (cost 253)"), std::string::npos)
+        << refused.err;
+
+    const std::string map = file("map.txt", "0 0 0 0 0\n0 0 0 0 0\n0 0 0 0 0\n");
+    const auto lethal =
+        saco("plan " + map + " --costmap " + pgm + " --planner astar --start 2,0 --goal 4,2");
+    EXPECT_EQ(lethal.code, 1);
+    EXPECT_NE(lethal.err.find("lethal cell of the costmap (cost 254)"), std::string::npos)
+        << lethal.err;
+}
+
 }  // namespace
 }  // namespace saco

@@ -9,7 +9,9 @@
 #include <limits>
 #include <queue>
 
+#include "saco/map/cost_inflation.hpp"
 #include "saco/map/inflation.hpp"
+#include "saco/metrics/path_metrics.hpp"
 #include "saco/planners/plan_report.hpp"
 #include "saco/planners/registry.hpp"
 #include "support/test_support.hpp"
@@ -306,6 +308,87 @@ TEST_P(PlannerEscape, TheRangeLimitCountsTheEscapes) {
 
 INSTANTIATE_TEST_SUITE_P(All, PlannerEscape, ::testing::ValuesIn(test::planner_names()),
                          test::PlannerTestName{});
+
+// --- with a cost layer ------------------------------------------------------------------------
+
+/// A room whose wall's inscribed cells (cost 253) hold the start: the planning grid blocks the
+/// 253 and 254 cells, as a PlanningMap does.
+struct CostedRoom {
+    Grid read = test::grid_from_rows({
+        "..............",
+        "..############",
+        "..............",
+        "..............",
+        "..............",
+        "..............",
+        "..............",
+        "..............",
+    });
+    CostLayer costs = inflate_costs(read, {}, CostInflation{5.0, 0.5, 1.0, 1.0});
+    Grid planning = blocked_by_costs();
+
+    Grid blocked_by_costs() const {
+        Grid g = read;
+        for (std::int32_t y = 0; y < g.height(); ++y)
+            for (std::int32_t x = 0; x < g.width(); ++x)
+                if (is_obstacle_cost(costs.at({x, y}))) g.set_blocked({x, y}, true);
+        return g;
+    }
+};
+
+TEST(CostedEscape, TheWayOutIsTheCheapestAndItsCostCounts) {
+    const CostedRoom room;
+    const Problem base{room.planning, {8, 2}, {8, 7}};
+    ASSERT_EQ(room.costs.at(base.start), kInscribedCost);
+    for (const double w : {0.0, 2.0, 10.0}) {
+        Problem p = base;
+        p.costs = &room.costs;
+        p.cost_travel_multiplier = w;
+        for (const std::string name : {"dijkstra", "astar"}) {
+            auto planner = make_planner(name);
+            RunOptions options;
+            options.escape_through = &room.read;
+            const PlanReport r = run_planner(*planner, p, {}, options);
+            ASSERT_EQ(r.result.status, PlanStatus::Solved) << name << " W " << w;
+            ASSERT_EQ(r.escapes.size(), 1u);
+            const EscapeRoute& out = r.escapes[0].route;
+            EXPECT_EQ(room.costs.at(out.exit(false)) < kInscribedCost, true);
+            // The planner's objective over the whole path, escape included, is the metric's.
+            ASSERT_TRUE(r.metrics && r.metrics->path_cost);
+            EXPECT_NEAR(r.result.cost, *r.metrics->path_cost, 1e-9 * r.result.cost)
+                << name << " W " << w;
+            EXPECT_NEAR(*r.metrics->path_cost,
+                        path_cost(std::span<const Cell>(r.result.path), room.costs, w), 1e-12);
+            // The escape is the cheapest way to its exit by that objective.
+            const EscapeMoveCost smac = [&](Cell, Cell to, double len) {
+                return len * cost_travel_factor(room.costs.at(to), w);
+            };
+            const std::vector<double> best = reference_costs(room.read, p.start, p.motion, smac);
+            EXPECT_NEAR(out.cost, best[static_cast<std::size_t>(room.read.index(out.exit(false)))],
+                        1e-9);
+            if (w > 0.0) {
+                EXPECT_GT(out.cost, out.length);  // the inscribed cells weigh
+            }
+        }
+    }
+}
+
+TEST(CostedEscape, ALethalCostIsNeverEscaped) {
+    const CostedRoom room;
+    // A costmap beside the map may mark lethal a cell the map as read leaves free.
+    std::vector<std::uint8_t> values = room.costs.data();
+    values[static_cast<std::size_t>(room.read.index({8, 2}))] = kLethalCost;
+    const CostLayer marked(room.costs.width(), room.costs.height(), std::move(values));
+    Problem p{room.planning, {8, 2}, {8, 7}};
+    p.costs = &marked;
+    p.cost_travel_multiplier = 1.0;
+    auto planner = make_planner("astar");
+    RunOptions options;
+    options.escape_through = &room.read;
+    const PlanReport r = run_planner(*planner, p, {}, options);
+    EXPECT_EQ(r.result.status, PlanStatus::InvalidStart);
+    EXPECT_TRUE(r.escapes.empty());
+}
 
 }  // namespace
 }  // namespace saco
