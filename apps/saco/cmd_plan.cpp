@@ -48,6 +48,11 @@ std::string format_metrics(const PathMetrics& m) {
         std::snprintf(buf, sizeof buf, ", path cost %.4f", *m.path_cost);
         text += buf;
     }
+    if (m.near_length) {
+        std::snprintf(buf, sizeof buf, ", near obstacles %.4f (within %.4g)", *m.near_length,
+                      m.near_distance);
+        text += buf;
+    }
     return text;
 }
 
@@ -99,6 +104,10 @@ void print_summary(const PlanArgs& a, const PlanRequest& request, const Planning
                             *report.metrics->mean_clearance * f.resolution);
             if (report.metrics->path_cost)
                 std::printf(", path cost %.4f", *report.metrics->path_cost * f.resolution);
+            if (report.metrics->near_length)
+                std::printf(", near obstacles %.4f (within %.4g)",
+                            *report.metrics->near_length * f.resolution,
+                            report.metrics->near_distance * f.resolution);
         }
         std::printf(" (map units)\n");
     }
@@ -120,6 +129,7 @@ bool write_pictures(const PlanArgs& a, const PlanRequest& request, const Plannin
     MapPicture pic;
     pic.grid = &map.grid;
     pic.original = &map.original;
+    if (!map.costs.empty()) pic.costs = &map.costs;
     pic.start = problem.start;
     pic.goal = problem.goal;
     pic.max_px = a.picture_size;

@@ -47,6 +47,7 @@ PlanReport execute(const Request& request, const RunSpec& spec, Planner& planner
     options.clearance = &map.map->clearance;
     // As saco plan: the smoothed path keeps the margin from the obstacles as read.
     options.keep = {&map.map->original, map.map->inflate};
+    options.near_distance = near_distance_cells(*map.map);
     return run_planner(planner, problem, ctx, options);
 }
 

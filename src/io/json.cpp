@@ -159,7 +159,9 @@ json to_json(const PathMetrics& m) {
             {"max_turn_deg", json_number(m.max_turn_deg)},
             {"min_clearance", m.min_clearance ? json_number(*m.min_clearance) : json(nullptr)},
             {"mean_clearance", m.mean_clearance ? json_number(*m.mean_clearance) : json(nullptr)},
-            {"path_cost", m.path_cost ? json_number(*m.path_cost) : json(nullptr)}};
+            {"path_cost", m.path_cost ? json_number(*m.path_cost) : json(nullptr)},
+            {"near_distance", m.near_length ? json_number(m.near_distance) : json(nullptr)},
+            {"near_length", m.near_length ? json_number(*m.near_length) : json(nullptr)}};
 }
 
 json to_json(const SearchStats& s) {
@@ -287,6 +289,9 @@ json metrics_json(const PathMetrics& m, double resolution) {
     j["mean_clearance_m"] =
         m.mean_clearance ? json_number(*m.mean_clearance * resolution) : json(nullptr);
     j["path_cost_m"] = m.path_cost ? json_number(*m.path_cost * resolution) : json(nullptr);
+    j["near_distance_m"] =
+        m.near_length ? json_number(m.near_distance * resolution) : json(nullptr);
+    j["near_length_m"] = m.near_length ? json_number(*m.near_length * resolution) : json(nullptr);
     return j;
 }
 

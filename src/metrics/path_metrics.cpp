@@ -34,7 +34,8 @@ std::vector<Point> to_points(std::span<const Cell> cells) {
     return pts;
 }
 
-PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* field) {
+PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* field,
+                            double near_distance) {
     std::vector<Point> pts;
     pts.reserve(input.size());
     for (Point p : input) {
@@ -61,7 +62,10 @@ PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* f
         long long last_sq = -1;
         double sum = 0.0;
         long long samples_seen = 0;
-        const auto visit = [&](Point p) {
+        const bool near_asked = near_distance > 0.0;
+        const double near_sq = near_distance * near_distance;
+        double near = 0.0;
+        const auto visit = [&](Point p, double step) {
             const Cell c = sample_cell(p);
             if (!(c == last)) {
                 last = c;
@@ -72,27 +76,34 @@ PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* f
             if (last_sq >= 0) {
                 sum += std::sqrt(static_cast<double>(last_sq));
                 ++samples_seen;
+                if (static_cast<double>(last_sq) <= near_sq) near += step;
             }
         };
-        visit(pts.front());
+        visit(pts.front(), 0.0);
         for (std::size_t i = 1; i < pts.size(); ++i) {
             const double len = std::hypot(pts[i].x - pts[i - 1].x, pts[i].y - pts[i - 1].y);
             const int samples = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
             for (int s = 1; s <= samples; ++s) {
                 const double t = static_cast<double>(s) / samples;
                 visit({pts[i - 1].x + t * (pts[i].x - pts[i - 1].x),
-                       pts[i - 1].y + t * (pts[i].y - pts[i - 1].y)});
+                       pts[i - 1].y + t * (pts[i].y - pts[i - 1].y)},
+                      len / samples);
             }
         }
         if (least >= 0) m.min_clearance = std::sqrt(static_cast<double>(least));
         if (samples_seen > 0) m.mean_clearance = sum / static_cast<double>(samples_seen);
+        if (near_asked) {
+            m.near_distance = near_distance;
+            m.near_length = near;
+        }
     }
     return m;
 }
 
-PathMetrics compute_metrics(std::span<const Cell> cells, const DistanceField* field) {
+PathMetrics compute_metrics(std::span<const Cell> cells, const DistanceField* field,
+                            double near_distance) {
     const auto pts = to_points(cells);
-    return compute_metrics(std::span<const Point>(pts), field);
+    return compute_metrics(std::span<const Point>(pts), field, near_distance);
 }
 
 double path_cost(std::span<const Cell> cells, const CostLayer& costs, double multiplier) {

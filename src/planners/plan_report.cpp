@@ -127,14 +127,15 @@ PlanReport run_planner(Planner& planner, const Problem& problem, const PlanConte
         !plan_with_escapes(planner, problem, context, options, report))
         report.result = planner.plan(problem, context);
     if (!report.result.solved()) return report;
-    report.metrics = compute_metrics(std::span<const Cell>(report.result.path), options.clearance);
+    report.metrics = compute_metrics(std::span<const Cell>(report.result.path), options.clearance,
+                                     options.near_distance);
     if (problem.costs != nullptr)
         report.metrics->path_cost = path_cost(std::span<const Cell>(report.result.path),
                                               *problem.costs, problem.cost_travel_multiplier);
     if (options.smoothing != SmoothMode::None) {
         report.waypoints = smooth(problem, report.result.path, options.smoothing, {}, options.keep);
-        report.smoothed_metrics =
-            compute_metrics(std::span<const Point>(report.waypoints), options.clearance);
+        report.smoothed_metrics = compute_metrics(std::span<const Point>(report.waypoints),
+                                                  options.clearance, options.near_distance);
     }
     return report;
 }

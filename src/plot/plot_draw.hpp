@@ -57,6 +57,7 @@ inline constexpr Rgb kObstacle{0.17, 0.17, 0.17};  ///< map obstacles
 inline constexpr Rgb kMargin{0.74, 0.74, 0.74};    ///< inflation margin
 inline constexpr Rgb kNoValue{0.80, 0.80, 0.80};   ///< heat map cells without a value
 inline constexpr Rgb kUnknown{0.55, 0.60, 0.70};   ///< map cells marked unknown (slate)
+inline constexpr Rgb kCostly{0.95, 0.55, 0.20};    ///< the costliest free cell (252), amber
 inline constexpr Rgb kStart{0.10, 0.62, 0.22};     ///< start marker
 inline constexpr Rgb kGoal{0.84, 0.15, 0.16};      ///< goal marker
 inline constexpr double kTitleSize = 16.0;

@@ -284,7 +284,7 @@ std::vector<int> dash_styles(const std::vector<PathLayer>& paths) {
 }
 
 std::vector<LegendEntry> map_legend(const MapPicture& p, bool any_obstacle, bool any_margin,
-                                    bool any_unknown) {
+                                    bool any_unknown, bool any_cost) {
     std::vector<LegendEntry> entries;
     const std::vector<int> styles = dash_styles(p.paths);
     for (std::size_t i = 0; i < p.paths.size(); ++i) {
@@ -317,6 +317,10 @@ std::vector<LegendEntry> map_legend(const MapPicture& p, bool any_obstacle, bool
     if (any_unknown) {
         entries.push_back({LegendEntry::Kind::Swatch, "unknown", kUnknown, false, false, ""});
     }
+    if (any_cost) {
+        entries.push_back({LegendEntry::Kind::Swatch, "cost 1-252 (deeper: costlier)", kCostly,
+                           false, false, ""});
+    }
     return entries;
 }
 
@@ -328,6 +332,12 @@ const Grid& checked_grid(const MapPicture& p) {
         (p.original->width() != p.grid->width() || p.original->height() != p.grid->height())) {
         throw ConfigError("map picture: original grid is " + std::to_string(p.original->width()) +
                           "x" + std::to_string(p.original->height()) + ", inflated grid is " +
+                          std::to_string(p.grid->width()) + "x" + std::to_string(p.grid->height()));
+    }
+    if (p.costs != nullptr &&
+        (p.costs->width() != p.grid->width() || p.costs->height() != p.grid->height())) {
+        throw ConfigError("map picture: cost layer is " + std::to_string(p.costs->width()) + "x" +
+                          std::to_string(p.costs->height()) + ", grid is " +
                           std::to_string(p.grid->width()) + "x" + std::to_string(p.grid->height()));
     }
     if (p.unknown != nullptr && !p.unknown->empty() &&
@@ -365,8 +375,14 @@ MapPlan plan_map(const MapPicture& p) {
         any_unknown =
             std::find_if(u.begin(), u.end(), [](std::uint8_t v) { return v != 0; }) != u.end();
     }
+    bool any_cost = false;
+    if (p.costs != nullptr) {
+        const auto& c = p.costs->data();
+        for (std::size_t i = 0; i < g.size() && !any_cost; ++i)
+            any_cost = g[i] == 0 && c[i] > kFreeCost && c[i] <= kMaxTraversableCost;
+    }
     MapPlan plan;
-    plan.legend = map_legend(p, any_obstacle, any_margin, any_unknown);
+    plan.legend = map_legend(p, any_obstacle, any_margin, any_unknown, any_cost);
     Measurer m;
     const ImageSize side = legend_size(m.get(), plan.legend);
     plan.frame = layout_frame(m.get(), grid.width(), grid.height(), cp, p.axes, p.title, side,
@@ -509,7 +525,7 @@ std::uint32_t pixel_of(Rgb c) {
 /// Cells smaller than a pixel: each pixel of the map area takes the strongest class of the
 /// cells that fall in it (an obstacle anywhere in a block shows), painted 1:1 from an image.
 template <typename ClassOf>
-void paint_classes(cairo_t* cr, const Frame& f, ClassOf class_of) {
+void paint_classes(cairo_t* cr, const Frame& f, ClassOf class_of, bool clear_free = false) {
     const int iw = std::max(1, static_cast<int>(f.map_w));
     const int ih = std::max(1, static_cast<int>(f.map_h));
     std::vector<std::uint8_t> best(static_cast<std::size_t>(iw) * ih, 0);
@@ -523,7 +539,9 @@ void paint_classes(cairo_t* cr, const Frame& f, ClassOf class_of) {
             row[px] = std::max(row[px], k);
         }
     }
-    SurfacePtr image(cairo_image_surface_create(CAIRO_FORMAT_RGB24, iw, ih));
+    // Over a cost shading, free pixels are left transparent so the shading shows.
+    SurfacePtr image(
+        cairo_image_surface_create(clear_free ? CAIRO_FORMAT_ARGB32 : CAIRO_FORMAT_RGB24, iw, ih));
     if (cairo_surface_status(image.get()) != CAIRO_STATUS_SUCCESS) {
         cairo_set_source_surface(cr, image.get(), 0.0, 0.0);  // puts cr in the error state
         return;
@@ -532,7 +550,9 @@ void paint_classes(cairo_t* cr, const Frame& f, ClassOf class_of) {
     unsigned char* data = cairo_image_surface_get_data(image.get());
     const int stride = cairo_image_surface_get_stride(image.get());
     std::uint32_t colours[4];
-    for (int k = 0; k < 4; ++k) colours[k] = pixel_of(kClassColours[k]);
+    for (int k = 0; k < 4; ++k)
+        colours[k] = pixel_of(kClassColours[k]) | (clear_free ? 0xff000000u : 0u);
+    if (clear_free) colours[0] = 0;
     for (int y = 0; y < ih; ++y) {
         auto* row = reinterpret_cast<std::uint32_t*>(data + y * stride);
         const std::uint8_t* b = best.data() + static_cast<std::size_t>(y) * iw;
@@ -544,6 +564,50 @@ void paint_classes(cairo_t* cr, const Frame& f, ClassOf class_of) {
     cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
     cairo_rectangle(cr, f.map_x, f.map_y, iw, ih);
     cairo_fill(cr);
+    cairo_restore(cr);
+}
+
+/// The shade of a free cell of cost c (1-252): white blended towards kCostly by c / 252.
+Rgb cost_shade(std::uint8_t c) {
+    const double t = static_cast<double>(c) / static_cast<double>(kMaxTraversableCost);
+    return {1.0 + t * (kCostly.r - 1.0), 1.0 + t * (kCostly.g - 1.0), 1.0 + t * (kCostly.b - 1.0)};
+}
+
+/// The cost layer's free cells, one image pixel a cell, scaled onto the map area (nearest cell).
+void paint_costs(cairo_t* cr, const Frame& f, const Grid& grid, const CostLayer& costs) {
+    const int w = grid.width(), h = grid.height();
+    SurfacePtr image(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h));
+    if (cairo_surface_status(image.get()) != CAIRO_STATUS_SUCCESS) {
+        cairo_set_source_surface(cr, image.get(), 0.0, 0.0);  // puts cr in the error state
+        return;
+    }
+    cairo_surface_flush(image.get());
+    unsigned char* data = cairo_image_surface_get_data(image.get());
+    const int stride = cairo_image_surface_get_stride(image.get());
+    std::uint32_t shades[kMaxTraversableCost + 1];
+    for (int c = 0; c <= kMaxTraversableCost; ++c)
+        shades[c] = pixel_of(cost_shade(static_cast<std::uint8_t>(c)));
+    const auto& g = grid.data();
+    const auto& v = costs.data();
+    for (int y = 0; y < h; ++y) {
+        auto* row = reinterpret_cast<std::uint32_t*>(data + y * stride);
+        const std::size_t base = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+        for (int x = 0; x < w; ++x) {
+            const std::uint8_t c = v[base + static_cast<std::size_t>(x)];
+            row[x] = g[base + static_cast<std::size_t>(x)] == 0 && c <= kMaxTraversableCost
+                         ? shades[c]
+                         : shades[0];
+        }
+    }
+    cairo_surface_mark_dirty(image.get());
+    cairo_save(cr);
+    cairo_rectangle(cr, f.map_x, f.map_y, f.map_w, f.map_h);
+    cairo_clip(cr);
+    cairo_translate(cr, f.map_x, f.map_y);
+    cairo_scale(cr, f.map_w / w, f.map_h / h);
+    cairo_set_source_surface(cr, image.get(), 0.0, 0.0);
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+    cairo_paint(cr);
     cairo_restore(cr);
 }
 
@@ -570,8 +634,9 @@ void draw_map(cairo_t* cr, const MapPicture& p, const MapPlan& plan) {
         if (g[i] != 0) return 1;
         return 0;
     };
+    if (p.costs != nullptr) paint_costs(cr, f, grid, *p.costs);
     if (f.cp < 1.0) {
-        paint_classes(cr, f, cell_class);
+        paint_classes(cr, f, cell_class, p.costs != nullptr);
     } else {
         for (std::uint8_t k = 1; k <= 3; ++k) {
             fill_runs(cr, f, kClassColours[k],

@@ -395,6 +395,7 @@ PlanReport plan_on_map(const PlanningMap& map, Planner& planner, const Problem& 
         options.clearance = &map.clearance;
         // The smoothed path keeps the margin from the obstacles as read, in exact distance.
         options.keep = {&map.original, map.inflate};
+        options.near_distance = near_distance_cells(map);
         if (endpoints.in_margin == InMargin::Escape) options.escape_through = &map.original;
         report = run_planner(planner, problem, context, options);
     }

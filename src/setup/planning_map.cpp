@@ -286,6 +286,11 @@ Cell resolve_endpoint(const std::optional<std::string>& cell_text,
     return fallback;
 }
 
+double near_distance_cells(const PlanningMap& map) {
+    if (map.cost_inflation) return static_cast<double>(inflation_cells(*map.cost_inflation));
+    return std::max(map.inflate, 0.0) + 1.0;
+}
+
 std::string describe_endpoint_problem(const PlanningMap& map, Cell c, std::string_view what) {
     return describe_named_endpoint_problem(map, c, std::string(what) + " " + to_string(c));
 }

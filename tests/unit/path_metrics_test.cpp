@@ -56,6 +56,27 @@ TEST(PathMetrics, MeanClearanceWeighsEverySample) {
     EXPECT_FALSE(compute_metrics(std::span<const Cell>(path)).mean_clearance.has_value());
 }
 
+TEST(PathMetrics, NearLengthCountsTheStepsWithinTheDistance) {
+    const Grid g = test::grid_from_rows({"#...."});
+    const DistanceField field(g);
+    // (1,0) -> (3,0) as above: the steps ending at x 1.1 to 1.4 lie in cell 1 (clearance 1),
+    // those ending at 1.5 to 2.4 in cell 2 (clearance 2), the rest in cell 3.
+    const std::vector<Cell> path = {{1, 0}, {2, 0}, {3, 0}};
+    const auto near = [&](double d) {
+        const PathMetrics m = compute_metrics(std::span<const Cell>(path), &field, d);
+        EXPECT_EQ(m.near_distance, d);
+        return m.near_length.value_or(-1.0);
+    };
+    EXPECT_NEAR(near(1.0), 0.4, 1e-12);
+    EXPECT_NEAR(near(1.5), 0.4, 1e-12);
+    EXPECT_NEAR(near(2.0), 1.4, 1e-12);
+    EXPECT_NEAR(near(3.0), 2.0, 1e-12);
+    EXPECT_NEAR(near(0.5), 0.0, 1e-12);
+    // Not asked, or no field: absent.
+    EXPECT_FALSE(compute_metrics(std::span<const Cell>(path), &field).near_length.has_value());
+    EXPECT_FALSE(compute_metrics(std::span<const Cell>(path), nullptr, 2.0).near_length);
+}
+
 TEST(PathMetrics, MinClearanceFromTheDistanceField) {
     const Grid g = test::grid_from_rows({
         ".....",

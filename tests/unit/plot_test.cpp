@@ -633,6 +633,53 @@ TEST_F(PlotTest, UnknownCellsHaveTheirOwnColourAndLegendEntry) {
     EXPECT_THROW(write_map_png(p, file("bad.png")), ConfigError);
 }
 
+/// The pixels of two PNGs of the same size that differ (by their mean of R, G and B).
+std::size_t differing_pixels(const std::string& a, const std::string& b) {
+    const CostLayer x = decode_cost_image(read_all(a), a).costs;
+    const CostLayer y = decode_cost_image(read_all(b), b).costs;
+    EXPECT_EQ(x.width(), y.width());
+    EXPECT_EQ(x.height(), y.height());
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < x.data().size() && i < y.data().size(); ++i)
+        n += x.data()[i] != y.data()[i] ? 1 : 0;
+    return n;
+}
+
+TEST_F(PlotTest, CostLayerShadesTheFreeCells) {
+    const Grid& g = small_grid();
+    MapPicture p;
+    p.grid = &g;
+    p.cell_px = 20;
+    p.axes = false;
+    write_map_png(p, file("plain.png"));
+    // All costs 0: nothing to shade, no legend entry, the same picture.
+    const CostLayer zero(5, 5);
+    p.costs = &zero;
+    write_map_png(p, file("zero.png"));
+    EXPECT_EQ(read_all(file("plain.png")), read_all(file("zero.png")));
+    // The top row costs 200 (drawn), the obstacle column 254 (drawn as the obstacle it is).
+    std::vector<std::uint8_t> values(25, 0);
+    for (int x = 0; x < 5; ++x) values[static_cast<std::size_t>(x)] = 200;
+    for (int y = 1; y < 4; ++y) values[static_cast<std::size_t>(y * 5 + 2)] = kLethalCost;
+    const CostLayer costs(5, 5, values);
+    p.costs = &costs;
+    write_map_svg(p, file("costs.svg"));
+    EXPECT_NE(read_all(file("costs.svg")).find("cost 1-252"), std::string::npos);
+    // The shade follows the cost: the top row's 5 x 20 x 20 pixels change with it, no others.
+    write_map_png(p, file("costs200.png"));
+    for (int x = 0; x < 5; ++x) values[static_cast<std::size_t>(x)] = 100;
+    const CostLayer cheaper(5, 5, values);
+    p.costs = &cheaper;
+    write_map_png(p, file("costs100.png"));
+    const std::size_t changed = differing_pixels(file("costs200.png"), file("costs100.png"));
+    EXPECT_GE(changed, 5u * 18u * 18u);
+    EXPECT_LE(changed, 5u * 21u * 21u);
+
+    const CostLayer wrong(4, 5);
+    p.costs = &wrong;
+    EXPECT_THROW(write_map_png(p, file("bad.png")), ConfigError);
+}
+
 TEST_F(PlotTest, MaxPxBoundsTheWholePictureOfABigMap) {
     const Grid g = test::random_grid(1500, 1100, 0.2, 11);  // 1.65 M cells
     std::vector<std::uint8_t> unknown(static_cast<std::size_t>(g.size()), 0);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "saco/core/cell.hpp"
+#include "saco/core/cost_layer.hpp"
 #include "saco/core/frame.hpp"
 #include "saco/core/grid.hpp"
 
@@ -79,6 +80,10 @@ struct MapPicture {
     /// ConfigError. An unknown cell is drawn as unknown whether the planner treats it as blocked
     /// or free; the inflation margin around it is drawn as margin.
     const std::vector<std::uint8_t>* unknown = nullptr;
+    /// The map's cost layer, same size as grid; null: none. Free cells of cost 1-252 are
+    /// shaded from white (cost 0) to the darkest shade (252), with a legend entry; the 253 and
+    /// 254 cells are drawn as margin and obstacles by grid and original.
+    const CostLayer* costs = nullptr;
 };
 
 /// The pixel size write_map_png will produce (SVG: the same size in pt). Throws ConfigError.

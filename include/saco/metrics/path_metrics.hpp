@@ -25,6 +25,12 @@ struct PathMetrics {
     /// path_cost() of a grid path on the problem's cost layer; absent without a cost layer and
     /// for smoothed polylines.
     std::optional<double> path_cost;
+    /// The distance within which the path counts as near the obstacles (cells; 0: not asked).
+    double near_distance = 0.0;
+    /// The length of the path whose samples (those of min_clearance) lie within near_distance
+    /// of an obstacle, cells: how much of the way hugs the walls. Absent without a field or a
+    /// near_distance.
+    std::optional<double> near_length;
 };
 
 /// Turning angles below this (degrees) are straight continuation, not an inflection point.
@@ -36,8 +42,12 @@ double turn_angle_deg(Point a, Point b, Point c);
 /// Metrics of a polyline. Repeated points are skipped. `field` may be null (no clearance).
 /// Clearance of a polyline is sampled every 0.1 cell along each segment, using the field value
 /// of the cell that contains the sample.
-PathMetrics compute_metrics(std::span<const Point> points, const DistanceField* field = nullptr);
-PathMetrics compute_metrics(std::span<const Cell> cells, const DistanceField* field = nullptr);
+/// `near_distance` > 0 (cells) also measures near_length: each 0.1-cell step counts when the
+/// sample that ends it has a field value <= near_distance.
+PathMetrics compute_metrics(std::span<const Point> points, const DistanceField* field = nullptr,
+                            double near_distance = 0.0);
+PathMetrics compute_metrics(std::span<const Cell> cells, const DistanceField* field = nullptr,
+                            double near_distance = 0.0);
 
 std::vector<Point> to_points(std::span<const Cell> cells);
 

@@ -55,8 +55,10 @@ struct RunOptions {
     /// and the path is the routes and the planned path joined. Null: such an endpoint is
     /// invalid (invalid_start / invalid_goal), as it always was.
     const Grid* escape_through = nullptr;
-    /// The cost of an escape's moves (empty: their length).
+    /// The cost of an escape's moves (empty: their length, or the cost layer's objective).
     EscapeMoveCost escape_cost;
+    /// The metrics' near_distance, cells (0: no near_length).
+    double near_distance = 0.0;
 };
 
 /// Runs `planner` on `problem`, then smooths (steps 5-6 of the paper's procedure, for every

@@ -152,6 +152,12 @@ Cell resolve_endpoint(const std::optional<std::string>& cell_text,
 /// ConfigError naming the endpoint and the reason when it is outside the map or blocked
 /// (including blocked by inflation); used to report invalid_start / invalid_goal clearly.
 std::string describe_endpoint_problem(const PlanningMap& map, Cell c, std::string_view what);
+
+/// The distance (cells) within which a path counts as near the obstacles (the metrics'
+/// near_length): the cells the inflation layer gives a cost, ceil(inflation_radius /
+/// resolution), when the map has one; else one cell beyond the margin (the band along the
+/// margin's edge that a binary path hugs).
+double near_distance_cells(const PlanningMap& map);
 /// The same with the endpoint named `name` (e.g. "start (1.25, 2.5)", the point as given in map
 /// units) instead of `what` and the cell.
 std::string describe_named_endpoint_problem(const PlanningMap& map, Cell c, std::string_view name);
