@@ -198,7 +198,7 @@ TEST(CostAware, OtherPlannersRefuseWithOneMessage) {
     Problem p{g, {0, 0}, {3, 3}};
     p.costs = &costs;
     p.cost_travel_multiplier = 1.0;
-    for (const char* name : {"jps", "turn-astar", "aco", "saco", "astar-manhattan"}) {
+    for (const char* name : {"jps", "turn-astar", "aco", "iaco", "saco-paper", "astar-manhattan"}) {
         try {
             make_planner(name)->plan(p, {});
             ADD_FAILURE() << name << " planned with costs";
@@ -208,7 +208,7 @@ TEST(CostAware, OtherPlannersRefuseWithOneMessage) {
             EXPECT_NE(what.find("planners that do: dijkstra, astar"), std::string::npos) << what;
         }
     }
-    EXPECT_EQ(cost_aware_planner_names(), "dijkstra, astar");
+    EXPECT_EQ(cost_aware_planner_names(), "dijkstra, astar, saco");
     // A turn limit needs (cell, heading) states, which do not weigh costs yet.
     p.constraints.max_turn_deg = 45.0;
     EXPECT_THROW(make_planner("astar")->plan(p, {}), ConfigError);

@@ -136,7 +136,7 @@ void Colony::update_pheromone(const std::vector<std::vector<Cell>>& paths) {
             const int d = direction_between(p[i], p[i + 1]);
             if (d < 0) throw ConfigError("update_pheromone: path is not an 8-connected walk");
             dirs.push_back(static_cast<std::uint8_t>(d));
-            length += step_length(d);
+            length += e.costed ? e.move_cost(e.pg.index(p[i + 1]), d) : step_length(d);
         }
         e.deposit_path(e.pg.index(p.front()), dirs.data(), static_cast<std::int64_t>(dirs.size()),
                        length);
@@ -364,7 +364,7 @@ PlanResult Colony::run(const Problem& problem, const PlanContext& context) {
     }
 
     RunState run(cfg, context, std::move(result), t0, threads,
-                 colony_memory_bytes(cfg, problem.grid, threads));
+                 colony_memory_bytes(cfg, problem.grid, threads, e.costed));
     // Grows with the run: a stagnation stop usually ends it long before T.
     run.result.trace.reserve(static_cast<std::size_t>(std::min(cfg.iterations, 4096)));
     run.result.stop_reason = StopReason::IterationLimit;
@@ -515,8 +515,7 @@ void Colony::smooth_iteration_best(RunState& run) {
     run.straight.assign(now.dirs, now.dirs + now.steps);
     if (!e.straighten(run.straight)) return;
     const auto steps = static_cast<std::int64_t>(run.straight.size());
-    double length = 0.0;
-    for (const std::uint8_t d : run.straight) length += step_length(d);
+    const double length = e.objective_of(run.straight.data(), steps);  // the cost under costs
     const int units = turn_units_of(e, run.straight.data(), steps);
     // Both paths and the best so far on the bounds that now include the straightened one.
     run.add_bounds(length, units);
@@ -615,6 +614,7 @@ bool Colony::termination_reached(RunState& run) const {
 
 // Step (6), the end: the best so far is the result, with its Eq. 23 fitness as the cost (the
 // further smoothing is the caller's: PlanReport); without one, why no ant reached the goal.
+// Under costs the result's cost is the path's cost, as GridSearch reports it (path_cost()).
 PlanResult Colony::finish_run(RunState& run) const {
     PlanResult& result = run.result;
     if (run.observe_every > 0 && run.observed != result.stats.iterations)
@@ -622,7 +622,8 @@ PlanResult Colony::finish_run(RunState& run) const {
     if (run.have_best) {
         result.status = PlanStatus::Solved;
         result.path = engine_->path_cells(run.best.dirs.data(), run.best.steps);
-        result.cost = run.fitness_of(run.best.length, run.best.turn_units);
+        result.cost = engine_->costed ? run.best.length
+                                      : run.fitness_of(run.best.length, run.best.turn_units);
         result.stats.best_found_at_iteration = run.best_at;
     } else {
         result.diagnosis = diagnose(result, run.over_length, run.step_limited);
@@ -643,8 +644,8 @@ void Colony::observe(RunState& run, std::uint64_t iteration) const {
     run.observed = iteration;
 }
 
-ColonyPlanner::ColonyPlanner(std::string name, ColonyConfig config)
-    : name_(name), colony_(config, std::move(name)) {}
+ColonyPlanner::ColonyPlanner(std::string name, ColonyConfig config, bool cost_aware)
+    : name_(name), cost_aware_(cost_aware), colony_(config, std::move(name)) {}
 
 // The memory one run takes before its first ant, from the tables as engine.hpp lays them out
 // (docs/performance.md lists them per cell). Per padded cell: the free byte, the move mask, the
@@ -654,21 +655,24 @@ ColonyPlanner::ColonyPlanner(std::string name, ColonyConfig config)
 // room for one longest path (1 byte a move); per ant its record and fitness; the trace.
 // What grows with the search (explicit rows, the ants' paths) is checked as it grows
 // (growth_bytes, Colony::run).
-double colony_memory_bytes(const ColonyConfig& config, const Grid& grid, int threads) {
+double colony_memory_bytes(const ColonyConfig& config, const Grid& grid, int threads, bool costed) {
     return colony_memory_bytes(config, grid.width(), grid.height(),
-                               grid.size() - grid.blocked_count(), threads);
+                               grid.size() - grid.blocked_count(), threads, costed);
 }
 
 double colony_memory_bytes(const ColonyConfig& config, std::int64_t width, std::int64_t height,
-                           std::int64_t free_count, int threads) {
+                           std::int64_t free_count, int threads, bool costed) {
     const double cells = static_cast<double>(width) * static_cast<double>(height);
     const double free_cells = static_cast<double>(free_count);
     const double padded = (static_cast<double>(width) + 2.0) * (static_cast<double>(height) + 2.0);
     const bool field = config.corridor >= 0.0 ||
                        (config.goal_distance == GoalDistance::Field && config.lambda > 0.0);
+    // Under costs the fields come from Engine::costed_field: a double label, a heap place and a
+    // heap entry per cell, and the cost byte.
     const double dijkstra = 4.0 + (config.corridor >= 0.0 ? 4.0 : 0.0)  // the fields
-                            + saco::detail::BucketDijkstra<float>::kBytesPerCell * 2.0;
-    const double bfs = 1.0 + 4.0;
+                            + (costed ? 8.0 + 4.0 + 4.0 + 1.0
+                                      : saco::detail::BucketDijkstra<float>::kBytesPerCell * 2.0);
+    const double bfs = 1.0 + 4.0 + (costed ? 1.0 : 0.0);
     const double prune = config.prune_dead_ends ? 1.0 + 1.0 + 4.0 : 0.0;
     const double per_padded = 1.0 + 1.0 + 4.0 + 4.0 * threads + (field ? dijkstra : bfs) +
                               (config.pocket_rule ? 1.0 : 0.0) + prune;
@@ -699,10 +703,10 @@ void check_shape_resources(std::string_view planner, const ColonyConfig& config,
 }
 
 void check_resources(std::string_view planner, const ColonyConfig& config, const Grid& grid,
-                     int threads, const ResourceLimits& limits) {
+                     int threads, const ResourceLimits& limits, bool costed) {
     check_shape_resources(planner, config, grid.width(), grid.height(), limits);
     const int t = std::clamp(threads, 1, std::min(kMaxThreads, config.ants));
-    const double bytes = colony_memory_bytes(config, grid, t);
+    const double bytes = colony_memory_bytes(config, grid, t, costed);
     check_memory(planner, bytes, limits);
 }
 
@@ -717,7 +721,8 @@ void ColonyPlanner::check_shape(const PlanShape& shape, const PlanContext& conte
 }
 
 void ColonyPlanner::check_limits(const Problem& problem, const PlanContext& context) const {
-    check_resources(name_, colony_.config(), problem.grid, context.threads, context.limits);
+    check_resources(name_, colony_.config(), problem.grid, context.threads, context.limits,
+                    weighs_costs(problem));
 }
 
 std::vector<double> ColonyPlanner::cell_pheromone(const Grid& grid) const {
@@ -735,7 +740,7 @@ std::vector<double> ColonyPlanner::cell_pheromone(const Grid& grid) const {
 }
 
 PlanResult ColonyPlanner::plan(const Problem& problem, const PlanContext& context) {
-    check_cost_support(name(), false, problem.cost_travel_multiplier);
+    check_cost_support(name(), cost_aware_, problem.cost_travel_multiplier);
     check_limits(problem, context);
     return colony_.run(problem, context);
 }

@@ -209,6 +209,9 @@ void Engine::construct(std::uint64_t seed, std::uint64_t iteration, int ant_inde
         length = 0.0;
         for (std::int64_t i = 0; i < steps; ++i) length += step_length(moves[i]);
     }
+    // Under costs a path that reached the goal is weighed by its cost from here on (fitness,
+    // deposits, the best); the walk's length served Eq. 4 and the diagnosis of the others.
+    if (costed && reached) length = objective_of(moves, steps);
     ant.arena = static_cast<std::uint16_t>(thread);
     ant.offset = s.used;
     s.used += static_cast<std::size_t>(steps);

@@ -36,7 +36,8 @@ namespace saco::aco::detail {
 // depositors' paths cross. Steps and walked fit 32 bits: grids stay below 2^31 cells and an
 // ant leaves each cell at most twice.
 struct alignas(32) Ant {
-    double length = 0.0;
+    double length = 0.0;          // the path's objective once it reached the goal (its cost
+                                  // under costs: Engine::costed), else its length
     std::uint64_t offset = 0;     // where in the arena the path starts
     std::uint32_t steps = 0;      // moves of the path (cells - 1)
     std::uint32_t walked = 0;     // moves made, steps back included (the work of the ant)
@@ -63,7 +64,7 @@ struct alignas(64) Scratch {
 struct BestPath {
     std::vector<std::uint8_t> dirs;  // moves from the start
     std::int64_t steps = 0;
-    double length = 0.0;
+    double length = 0.0;  // its objective: the length, or the cost under costs
     int turn_units = 0;
 };
 
@@ -86,6 +87,23 @@ struct Engine {
     std::int64_t max_steps = std::numeric_limits<std::int64_t>::max();
     double q_eff = 1.0;  // Q of Eq. 17, times d* when deposit_scale = Octile
     std::array<std::int32_t, 8> off{};
+
+    // --- Cell costs (Problem::costs with W > 0, weighs_costs): the objective is Smac 2D's, a
+    // move of length l into a cell of cost c costs l * (1 + W c / 252), and it replaces the
+    // length wherever the colony compares paths: d_ij, d_je and d_ie of Eq. 25 (the fields are
+    // costs to go), the fitness, the deposits, step (5). The walk itself keeps the length for
+    // Eq. 4. Off (costed = false): none of this is read and every table is as without costs.
+    bool costed = false;
+    std::vector<std::uint8_t> enter_cost;  // per padded cell (0 in the padding)
+    double enter_factor[256] = {};         // cost_travel_factor of each cost, computed once
+    void prepare_costs(const Problem& problem);
+    /// The objective of the move in direction d into padded cell `to` (costed only).
+    double move_cost(std::int32_t to, int d) const {
+        return step_length(d) * enter_factor[enter_cost[static_cast<std::size_t>(to)]];
+    }
+    /// The objective of the path start, dirs[0..steps): its length, or its cost when costed,
+    /// summed in path order as path_cost() sums it.
+    double objective_of(const std::uint8_t* dirs, std::int64_t steps) const;
 
     // --- moves.cpp: allowed moves per padded cell (motion, corridor, pockets, pruning).
     std::vector<std::uint8_t> mask;
@@ -112,6 +130,11 @@ struct Engine {
     std::uint8_t turn_allowed[9] = {};   // [previous move]: moves within Eq. 5's turn limit
     bool needs_field() const;
     void compute_fields();
+    void compute_costed_fields();
+    /// compute_fields' Dijkstra under costs (labels are costs; see guidance.cpp).
+    template <class Keep>
+    void costed_field(std::vector<float>& dist, std::int32_t source, bool to_source,
+                      std::int32_t target, double slack, Keep keep);
     void restrict_to_corridor();
     void build_rows();
     void build_factors();
@@ -171,6 +194,8 @@ struct Engine {
     }
     template <class Pow>
     void eta_row_with(std::int32_t u, double* out, Pow&& pow) const;
+    /// Under costs: eta_base of the move u -> d with d_ij its cost (Eq. 25's terms all costs).
+    double eta_of_move(std::int32_t u, int d) const;
     double goal_distance_of(std::int32_t c) const;  // d_je / d_ie: field or straight line
     void prepare_eta();
     static constexpr int kNoIntegerBeta = 1000;

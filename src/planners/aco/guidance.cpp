@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include "engine.hpp"
 #include "saco/core/error.hpp"
@@ -36,6 +37,10 @@ void Engine::compute_fields() {
     corridor_on = cfg.corridor >= 0.0 && max_turn_units >= 3;  // no turn limit (Eq. 5)
     corridor_cells = 0;
     if (!corridor_on && !needs_field()) return;
+    if (costed) {
+        compute_costed_fields();
+        return;
+    }
     // The plain move graph is symmetric under every corner rule: distances to the goal are
     // distances from it.
     const auto moves = [this](std::int32_t u) { return mask[static_cast<std::size_t>(u)]; };
@@ -65,6 +70,123 @@ void Engine::compute_fields() {
     if (setup_poll.fired()) return;
     restrict_to_corridor();
     if (!needs_field()) std::vector<float>().swap(to_goal);  // the corridor alone needed it
+}
+
+// Under costs the fields are costs: to_goal(c) = the cheapest cost from c to the goal, paying
+// the cost of each cell a move enters; from_start(c) = the cheapest cost from the start to c,
+// c's own cost included. A path through c then costs from_start(c) + to_goal(c) at least, so
+// the corridor keeps every path within (1 + delta) of the cheapest, as the lengths do.
+void Engine::compute_costed_fields() {
+    costed_field(to_goal, goal, true, corridor_on ? start : -1, cfg.corridor,
+                 [](std::int32_t, double) { return true; });
+    if (setup_poll.fired()) return;
+    const float ds = to_goal[static_cast<std::size_t>(start)];
+    reachable = std::isfinite(ds);
+    if (!reachable) return;
+    optimum = ds;
+    if (!corridor_on) return;
+    corridor_limit = optimum * (1.0 + cfg.corridor) * (1.0 + 1e-6) + 1e-3;
+    const float* g = to_goal.data();
+    const double limit = corridor_limit;
+    costed_field(from_start, start, false, -1, 0.0,
+                 [g, limit](std::int32_t v, double label) { return label + g[v] <= limit; });
+    if (setup_poll.fired()) return;
+    restrict_to_corridor();
+    if (!needs_field()) std::vector<float>().swap(to_goal);
+}
+
+// Dijkstra with an indexed binary heap: move costs are step lengths times factors in [1, 2 + ],
+// not the a + b sqrt 2 of Dial's three-bucket ring (BucketDijkstra). Labels in double, stored as
+// float like the plain fields. to_source: labels are costs *to* `source` (a backward search: the
+// forward move u -> v that the relaxation of the popped v to u stands for pays v's factor);
+// else costs *from* it (paying the cell entered). The move graph is symmetric, so the popped
+// cell's mask gives its neighbours either way. With target >= 0 the search stops past
+// (1 + slack) times the target's label, the cells left unsettled at +inf (as BucketDijkstra's
+// radius). keep(v, label) may refuse a label, as BucketDijkstra's keep.
+template <class Keep>
+void Engine::costed_field(std::vector<float>& dist, std::int32_t source, bool to_source,
+                          std::int32_t target, double slack, Keep keep) {
+    const auto n = static_cast<std::size_t>(pg.size());
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    std::vector<double> label;
+    std::vector<std::int32_t> heap;  // cells, a min-heap on (label, cell)
+    std::vector<std::int32_t> pos;   // cell -> place in heap, -1 = not in it
+    if (!assign_polled(label, n, kInf, setup_poll) ||
+        !assign_polled(pos, n, std::int32_t{-1}, setup_poll))
+        return;
+    const auto less = [&label](std::int32_t a, std::int32_t b) {
+        const double la = label[static_cast<std::size_t>(a)];
+        const double lb = label[static_cast<std::size_t>(b)];
+        return la < lb || (la == lb && a < b);
+    };
+    const auto place = [&heap, &pos](std::size_t i, std::int32_t c) {
+        heap[i] = c;
+        pos[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(i);
+    };
+    const auto sift_up = [&](std::size_t i) {
+        const std::int32_t c = heap[i];
+        while (i > 0) {
+            const std::size_t parent = (i - 1) / 2;
+            if (!less(c, heap[parent])) break;
+            place(i, heap[parent]);
+            i = parent;
+        }
+        place(i, c);
+    };
+    const auto sift_down = [&](std::size_t i) {
+        const std::int32_t c = heap[i];
+        const std::size_t size = heap.size();
+        for (;;) {
+            std::size_t child = 2 * i + 1;
+            if (child >= size) break;
+            if (child + 1 < size && less(heap[child + 1], heap[child])) ++child;
+            if (!less(heap[child], c)) break;
+            place(i, heap[child]);
+            i = child;
+        }
+        place(i, c);
+    };
+    label[static_cast<std::size_t>(source)] = 0.0;
+    heap.push_back(source);
+    pos[static_cast<std::size_t>(source)] = 0;
+    double radius = kInf;
+    while (!heap.empty()) {
+        const std::int32_t u = heap.front();
+        const auto su = static_cast<std::size_t>(u);
+        const double lu = label[su];
+        if (lu > radius) break;
+        pos[su] = -1;
+        if (heap.size() > 1) {
+            place(0, heap.back());
+            heap.pop_back();
+            sift_down(0);
+        } else {
+            heap.pop_back();
+        }
+        if (setup_poll(8)) return;
+        if (u == target) radius = lu * (1.0 + slack);
+        for (unsigned m = mask[su]; m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            const std::int32_t v = u + off[static_cast<std::size_t>(d)];
+            const double lv = lu + move_cost(to_source ? u : v, d);
+            const auto sv = static_cast<std::size_t>(v);
+            if (!(lv < label[sv]) || !keep(v, lv)) continue;
+            label[sv] = lv;
+            if (pos[sv] < 0) {
+                heap.push_back(v);
+                sift_up(heap.size() - 1);
+            } else {
+                sift_up(static_cast<std::size_t>(pos[sv]));
+            }
+        }
+    }
+    // Cells still in the heap past the radius were never settled: their labels are upper bounds.
+    for (const std::int32_t c : heap) label[static_cast<std::size_t>(c)] = kInf;
+    if (!assign_polled(dist, n, std::numeric_limits<float>::infinity(), setup_poll)) return;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (poll_at(i)) return;
+        if (label[i] < kInf) dist[i] = static_cast<float>(label[i]);
+    }
 }
 
 void Engine::restrict_to_corridor() {
@@ -111,10 +233,17 @@ double Engine::goal_distance_of(std::int32_t c) const {
 
 double Engine::eta_pow(std::int32_t u, int d) const {
     const double mu = mu_start ? start_mu_pow(u, d) : 1.0;
-    if (!(cfg.lambda > 0.0)) return eta_of(step_length(d), 0.0, 0.0) * mu;
-    return eta_of(step_length(d), goal_distance_of(u + off[static_cast<std::size_t>(d)]),
-                  eta_detour ? goal_distance_of(u) : 0.0) *
-           mu;
+    const std::int32_t v = u + off[static_cast<std::size_t>(d)];
+    const double d_ij = costed ? move_cost(v, d) : step_length(d);
+    if (!(cfg.lambda > 0.0)) return eta_of(d_ij, 0.0, 0.0) * mu;
+    return eta_of(d_ij, goal_distance_of(v), eta_detour ? goal_distance_of(u) : 0.0) * mu;
+}
+
+double Engine::eta_of_move(std::int32_t u, int d) const {
+    const std::int32_t v = u + off[static_cast<std::size_t>(d)];
+    const double d_ij = move_cost(v, d);
+    if (!(cfg.lambda > 0.0)) return eta_base(d_ij, 0.0, 0.0);
+    return eta_base(d_ij, goal_distance_of(v), eta_detour ? goal_distance_of(u) : 0.0);
 }
 
 // Eq. 27 with s = the path's start: theta is the angle between the line s -> i and the move
@@ -137,6 +266,13 @@ double Engine::start_mu_pow(std::int32_t u, int d) const {
 template <class Pow>
 void Engine::eta_row_with(std::int32_t u, double* out, Pow&& pow) const {
     const unsigned moves = mask[static_cast<std::size_t>(u)];
+    if (costed) {  // d_ij = the move's cost; d_je, d_ie as below (the field is then costs)
+        for (unsigned m = moves; m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            out[d] = eta_base_pow(eta_of_move(u, d), pow);
+        }
+        return;
+    }
     if (!(cfg.lambda > 0.0)) {
         for (unsigned m = moves; m != 0; m &= m - 1) {
             const int d = std::countr_zero(m);
@@ -282,6 +418,8 @@ bool Engine::prepare(const Problem& problem, int threads, const StopCondition* s
     }
     max_steps = cfg.max_steps > 0 ? cfg.max_steps : std::numeric_limits<std::int64_t>::max();
 
+    prepare_costs(problem);
+    if (stopped()) return false;
     prepare_moves(problem);
     if (stopped()) return false;
     compute_fields();

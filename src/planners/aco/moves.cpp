@@ -1,15 +1,71 @@
 // The colony's move graph: the motion model's moves per cell, narrowed by Eq. 26's pocket rule
 // and by dead-end pruning. Each narrowing keeps every simple start-goal path the ants may use.
 
+#include <algorithm>
 #include <bit>
 #include <vector>
 
 #include "engine.hpp"
+#include "saco/core/error.hpp"
 
 namespace saco::aco::detail {
 
 void Engine::prepare_moves(const Problem& problem) {
     pg.compute_moves(problem.motion, mask, &setup_poll);
+    if (!costed || setup_poll.fired()) return;
+    // Under costs a cell of cost 253 or 254 is never entered, even where the grid leaves it free
+    // (as in GridSearch): its moves in and out go, and the graph stays symmetric.
+    const auto n = static_cast<std::size_t>(pg.size());
+    for (std::size_t i = 0; i < n; ++i) {
+        if (poll_at(i)) return;
+        if (mask[i] == 0 || !is_obstacle_cost(enter_cost[i])) continue;
+        for (unsigned m = mask[i]; m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            const auto v = static_cast<std::size_t>(static_cast<std::int32_t>(i) +
+                                                    off[static_cast<std::size_t>(d)]);
+            mask[v] &= static_cast<std::uint8_t>(~(1u << ((d + 4) & 7)));
+        }
+        mask[i] = 0;
+    }
+}
+
+void Engine::prepare_costs(const Problem& problem) {
+    costed = weighs_costs(problem);
+    if (!costed) {
+        std::vector<std::uint8_t>().swap(enter_cost);
+        return;
+    }
+    const CostLayer& costs = *problem.costs;
+    if (costs.width() != problem.grid.width() || costs.height() != problem.grid.height())
+        throw ConfigError("the cost layer's size differs from the map's");
+    for (int c = 0; c < 256; ++c)
+        enter_factor[c] =
+            cost_travel_factor(static_cast<std::uint8_t>(c), problem.cost_travel_multiplier);
+    if (!assign_polled(enter_cost, static_cast<std::size_t>(pg.size()), std::uint8_t{0},
+                       setup_poll))
+        return;
+    const std::uint8_t* src = costs.data().data();
+    const auto w = static_cast<std::size_t>(costs.width());
+    for (std::int32_t y = 0; y < costs.height(); ++y) {
+        if (setup_poll(costs.width())) return;
+        const std::size_t row = static_cast<std::size_t>(pg.index({0, y}));
+        std::copy(src + static_cast<std::size_t>(y) * w, src + static_cast<std::size_t>(y + 1) * w,
+                  enter_cost.begin() + static_cast<std::ptrdiff_t>(row));
+    }
+}
+
+double Engine::objective_of(const std::uint8_t* dirs, std::int64_t steps) const {
+    double total = 0.0;
+    if (!costed) {
+        for (std::int64_t i = 0; i < steps; ++i) total += step_length(dirs[i]);
+        return total;
+    }
+    std::int32_t cell = start;
+    for (std::int64_t i = 0; i < steps; ++i) {
+        cell += off[dirs[i]];
+        total += move_cost(cell, dirs[i]);
+    }
+    return total;
 }
 
 // Reachability on the plain move graph, when no Dijkstra field answers it: lets run() report

@@ -338,8 +338,11 @@ ColonyConfig saco_config(const ParamValues& p) {
 namespace saco {
 
 void register_colony_planners(std::vector<PlannerInfo>& registry) {
+    // cost_aware: only the engineered saco takes cell costs (W > 0), through its cost-to-go
+    // field, Eq. 25's terms and its fitness; the paper-literal planners keep their equations
+    // and refuse them (docs/planners/saco.md, "Cell costs").
     const auto add = [&](std::string name, std::string summary, const std::vector<ParamSpec>& specs,
-                         aco::ColonyConfig (*make)(const ParamValues&)) {
+                         aco::ColonyConfig (*make)(const ParamValues&), bool cost_aware = false) {
         PlannerInfo info;
         info.name = name;
         info.summary = std::move(summary);
@@ -348,9 +351,10 @@ void register_colony_planners(std::vector<PlannerInfo>& registry) {
         info.traits.iterative = true;
         info.traits.pheromone = true;
         info.traits.threads = true;
+        info.traits.cost_aware = cost_aware;
         info.params = specs;
-        info.make = [name, make](const ParamValues& p) -> std::unique_ptr<Planner> {
-            return std::make_unique<aco::ColonyPlanner>(name, make(p));
+        info.make = [name, make, cost_aware](const ParamValues& p) -> std::unique_ptr<Planner> {
+            return std::make_unique<aco::ColonyPlanner>(name, make(p), cost_aware);
         };
         registry.push_back(std::move(info));
     };
@@ -368,7 +372,7 @@ void register_colony_planners(std::vector<PlannerInfo>& registry) {
         "engine features on (goal term on the exact cost-to-go, detour form, corridor, "
         "backtracking, pruning), the classic update with iteration-best deposits instead of Eqs. "
         "20-21, q0 0.3, tuned zeta, lambda, w_turn and K",
-        aco::saco_params(), &aco::saco_config);
+        aco::saco_params(), &aco::saco_config, true);
     add("saco-paper",
         "the paper's SACO as printed: Eqs. 18-28, Table 2, Table 1's epsilon 2 and gamma 3, "
         "Eqs. 20-21 with every successful ant's deposit, roulette only, the procedure's initial "

@@ -4,6 +4,7 @@
 // that is shorter, or as long with fewer turns; the result stays a walk of the move graph the
 // ants use (motion model, pocket rule, corridor), within the turn limit, and simple.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <unordered_set>
@@ -47,6 +48,23 @@ bool Engine::straighten(std::vector<std::uint8_t>& dirs) const {
             c += off[d];
         }
         return true;
+    };
+
+    // Under costs a stretch is weighed by its cost (the colony's objective): a run replaces it
+    // when it is cheaper, or as cheap with fewer turns.
+    std::vector<double> cost_to;
+    if (costed) {
+        cost_to.assign(static_cast<std::size_t>(n) + 1, 0.0);
+        for (std::int64_t k = 0; k < n; ++k)
+            cost_to[static_cast<std::size_t>(k) + 1] =
+                cost_to[static_cast<std::size_t>(k)] +
+                move_cost(cells[static_cast<std::size_t>(k) + 1],
+                          dirs[static_cast<std::size_t>(k)]);
+    }
+    const auto run_cost = [&](std::int32_t a) {
+        double total = 0.0;
+        for (const std::uint8_t d : run) total += move_cost(a += off[d], d);
+        return total;
     };
 
     // Prefix sums, so a stretch's length and inner turns cost O(1) to look up.
@@ -99,6 +117,19 @@ bool Engine::straighten(std::vector<std::uint8_t>& dirs) const {
                     within = within && legal_turn(run[k - 1], run[k]);
                 }
                 if (!within) continue;
+                if (costed) {
+                    const double old_cost =
+                        cost_to[static_cast<std::size_t>(j)] - cost_to[static_cast<std::size_t>(i)];
+                    const double new_cost = run_cost(cells[static_cast<std::size_t>(i)]);
+                    const double tol = 1e-12 * std::max(1.0, old_cost);
+                    if (new_cost > old_cost + tol) continue;
+                    if (!(new_cost < old_cost - tol || new_turns < old_turns)) continue;
+                    out.insert(out.end(), run.begin(), run.end());
+                    i = j;
+                    replaced = true;
+                    changed = true;
+                    continue;
+                }
                 if (new_len < old_len - 1e-9 || new_turns < old_turns) {
                     out.insert(out.end(), run.begin(), run.end());
                     i = j;

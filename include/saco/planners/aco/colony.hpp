@@ -94,13 +94,15 @@ class Colony {
 /// ColonyPlanner::plan() before anything is allocated.
 /// An upper bound of the working memory of one run of `config` on `grid` with `threads` threads,
 /// in bytes (the tables of engine.hpp; docs/performance.md lists the bytes per cell).
-double colony_memory_bytes(const ColonyConfig& config, const Grid& grid, int threads);
+/// `costed`: the problem weighs cell costs (weighs_costs), whose fields take more per cell.
+double colony_memory_bytes(const ColonyConfig& config, const Grid& grid, int threads,
+                           bool costed = false);
 /// The same for a width x height map of `free_cells` free cells (before the map is read).
 double colony_memory_bytes(const ColonyConfig& config, std::int64_t width, std::int64_t height,
-                           std::int64_t free_cells, int threads);
+                           std::int64_t free_cells, int threads, bool costed = false);
 
 void check_resources(std::string_view planner, const ColonyConfig& config, const Grid& grid,
-                     int threads, const ResourceLimits& limits);
+                     int threads, const ResourceLimits& limits, bool costed = false);
 /// The part of check_resources a map's size alone decides (the work bound, the engine's index
 /// range): a width x height map is refused from its header, before it is read.
 void check_shape_resources(std::string_view planner, const ColonyConfig& config, std::int64_t width,
@@ -108,9 +110,11 @@ void check_shape_resources(std::string_view planner, const ColonyConfig& config,
 
 /// The Planner wrapper the registry hands out for each variant. Requests over the context's
 /// resource limits are LimitErrors (check_resources); every other outcome is a status.
+/// `cost_aware` (the registry's trait): plans with cell costs (W > 0); false refuses them
+/// (check_cost_support).
 class ColonyPlanner final : public Planner {
   public:
-    ColonyPlanner(std::string name, ColonyConfig config);
+    ColonyPlanner(std::string name, ColonyConfig config, bool cost_aware = false);
     std::string_view name() const override { return name_; }
     PlanResult plan(const Problem& problem, const PlanContext& context) override;
     void check_limits(const Problem& problem, const PlanContext& context) const override;
@@ -121,6 +125,7 @@ class ColonyPlanner final : public Planner {
 
   private:
     std::string name_;
+    bool cost_aware_ = false;
     Colony colony_;
 };
 
