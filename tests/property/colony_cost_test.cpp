@@ -130,7 +130,9 @@ TEST(ColonyCosts, StraighteningWeighsCosts) {
     const std::vector<Cell> around = {{0, 0}, {0, 1}, {0, 2}, {1, 2}, {2, 2}};
     Problem p{g, {0, 0}, {2, 2}};
     p.costs = &costs;
-    aco::Colony colony(aco::saco_config(resolve_params("saco", aco::saco_params(), {})));
+    // No corridor: it would take (1, 1) out of the move graph under costs by itself.
+    aco::Colony colony(
+        aco::saco_config(resolve_params("saco", aco::saco_params(), {{"corridor", "-1"}})));
     colony.prepare(p);
     // W = 0: the two diagonals through (1, 1) are shorter.
     EXPECT_EQ(colony.straighten(around), (std::vector<Cell>{{0, 0}, {1, 1}, {2, 2}}));
