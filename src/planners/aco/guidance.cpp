@@ -95,7 +95,7 @@ void Engine::compute_costed_fields() {
     if (!needs_field()) std::vector<float>().swap(to_goal);
 }
 
-// Dijkstra with an indexed binary heap: move costs are step lengths times factors in [1, 2 + ],
+// Dijkstra with an indexed binary heap: move costs are step lengths times factors of 1 and more,
 // not the a + b sqrt 2 of Dial's three-bucket ring (BucketDijkstra). Labels in double, stored as
 // float like the plain fields. to_source: labels are costs *to* `source` (a backward search: the
 // forward move u -> v that the relaxation of the popped v to u stands for pays v's factor);
