@@ -7,6 +7,7 @@
 
 #include "saco/core/error.hpp"
 #include "saco/core/real_text.hpp"
+#include "saco/planners/registry.hpp"
 
 namespace saco::cli {
 
@@ -103,7 +104,8 @@ void RequestOptions::add_map_options(CLI::App& cmd) {
                                   "the map to plan on the costmap alone");
     cmd.add_option("--cost-travel-multiplier", r_.cost_travel_multiplier,
                    "Smac 2D's cost_travel_multiplier W: a move of length l into a cell of cost c "
-                   "costs l (1 + W c / 252); 0 = every free cell alike (dijkstra, astar)")
+                   "costs l (1 + W c / 252); 0 = every free cell alike; taken by " +
+                       cost_aware_planner_names())
         ->check(real_number())
         ->capture_default_str();
 }
