@@ -195,28 +195,21 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
         const bool admissible =
             heuristic_ == Heuristic::Zero || (heuristic_ == Heuristic::Octile && weight_ == 1.0);
         check_cost_support(name_, admissible, problem.cost_travel_multiplier);
-        if (needs_headings(problem))
-            throw ConfigError(name_ +
-                              " with a turn limit (max_turn) does not take cell costs yet "
-                              "(cost_travel_multiplier > 0)");
         if (problem.costs->width() != problem.grid.width() ||
             problem.costs->height() != problem.grid.height())
             throw ConfigError("the cost layer's size differs from the map's");
-        // Eq. 4 bounds the length, the search the cost: the cheapest path being too long would
-        // not prove that no short enough path exists.
-        if (std::isfinite(problem.constraints.max_length))
-            throw ConfigError(name_ +
-                              " with a range limit (max_length) does not take cell costs yet "
-                              "(cost_travel_multiplier > 0)");
     }
     const double t0 = steady_seconds();
     PlanResult result;
     if (!open_plan(problem, context, result)) return result;
-    if (needs_headings(problem)) {
-        // Cell-space search cannot see headings; zero turn weights make this a shortest path.
-        if (!heading_search_) heading_search_ = std::make_unique<TurnAStar>(TurnCostWeights{0, 0});
-        return heading_search_->plan(problem, context);
-    }
+    // Cell-space search cannot see headings; zero turn weights make this a shortest path (the
+    // cheapest one with costs, within the range limit: RangeLimit::Exact).
+    const auto heading_search = [&]() -> Planner& {
+        if (!heading_search_)
+            heading_search_ = std::make_unique<TurnAStar>(TurnCostWeights{0, 0}, RangeLimit::Exact);
+        return *heading_search_;
+    };
+    if (needs_headings(problem)) return heading_search().plan(problem, context);
     WorkPoll poll(context.stop);
     Workspace* prepared = detail::prepare_workspace(*this, ws_, problem, context, poll);
     if (prepared == nullptr) return stopped_in_setup(result, context, t0);
@@ -267,7 +260,24 @@ PlanResult GridSearch::plan(const Problem& problem, const PlanContext& context) 
 
     const bool optimal = weight_ <= 1.0 && !(heuristic_ == Heuristic::Manhattan &&
                                              motion.connectivity == Connectivity::Eight);
-    if (found && ws.nodes[goal].g > problem.constraints.max_length + 1e-9) {
+    if (costed && found && std::isfinite(problem.constraints.max_length)) {
+        // Eq. 4 bounds the length, the search the cost: the cheapest path is the answer when it
+        // is short enough; otherwise a shorter, costlier one may be, which the exact
+        // range-limited search over (cell, heading) finds (headings unused: no turn limit).
+        double length = 0.0;
+        std::int32_t prev = -1;
+        for (std::int32_t n = goal; n != -1; prev = n, n = ws.nodes[n].parent)
+            if (prev >= 0) length += step_length(direction_between(pg.cell(n), pg.cell(prev)));
+        if (length > problem.constraints.max_length + 1e-9) {
+            const SearchStats first = result.stats;
+            PlanResult exact = heading_search().plan(problem, context);
+            exact.stats.expansions += first.expansions;
+            exact.stats.generated += first.generated;
+            exact.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
+            return exact;
+        }
+    }
+    if (!costed && found && ws.nodes[goal].g > problem.constraints.max_length + 1e-9) {
         // Eq. 4: over the range limit. A shortest path proves that no feasible path exists.
         result.status = optimal ? PlanStatus::NoPath : PlanStatus::NotFound;
     } else if (found) {

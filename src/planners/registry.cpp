@@ -66,6 +66,7 @@ std::vector<PlannerInfo> build_registry() {
              {},
              {}},
         };
+        info.traits.cost_aware = true;
         info.make = [](const ParamValues& p) {
             return std::make_unique<TurnAStar>(
                 TurnCostWeights{p.real("w_turn"), p.real("w_count")});

@@ -5,9 +5,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
-#include "saco/planners/registry.hpp"
+#include "saco/core/error.hpp"
 #include "search/bucket_dijkstra.hpp"
 #include "search/bucket_queue.hpp"
 #include "search/lazy_array.hpp"
@@ -49,6 +50,93 @@ bool on_ray(int dx, int dy, int d) {
     return ux != 0 ? tx >= 0 : ty >= 0;
 }
 
+// The range-limited search's labels: a path to a state, its objective g1 and geometric length g2,
+// and the label it extends (kNoLabel at the start).
+struct Label {
+    double g1;
+    double g2;
+    std::int64_t state;
+    std::uint32_t parent;
+};
+constexpr std::uint32_t kNoLabel = 0xffffffffu;
+
+struct LabelEntry {
+    double f;   // g1 + h1
+    double f2;  // g2 + h2
+    std::uint32_t label;
+};
+
+// Lexicographic (f, f2), then the older label: the order the dominance test relies on.
+struct LabelLater {
+    bool operator()(const LabelEntry& a, const LabelEntry& b) const {
+        if (a.f != b.f) return a.f > b.f;
+        if (a.f2 != b.f2) return a.f2 > b.f2;
+        return a.label > b.label;
+    }
+};
+
+struct HeapItem {
+    double d;
+    std::int32_t node;
+};
+struct HeapLater {
+    bool operator()(const HeapItem& a, const HeapItem& b) const {
+        if (a.d != b.d) return a.d > b.d;
+        return a.node > b.node;
+    }
+};
+
+// The exact cost-to-go to `source` (the goal) over the cells under the cell costs: a move into
+// cell v costs its length times factor[cost(v)], so from a settled v every neighbour u pays v's
+// factor. Cells of cost 253/254 get no label. Dijkstra with a binary heap (the costs are not
+// multiples of a bucket width); like BucketDijkstra it stops `slack` x dist(target) past the
+// target's label, leaving +inf on every cell not settled by then: such a cell is at least that
+// far. False when `poll` fired (dist is then incomplete).
+bool costed_field(std::vector<double>& dist, std::vector<HeapItem>& heap,
+                  const detail::PaddedGrid& pg, const std::array<std::int32_t, 8>& off,
+                  const CostLayer& costs, const std::array<double, 256>& factor,
+                  std::int32_t source, std::int32_t target, double slack, WorkPoll& poll) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    if (!assign_polled(dist, static_cast<std::size_t>(pg.size()), kInf, poll)) return false;
+    const auto cost_of = [&](std::int32_t i) { return costs.at(pg.cell(i)); };
+    heap.clear();
+    dist[static_cast<std::size_t>(source)] = 0.0;
+    heap.push_back({0.0, source});
+    double radius = kInf;
+    while (!heap.empty()) {
+        std::pop_heap(heap.begin(), heap.end(), HeapLater{});
+        const HeapItem top = heap.back();
+        heap.pop_back();
+        const std::int32_t v = top.node;
+        if (top.d > dist[static_cast<std::size_t>(v)]) continue;  // stale
+        if (top.d > radius) {
+            heap.push_back(top);  // not settled: cleared below with the rest
+            break;
+        }
+        if (poll(8)) return false;
+        if (v == target) radius = top.d * (1.0 + slack);
+        const double step_factor = factor[cost_of(v)];
+        for (unsigned m = pg.cached_moves(v); m != 0; m &= m - 1) {
+            const int d = std::countr_zero(m);
+            const std::int32_t u = v + off[static_cast<std::size_t>(d)];
+            if (is_obstacle_cost(cost_of(u))) continue;
+            const double du = top.d + step_length(d) * step_factor;
+            if (du < dist[static_cast<std::size_t>(u)]) {
+                dist[static_cast<std::size_t>(u)] = du;
+                heap.push_back({du, u});
+                std::push_heap(heap.begin(), heap.end(), HeapLater{});
+            }
+        }
+    }
+    // Labels left in the heap were never settled: upper bounds, not distances.
+    for (const HeapItem& e : heap) {
+        double& d = dist[static_cast<std::size_t>(e.node)];
+        if (d > radius) d = kInf;
+    }
+    heap.clear();
+    return true;
+}
+
 }  // namespace
 
 double turn_objective(std::span<const Cell> path, const TurnCostWeights& w) {
@@ -71,6 +159,23 @@ double turn_objective(std::span<const Cell> path, const TurnCostWeights& w) {
     return cost;
 }
 
+double turn_objective(std::span<const Cell> path, const TurnCostWeights& w, const CostLayer& costs,
+                      double multiplier) {
+    double cost = 0.0;
+    int prev = -1;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+        const int d = direction_between(path[i - 1], path[i]);
+        if (d < 0) throw std::invalid_argument("turn_objective: the path is not a grid walk");
+        cost += step_length(d) * cost_travel_factor(costs.at(path[i]), multiplier);
+        if (prev >= 0) {
+            const int units = turn_units(prev, d);
+            if (units > 0) cost += w.w_turn * units * (kPi / 4.0) + w.w_count;
+        }
+        prev = d;
+    }
+    return cost;
+}
+
 struct TurnAStar::Workspace {
     detail::PaddedGrid grid;
     // Per (cell, heading) state, read only where stamp says this search wrote them: the best J
@@ -78,9 +183,15 @@ struct TurnAStar::Workspace {
     detail::LazyArray<double> g;
     detail::LazyArray<std::uint8_t> parent;
     detail::LazyArray<std::uint32_t> stamp;
-    std::vector<double> to_goal;  // the exact shortest length to the goal: a lower bound of J
+    std::vector<double> to_goal;  // the exact cost-to-go over the cells: a lower bound of J
     detail::BucketDijkstra<double> field;
     detail::BucketQueue<OpenEntry, Later> open{0.25};
+    std::vector<HeapItem> heap;  // the costed field's
+    // The exact range-limited search: the shortest length to the goal (a lower bound of the
+    // length still to go), the labels, their open list.
+    std::vector<double> length_to_goal;
+    std::vector<Label> labels;
+    detail::BucketQueue<LabelEntry, LabelLater> label_open{0.25};
     std::uint32_t gen = 0;
 
     /// False when `poll` fired during the set-up.
@@ -95,11 +206,14 @@ struct TurnAStar::Workspace {
         }
         ++gen;
         open.clear();
+        label_open.clear();
+        labels.clear();
         return true;
     }
 };
 
-TurnAStar::TurnAStar(TurnCostWeights weights) : weights_(weights) {}
+TurnAStar::TurnAStar(TurnCostWeights weights, RangeLimit range)
+    : weights_(weights), range_(range) {}
 TurnAStar::~TurnAStar() = default;
 
 double TurnAStar::memory_estimate(const PlanShape& shape, const PlanContext&) const {
@@ -117,7 +231,18 @@ void TurnAStar::check_limits(const Problem& problem, const PlanContext& context)
 }
 
 PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
-    check_cost_support(name(), false, problem.cost_travel_multiplier);
+    if (!weighs_costs(problem)) return search<false>(problem, context);
+    if (problem.costs->width() != problem.grid.width() ||
+        problem.costs->height() != problem.grid.height())
+        throw ConfigError("the cost layer's size differs from the map's");
+    return search<true>(problem, context);
+}
+
+// Costed: a move into cell v costs its length times cost_travel_factor(cost(v), W), cells of
+// cost 253/254 are never entered, and the cost-to-go field is the costed one. Not costed: the
+// search as it was before cell costs, to the bit.
+template <bool Costed>
+PlanResult TurnAStar::search(const Problem& problem, const PlanContext& context) {
     const double t0 = steady_seconds();
     PlanResult result;
     if (!open_plan(problem, context, result)) return result;
@@ -141,22 +266,37 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
     }
     const double min_turn = turn_cost[1];
     const bool four = motion.connectivity == Connectivity::Four;
-    // The exact shortest length to the goal (one Dijkstra over the cells) bounds J from below,
-    // and so does the octile distance plus one turn when the goal is off the current ray: the
-    // larger of two consistent heuristics is consistent. An unreachable goal ends here.
+    // Costed: the travel factor of each cost, the one function's values.
+    [[maybe_unused]] const CostLayer* costs = problem.costs;
+    std::array<double, 256> factor{};
+    if constexpr (Costed) {
+        for (std::size_t c = 0; c < factor.size(); ++c)
+            factor[c] =
+                cost_travel_factor(static_cast<std::uint8_t>(c), problem.cost_travel_multiplier);
+    }
+    // The exact cost-to-go over the cells (one Dijkstra; the length without costs) bounds J
+    // from below, and so does the octile distance plus one turn when the goal is off the current
+    // ray: the larger of two consistent heuristics is consistent. An unreachable goal ends here.
+    // Both stay lower bounds with costs: a move costs at least its length, the turns on top.
     std::array<std::int32_t, 8> off{};
     for (int d = 0; d < 8; ++d) off[static_cast<std::size_t>(d)] = pg.offset(d);
     // The field is needed only near the paths worth searching: the Dijkstra stops a quarter of
     // d* past the start, and a cell beyond (label +inf) is at least that far from the goal, a
     // bound that keeps the heuristic consistent. A short query on a large map pays for its part.
     const std::int32_t start_cell = pg.index(problem.start);
-    ws.field.set_poll(&poll);
-    ws.field.run(
-        ws.to_goal, static_cast<std::size_t>(pg.size()), goal,
-        [&pg](std::int32_t u) { return pg.cached_moves(u); }, off,
-        detail::BucketDijkstra<double>::kRadiusNone, start_cell, kFieldSlack);
-    ws.field.set_poll(nullptr);
-    if (poll.fired()) return stopped_in_setup(result, context, t0);
+    if constexpr (Costed) {
+        if (!costed_field(ws.to_goal, ws.heap, pg, off, *costs, factor, goal, start_cell,
+                          kFieldSlack, poll))
+            return stopped_in_setup(result, context, t0);
+    } else {
+        ws.field.set_poll(&poll);
+        ws.field.run(
+            ws.to_goal, static_cast<std::size_t>(pg.size()), goal,
+            [&pg](std::int32_t u) { return pg.cached_moves(u); }, off,
+            detail::BucketDijkstra<double>::kRadiusNone, start_cell, kFieldSlack);
+        ws.field.set_poll(nullptr);
+        if (poll.fired()) return stopped_in_setup(result, context, t0);
+    }
     if (!std::isfinite(ws.to_goal[static_cast<std::size_t>(start_cell)])) {
         result.status = PlanStatus::NoPath;
         result.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
@@ -173,6 +313,17 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
         if (heading != kNoHeading && !on_ray(dx, dy, heading)) h += min_turn;
         const double field = to_goal[static_cast<std::size_t>(node)];
         return std::max(h, field < std::numeric_limits<double>::infinity() ? field : beyond);
+    };
+    // The cost of the move from padded cell u in direction d, or a negative value when the cell
+    // it enters may not be entered.
+    const auto move_cost = [&](std::int32_t u, int d) {
+        if constexpr (Costed) {
+            const std::uint8_t cv = costs->at({u % pitch - 1 + kDx[d], u / pitch - 1 + kDy[d]});
+            return is_obstacle_cost(cv) ? -1.0 : step_length(d) * factor[cv];
+        } else {
+            (void)u;
+            return step_length(d);
+        }
     };
     const std::int64_t start_state = static_cast<std::int64_t>(pg.size()) * kHeadings;
     const auto state_of = [](std::int32_t node, int heading) {
@@ -208,9 +359,13 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
             if (((mask >> d) & 1u) == 0) continue;
             const int units = heading == kNoHeading ? 0 : turn_units(heading, d);
             if (units > max_units) continue;
+            const double step = move_cost(u, d);
+            if constexpr (Costed) {
+                if (step < 0.0) continue;
+            }
             const std::int32_t v = u + pg.offset(d);
             const std::int64_t t = state_of(v, d);
-            const double gv = gs + step_length(d) + turn_cost[units];
+            const double gv = gs + step + turn_cost[units];
             const std::uint32_t st = ws.stamp[t];
             if (st == closed || (st == seen && gv >= ws.g[t])) continue;
             ws.stamp[t] = seen;
@@ -220,6 +375,13 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
             ++result.stats.generated;
         }
     }
+    const auto path_length = [](const std::vector<Cell>& path) {
+        double length = 0.0;
+        for (std::size_t i = 1; i < path.size(); ++i)
+            length += step_length(direction_between(path[i - 1], path[i]));
+        return length;
+    };
+    bool within_range = true;
     if (found >= 0) {
         result.status = PlanStatus::Solved;
         // Back from the goal's state: each state's cell is one step against its heading from
@@ -234,22 +396,121 @@ PlanResult TurnAStar::plan(const Problem& problem, const PlanContext& context) {
             heading = before;
         }
         std::reverse(result.path.begin(), result.path.end());
-        double length = 0.0;
-        for (std::size_t i = 1; i < result.path.size(); ++i) {
-            length += step_length(direction_between(result.path[i - 1], result.path[i]));
-        }
-        if (length > problem.constraints.max_length + 1e-9) {
+        if (path_length(result.path) > problem.constraints.max_length + 1e-9) {
             // Eq. 4: the smoothest path is too long; a shorter, less smooth one may exist.
             result.status = PlanStatus::NotFound;
             result.path.clear();
+            within_range = false;
         }
         result.cost = ws.g[found];
     } else {
         result.status =
             result.stop_reason == StopReason::Completed ? PlanStatus::NoPath : PlanStatus::NotFound;
     }
+    if constexpr (Costed) {
+        if (!within_range && range_ == RangeLimit::Exact) {
+            // The cheapest path is too long. The least J among the paths within the limit: a
+            // bi-criteria A* over labels (J, length), popped in the lexicographic order of
+            // (g1 + h1, g2 + h2) with h1 the consistent bound above and h2 the exact shortest
+            // length to the goal. A label whose length is no shorter than that of one already
+            // expanded at its state is dominated (that one's J is no larger: popped earlier,
+            // same h1) and dropped; one that cannot reach the goal within the limit too. The
+            // first label expanded at the goal is the optimum (BOA*'s argument, Hernandez et
+            // al. 2020, with the bound on the second criterion).
+            const double limit = problem.constraints.max_length + 1e-9;
+            result.cost = 0.0;  // the stats add up over both passes
+            ws.field.set_poll(&poll);
+            ws.field.run(
+                ws.length_to_goal, static_cast<std::size_t>(pg.size()), goal,
+                [&pg](std::int32_t u) { return pg.cached_moves(u); }, off, limit);
+            ws.field.set_poll(nullptr);
+            if (poll.fired()) return stopped_in_setup(result, context, t0);
+            const double* to_go = ws.length_to_goal.data();
+            ++ws.gen;  // the stamps and g of the first pass are spent: g is now the least g2
+            const std::uint32_t expanded = 2 * ws.gen;
+            const double base_bytes = memory_estimate(plan_shape(problem), context);
+            std::vector<Label>& labels = ws.labels;
+            auto& open = ws.label_open;
+            labels.clear();
+            open.clear();
+            std::int64_t goal_label = -1;
+            if (to_go[static_cast<std::size_t>(start_cell)] <= limit) {
+                labels.push_back({0.0, 0.0, start_state, kNoLabel});
+                open.push(
+                    {h_of(start_cell, kNoHeading), to_go[static_cast<std::size_t>(start_cell)], 0});
+                ++result.stats.generated;
+            }
+            detail::SearchPoll label_poll(context.stop, kPollEvery);
+            while (!open.empty()) {
+                const LabelEntry top = open.pop();
+                const Label lab = labels[top.label];
+                const std::int64_t s = lab.state;
+                if (ws.stamp[s] == expanded && lab.g2 >= ws.g[s]) continue;
+                ws.stamp[s] = expanded;
+                ws.g[s] = lab.g2;
+                ++result.stats.expansions;
+                const bool at_start = s == start_state;
+                const auto u = at_start ? start_cell : static_cast<std::int32_t>(s / kHeadings);
+                const int heading = at_start ? kNoHeading : static_cast<int>(s % kHeadings);
+                if (u == goal) {
+                    goal_label = top.label;
+                    break;
+                }
+                if (const auto why = label_poll()) {
+                    result.stop_reason = *why;
+                    break;
+                }
+                if ((result.stats.expansions & 0xfff) == 0)  // the labels grow with the search
+                    check_memory(name(),
+                                 base_bytes + static_cast<double>(labels.capacity()) *
+                                                  (sizeof(Label) + sizeof(LabelEntry)),
+                                 context.limits);
+                const unsigned mask = pg.cached_moves(u);
+                for (int d = 0; d < kNumDirections; ++d) {
+                    if (((mask >> d) & 1u) == 0) continue;
+                    const int units = heading == kNoHeading ? 0 : turn_units(heading, d);
+                    if (units > max_units) continue;
+                    const double step = move_cost(u, d);
+                    if (step < 0.0) continue;
+                    const std::int32_t v = u + pg.offset(d);
+                    const double g2 = lab.g2 + step_length(d);
+                    const double f2 = g2 + to_go[static_cast<std::size_t>(v)];
+                    if (!(f2 <= limit)) continue;  // also +inf: too far from the goal
+                    const std::int64_t t = state_of(v, d);
+                    if (ws.stamp[t] == expanded && g2 >= ws.g[t]) continue;
+                    if (labels.size() >= kNoLabel)
+                        throw LimitError(std::string(name()) +
+                                         ": the range-limited search has too many labels");
+                    const double g1 = lab.g1 + step + turn_cost[units];
+                    const auto id = static_cast<std::uint32_t>(labels.size());
+                    labels.push_back({g1, g2, t, top.label});
+                    open.push({g1 + h_of(v, d), f2, id});
+                    ++result.stats.generated;
+                }
+            }
+            if (goal_label >= 0) {
+                result.status = PlanStatus::Solved;
+                result.cost = labels[static_cast<std::size_t>(goal_label)].g1;
+                for (auto l = static_cast<std::uint32_t>(goal_label); l != kNoLabel;
+                     l = labels[l].parent) {
+                    const std::int64_t st = labels[l].state;
+                    result.path.push_back(pg.cell(st == start_state
+                                                      ? start_cell
+                                                      : static_cast<std::int32_t>(st / kHeadings)));
+                }
+                std::reverse(result.path.begin(), result.path.end());
+            } else {
+                // Every path within the limit was searched: none reaches the goal.
+                result.status = result.stop_reason == StopReason::Completed ? PlanStatus::NoPath
+                                                                            : PlanStatus::NotFound;
+            }
+        }
+    }
     result.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
     return result;
 }
+
+template PlanResult TurnAStar::search<false>(const Problem&, const PlanContext&);
+template PlanResult TurnAStar::search<true>(const Problem&, const PlanContext&);
 
 }  // namespace saco

@@ -198,20 +198,27 @@ TEST(CostAware, OtherPlannersRefuseWithOneMessage) {
     Problem p{g, {0, 0}, {3, 3}};
     p.costs = &costs;
     p.cost_travel_multiplier = 1.0;
-    for (const char* name : {"jps", "turn-astar", "aco", "saco", "astar-manhattan"}) {
+    const std::string names = cost_aware_planner_names();
+    for (const char* name : {"jps", "aco", "saco", "astar-manhattan"}) {
         try {
             make_planner(name)->plan(p, {});
             ADD_FAILURE() << name << " planned with costs";
         } catch (const ConfigError& e) {
             const std::string what = e.what();
             EXPECT_NE(what.find(name), std::string::npos) << what;
-            EXPECT_NE(what.find("planners that do: dijkstra, astar"), std::string::npos) << what;
+            EXPECT_NE(what.find("planners that do: " + names), std::string::npos) << what;
         }
     }
-    EXPECT_EQ(cost_aware_planner_names(), "dijkstra, astar");
-    // A turn limit needs (cell, heading) states, which do not weigh costs yet.
-    p.constraints.max_turn_deg = 45.0;
-    EXPECT_THROW(make_planner("astar")->plan(p, {}), ConfigError);
+    EXPECT_EQ(names.rfind("dijkstra, astar, turn-astar", 0), 0u) << names;
+    EXPECT_EQ(names.find("jps"), std::string::npos) << names;
+    // The turn limit (cell, heading states) and the range limit take costs too.
+    for (const char* name : {"dijkstra", "astar", "turn-astar"}) {
+        Problem limited = p;
+        limited.constraints.max_turn_deg = 45.0;
+        EXPECT_TRUE(make_planner(name)->plan(limited, {}).solved()) << name;
+        limited.constraints.max_length = 10.0;
+        EXPECT_TRUE(make_planner(name)->plan(limited, {}).solved()) << name;
+    }
 }
 
 TEST(CostAware, PathCostMetricByHand) {
