@@ -75,65 +75,62 @@ struct LabelLater {
     }
 };
 
-struct HeapItem {
-    double d;
+struct FieldEntry {
+    double f;  // the label
     std::int32_t node;
 };
-struct HeapLater {
-    bool operator()(const HeapItem& a, const HeapItem& b) const {
-        if (a.d != b.d) return a.d > b.d;
+struct FieldLater {
+    bool operator()(const FieldEntry& a, const FieldEntry& b) const {
+        if (a.f != b.f) return a.f > b.f;
         return a.node > b.node;
     }
 };
+using FieldQueue = detail::BucketQueue<FieldEntry, FieldLater>;
 
 // The exact cost-to-go to `source` (the goal) over the cells under the cell costs: a move into
 // cell v costs its length times factor[cost(v)], so from a settled v every neighbour u pays v's
-// factor. Cells of cost 253/254 get no label. Dijkstra with a binary heap (the costs are not
-// multiples of a bucket width); like BucketDijkstra it stops `slack` x dist(target) past the
-// target's label, leaving +inf on every cell not settled by then: such a cell is at least that
-// far. False when `poll` fired (dist is then incomplete).
-bool costed_field(std::vector<double>& dist, std::vector<HeapItem>& heap,
-                  const detail::PaddedGrid& pg, const std::array<std::int32_t, 8>& off,
-                  const CostLayer& costs, const std::array<double, 256>& factor,
-                  std::int32_t source, std::int32_t target, double slack, WorkPoll& poll) {
+// factor. Cells of cost 253/254 get no label. Dijkstra with the A* family's exact bucket queue
+// (the costs are not multiples of a bucket width, as BucketDijkstra needs); like it, it stops
+// `slack` x dist(target) past the target's label, leaving +inf on every cell not settled by then:
+// such a cell is at least that far. False when `poll` fired (dist is then incomplete).
+bool costed_field(std::vector<double>& dist, FieldQueue& open, const detail::PaddedGrid& pg,
+                  const std::array<std::int32_t, 8>& off, const std::uint8_t* padded_costs,
+                  const std::array<double, 256>& factor, std::int32_t source, std::int32_t target,
+                  double slack, WorkPoll& poll) {
     constexpr double kInf = std::numeric_limits<double>::infinity();
     if (!assign_polled(dist, static_cast<std::size_t>(pg.size()), kInf, poll)) return false;
-    const auto cost_of = [&](std::int32_t i) { return costs.at(pg.cell(i)); };
-    heap.clear();
+    const auto cost_of = [&](std::int32_t i) { return padded_costs[i]; };
+    open.clear();
     dist[static_cast<std::size_t>(source)] = 0.0;
-    heap.push_back({0.0, source});
+    open.push({0.0, source});
     double radius = kInf;
-    while (!heap.empty()) {
-        std::pop_heap(heap.begin(), heap.end(), HeapLater{});
-        const HeapItem top = heap.back();
-        heap.pop_back();
+    while (!open.empty()) {
+        const FieldEntry top = open.pop();
         const std::int32_t v = top.node;
-        if (top.d > dist[static_cast<std::size_t>(v)]) continue;  // stale
-        if (top.d > radius) {
-            heap.push_back(top);  // not settled: cleared below with the rest
+        if (top.f > dist[static_cast<std::size_t>(v)]) continue;  // stale
+        if (top.f > radius) {
+            open.push(top);  // not settled: cleared below with the rest
             break;
         }
         if (poll(8)) return false;
-        if (v == target) radius = top.d * (1.0 + slack);
+        if (v == target) radius = top.f * (1.0 + slack);
         const double step_factor = factor[cost_of(v)];
         for (unsigned m = pg.cached_moves(v); m != 0; m &= m - 1) {
             const int d = std::countr_zero(m);
             const std::int32_t u = v + off[static_cast<std::size_t>(d)];
             if (is_obstacle_cost(cost_of(u))) continue;
-            const double du = top.d + step_length(d) * step_factor;
+            const double du = top.f + step_length(d) * step_factor;
             if (du < dist[static_cast<std::size_t>(u)]) {
                 dist[static_cast<std::size_t>(u)] = du;
-                heap.push_back({du, u});
-                std::push_heap(heap.begin(), heap.end(), HeapLater{});
+                open.push({du, u});
             }
         }
     }
-    // Labels left in the heap were never settled: upper bounds, not distances.
-    for (const HeapItem& e : heap) {
-        double& d = dist[static_cast<std::size_t>(e.node)];
+    // Labels left in the queue were never settled: upper bounds, not distances.
+    while (!open.empty()) {
+        double& d = dist[static_cast<std::size_t>(open.pop().node)];
         if (d > radius) d = kInf;
     }
-    heap.clear();
     return true;
 }
 
@@ -186,7 +183,8 @@ struct TurnAStar::Workspace {
     std::vector<double> to_goal;  // the exact cost-to-go over the cells: a lower bound of J
     detail::BucketDijkstra<double> field;
     detail::BucketQueue<OpenEntry, Later> open{0.25};
-    std::vector<HeapItem> heap;  // the costed field's
+    FieldQueue field_open{1.0};       // the costed field's (a move costs at least 1)
+    std::vector<std::uint8_t> costs;  // the cost layer on the padded grid (border: lethal)
     // The exact range-limited search: the shortest length to the goal (a lower bound of the
     // length still to go), the labels, their open list.
     std::vector<double> length_to_goal;
@@ -269,10 +267,19 @@ PlanResult TurnAStar::search(const Problem& problem, const PlanContext& context)
     // Costed: the travel factor of each cost, the one function's values.
     [[maybe_unused]] const CostLayer* costs = problem.costs;
     std::array<double, 256> factor{};
+    [[maybe_unused]] const std::uint8_t* padded_costs = nullptr;
     if constexpr (Costed) {
         for (std::size_t c = 0; c < factor.size(); ++c)
             factor[c] =
                 cost_travel_factor(static_cast<std::uint8_t>(c), problem.cost_travel_multiplier);
+        // Indexed like the padded grid, so a move's cost is one load.
+        if (!assign_polled(ws.costs, static_cast<std::size_t>(pg.size()), kLethalCost, poll))
+            return stopped_in_setup(result, context, t0);
+        const std::int32_t width = costs->width();
+        const std::uint8_t* row = costs->data().data();
+        for (std::int32_t y = 0; y < costs->height(); ++y, row += width)
+            std::copy(row, row + width, ws.costs.begin() + pg.index({0, y}));
+        padded_costs = ws.costs.data();
     }
     // The exact cost-to-go over the cells (one Dijkstra; the length without costs) bounds J
     // from below, and so does the octile distance plus one turn when the goal is off the current
@@ -285,8 +292,8 @@ PlanResult TurnAStar::search(const Problem& problem, const PlanContext& context)
     // bound that keeps the heuristic consistent. A short query on a large map pays for its part.
     const std::int32_t start_cell = pg.index(problem.start);
     if constexpr (Costed) {
-        if (!costed_field(ws.to_goal, ws.heap, pg, off, *costs, factor, goal, start_cell,
-                          kFieldSlack, poll))
+        if (!costed_field(ws.to_goal, ws.field_open, pg, off, padded_costs, factor, goal,
+                          start_cell, kFieldSlack, poll))
             return stopped_in_setup(result, context, t0);
     } else {
         ws.field.set_poll(&poll);
@@ -318,7 +325,7 @@ PlanResult TurnAStar::search(const Problem& problem, const PlanContext& context)
     // it enters may not be entered.
     const auto move_cost = [&](std::int32_t u, int d) {
         if constexpr (Costed) {
-            const std::uint8_t cv = costs->at({u % pitch - 1 + kDx[d], u / pitch - 1 + kDy[d]});
+            const std::uint8_t cv = padded_costs[u + pg.offset(d)];
             return is_obstacle_cost(cv) ? -1.0 : step_length(d) * factor[cv];
         } else {
             (void)u;
