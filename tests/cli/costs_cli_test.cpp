@@ -40,6 +40,22 @@ TEST_F(Costs, CostImageAlonePlansWithTheObjective) {
     EXPECT_EQ(doc["costs"]["cost_travel_multiplier"], 2.0);
 }
 
+TEST_F(Costs, TurnAStarAndLimitedSearchesTakeTheObjective) {
+    const std::string pgm = file("costs.pgm", kCostImage);
+    for (const std::string planner :
+         {"turn-astar", "astar --max-turn 45", "dijkstra --max-length 4.5",
+          "astar --max-turn 90 --max-length 4"}) {
+        const auto r = saco("plan " + pgm + " --costmap " + pgm + " --planner " + planner +
+                            " --start 0,1 --goal 4,1 --cost-travel-multiplier 2 --json -");
+        ASSERT_EQ(r.code, 0) << planner << ": " << r.err;
+        const json doc = json::parse(r.out);
+        // Straight through the gap: no turn, so the objective is the path cost.
+        EXPECT_NEAR(doc["metrics"]["path_cost"].get<double>(), 4.0 + 2.0 * 200.0 / 252.0, 1e-12)
+            << planner << ": " << r.out;
+        EXPECT_NEAR(doc["cost"].get<double>(), 4.0 + 2.0 * 200.0 / 252.0, 1e-12) << planner;
+    }
+}
+
 TEST_F(Costs, CostImageBesideAMapMustMatchItsSize) {
     const std::string pgm = file("costs.pgm", kCostImage);
     const std::string map = file("map.txt", "0 0 0\n0 0 0\n");
