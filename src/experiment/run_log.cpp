@@ -59,6 +59,8 @@ std::optional<PathMetrics> metrics(const JsonReader& v) {
     // Logs written before these metrics existed lack them.
     if (v.has("mean_clearance")) m.mean_clearance = optional_number(v, "mean_clearance");
     if (v.has("path_cost")) m.path_cost = optional_number(v, "path_cost");
+    if (v.has("near_length")) m.near_length = optional_number(v, "near_length");
+    if (m.near_length) m.near_distance = number(v, "near_distance");
     return m;
 }
 

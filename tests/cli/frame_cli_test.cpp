@@ -199,7 +199,14 @@ TEST_F(Frame, RobotRadiusIsInflateOnDepot) {
     const json by_cells = plan(map + " --inflate 4.4" + ends);
     EXPECT_NEAR(by_radius["map"]["inflate"].get<double>(), 4.4, 1e-12);
     EXPECT_EQ(by_radius["path"], by_cells["path"]);
-    EXPECT_EQ(by_radius["metrics"], by_cells["metrics"]);
+    // near_distance is the margin + 1 cell: 0.22 / 0.05 and 4.4 differ in the last bit.
+    json radius_metrics = by_radius["metrics"], cells_metrics = by_cells["metrics"];
+    for (const char* key : {"near_distance", "near_distance_m"}) {
+        EXPECT_NEAR(radius_metrics[key].get<double>(), cells_metrics[key].get<double>(), 1e-12);
+        radius_metrics.erase(key);
+        cells_metrics.erase(key);
+    }
+    EXPECT_EQ(radius_metrics, cells_metrics);
     const json bare = plan(map + ends);
     EXPECT_LT(bare["metrics"]["min_clearance"].get<double>(),
               by_radius["metrics"]["min_clearance"].get<double>());
