@@ -99,8 +99,9 @@ void RequestOptions::add_map_options(CLI::App& cmd) {
             ->check(real_number());
     costmap_opt_ = cmd.add_option("--costmap", costmap_,
                                   "a PGM or PNG of Nav2 costs (0-252 free, 253 inscribed, 254 "
-                                  "lethal, 255 unknown) of the map's size; give the same file as "
-                                  "the map to plan on the costmap alone");
+                                  "lethal, 255 unknown) of the map's size, or a ROS map_server "
+                                  "yaml naming one; give the same file as the map to plan on the "
+                                  "costmap alone");
     cmd.add_option("--cost-travel-multiplier", r_.cost_travel_multiplier,
                    "Smac 2D's cost_travel_multiplier W: a move of length l into a cell of cost c "
                    "costs l (1 + W c / 252); 0 = every free cell alike (dijkstra, astar)")

@@ -179,7 +179,9 @@ class Map:
     def plan(self, start=None, goal=None, planner="saco", params=None, seed=1, threads=1,
              smooth="prune", time_budget=None, *, frame="grid", start_index=None,
              goal_index=None, in_margin="escape", connectivity=8, corner="no-corner-cutting", max_turn=180.0,
-             max_length=0.0, max_memory=None, max_work=None, waypoint_spacing=0.0, trace=None):
+             max_length=0.0, max_memory=None, max_work=None, waypoint_spacing=0.0, trace=None,
+             inflation_radius=None, cost_scaling_factor=None, cost_travel_multiplier=0.0,
+             costmap=None, costs=None):
         """Plans from start to goal and returns a Result: ``saco plan`` on this map, each keyword
         its option with ``-`` as ``_`` (``max_turn`` is ``--max-turn``), checked by the same
         code with the same messages.
@@ -192,10 +194,17 @@ class Map:
         the planner's table (``saco.planners()``); ``smooth`` is none, prune or curve;
         ``connectivity`` 4 or 8; ``corner`` no-corner-cutting, allow-if-one-side-free or allow;
         ``max_turn`` degrees (Eq. 5); ``max_length`` cells, map units with ``frame="map"``
-        (Eq. 4; 0 = none); ``time_budget`` seconds (None or 0: none), covering the planner only
-        (the map is ready); ``max_memory`` MiB and ``max_work``: saco's resource limits;
+        (Eq. 4; 0 = none); ``time_budget`` seconds (None or 0: none), covering the planner (the
+        map is ready) and a cost layer made for the plan; ``max_memory`` MiB and ``max_work``: saco's resource limits;
         ``waypoint_spacing`` map units; ``trace`` {"every": K, "pheromone_size": P} records a
-        colony's iterations (``Result.iterations``). The GIL is released while the planner runs.
+        colony's iterations (``Result.iterations``). The cost layer (docs/environment.md, "Cost
+        layers"): ``inflation_radius`` (map units; with ``cost_scaling_factor``, Nav2's default
+        10, and the map's ``robot_radius`` as the inscribed radius), or ``costmap`` (a file: a
+        PGM/PNG of Nav2 costs or a ROS yaml naming one, of the map's size), or ``costs`` (a
+        numpy uint8 array of the map's shape (height, width) holding Nav2 costs, used as it is);
+        ``cost_travel_multiplier`` W weighs it (Smac 2D's length x (1 + W cost / 252); 0: binary
+        planning). A layer from a file or the inflation is kept on the Map for the next plan
+        with the same settings. The GIL is released while the planner runs.
         Raises ConfigError for an unknown planner or parameter, a bad value, or a start or goal
         outside the map or on an obstacle (as ``saco plan``); LimitError when the plan would exceed
         saco's resource limits.
@@ -207,7 +216,13 @@ class Map:
                    "smooth": smooth, "time_budget": time_budget,
                    "connectivity": _whole(connectivity), "corner": corner,
                    "max_turn": max_turn, "max_length": max_length, "max_memory": max_memory,
-                   "max_work": max_work, "waypoint_spacing": waypoint_spacing, "trace": trace}
+                   "max_work": max_work, "waypoint_spacing": waypoint_spacing, "trace": trace,
+                   "inflation_radius": inflation_radius,
+                   "cost_scaling_factor": cost_scaling_factor,
+                   "cost_travel_multiplier": cost_travel_multiplier,
+                   # As bytes (os.fsencode): a file name that is not UTF-8 reaches its file.
+                   "costmap": None if costmap is None else os.fsencode(costmap),
+                   "costs": costs}
         return self._map.plan(options)
 
     def __repr__(self):

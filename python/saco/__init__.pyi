@@ -96,6 +96,11 @@ class Map:
         max_work: Optional[float] = ...,
         waypoint_spacing: float = ...,
         trace: Optional[Mapping[str, int]] = ...,
+        inflation_radius: Optional[float] = ...,
+        cost_scaling_factor: Optional[float] = ...,
+        cost_travel_multiplier: float = ...,
+        costmap: Optional[_Path] = ...,
+        costs: Optional["npt.NDArray[np.uint8]"] = ...,
     ) -> Result:
         """Plans from start to goal with saco plan's options and returns a Result."""
     def __reduce__(self) -> Tuple[Any, ...]: ...

@@ -66,7 +66,11 @@ class Result:
         """the path's cost (None without a path)"""
     @property
     def metrics(self) -> Optional[Dict[str, Any]]:
-        """the grid path's metrics (length, turns, clearance...), None without a path"""
+        """the grid path's metrics (length, turns, min_clearance, mean_clearance, path_cost with
+        a cost layer...), None without a path"""
+    @property
+    def costs(self) -> Optional[Dict[str, Any]]:
+        """the cost layer's source and settings (saco plan --json's "costs"), None without one"""
     @property
     def smoothed_metrics(self) -> Optional[Dict[str, Any]]:
         """the smoothed path's metrics, None without smoothing or path"""

@@ -52,6 +52,7 @@ std::shared_ptr<Map> load_map(const std::string& path, std::optional<double> inf
     r.strict = strict;
     const PlanningMapOptions o = check_plan_request(r).map_options;
     auto m = std::make_shared<Map>();
+    m->unknown_blocked = o.read.unknown_is_blocked;
     py::gil_scoped_release release;
     m->map = load_planning_map(path, o);
     return m;
@@ -103,6 +104,7 @@ std::shared_ptr<Map> map_from_array(const py::object& object, std::optional<doub
     }
     // A radius in map units is radius / resolution cells, as load_planning_map has it.
     map.inflate = robot_radius ? *robot_radius / map.frame.resolution : inflate.value_or(0.0);
+    map.robot_radius = robot_radius;
     map.original = Grid(static_cast<std::int32_t>(cols), static_cast<std::int32_t>(rows));
     const std::uint8_t* cells = blocked.data();
     {
@@ -176,12 +178,15 @@ py::tuple map_state(const Map& m) {
         kMapPickleVersion, py::bytes(map.file), map.format, map.inflate,
         py::make_tuple(f.name, f.resolution, f.origin_x, f.origin_y, f.origin_yaw), map.frame_given,
         map.original.width(), map.original.height(), grid_bytes(map.original.data()),
-        grid_bytes(map.grid.data()), grid_bytes(map.unknown), warnings);
+        grid_bytes(map.grid.data()), grid_bytes(map.unknown), warnings,
+        map.robot_radius ? py::object(py::float_(*map.robot_radius)) : py::object(py::none()),
+        m.unknown_blocked);
 }
 
 std::shared_ptr<Map> map_from_state(const py::tuple& state) {
     const char* bad = "not the state of a pickled saco.Map (made by another saco version?)";
-    if (state.size() != 12 || !py::isinstance<py::int_>(state[0]) ||
+    // 12 items: a state pickled before the robot radius and the unknown rule travelled.
+    if ((state.size() != 12 && state.size() != 14) || !py::isinstance<py::int_>(state[0]) ||
         state[0].cast<int>() != kMapPickleVersion)
         throw ConfigError(bad);
     auto m = std::make_shared<Map>();
@@ -211,6 +216,10 @@ std::shared_ptr<Map> map_from_state(const py::tuple& state) {
         map.unknown = std::move(unknown);
         for (const auto& w : state[11].cast<py::list>())
             map.warnings.push_back(w.cast<std::string>());
+        if (state.size() == 14) {
+            if (!state[12].is_none()) map.robot_radius = state[12].cast<double>();
+            m->unknown_blocked = state[13].cast<bool>();
+        }
     } catch (const py::cast_error&) {
         throw ConfigError(bad);
     }

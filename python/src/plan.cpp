@@ -33,11 +33,13 @@ namespace {
 /// answers from the document it was pickled with.
 struct Result {
     std::shared_ptr<const Map> map;
+    /// The map planned on: map->map, or a copy with the plan's cost layer.
+    std::shared_ptr<const PlanningMap> planning;
     PlanOutcome outcome;
     mutable std::optional<nlohmann::json> doc;
 
     const nlohmann::json& document() const {
-        if (!doc) doc = plan_document(outcome, map->map);
+        if (!doc) doc = plan_document(outcome, *planning);
         return *doc;
     }
     const PlanResult& result() const { return outcome.report.result; }
@@ -151,6 +153,17 @@ PlanRequest to_request(const py::dict& options) {
             r.smooth = to_text(v, name);
         } else if (key == "waypoint_spacing") {
             r.waypoint_spacing = to_number(v, name);
+        } else if (key == "inflation_radius") {
+            r.inflation_radius = to_number(v, name);
+        } else if (key == "cost_scaling_factor") {
+            r.cost_scaling_factor = to_number(v, name);
+        } else if (key == "cost_travel_multiplier") {
+            r.cost_travel_multiplier = to_number(v, name);
+        } else if (key == "costmap") {
+            // A file name: str or the bytes of os.fsencode (any file name reaches its file).
+            if (!py::isinstance<py::str>(v) && !py::isinstance<py::bytes>(v))
+                throw ConfigError("costmap must be a file name, not " + std::string(py::repr(v)));
+            r.costmap = v.cast<std::string>();
         } else if (key == "trace") {
             PlanTraceOptions t;
             if (!py::isinstance<py::dict>(v))
@@ -176,8 +189,90 @@ PlanRequest to_request(const py::dict& options) {
     return r;
 }
 
+/// costs=: a uint8 array of the map's shape (rows = height) as a cost layer; ConfigError (a
+/// ValueError) naming what is wrong otherwise.
+CostLayer cost_array(const Map& m, const py::handle& object) {
+    if (!py::isinstance<py::array>(object))
+        throw ConfigError("costs must be a numpy uint8 array of the map's shape (" +
+                          std::to_string(m.map.grid.height()) + ", " +
+                          std::to_string(m.map.grid.width()) + "), not " +
+                          std::string(py::str(py::type::of(object).attr("__name__"))));
+    const py::array array = py::reinterpret_borrow<py::array>(object);
+    const std::string shape = py::str(array.attr("shape"));
+    if (!array.dtype().is(py::dtype::of<std::uint8_t>()) || array.ndim() != 2 ||
+        array.shape(0) != m.map.grid.height() || array.shape(1) != m.map.grid.width())
+        throw ConfigError("costs must be a numpy uint8 array of the map's shape (" +
+                          std::to_string(m.map.grid.height()) + ", " +
+                          std::to_string(m.map.grid.width()) + "), not " +
+                          std::string(py::str(array.dtype())) + " of shape " + shape);
+    // C order, whatever the strides (a transposed or sliced view).
+    const auto c =
+        py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(array);
+    if (!c) throw py::error_already_set();
+    std::vector<std::uint8_t> values(c.data(), c.data() + c.size());
+    return CostLayer(m.map.grid.width(), m.map.grid.height(), std::move(values));
+}
+
+/// What makes two cost layers of one map differ (costmap= or inflation_radius=), as text.
+std::string cost_key(const PlanningMapOptions& o) {
+    std::string key = o.costmap + "\n";
+    if (o.cost_inflation)
+        key += real_text(o.cost_inflation->inflation_radius) + " " +
+               real_text(o.cost_inflation->cost_scaling_factor);
+    return key;
+}
+
+constexpr std::size_t kCostedMapsKept = 4;
+
+/// The map a plan runs on: the Map's own, or a copy with the plan's cost layer (costs=, or
+/// costmap= / inflation_radius=, kept for the next plan with the same settings). Built under
+/// `stop`: a layer cut short leaves an incomplete map, which plans nothing and is not kept.
+std::shared_ptr<const PlanningMap> planning_map(Map& m, const PlanSetup& setup,
+                                                std::optional<CostLayer> costs,
+                                                const StopCondition* stop) {
+    const std::shared_ptr<Map> self = m.shared_from_this();
+    if (costs) {
+        auto copy = std::make_shared<PlanningMap>(m.map);
+        set_cost_layer(*copy, std::move(*costs), m.unknown_blocked);
+        return copy;
+    }
+    PlanningMapOptions o = setup.map_options;
+    if (o.costmap.empty() && !o.cost_inflation)
+        return std::shared_ptr<const PlanningMap>(self, &m.map);  // shares the Map's life
+    const std::string key = cost_key(o);
+    {
+        std::lock_guard lock(m.mutex);
+        for (const auto& [k, map] : m.costed)
+            if (k == key) return map;
+    }
+    o.stop = stop;
+    o.read.stop = stop;
+    o.read.unknown_is_blocked = m.unknown_blocked;
+    o.read.memory = run_memory_budget(setup.limits.max_memory_bytes, RunMemoryPlan{});
+    auto copy = std::make_shared<PlanningMap>(m.map);
+    add_cost_layer(*copy, o);
+    if (copy->complete) {
+        std::lock_guard lock(m.mutex);
+        m.costed.emplace_back(key, copy);
+        if (m.costed.size() > kCostedMapsKept) m.costed.erase(m.costed.begin());
+    }
+    return copy;
+}
+
 Result plan(Map& m, const py::dict& options) {
-    const PlanSetup setup = check_plan_request(to_request(options));
+    // costs= is an array, not a request field: the layer is set on a copy of the map.
+    py::dict fields;
+    std::optional<CostLayer> costs;
+    for (const auto& [k, v] : options) {
+        if (k.cast<std::string>() == "costs") {
+            if (!v.is_none()) costs = cost_array(m, v);
+        } else {
+            fields[k] = v;
+        }
+    }
+    PlanRequest request = to_request(fields);
+    request.cost_layer_given = costs.has_value();
+    const PlanSetup setup = check_plan_request(request);
     const std::string key = config_key(setup.info->name, setup.params);
     std::atomic<bool> cancel{false};
     Result r;
@@ -206,7 +301,8 @@ Result plan(Map& m, const py::dict& options) {
         StopCondition stop;
         if (setup.request.time_budget > 0) stop.set_time_budget(setup.request.time_budget);
         stop.set_cancel_flag(&cancel);
-        return run_plan_request(setup, m.map, *planner, &stop);
+        r.planning = planning_map(m, setup, std::move(costs), &stop);
+        return run_plan_request(setup, *r.planning, *planner, &stop);
     });
     return r;
 }
@@ -264,10 +360,15 @@ void bind_plan(py::module_& m, MapClass& map_class) {
             "the path's cost (None without a path)")
         .def_property_readonly(
             "metrics", [](const Result& r) { return member(r, "metrics"); },
-            "the grid path's metrics (length, turns, clearance...), None without a path")
+            "the grid path's metrics (length, turns, min_clearance, mean_clearance, path_cost "
+            "with a cost layer...), None without a path")
         .def_property_readonly(
             "smoothed_metrics", [](const Result& r) { return member(r, "smoothed_metrics"); },
             "the smoothed path's metrics, None without smoothing or path")
+        .def_property_readonly(
+            "costs", [](const Result& r) { return member(r, "costs"); },
+            "the cost layer's source and settings (saco plan --json's \"costs\"), None without "
+            "one")
         .def_property_readonly(
             "stats", [](const Result& r) { return member(r, "stats"); },
             "the planner's counters and times (runtime_ms...)")

@@ -298,6 +298,24 @@ std::string ros_image_path(const std::string& yaml_path, const RosMapInfo& info,
 
 namespace {
 
+/// The bytes of a yaml's image (`at`: "yaml:line: image: ", put before the reader's errors);
+/// nullopt when options.stop fired.
+std::optional<std::string> read_yaml_image(const std::string& image_path, const std::string& at,
+                                           const MapReadOptions& options) {
+    try {
+        // An image of max_cells pixels: at most 8 bytes a pixel (P2 text, RGBA16 PNG) + headers.
+        const std::int64_t cells = std::min(options.max_cells, kHardMaxCells);
+        return read_file_limited(image_path, 8 * std::max<std::int64_t>(cells, 0) + (1 << 20),
+                                 options.stop);
+    } catch (const ReadStopped&) {
+        return std::nullopt;
+    } catch (const IoError& e) {
+        throw IoError(at + e.what());
+    } catch (const LimitError& e) {
+        throw LimitError(at + e.what());
+    }
+}
+
 YAML::Node load_yaml(std::string_view text, const std::string& name) {
     try {
         return YAML::Load(std::string(text));
@@ -324,6 +342,7 @@ RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name, bo
 
         const auto& resolution = keys.require("resolution", "metres per cell");
         m.resolution = keys.number(resolution, "resolution");
+        m.resolution_line = resolution.value_line();
         if (!(m.resolution > 0.0)) {
             throw ParseError(
                 name, resolution.value_line(),
@@ -331,6 +350,7 @@ RosMapInfo parse_ros_map_info(std::string_view text, const std::string& name, bo
         }
 
         const auto& origin = keys.require("origin", "[x, y, yaw] of the lower-left pixel");
+        m.origin_line = origin.line;
         if (origin.value.IsNull()) {
             throw ParseError(name, origin.line, "empty value for 'origin'");
         }
@@ -428,20 +448,12 @@ LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
 
     const std::string image_path = ros_image_path(yaml_path, info, options.image_folder);
     const std::string at = name + ":" + std::to_string(info.image_line) + ": image: ";
-    std::string bytes;
-    try {
-        // An image of max_cells pixels: at most 8 bytes a pixel (P2 text, RGBA16 PNG) + headers.
-        const std::int64_t cells = std::min(options.max_cells, kHardMaxCells);
-        bytes = read_file_limited(image_path, 8 * std::max<std::int64_t>(cells, 0) + (1 << 20),
-                                  options.stop);
-    } catch (const ReadStopped&) {
+    std::optional<std::string> read = read_yaml_image(image_path, at, options);
+    if (!read) {
         m.complete = false;  // the frame is known, the size not yet
         return m;
-    } catch (const IoError& e) {
-        throw IoError(at + e.what());
-    } catch (const LimitError& e) {
-        throw LimitError(at + e.what());
     }
+    const std::string bytes = std::move(*read);
     std::string ext = std::filesystem::path(image_path).extension().string();
     for (char& c : ext) {
         if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
@@ -477,6 +489,74 @@ LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
     m.unknown = std::move(image.unknown);
     m.scaled = std::move(image.scaled);
     return m;
+}
+
+namespace {
+
+bool yaml_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) {
+        if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+    }
+    return ext == ".yaml" || ext == ".yml";
+}
+
+}  // namespace
+
+LoadedCostmap read_costmap(const std::string& path, const MapReadOptions& options) {
+    if (options.max_cells <= 0) {
+        throw ConfigError("max_cells must be positive, found " + std::to_string(options.max_cells));
+    }
+    LoadedCostmap out;
+    out.file = path;
+    const std::string name = printable_path(path);
+    std::string image_path = path;
+    std::string image_name = name;
+    std::string at;  // before the image's errors: "yaml:line: image: " for a yaml
+    if (yaml_extension(path)) {
+        // The yaml as a map's: the same reader, keys, checks and messages.
+        const std::string text = read_file_limited(path, std::int64_t{1} << 20, options.stop);
+        RosMapInfo info = parse_ros_map_info(text, name, options.strict);
+        image_path = ros_image_path(path, info, options.image_folder);
+        image_name = printable_path(image_path);
+        at = name + ":" + std::to_string(info.image_line) + ": image: ";
+        out.warnings = std::move(info.warnings);
+        out.yaml = std::move(info);
+    }
+    if (options.memory.limited()) {
+        // The file is held whole while it is decoded: one over the memory limit is not read.
+        std::error_code ec;
+        const auto size = std::filesystem::file_size(image_path, ec);
+        if (!ec) options.memory.check_file(static_cast<double>(size), image_name);
+    }
+    std::optional<std::string> bytes;
+    if (at.empty()) {
+        const std::int64_t cells = std::min(options.max_cells, kHardMaxCells);
+        try {
+            bytes = read_file_limited(image_path, 8 * cells + (1 << 20), options.stop);
+        } catch (const ReadStopped&) {
+        }
+    } else {
+        bytes = read_yaml_image(image_path, at, options);
+    }
+    if (!bytes) {
+        out.complete = false;
+        return out;
+    }
+    try {
+        out.costs =
+            decode_cost_image(*bytes, image_name, options.max_cells, &options.memory, options.stop)
+                .costs;
+    } catch (const ReadStopped&) {
+        out.complete = false;
+    } catch (const ParseError& e) {
+        if (at.empty()) throw;
+        throw ParseError(name, out.yaml->image_line, std::string("image: ") + e.what());
+    } catch (const LimitError& e) {
+        if (at.empty()) throw;
+        throw LimitError(at + e.what());
+    }
+    return out;
 }
 
 }  // namespace saco

@@ -479,24 +479,41 @@ class Server {
           uploads_(std::max<std::size_t>(cfg.cache, 8)),
           stopping_(stopping) {}
 
+    /// The file a request names (a listed map or an upload; `what`: "map", "costmap" in the
+    /// NotFound message) and the folder its yaml's image must lie in.
+    std::pair<fs::path, std::string> locate(const std::string& name, const char* what) {
+        if (const auto up = uploads_.find(name))
+            return {*up, uploads_.folder().string()};  // an upload's image is an upload
+        if (name.rfind("upload/", 0) == 0)
+            throw NotFound(std::string("unknown ") + what + " " + quote_path(name) +
+                           " (uploads are kept while they are among the latest)");
+        try {
+            const fs::path path = resolve_name(cfg_, name);
+            return {path, path.parent_path().string()};
+        } catch (const NotFound&) {
+            if (std::string_view(what) == "map") throw;
+            throw NotFound(std::string("unknown ") + what + " " + quote_path(name) +
+                           " (see GET /api/maps)");
+        }
+    }
+
+    /// A message without the server's folders: names as a client gives them.
+    std::string client_text(std::string text) const {
+        for (const fs::path& root : cfg_.folders) text = replace_all(text, root.string() + "/", "");
+        return replace_all(text, uploads_.folder().string() + "/", "upload/");
+    }
+
     /// The map `name` (a listed one or an upload) inflated as asked, from the cache or read.
     /// A read runs under a worker (unless the caller holds one: `admitted`) and under `stop`
     /// (null: the server's own time budget); a read cut short by it comes back incomplete for
     /// a plan (`stop` given) and is TimeUp otherwise. Incomplete maps are not cached.
     std::shared_ptr<const CachedMap> map(const std::string& name, const PlanningMapOptions& prep,
-                                         const StopCondition* stop, bool admitted) {
-        fs::path path;
-        std::string image_folder;
-        if (const auto up = uploads_.find(name)) {
-            path = *up;
-            image_folder = uploads_.folder().string();  // an upload's image is an upload
-        } else if (name.rfind("upload/", 0) == 0) {
-            throw NotFound("unknown map " + quote_path(name) +
-                           " (uploads are kept while they are among the latest)");
-        } else {
-            path = resolve_name(cfg_, name);
-            image_folder = path.parent_path().string();
-        }
+                                         const StopCondition* stop, bool admitted,
+                                         const std::string& costmap_name = {}) {
+        // Not a structured binding: the loader's lambda captures them (clang 14 refuses it).
+        const auto located = locate(name, "map");
+        const fs::path& path = located.first;
+        const std::string& image_folder = located.second;
         const std::string key = path.string() + "\n" + preparation_key(prep);
         auto entry = cache_.get(key, [&] {
             std::optional<Admitted> gate;
@@ -512,23 +529,32 @@ class Server {
             RunMemoryPlan memory;  // the map alone; each plan checks its own memory
             o.read.memory = run_memory_budget(cfg_.max_memory_bytes, memory);
             PlanningMap loaded;
+            // Messages name the files as the client did, never by the server's paths.
+            const auto named = [&](const char* what) {
+                std::string text = replace_all(what, path.string(), name);
+                if (!prep.costmap.empty()) text = replace_all(text, prep.costmap, costmap_name);
+                return client_text(std::move(text));
+            };
             try {
                 loaded = load_planning_map(path.string(), o);
             } catch (const ParseError& e) {
-                throw ConfigError(replace_all(e.what(), path.string(), name));
+                throw ConfigError(named(e.what()));
             } catch (const IoError& e) {
-                throw ConfigError(replace_all(e.what(), path.string(), name));
+                throw ConfigError(named(e.what()));
             } catch (const LimitError& e) {
-                throw LimitError(replace_all(e.what(), path.string(), name));
+                throw LimitError(named(e.what()));
             } catch (const ConfigError& e) {
-                throw ConfigError(replace_all(e.what(), path.string(), name));
+                throw ConfigError(named(e.what()));
             }
             if (budget->has_fired()) loaded.complete = false;  // cut short after the read
             loaded.file = name;  // the JSON names the map as the client did, not the path
-            for (std::string& w : loaded.warnings) w = replace_all(w, path.string(), name);
+            if (!loaded.costmap.empty()) loaded.costmap = costmap_name;
+            for (std::string& w : loaded.warnings) w = named(w.c_str());
             auto out = std::make_shared<CachedMap>();
             const double cells = static_cast<double>(loaded.grid.width()) * loaded.grid.height();
-            out->bytes = (kLoadedMapBytesPerCell + 1.0) * cells;  // + the document
+            // + the document, + the cost layer
+            out->bytes =
+                (kLoadedMapBytesPerCell + 1.0 + (loaded.costs.empty() ? 0.0 : 1.0)) * cells;
             out->map = std::make_shared<const PlanningMap>(std::move(loaded));
             return out;
         });
@@ -545,15 +571,18 @@ class Server {
 
     /// What makes two preparations of one file differ, as text: the cache's key.
     static std::string preparation_key(const PlanningMapOptions& o) {
-        char text[320];
+        char text[400];
         const MapFrame f = o.frame.value_or(MapFrame{});
-        saco::format_c(text, sizeof text, "%d %d %d %lld %.17g %d %.17g %d %.17g %.17g %.17g %.17g",
+        const CostInflation c = o.cost_inflation.value_or(CostInflation{-1.0, -1.0, 0.0, 0.0});
+        saco::format_c(text, sizeof text,
+                       "%d %d %d %lld %.17g %d %.17g %d %.17g %.17g %.17g %.17g %.17g %.17g",
                        static_cast<int>(o.read.format), o.read.unknown_is_blocked ? 1 : 0,
                        o.read.strict ? 1 : 0, static_cast<long long>(o.read.max_cells),
                        o.inflate.value_or(-1.0), o.rule ? static_cast<int>(*o.rule) : -1,
                        o.robot_radius.value_or(-1.0), o.frame ? 1 : 0, f.resolution, f.origin_x,
-                       f.origin_y, f.origin_yaw);
-        return text;
+                       f.origin_y, f.origin_yaw, c.inflation_radius, c.cost_scaling_factor);
+        // The cost layer's file (a canonical path) and its image folder.
+        return std::string(text) + "\n" + o.costmap + "\n" + o.costmap_image_folder;
     }
 
     /// GET /api/maps/NAME's and an upload's ?inflate= and ?inflation_rule=.
@@ -599,7 +628,14 @@ class Server {
                                  ? std::min(request.time_budget, cfg_.time_budget)
                                  : cfg_.time_budget);
         stop.set_cancel_flag(&stopping_);
-        const auto entry = map(request.map, setup.map_options, &stop, true);
+        PlanningMapOptions prep = setup.map_options;
+        if (request.costmap) {
+            // Named as a map is: a listed file or an upload, its yaml's image beside it.
+            const auto [path, folder] = locate(*request.costmap, "costmap");
+            prep.costmap = path.string();
+            prep.costmap_image_folder = folder;
+        }
+        const auto entry = map(request.map, prep, &stop, true, request.costmap.value_or(""));
         const auto planner = setup.make_planner();
         const PlanOutcome outcome = run_plan_request(setup, *entry->map, *planner, &stop);
         return plan_document(outcome, *entry->map);

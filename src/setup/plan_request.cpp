@@ -223,6 +223,9 @@ PlanSetup check_plan_request(const PlanRequest& r) {
     if (r.inflation_radius && r.costmap)
         throw ConfigError("give the costs either as " + name("inflation_radius") + " or as " +
                           name("costmap") + ", not both");
+    if (r.cost_layer_given && (r.inflation_radius || r.costmap))
+        throw ConfigError("give the costs either as costs, as " + name("inflation_radius") +
+                          " or as " + name("costmap") + ", not more than one");
     if (r.cost_scaling_factor && !r.inflation_radius)
         throw ConfigError(name("cost_scaling_factor") + " needs " + name("inflation_radius"));
     if (r.inflation_radius) {
@@ -241,7 +244,7 @@ PlanSetup check_plan_request(const PlanRequest& r) {
     }
     check_number(r.cost_travel_multiplier, name("cost_travel_multiplier"), false,
                  "a finite number >= 0 (0 = binary planning)");
-    if (r.cost_travel_multiplier > 0.0 && !r.inflation_radius && !r.costmap)
+    if (r.cost_travel_multiplier > 0.0 && !r.inflation_radius && !r.costmap && !r.cost_layer_given)
         throw ConfigError(name("cost_travel_multiplier") + " needs a cost layer: " +
                           name("inflation_radius") + " or " + name("costmap"));
     // The endpoints.
@@ -494,12 +497,14 @@ json plan_document(const PlanOutcome& outcome, const PlanningMap& map) {
         const auto value = [&c](double CostInflation::*field) {
             return c ? json_number((*c).*field) : json(nullptr);
         };
-        doc["costs"] = {{"source", c ? "inflation" : "costmap"},
-                        {"inflation_radius", value(&CostInflation::inflation_radius)},
-                        {"cost_scaling_factor", value(&CostInflation::cost_scaling_factor)},
-                        {"inscribed_radius", value(&CostInflation::inscribed_radius)},
-                        {"costmap", c ? json(nullptr) : json(printable_path(map.costmap))},
-                        {"cost_travel_multiplier", json_number(outcome.cost_travel_multiplier)}};
+        const char* source = c ? "inflation" : map.costmap.empty() ? "array" : "costmap";
+        doc["costs"] = {
+            {"source", source},
+            {"inflation_radius", value(&CostInflation::inflation_radius)},
+            {"cost_scaling_factor", value(&CostInflation::cost_scaling_factor)},
+            {"inscribed_radius", value(&CostInflation::inscribed_radius)},
+            {"costmap", map.costmap.empty() ? json(nullptr) : json(printable_path(map.costmap))},
+            {"cost_travel_multiplier", json_number(outcome.cost_travel_multiplier)}};
     }
     return doc;
 }
@@ -509,14 +514,41 @@ PlanRequest plan_request_from_json(const json& body) {
     JsonDocument doc("plan request");
     const JsonReader top(body, doc);
     top.object();
-    static const std::vector<std::string> kKeys = {
-        "map",         "format",         "unknown",    "strict",      "max_cells",
-        "inflate",     "inflation_rule", "resolution", "origin",      "robot_radius",
-        "frame",       "start",          "goal",       "start_index", "goal_index",
-        "in_margin",   "connectivity",   "corner",     "max_turn",    "max_turn_deg",
-        "max_length",  "planner",        "params",     "seed",        "threads",
-        "time_budget", "max_memory",     "max_work",   "smooth",      "waypoint_spacing",
-        "trace",       "inflation_radius", "cost_scaling_factor", "cost_travel_multiplier"};
+    static const std::vector<std::string> kKeys = {"map",
+                                                   "format",
+                                                   "unknown",
+                                                   "strict",
+                                                   "max_cells",
+                                                   "inflate",
+                                                   "inflation_rule",
+                                                   "resolution",
+                                                   "origin",
+                                                   "robot_radius",
+                                                   "frame",
+                                                   "start",
+                                                   "goal",
+                                                   "start_index",
+                                                   "goal_index",
+                                                   "in_margin",
+                                                   "connectivity",
+                                                   "corner",
+                                                   "max_turn",
+                                                   "max_turn_deg",
+                                                   "max_length",
+                                                   "planner",
+                                                   "params",
+                                                   "seed",
+                                                   "threads",
+                                                   "time_budget",
+                                                   "max_memory",
+                                                   "max_work",
+                                                   "smooth",
+                                                   "waypoint_spacing",
+                                                   "trace",
+                                                   "inflation_radius",
+                                                   "cost_scaling_factor",
+                                                   "cost_travel_multiplier",
+                                                   "costmap"};
     top.check_keys(kKeys);
     if (top.has("max_turn") && top.has("max_turn_deg"))
         top.fail("give 'max_turn' or its old name 'max_turn_deg', not both");
@@ -553,6 +585,7 @@ PlanRequest plan_request_from_json(const json& body) {
     optional_number("robot_radius", r.robot_radius);
     optional_number("inflation_radius", r.inflation_radius);
     optional_number("cost_scaling_factor", r.cost_scaling_factor);
+    if (auto v = top.at("costmap").string()) r.costmap = *v;
     number("cost_travel_multiplier", r.cost_travel_multiplier);
     text("frame", r.frame);
     text("in_margin", r.in_margin);

@@ -27,14 +27,105 @@ bool parse_int(std::string_view text, long long& out) {
     return ec == std::errc() && ptr == last && first != last;
 }
 
-// A cost image's bytes: at most what a P2 PGM of max_cells cells can take (about 4 bytes a
-// sample, values up to 255 and a separator) with room for its header.
-std::string read_cost_file(const std::string& path, std::int64_t max_cells) {
-    const double cap = std::min(4.0 * static_cast<double>(max_cells) + (1 << 20), 9.0e18);
-    return read_file_limited(path, static_cast<std::int64_t>(cap));
+/// The costmap's read: the map's limits and stop, its own image folder.
+MapReadOptions costmap_read_options(const PlanningMapOptions& options) {
+    MapReadOptions read = options.read;
+    if (options.stop != nullptr) read.stop = options.stop;
+    read.image_folder = options.costmap_image_folder;
+    return read;
+}
+
+bool same_number(double a, double b) {
+    return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)});
+}
+
+std::string frame_number(double v) {
+    char text[40];
+    saco::format_c(text, sizeof text, "%.10g", v);
+    return text;
+}
+
+/// A yaml costmap's resolution and origin against the map's frame: ParseError at the yaml's
+/// line naming both files; a map without a frame of its own gets a warning instead.
+void check_costmap_frame(PlanningMap& map, const LoadedCostmap& costs) {
+    const RosMapInfo& y = *costs.yaml;
+    const std::string name = printable_path(costs.file);
+    const std::string map_name = quote_path(map.file);
+    const auto origin_text = [](double x, double oy, double yaw) {
+        return "[" + frame_number(x) + ", " + frame_number(oy) + ", " + frame_number(yaw) + "]";
+    };
+    if (!map.frame_given) {
+        map.warnings.push_back(name + ":" + std::to_string(y.resolution_line) +
+                               ": the costmap's resolution and origin are not used: the map " +
+                               map_name +
+                               " has no frame of its own (give --resolution and --origin, or "
+                               "a ROS yaml map)");
+        return;
+    }
+    const MapFrame& f = map.frame;
+    if (!same_number(y.resolution, f.resolution))
+        throw ParseError(name, y.resolution_line,
+                         "the costmap's resolution " + frame_number(y.resolution) +
+                             " is not the map " + map_name + "'s " + frame_number(f.resolution) +
+                             " (a costmap must have its map's resolution and origin)");
+    if (!same_number(y.origin_x, f.origin_x) || !same_number(y.origin_y, f.origin_y) ||
+        !same_number(y.origin_yaw, f.origin_yaw))
+        throw ParseError(name, y.origin_line,
+                         "the costmap's origin " +
+                             origin_text(y.origin_x, y.origin_y, y.origin_yaw) +
+                             " is not the map " + map_name + "'s " +
+                             origin_text(f.origin_x, f.origin_y, f.origin_yaw) +
+                             " (a costmap must have its map's resolution and origin)");
 }
 
 }  // namespace
+
+void set_cost_layer(PlanningMap& map, CostLayer costs, bool unknown_is_blocked) {
+    if (costs.width() != map.grid.width() || costs.height() != map.grid.height())
+        throw ConfigError("the cost layer is " + std::to_string(costs.width()) + "x" +
+                          std::to_string(costs.height()) + ", the map " +
+                          std::to_string(map.grid.width()) + "x" +
+                          std::to_string(map.grid.height()));
+    map.costs = std::move(costs);
+    // Cells a cost-aware move never enters are obstacles for every planner and rule.
+    for (CellIndex i = 0; i < map.grid.size(); ++i) {
+        const std::uint8_t c = map.costs.data()[static_cast<std::size_t>(i)];
+        if (is_obstacle_cost(c) || (c == kUnknownCost && unknown_is_blocked))
+            map.grid.set_blocked(map.grid.cell(i));
+    }
+}
+
+void add_cost_layer(PlanningMap& map, const PlanningMapOptions& options) {
+    if (!map.complete) return;
+    if (!options.costmap.empty()) {
+        LoadedCostmap loaded = read_costmap(options.costmap, costmap_read_options(options));
+        if (!loaded.complete) {
+            // Cut short by the budget: as a map read cut short, its size known, nothing planned.
+            map.complete = false;
+            map.cut_width = map.grid.width();
+            map.cut_height = map.grid.height();
+            map.grid = map.original = Grid();
+            return;
+        }
+        if (loaded.costs.width() != map.grid.width() || loaded.costs.height() != map.grid.height())
+            throw ConfigError("the costmap " + printable_path(options.costmap) + " is " +
+                              std::to_string(loaded.costs.width()) + "x" +
+                              std::to_string(loaded.costs.height()) + ", the map " +
+                              std::to_string(map.grid.width()) + "x" +
+                              std::to_string(map.grid.height()));
+        if (loaded.yaml) check_costmap_frame(map, loaded);
+        for (std::string& w : loaded.warnings) map.warnings.push_back(std::move(w));
+        set_cost_layer(map, std::move(loaded.costs), options.read.unknown_is_blocked);
+        map.costmap = options.costmap;
+    } else if (options.cost_inflation) {
+        CostInflation params = *options.cost_inflation;
+        params.resolution = map.frame.resolution;
+        params.inscribed_radius = map.robot_radius.value_or(0.0);
+        set_cost_layer(map, inflate_costs(map.original, map.unknown, params, options.stop),
+                       options.read.unknown_is_blocked);
+        map.cost_inflation = params;
+    }
+}
 
 double estimate_run_memory(std::int64_t width, std::int64_t height, std::int64_t free_cells,
                            double read_bytes, const RunMemoryPlan& plan) {
@@ -95,15 +186,15 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
     const bool costmap_alone =
         !options.costmap.empty() && (path.empty() || path == options.costmap);
     if (costmap_alone) {
-        const std::string bytes = read_cost_file(options.costmap, options.read.max_cells);
+        LoadedCostmap loaded = read_costmap(options.costmap, costmap_read_options(options));
         map.file = options.costmap;
         map.format = "costmap";
-        CostImage image = decode_cost_image(bytes, printable_path(options.costmap),
-                                            options.read.max_cells, &options.read.memory);
-        map.costs = std::move(image.costs);
         map.costmap = options.costmap;
-        map.original = Grid(map.costs.width(), map.costs.height());
-        for (CellIndex i = 0; i < map.original.size(); ++i) {
+        map.warnings = std::move(loaded.warnings);
+        map.complete = loaded.complete;
+        map.costs = std::move(loaded.costs);
+        if (map.complete) map.original = Grid(map.costs.width(), map.costs.height());
+        for (CellIndex i = 0; map.complete && i < map.original.size(); ++i) {
             const std::uint8_t c = map.costs.data()[static_cast<std::size_t>(i)];
             if (c == kUnknownCost) {
                 if (map.unknown.empty())
@@ -113,7 +204,13 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
             if (c == kLethalCost || (c == kUnknownCost && options.read.unknown_is_blocked))
                 map.original.set_blocked(map.original.cell(i));
         }
-        if (options.frame) {
+        if (loaded.yaml) {
+            own_frame("ROS costmap yaml");
+            map.frame.resolution = loaded.yaml->resolution;
+            map.frame.origin_x = loaded.yaml->origin_x;
+            map.frame.origin_y = loaded.yaml->origin_y;
+            map.frame.origin_yaw = loaded.yaml->origin_yaw;
+        } else if (options.frame) {
             map.frame = *options.frame;
             map.frame_given = true;
         }
@@ -176,35 +273,15 @@ PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions&
         options.read.memory.check(g.width(), g.height(), g.size() - g.blocked_count(), 0.0,
                                   printable_path(path));
     }
+    map.robot_radius = options.robot_radius;
     map.grid =
         map.inflate > 0.0 ? inflate(map.original, map.inflate, rule, options.stop) : map.original;
-    if (!costmap_alone && !options.costmap.empty()) {
-        CostImage image = decode_cost_image(read_cost_file(options.costmap, options.read.max_cells),
-                                            printable_path(options.costmap), options.read.max_cells,
-                                            &options.read.memory);
-        if (image.costs.width() != map.grid.width() || image.costs.height() != map.grid.height())
-            throw ConfigError("the costmap " + printable_path(options.costmap) + " is " +
-                              std::to_string(image.costs.width()) + "x" +
-                              std::to_string(image.costs.height()) + ", the map " +
-                              std::to_string(map.grid.width()) + "x" +
-                              std::to_string(map.grid.height()));
-        map.costs = std::move(image.costs);
-        map.costmap = options.costmap;
-    } else if (options.cost_inflation) {
-        CostInflation params = *options.cost_inflation;
-        params.resolution = map.frame.resolution;
-        params.inscribed_radius = options.robot_radius.value_or(0.0);
-        map.costs = inflate_costs(map.original, map.unknown, params, options.stop);
-        map.cost_inflation = params;
+    if (costmap_alone) {
+        set_cost_layer(map, std::move(map.costs), options.read.unknown_is_blocked);
+    } else {
+        add_cost_layer(map, options);
     }
-    if (!map.costs.empty()) {
-        // Cells a cost-aware move never enters are obstacles for every planner and rule.
-        for (CellIndex i = 0; i < map.grid.size(); ++i) {
-            const std::uint8_t c = map.costs.data()[static_cast<std::size_t>(i)];
-            if (is_obstacle_cost(c) || (c == kUnknownCost && options.read.unknown_is_blocked))
-                map.grid.set_blocked(map.grid.cell(i));
-        }
-    }
+    if (!map.complete) return map;
     if (options.stop == nullptr || !options.stop->has_fired())
         map.clearance = DistanceField(map.original, options.stop);
     return map;

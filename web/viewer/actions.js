@@ -68,6 +68,11 @@ function buildRequest(planner, params) {
     if (S.inflate !== '')
         req.inflate = Number.isFinite(Number(S.inflate)) ? Number(S.inflate) : S.inflate;
     if (S.inflationRule !== 'overlap') req.inflation_rule = S.inflationRule;
+    // The cost layer: numbers as numbers, anything else as typed (the server names what is wrong).
+    for (const [k, v] of Object.entries(S.costs)) {
+        if (v === '') continue;
+        req[k] = k === 'costmap' || !Number.isFinite(Number(v)) ? v : Number(v);
+    }
     const out = {};
     for (const [k, v] of Object.entries(params)) out[k] = paramJson(info, k, v);
     req.params = out;

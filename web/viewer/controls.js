@@ -5,7 +5,7 @@ import {draw, fitView, zoomAt} from './map-canvas.js';
 import {buildParams} from './params.js';
 import {renderPlayer, setPlayer, stepPlayer, stopPlaying, togglePlay} from './player.js';
 import {renderRuns} from './runs.js';
-import {$, S} from './state.js';
+import {$, COST_INPUTS, S} from './state.js';
 import {renderEndpoints} from './status.js';
 import {updateUrl} from './url.js';
 import {canvasSize, canvasToCell} from './view.js';
@@ -87,6 +87,12 @@ export function setupControls() {
         S.inflationRule = e.target.value;
         if (S.mapName) loadMap(S.mapName, true);
     });
+    for (const [id, key] of COST_INPUTS) {
+        $(id).addEventListener('change', (e) => {
+            S.costs[key] = e.target.value.trim();
+            updateUrl();
+        });
+    }
     $('planner-select').addEventListener('change', (e) => {
         S.plannerName = e.target.value;
         S.params = {};

@@ -27,6 +27,8 @@ export function renderRuns() {
             ['inflection_points', m.inflection_points ?? '-', m.inflection_points],
             ['turning', fmt(m.turn_deg, 1), m.turn_deg],
             ['min_clearance', fmt(m.min_clearance, 2), m.min_clearance],
+            ['mean_clearance', fmt(m.mean_clearance, 2), m.mean_clearance],
+            ['path_cost', fmt(m.path_cost, 2), m.path_cost],
             ['time_ms', fmt(st.runtime_ms, 2), st.runtime_ms],
             ['smoothed_length', fmt(sm.length, 2), sm.length],
         ];
@@ -62,6 +64,38 @@ export function renderRuns() {
             });
         }
         body.appendChild(tr);
+    }
+    renderNotes();
+}
+
+// "0.7 map units" style numbers for the notes.
+const num = (v) => (typeof v === 'number' ? String(Number(v.toPrecision(6))) : '-');
+
+// What the latest run tells beside its metrics: its warnings (a start or goal that left the
+// inflation margin) and the cost layer it planned on. The layer itself is not drawn: the plan
+// document carries its settings, not its cells.
+function renderNotes() {
+    const list = $('run-notes');
+    list.textContent = '';
+    const run = S.runs[S.runs.length - 1];
+    if (!run) return;
+    const res = run.result;
+    const add = (cls, text) => {
+        const li = document.createElement('li');
+        li.className = cls;
+        li.textContent = text;  // text, never HTML: messages quote file names
+        list.appendChild(li);
+    };
+    for (const w of res.warnings || []) add('warning', `${res.planner}: warning: ${w}`);
+    const c = res.costs;
+    if (c) {
+        const from = c.source === 'inflation' ?
+            `Nav2 inflation layer (inflation radius ${num(c.inflation_radius)}, ` +
+                `cost scaling factor ${num(c.cost_scaling_factor)}, inscribed radius ` +
+                `${num(c.inscribed_radius)} map units)` :
+            c.source === 'costmap' ? `costmap ${c.costmap}` : c.source;
+        add('costs', `${res.planner}: costs from ${from}, cost travel multiplier ` +
+                `${num(c.cost_travel_multiplier)}`);
     }
 }
 

@@ -18,6 +18,14 @@ export const MAX_FRAMES = 100;  // trace frames requested per colony run
 
 export const $ = (id) => document.getElementById(id);
 
+// The cost inputs: [element id, plan request key (also the URL's)].
+export const COST_INPUTS = [
+    ['inflation-radius', 'inflation_radius'],
+    ['cost-scaling-factor', 'cost_scaling_factor'],
+    ['costmap', 'costmap'],
+    ['cost-travel-multiplier', 'cost_travel_multiplier'],
+];
+
 export const S = {
     planners: [],
     maps: [],
@@ -30,6 +38,8 @@ export const S = {
     smooth: 'prune',
     inflate: '',  // '' = the map's own margin (a scene's), else cells
     inflationRule: 'overlap',
+    // The cost layer of each plan ('' = none / the server's default), as typed.
+    costs: {inflation_radius: '', cost_scaling_factor: '', costmap: '', cost_travel_multiplier: ''},
     params: {},  // explicitly set parameters: key -> text
     runs: [],
     busy: 0,

@@ -20,6 +20,8 @@ export function updateUrl() {
     if (S.smooth !== 'prune') q.set('smooth', S.smooth);
     if (S.inflate !== '') q.set('inflate', S.inflate);
     if (S.inflationRule !== 'overlap') q.set('inflation_rule', S.inflationRule);
+    for (const [k, v] of Object.entries(S.costs))
+        if (v !== '') q.set(k, v);
     for (const [k, v] of Object.entries(S.params)) q.set('param.' + k, v);
     const compare = runsToCompare();
     if (compare.length) q.set('compare', compare.join(','));

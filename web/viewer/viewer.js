@@ -7,7 +7,7 @@ import {api} from './api.js';
 import {fillSelect, setupCanvas, setupControls} from './controls.js';
 import {fitView} from './map-canvas.js';
 import {buildParams} from './params.js';
-import {$, BACKGROUND, CELL_RGB, currentFrame, HEAT_RGB, plannerInfo, RUN_COLORS, S} from './state.js';
+import {$, BACKGROUND, CELL_RGB, COST_INPUTS, currentFrame, HEAT_RGB, plannerInfo, RUN_COLORS, S} from './state.js';
 import {setBusy, showError} from './status.js';
 import {parseCell, updateUrl} from './url.js';
 import {canvasToCell, cellToCanvas} from './view.js';
@@ -44,6 +44,10 @@ async function init() {
     if (q.has('smooth')) S.smooth = q.get('smooth');
     if (q.has('inflate')) S.inflate = q.get('inflate');
     if (q.has('inflation_rule')) S.inflationRule = q.get('inflation_rule');
+    for (const [id, key] of COST_INPUTS) {
+        if (q.has(key)) S.costs[key] = q.get(key);
+        $(id).value = S.costs[key];
+    }
     for (const [k, v] of q.entries())
         if (k.startsWith('param.')) S.params[k.slice(6)] = v;
     S.start = parseCell(q.get('start'));
@@ -101,6 +105,8 @@ window.sacoViewer = {
             seed: S.seed,
             smooth: S.smooth,
             inflate: S.inflate,
+            costs: {...S.costs},
+            notes: [...$('run-notes').querySelectorAll('li')].map((li) => li.textContent),
             params: {...S.params},
             busy: S.busy > 0,
             view: {...S.view},

@@ -3,6 +3,7 @@
 // Includes every map format header, so this is the one header a map reader needs.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -93,6 +94,8 @@ LoadedMap read_map(const std::string& path, const MapReadOptions& options = {});
 struct RosMapInfo {
     std::string image;  ///< as written (unquoted), not yet resolved
     std::int64_t image_line = 0;
+    std::int64_t resolution_line = 0;  ///< the value's line
+    std::int64_t origin_line = 0;      ///< the key's line
     double resolution = 0.0;
     double origin_x = 0.0;
     double origin_y = 0.0;
@@ -122,6 +125,27 @@ std::string ros_image_path(const std::string& yaml_path, const RosMapInfo& info,
 /// where the mapping starts), wrong types, bad values, an image that cannot be read.
 LoadedMap parse_ros_yaml(std::string_view text, const std::string& yaml_path,
                          const MapReadOptions& options = {});
+
+/// A cost layer read from a file (read_costmap): a cost image, or a ROS yaml naming one.
+struct LoadedCostmap {
+    CostLayer costs;
+    std::string file;  ///< the path read (the yaml's for a yaml)
+    /// A ROS yaml costmap: its header (resolution, origin and their lines); unset for an image.
+    std::optional<RosMapInfo> yaml;
+    std::vector<std::string> warnings;  ///< as LoadedMap::warnings
+    /// False when MapReadOptions::stop fired during the read: `costs` is then empty.
+    bool complete = true;
+};
+
+/// Reads a cost layer: a PGM or PNG whose pixel values are Nav2 costs (decode_cost_image), or,
+/// for a `.yaml`/`.yml` path, a ROS map_server yaml whose image is one. The yaml is read as
+/// parse_ros_map_info reads a map's (the same keys, checks and file:line errors); its image is
+/// resolved by ros_image_path (relative to the yaml, confined to options.image_folder when
+/// given) and read with its raw values: negate, the thresholds and mode are not applied.
+/// options.max_cells, memory, stop and strict apply as for read_map (options.format does not;
+/// a bare image's path is the caller's to confine, as a map's).
+/// Throws as read_map; errors about the image name the yaml's image line.
+LoadedCostmap read_costmap(const std::string& path, const MapReadOptions& options = {});
 
 /// Reads a whole file as bytes: every file saco reads goes through here. `-` is standard input
 /// (a pipe, a FIFO, a terminal or a redirected file; read to its end, at most max_bytes).

@@ -96,6 +96,10 @@ struct PlanRequest {
     /// Smac 2D's cost_travel_multiplier W >= 0: with a cost layer, a move of length l into a
     /// cell of cost c costs l * (1 + W c / 252). 0: binary planning.
     double cost_travel_multiplier = 0.0;
+    /// The caller gives the cost layer itself (Python's costs= array, set on the map before
+    /// planning): it counts as a layer for cost_travel_multiplier; exclusive with
+    /// inflation_radius and costmap.
+    bool cost_layer_given = false;
 
     // --- the endpoints
     std::string frame = "grid";          ///< grid: cells, row 0 at the top; map: map units, y up
@@ -189,9 +193,9 @@ PlanOutcome run_plan_request(const PlanSetup& setup, const PlanningMap& map, Pla
                              const StopCondition* stop);
 
 /// `saco plan --json`'s document of an outcome on `map` (and "iterations" when traced), with
-/// "costs": null without a cost layer, else {"source": "inflation" | "costmap",
+/// "costs": null without a cost layer, else {"source": "inflation" | "costmap" | "array",
 /// "inflation_radius", "cost_scaling_factor", "inscribed_radius" (map units; null for a cost
-/// image), "costmap" (its path; null for inflation), "cost_travel_multiplier"}.
+/// image or an array), "costmap" (its path; null otherwise), "cost_travel_multiplier"}.
 nlohmann::json plan_document(const PlanOutcome& outcome, const PlanningMap& map);
 
 /// The request of a POST /api/plan body (docs/viewer.md): the keys are PlanRequest's field

@@ -35,10 +35,14 @@ struct PlanningMapOptions {
     /// cost_scaling_factor in map units; the inscribed radius is robot_radius, else 0; the
     /// resolution the map's). Unset: no cost layer from inflation.
     std::optional<CostInflation> cost_inflation;
-    /// A cost image (PGM or PNG of Nav2 costs) of the map's size; exclusive with
-    /// cost_inflation. Equal to the map's path, or with an empty path, the cost image is the
-    /// map: its lethal cells (254) are the obstacles, its 255 cells unknown.
+    /// A cost image (PGM or PNG of Nav2 costs), or a ROS yaml naming one, of the map's size
+    /// (read_costmap); exclusive with cost_inflation. Equal to the map's path, or with an empty
+    /// path, the cost image is the map: its lethal cells (254) are the obstacles, its 255 cells
+    /// unknown.
     std::string costmap;
+    /// Not empty: a ROS yaml costmap's image must lie inside this folder (MapReadOptions::
+    /// image_folder's rule, for the costmap: a server's folder of the costmap's yaml).
+    std::string costmap_image_folder;
     /// Polled by the readers, the inflation and the clearance field (null: none). When it is
     /// reached there, the map comes back incomplete (stop->has_fired()): plan nothing on it.
     const StopCondition* stop = nullptr;
@@ -58,6 +62,8 @@ struct PlanningMap {
     std::optional<CostInflation> cost_inflation;
     std::string costmap;
     double inflate = 0.0;
+    /// The margin given as a radius in map units (the inflation layer's inscribed radius).
+    std::optional<double> robot_radius;
     /// Where the grid lies in the world: the yaml's (ROS), the scene's, the options' or the
     /// default (resolution 1, origin 0, 0, 0: the grid in cells with y up from the last row).
     MapFrame frame;
@@ -131,6 +137,18 @@ std::function<double(std::int64_t, std::int64_t, std::int64_t)> planner_memory(
 /// the map's size is known (before the grid is allocated), and again with the map's free cells
 /// before inflation. Throws ParseError, IoError, LimitError, ConfigError.
 PlanningMap load_planning_map(const std::string& path, const PlanningMapOptions& options);
+
+/// Gives the prepared `map` the cost layer `costs` (the map's size, else ConfigError): map.grid
+/// then also blocks its cells of cost 253 and 254, and 255 when unknown_is_blocked. Sets neither
+/// map.costmap nor map.cost_inflation (the layer's source is the caller's).
+void set_cost_layer(PlanningMap& map, CostLayer costs, bool unknown_is_blocked);
+
+/// The cost layer of options.costmap (a cost image or a ROS yaml costmap beside the map, of the
+/// map's size; a yaml's resolution and origin must be the map's when the map has a frame) or of
+/// options.cost_inflation (inscribed radius: map.robot_radius) given to the prepared `map`;
+/// neither: nothing. A read cut short by options.stop leaves the map incomplete. Throws as
+/// load_planning_map.
+void add_cost_layer(PlanningMap& map, const PlanningMapOptions& options);
 
 /// Parses "X,Y" (0-based column, row; also "(X,Y)" and "X, Y"). Throws ConfigError naming
 /// `what` ("start", "goal").
