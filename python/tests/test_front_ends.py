@@ -23,7 +23,12 @@ MAP_OPTIONS = {"format", "unknown", "strict", "max_cells", "inflate", "inflation
 # times.
 COMPARED = ("status", "stop_reason", "warnings", "planner", "params", "seed", "threads",
             "motion", "constraints", "start", "goal", "path", "path_map", "metrics", "cost",
-            "smoothing", "waypoints", "waypoints_map", "smoothed_metrics", "frame")
+            "smoothing", "waypoints", "waypoints_map", "smoothed_metrics", "frame", "costs")
+# Cost images served beside the bundled maps (the fixture writes them): named as the server
+# names them, by their path in that folder; the CLI and Python are given the file's path.
+COSTS = {"dir": None}
+PAPER20_COSTS = "paper20_costs.pgm"
+SMALL_COSTS = "small_costs.pgm"
 
 
 def tb3_points():
@@ -80,6 +85,14 @@ CASES = [
            "robot_radius": 0.1}),
     (TB3, {"planner": "astar", "frame": "map", "start": TB3_START, "goal": TB3_GOAL,
            "robot_radius": 0.1, "unknown": "free", "max_length": 4.0}),
+    # Cost layers: Nav2's inflation layer and a cost image, weighed by Smac 2D's multiplier.
+    (PAPER20, {"planner": "astar", "inflation_radius": 3.0, "cost_scaling_factor": 0.5,
+               "cost_travel_multiplier": 2.0}),
+    (PAPER20, {"planner": "dijkstra", "costmap": PAPER20_COSTS, "cost_travel_multiplier": 1.5}),
+    (PAPER20, {"planner": "astar", "costmap": PAPER20_COSTS}),  # W = 0: binary, costs echoed
+    (TB3, {"planner": "astar", "frame": "map", "start": TB3_START, "goal": TB3_GOAL,
+           "robot_radius": 0.1, "inflation_radius": 0.5, "cost_scaling_factor": 3.0,
+           "cost_travel_multiplier": 2.0}),
 ]
 
 ERRORS = [
@@ -114,6 +127,12 @@ ERRORS = [
     (PAPER20, {"frame": "map", "start_index": 3}),
     (PAPER20, {"frame": "map", "start": [30.5, 1.0]}),
     (PAPER20, {"inflate": 1, "robot_radius": 1}),
+    (PAPER20, {"cost_travel_multiplier": 1}),  # no cost layer
+    (PAPER20, {"cost_travel_multiplier": -1, "inflation_radius": 1}),
+    (PAPER20, {"cost_scaling_factor": 3}),
+    (PAPER20, {"inflation_radius": 1, "costmap": PAPER20_COSTS}),
+    (PAPER20, {"planner": "jps", "inflation_radius": 1, "cost_travel_multiplier": 1}),
+    (PAPER20, {"costmap": SMALL_COSTS}),  # not the map's size
 ]
 
 
@@ -121,7 +140,9 @@ def cli_args(map_name, options):
     args = ["plan", str(MAPS / map_name), "--json", "-"]
     for key, value in options.items():
         flag = "--" + key.replace("_", "-")
-        if key in ("start", "goal", "origin"):
+        if key == "costmap":
+            args += [flag, str(COSTS["dir"] / value)]
+        elif key in ("start", "goal", "origin"):
             args += [flag, ",".join(f"{v:.17g}" if isinstance(v, float) else str(v)
                                     for v in value)]
         elif key == "params":
@@ -139,6 +160,8 @@ def normalise(message):
     """A message with option names spelt as keys (--max-turn as max_turn) and the map named as
     the server names it (by its path under the maps folder)."""
     message = message.replace(str(MAPS) + "/", "")
+    if COSTS["dir"] is not None:
+        message = message.replace(str(COSTS["dir"]) + "/", "")
     return re.sub(r"--([a-z][a-z-]*)", lambda m: m.group(1).replace("-", "_"), message)
 
 
@@ -147,7 +170,21 @@ def front_ends(tmp_path_factory):
     exe = os.environ.get("SACO_CLI")
     if not exe:
         pytest.skip("SACO_CLI is not set (ctest sets it when the saco CLI is built)")
-    server = subprocess.Popen([exe, "serve", "--port", "0", "--maps", str(MAPS)],
+    costs = tmp_path_factory.mktemp("costs")
+    COSTS["dir"] = costs
+    # Nav2 costs over the paper map: its obstacles lethal, a gradient elsewhere, one inscribed
+    # cell.
+    grid = saco.load_map(MAPS / PAPER20).original
+    values = [[254 if grid[y, x] else (x * 13 + y * 7) % 180 for x in range(grid.shape[1])]
+              for y in range(grid.shape[0])]
+    if not grid[10, 18]:
+        values[10][18] = 253
+    rows = [" ".join(str(v) for v in row) for row in values]
+    (costs / PAPER20_COSTS).write_text(f"P2\n{grid.shape[1]} {grid.shape[0]}\n255\n" +
+                                       "\n".join(rows) + "\n")
+    (costs / SMALL_COSTS).write_text("P2\n5 3\n255\n0 0 0 0 0\n0 0 0 0 0\n0 0 0 0 0\n")
+    server = subprocess.Popen([exe, "serve", "--port", "0", "--maps", str(MAPS),
+                               "--maps", str(costs)],
                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     try:
         line = server.stdout.readline()
@@ -179,6 +216,8 @@ def front_ends(tmp_path_factory):
         def python(map_name, options):
             load = {k: v for k, v in options.items() if k in MAP_OPTIONS}
             plan = {k: v for k, v in options.items() if k not in MAP_OPTIONS}
+            if "costmap" in plan:
+                plan["costmap"] = COSTS["dir"] / plan["costmap"]
             try:
                 m = saco.load_map(MAPS / map_name, **load)
                 return m.plan(**plan).to_dict(), None
@@ -189,6 +228,7 @@ def front_ends(tmp_path_factory):
     finally:
         server.terminate()
         server.wait(timeout=30)
+        COSTS["dir"] = None
 
 
 @pytest.mark.parametrize("map_name, options", CASES, ids=lambda v: json.dumps(v)[:60])
@@ -198,6 +238,9 @@ def test_every_option_gives_one_result_through_every_front_end(front_ends, map_n
         doc, error = run(map_name, options)
         assert error is None, f"{name}: {error}"
         docs[name] = {k: doc[k] for k in COMPARED}
+        costs = docs[name]["costs"]
+        if costs and costs["costmap"]:
+            costs["costmap"] = normalise(costs["costmap"])
     assert docs["http"] == docs["cli"]
     assert docs["python"] == docs["cli"]
 

@@ -492,3 +492,51 @@ test('API errors go to #error: a bad parameter, an unknown map', LIMIT, async ()
         await p2.close();
     });
 });
+
+test('a plan with costs: the cost inputs are sent, the notes list its warnings and cost layer',
+     LIMIT, async () => {
+         await withServer(async (server) => {
+             const page = await openViewer(browser, server);
+             await pickMap(page, MAP);
+             await pickPlanner(page, 'astar');
+             // A margin of half a cell puts the default goal inside it: the plan escapes it.
+             await page.fill('#inflate', '0.5');
+             await page.dispatchEvent('#inflate', 'change');
+             await waitIdle(page, 0);
+             await page.click('#costs-box summary');
+             await page.fill('#inflation-radius', '2');
+             await page.dispatchEvent('#inflation-radius', 'change');
+             await page.fill('#cost-travel-multiplier', '1');
+             await page.dispatchEvent('#cost-travel-multiplier', 'change');
+             assert.equal(query(page).get('inflation_radius'), '2');
+             assert.equal(query(page).get('cost_travel_multiplier'), '1');
+             await press(page, '#run', 1);
+             const s = await state(page);
+             const res = s.runs[0].result;
+             assert.equal(s.runs[0].request.inflation_radius, 2);
+             assert.equal(s.runs[0].request.cost_travel_multiplier, 1);
+             assert.equal(res.costs.source, 'inflation');
+             assert.ok(res.warnings.length > 0, JSON.stringify(res.warnings));
+             const rows = await table(page);
+             assert.equal(rows[0].path_cost, res.metrics.path_cost.toFixed(2));
+             assert.equal(rows[0].mean_clearance, res.metrics.mean_clearance.toFixed(2));
+             assert.deepEqual(s.notes, [
+                 ...res.warnings.map((w) => `astar: warning: ${w}`),
+                 'astar: costs from Nav2 inflation layer (inflation radius 2, cost scaling ' +
+                     'factor 10, inscribed radius 0 map units), cost travel multiplier 1',
+             ]);
+             // A binary plan has no notes.
+             await page.fill('#inflation-radius', '');
+             await page.dispatchEvent('#inflation-radius', 'change');
+             await page.fill('#cost-travel-multiplier', '');
+             await page.dispatchEvent('#cost-travel-multiplier', 'change');
+             await page.fill('#inflate', '');
+             await page.dispatchEvent('#inflate', 'change');
+             await waitIdle(page, 1);
+             await press(page, '#run', 1);
+             assert.deepEqual((await state(page)).notes, []);
+             assert.equal(query(page).get('inflation_radius'), null);
+             assert.deepEqual(page.viewerErrors, []);
+             await page.close();
+         });
+     });

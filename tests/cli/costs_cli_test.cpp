@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -15,14 +16,30 @@ namespace {
 
 using nlohmann::json;
 
-class Costs : public test::CliTest {};
-
 // 5 x 3 costs (P2): a lethal column with a gap in the middle row, whose cell costs 200.
 const char* kCostImage =
     "P2\n5 3\n255\n"
     "0 0 254 0 0\n"
     "0 0 200 0 0\n"
     "0 0 254 0 0\n";
+
+// A ROS map (all free: 254 is white) and, in a folder of its own, a yaml costmap whose image
+// holds kCostImage's costs, named relative to that yaml as map_server resolves it.
+struct YamlCostmap {
+    std::string map, costs;
+};
+
+class Costs : public test::CliTest {
+  protected:
+    YamlCostmap yaml_costmap(const std::string& costs_yaml) const {
+        std::filesystem::create_directories(path("costs"));
+        file("map.pgm",
+             "P2\n5 3\n255\n254 254 254 254 254\n254 254 254 254 254\n254 254 254 254 254\n");
+        file("costs/c.pgm", kCostImage);
+        return {file("map.yaml", "image: map.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n"),
+                file("costs/costs.yaml", costs_yaml)};
+    }
+};
 
 TEST_F(Costs, CostImageAlonePlansWithTheObjective) {
     const std::string pgm = file("costs.pgm", kCostImage);
@@ -87,6 +104,84 @@ TEST_F(Costs, RefusalsNameTheRule) {
     r = saco("plan " + map + " --planner astar --cost-scaling-factor 3");
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.err.find("--cost-scaling-factor needs --inflation-radius"), std::string::npos)
+        << r.err;
+}
+
+TEST_F(Costs, YamlCostmapReadsItsImageWithTheRawValues) {
+    const YamlCostmap f = yaml_costmap("image: c.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n");
+    const auto r = saco("plan " + f.map + " --costmap " + f.costs +
+                        " --planner astar --start 0,1 --goal 4,1 --cost-travel-multiplier 2 "
+                        "--json -");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json doc = json::parse(r.out);
+    // Trinary thresholds would make 254 free and 0 occupied: the path crosses the 200 cell.
+    EXPECT_NEAR(doc["metrics"]["path_cost"].get<double>(), 4.0 + 2.0 * 200.0 / 252.0, 1e-12)
+        << r.out;
+    EXPECT_EQ(doc["costs"]["source"], "costmap");
+    EXPECT_EQ(doc["costs"]["costmap"], f.costs);
+    EXPECT_EQ(r.err, "");
+}
+
+TEST_F(Costs, YamlCostmapMustHaveTheMapsFrame) {
+    YamlCostmap f = yaml_costmap("image: c.pgm\nresolution: 0.25\norigin: [1.0, 2.0, 0.0]\n");
+    auto r = saco("plan " + f.map + " --costmap " + f.costs + " --planner astar");
+    EXPECT_EQ(r.code, 1);
+    // One error at the costmap's line, naming both files.
+    EXPECT_NE(r.err.find("costs.yaml:2: the costmap's resolution 0.25 is not the map '" + f.map +
+                         "''s 0.5"),
+              std::string::npos)
+        << r.err;
+    f = yaml_costmap("image: c.pgm\nresolution: 0.5\norigin: [1.0, 2.5, 0.0]\n");
+    r = saco("plan " + f.map + " --costmap " + f.costs + " --planner astar");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("costs.yaml:3: the costmap's origin [1, 2.5, 0] is not the map '" + f.map +
+                         "''s [1, 2, 0]"),
+              std::string::npos)
+        << r.err;
+    // --resolution and --origin give a PGM map the frame checked against.
+    r = saco("plan " + path("map.pgm") + " --resolution 0.5 --origin 1,2.5 --costmap " + f.costs +
+             " --planner astar --start 0,1 --goal 4,1");
+    EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST_F(Costs, YamlCostmapErrorsNameTheFileAndLine) {
+    YamlCostmap f = yaml_costmap("image: c.pgm\nresolution: abc\norigin: [1.0, 2.0, 0.0]\n");
+    auto r = saco("plan " + f.map + " --costmap " + f.costs + " --planner astar");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("costs.yaml:2: resolution 'abc' is not a finite number"),
+              std::string::npos)
+        << r.err;
+    f = yaml_costmap("resolution: 0.5\norigin: [1.0, 2.0, 0.0]\nimage: missing.pgm\n");
+    r = saco("plan " + f.map + " --costmap " + f.costs + " --planner astar");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("costs.yaml:3: image: cannot open"), std::string::npos) << r.err;
+    file("costs/bad.pgm", "P2\n5 3\n255\n0 0\n");
+    f = yaml_costmap("image: bad.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n");
+    r = saco("plan " + f.map + " --costmap " + f.costs + " --planner astar");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("costs.yaml:1: image: "), std::string::npos) << r.err;
+}
+
+TEST_F(Costs, YamlCostmapAloneGivesItsFrame) {
+    const YamlCostmap f = yaml_costmap("image: c.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n");
+    const auto r = saco("plan " + f.costs + " --costmap " + f.costs +
+                        " --planner astar --frame map --start 1.25,2.75 --goal 3.25,2.75 "
+                        "--cost-travel-multiplier 2 --json -");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json doc = json::parse(r.out);
+    EXPECT_NEAR(doc["metrics"]["path_cost"].get<double>(), 4.0 + 2.0 * 200.0 / 252.0, 1e-12)
+        << r.out;
+}
+
+TEST_F(Costs, YamlCostmapBesideAMapWithoutAFrameWarns) {
+    const YamlCostmap f = yaml_costmap("image: c.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n");
+    const std::string map = file("map.txt", "0 0 0 0 0\n0 0 0 0 0\n0 0 0 0 0\n");
+    const auto r =
+        saco("plan " + map + " --costmap " + f.costs + " --planner astar --start 0,1 --goal 4,1");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(
+        r.err.find("warning: " + f.costs + ":2: the costmap's resolution and origin are not used"),
+        std::string::npos)
         << r.err;
 }
 

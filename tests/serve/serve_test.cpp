@@ -24,6 +24,8 @@
 #include <regex>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -1153,6 +1155,81 @@ TEST(ServeYaml, AnImageMustLieBesideItsYaml) {
     ASSERT_TRUE(y);
     ASSERT_EQ(y->status, 201) << y->body;
     EXPECT_EQ(json::parse(y->body)["cells"], "010000");
+    EXPECT_EQ(s.terminate(), 0);
+    fs::remove_all(base);
+}
+
+// --- cost layers: a costmap is named as a map is, confined to the served folders ----------------
+
+TEST(ServeCosts, ACostmapIsNamedAsAMapIs) {
+    const fs::path base =
+        fs::temp_directory_path() / ("saco_serve_costs_" + std::to_string(::getpid()));
+    fs::remove_all(base);
+    const fs::path maps = base / "maps", outside = base / "outside";
+    fs::create_directories(maps / "m");
+    fs::create_directories(outside);
+    // A lethal column with a gap in the middle row, whose cell costs 200.
+    const std::string costs = "P2\n5 3\n255\n0 0 254 0 0\n0 0 200 0 0\n0 0 254 0 0\n";
+    std::ofstream(maps / "m" / "map.txt") << "0 0 0 0 0\n0 0 0 0 0\n0 0 0 0 0\n";
+    std::ofstream(maps / "m" / "costs.pgm") << costs;
+    std::ofstream(maps / "m" / "costs.yaml")
+        << "image: costs.pgm\nresolution: 1\norigin: [0, 0, 0]\n";
+    std::ofstream(maps / "escape.yaml")
+        << "image: ../outside/secret.pgm\nresolution: 1\norigin: [0, 0, 0]\n";
+    std::ofstream(outside / "secret.pgm") << costs;
+    fs::create_symlink(outside / "secret.pgm", maps / "link.pgm");
+    ServerProcess s({"--maps", maps.string()});
+    ASSERT_GT(s.port(), 0) << s.err();
+    auto c = s.client();
+    const auto plan = [&](json body) {
+        body["map"] = "m/map.txt";
+        body["planner"] = "astar";
+        body["start"] = {0, 1};
+        body["goal"] = {4, 1};
+        const auto r = c->Post("/api/plan", body.dump(), "application/json");
+        EXPECT_TRUE(r);
+        return r ? std::make_pair(r->status, json::parse(r->body)) : std::make_pair(0, json());
+    };
+    const double expected = 4.0 + 2.0 * 200.0 / 252.0;
+    // Binary first: the map prepared without costs is cached, and is not the costed one.
+    auto [status, doc] = plan({});
+    ASSERT_EQ(status, 200) << doc;
+    EXPECT_TRUE(doc["costs"].is_null());
+    for (const char* name : {"m/costs.pgm", "m/costs.yaml"}) {
+        SCOPED_TRACE(name);
+        std::tie(status, doc) = plan({{"costmap", name},
+                                      {"cost_travel_multiplier", 2},
+                                      {"resolution", 1},
+                                      {"origin", {0, 0}}});
+        ASSERT_EQ(status, 200) << doc;
+        EXPECT_NEAR(doc["metrics"]["path_cost"].get<double>(), expected, 1e-12) << doc;
+        EXPECT_EQ(doc["costs"]["source"], "costmap");
+        EXPECT_EQ(doc["costs"]["costmap"], name);  // as the client named it
+    }
+    std::tie(status, doc) = plan({{"inflation_radius", 1.5}, {"cost_travel_multiplier", 1}});
+    ASSERT_EQ(status, 200) << doc;
+    EXPECT_EQ(doc["costs"]["source"], "inflation");
+    // Outside the folders: refused by name, in the words of an unknown map, before any read.
+    for (const std::string& name :
+         {std::string("../outside/secret.pgm"), (outside / "secret.pgm").string(),
+          std::string("m/../../outside/secret.pgm"), std::string("link.pgm"),
+          std::string("/etc/passwd"), std::string("upload/0123456789abcdef.pgm")}) {
+        SCOPED_TRACE(name);
+        std::tie(status, doc) = plan({{"costmap", name}});
+        EXPECT_EQ(status, 404) << doc;
+        const std::string m = doc["error"];
+        EXPECT_NE(m.find("unknown costmap"), std::string::npos) << m;
+        EXPECT_EQ(m.find("254"), std::string::npos) << m;
+    }
+    // A yaml in the folder whose image is outside it: refused before the image is opened.
+    std::tie(status, doc) = plan({{"costmap", "escape.yaml"}});
+    EXPECT_EQ(status, 400) << doc;
+    const std::string m = doc["error"];
+    EXPECT_NE(m.find("escape.yaml:1: image '../outside/secret.pgm' is not a file in the map's "
+                     "folder"),
+              std::string::npos)
+        << m;
+    EXPECT_EQ(m.find(base.string()), std::string::npos) << m;  // no server path
     EXPECT_EQ(s.terminate(), 0);
     fs::remove_all(base);
 }
