@@ -499,10 +499,11 @@ test('a plan with costs: the cost inputs are sent, the notes list its warnings a
              const page = await openViewer(browser, server);
              await pickMap(page, MAP);
              await pickPlanner(page, 'astar');
-             // A margin of half a cell puts the default goal inside it: the plan escapes it.
+             // A margin of half a cell puts goal (2,4) inside it: the plan escapes it.
              await page.fill('#inflate', '0.5');
              await page.dispatchEvent('#inflate', 'change');
              await waitIdle(page, 0);
+             await clickCell(page, 2, 4, ['Shift']);
              await page.click('#costs-box summary');
              await page.fill('#inflation-radius', '2');
              await page.dispatchEvent('#inflation-radius', 'change');
@@ -525,15 +526,24 @@ test('a plan with costs: the cost inputs are sent, the notes list its warnings a
                  'astar: costs from Nav2 inflation layer (inflation radius 2, cost scaling ' +
                      'factor 10, inscribed radius 0 map units), cost travel multiplier 1',
              ]);
-             // A binary plan has no notes.
+             // A binary plan has no notes. (The margin first: leaving its field for the Run
+             // button would reload the map and disable the button under the click.)
+             await page.fill('#inflate', '');
+             await page.dispatchEvent('#inflate', 'change');
+             await waitIdle(page, 1);
              await page.fill('#inflation-radius', '');
              await page.dispatchEvent('#inflation-radius', 'change');
              await page.fill('#cost-travel-multiplier', '');
              await page.dispatchEvent('#cost-travel-multiplier', 'change');
-             await page.fill('#inflate', '');
-             await page.dispatchEvent('#inflate', 'change');
-             await waitIdle(page, 1);
-             await press(page, '#run', 1);
+             // The run that replaces the first one (a new id), not the first one still shown.
+             const first = (await state(page)).runs[0].id;
+             await page.click('#run');
+             await page.waitForFunction((id) => {
+                 const v = window.sacoViewer.state();
+                 return !v.busy && (v.runs.length !== 1 || v.runs[0].id !== id ||
+                                    !document.getElementById('error').hidden);
+             }, first, {timeout: 30000});
+             assert.equal(await page.isHidden('#error'), true, await page.textContent('#error'));
              assert.deepEqual((await state(page)).notes, []);
              assert.equal(query(page).get('inflation_radius'), null);
              assert.deepEqual(page.viewerErrors, []);
