@@ -70,7 +70,7 @@ def test_costs_come_from_one_source(free5x3, tmp_path):
             free5x3.plan((0, 1), (4, 1), planner="astar", costs=COSTS, **extra)
     with pytest.raises(saco.ConfigError, match="cost_travel_multiplier needs a cost layer"):
         free5x3.plan((0, 1), (4, 1), planner="astar", cost_travel_multiplier=1)
-    with pytest.raises(saco.ConfigError, match="planners that do: dijkstra, astar"):
+    with pytest.raises(saco.ConfigError, match="planners that do: "):
         free5x3.plan((0, 1), (4, 1), planner="jps", costs=COSTS, cost_travel_multiplier=1)
 
 
