@@ -209,11 +209,121 @@ std::vector<std::uint8_t> reachable_from(const Grid& grid, const MotionModel& mo
 
 }  // namespace
 
+namespace {
+
+/// Smac 2D's cost_travel_multiplier in its code (Node2D's default) and as its README suggests
+/// for a trade-off between path length and distance from obstacles.
+constexpr double kSmacDefaultMultiplier = 1.0;
+constexpr double kSmacReadmeMultiplier = 2.0;
+/// Nav2's InflationLayer defaults in its code (nav2_costmap_2d) and in nav2_bringup's parameters.
+constexpr double kNav2CodeInflationRadius = 0.55;
+constexpr double kNav2CodeScalingFactor = 10.0;
+constexpr double kBringupInflationRadius = 0.70;
+constexpr double kBringupScalingFactor = 3.0;
+constexpr double kBringupRobotRadius = 0.22;
+
+std::string gnum(double v) {
+    char buf[64];
+    saco::format_c(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+/// The cost layer settings every map shares, for the trade-off figure's subtitle.
+std::string cost_settings(const Request& req) {
+    std::optional<CostInflation> shared;
+    bool same = true, costmap = false;
+    for (const MapSpec& m : req.maps) {
+        if (!m.map->cost_inflation) {
+            costmap = costmap || !m.map->costs.empty();
+            same = false;
+            continue;
+        }
+        const CostInflation& c = *m.map->cost_inflation;
+        if (!shared) {
+            shared = c;
+        } else if (shared->inflation_radius != c.inflation_radius ||
+                   shared->cost_scaling_factor != c.cost_scaling_factor ||
+                   shared->inscribed_radius != c.inscribed_radius) {
+            same = false;
+        }
+    }
+    if (!shared || !same) return costmap ? "cost images and inflation layers per map" : "";
+    const CostInflation& c = *shared;
+    std::string text = "Nav2 InflationLayer: inflation_radius " + gnum(c.inflation_radius) +
+                       ", cost_scaling_factor " + gnum(c.cost_scaling_factor) + ", robot_radius " +
+                       gnum(c.inscribed_radius);
+    if (c.inflation_radius == kBringupInflationRadius &&
+        c.cost_scaling_factor == kBringupScalingFactor &&
+        c.inscribed_radius == kBringupRobotRadius) {
+        text += " (nav2_bringup's; Nav2's code: " + gnum(kNav2CodeInflationRadius) + ", " +
+                gnum(kNav2CodeScalingFactor) + ")";
+    } else if (c.inflation_radius == kNav2CodeInflationRadius &&
+               c.cost_scaling_factor == kNav2CodeScalingFactor) {
+        text += " (Nav2's code defaults)";
+    }
+    return text;
+}
+
+}  // namespace
+
+ParetoChart trade_off_chart(const Request& req, const Summary& summary, bool mean_clearance) {
+    ParetoChart chart;
+    const bool units = !summary.trade_offs.empty() && summary.trade_offs.front().map_units;
+    const std::string unit = units ? "map units" : "cells";
+    chart.title = req.name + ": safety against length across W";
+    chart.subtitle = cost_settings(req);
+    chart.x_label = "mean path length (" + unit + ", raw grid path)";
+    chart.y_label = std::string(mean_clearance ? "mean clearance" : "mean minimum clearance") +
+                    " (" + unit + ")";
+    chart.anchors = {"Smac 2D's default W = " + gnum(kSmacDefaultMultiplier) + " (its code)",
+                     "Smac 2D README's trade-off W = " + gnum(kSmacReadmeMultiplier)};
+    for (std::size_t i = 0; i < summary.trade_offs.size(); ++i) {
+        const TradeOff& t = summary.trade_offs[i];
+        ParetoFront front;
+        std::size_t refused = 0;
+        double refused_from = std::numeric_limits<double>::infinity();
+        for (const TradeOffPoint& p : t.points) {
+            if (p.errors > 0) {
+                ++refused;
+                refused_from = std::min(refused_from, p.cost_travel_multiplier);
+                continue;
+            }
+            ParetoPoint point;
+            point.x = p.length;
+            point.y = mean_clearance ? p.mean_clearance : p.min_clearance;
+            point.label = "W=" + gnum(p.cost_travel_multiplier);
+            if (p.cost_travel_multiplier == kSmacDefaultMultiplier) point.anchor = 0;
+            if (p.cost_travel_multiplier == kSmacReadmeMultiplier) point.anchor = 1;
+            front.points.push_back(std::move(point));
+        }
+        front.label = t.entry + " (" + std::to_string(t.paired) + " runs)";
+        if (refused > 0) {
+            front.label += refused == t.points.size() ? ": refused"
+                                                      : ": W >= " + gnum(refused_from) + " refused";
+        }
+        front.colour = palette_colour(i);
+        chart.fronts.push_back(std::move(front));
+    }
+    chart.note =
+        "each point: one W's means over the runs every W of the planner solved; better: up "
+        "and to the left";
+    return chart;
+}
+
 std::vector<std::string> write_pictures(const Request& req, const std::vector<RunRecord>& records,
                                         const Summary& summary, const std::string& dir) {
-    (void)summary;
     std::vector<std::string> files;
     if (!req.outputs.png && !req.outputs.svg) return files;
+    // The safety/length trade-off over every map, when the request weighs costs.
+    if (!summary.trade_offs.empty()) {
+        for (const bool mean : {true, false}) {
+            const ParetoChart chart = trade_off_chart(req, summary, mean);
+            both(
+                req, join(dir, mean ? "pareto_mean_clearance" : "pareto_min_clearance"),
+                [&](const std::string& f) { write_pareto_chart_png(chart, f, 960, 680); },
+                [&](const std::string& f) { write_pareto_chart_svg(chart, f, 960, 680); }, files);
+        }
+    }
     const std::size_t np = req.planners.size();
     // Each planner's part of a file name; two labels with the same stem ("A*" and "A") are told
     // apart by the later one's index.

@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <set>
+#include <tuple>
 #include <utility>
 
 #include "saco/core/error.hpp"
@@ -28,6 +29,18 @@ constexpr std::int64_t kMaxRuns = 10'000'000;
 constexpr std::int64_t kMaxRequestBytes = 16 << 20;
 
 using Reader = OrderedJsonReader;
+
+/// cost_travel_multiplier, as `saco plan --cost-travel-multiplier` takes it.
+const JsonRange kMultiplierRange = JsonRange::at_least(0.0);
+/// A number as %g writes it ("0.5", "10").
+std::string g6(double v) {
+    char text[32];
+    saco::format_c(text, sizeof text, "%g", v);
+    return text;
+}
+
+/// "in_margin", in kInMarginNames' order (escape, refuse).
+const std::vector<std::string> kInMarginChoices = {"escape", "refuse"};
 
 /// The value as written, for labels ("2", "0.5", "adjusted").
 std::string value_text(const Reader& v) {
@@ -69,7 +82,7 @@ void parse_planners(const Reader& list, Request& req) {
             p = Reader(shorthand, entry.document(), entry.path());
         }
         if (!p.object("a planner name or an object")) continue;
-        p.check_keys({"planner", "label", "params", "sweep"});
+        p.check_keys({"planner", "label", "params", "sweep", "cost_travel_multiplier"});
         const auto name = p.required("planner").string();
         if (!name) continue;
         const Reader named = p.noted(*name);
@@ -86,8 +99,21 @@ void parse_planners(const Reader& list, Request& req) {
         for (const auto& [key, value] : params.members()) {
             if (const auto text = value.scalar_text()) base.emplace_back(key, *text);
         }
-        // Sweep: the cartesian product of the listed values, in the order written.
-        std::vector<std::pair<ParamOverrides, std::string>> variants{{base, ""}};
+        // Smac 2D's cost_travel_multiplier: not a parameter of the planner's table but of the
+        // problem (docs/bench.md), so a sweep over it labels its configurations "W=...".
+        const Reader entry_w = named.at("cost_travel_multiplier");
+        double base_w = 0.0;
+        if (entry_w.present()) {
+            const auto w = entry_w.number(kMultiplierRange);
+            if (!w) continue;
+            base_w = *w;
+        }
+        struct Variant {
+            ParamOverrides overrides;
+            std::string suffix;
+            double w = 0.0;
+        };
+        std::vector<Variant> variants{{base, "", base_w}};
         if (const Reader sweep = named.at("sweep"); sweep.present()) {
             if (!sweep.object("an object {\"key\": [values...]}")) continue;
             if (sweep.size() == 0) {
@@ -105,22 +131,39 @@ void parse_planners(const Reader& list, Request& req) {
                            std::to_string(kMaxPlannerConfigs) + " planner configurations");
                 continue;
             }
+            if (entry_w.present() && sweep.has("cost_travel_multiplier")) {
+                entry_w.fail("give cost_travel_multiplier or sweep it, not both");
+                continue;
+            }
             bool ok = true;
             for (const auto& [key, values] : sweep.members()) {
-                std::vector<std::pair<std::string, std::string>> texts;  // parameter, label
+                const bool multiplier = key == "cost_travel_multiplier";
+                // parameter text, label text, W
+                std::vector<std::tuple<std::string, std::string, double>> texts;
                 for (const Reader& v : values.elements(1, "a non-empty list")) {
+                    if (multiplier) {
+                        const auto w = v.number(kMultiplierRange);
+                        if (w) texts.emplace_back("", value_text(v), *w);
+                        ok = ok && w;
+                        continue;
+                    }
                     const auto text = v.scalar_text();
-                    if (text) texts.emplace_back(*text, value_text(v));
+                    if (text) texts.emplace_back(*text, value_text(v), 0.0);
                     ok = ok && text;
                 }
                 if (texts.empty()) ok = false;
-                std::vector<std::pair<ParamOverrides, std::string>> next;
-                for (const auto& [ov, suffix] : variants) {
-                    for (const auto& [text, shown] : texts) {
-                        ParamOverrides o = ov;
-                        o.emplace_back(key, text);
-                        next.emplace_back(std::move(o),
-                                          suffix + (suffix.empty() ? "" : " ") + key + "=" + shown);
+                std::vector<Variant> next;
+                for (const Variant& var : variants) {
+                    for (const auto& [text, shown, w] : texts) {
+                        Variant o = var;
+                        if (multiplier) {
+                            o.w = w;
+                        } else {
+                            o.overrides.emplace_back(key, text);
+                        }
+                        o.suffix += (o.suffix.empty() ? "" : " ") +
+                                    (multiplier ? std::string("W") : key) + "=" + shown;
+                        next.push_back(std::move(o));
                     }
                 }
                 variants = std::move(next);
@@ -128,16 +171,19 @@ void parse_planners(const Reader& list, Request& req) {
             if (!ok) continue;
         }
         const std::string label = named.at("label").string().value_or(info->name);
-        for (const auto& [ov, suffix] : variants) {
+        for (const Variant& var : variants) {
             PlannerConfig cfg;
             cfg.planner = info->name;
-            cfg.label = suffix.empty() ? label : label + " " + suffix;
-            cfg.overrides = ov;
+            cfg.label = var.suffix.empty() ? label : label + " " + var.suffix;
+            cfg.entry_label = label;
+            cfg.overrides = var.overrides;
+            cfg.cost_travel_multiplier = var.w;
             cfg.stochastic = info->traits.stochastic;
             cfg.iterative = info->traits.iterative;
             cfg.pheromone = info->traits.pheromone;
+            cfg.cost_aware = info->traits.cost_aware;
             try {
-                cfg.params = resolve_params(info->name, info->params, ov);
+                cfg.params = resolve_params(info->name, info->params, var.overrides);
                 info->make(cfg.params);  // configuration checks of the planner itself
             } catch (const Error& e) {
                 named.fail(e.what());
@@ -169,8 +215,15 @@ std::optional<Cell> parse_cell_value(const Reader& v) {
     return std::nullopt;
 }
 
+/// Free in the map as read, blocked for the planners (by the margin or the cost layer's
+/// inscribed cells): a start or goal there can escape.
+bool inside_margin(const PlanningMap& map, Cell c) {
+    return map.complete && map.grid.in_bounds(c) && !map.is_unknown(c) && map.original.is_free(c) &&
+           map.grid.is_blocked(c);
+}
+
 void parse_problems(const Reader& list, MapSpec& m, const std::string& request_file,
-                    const RequestFiles& files, const MotionModel& motion) {
+                    const RequestFiles& files, const MotionModel& motion, InMargin in_margin) {
     const Grid& grid = m.map->grid;
     std::set<std::string> ids;
     const auto add = [&](ProblemSpec p, const Reader& at) {
@@ -179,7 +232,13 @@ void parse_problems(const Reader& list, MapSpec& m, const std::string& request_f
             return;
         }
         for (const auto& [cell, what] : {std::pair{p.start, "start"}, std::pair{p.goal, "goal"}}) {
-            const std::string why = describe_endpoint_problem(*m.map, cell, what);
+            // Inside the margin: the run leaves it by its shortest way out (warned in the run's
+            // record), unless the request refuses it.
+            if (in_margin == InMargin::Escape && inside_margin(*m.map, cell)) continue;
+            std::string why = describe_endpoint_problem(*m.map, cell, what);
+            if (!why.empty() && inside_margin(*m.map, cell)) {
+                why += " (refused by \"in_margin\": \"refuse\"; \"escape\" lets the path leave it)";
+            }
             if (!why.empty()) at.fail(why);
         }
         m.problems.push_back(std::move(p));
@@ -298,7 +357,81 @@ void parse_problems(const Reader& list, MapSpec& m, const std::string& request_f
     }
 }
 
-void parse_maps(const Reader& list, Request& req, const RequestFiles& files) {
+/// How a map is prepared: what "map_defaults" gives every map, each map entry over it.
+struct MapSettings {
+    std::optional<double> inflate;       ///< cells
+    std::optional<double> robot_radius;  ///< map units; the margin and the inscribed radius
+    std::optional<InflationRule> rule;
+    std::optional<bool> unknown_is_blocked;
+    std::optional<double> inflation_radius;     ///< Nav2's inflation layer, map units
+    std::optional<double> cost_scaling_factor;  ///< per map unit
+    std::optional<std::string> costmap;         ///< a cost image, as resolved
+};
+
+/// The map settings `e` gives, over those in `s`. A margin given one way (inflate, robot_radius)
+/// replaces a default given the other way, and so does a cost layer (inflation_radius, costmap).
+void read_map_settings(const Reader& e, MapSettings& s, const std::string& request_file) {
+    if (e.has("inflate") && e.has("robot_radius")) {
+        e.at("robot_radius")
+            .fail(
+                "give the margin either as inflate (cells) or as robot_radius (map units), not "
+                "both");
+    }
+    if (const auto v = e.at("inflate").number(JsonRange::at_least(0.0))) {
+        s.inflate = *v;
+        s.robot_radius.reset();
+    }
+    if (const auto v = e.at("robot_radius").number(JsonRange::at_least(0.0))) {
+        s.robot_radius = *v;
+        s.inflate.reset();
+    }
+    if (const auto rule = e.at("inflation_rule").one_of({"overlap", "centre"}))
+        s.rule = *rule == 1 ? InflationRule::Centre : InflationRule::Overlap;
+    if (const auto u = e.at("unknown").one_of({"blocked", "free"})) s.unknown_is_blocked = *u == 0;
+    if (e.has("inflation_radius") && e.has("costmap")) {
+        e.at("costmap").fail(
+            "give the costs either as inflation_radius (an inflation layer) or as costmap (a cost "
+            "image), not both");
+    }
+    if (const auto v = e.at("inflation_radius").number(JsonRange::at_least(0.0))) {
+        s.inflation_radius = *v;
+        s.costmap.reset();
+    }
+    if (const auto v = e.at("cost_scaling_factor").number(JsonRange::at_least(0.0)))
+        s.cost_scaling_factor = *v;
+    if (const Reader c = e.at("costmap"); c.present()) {
+        if (const auto file = c.string()) {
+            if (file->empty()) {
+                c.fail_expected("a cost image's path (PGM or PNG of Nav2 costs)");
+            } else {
+                s.costmap = resolve_path(*file, request_file);
+                s.inflation_radius.reset();
+                s.cost_scaling_factor.reset();
+            }
+        }
+    }
+    if (e.has("cost_scaling_factor") && !s.inflation_radius && !e.has("costmap")) {
+        e.at("cost_scaling_factor")
+            .fail("needs inflation_radius (Nav2's inflation layer) beside it or in map_defaults");
+    }
+}
+
+void apply_map_settings(const MapSettings& s, const RequestFiles& files, PlanningMapOptions& o) {
+    o.inflate = s.inflate;
+    o.robot_radius = s.robot_radius;
+    o.rule = s.rule;
+    if (s.unknown_is_blocked) o.read.unknown_is_blocked = *s.unknown_is_blocked;
+    if (s.inflation_radius) {
+        CostInflation c;
+        c.inflation_radius = *s.inflation_radius;
+        c.cost_scaling_factor = s.cost_scaling_factor.value_or(kNav2CostScalingFactor);
+        o.cost_inflation = c;
+    }
+    if (s.costmap) o.costmap = open_path(*s.costmap, files);
+}
+
+void parse_maps(const Reader& list, Request& req, const RequestFiles& files,
+                const MapSettings& defaults) {
     const auto entries =
         list.elements(1, "a non-empty list of {\"file\": PATH, \"problems\": [...]}");
     if (entries.empty()) return;
@@ -315,6 +448,7 @@ void parse_maps(const Reader& list, Request& req, const RequestFiles& files) {
     for (const Reader& e : entries) {
         if (!e.object("an object {\"file\": PATH, ...}")) continue;
         e.check_keys({"file", "label", "group", "format", "inflate", "inflation_rule", "unknown",
+                      "robot_radius", "inflation_radius", "cost_scaling_factor", "costmap",
                       "max_cells", "strict", "params", "problems"});
         const auto file = e.required("file").string();
         if (!file) continue;
@@ -326,12 +460,9 @@ void parse_maps(const Reader& list, Request& req, const RequestFiles& files) {
         const Reader em = e.noted(m.label);
         const ProblemCount problems{e.document()};
         if (const auto f = em.at("format").parsed(parse_map_format)) m.options.read.format = *f;
-        if (const auto inflate = em.at("inflate").number(JsonRange::at_least(0.0)))
-            m.options.inflate = *inflate;
-        if (const auto rule = em.at("inflation_rule").one_of({"overlap", "centre"}))
-            m.options.rule = *rule == 1 ? InflationRule::Centre : InflationRule::Overlap;
-        if (const auto u = em.at("unknown").one_of({"blocked", "free"}))
-            m.options.read.unknown_is_blocked = *u == 0;
+        MapSettings settings = defaults;
+        read_map_settings(em, settings, req.file);
+        apply_map_settings(settings, files, m.options);
         if (const auto mc = em.at("max_cells").integer(1)) m.options.read.max_cells = *mc;
         if (const auto st = em.at("strict").boolean()) m.options.read.strict = *st;
         if (const Reader params = em.at("params"); params.present()) {
@@ -415,7 +546,7 @@ void parse_maps(const Reader& list, Request& req, const RequestFiles& files) {
         parse_problems(em.has("problems")
                            ? em.at("problems")
                            : Reader(corners, e.document(), em.path() + ".problems").noted(m.label),
-                       m, req.file, files, req.motion);
+                       m, req.file, files, req.motion, req.in_margin);
         req.maps.push_back(std::move(m));
     }
 }
@@ -624,10 +755,11 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
     JsonDocument problems(file.empty() ? "bench request" : "bench request " + name,
                           JsonDocument::Mode::Collect);
     const Reader doc(parsed, problems);
-    doc.check_keys({"schema_version", "name",     "description",     "planners",    "maps",
-                    "seeds",          "threads",  "planner_threads", "time_budget", "warmup",
-                    "max_memory",     "max_work", "smoothing",       "motion",      "reference",
-                    "sort_by",        "fitness",  "outputs",         "published",   "claims"});
+    doc.check_keys({"schema_version", "name",        "description",     "planners",    "maps",
+                    "seeds",          "threads",     "planner_threads", "time_budget", "warmup",
+                    "max_memory",     "max_work",    "smoothing",       "motion",      "reference",
+                    "sort_by",        "fitness",     "outputs",         "published",   "claims",
+                    "in_margin",      "map_defaults"});
     const Reader schema = doc.at("schema_version");
     if (const auto v = schema.integer()) {
         if (*v != kRequestSchemaVersion)
@@ -650,7 +782,29 @@ Request parse_request(std::string_view text, const std::string& file, const Requ
     if (parsed.contains("planner_threads") && parsed["planner_threads"].is_number_integer() &&
         parsed["planner_threads"] >= 1 && parsed["planner_threads"] <= 256)
         req.planner_threads = parsed["planner_threads"].get<int>();
-    if (const Reader maps = doc.required("maps"); maps.present()) parse_maps(maps, req, files);
+    // Before the maps: whether a problem inside the margin is refused as they are read.
+    if (const auto policy = doc.at("in_margin").one_of(kInMarginChoices))
+        req.in_margin = *policy == 0 ? InMargin::Escape : InMargin::Refuse;
+    MapSettings defaults;
+    if (const Reader d = doc.at("map_defaults"); d.present()) {
+        if (d.check_keys({"inflate", "inflation_rule", "unknown", "robot_radius",
+                          "inflation_radius", "cost_scaling_factor"})) {
+            read_map_settings(d, defaults, req.file);
+        }
+    }
+    if (const Reader maps = doc.required("maps"); maps.present())
+        parse_maps(maps, req, files, defaults);
+    // W > 0 weighs a cost layer: a map without one would silently plan binary.
+    for (const PlannerConfig& cfg : req.planners) {
+        if (!(cfg.cost_travel_multiplier > 0.0)) continue;
+        for (const MapSpec& m : req.maps) {
+            if (m.map && m.map->complete && m.map->costs.empty()) {
+                doc.fail("planner '" + cfg.label + "' has cost_travel_multiplier " +
+                         g6(cfg.cost_travel_multiplier) + " but map '" + m.label +
+                         "' has no cost layer (give it inflation_radius or costmap)");
+            }
+        }
+    }
     if (doc.has("seeds")) {
         parse_seeds(doc.at("seeds"), req);
     } else {

@@ -197,7 +197,14 @@ RunRecord run_from_json(const Request& request, const RunSpec& spec, const json&
     JsonDocument doc("run record");  // the first problem throws: the runs log adds its line
     const JsonReader in(line, doc);
     in.object();
-    r.status = enum_value(in.required("status"), kStatuses);
+    // A configuration the planner refused: "status": "error" with its message.
+    if (in.required("status").is_string() && *in.at("status").string() == "error") {
+        const JsonReader error = in.required("error");
+        rec.error = got(error.string(), error);
+        r.status = PlanStatus::NotFound;
+    } else {
+        r.status = enum_value(in.required("status"), kStatuses);
+    }
     r.stop_reason = enum_value(in.required("stop_reason"), kReasons);
     r.seed = spec.seed;
     const auto path = in.required("path").elements();
@@ -240,6 +247,11 @@ RunRecord run_from_json(const Request& request, const RunSpec& spec, const json&
     for (const JsonReader& p : in.required("waypoints").elements())
         rep.waypoints.push_back(point(p));
     rep.smoothed_metrics = metrics(in.required("smoothed_metrics"));
+    // Logs written before the bench let endpoints escape the margin lack them.
+    if (in.has("warnings")) {
+        for (const JsonReader& w : in.at("warnings").elements())
+            rep.warnings.push_back(got(w.string(), w));
+    }
     return rec;
 }
 

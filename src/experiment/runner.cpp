@@ -17,22 +17,34 @@
 
 #include "saco/core/error.hpp"
 #include "saco/io/json.hpp"
+#include "saco/io/map_io.hpp"
 #include "saco/io/version.hpp"
 #include "saco/planners/registry.hpp"
+#include "saco/setup/plan_request.hpp"
 
 namespace saco::experiment {
 namespace {
 
 using nlohmann::json;
 
-Problem make_problem(const Request& request, const MapSpec& map, const ProblemSpec& p) {
-    return Problem{map.map->grid, p.start, p.goal, request.motion, request.constraints};
+Problem make_problem(const Request& request, std::size_t planner, const MapSpec& map,
+                     const ProblemSpec& p) {
+    Problem problem{map.map->grid, p.start, p.goal, request.motion, request.constraints};
+    if (!map.map->costs.empty()) {
+        problem.costs = &map.map->costs;
+        problem.cost_travel_multiplier = request.planners[planner].cost_travel_multiplier;
+    }
+    return problem;
 }
 
-PlanReport execute(const Request& request, const RunSpec& spec, Planner& planner,
-                   const std::atomic<bool>* cancel = nullptr) {
+/// One run, as `saco plan` plans it (plan_on_map): the smoothed path keeps the margin from the
+/// obstacles as read, and a start or goal inside the margin escapes it (with a warning) unless
+/// the request refuses it (then it was refused when read). A configuration the planner refuses
+/// (ConfigError) is the record's error.
+RunRecord execute(const Request& request, const RunSpec& spec, Planner& planner,
+                  const std::atomic<bool>* cancel = nullptr) {
     const MapSpec& map = request.maps[spec.map];
-    const Problem problem = make_problem(request, map, map.problems[spec.problem]);
+    const Problem problem = make_problem(request, spec.planner, map, map.problems[spec.problem]);
     StopCondition stop;
     if (request.time_budget > 0) stop.set_time_budget(request.time_budget);
     stop.set_cancel_flag(cancel);
@@ -41,13 +53,35 @@ PlanReport execute(const Request& request, const RunSpec& spec, Planner& planner
     ctx.threads = request.planner_threads;
     ctx.limits = request.limits;
     ctx.stop = &stop;
+    EndpointHandling endpoints;
+    endpoints.in_margin = request.in_margin;
+    endpoints.spelling = OptionSpelling::Key;
+    RunRecord rec;
+    rec.spec = spec;
     stop.arm();
-    RunOptions options;
-    options.smoothing = request.smoothing;
-    options.clearance = &map.map->clearance;
-    // As saco plan: the smoothed path keeps the margin from the obstacles as read.
-    options.keep = {&map.map->original, map.map->inflate};
-    return run_planner(planner, problem, ctx, options);
+    try {
+        rec.report = plan_on_map(*map.map, planner, problem, ctx, request.smoothing, endpoints);
+    } catch (const ConfigError& e) {
+        rec.report = PlanReport{};
+        rec.report.smoothing = request.smoothing;
+        rec.report.result.status = PlanStatus::NotFound;
+        rec.report.result.seed = spec.seed;
+        rec.error = e.what();
+    }
+    return rec;
+}
+
+json costs_json(const PlanningMap& map) {
+    if (map.costs.empty()) return nullptr;
+    const std::optional<CostInflation>& c = map.cost_inflation;
+    const auto value = [&c](double CostInflation::*field) {
+        return c ? json_number((*c).*field) : json(nullptr);
+    };
+    return {{"source", c ? "inflation" : "costmap"},
+            {"inflation_radius", value(&CostInflation::inflation_radius)},
+            {"cost_scaling_factor", value(&CostInflation::cost_scaling_factor)},
+            {"inscribed_radius", value(&CostInflation::inscribed_radius)},
+            {"costmap", c ? json(nullptr) : json(printable_path(map.costmap))}};
 }
 
 /// First line of `cmd`'s output, or nullopt when it fails. Only read-only commands are run.
@@ -185,10 +219,12 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
                 // it runs twice and the second is recorded, the first kept as the cold time.
                 std::optional<double> cold;
                 if (request.warmup && warmed.insert({spec.planner, spec.map}).second) {
-                    cold = execute(request, spec, *planner, options.cancel).result.stats.runtime_ms;
+                    const RunRecord first = execute(request, spec, *planner, options.cancel);
+                    if (first.error.empty()) cold = first.report.result.stats.runtime_ms;
                     if (cancelled()) return;
                 }
-                RunRecord rec{spec, execute(request, spec, *planner, options.cancel), cold};
+                RunRecord rec = execute(request, spec, *planner, options.cancel);
+                rec.cold_runtime_ms = rec.error.empty() ? cold : std::nullopt;
                 std::lock_guard lock(report_mutex);
                 // A run that ends once the flag is up may have been cut short by it: it is
                 // dropped, never recorded as completed (runs are deterministic, so running it
@@ -241,7 +277,7 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
 RunRecord run_one(const Request& request, const RunSpec& spec, std::vector<double>* pheromone) {
     const PlannerConfig& cfg = request.planners[spec.planner];
     auto planner = find_planner(cfg.planner).make(planner_params(request, spec.planner, spec.map));
-    RunRecord rec{spec, execute(request, spec, *planner), std::nullopt};
+    RunRecord rec = execute(request, spec, *planner);
     if (pheromone) *pheromone = planner->cell_pheromone(request.maps[spec.map].map->grid);
     return rec;
 }
@@ -271,8 +307,13 @@ json run_json(const Request& request, const RunRecord& record) {
                     {"bucket", prob.bucket >= 0 ? json(prob.bucket) : json(nullptr)},
                     {"optimal_length",
                      prob.optimal_length ? json_number(*prob.optimal_length) : json(nullptr)}};
+    j["map"]["costs"] = costs_json(*map.map);
+    j["cost_travel_multiplier"] =
+        map.map->costs.empty() ? json(0.0) : json_number(cfg.cost_travel_multiplier);
     j["seed"] = s.seed;
-    j["status"] = std::string(to_string(r.status));
+    j["status"] = record.error.empty() ? std::string(to_string(r.status)) : std::string("error");
+    j["error"] = record.error.empty() ? json(nullptr) : json(record.error);
+    j["warnings"] = rep.warnings;
     j["stop_reason"] = std::string(to_string(r.stop_reason));
     j["diagnosis"] = r.diagnosis.empty() ? json(nullptr) : json(r.diagnosis);
     j["cold_runtime_ms"] =

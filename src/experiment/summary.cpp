@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <span>
 #include <tuple>
 
 #include "saco/io/plot.hpp"
+#include "saco/metrics/path_metrics.hpp"
 #include "summary_format.hpp"
 
 namespace saco::experiment {
@@ -42,6 +44,10 @@ double compared_value(Metric m, const RunRecord& r, double fitness = kNaN) {
         }
         case Metric::Fitness:
             return run_solved(r) && std::isfinite(fitness) ? fitness : kInf;
+        case Metric::PathCost:
+            // A map without costs has no path cost to compare.
+            if (!run_solved(r)) return kInf;
+            return r.report.metrics->path_cost ? *r.report.metrics->path_cost : kNaN;
         default:
             return kNaN;
     }
@@ -77,6 +83,10 @@ double metric_value(Metric m, const RunRecord& r, double fitness) {
             return solved ? fitness : kNaN;
         case Metric::LengthOverOptimal:
             return kNaN;  // needs the problem: filled by summarise()
+        case Metric::MeanClearance:
+            return solved && rep.metrics->mean_clearance ? *rep.metrics->mean_clearance : kNaN;
+        case Metric::PathCost:
+            return solved && rep.metrics->path_cost ? *rep.metrics->path_cost : kNaN;
     }
     return kNaN;
 }
@@ -301,6 +311,100 @@ std::vector<ClaimResult> test_claims(const Request& req, const std::vector<RunRe
     return out;
 }
 
+/// Summary::trade_offs: per planner entry, its configurations' means over the runs every one
+/// of them solved (TradeOff).
+std::vector<TradeOff> trade_offs(const Request& req, const std::vector<RunRecord>& records) {
+    std::vector<TradeOff> out;
+    const bool weighed =
+        std::any_of(req.planners.begin(), req.planners.end(),
+                    [](const PlannerConfig& c) { return c.cost_travel_multiplier > 0.0; });
+    if (!weighed) return out;
+    const bool map_units = std::all_of(req.maps.begin(), req.maps.end(), [](const MapSpec& m) {
+        return m.map && m.map->frame_given;
+    });
+    using Key = std::tuple<std::size_t, std::size_t, std::uint64_t>;  // map, problem, seed
+    for (std::size_t p = 0; p < req.planners.size(); ++p) {
+        const std::string& entry = req.planners[p].entry_label;
+        const auto seen = std::find_if(out.begin(), out.end(),
+                                       [&entry](const TradeOff& t) { return t.entry == entry; });
+        if (seen != out.end()) continue;
+        TradeOff t;
+        t.entry = entry;
+        t.planner = req.planners[p].planner;
+        t.map_units = map_units;
+        for (std::size_t q = p; q < req.planners.size(); ++q) {
+            if (req.planners[q].entry_label != entry) continue;
+            TradeOffPoint point;
+            point.planner = q;
+            point.cost_travel_multiplier = req.planners[q].cost_travel_multiplier;
+            t.points.push_back(point);
+        }
+        std::stable_sort(t.points.begin(), t.points.end(), [](const auto& a, const auto& b) {
+            return a.cost_travel_multiplier < b.cost_travel_multiplier;
+        });
+        // Each configuration's runs by key; the paired keys: solved by every configuration that
+        // ran (a refused one has no runs to pair).
+        std::vector<std::map<Key, std::size_t>> solved(t.points.size());
+        for (std::size_t i = 0; i < records.size(); ++i) {
+            const RunRecord& r = records[i];
+            for (std::size_t k = 0; k < t.points.size(); ++k) {
+                TradeOffPoint& point = t.points[k];
+                if (r.spec.planner != point.planner) continue;
+                ++point.runs;
+                if (!r.error.empty() && point.errors++ == 0) point.error = r.error;
+                if (run_solved(r)) {
+                    ++point.solved;
+                    solved[k][{r.spec.map, r.spec.problem, r.spec.seed}] = i;
+                }
+            }
+        }
+        std::vector<Key> paired;
+        bool first = true;
+        for (std::size_t k = 0; k < t.points.size(); ++k) {
+            if (t.points[k].errors == t.points[k].runs && t.points[k].runs > 0) continue;
+            if (first) {
+                for (const auto& [key, i] : solved[k]) paired.push_back(key);
+                first = false;
+                continue;
+            }
+            std::vector<Key> kept;
+            for (const Key& key : paired) {
+                if (solved[k].count(key)) kept.push_back(key);
+            }
+            paired = std::move(kept);
+        }
+        t.paired = paired.size();
+        for (std::size_t k = 0; k < t.points.size(); ++k) {
+            TradeOffPoint& point = t.points[k];
+            if (solved[k].empty() || paired.empty()) continue;
+            double length = 0.0, min_c = 0.0, mean_c = 0.0, cost = 0.0;
+            std::size_t with_cost = 0;
+            for (const Key& key : paired) {
+                const RunRecord& r = records[solved[k].at(key)];
+                const MapSpec& map = req.maps[std::get<0>(key)];
+                const double unit = map_units ? map.map->frame.resolution : 1.0;
+                const PathMetrics& m = *r.report.metrics;
+                length += m.length * unit;
+                min_c += m.min_clearance.value_or(kNaN) * unit;
+                mean_c += m.mean_clearance.value_or(kNaN) * unit;
+                if (!map.map->costs.empty()) {
+                    cost += path_cost(std::span<const Cell>(r.report.result.path), map.map->costs,
+                                      1.0) *
+                            unit;
+                    ++with_cost;
+                }
+            }
+            const double n = static_cast<double>(paired.size());
+            point.length = length / n;
+            point.min_clearance = min_c / n;
+            point.mean_clearance = mean_c / n;
+            if (with_cost == paired.size()) point.cost_at_w1 = cost / n;
+        }
+        out.push_back(std::move(t));
+    }
+    return out;
+}
+
 }  // namespace
 
 const char* metric_key(Metric m) {
@@ -329,6 +433,10 @@ const char* metric_key(Metric m) {
             return "fitness";
         case Metric::LengthOverOptimal:
             return "length_over_optimal";
+        case Metric::MeanClearance:
+            return "mean_clearance";
+        case Metric::PathCost:
+            return "path_cost";
     }
     return "?";
 }
@@ -468,6 +576,7 @@ Summary summarise(const Request& request, const std::vector<RunRecord>& records)
                 if (r.spec.planner != p || r.spec.map != m) continue;
                 ++g.runs;
                 if (r.report.result.solved()) ++g.solved;
+                if (!r.error.empty() && g.errors++ == 0) g.error = r.error;
                 const auto& opt = request.maps[m].problems[r.spec.problem].optimal_length;
                 const bool has_opt = opt && *opt > 0;
                 for (int k = 0; k < kMetricCount; ++k) {
@@ -570,6 +679,7 @@ Summary summarise(const Request& request, const std::vector<RunRecord>& records)
         }
     }
     sum.claims = test_claims(request, records, sum.fitness);
+    sum.trade_offs = trade_offs(request, records);
     return sum;
 }
 

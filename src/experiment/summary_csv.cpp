@@ -29,7 +29,7 @@ std::string csv_number_inf(double v) {
 
 void write_summary_csv(const Request& req, const Summary& sum, std::ostream& out) {
     out << "planner,planner_name,map,map_file,problems,runs,solved,success_rate";
-    for (int k = 0; k < kMetricCount; ++k) {
+    for (int k = 0; k < kCsvLeadingMetrics; ++k) {
         const std::string key = metric_key(static_cast<Metric>(k));
         for (const char* f : {"n", "median", "q1", "q3", "min", "max", "mean"}) {
             out << "," << key << "_" << f;
@@ -45,19 +45,25 @@ void write_summary_csv(const Request& req, const Summary& sum, std::ostream& out
             out << "," << key << "_" << f;
         }
     }
-    out << "\n";
+    for (int k = kCsvLeadingMetrics; k < kMetricCount; ++k) {
+        const std::string key = metric_key(static_cast<Metric>(k));
+        for (const char* f : {"n", "median", "q1", "q3", "min", "max", "mean"}) {
+            out << "," << key << "_" << f;
+        }
+    }
+    out << ",errors,cost_travel_multiplier\n";
     for (const auto& g : sum.groups) {
         const PlannerConfig& cfg = req.planners[g.planner];
         const MapSpec& map = req.maps[g.map];
         out << csv_field(cfg.label) << "," << csv_field(cfg.planner) << "," << csv_field(map.label)
             << "," << csv_field(map.file) << "," << map.problems.size() << "," << g.runs << ","
             << g.solved << "," << csv_number(g.success_rate());
-        for (int k = 0; k < kMetricCount; ++k) {
-            const Stat& s = g.stats[k];
+        const auto stat = [&out](const Stat& s) {
             out << "," << s.n << "," << csv_number(s.median) << "," << csv_number(s.q1) << ","
                 << csv_number(s.q3) << "," << csv_number(s.min) << "," << csv_number(s.max) << ","
                 << csv_number(s.mean);
-        }
+        };
+        for (int k = 0; k < kCsvLeadingMetrics; ++k) stat(g.stats[k]);
         out << "," << csv_number(g.success_ci.low) << "," << csv_number(g.success_ci.high);
         for (int k = 0; k < kMetricCount; ++k) {
             if (!is_quality_metric(static_cast<Metric>(k))) continue;
@@ -66,7 +72,8 @@ void write_summary_csv(const Request& req, const Summary& sum, std::ostream& out
                 << "," << a.n << "," << a.failed << "," << csv_number_inf(a.median) << ","
                 << csv_number_inf(a.ci.low) << "," << csv_number_inf(a.ci.high);
         }
-        out << "\n";
+        for (int k = kCsvLeadingMetrics; k < kMetricCount; ++k) stat(g.stats[k]);
+        out << "," << g.errors << "," << csv_number(cfg.cost_travel_multiplier) << "\n";
     }
 }
 

@@ -61,6 +61,9 @@ json summary_json(const Request& request, const Summary& summary) {
         j["solved"] = g.solved;
         j["success_rate"] = json_number(g.success_rate());
         j["success_rate_ci"] = interval_json(g.success_ci);
+        j["errors"] = g.errors;
+        j["error"] = g.error.empty() ? json(nullptr) : json(g.error);
+        j["cost_travel_multiplier"] = json_number(cfg.cost_travel_multiplier);
         json metrics, all_runs;
         for (int k = 0; k < kMetricCount; ++k) {
             const char* key = metric_key(static_cast<Metric>(k));
@@ -87,6 +90,28 @@ json summary_json(const Request& request, const Summary& summary) {
         groups.push_back(std::move(j));
     }
     doc["groups"] = std::move(groups);
+    json trade = json::array();
+    for (const TradeOff& t : summary.trade_offs) {
+        json points = json::array();
+        for (const TradeOffPoint& p : t.points) {
+            points.push_back({{"planner", request.planners[p.planner].label},
+                              {"cost_travel_multiplier", json_number(p.cost_travel_multiplier)},
+                              {"runs", p.runs},
+                              {"solved", p.solved},
+                              {"errors", p.errors},
+                              {"error", p.error.empty() ? json(nullptr) : json(p.error)},
+                              {"length", json_number(p.length)},
+                              {"min_clearance", json_number(p.min_clearance)},
+                              {"mean_clearance", json_number(p.mean_clearance)},
+                              {"cost_at_w1", json_number(p.cost_at_w1)}});
+        }
+        trade.push_back({{"entry", t.entry},
+                         {"planner_name", t.planner},
+                         {"paired_runs", t.paired},
+                         {"unit", t.map_units ? "map units" : "cells"},
+                         {"points", std::move(points)}});
+    }
+    doc["trade_offs"] = std::move(trade);
     json imp = json::array();
     if (request.reference) {
         std::size_t ref = 0;

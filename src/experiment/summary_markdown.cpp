@@ -297,6 +297,33 @@ void write_comparison_totals(const Request& req, const Summary& sum, std::ostrea
            "the maps with at least one pair of runs.\n\n";
 }
 
+/// Summary::trade_offs: per planner entry, the means of each W over the curve's paired runs.
+void write_trade_offs(const Summary& sum, std::ostream& out) {
+    if (sum.trade_offs.empty()) return;
+    const std::string unit = sum.trade_offs.front().map_units ? "map units" : "cells";
+    out << "### Safety/length trade-off\n\n"
+        << "| planner | W | solved | paired runs | mean length | mean min clearance | mean "
+           "clearance | cost at W = 1 | note |\n"
+        << "|---|---|---|---|---|---|---|---|---|\n";
+    for (const TradeOff& t : sum.trade_offs) {
+        for (const TradeOffPoint& p : t.points) {
+            out << "| " << md_cell(t.entry) << " | " << fmt_sig(p.cost_travel_multiplier) << " | "
+                << p.solved << "/" << p.runs << " | " << (p.errors ? std::size_t{0} : t.paired)
+                << " | " << fmt(p.length, 3) << " | " << fmt(p.min_clearance, 3) << " | "
+                << fmt(p.mean_clearance, 3) << " | " << fmt(p.cost_at_w1, 3) << " | "
+                << (p.errors ? "refused: " + md_cell(p.error) : std::string()) << " |\n";
+        }
+    }
+    out << "\nEach planner's configurations by W (Smac 2D's cost_travel_multiplier), over every "
+           "map: the means over the runs (map, problem, seed) that every configuration of the "
+           "planner that ran solved, so a planner's rows are over the same queries; lengths and "
+           "clearances of the raw grid path in "
+        << unit
+        << "; *cost at W = 1*: the path's Smac 2D traversal cost with W = 1 (its default), one "
+           "yardstick for every W. Smac 2D's code defaults to W = 1; its README suggests 2 as the "
+           "trade-off.\n\n";
+}
+
 /// The request's claims: the pooled test and the verdict, then each group's verdict.
 void write_claims(const Request& req, const Summary& sum, std::ostream& out) {
     if (sum.claims.empty()) return;
@@ -368,12 +395,16 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
         const auto rows = table_rows(req, sum, m);
         bool any_opt = false;
         for (const auto* g : rows) any_opt = any_opt || (*g)[Metric::LengthOverOptimal].n > 0;
+        // The cost columns on a map with a cost layer only: elsewhere they would be empty.
+        const bool costs = !map.map->costs.empty();
         out << "| planner | solved | solved 95% CI | shortest path | min | inflection points | "
                "turning (deg) | "
                "runtime (ms) | iterations | fitness |";
         if (any_opt) out << " length / optimal |";
+        if (costs) out << " W | min clearance | mean clearance | path cost |";
         out << "\n|---|---|---|---|---|---|---|---|---|---|";
         if (any_opt) out << "---|";
+        if (costs) out << "---|---|---|---|";
         out << "\n";
         for (const auto* g : rows) {
             const PlannerConfig& cfg = req.planners[g->planner];
@@ -386,16 +417,32 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
                 << (cfg.iterative ? fmt_spread((*g)[Metric::ConvergenceIter], 0) : "–") << " | "
                 << fmt_spread((*g)[Metric::Fitness], 3) << " |";
             if (any_opt) out << " " << fmt_spread((*g)[Metric::LengthOverOptimal], 3) << " |";
+            if (costs) {
+                out << " " << fmt_sig(cfg.cost_travel_multiplier) << " | "
+                    << fmt_spread((*g)[Metric::MinClearance], 2) << " | "
+                    << fmt_spread((*g)[Metric::MeanClearance], 2) << " | "
+                    << fmt_spread((*g)[Metric::PathCost], 2) << " |";
+            }
             out << "\n";
         }
         out << "\n*solved*: runs that found a path, of all runs; *solved 95% CI*: the Wilson score "
                "interval of the success rate. The path columns (shortest path, min, inflection "
                "points, "
                "turning, iterations, fitness"
-            << (any_opt ? ", length / optimal" : "")
+            << (any_opt ? ", length / optimal" : "") << (costs ? ", clearances, path cost" : "")
             << ") are over the solved runs only: a failed run has no path to measure (the "
                "medians over all runs below count it); runtime is over all runs, solved or "
-               "not.\n\n";
+               "not."
+            << (costs ? " *W*: Smac 2D's cost_travel_multiplier; clearances of the raw path in "
+                        "cells; *path cost*: the sum over moves of length x (1 + W cost / 252) "
+                        "(the length when W = 0)."
+                      : "")
+            << "\n\n";
+        for (const auto* g : rows) {
+            if (g->errors == 0) continue;
+            out << "**Refused**: " << md_text(req.planners[g->planner].label) << " (" << g->errors
+                << " of " << g->runs << " runs): " << md_text(g->error) << "\n\n";
+        }
         if (req.smoothing != SmoothMode::None) {
             out << "After smoothing (`" << to_string(req.smoothing) << "`):\n\n"
                 << "| planner | length | inflection points | turning (deg) | min clearance |\n"
@@ -509,6 +556,7 @@ void write_summary_markdown(const Request& req, const Summary& sum, std::ostream
         }
     }
     write_comparison_totals(req, sum, out);
+    write_trade_offs(sum, out);
     write_claims(req, sum, out);
 }
 

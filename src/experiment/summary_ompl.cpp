@@ -15,6 +15,23 @@ namespace saco::experiment {
 using nlohmann::json;
 using summary_detail::csv_number;
 
+namespace {
+
+/// The status enum's value of a refused configuration (after PlanStatus's five).
+constexpr int kErrorStatus = 5;
+
+/// "costs inflation ..." for a map with a cost layer, "" without one.
+std::string costs_line(const PlanningMap& map) {
+    if (map.costs.empty()) return "";
+    if (!map.cost_inflation) return "costs costmap " + map.costmap + "\n";
+    const CostInflation& c = *map.cost_inflation;
+    return "costs inflation_radius " + csv_number(c.inflation_radius) + " cost_scaling_factor " +
+           csv_number(c.cost_scaling_factor) + " inscribed_radius " +
+           csv_number(c.inscribed_radius) + "\n";
+}
+
+}  // namespace
+
 void write_ompl_log(const Request& req, const std::vector<RunRecord>& records, std::size_t map,
                     std::size_t problem, const json& header, double total_seconds,
                     std::ostream& out) {
@@ -45,8 +62,9 @@ void write_ompl_log(const Request& req, const std::vector<RunRecord>& records, s
         << ", inflate " << m.map->inflate << ")\n"
         << "problem " << p.id << ": start " << p.start.x << "," << p.start.y << " goal " << p.goal.x
         << "," << p.goal.y << "\n"
-        << "motion " << static_cast<int>(req.motion.connectivity) << "-connected, "
-        << to_string(req.motion.corner) << "; smoothing " << to_string(req.smoothing) << "\n"
+        << costs_line(*m.map) << "motion " << static_cast<int>(req.motion.connectivity)
+        << "-connected, " << to_string(req.motion.corner) << "; smoothing "
+        << to_string(req.smoothing) << "\n"
         << "git commit "
         << (header.contains("git_commit") && header["git_commit"].is_string()
                 ? header["git_commit"].get<std::string>()
@@ -59,7 +77,8 @@ void write_ompl_log(const Request& req, const std::vector<RunRecord>& records, s
     out << req.seeds.size() << " runs per planner\n";
     out << total_seconds << " seconds spent to collect the data\n";
     out << "1 enum type\n";
-    out << "status|solved|no_path|not_found|invalid_start|invalid_goal\n";
+    // "error": a configuration the planner refused (RunRecord::error).
+    out << "status|solved|no_path|not_found|invalid_start|invalid_goal|error\n";
     out << req.planners.size() << " planners\n";
     const auto num = [](double v) { return std::isfinite(v) ? csv_number(v) : std::string(); };
     for (std::size_t k = 0; k < req.planners.size(); ++k) {
@@ -67,8 +86,10 @@ void write_ompl_log(const Request& req, const std::vector<RunRecord>& records, s
         out << "geometric_" << sanitize(cfg.label) << "\n";
         const ParamValues& params = planner_params(req, k, map);  // this map's
         const auto& specs = params.specs();
-        out << specs.size() + 1 << " common properties\n";
+        out << specs.size() + 2 << " common properties\n";
         out << "planner = " << cfg.planner << "\n";
+        out << "cost_travel_multiplier = "
+            << csv_number(m.map->costs.empty() ? 0.0 : cfg.cost_travel_multiplier) << "\n";
         for (const auto& spec : specs) {
             out << spec.key << " = "
                 << (spec.type == ParamType::Choice ? params.choice(spec.key)
@@ -87,7 +108,9 @@ void write_ompl_log(const Request& req, const std::vector<RunRecord>& records, s
                                        "smoothed inflection points INTEGER",
                                        "iterations INTEGER",
                                        "best found at iteration INTEGER",
-                                       "expansions INTEGER"};
+                                       "expansions INTEGER",
+                                       "solution mean clearance REAL",
+                                       "solution path cost REAL"};
         out << std::size(kProps) << " properties for each run\n";
         for (const char* prop : kProps) out << prop << "\n";
         std::vector<const RunRecord*> runs;
@@ -103,8 +126,8 @@ void write_ompl_log(const Request& req, const std::vector<RunRecord>& records, s
             const bool ok = res.solved() && rep.metrics.has_value();
             const bool sm = ok && rep.smoothed_metrics.has_value();
             out << num(res.stats.runtime_ms / 1000.0) << "; " << (res.solved() ? 1 : 0) << "; "
-                << static_cast<int>(res.status) << "; " << r->spec.seed << "; "
-                << (ok ? num(rep.metrics->length) : "") << "; "
+                << (r->error.empty() ? static_cast<int>(res.status) : kErrorStatus) << "; "
+                << r->spec.seed << "; " << (ok ? num(rep.metrics->length) : "") << "; "
                 << (ok ? std::to_string(rep.metrics->inflection_points) : "") << "; "
                 << (ok ? num(rep.metrics->turn_deg) : "") << "; "
                 << (ok && rep.metrics->min_clearance ? num(*rep.metrics->min_clearance) : "")
@@ -114,7 +137,10 @@ void write_ompl_log(const Request& req, const std::vector<RunRecord>& records, s
                 << (res.stats.best_found_at_iteration
                         ? std::to_string(*res.stats.best_found_at_iteration)
                         : "")
-                << "; " << res.stats.expansions << "; \n";
+                << "; " << res.stats.expansions << "; "
+                << (ok && rep.metrics->mean_clearance ? num(*rep.metrics->mean_clearance) : "")
+                << "; " << (ok && rep.metrics->path_cost ? num(*rep.metrics->path_cost) : "")
+                << "; \n";
         }
         out << ".\n";
     }

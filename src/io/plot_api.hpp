@@ -11,7 +11,7 @@
 
 namespace saco::plot_detail {
 
-inline constexpr int kPlotApiVersion = 4;
+inline constexpr int kPlotApiVersion = 5;
 
 /// What a call of the table reports: no exception crosses the module boundary (the module and
 /// the program may each carry their own C++ runtime: saco links it statically), so the module
@@ -32,6 +32,8 @@ struct PlotApi {
     PlotStatus (*write_box_plot)(const BoxPlot&, const std::string&, int, int, bool svg,
                                  PlotError*);
     PlotStatus (*write_heat_map)(const HeatMap&, const std::string&, bool svg, PlotError*);
+    PlotStatus (*write_pareto_chart)(const ParetoChart&, const std::string&, int, int, bool svg,
+                                     PlotError*);
 };
 
 }  // namespace saco::plot_detail

@@ -127,6 +127,16 @@ void write_box_plot_svg(const BoxPlot& plot, const std::string& path, int width,
     plot_detail::PlotError e{};
     check(api().write_box_plot(plot, path, width, height, true, &e), e);
 }
+void write_pareto_chart_png(const ParetoChart& chart, const std::string& path, int width,
+                            int height) {
+    plot_detail::PlotError e{};
+    check(api().write_pareto_chart(chart, path, width, height, false, &e), e);
+}
+void write_pareto_chart_svg(const ParetoChart& chart, const std::string& path, int width,
+                            int height) {
+    plot_detail::PlotError e{};
+    check(api().write_pareto_chart(chart, path, width, height, true, &e), e);
+}
 void write_heat_map_png(const HeatMap& map, const std::string& path) {
     plot_detail::PlotError e{};
     check(api().write_heat_map(map, path, false, &e), e);

@@ -21,6 +21,10 @@ void write_box_plot_png(const BoxPlot& plot, const std::string& path, int width,
 void write_box_plot_svg(const BoxPlot& plot, const std::string& path, int width, int height);
 void write_heat_map_png(const HeatMap& map, const std::string& path);
 void write_heat_map_svg(const HeatMap& map, const std::string& path);
+void write_pareto_chart_png(const ParetoChart& chart, const std::string& path, int width,
+                            int height);
+void write_pareto_chart_svg(const ParetoChart& chart, const std::string& path, int width,
+                            int height);
 
 namespace {
 
@@ -78,6 +82,14 @@ PlotStatus heat_map(const HeatMap& m, const std::string& path, bool svg, PlotErr
     });
 }
 
+PlotStatus pareto_chart(const ParetoChart& c, const std::string& path, int w, int h, bool svg,
+                        PlotError* e) {
+    return guarded(e, [&] {
+        svg ? plot_module::write_pareto_chart_svg(c, path, w, h)
+            : plot_module::write_pareto_chart_png(c, path, w, h);
+    });
+}
+
 }  // namespace
 }  // namespace saco::plot_module
 
@@ -92,6 +104,7 @@ saco_plot_api_v2() {
         &line_chart,
         &box_plot,
         &heat_map,
+        &pareto_chart,
     };
     return &api;
 }

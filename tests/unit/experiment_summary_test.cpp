@@ -739,7 +739,7 @@ TEST(ExperimentOmpl, LogHasTheLayoutPlannerArenaReads) {
                  p = line.find("; ", p + 2)) {
                 ++fields;
             }
-            EXPECT_EQ(fields, 13u) << line;
+            EXPECT_EQ(fields, 15u) << line;  // mean clearance and path cost last
         }
     }
     EXPECT_EQ(runs_lines, 12u);  // 3 planners x 4 seeds on problem 0

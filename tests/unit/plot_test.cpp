@@ -511,6 +511,60 @@ TEST_F(PlotTest, BoxPlotWritesPngAndSvg) {
     EXPECT_NO_THROW(write_box_plot_png(BoxPlot{}, file("none.png")));
 }
 
+TEST_F(PlotTest, ParetoChartJoinsEachFrontAndRingsItsAnchors) {
+    ParetoChart c;
+    c.title = "safety against length";
+    c.subtitle = "Nav2 InflationLayer: inflation_radius 0.7";
+    c.x_label = "mean path length (map units)";
+    c.y_label = "mean clearance (map units)";
+    c.anchors = {"Smac 2D default W = 1", "Smac 2D README W = 2"};
+    c.note = "better: up and to the left";
+    for (std::size_t f = 0; f < 3; ++f) {
+        ParetoFront front;
+        front.label = "front-" + std::to_string(f);
+        front.colour = pure_colours()[f].first;
+        for (const double w : {0.0, 1.0, 2.0, 5.0}) {
+            ParetoPoint p;
+            p.x = 10.0 + w + static_cast<double>(f);
+            p.y = 0.3 + 0.1 * std::log1p(w) + 0.05 * static_cast<double>(f);
+            p.label = "W=" + std::to_string(static_cast<int>(w));
+            p.anchor = w == 1.0 ? 0 : w == 2.0 ? 1 : -1;
+            front.points.push_back(p);
+        }
+        c.fronts.push_back(front);
+    }
+    write_pareto_chart_png(c, file("p.png"));
+    EXPECT_EQ(png_size(file("p.png")), (ImageSize{900, 640}));
+    write_pareto_chart_svg(c, file("p.svg"), 960, 680);
+    const std::string svg = read_all(file("p.svg"));
+    for (const char* label : {"safety against length", "inflation_radius 0.7", "front-0", "front-2",
+                              "Smac 2D default W = 1", "Smac 2D README W = 2",
+                              "mean clearance (map units)", "better: up and to the left"}) {
+        EXPECT_NE(svg.find(label), std::string::npos) << label;
+    }
+    // Each front is stroked in its colour (its curve and its legend sample), and the anchors'
+    // markers in ink: two anchors per front and one legend marker per anchor.
+    const auto widths = stroke_widths(svg);
+    for (std::size_t f = 0; f < 3; ++f) {
+        ASSERT_TRUE(widths.count(pure_colours()[f].second)) << f;
+        EXPECT_EQ(widths.at(pure_colours()[f].second).size(), 2u) << f;
+    }
+    std::size_t markers = 0;
+    for (const auto& [colour, list] : widths) {
+        for (const double w : list) markers += w == 1.6;
+    }
+    EXPECT_EQ(markers, 3u * 2u + 2u);
+    // Degenerate input draws what it can.
+    ParetoChart empty;
+    EXPECT_NO_THROW(write_pareto_chart_png(empty, file("empty.png")));
+    ParetoChart odd = c;
+    odd.fronts[0].points[1].y = kNaN;
+    odd.fronts[1].points.resize(1);
+    odd.fronts[2].points.clear();
+    EXPECT_NO_THROW(write_pareto_chart_svg(odd, file("odd.svg")));
+    EXPECT_THROW(write_pareto_chart_png(c, file("small.png"), 20, 20), ConfigError);
+}
+
 TEST_F(PlotTest, HeatMapRendersAndChecksItsInput) {
     const Grid& g = small_grid();
     HeatMap h;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "saco/experiment/summary.hpp"
+#include "saco/io/plot.hpp"
 
 namespace saco::experiment {
 
@@ -79,6 +80,13 @@ Request read_bench_request(const std::string& dir);
 std::vector<std::string> write_pictures(const Request& request,
                                         const std::vector<RunRecord>& records,
                                         const Summary& summary, const std::string& dir);
+
+/// The safety/length trade-off figure of a summary with trade_offs (Summary::trade_offs): each
+/// planner entry's W points (mean length against the mean, or with `mean_clearance` false the
+/// minimum, clearance) joined as a curve, Smac 2D's W = 1 (its code) and W = 2 (its README's
+/// trade-off) ringed, the maps' inflation layer settings in the subtitle. write_pictures writes
+/// it as pareto_mean_clearance and pareto_min_clearance.
+ParetoChart trade_off_chart(const Request& request, const Summary& summary, bool mean_clearance);
 
 /// A file-name-safe form of a label: [A-Za-z0-9._-] kept, each run of other characters one '_',
 /// dropped at the end ("SACO (paper)": "SACO_paper", "A*": "A"); never empty ("_").

@@ -18,6 +18,7 @@
 #include "saco/io/movingai.hpp"
 #include "saco/planners/aco/heuristics.hpp"
 #include "saco/planners/planner.hpp"
+#include "saco/setup/plan_request.hpp"
 #include "saco/setup/planning_map.hpp"
 #include "saco/smoothing/smoothing.hpp"
 
@@ -36,6 +37,14 @@ struct PlannerConfig {
     bool stochastic = false;
     bool iterative = false;
     bool pheromone = false;
+    bool cost_aware = false;  ///< PlannerTraits::cost_aware: takes cost_travel_multiplier > 0
+    /// Smac 2D's cost_travel_multiplier W of the runs on a map with a cost layer (0: binary
+    /// planning; on a map without one, W > 0 is refused when the request is read).
+    double cost_travel_multiplier = 0.0;
+    /// The label of the request's planner entry this configuration came from (before a sweep's
+    /// "key=value" suffixes): the configurations of one entry that differ in W are one curve of
+    /// the safety/length trade-off (Summary::trade_offs).
+    std::string entry_label;
 };
 
 /// One start/goal query on a map.
@@ -100,6 +109,10 @@ struct ClaimSpec {
 
 struct Request {
     std::string file;  ///< the request file ("" when parsed from text)
+    /// A problem's start or goal inside the inflation margin (free as read, blocked after
+    /// inflation or by the cost layer's inscribed cells): Escape leaves it by its shortest way
+    /// out, as `saco plan`, with a warning in the run's record; Refuse refuses the request.
+    InMargin in_margin = InMargin::Escape;
     std::string name;
     std::string description;
     std::vector<PlannerConfig> planners;

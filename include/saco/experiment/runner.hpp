@@ -24,6 +24,10 @@ struct RunRecord {
     /// The runtime of the same run on a fresh planner object (its worker's first of this
     /// planner and map, the warm-up), when one was run for this record.
     std::optional<double> cold_runtime_ms;
+    /// Set when the planner refused the run's configuration (its ConfigError, e.g. a planner
+    /// that does not weigh costs given cost_travel_multiplier > 0): the run is recorded as an
+    /// error, not solved, and the bench goes on. The report is then empty (not_found).
+    std::string error;
 };
 
 struct RunnerOptions {
@@ -55,6 +59,9 @@ RunRecord run_one(const Request& request, const RunSpec& spec,
                   std::vector<double>* pheromone = nullptr);
 
 /// The self-contained JSON line of one run: keyed by (planner label, map, problem id, seed).
+/// Beside the result: "cost_travel_multiplier", the map's "costs" (null without a cost layer,
+/// else {source, inflation_radius, cost_scaling_factor, inscribed_radius, costmap}), the
+/// escape's "warnings" ([] when none) and "error" (null, or the refusal; "status": "error").
 nlohmann::json run_json(const Request& request, const RunRecord& record);
 
 /// Build, machine and request description: the header record of runs.jsonl and header.json

@@ -45,8 +45,13 @@ enum class Metric {
     Fitness,            ///< Eq. 23 with bounds over the experiment's runs of the same problem
     LengthOverOptimal,  ///< length / the .scen optimal length
     RuntimeMsCold,      ///< the warm-up runs' times (a fresh planner object per worker and map)
+    MeanClearance,      ///< raw grid path: mean distance to the obstacles as read (cells)
+    PathCost,  ///< raw grid path: Smac 2D's traversal cost with the run's W (maps with costs)
 };
-inline constexpr int kMetricCount = 12;
+inline constexpr int kMetricCount = 14;
+/// The metrics of summary.csv's first columns, which keep their places: the ones after these
+/// come after the interval columns.
+inline constexpr int kCsvLeadingMetrics = 12;
 const char* metric_key(Metric m);  ///< snake_case JSON / CSV name
 
 /// The path-quality metrics (lower is better) that get a bootstrap interval of their median and
@@ -90,6 +95,10 @@ struct GroupSummary {
     std::size_t map = 0;      ///< index into Request::maps
     std::size_t runs = 0;
     std::size_t solved = 0;
+    /// Runs whose configuration the planner refused (RunRecord::error), counted in runs (not
+    /// solved); `error` is the first one's message.
+    std::size_t errors = 0;
+    std::string error;
     Stat stats[kMetricCount];
     stats::Interval success_ci{0.0, 1.0};  ///< Wilson 95% interval of solved / runs
     /// Bootstrap 95% interval of stats[k].median (the solved runs) for the quality metrics;
@@ -153,9 +162,11 @@ struct ComparisonTotal {
 
 /// The metrics a claim may name (ClaimSpec::metric), lower is better on each: a failed run is
 /// +inf on all but runtime (which counts its own time, as in Comparison).
-inline constexpr Metric kClaimMetrics[] = {Metric::Length,          Metric::InflectionPoints,
-                                           Metric::TurnDeg,         Metric::RuntimeMs,
-                                           Metric::ConvergenceIter, Metric::Fitness};
+/// path_cost is lower-is-better with the run's own W (so compare configurations of one W);
+/// clearance, higher-is-better, is not a claim metric.
+inline constexpr Metric kClaimMetrics[] = {
+    Metric::Length,          Metric::InflectionPoints, Metric::TurnDeg, Metric::RuntimeMs,
+    Metric::ConvergenceIter, Metric::Fitness,          Metric::PathCost};
 
 /// A claim tested over a set of maps: the claim's planner against its baseline on its metric,
 /// paired by (map, problem, seed), with the statistics of Comparison.
@@ -192,8 +203,37 @@ struct ClaimResult {
     std::string verdict;
 };
 
+/// One configuration on a safety/length trade-off curve.
+struct TradeOffPoint {
+    std::size_t planner = 0;  ///< index into Request::planners
+    double cost_travel_multiplier = 0.0;
+    std::size_t runs = 0, solved = 0, errors = 0;
+    std::string error;  ///< the first refusal's message (errors > 0)
+    /// Means over the curve's paired runs (TradeOff::paired), in map units when
+    /// TradeOff::map_units, else cells; NaN without paired runs or (path cost) without costs.
+    double length = std::numeric_limits<double>::quiet_NaN();
+    double min_clearance = std::numeric_limits<double>::quiet_NaN();
+    double mean_clearance = std::numeric_limits<double>::quiet_NaN();
+    /// Smac 2D's traversal cost of the raw path at W = 1 (its default), the same yardstick for
+    /// every W (path_cost weighs each run's own W), in the unit of length.
+    double cost_at_w1 = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// The safety/length trade-off of one planner entry of the request (its configurations, which
+/// differ in cost_travel_multiplier W), over every map: each point is the means of one W over
+/// the (map, problem, seed) runs that every configuration of the entry that ran solved, so the
+/// points of a curve are over the same queries. Built when some configuration has W > 0.
+struct TradeOff {
+    std::string entry;                  ///< PlannerConfig::entry_label
+    std::string planner;                ///< registry name
+    std::vector<TradeOffPoint> points;  ///< ascending W
+    std::size_t paired = 0;             ///< the runs each point's means are over
+    bool map_units = false;             ///< every map has a frame: lengths in map units
+};
+
 struct Summary {
     std::vector<GroupSummary> groups;  ///< planner-major, request order
+    std::vector<TradeOff> trade_offs;  ///< request order of the entries; empty without W > 0
     /// Map-major, then pair (the reference against each planner in request order, else every
     /// pair (i, j), i < j), then kComparedMetrics' order.
     std::vector<Comparison> comparisons;

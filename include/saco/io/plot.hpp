@@ -1,9 +1,9 @@
 #pragma once
-// Pictures: maps with planned paths, line charts (convergence curves), box plots and heat maps
-// (pheromone fields), as PNG or SVG. Drawing uses cairo privately; every picture is drawn in
-// memory and written by the rules of every output (saco/io/atomic_file.hpp): a file is replaced
-// atomically, so a failure leaves no partial file; links are followed; "-", a FIFO or a device
-// is written straight through.
+// Pictures: maps with planned paths, line charts (convergence curves), box plots, trade-off
+// (Pareto) charts and heat maps (pheromone fields), as PNG or SVG. Drawing uses cairo privately;
+// every picture is drawn in memory and written by the rules of every output
+// (saco/io/atomic_file.hpp): a file is replaced atomically, so a failure leaves no partial file;
+// links are followed; "-", a FIFO or a device is written straight through.
 //
 // Errors: ConfigError for bad options (null grid, size mismatch, absurd sizes); IoError naming
 // the file when it cannot be written. Degenerate data (empty series, one point, all-equal values,
@@ -149,6 +149,40 @@ void write_box_plot_png(const BoxPlot& plot, const std::string& path, int width 
                         int height = 560);
 void write_box_plot_svg(const BoxPlot& plot, const std::string& path, int width = 900,
                         int height = 560);
+
+/// One point of a trade-off curve (ParetoChart).
+struct ParetoPoint {
+    double x = 0.0;
+    double y = 0.0;
+    std::string label;  ///< drawn beside the point (e.g. "W=2"); empty: none
+    int anchor = -1;    ///< index into ParetoChart::anchors: ringed with that anchor's marker
+};
+
+/// A curve: its points joined in their order (e.g. by rising W). A point with a non-finite
+/// coordinate is left out and breaks the line.
+struct ParetoFront {
+    std::string label;  ///< legend text
+    std::vector<ParetoPoint> points;
+    std::optional<Rgb> colour;  ///< default: palette_colour(front index)
+};
+
+/// Trade-off curves of several planners on two objectives (e.g. path length against clearance),
+/// with reference settings ("anchors") marked: anchor k is drawn as marker shape k (ring,
+/// diamond, square, triangle) around the points that have it, and listed in the legend.
+struct ParetoChart {
+    std::string title;
+    std::string subtitle;  ///< a second line under the title (e.g. the settings used)
+    std::string x_label;
+    std::string y_label;
+    std::vector<ParetoFront> fronts;
+    std::vector<std::string> anchors;  ///< legend text of each anchor marker
+    std::string note;                  ///< a line under the chart; empty: none
+};
+
+void write_pareto_chart_png(const ParetoChart& chart, const std::string& path, int width = 900,
+                            int height = 640);
+void write_pareto_chart_svg(const ParetoChart& chart, const std::string& path, int width = 900,
+                            int height = 640);
 
 /// Values per cell, e.g. a pheromone field: free cells coloured by value (viridis), obstacles dark,
 /// with a colour bar.
