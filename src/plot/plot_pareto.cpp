@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "plot_draw.hpp"
 #include "saco/core/error.hpp"
@@ -145,6 +146,58 @@ Plan plan_chart(const ParetoChart& chart, int width, int height) {
     return plan;
 }
 
+struct Box {
+    double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+    bool overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+};
+
+/// Where each point's label goes (in the order of the fronts and their points, finite labelled
+/// points only): beside the point at the first of eight places that covers no other label and
+/// no marker, else the one that covers the fewest.
+std::vector<Box> place_labels(cairo_t* cr, const ParetoChart& chart, const Plan& plan) {
+    std::vector<Box> markers, placed;
+    for (const ParetoFront& f : chart.fronts) {
+        for (const ParetoPoint& p : f.points) {
+            if (!finite(p)) continue;
+            const double px = plan.x.map(p.x), py = plan.y.map(p.y);
+            const double r = p.anchor >= 0 ? kAnchor * 1.3 : kDot + 1.0;
+            markers.push_back({px - r, py - r, px + r, py + r});
+        }
+    }
+    set_font(cr, kTickSize);
+    for (const ParetoFront& f : chart.fronts) {
+        for (const ParetoPoint& p : f.points) {
+            if (!finite(p) || p.label.empty()) continue;
+            const double px = plan.x.map(p.x), py = plan.y.map(p.y);
+            const double w = text_width(cr, p.label), h = text_height(kTickSize);
+            const double gap = kAnchor + 3.0;
+            // Above right, below right, above left, below left, then further out.
+            const double places[8][2] = {
+                {px + gap, py - gap - h + 4.0},     {px + gap, py + gap - 4.0},
+                {px - gap - w, py - gap - h + 4.0}, {px - gap - w, py + gap - 4.0},
+                {px - w / 2.0, py - gap - h - 2.0}, {px - w / 2.0, py + gap + 2.0},
+                {px + gap + 4.0, py - h / 2.0},     {px - gap - 4.0 - w, py - h / 2.0}};
+            Box best;
+            int fewest = -1;
+            for (const auto& at : places) {
+                const Box b{at[0], at[1], at[0] + w, at[1] + h};
+                int covered = 0;
+                for (const Box& o : placed) covered += b.overlaps(o);
+                for (const Box& o : markers) covered += b.overlaps(o);
+                if (b.x0 < plan.x0 || b.x1 > plan.x1 || b.y0 < plan.y0 || b.y1 > plan.y1)
+                    covered += 1;
+                if (fewest < 0 || covered < fewest) {
+                    fewest = covered;
+                    best = b;
+                }
+                if (covered == 0) break;
+            }
+            placed.push_back(best);
+        }
+    }
+    return placed;
+}
+
 void draw_chart(cairo_t* cr, const ParetoChart& chart, const Plan& plan, int width, int height) {
     // Titles.
     double ty = kPad;
@@ -212,12 +265,14 @@ void draw_chart(cairo_t* cr, const ParetoChart& chart, const Plan& plan, int wid
         draw_text(cr, "no data", (plan.x0 + plan.x1) / 2.0, (plan.y0 + plan.y1) / 2.0, 0.5, 0.5);
     }
     // The curves, their points, the anchors and the point labels.
+    const std::vector<Box> label_boxes = place_labels(cr, chart, plan);
     cairo_save(cr);
     cairo_rectangle(cr, plan.x0 - 12.0, plan.y0 - 12.0, plan.x1 - plan.x0 + 24.0,
                     plan.y1 - plan.y0 + 24.0);
     cairo_clip(cr);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    std::size_t next_label = 0;
     for (std::size_t i = 0; i < chart.fronts.size(); ++i) {
         const ParetoFront& f = chart.fronts[i];
         const Rgb colour = f.colour.value_or(palette_colour(i));
@@ -254,9 +309,10 @@ void draw_chart(cairo_t* cr, const ParetoChart& chart, const Plan& plan, int wid
                 cairo_stroke(cr);
             }
             if (!p.label.empty()) {
+                const Box& b = label_boxes[next_label++];
                 set_colour(cr, shade(colour, 0.7));
                 set_font(cr, kTickSize);
-                draw_text(cr, p.label, px + kAnchor + 3.0, py - 3.0, 0.0, 1.0);
+                draw_text(cr, p.label, b.x0, b.y0, 0.0, 0.0);
             }
         }
     }
