@@ -18,7 +18,7 @@ fi
 OUT=${OUT:-out/results}
 FIG=docs/results
 PRESETS=(paper_claims fair_maps fair_maps_heldback paper_table1_orthogonal paper_table4_20x20 paper_table6_30x30 paper_table8_40x40
-         paper_fig12_astar_10x10 classic20_all movingai_all evaluation_set ablation)
+         paper_fig12_astar_10x10 classic20_all movingai_all evaluation_set ablation cost_tradeoff)
 PYTHON=${PYTHON:-/usr/bin/python3}
 
 mkdir -p "$OUT" "$FIG"
@@ -39,7 +39,7 @@ total=$(awk -v a="$total_start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b 
 # Figures for the page: the path picture, the convergence curves and the length box plot of
 # each preset's first map.
 for p in "${PRESETS[@]}"; do
-    for kind in paths convergence box_length; do
+    for kind in paths convergence box_length pareto_mean_clearance; do
         f=$(ls "$OUT/$p/${kind}_"*.png 2>/dev/null | head -n 1 || true)
         # The ablation differs most on the room map: its figure is that one.
         [[ $p == ablation && -f "$OUT/$p/${kind}_room-32-32-4.png" ]] && f="$OUT/$p/${kind}_room-32-32-4.png"

@@ -631,6 +631,7 @@ def main():
         figure(p, "paths", "Paths of each planner's best run")
         figure(p, "convergence", "Median best path length per iteration")
         figure(p, "box_length", "Path length per planner")
+        figure(p, "pareto_mean_clearance", "Safety against length across W (docs/costs.md)")
 
 
 main()
