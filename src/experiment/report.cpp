@@ -366,7 +366,10 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
                 // overlap; beyond 8 layers the palette repeats, dashed tells them apart.
                 layer.dashed = !req.planners[p].stochastic || p >= 8;
                 if (!idx) {
-                    layer.label = req.planners[p].label + ": no path";
+                    const GroupSummary* g = summary.find(p, m);
+                    layer.label =
+                        req.planners[p].label +
+                        (g && g->errors == g->runs && g->runs > 0 ? ": refused" : ": no path");
                     pic.paths.push_back(std::move(layer));
                     continue;
                 }
