@@ -239,3 +239,31 @@ TEST_F(Costs, YamlCostmapBesideAMapWithoutAFrameWarns) {
 
 }  // namespace
 }  // namespace saco
+
+namespace saco {
+namespace {
+
+// The NavFn-style costmap of the office (values 50 / 253 / 254, as NavFn's Willow Garage test
+// costmap) loads as a cost image alone and plans: on a uniform 50 the objective is the length
+// times 1 + 50 / 252, with the binary planners' length.
+TEST_F(Costs, NavFnStyleCostmapPlansAlone) {
+    const std::string pgm = test::map_path("synthetic/office_navfn_costs.png");
+    const std::string ends = " --start 354,856 --goal 834,140 --json -";
+    const auto binary = saco("plan " + pgm + " --costmap " + pgm + " --planner jps" + ends);
+    ASSERT_EQ(binary.code, 0) << binary.err;
+    const auto costed = saco("plan " + pgm + " --costmap " + pgm +
+                             " --planner astar --cost-travel-multiplier 1" + ends);
+    ASSERT_EQ(costed.code, 0) << costed.err;
+    const json b = json::parse(binary.out), c = json::parse(costed.out);
+    ASSERT_EQ(b["status"], "solved");
+    ASSERT_EQ(c["status"], "solved");
+    const double length = b["metrics"]["length"].get<double>();
+    EXPECT_NEAR(length, 2235.15432893255, 1e-9);  // the bench's far-apart problem's optimum
+    EXPECT_NEAR(c["metrics"]["length"].get<double>(), length, 1e-9 * length);
+    EXPECT_NEAR(c["metrics"]["path_cost"].get<double>(), length * (1.0 + 50.0 / 252.0),
+                1e-9 * length);
+    EXPECT_EQ(c["costs"]["source"], "costmap");
+}
+
+}  // namespace
+}  // namespace saco
