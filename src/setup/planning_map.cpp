@@ -138,6 +138,11 @@ double estimate_run_memory(std::int64_t width, std::int64_t height, std::int64_t
         peak = std::max(
             {peak, kInflationBytesPerCell * cells, kClearanceBytesPerCell * cells + envelope});
         held = kLoadedMapBytesPerCell * cells;
+        if (plan.cost_layer) {
+            // The inflation layer's distance transform runs with the loaded map held.
+            held += kCostLayerBytesPerCell * cells;
+            peak = std::max(peak, held + kClearanceBytesPerCell * cells + envelope);
+        }
     }
     double planning = held;
     if (plan.planner) planning += plan.planner(width, height, free_cells);

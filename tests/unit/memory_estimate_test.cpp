@@ -193,6 +193,13 @@ TEST(RunMemory, GrowsWithTheMapTheReadAndThePlanner) {
     // The colony's rows grow with the free cells.
     EXPECT_GT(estimate_run_memory(1000, 1000, 1000000, 0.0, with_saco),
               estimate_run_memory(1000, 1000, 0, 0.0, with_saco));
+    // A cost layer: its byte a cell held, and the inflation's distance transform beside the map.
+    RunMemoryPlan costed = with_astar;
+    costed.cost_layer = true;
+    EXPECT_GE(estimate_run_memory(1000, 1000, 0, 0.0, costed),
+              estimate_run_memory(1000, 1000, 0, 0.0, with_astar) + kCostLayerBytesPerCell * 1e6);
+    EXPECT_GE(estimate_run_memory(1000, 1000, 0, 0.0, costed),
+              (kLoadedMapBytesPerCell + kCostLayerBytesPerCell + kClearanceBytesPerCell) * 1e6);
     RunMemoryPlan picture = with_astar;
     picture.picture_px = 1600;
     EXPECT_GT(estimate_run_memory(10, 10, 0, 0.0, picture), kPictureBytesPerPixel * 1600 * 1600);

@@ -97,6 +97,8 @@ inline constexpr double kInflationBytesPerCell = 7.0;
 /// The clearance field (DistanceField): both grids and the mask, its squared distances (8) and
 /// its column pass (8).
 inline constexpr double kClearanceBytesPerCell = 19.0;
+/// A cost layer (one byte a cell), held beside the loaded map.
+inline constexpr double kCostLayerBytesPerCell = 1.0;
 /// A --png/--svg picture: its surface (4 bytes a pixel) per pixel of the largest picture
 /// (picture_px squared), and the picture module with cairo's libraries (about 7 MiB measured).
 inline constexpr double kPictureBytesPerPixel = 4.0;
@@ -110,8 +112,11 @@ struct RunMemoryPlan {
     /// The planner's working memory on a width x height map of at least free_cells free cells
     /// (see planner_memory); may throw the planner's own LimitError. Null: no planning.
     std::function<double(std::int64_t width, std::int64_t height, std::int64_t free_cells)> planner;
-    int picture_px = 0;       ///< the longest side of a picture drawn after planning (0: none)
+    int picture_px = 0;  ///< the longest side of a picture drawn after planning (0: none)
     double held_bytes = 0.0;  ///< already held by the caller (a bench: the maps read before)
+    /// The map gets a cost layer (inflation layer or cost image): its byte a cell is held, and
+    /// Nav2's inflation is a distance transform over the lethal cells beside the map.
+    bool cost_layer = false;
 };
 
 /// The run's peak working memory, in bytes, on a width x height map of at least free_cells free
