@@ -348,6 +348,7 @@ std::vector<std::string> write_pictures(const Request& req, const std::vector<Ru
             MapPicture pic;
             pic.grid = &map.map->grid;
             pic.original = &map.map->original;
+            if (!map.map->costs.empty()) pic.costs = &map.map->costs;
             pic.start = prob.start;
             pic.goal = prob.goal;
             pic.max_px = 1600;  // as saco plan's default --picture-size
