@@ -567,6 +567,20 @@ void paint_classes(cairo_t* cr, const Frame& f, ClassOf class_of, bool clear_fre
     cairo_restore(cr);
 }
 
+/// Paints `image` (just written) over the map area, scaled by (sx, sy), each pixel a block.
+void paint_scaled(cairo_t* cr, const Frame& f, cairo_surface_t* image, double sx, double sy) {
+    cairo_surface_mark_dirty(image);
+    cairo_save(cr);
+    cairo_rectangle(cr, f.map_x, f.map_y, f.map_w, f.map_h);
+    cairo_clip(cr);
+    cairo_translate(cr, f.map_x, f.map_y);
+    cairo_scale(cr, sx, sy);
+    cairo_set_source_surface(cr, image, 0.0, 0.0);
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+    cairo_paint(cr);
+    cairo_restore(cr);
+}
+
 /// The shade of a free cell of cost c (1-252): white blended towards kCostly by c / 252.
 Rgb cost_shade(std::uint8_t c) {
     const double t = static_cast<double>(c) / static_cast<double>(kMaxTraversableCost);
@@ -599,16 +613,7 @@ void paint_costs(cairo_t* cr, const Frame& f, const Grid& grid, const CostLayer&
                          : shades[0];
         }
     }
-    cairo_surface_mark_dirty(image.get());
-    cairo_save(cr);
-    cairo_rectangle(cr, f.map_x, f.map_y, f.map_w, f.map_h);
-    cairo_clip(cr);
-    cairo_translate(cr, f.map_x, f.map_y);
-    cairo_scale(cr, f.map_w / w, f.map_h / h);
-    cairo_set_source_surface(cr, image.get(), 0.0, 0.0);
-    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
-    cairo_paint(cr);
-    cairo_restore(cr);
+    paint_scaled(cr, f, image.get(), f.map_w / w, f.map_h / h);
 }
 
 void draw_map(cairo_t* cr, const MapPicture& p, const MapPlan& plan) {
@@ -835,16 +840,7 @@ void paint_cells(cairo_t* cr, const HeatMap& h, const HeatPlan& plan) {
             }
         }
     }
-    cairo_surface_mark_dirty(image.get());
-    cairo_save(cr);
-    cairo_rectangle(cr, f.map_x, f.map_y, f.map_w, f.map_h);
-    cairo_clip(cr);
-    cairo_translate(cr, f.map_x, f.map_y);
-    cairo_scale(cr, f.cp / k, f.cp / k);
-    cairo_set_source_surface(cr, image.get(), 0.0, 0.0);
-    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
-    cairo_paint(cr);
-    cairo_restore(cr);
+    paint_scaled(cr, f, image.get(), f.cp / k, f.cp / k);
 }
 
 void draw_colour_bar(cairo_t* cr, const HeatMap& h, const HeatPlan& plan) {
