@@ -40,7 +40,7 @@ total=$(awk -v a="$total_start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b 
 # each preset's first map.
 for p in "${PRESETS[@]}"; do
     for kind in paths convergence box_length pareto_mean_clearance; do
-        f=$(ls "$OUT/$p/${kind}_"*.png 2>/dev/null | head -n 1 || true)
+        f=$(ls "$OUT/$p/${kind}.png" "$OUT/$p/${kind}_"*.png 2>/dev/null | head -n 1 || true)
         # The ablation differs most on the room map: its figure is that one.
         [[ $p == ablation && -f "$OUT/$p/${kind}_room-32-32-4.png" ]] && f="$OUT/$p/${kind}_room-32-32-4.png"
         [[ -n "$f" ]] && cp "$f" "$FIG/${p}_${kind}.png"
