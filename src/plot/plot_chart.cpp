@@ -17,10 +17,6 @@ using namespace plot_detail;
 
 namespace {
 
-constexpr double kPad = 14.0;
-constexpr double kTickLen = 4.0;
-constexpr double kHalfPi = 1.57079632679489661923;
-
 /// One axis: data range [lo, hi] mapped onto pixels [p0, p1], linear or log10.
 struct Axis {
     double lo = 0.0, hi = 1.0;

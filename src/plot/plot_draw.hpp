@@ -48,6 +48,11 @@ class Measurer {
     CairoPtr cr_;
 };
 
+// Layout shared by the pictures: the padding around the plot area and the tick marks' length.
+inline constexpr double kPad = 14.0;
+inline constexpr double kTickLen = 4.0;
+inline constexpr double kHalfPi = 1.57079632679489661923;
+
 // Colours and styles.
 inline constexpr Rgb kWhite{1.0, 1.0, 1.0};
 inline constexpr Rgb kInk{0.13, 0.13, 0.13};       ///< text and frames

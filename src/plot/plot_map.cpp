@@ -17,8 +17,6 @@ using namespace plot_detail;
 
 namespace {
 
-constexpr double kPad = 14.0;
-constexpr double kTickLen = 4.0;
 constexpr double kSideGap = 18.0;
 constexpr double kMaxCellPx = 200.0;
 constexpr int kMaxPicturePx = 16384;

@@ -18,9 +18,6 @@ using namespace plot_detail;
 
 namespace {
 
-constexpr double kPad = 14.0;
-constexpr double kTickLen = 4.0;
-constexpr double kHalfPi = 1.57079632679489661923;
 constexpr double kTwoPi = 6.28318530717958647692;
 constexpr double kDot = 4.0;      ///< radius of a point
 constexpr double kAnchor = 9.0;   ///< half size of an anchor marker
