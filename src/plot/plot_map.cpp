@@ -520,6 +520,18 @@ std::uint32_t pixel_of(Rgb c) {
     return (byte(c.r) << 16) | (byte(c.g) << 8) | byte(c.b);
 }
 
+/// An image surface to write pixels into, or null with `cr` put in the error state (cairo could
+/// not make it: too large, out of memory), so the picture reports the failure when written.
+SurfacePtr writable_image(cairo_t* cr, cairo_format_t format, int width, int height) {
+    SurfacePtr image(cairo_image_surface_create(format, width, height));
+    if (cairo_surface_status(image.get()) != CAIRO_STATUS_SUCCESS) {
+        cairo_set_source_surface(cr, image.get(), 0.0, 0.0);
+        return nullptr;
+    }
+    cairo_surface_flush(image.get());
+    return image;
+}
+
 /// Cells smaller than a pixel: each pixel of the map area takes the strongest class of the
 /// cells that fall in it (an obstacle anywhere in a block shows), painted 1:1 from an image.
 template <typename ClassOf>
@@ -538,13 +550,9 @@ void paint_classes(cairo_t* cr, const Frame& f, ClassOf class_of, bool clear_fre
         }
     }
     // Over a cost shading, free pixels are left transparent so the shading shows.
-    SurfacePtr image(
-        cairo_image_surface_create(clear_free ? CAIRO_FORMAT_ARGB32 : CAIRO_FORMAT_RGB24, iw, ih));
-    if (cairo_surface_status(image.get()) != CAIRO_STATUS_SUCCESS) {
-        cairo_set_source_surface(cr, image.get(), 0.0, 0.0);  // puts cr in the error state
-        return;
-    }
-    cairo_surface_flush(image.get());
+    SurfacePtr image =
+        writable_image(cr, clear_free ? CAIRO_FORMAT_ARGB32 : CAIRO_FORMAT_RGB24, iw, ih);
+    if (!image) return;
     unsigned char* data = cairo_image_surface_get_data(image.get());
     const int stride = cairo_image_surface_get_stride(image.get());
     std::uint32_t colours[4];
@@ -588,12 +596,8 @@ Rgb cost_shade(std::uint8_t c) {
 /// The cost layer's free cells, one image pixel a cell, scaled onto the map area (nearest cell).
 void paint_costs(cairo_t* cr, const Frame& f, const Grid& grid, const CostLayer& costs) {
     const int w = grid.width(), h = grid.height();
-    SurfacePtr image(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h));
-    if (cairo_surface_status(image.get()) != CAIRO_STATUS_SUCCESS) {
-        cairo_set_source_surface(cr, image.get(), 0.0, 0.0);  // puts cr in the error state
-        return;
-    }
-    cairo_surface_flush(image.get());
+    SurfacePtr image = writable_image(cr, CAIRO_FORMAT_RGB24, w, h);
+    if (!image) return;
     unsigned char* data = cairo_image_surface_get_data(image.get());
     const int stride = cairo_image_surface_get_stride(image.get());
     std::uint32_t shades[kMaxTraversableCost + 1];
@@ -817,12 +821,8 @@ void paint_cells(cairo_t* cr, const HeatMap& h, const HeatPlan& plan) {
     while (k > 1 && static_cast<double>(f.cols) * k * f.rows * k > 4096.0 * 4096.0) --k;
     const int iw = f.cols * k;
     const int ih = f.rows * k;
-    SurfacePtr image(cairo_image_surface_create(CAIRO_FORMAT_RGB24, iw, ih));
-    if (cairo_surface_status(image.get()) != CAIRO_STATUS_SUCCESS) {
-        cairo_set_source_surface(cr, image.get(), 0.0, 0.0);  // puts cr in the error state
-        return;
-    }
-    cairo_surface_flush(image.get());
+    SurfacePtr image = writable_image(cr, CAIRO_FORMAT_RGB24, iw, ih);
+    if (!image) return;
     unsigned char* data = cairo_image_surface_get_data(image.get());
     const int stride = cairo_image_surface_get_stride(image.get());
     auto byte = [](double v) {
