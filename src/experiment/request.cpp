@@ -505,7 +505,7 @@ void parse_maps(const Reader& list, Request& req, const RequestFiles& files,
         }
         RunMemoryPlan memory;
         memory.held_bytes = held;
-        memory.cost_layer = m.options.cost_inflation.has_value() || !m.options.costmap.empty();
+        memory.cost_layer = has_cost_layer(m.options);
         // A map with its own planner params is sized with the planners it runs.
         auto own_sizers =
             std::make_shared<std::vector<std::pair<std::string, std::unique_ptr<Planner>>>>();

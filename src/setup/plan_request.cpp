@@ -327,7 +327,7 @@ PlanningMap prepare_plan_map(const PlanSetup& setup, const Planner& planner,
     memory.planner =
         planner_memory(planner, setup.context(nullptr), setup.motion, setup.constraints);
     memory.picture_px = setup.request.picture_px;
-    memory.cost_layer = o.cost_inflation.has_value() || !o.costmap.empty();
+    memory.cost_layer = has_cost_layer(o);
     o.read.memory = run_memory_budget(setup.limits.max_memory_bytes, memory);
     return load_planning_map(setup.request.map, o);
 }

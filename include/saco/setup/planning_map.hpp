@@ -48,6 +48,11 @@ struct PlanningMapOptions {
     const StopCondition* stop = nullptr;
 };
 
+/// True when the options give the map a cost layer (an inflation layer or a cost image).
+inline bool has_cost_layer(const PlanningMapOptions& o) {
+    return o.cost_inflation.has_value() || !o.costmap.empty();
+}
+
 struct PlanningMap {
     std::string file;
     std::string format;       ///< "matrix", "movingai", "ros", "pgm", "png" or "scene"
@@ -112,7 +117,7 @@ struct RunMemoryPlan {
     /// The planner's working memory on a width x height map of at least free_cells free cells
     /// (see planner_memory); may throw the planner's own LimitError. Null: no planning.
     std::function<double(std::int64_t width, std::int64_t height, std::int64_t free_cells)> planner;
-    int picture_px = 0;  ///< the longest side of a picture drawn after planning (0: none)
+    int picture_px = 0;       ///< the longest side of a picture drawn after planning (0: none)
     double held_bytes = 0.0;  ///< already held by the caller (a bench: the maps read before)
     /// The map gets a cost layer (inflation layer or cost image): its byte a cell is held, and
     /// Nav2's inflation is a distance transform over the lethal cells beside the map.
