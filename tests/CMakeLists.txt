@@ -27,12 +27,13 @@ foreach(src ${SACO_UNIT_TESTS})
   get_filename_component(n ${src} NAME_WE)
   saco_test(unit ${n} ${src})
 endforeach()
-# The memory-estimate test writes PNG bytes with zlib (libpng's own dependency).
+# The memory-estimate and image-table tests write PNG bytes with zlib (libpng's own dependency).
 target_link_libraries(memory_estimate_test PRIVATE PNG::PNG)
+target_link_libraries(image_table_test PRIVATE PNG::PNG)
 # saco serve's HTTP request parser (src/serve/http_parser.cpp).
 target_link_libraries(http_parser_test PRIVATE saco_http_parser)
-# The private search primitives (src/search).
-foreach(t bucket_queue_test far_apart_test)
+# The private search primitives (src/search); inflation_test: inflate()'s two methods.
+foreach(t bucket_queue_test far_apart_test inflation_test)
   target_link_libraries(${t} PRIVATE saco_layer_search)
 endforeach()
 foreach(kind contract golden property realmap)

@@ -59,55 +59,160 @@ bool pixel_blocked(double value, std::uint32_t maxval, bool opaque, const Occupa
     return c == PixelClass::Occupied || (c == PixelClass::Unknown && t.unknown_is_blocked);
 }
 
+std::vector<PixelClass> pixel_class_table(std::uint32_t maxval, int colours, bool alpha,
+                                          const OccupancyThresholds& t) {
+    const std::uint64_t alphas = alpha ? std::uint64_t{maxval} + 1 : 1;
+    const std::uint64_t sums = static_cast<std::uint64_t>(colours) * maxval + 1;
+    std::vector<PixelClass> table(static_cast<std::size_t>(sums * alphas));
+    std::size_t k = 0;
+    for (std::uint64_t s = 0; s < sums; ++s) {
+        // The value as the readers compute it: the mean of the colour samples.
+        const double value = static_cast<double>(s) / colours;
+        for (std::uint64_t a = 0; a < alphas; ++a) {
+            table[k++] = classify_pixel(
+                value, maxval, alpha ? std::optional<double>(static_cast<double>(a)) : std::nullopt,
+                t);
+        }
+    }
+    return table;
+}
+
 namespace {
 
-/// Fills an OccupancyImage cell by cell; the masks are allocated on their first cell.
-class OccupancyWriter {
-  public:
-    OccupancyWriter(OccupancyImage& image, const OccupancyThresholds& t,
-                    std::vector<std::uint8_t>* values = nullptr)
-        : image_(image), t_(t), values_(values) {}
+// A pixel's code: bit 0 blocked, bit 1 unknown, bit 2 scaled (the masks' classes).
+constexpr std::uint8_t kBlockedBit = 1;
+constexpr std::uint8_t kUnknownBit = 2;
+constexpr std::uint8_t kScaledBit = 4;
 
-    /// Never throws: a mask that cannot be allocated sets failed(). `value`, the pixel in
-    /// 0..maxval, is kept on the 0..255 scale when the writer keeps values (cost images).
-    void set(std::int32_t x, std::int32_t y, PixelClass c, double value = 0.0,
-             std::uint32_t maxval = 255) noexcept {
-        const Cell cell{x, y};
-        if (values_ != nullptr) {
-            (*values_)[static_cast<std::size_t>(y) * static_cast<std::size_t>(image_.grid.width()) +
-                       static_cast<std::size_t>(x)] =
-                static_cast<std::uint8_t>(std::lround(value * 255.0 / maxval));
+std::uint8_t code_of(PixelClass c, bool unknown_is_blocked) {
+    switch (c) {
+        case PixelClass::Free:
+            return 0;
+        case PixelClass::Occupied:
+            return kBlockedBit;
+        case PixelClass::Unknown:
+            return unknown_is_blocked ? kBlockedBit | kUnknownBit : kUnknownBit;
+        case PixelClass::Scaled:
+            return kScaledBit;
+    }
+    return 0;
+}
+
+/// The codes (and, for cost images, the 0..255 values) of an image's pixels by their key: the
+/// sum s of the colour samples and the alpha sample a as s * (maxval + 1) + a (s alone without
+/// an alpha channel). A table computed once replaces classify_pixel per pixel; a key space larger
+/// than the image (16-bit colour with alpha) is classified pixel by pixel instead.
+class PixelCoder {
+  public:
+    PixelCoder(std::uint32_t maxval, int colours, bool alpha, const OccupancyThresholds& t,
+               std::int64_t pixels, bool values)
+        : maxval_(maxval), colours_(colours), alpha_(alpha), t_(t) {
+        const std::uint64_t keys = (static_cast<std::uint64_t>(colours) * maxval + 1) *
+                                   (alpha ? std::uint64_t{maxval} + 1 : 1);
+        if (keys > 256 && (keys > static_cast<std::uint64_t>(pixels) || keys > (1U << 20))) return;
+        const std::vector<PixelClass> classes = pixel_class_table(maxval, colours, alpha, t);
+        codes_.resize(classes.size());
+        for (std::size_t k = 0; k < classes.size(); ++k)
+            codes_[k] = code_of(classes[k], t.unknown_is_blocked);
+        if (values) {
+            values_.resize(classes.size());
+            for (std::size_t k = 0; k < classes.size(); ++k) values_[k] = value_of(k);
         }
-        if (c == PixelClass::Occupied || (c == PixelClass::Unknown && t_.unknown_is_blocked)) {
-            image_.grid.set_blocked(cell);
-        }
-        if (c == PixelClass::Unknown) mark(image_.unknown, cell);
-        if (c == PixelClass::Scaled) mark(image_.scaled, cell);
+    }
+
+    /// The code table, or nullptr when codes are computed pixel by pixel.
+    const std::uint8_t* table() const { return codes_.empty() ? nullptr : codes_.data(); }
+    std::uint64_t key(std::uint32_t sum, std::uint32_t alpha) const {
+        return alpha_ ? std::uint64_t{sum} * (std::uint64_t{maxval_} + 1) + alpha : sum;
+    }
+    std::uint8_t code(std::uint64_t key) const {
+        if (!codes_.empty()) return codes_[static_cast<std::size_t>(key)];
+        const auto [value, alpha] = split(key);
+        return code_of(classify_pixel(value, maxval_, alpha, t_), t_.unknown_is_blocked);
+    }
+    /// The pixel's value on the 0..255 scale, rounded (a cost image's cost).
+    std::uint8_t value(std::uint64_t key) const {
+        return values_.empty() ? value_of(key) : values_[static_cast<std::size_t>(key)];
+    }
+
+  private:
+    std::pair<double, std::optional<double>> split(std::uint64_t key) const {
+        const std::uint64_t alphas = alpha_ ? std::uint64_t{maxval_} + 1 : 1;
+        const double value = static_cast<double>(key / alphas) / colours_;
+        return {value,
+                alpha_ ? std::optional<double>(static_cast<double>(key % alphas)) : std::nullopt};
+    }
+    std::uint8_t value_of(std::uint64_t key) const {
+        return static_cast<std::uint8_t>(std::lround(split(key).first * 255.0 / maxval_));
+    }
+
+    std::uint32_t maxval_;
+    int colours_;
+    bool alpha_;
+    OccupancyThresholds t_;
+    std::vector<std::uint8_t> codes_;
+    std::vector<std::uint8_t> values_;
+};
+
+/// An image's cells decoded in place: a row of pixel codes is written into the grid's own
+/// storage, then split into the blocked bit and the masks (allocated on their first cell).
+class CellRows {
+  public:
+    CellRows(std::vector<std::uint8_t> cells, std::int64_t width, std::int64_t height)
+        : cells_(std::move(cells)),
+          width_(static_cast<std::size_t>(width)),
+          height_(static_cast<std::size_t>(height)) {}
+
+    std::uint8_t* row(std::size_t y) { return cells_.data() + y * width_; }
+
+    /// Never throws: a mask that cannot be allocated sets failed().
+    void finish(std::size_t y) noexcept {
+        std::uint8_t* r = row(y);
+        std::uint8_t any = 0;
+        for (std::size_t x = 0; x < width_; ++x) any |= r[x];
+        if ((any & ~kBlockedBit) == 0) return;
+        if ((any & kUnknownBit) != 0) split(unknown_, y, 1);
+        if ((any & kScaledBit) != 0) split(scaled_, y, 2);
+        for (std::size_t x = 0; x < width_; ++x) r[x] &= kBlockedBit;
     }
     bool failed() const { return failed_; }
 
+    /// The decoded image (after the last row's finish()).
+    OccupancyImage take() {
+        OccupancyImage image;
+        image.grid = Grid(static_cast<std::int32_t>(width_), static_cast<std::int32_t>(height_),
+                          std::move(cells_));
+        image.unknown = std::move(unknown_);
+        image.scaled = std::move(scaled_);
+        return image;
+    }
+
   private:
-    void mark(std::vector<std::uint8_t>& mask, Cell c) noexcept {
-        const std::size_t w = static_cast<std::size_t>(image_.grid.width());
+    void split(std::vector<std::uint8_t>& mask, std::size_t y, int bit) noexcept {
         if (mask.empty()) {
             try {
-                mask.assign(w * static_cast<std::size_t>(image_.grid.height()), 0);
+                mask.assign(width_ * height_, 0);
             } catch (...) {
                 failed_ = true;
                 return;
             }
         }
-        mask[static_cast<std::size_t>(c.y) * w + static_cast<std::size_t>(c.x)] = 1;
+        const std::uint8_t* r = row(y);
+        std::uint8_t* m = mask.data() + y * width_;
+        for (std::size_t x = 0; x < width_; ++x)
+            m[x] = static_cast<std::uint8_t>((r[x] >> bit) & 1);
     }
 
-    OccupancyImage& image_;
-    const OccupancyThresholds& t_;
-    std::vector<std::uint8_t>* values_;
+    std::vector<std::uint8_t> cells_;
+    std::size_t width_;
+    std::size_t height_;
+    std::vector<std::uint8_t> unknown_;
+    std::vector<std::uint8_t> scaled_;
     bool failed_ = false;
 };
 
-void check_masks(const OccupancyWriter& w, const std::string& name) {
-    if (w.failed()) throw LimitError(name + ": cannot allocate the unknown / scaled cell masks");
+void check_masks(const CellRows& rows, const std::string& name) {
+    if (rows.failed()) throw LimitError(name + ": cannot allocate the unknown / scaled cell masks");
 }
 
 }  // namespace
@@ -252,26 +357,48 @@ OccupancyImage read_pgm(std::string_view bytes, const std::string& name,
         }
         if (memory != nullptr)
             memory->check(width, height, 0, image_read_bytes(bytes, width, height, 0), name);
-        OccupancyImage image{poll.grid(width, height), {}, {}};
-        if (values != nullptr) values->assign(static_cast<std::size_t>(image.grid.size()), 0);
-        OccupancyWriter out(image, t, values);
+        const PixelCoder coder(mv, 1, false, t, width * height, values != nullptr);
+        CellRows rows(poll.cells(width, height), width, height);
+        if (values != nullptr) values->assign(static_cast<std::size_t>(width * height), 0);
+        const auto w = static_cast<std::size_t>(width);
         const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + data);
-        for (std::int32_t y = 0; y < image.grid.height(); ++y) {
+        const auto bad = [&](std::size_t x, std::int64_t y, std::uint32_t v) {
+            return ParseError(name, 0,
+                              "pixel (" + std::to_string(x) + "," + std::to_string(y) +
+                                  ") has value " + std::to_string(v) + " above maxval " +
+                                  std::to_string(maxval));
+        };
+        for (std::int64_t y = 0; y < height; ++y, p += w * static_cast<std::size_t>(bps)) {
             poll(width);
-            for (std::int32_t x = 0; x < image.grid.width(); ++x) {
-                std::uint32_t v = *p++;
-                if (bps == 2) v = (v << 8) | *p++;
-                if (v > mv) {
-                    throw ParseError(name, 0,
-                                     "pixel (" + std::to_string(x) + "," + std::to_string(y) +
-                                         ") has value " + std::to_string(v) + " above maxval " +
-                                         std::to_string(maxval));
+            std::uint8_t* out = rows.row(static_cast<std::size_t>(y));
+            std::uint8_t* value =
+                values != nullptr ? values->data() + static_cast<std::size_t>(y) * w : nullptr;
+            if (bps == 1) {
+                if (mv < 255) {
+                    std::uint8_t top = 0;
+                    for (std::size_t x = 0; x < w; ++x) top = std::max(top, p[x]);
+                    if (top > mv) {
+                        const auto x = static_cast<std::size_t>(
+                            std::find_if(p, p + w, [mv](std::uint8_t v) { return v > mv; }) - p);
+                        throw bad(x, y, p[x]);
+                    }
                 }
-                out.set(x, y, classify_pixel(v, mv, std::nullopt, t), v, mv);
+                if (value != nullptr)
+                    for (std::size_t x = 0; x < w; ++x) value[x] = coder.value(p[x]);
+                const std::uint8_t* codes = coder.table();
+                for (std::size_t x = 0; x < w; ++x) out[x] = codes[p[x]];
+            } else {
+                for (std::size_t x = 0; x < w; ++x) {
+                    const std::uint32_t v = (std::uint32_t{p[2 * x]} << 8) | p[2 * x + 1];
+                    if (v > mv) throw bad(x, y, v);
+                    if (value != nullptr) value[x] = coder.value(v);
+                    out[x] = coder.code(v);
+                }
             }
+            rows.finish(static_cast<std::size_t>(y));
         }
-        check_masks(out, name);
-        return image;
+        check_masks(rows, name);
+        return rows.take();
     }
     // P2. Pass 1 checks every sample without allocating; pass 2 fills the grid.
     const std::int64_t pixels = width * height;
@@ -288,19 +415,23 @@ OccupancyImage read_pgm(std::string_view bytes, const std::string& name,
         }
         r.number("pixel value", maxval, false, "the maxval");
     }
-    OccupancyImage image{poll.grid(width, height), {}, {}};
-    if (values != nullptr) values->assign(static_cast<std::size_t>(image.grid.size()), 0);
-    OccupancyWriter out(image, t, values);
+    const PixelCoder coder(mv, 1, false, t, pixels, values != nullptr);
+    CellRows rows(poll.cells(width, height), width, height);
+    if (values != nullptr) values->assign(static_cast<std::size_t>(pixels), 0);
+    const auto w = static_cast<std::size_t>(width);
     r = samples_start;
-    for (std::int32_t y = 0; y < image.grid.height(); ++y) {
+    for (std::int64_t y = 0; y < height; ++y) {
         poll(width);
-        for (std::int32_t x = 0; x < image.grid.width(); ++x) {
+        std::uint8_t* out = rows.row(static_cast<std::size_t>(y));
+        for (std::size_t x = 0; x < w; ++x) {
             const auto v = static_cast<std::uint32_t>(r.number("pixel value", maxval));
-            out.set(x, y, classify_pixel(v, mv, std::nullopt, t), v, mv);
+            if (values != nullptr) (*values)[static_cast<std::size_t>(y) * w + x] = coder.value(v);
+            out[x] = coder.code(v);
         }
+        rows.finish(static_cast<std::size_t>(y));
     }
-    check_masks(out, name);
-    return image;
+    check_masks(rows, name);
+    return rows.take();
 }
 }  // namespace
 
@@ -384,10 +515,12 @@ bool png_setup_transforms(png_structp png, png_infop info, PngLayout* layout) {
 }
 
 /// Receives decoded rows; implemented in C++ but never throws. stop() is asked before each row
-/// is decoded: true ends the decoding.
+/// is decoded: true ends the decoding. target() says where a non-interlaced row y is decoded
+/// (nullptr: the row buffer).
 class PngRowSink {
   public:
     virtual void row(png_uint_32 y, const unsigned char* data) noexcept = 0;
+    virtual unsigned char* target(png_uint_32 y) noexcept = 0;
     virtual bool stop() noexcept = 0;
 
   protected:
@@ -402,8 +535,10 @@ PngRead png_read_rows(png_structp png, const PngLayout* layout, unsigned char* b
     if (layout->passes <= 1) {
         for (png_uint_32 y = 0; y < layout->height; ++y) {
             if (sink->stop()) return PngRead::Stopped;
-            png_read_row(png, buffer, nullptr);
-            sink->row(y, buffer);
+            unsigned char* into = sink->target(y);
+            if (into == nullptr) into = buffer;
+            png_read_row(png, into, nullptr);
+            sink->row(y, into);
         }
     } else {
         for (int pass = 0; pass < layout->passes; ++pass) {
@@ -422,38 +557,59 @@ PngRead png_read_rows(png_structp png, const PngLayout* layout, unsigned char* b
 
 class GridRowSink final : public PngRowSink {
   public:
-    GridRowSink(OccupancyWriter& out, const PngLayout& layout, const OccupancyThresholds& t,
-                const StopCondition* stop)
-        : out_(out), layout_(layout), t_(t), poll_(stop) {}
+    GridRowSink(CellRows& rows, const PixelCoder& coder, const PngLayout& layout,
+                std::uint8_t* values, const StopCondition* stop)
+        : rows_(rows), coder_(coder), layout_(layout), values_(values), poll_(stop) {}
 
     bool stop() noexcept override { return poll_(layout_.width); }
 
+    /// 8-bit gray rows are decoded straight into the grid's row and coded in place.
+    unsigned char* target(png_uint_32 y) noexcept override {
+        return gray8() ? rows_.row(y) : nullptr;
+    }
+
     void row(png_uint_32 y, const unsigned char* data) noexcept override {
-        const int c = layout_.channels;
-        const bool has_alpha = c == 2 || c == 4;
-        const int colours = has_alpha ? c - 1 : c;
-        const bool wide = layout_.bit_depth == 16;
-        const std::uint32_t maxval = wide ? 65535 : 255;
-        const std::size_t step = static_cast<std::size_t>(c) * (wide ? 2 : 1);
-        for (png_uint_32 x = 0; x < layout_.width; ++x) {
-            const unsigned char* px = data + static_cast<std::size_t>(x) * step;
-            const auto sample = [&](int k) -> std::uint32_t {
-                return wide ? (std::uint32_t{px[2 * k]} << 8) | px[2 * k + 1] : px[k];
-            };
-            std::uint32_t sum = 0;
-            for (int k = 0; k < colours; ++k) sum += sample(k);
-            const std::optional<double> alpha =
-                has_alpha ? std::optional<double>(sample(colours)) : std::nullopt;
-            const double value = static_cast<double>(sum) / colours;
-            out_.set(static_cast<std::int32_t>(x), static_cast<std::int32_t>(y),
-                     classify_pixel(value, maxval, alpha, t_), value, maxval);
+        std::uint8_t* out = rows_.row(y);
+        const std::size_t w = layout_.width;
+        std::uint8_t* value =
+            values_ != nullptr ? values_ + static_cast<std::size_t>(y) * w : nullptr;
+        const std::uint8_t* codes = coder_.table();
+        if (gray8() && codes != nullptr) {
+            // The values first: `data` may be `out`, coded in place below.
+            if (value != nullptr)
+                for (std::size_t x = 0; x < w; ++x) value[x] = coder_.value(data[x]);
+            for (std::size_t x = 0; x < w; ++x) out[x] = codes[data[x]];
+        } else {
+            const int c = layout_.channels;
+            const bool has_alpha = c == 2 || c == 4;
+            const int colours = has_alpha ? c - 1 : c;
+            const bool wide = layout_.bit_depth == 16;
+            const std::size_t step = static_cast<std::size_t>(c) * (wide ? 2 : 1);
+            for (std::size_t x = 0; x < w; ++x) {
+                const unsigned char* px = data + x * step;
+                const auto sample = [&](int k) -> std::uint32_t {
+                    return wide ? (std::uint32_t{px[2 * k]} << 8) | px[2 * k + 1] : px[k];
+                };
+                std::uint32_t sum = 0;
+                for (int k = 0; k < colours; ++k) sum += sample(k);
+                const std::uint64_t key = coder_.key(sum, has_alpha ? sample(colours) : 0);
+                if (value != nullptr) value[x] = coder_.value(key);
+                out[x] = coder_.code(key);
+            }
         }
+        rows_.finish(y);
     }
 
   private:
-    OccupancyWriter& out_;
+    bool gray8() const {
+        return layout_.channels == 1 && layout_.bit_depth == 8 && layout_.passes <= 1 &&
+               layout_.rowbytes == layout_.width;
+    }
+
+    CellRows& rows_;
+    const PixelCoder& coder_;
     const PngLayout& layout_;
-    const OccupancyThresholds& t_;
+    std::uint8_t* values_;
     WorkPoll poll_;
 };
 
@@ -536,12 +692,16 @@ OccupancyImage read_png(std::string_view bytes, const std::string& name,
     }
     ReadPoll poll(stop);
     poll.size(layout.width, layout.height);
-    OccupancyImage image{poll.grid(layout.width, layout.height), {}, {}};
+    const int colours = layout.channels >= 3 ? 3 : 1;
+    const PixelCoder coder(layout.bit_depth == 16 ? 65535 : 255, colours,
+                           layout.channels == 2 || layout.channels == 4, t,
+                           std::int64_t{layout.width} * layout.height, values != nullptr);
+    CellRows rows(poll.cells(layout.width, layout.height), layout.width, layout.height);
     std::vector<unsigned char> buffer(layout.rowbytes *
                                       (layout.passes > 1 ? std::size_t{layout.height} : 1));
-    if (values != nullptr) values->assign(static_cast<std::size_t>(image.grid.size()), 0);
-    OccupancyWriter out(image, t, values);
-    GridRowSink sink(out, layout, t, stop);
+    if (values != nullptr)
+        values->assign(static_cast<std::size_t>(layout.width) * layout.height, 0);
+    GridRowSink sink(rows, coder, layout, values != nullptr ? values->data() : nullptr, stop);
     switch (png_read_rows(h.png, &layout, buffer.data(), &sink)) {
         case PngRead::Failed:
             throw fail();
@@ -550,8 +710,8 @@ OccupancyImage read_png(std::string_view bytes, const std::string& name,
         case PngRead::Done:
             break;
     }
-    check_masks(out, name);
-    return image;
+    check_masks(rows, name);
+    return rows.take();
 }
 }  // namespace
 

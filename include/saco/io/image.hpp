@@ -67,6 +67,13 @@ enum class PixelClass : std::uint8_t {
 PixelClass classify_pixel(double value, std::uint32_t maxval, std::optional<double> alpha,
                           const OccupancyThresholds& thresholds);
 
+/// classify_pixel for every pixel of an image, computed once for the readers to look pixels up:
+/// entry s * (maxval + 1) + a (s alone when `alpha` is false) is classify_pixel(s / colours,
+/// maxval, a, thresholds) for the sum s in 0..colours * maxval of a pixel's `colours` colour
+/// samples and its alpha sample a in 0..maxval (std::nullopt without an alpha channel).
+std::vector<PixelClass> pixel_class_table(std::uint32_t maxval, int colours, bool alpha,
+                                          const OccupancyThresholds& thresholds);
+
 /// Whether classify_pixel's class is an obstacle: Occupied, or Unknown when
 /// thresholds.unknown_is_blocked. `opaque` false is a fully transparent pixel (alpha 0), true a
 /// pixel of an image without an alpha channel.

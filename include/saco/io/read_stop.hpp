@@ -45,11 +45,15 @@ class ReadPoll {
     /// A free width x height grid, its memory first touched a chunk at a time between polls
     /// (16 MB of page faults on a 4096 x 4096 map take tens of ms).
     Grid grid(std::int64_t width, std::int64_t height) {
+        return Grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height),
+                    cells(width, height));
+    }
+    /// grid()'s storage before it is a grid: width x height zero bytes, touched as grid() does.
+    std::vector<std::uint8_t> cells(std::int64_t width, std::int64_t height) {
         std::vector<std::uint8_t> cells;
         if (!assign_polled(cells, static_cast<std::size_t>(width * height), std::uint8_t{0}, poll_))
             throw ReadStopped(width_, height_);
-        return Grid(static_cast<std::int32_t>(width), static_cast<std::int32_t>(height),
-                    std::move(cells));
+        return cells;
     }
 
   private:
