@@ -1,11 +1,14 @@
 #include "saco/map/inflation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <string>
 
+#include "inflation_detail.hpp"
 #include "lower_envelope.hpp"
 #include "saco/core/error.hpp"
 #include "saco/core/format.hpp"
@@ -295,11 +298,8 @@ Grid rasterize(const Scene& scene, std::int64_t max_cells, const StopCondition* 
 //   D(x) = min(E(x - off), E(x + off), f(x))
 // is exact. This costs O(cells) whatever the margin, where a window of ceil(margin) + 1 cells
 // would cost O(cells * margin) and stall on huge margins.
-Grid inflate(const Grid& grid, double margin_cells, InflationRule rule, const StopCondition* stop) {
-    if (!std::isfinite(margin_cells) || margin_cells < 0.0) {
-        throw ConfigError("inflation margin must be finite and >= 0 (got " +
-                          std::to_string(margin_cells) + ")");
-    }
+Grid detail::inflate_by_transform(const Grid& grid, double margin_cells, InflationRule rule,
+                                  const StopCondition* stop) {
     Grid out = grid;
     const std::int32_t w = grid.width(), h = grid.height();
     if (margin_cells == 0.0 || w == 0 || h == 0) return out;
@@ -356,6 +356,152 @@ Grid inflate(const Grid& grid, double margin_cells, InflationRule rule, const St
         }
     }
     return out;
+}
+
+namespace {
+
+/// Blocked when the squared distance d (exact: a sum of squares of multiples of 0.5) is within
+/// the margin: Overlap D < m^2, Centre D <= (m + 1e-9)^2, as inflate_by_transform compares.
+struct MarginTest {
+    MarginTest(double margin_cells, InflationRule rule)
+        : overlap(rule == InflationRule::Overlap),
+          off(overlap ? 1.0 : 0.5),
+          limit(overlap ? margin_cells * margin_cells
+                        : (margin_cells + 1e-9) * (margin_cells + 1e-9)) {}
+    double g(std::int32_t d) const { return std::max(0.0, d - off); }
+    bool close(std::int32_t dx, std::int32_t dy) const {
+        const double gx = g(dx), gy = g(dy);
+        const double d = gx * gx + gy * gy;
+        return overlap ? d < limit : d <= limit;
+    }
+    bool overlap;
+    double off;
+    double limit;
+};
+
+constexpr std::size_t kWordBits = 64;
+
+/// dst |= src shifted by s bits towards higher (left) or lower (right) cells, across words.
+void or_shifted(std::uint64_t* dst, const std::uint64_t* src, std::size_t words, std::size_t s,
+                bool left) {
+    const std::size_t q = s / kWordBits, b = s % kWordBits;
+    if (q >= words) return;
+    if (left) {
+        for (std::size_t k = words; k-- > q;) {
+            std::uint64_t v = src[k - q] << b;
+            if (b != 0 && k > q) v |= src[k - q - 1] >> (kWordBits - b);
+            dst[k] |= v;
+        }
+    } else {
+        for (std::size_t k = 0; k + q < words; ++k) {
+            std::uint64_t v = src[k + q] >> b;
+            if (b != 0 && k + q + 1 < words) v |= src[k + q + 1] << (kWordBits - b);
+            dst[k] |= v;
+        }
+    }
+}
+
+/// Bytes 0/1 -> bits: the 8 cells at p as one byte, cell i at bit i.
+std::uint64_t pack8(const std::uint8_t* p) {
+    std::uint64_t v = 0;
+    std::memcpy(&v, p, 8);
+    return (v * 0x0102040810204080ULL) >> 56;
+}
+
+}  // namespace
+
+// Row dilation. The blocked set is the obstacles dilated by the structuring element S of
+// offsets (dx, dy) within the margin; |dx| allowed by a row offset shrinks as |dy| grows, so S
+// is the union, over the row offsets dy where that reach a(dy) drops, of the rectangles
+// [-a(dy), a(dy)] x [-dy, dy]. Each rectangle is the OR of the rows y - dy..y + dy (built up
+// as dy grows), dilated sideways by a(dy) with log2(a) shift-ORs. Rows are bit-packed: 64 cells
+// a word.
+Grid detail::inflate_by_rows(const Grid& grid, double margin_cells, InflationRule rule,
+                             const StopCondition* stop) {
+    const std::int32_t w = grid.width(), h = grid.height();
+    const MarginTest test(margin_cells, rule);
+    // reach[dy]: the largest dx with (dx, dy) in S, for dy = 0..R.
+    std::vector<std::int32_t> reach;
+    for (std::int32_t dy = 0; test.close(0, dy) && dy <= h; ++dy) {
+        std::int32_t dx = 0;
+        while (dx < w && test.close(dx + 1, dy)) ++dx;
+        reach.push_back(dx);
+    }
+    const auto rows_r = static_cast<std::int32_t>(reach.size()) - 1;  // R, >= 0: (0, 0) is in S
+
+    const std::size_t words = (static_cast<std::size_t>(w) + kWordBits - 1) / kWordBits;
+    const auto width = static_cast<std::size_t>(w);
+    std::vector<std::uint64_t> bits(words * static_cast<std::size_t>(h), 0);
+    const std::uint8_t* cells = grid.data().data();
+    for (std::size_t y = 0; y < static_cast<std::size_t>(h); ++y) {
+        const std::uint8_t* row = cells + y * width;
+        std::uint64_t* out = bits.data() + y * words;
+        std::size_t x = 0;
+        for (; x + 8 <= width; x += 8) out[x / kWordBits] |= pack8(row + x) << (x % kWordBits);
+        for (; x < width; ++x) out[x / kWordBits] |= std::uint64_t{row[x]} << (x % kWordBits);
+    }
+    static const std::array<std::uint64_t, 256> unpack = [] {
+        std::array<std::uint64_t, 256> t{};
+        for (std::size_t v = 0; v < 256; ++v)
+            for (std::size_t i = 0; i < 8; ++i)
+                if ((v >> i) & 1) t[v] |= std::uint64_t{1} << (8 * i);
+        return t;
+    }();
+
+    std::vector<std::uint8_t> result(cells, cells + grid.size());
+    std::vector<std::uint64_t> column(words), side(words), before(words), acc(words);
+    WorkPoll poll(stop);
+    for (std::int32_t y = 0; y < h; ++y) {
+        if (poll(w)) break;  // the rows left keep the grid's cells
+        const auto row = [&](std::int32_t r) {
+            return bits.data() + static_cast<std::size_t>(r) * words;
+        };
+        std::copy(row(y), row(y) + words, column.begin());
+        std::fill(acc.begin(), acc.end(), 0);
+        for (std::int32_t dy = 0; dy <= rows_r; ++dy) {
+            if (dy > 0) {
+                for (const std::int32_t r : {y - dy, y + dy}) {
+                    if (r < 0 || r >= h) continue;
+                    const std::uint64_t* src = row(r);
+                    for (std::size_t k = 0; k < words; ++k) column[k] |= src[k];
+                }
+            }
+            if (dy < rows_r &&
+                reach[static_cast<std::size_t>(dy + 1)] == reach[static_cast<std::size_t>(dy)])
+                continue;  // the next rectangle holds this one
+            std::copy(column.begin(), column.end(), side.begin());
+            const auto a = static_cast<std::size_t>(reach[static_cast<std::size_t>(dy)]);
+            for (std::size_t r = 0; r < a;) {
+                // Dilating [-r, r] by {-s, 0, s} gives [-(r + s), r + s] for s <= 2r + 1.
+                const std::size_t s = std::min(r + 1, a - r);
+                std::copy(side.begin(), side.end(), before.begin());
+                or_shifted(side.data(), before.data(), words, s, true);
+                or_shifted(side.data(), before.data(), words, s, false);
+                r += s;
+            }
+            for (std::size_t k = 0; k < words; ++k) acc[k] |= side[k];
+        }
+        std::uint8_t* out = result.data() + static_cast<std::size_t>(y) * width;
+        std::size_t x = 0;
+        for (; x + 8 <= width; x += 8) {
+            const std::uint64_t v = unpack[(acc[x / kWordBits] >> (x % kWordBits)) & 0xFF];
+            std::memcpy(out + x, &v, 8);
+        }
+        for (; x < width; ++x)
+            out[x] = static_cast<std::uint8_t>((acc[x / kWordBits] >> (x % kWordBits)) & 1);
+    }
+    return Grid(w, h, std::move(result));
+}
+
+Grid inflate(const Grid& grid, double margin_cells, InflationRule rule, const StopCondition* stop) {
+    if (!std::isfinite(margin_cells) || margin_cells < 0.0) {
+        throw ConfigError("inflation margin must be finite and >= 0 (got " +
+                          std::to_string(margin_cells) + ")");
+    }
+    if (margin_cells == 0.0 || grid.size() == 0) return grid;
+    return margin_cells <= detail::kRowDilationMaxMargin
+               ? detail::inflate_by_rows(grid, margin_cells, rule, stop)
+               : detail::inflate_by_transform(grid, margin_cells, rule, stop);
 }
 
 Environment model_environment(const Scene& scene, double margin_cells, InflationRule rule,

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "map/inflation_detail.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -98,6 +100,64 @@ TEST(Inflate, MatchesBruteForceOnRandomGrids) {
         }
     }
     EXPECT_EQ(cases, 12 * 7 * 2);
+}
+
+TEST(Inflate, RowDilationIsTheDistanceTransformOnRandomMaps) {
+    // Widths around the 64-cell words, densities from lone obstacles to clutter, margins on and
+    // next to the rules' boundaries (integers, halves, sqrt 2, a hair either side) up to the
+    // largest the row dilation takes.
+    const std::vector<double> margins = {0.1,
+                                         0.5,
+                                         0.5 + 1e-12,
+                                         0.70710678118654757,
+                                         1.0,
+                                         1.0 - 1e-12,
+                                         1.0001,
+                                         1.41421356237309515,
+                                         1.5,
+                                         2.0,
+                                         2.2360679774997898,
+                                         2.5,
+                                         3.0,
+                                         3.5,
+                                         4.0,
+                                         5.0,
+                                         7.3,
+                                         12.0,
+                                         31.5,
+                                         63.0,
+                                         63.9,
+                                         detail::kRowDilationMaxMargin};
+    const std::vector<std::int32_t> widths = {1, 2, 7, 63, 64, 65, 127, 128, 129, 200};
+    Rng rng(2026);
+    int cases = 0;
+    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+        const std::int32_t w = widths[seed % widths.size()];
+        const std::int32_t h = 1 + static_cast<std::int32_t>(rng.below(90));
+        const double density = std::vector<double>{0.0005, 0.01, 0.05, 0.2, 0.5}[seed % 5];
+        const Grid g = test::random_grid(w, h, density, seed);
+        for (double m : margins) {
+            if (m > 8.0 && seed % 4 != 0) continue;  // wide margins on fewer maps: they are slow
+            for (auto rule : {InflationRule::Overlap, InflationRule::Centre}) {
+                const Grid rows = detail::inflate_by_rows(g, m, rule, nullptr);
+                const Grid transform = detail::inflate_by_transform(g, m, rule, nullptr);
+                ASSERT_EQ(rows, transform) << "seed " << seed << " " << w << "x" << h << " margin "
+                                           << m << " rule " << to_string(rule);
+                ++cases;
+            }
+        }
+    }
+    EXPECT_GT(cases, 900);
+}
+
+TEST(Inflate, RowDilationOnALargeMapIsTheDistanceTransform) {
+    const Grid g = test::random_grid(1500, 700, 0.01, 5);
+    for (double m : {0.5, 1.5, 3.0, 4.2, 10.0}) {
+        for (auto rule : {InflationRule::Overlap, InflationRule::Centre}) {
+            EXPECT_EQ(inflate(g, m, rule), detail::inflate_by_transform(g, m, rule, nullptr))
+                << "margin " << m << " rule " << to_string(rule);
+        }
+    }
 }
 
 TEST(Inflate, ParsesRuleNames) {

@@ -108,8 +108,9 @@ Grid rasterize(const Scene& scene, std::int64_t max_cells = kDefaultMaxCells,
                const StopCondition* stop = nullptr);
 
 /// Second expansion: the grid's blocked cells grown by margin_cells (in cells) under `rule`.
-/// Blocked cells stay blocked; margin 0 adds nothing. Exact, by a separable distance transform
-/// restricted to a window of ceil(margin) + 1 cells: O(cells * margin). Throws ConfigError when
+/// Blocked cells stay blocked; margin 0 adds nothing. Exact: margins up to 64 cells by dilating
+/// bit-packed rows with the rule's structuring element (O(cells * margin / 64)), larger ones by
+/// a separable distance transform (O(cells)), both giving the same grid. Throws ConfigError when
 /// the margin is negative or not finite. `stop` (optional) is polled every few thousand cells;
 /// once it is reached the result is incomplete (partly inflated) and stop->has_fired() is true.
 Grid inflate(const Grid& grid, double margin_cells, InflationRule rule = InflationRule::Overlap,
