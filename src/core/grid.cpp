@@ -41,7 +41,20 @@ Grid::Grid(std::int32_t width, std::int32_t height, std::vector<std::uint8_t> ce
 }
 
 std::int64_t Grid::blocked_count() const {
-    return std::count(blocked_.begin(), blocked_.end(), std::uint8_t{1});
+    // Cells are 0 or 1: summed in chunks whose 32-bit sums vectorise (a 64-bit count per cell
+    // does not), a few hundred microseconds less on a large map.
+    constexpr std::size_t kChunk = std::size_t{1} << 16;
+    std::int64_t total = 0;
+    const std::uint8_t* p = blocked_.data();
+    for (std::size_t left = blocked_.size(); left > 0;) {
+        const std::size_t n = std::min(left, kChunk);
+        std::uint32_t sum = 0;
+        for (std::size_t i = 0; i < n; ++i) sum += p[i];
+        total += sum;
+        p += n;
+        left -= n;
+    }
+    return total;
 }
 
 }  // namespace saco
