@@ -98,6 +98,12 @@ std::uint8_t code_of(PixelClass c, bool unknown_is_blocked) {
     return 0;
 }
 
+/// out[x] = code where in[x] >= from (a pass the compiler vectorises: in and out apart).
+void code_run(const std::uint8_t* __restrict in, std::uint8_t* __restrict out, std::size_t n,
+              std::uint8_t from, std::uint8_t code) {
+    for (std::size_t x = 0; x < n; ++x) out[x] = in[x] >= from ? code : out[x];
+}
+
 /// The codes (and, for cost images, the 0..255 values) of an image's pixels by their key: the
 /// sum s of the colour samples and the alpha sample a as s * (maxval + 1) + a (s alone without
 /// an alpha channel). A table computed once replaces classify_pixel per pixel; a key space larger
@@ -118,6 +124,24 @@ class PixelCoder {
             values_.resize(classes.size());
             for (std::size_t k = 0; k < classes.size(); ++k) values_[k] = value_of(k);
         }
+        // A byte's code changes at a few values only (the thresholds): as runs, a row is coded
+        // by a vectorised pass per run instead of a lookup per pixel.
+        if (codes_.size() <= 256) {
+            for (std::size_t k = 1; k < codes_.size(); ++k)
+                if (codes_[k] != codes_[k - 1])
+                    runs_.push_back({static_cast<std::uint8_t>(k), codes_[k]});
+            if (runs_.size() > kMaxRuns) runs_.clear();
+        }
+    }
+
+    /// The codes of a row of 1-byte keys (all keys in the table).
+    void code_bytes(const std::uint8_t* in, std::uint8_t* out, std::size_t n) const {
+        if (runs_.empty() && codes_.size() > 1) {
+            for (std::size_t x = 0; x < n; ++x) out[x] = codes_[in[x]];
+            return;
+        }
+        std::fill(out, out + n, codes_[0]);
+        for (const Run& r : runs_) code_run(in, out, n, r.from, r.code);
     }
 
     /// The code table, or nullptr when codes are computed pixel by pixel.
@@ -150,8 +174,15 @@ class PixelCoder {
     int colours_;
     bool alpha_;
     OccupancyThresholds t_;
+    struct Run {
+        std::uint8_t from;  ///< the first key of the run
+        std::uint8_t code;
+    };
+    static constexpr std::size_t kMaxRuns = 8;
+
     std::vector<std::uint8_t> codes_;
     std::vector<std::uint8_t> values_;
+    std::vector<Run> runs_;  ///< after key 0's run; empty: look keys up
 };
 
 /// An image's cells decoded in place: a row of pixel codes is written into the grid's own
@@ -167,13 +198,15 @@ class CellRows {
 
     /// Never throws: a mask that cannot be allocated sets failed().
     void finish(std::size_t y) noexcept {
+        // Byte stores may alias the members: the loops run on locals, so they vectorise.
         std::uint8_t* r = row(y);
+        const std::size_t n = width_;
         std::uint8_t any = 0;
-        for (std::size_t x = 0; x < width_; ++x) any |= r[x];
+        for (std::size_t x = 0; x < n; ++x) any |= r[x];
         if ((any & ~kBlockedBit) == 0) return;
         if ((any & kUnknownBit) != 0) split(unknown_, y, 1);
         if ((any & kScaledBit) != 0) split(scaled_, y, 2);
-        for (std::size_t x = 0; x < width_; ++x) r[x] &= kBlockedBit;
+        for (std::size_t x = 0; x < n; ++x) r[x] &= kBlockedBit;
     }
     bool failed() const { return failed_; }
 
@@ -197,10 +230,10 @@ class CellRows {
                 return;
             }
         }
-        const std::uint8_t* r = row(y);
-        std::uint8_t* m = mask.data() + y * width_;
-        for (std::size_t x = 0; x < width_; ++x)
-            m[x] = static_cast<std::uint8_t>((r[x] >> bit) & 1);
+        const std::uint8_t* __restrict r = row(y);
+        std::uint8_t* __restrict m = mask.data() + y * width_;
+        const std::size_t n = width_;
+        for (std::size_t x = 0; x < n; ++x) m[x] = static_cast<std::uint8_t>((r[x] >> bit) & 1);
     }
 
     std::vector<std::uint8_t> cells_;
@@ -385,8 +418,7 @@ OccupancyImage read_pgm(std::string_view bytes, const std::string& name,
                 }
                 if (value != nullptr)
                     for (std::size_t x = 0; x < w; ++x) value[x] = coder.value(p[x]);
-                const std::uint8_t* codes = coder.table();
-                for (std::size_t x = 0; x < w; ++x) out[x] = codes[p[x]];
+                coder.code_bytes(p, out, w);
             } else {
                 for (std::size_t x = 0; x < w; ++x) {
                     const std::uint32_t v = (std::uint32_t{p[2 * x]} << 8) | p[2 * x + 1];
@@ -515,12 +547,10 @@ bool png_setup_transforms(png_structp png, png_infop info, PngLayout* layout) {
 }
 
 /// Receives decoded rows; implemented in C++ but never throws. stop() is asked before each row
-/// is decoded: true ends the decoding. target() says where a non-interlaced row y is decoded
-/// (nullptr: the row buffer).
+/// is decoded: true ends the decoding.
 class PngRowSink {
   public:
     virtual void row(png_uint_32 y, const unsigned char* data) noexcept = 0;
-    virtual unsigned char* target(png_uint_32 y) noexcept = 0;
     virtual bool stop() noexcept = 0;
 
   protected:
@@ -535,10 +565,8 @@ PngRead png_read_rows(png_structp png, const PngLayout* layout, unsigned char* b
     if (layout->passes <= 1) {
         for (png_uint_32 y = 0; y < layout->height; ++y) {
             if (sink->stop()) return PngRead::Stopped;
-            unsigned char* into = sink->target(y);
-            if (into == nullptr) into = buffer;
-            png_read_row(png, into, nullptr);
-            sink->row(y, into);
+            png_read_row(png, buffer, nullptr);
+            sink->row(y, buffer);
         }
     } else {
         for (int pass = 0; pass < layout->passes; ++pass) {
@@ -563,11 +591,6 @@ class GridRowSink final : public PngRowSink {
 
     bool stop() noexcept override { return poll_(layout_.width); }
 
-    /// 8-bit gray rows are decoded straight into the grid's row and coded in place.
-    unsigned char* target(png_uint_32 y) noexcept override {
-        return gray8() ? rows_.row(y) : nullptr;
-    }
-
     void row(png_uint_32 y, const unsigned char* data) noexcept override {
         std::uint8_t* out = rows_.row(y);
         const std::size_t w = layout_.width;
@@ -575,10 +598,9 @@ class GridRowSink final : public PngRowSink {
             values_ != nullptr ? values_ + static_cast<std::size_t>(y) * w : nullptr;
         const std::uint8_t* codes = coder_.table();
         if (gray8() && codes != nullptr) {
-            // The values first: `data` may be `out`, coded in place below.
             if (value != nullptr)
                 for (std::size_t x = 0; x < w; ++x) value[x] = coder_.value(data[x]);
-            for (std::size_t x = 0; x < w; ++x) out[x] = codes[data[x]];
+            coder_.code_bytes(data, out, w);
         } else {
             const int c = layout_.channels;
             const bool has_alpha = c == 2 || c == 4;
@@ -601,10 +623,7 @@ class GridRowSink final : public PngRowSink {
     }
 
   private:
-    bool gray8() const {
-        return layout_.channels == 1 && layout_.bit_depth == 8 && layout_.passes <= 1 &&
-               layout_.rowbytes == layout_.width;
-    }
+    bool gray8() const { return layout_.channels == 1 && layout_.bit_depth == 8; }
 
     CellRows& rows_;
     const PixelCoder& coder_;
