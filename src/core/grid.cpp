@@ -1,6 +1,7 @@
 #include "saco/core/grid.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -41,19 +42,27 @@ Grid::Grid(std::int32_t width, std::int32_t height, std::vector<std::uint8_t> ce
 }
 
 std::int64_t Grid::blocked_count() const {
-    // Cells are 0 or 1: summed in chunks whose 32-bit sums vectorise (a 64-bit count per cell
-    // does not), a few hundred microseconds less on a large map.
-    constexpr std::size_t kChunk = std::size_t{1} << 16;
-    std::int64_t total = 0;
+    // Cells are 0 or 1: added 8 at a time as the byte lanes of a word, at most 255 words a batch
+    // so that no lane overflows, the lanes summed after each batch (std::count spends several
+    // instructions a cell).
     const std::uint8_t* p = blocked_.data();
-    for (std::size_t left = blocked_.size(); left > 0;) {
-        const std::size_t n = std::min(left, kChunk);
-        std::uint32_t sum = 0;
-        for (std::size_t i = 0; i < n; ++i) sum += p[i];
-        total += sum;
-        p += n;
-        left -= n;
+    const std::size_t n = blocked_.size();
+    std::int64_t total = 0;
+    std::size_t i = 0;
+    while (n - i >= 8) {
+        const std::size_t words = std::min<std::size_t>((n - i) / 8, 255);
+        std::uint64_t lanes = 0;
+        for (std::size_t k = 0; k < words; ++k) {
+            std::uint64_t v = 0;
+            std::memcpy(&v, p + i + 8 * k, 8);
+            lanes += v;
+        }
+        i += 8 * words;
+        const std::uint64_t pairs =
+            (lanes & 0x00FF00FF00FF00FFULL) + ((lanes >> 8) & 0x00FF00FF00FF00FFULL);
+        total += static_cast<std::int64_t>((pairs * 0x0001000100010001ULL) >> 48);
     }
+    for (; i < n; ++i) total += p[i];
     return total;
 }
 
