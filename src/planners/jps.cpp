@@ -1,7 +1,9 @@
 #include "saco/planners/jps.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 #include "saco/planners/astar.hpp"
 #include "saco/planners/registry.hpp"
@@ -26,9 +28,41 @@ using detail::OpenEntry;
 
 namespace {
 
+// The bits of n cells (1 free, 0 blocked) from their bytes, 8 at a time: the product moves the
+// low bit of byte k to bit 56 + k and every other partial product out of the top byte.
+void pack_bits(const std::uint8_t* cells, std::int32_t n, std::uint64_t* out) {
+    const auto byte8 = [](std::uint64_t v) { return (v * 0x0102040810204080ull) >> 56; };
+    std::int32_t k = 0;
+    for (; k + 8 <= n; k += 8) {
+        std::uint64_t v = 0;
+        if constexpr (std::endian::native == std::endian::little) {
+            std::memcpy(&v, cells + k, 8);
+        } else {
+            for (int b = 0; b < 8; ++b) v |= std::uint64_t{cells[k + b]} << (8 * b);
+        }
+        out[k >> 6] |= byte8(v) << (k & 63);
+    }
+    for (; k < n; ++k) out[k >> 6] |= std::uint64_t{cells[k]} << (k & 63);
+}
+
+// Transposes a 64 x 64 bit block in place (bit c of a[r] becomes bit r of a[c]): the
+// off-diagonal halves swap, then the quarters inside each half, down to single bits.
+void transpose64(std::uint64_t* a) {
+    std::uint64_t m = 0x00000000ffffffffull;
+    for (int j = 32; j != 0; j >>= 1, m ^= m << j) {
+        for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
+            const std::uint64_t t = ((a[k] >> j) ^ a[k | j]) & m;
+            a[k] ^= t << j;
+            a[k | j] ^= t;
+        }
+    }
+}
+
 // The free cells of every row and every column of the padded grid as bits, 64 cells a word, so
 // that a straight jump tests 64 cells at once: bit x of row y (and bit y of column x) is
-// free(x, y). Words past the end are 0 (blocked), like the border.
+// free(x, y). Words past the end are 0 (blocked), like the border. The rows are packed from the
+// cell bytes and the columns transposed from the rows 64 x 64 bits at a time, with no branch
+// per cell: on a cold map of 1.4 M cells this is a small part of a query.
 struct BitLines {
     std::int32_t pitch = 0, rows_n = 0, row_words = 0, col_words = 0;
     std::vector<std::uint64_t> rows, cols;
@@ -37,27 +71,39 @@ struct BitLines {
     bool build(const detail::PaddedGrid& pg, WorkPoll& poll) {
         pitch = pg.pitch();
         rows_n = pg.size() / pitch;
-        row_words = (pitch + 63) / 64 + 1;  // + 1: a zero word beyond, read by the scans
-        col_words = (rows_n + 63) / 64 + 1;
+        // + 2: a zero word before and after each line, read by the scans' shifts.
+        row_words = (pitch + 63) / 64 + 2;
+        col_words = (rows_n + 63) / 64 + 2;
         rows.assign(static_cast<std::size_t>(rows_n) * row_words, 0);
         cols.assign(static_cast<std::size_t>(pitch) * col_words, 0);
         for (std::int32_t y = 0; y < rows_n; ++y) {
             if (poll(pitch)) return false;
-            for (std::int32_t x = 0; x < pitch; ++x) {
-                if (!pg.free(y * pitch + x)) continue;
-                rows[static_cast<std::size_t>(y) * row_words + x / 64] |= std::uint64_t{1}
-                                                                          << (x % 64);
-                cols[static_cast<std::size_t>(x) * col_words + y / 64] |= std::uint64_t{1}
-                                                                          << (y % 64);
+            pack_bits(pg.cells() + static_cast<std::size_t>(y) * pitch, pitch, row_mut(y));
+        }
+        std::uint64_t block[64];
+        for (std::int32_t wy = 0; wy * 64 < rows_n; ++wy) {
+            if (poll(std::int64_t{64} * pitch)) return false;
+            const std::int32_t r_n = std::min(64, rows_n - wy * 64);
+            for (std::int32_t wx = 0; wx * 64 < pitch; ++wx) {
+                for (std::int32_t r = 0; r < 64; ++r) block[r] = r < r_n ? row(wy * 64 + r)[wx] : 0;
+                transpose64(block);
+                const std::int32_t c_n = std::min(64, pitch - wx * 64);
+                for (std::int32_t c = 0; c < c_n; ++c) col_mut(wx * 64 + c)[wy] = block[c];
             }
         }
         return true;
     }
     const std::uint64_t* row(std::int32_t y) const {
-        return rows.data() + static_cast<std::size_t>(y) * row_words;
+        return rows.data() + static_cast<std::size_t>(y) * row_words + 1;
     }
     const std::uint64_t* col(std::int32_t x) const {
-        return cols.data() + static_cast<std::size_t>(x) * col_words;
+        return cols.data() + static_cast<std::size_t>(x) * col_words + 1;
+    }
+    std::uint64_t* row_mut(std::int32_t y) {
+        return rows.data() + static_cast<std::size_t>(y) * row_words + 1;
+    }
+    std::uint64_t* col_mut(std::int32_t x) {
+        return cols.data() + static_cast<std::size_t>(x) * col_words + 1;
     }
 };
 
@@ -76,8 +122,8 @@ struct JumpPointSearch::Workspace {
     std::uint32_t gen = 0;
 
     /// False when `poll` fired during the set-up.
-    bool prepare(const Grid& map, const MotionModel& motion, WorkPoll& poll) {
-        if (!grid.assign_cached(map, motion, &poll)) return false;
+    bool prepare(const Grid& map, const MotionModel& /*motion*/, WorkPoll& poll) {
+        if (!grid.assign_cells_cached(map, &poll)) return false;
         if (lines_version != grid.version()) {
             lines_version = ~std::uint64_t{0};
             if (!lines.build(grid, poll)) return false;
@@ -99,12 +145,14 @@ struct JumpPointSearch::Workspace {
 
 namespace {
 
-// One search. Straight directions are even (0 E, 2 S, 4 W, 6 N), diagonals odd, d + 1 is 45
+// One search under corner rule kRule (a template argument: the scans' word formulas are fixed
+// per rule). Straight directions are even (0 E, 2 S, 4 W, 6 N), diagonals odd, d + 1 is 45
 // degrees clockwise (motion.hpp). `free` has a blocked border, so no step leaves the map.
+template <CornerRule kRule>
 class Jumper {
   public:
-    Jumper(const detail::PaddedGrid& pg, const BitLines& lines, CornerRule rule, std::int32_t goal)
-        : pg_(pg), lines_(lines), rule_(rule), goal_(goal), pitch_(pg.pitch()) {
+    Jumper(const detail::PaddedGrid& pg, const BitLines& lines, std::int32_t goal)
+        : pg_(pg), lines_(lines), goal_(goal), pitch_(pg.pitch()) {
         for (int d = 0; d < 8; ++d) off_[d] = pg.offset(d);
         goal_x_ = goal % pitch_;
         goal_y_ = goal / pitch_;
@@ -115,7 +163,8 @@ class Jumper {
     // The diagonal step from i in direction d (odd) under the corner rule.
     bool diagonal_ok(std::int32_t i, int d) const {
         if (!free(i + off_[d])) return false;
-        return corner_allows(rule_, free(i + off_[(d + 7) & 7]), free(i + off_[(d + 1) & 7]));
+        if constexpr (kRule == CornerRule::Allow) return true;
+        return corner_allows(kRule, free(i + off_[(d + 7) & 7]), free(i + off_[(d + 1) & 7]));
     }
     bool step_ok(std::int32_t i, int d) const {
         return (d & 1) ? diagonal_ok(i, d) : free(i + off_[d]);
@@ -129,7 +178,7 @@ class Jumper {
         const std::int32_t p = x - off_[d];
         for (const int side : {(d + 6) & 7, (d + 2) & 7}) {
             const int diag = side == ((d + 6) & 7) ? (d + 7) & 7 : (d + 1) & 7;
-            if (rule_ == CornerRule::NoCornerCutting) {
+            if constexpr (kRule == CornerRule::NoCornerCutting) {
                 // p could not step diagonally onto x's side cell: its own side was blocked.
                 if (free(x + off_[side]) && !free(p + off_[side])) {
                     m |= 1u << side;
@@ -146,89 +195,128 @@ class Jumper {
     // behind x on one component makes the diagonal turning round it x's. None without corner
     // cutting (both cells behind are free, or the step would not have been allowed).
     unsigned forced_diagonal(std::int32_t x, int d) const {
-        if (rule_ == CornerRule::NoCornerCutting) return 0;
-        unsigned m = 0;
-        const int a = (d + 7) & 7, b = (d + 1) & 7;  // the components of d
-        if (!free(x - off_[a]) && diagonal_ok(x, (d + 2) & 7)) m |= 1u << ((d + 2) & 7);
-        if (!free(x - off_[b]) && diagonal_ok(x, (d + 6) & 7)) m |= 1u << ((d + 6) & 7);
-        return m;
-    }
-
-    // The next jump point from x along straight d (x itself excluded), or -1: the first cell
-    // of the line that is blocked (then -1), the goal, or has a forced neighbour, found 64
-    // cells at a time on the row (E, W) or column (S, N) and its two side lines. The same test
-    // as forced_straight, in bits (checked against the cell-by-cell form by the tests).
-    std::int32_t jump_straight(std::int32_t x, int d) const {
-        const std::int32_t cx = x % pitch_, cy = x / pitch_;
-        const bool horizontal = d == 0 || d == 4;
-        const int dir = (d == 0 || d == 2) ? 1 : -1;
-        const std::int32_t line = horizontal ? cy : cx;
-        const std::int32_t pos = horizontal ? cx : cy;
-        const std::uint64_t* l = horizontal ? lines_.row(line) : lines_.col(line);
-        const std::uint64_t* a = horizontal ? lines_.row(line - 1) : lines_.col(line - 1);
-        const std::uint64_t* b = horizontal ? lines_.row(line + 1) : lines_.col(line + 1);
-        const std::int32_t goal_pos =
-            horizontal ? (goal_y_ == line ? goal_x_ : -1) : (goal_x_ == line ? goal_y_ : -1);
-        const std::int32_t j = scan(l, a, b, pos, dir, goal_pos);
-        if (j < 0) return -1;
-        return horizontal ? line * pitch_ + j : j * pitch_ + line;
-    }
-
-    // Bits of word w of a line, shifted so that bit i holds position i - 1 (`behind` for a
-    // forward scan) or i + 1.
-    static std::uint64_t minus1(const std::uint64_t* v, std::int32_t w) {
-        return v[w] << 1 | (w > 0 ? v[w - 1] >> 63 : 0);
-    }
-    static std::uint64_t plus1(const std::uint64_t* v, std::int32_t w) {
-        return v[w] >> 1 | v[w + 1] << 63;  // the line has a zero word beyond its end
-    }
-
-    std::int32_t scan(const std::uint64_t* l, const std::uint64_t* a, const std::uint64_t* b,
-                      std::int32_t pos, int dir, std::int32_t goal_pos) const {
-        std::int32_t w = (pos + dir) >> 6;
-        for (bool first = true;; w += dir, first = false) {
-            const std::uint64_t lw = l[w], aw = a[w], bw = b[w];
-            // Behind and ahead of each position along the direction of travel.
-            const std::uint64_t a_behind = dir > 0 ? minus1(a, w) : plus1(a, w);
-            const std::uint64_t b_behind = dir > 0 ? minus1(b, w) : plus1(b, w);
-            std::uint64_t forced;
-            if (rule_ == CornerRule::NoCornerCutting) {
-                forced = (aw & ~a_behind) | (bw & ~b_behind);
-            } else {
-                const std::uint64_t a_ahead = dir > 0 ? plus1(a, w) : minus1(a, w);
-                const std::uint64_t b_ahead = dir > 0 ? plus1(b, w) : minus1(b, w);
-                const std::uint64_t l_ahead = rule_ == CornerRule::Allow
-                                                  ? ~std::uint64_t{0}
-                                                  : (dir > 0 ? plus1(l, w) : minus1(l, w));
-                forced = ((~aw & a_ahead) | (~bw & b_ahead)) & l_ahead;
-            }
-            std::uint64_t stop = ~lw | forced;
-            if (goal_pos >= 0 && (goal_pos >> 6) == w) stop |= std::uint64_t{1} << (goal_pos & 63);
-            if (first) {  // only positions beyond pos (the first word may be the next one)
-                const std::int32_t edge = pos + dir - w * 64;  // in [0, 63]
-                stop &= dir > 0 ? ~std::uint64_t{0} << edge : ~std::uint64_t{0} >> (63 - edge);
-            }
-            if (stop == 0) continue;
-            const int bit = dir > 0 ? std::countr_zero(stop) : 63 - std::countl_zero(stop);
-            const std::int32_t j = w * 64 + bit;
-            return ((lw >> bit) & 1u) ? j : -1;
+        if constexpr (kRule == CornerRule::NoCornerCutting) {
+            (void)x;
+            (void)d;
+            return 0;
+        } else {
+            unsigned m = 0;
+            const int a = (d + 7) & 7, b = (d + 1) & 7;  // the components of d
+            if (!free(x - off_[a]) && diagonal_ok(x, (d + 2) & 7)) m |= 1u << ((d + 2) & 7);
+            if (!free(x - off_[b]) && diagonal_ok(x, (d + 6) & 7)) m |= 1u << ((d + 6) & 7);
+            return m;
         }
     }
 
-    // The next jump point from x along diagonal d, or -1. A cell is one when a straight line
-    // from it along either component reaches a jump point.
-    std::int32_t jump_diagonal(std::int32_t x, int d) const {
-        const int a = (d + 7) & 7, b = (d + 1) & 7;
+    // Bits of word w of a line, shifted so that bit i holds position i - 1 or i + 1 (the line
+    // has a zero word before and after it).
+    static std::uint64_t minus1(const std::uint64_t* v, std::int32_t w) {
+        return v[w] << 1 | v[w - 1] >> 63;
+    }
+    static std::uint64_t plus1(const std::uint64_t* v, std::int32_t w) {
+        return v[w] >> 1 | v[w + 1] << 63;
+    }
+    // Position i - kDir (behind, along the direction of travel) or i + kDir (ahead).
+    template <int kDir>
+    static std::uint64_t behind(const std::uint64_t* v, std::int32_t w) {
+        return kDir > 0 ? minus1(v, w) : plus1(v, w);
+    }
+    template <int kDir>
+    static std::uint64_t ahead(const std::uint64_t* v, std::int32_t w) {
+        return kDir > 0 ? plus1(v, w) : minus1(v, w);
+    }
+
+    // The first position beyond pos along line l (direction kDir, +1 or -1) that is blocked
+    // (then -1), is goal_pos, or has a forced neighbour, 64 positions a word; a and b are the
+    // lines on either side. The same test as forced_straight, in bits (checked against the
+    // cell-by-cell form by the tests).
+    template <int kDir>
+    static std::int32_t scan(const std::uint64_t* l, const std::uint64_t* a, const std::uint64_t* b,
+                             std::int32_t pos, std::int32_t goal_pos) {
+        std::int32_t w = (pos + kDir) >> 6;
+        const int edge = (pos + kDir) & 63;
+        // Only positions beyond pos count (the first word may be the next one).
+        std::uint64_t keep =
+            kDir > 0 ? ~std::uint64_t{0} << edge : ~std::uint64_t{0} >> (63 - edge);
+        const std::int32_t goal_w = goal_pos >= 0 ? goal_pos >> 6 : -2;  // -2: no word
+        const std::uint64_t goal_bit = std::uint64_t{1} << (goal_pos & 63);
+        for (;; w += kDir, keep = ~std::uint64_t{0}) {
+            const std::uint64_t lw = l[w];
+            std::uint64_t forced;
+            if constexpr (kRule == CornerRule::NoCornerCutting) {
+                forced = (a[w] & ~behind<kDir>(a, w)) | (b[w] & ~behind<kDir>(b, w));
+            } else {
+                forced = (~a[w] & ahead<kDir>(a, w)) | (~b[w] & ahead<kDir>(b, w));
+                if constexpr (kRule == CornerRule::AllowIfOneSideFree) forced &= ahead<kDir>(l, w);
+            }
+            std::uint64_t stop = ~lw | forced;
+            if (w == goal_w) stop |= goal_bit;
+            stop &= keep;
+            if (stop == 0) continue;
+            const int bit = kDir > 0 ? std::countr_zero(stop) : 63 - std::countl_zero(stop);
+            return ((lw >> bit) & 1u) ? w * 64 + bit : -1;
+        }
+    }
+    // Straight scans from (cx, cy) along its row (E +1, W -1) or column (S +1, N -1): the
+    // position of the jump point on the line, or -1.
+    template <int kDir>
+    std::int32_t scan_row(std::int32_t cx, std::int32_t cy) const {
+        return scan<kDir>(lines_.row(cy), lines_.row(cy - 1), lines_.row(cy + 1), cx,
+                          goal_y_ == cy ? goal_x_ : -1);
+    }
+    template <int kDir>
+    std::int32_t scan_col(std::int32_t cx, std::int32_t cy) const {
+        return scan<kDir>(lines_.col(cx), lines_.col(cx - 1), lines_.col(cx + 1), cy,
+                          goal_x_ == cx ? goal_y_ : -1);
+    }
+
+    // The next jump point from x along straight d (x itself excluded), or -1.
+    std::int32_t jump_straight(std::int32_t x, int d) const {
+        const std::int32_t cx = x % pitch_, cy = x / pitch_;
+        std::int32_t j;
+        switch (d) {
+            case 0:
+                return (j = scan_row<1>(cx, cy)) < 0 ? -1 : cy * pitch_ + j;
+            case 4:
+                return (j = scan_row<-1>(cx, cy)) < 0 ? -1 : cy * pitch_ + j;
+            case 2:
+                return (j = scan_col<1>(cx, cy)) < 0 ? -1 : j * pitch_ + cx;
+            default:
+                return (j = scan_col<-1>(cx, cy)) < 0 ? -1 : j * pitch_ + cx;
+        }
+    }
+
+    // The next jump point from x along diagonal kD, or -1. A cell is one when a straight line
+    // from it along either component reaches a jump point; the walk keeps the cell's
+    // coordinates, so the component scans start without a division.
+    template <int kD>
+    std::int32_t jump_diagonal(std::int32_t x) const {
+        constexpr int dx = kDx[kD], dy = kDy[kD];
+        const std::int32_t step = off_[kD];
+        std::int32_t cx = x % pitch_, cy = x / pitch_;
         for (std::int32_t cur = x;;) {
-            if (!diagonal_ok(cur, d)) return -1;
-            cur += off_[d];
-            if (cur == goal_ || forced_diagonal(cur, d) != 0) return cur;
-            if (jump_straight(cur, a) >= 0 || jump_straight(cur, b) >= 0) return cur;
+            if (!diagonal_ok(cur, kD)) return -1;
+            cur += step;
+            cx += dx;
+            cy += dy;
+            if (cur == goal_ || forced_diagonal(cur, kD) != 0) return cur;
+            if (scan_row<dx>(cx, cy) >= 0 || scan_col<dy>(cx, cy) >= 0) return cur;
         }
     }
 
     std::int32_t jump(std::int32_t x, int d) const {
-        return (d & 1) ? jump_diagonal(x, d) : jump_straight(x, d);
+        switch (d) {
+            case 1:
+                return jump_diagonal<1>(x);
+            case 3:
+                return jump_diagonal<3>(x);
+            case 5:
+                return jump_diagonal<5>(x);
+            case 7:
+                return jump_diagonal<7>(x);
+            default:
+                return jump_straight(x, d);
+        }
     }
 
     // The directions to search from x, reached by direction `from` (kNone at the start): the
@@ -256,59 +344,16 @@ class Jumper {
   private:
     const detail::PaddedGrid& pg_;
     const BitLines& lines_;
-    CornerRule rule_;
     std::int32_t goal_;
     std::int32_t pitch_;
     std::int32_t goal_x_ = 0, goal_y_ = 0;
     std::int32_t off_[8];
 };
 
-bool needs_fallback(const MotionModel& motion, const Constraints& constraints) {
-    if (motion.connectivity == Connectivity::Four) return true;
-    return constraints.max_turn_deg < 135.0 - 1e-9;  // Eq. 5: (cell, heading) states
-}
-bool needs_fallback(const Problem& problem) {
-    return needs_fallback(problem.motion, problem.constraints);
-}
-
-}  // namespace
-
-JumpPointSearch::JumpPointSearch() = default;
-JumpPointSearch::~JumpPointSearch() = default;
-
-double JumpPointSearch::memory_estimate(const PlanShape& shape, const PlanContext& context) const {
-    if (needs_fallback(shape.motion, shape.constraints))
-        return GridSearch("jps", Heuristic::Octile).memory_estimate(shape, context);
-    // g, parent, stamp, arrival and the padded grid's cell and move bytes per padded cell; the
-    // open list holds jump points, a small share of the cells (counted at one per 8 cells).
-    const double padded =
-        (static_cast<double>(shape.width) + 2.0) * (static_cast<double>(shape.height) + 2.0);
-    return padded * (sizeof(double) + 4 + 4 + 1 + 2 + sizeof(OpenEntry) / 8.0);
-}
-
-void JumpPointSearch::check_limits(const Problem& problem, const PlanContext& context) const {
-    if (needs_fallback(problem)) {
-        GridSearch("jps", Heuristic::Octile).check_limits(problem, context);
-        return;
-    }
-    check_memory("jps", memory_estimate(plan_shape(problem), context), context.limits);
-}
-
-PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& context) {
-    // Jumps assume every free cell costs the same.
-    check_cost_support("jps", false, problem.cost_travel_multiplier);
-    const double t0 = steady_seconds();
-    PlanResult result;
-    if (!open_plan(problem, context, result)) return result;
-    if (needs_fallback(problem)) {
-        if (!fallback_) fallback_ = std::make_unique<GridSearch>("jps", Heuristic::Octile);
-        return fallback_->plan(problem, context);
-    }
-    WorkPoll poll(context.stop);
-    Workspace* prepared = detail::prepare_workspace(*this, ws_, problem, context, poll);
-    if (prepared == nullptr) return stopped_in_setup(result, context, t0);
-    Workspace& ws = *prepared;
-    result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
+// The search from problem.start to problem.goal on the prepared workspace, into result.
+template <CornerRule kRule>
+void search(JumpPointSearch::Workspace& ws, const Problem& problem, const PlanContext& context,
+            PlanResult& result) {
     const detail::PaddedGrid& pg = ws.grid;
     const std::int32_t pitch = pg.pitch();
     const std::int32_t start = pg.index(problem.start);
@@ -318,7 +363,7 @@ PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& cont
         const double ax = std::abs(i % pitch - gx), ay = std::abs(i / pitch - gy);
         return ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax;
     };
-    const Jumper jumper(pg, ws.lines, problem.motion.corner, goal);
+    const Jumper<kRule> jumper(pg, ws.lines, goal);
     const std::uint32_t seen = 2 * ws.gen, closed = seen + 1;
 
     ws.g[start] = 0.0;
@@ -385,6 +430,65 @@ PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& cont
     } else {
         result.status =
             result.stop_reason == StopReason::Completed ? PlanStatus::NoPath : PlanStatus::NotFound;
+    }
+}
+
+bool needs_fallback(const MotionModel& motion, const Constraints& constraints) {
+    if (motion.connectivity == Connectivity::Four) return true;
+    return constraints.max_turn_deg < 135.0 - 1e-9;  // Eq. 5: (cell, heading) states
+}
+bool needs_fallback(const Problem& problem) {
+    return needs_fallback(problem.motion, problem.constraints);
+}
+
+}  // namespace
+
+JumpPointSearch::JumpPointSearch() = default;
+JumpPointSearch::~JumpPointSearch() = default;
+
+double JumpPointSearch::memory_estimate(const PlanShape& shape, const PlanContext& context) const {
+    if (needs_fallback(shape.motion, shape.constraints))
+        return GridSearch("jps", Heuristic::Octile).memory_estimate(shape, context);
+    // g, parent, stamp, arrival and the padded grid's cell and move bytes per padded cell; the
+    // open list holds jump points, a small share of the cells (counted at one per 8 cells).
+    const double padded =
+        (static_cast<double>(shape.width) + 2.0) * (static_cast<double>(shape.height) + 2.0);
+    return padded * (sizeof(double) + 4 + 4 + 1 + 2 + sizeof(OpenEntry) / 8.0);
+}
+
+void JumpPointSearch::check_limits(const Problem& problem, const PlanContext& context) const {
+    if (needs_fallback(problem)) {
+        GridSearch("jps", Heuristic::Octile).check_limits(problem, context);
+        return;
+    }
+    check_memory("jps", memory_estimate(plan_shape(problem), context), context.limits);
+}
+
+PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& context) {
+    // Jumps assume every free cell costs the same.
+    check_cost_support("jps", false, problem.cost_travel_multiplier);
+    const double t0 = steady_seconds();
+    PlanResult result;
+    if (!open_plan(problem, context, result)) return result;
+    if (needs_fallback(problem)) {
+        if (!fallback_) fallback_ = std::make_unique<GridSearch>("jps", Heuristic::Octile);
+        return fallback_->plan(problem, context);
+    }
+    WorkPoll poll(context.stop);
+    Workspace* prepared = detail::prepare_workspace(*this, ws_, problem, context, poll);
+    if (prepared == nullptr) return stopped_in_setup(result, context, t0);
+    Workspace& ws = *prepared;
+    result.stats.setup_ms = (steady_seconds() - t0) * 1000.0;
+    switch (problem.motion.corner) {
+        case CornerRule::NoCornerCutting:
+            search<CornerRule::NoCornerCutting>(ws, problem, context, result);
+            break;
+        case CornerRule::AllowIfOneSideFree:
+            search<CornerRule::AllowIfOneSideFree>(ws, problem, context, result);
+            break;
+        case CornerRule::Allow:
+            search<CornerRule::Allow>(ws, problem, context, result);
+            break;
     }
     result.stats.runtime_ms = (steady_seconds() - t0) * 1000.0;
     return result;

@@ -30,13 +30,24 @@ bool PaddedGrid::assign(const Grid& grid, WorkPoll* poll) {
 
 bool PaddedGrid::assign_cached(const Grid& grid, const MotionModel& motion, WorkPoll* poll) {
     // A byte compare of the source costs far less than rebuilding the tables.
-    if (source_width_ == grid.width() && source_motion_ == motion && source_ == grid.data())
+    if (source_moves_ && source_motion_ == motion && source_width_ == grid.width() &&
+        source_ == grid.data())
         return true;
-    source_width_ = -1;  // not cached until every table is complete
-    if (!assign(grid, poll) || !compute_moves(motion, masks_, poll)) return false;
+    if (!assign_cells_cached(grid, poll)) return false;
+    source_moves_ = false;  // not cached until the masks are complete
+    if (!compute_moves(motion, masks_, poll)) return false;
+    source_motion_ = motion;
+    source_moves_ = true;
+    return true;
+}
+
+bool PaddedGrid::assign_cells_cached(const Grid& grid, WorkPoll* poll) {
+    if (source_width_ == grid.width() && source_ == grid.data()) return true;
+    source_width_ = -1;  // not cached until the copy is complete
+    source_moves_ = false;
+    if (!assign(grid, poll)) return false;
     source_ = grid.data();
     source_width_ = grid.width();
-    source_motion_ = motion;
     return true;
 }
 

@@ -23,6 +23,8 @@ class PaddedGrid {
     std::int32_t index(Cell c) const { return (c.y + 1) * pitch_ + (c.x + 1); }
     Cell cell(std::int32_t i) const { return {i % pitch_ - 1, i / pitch_ - 1}; }
     bool free(std::int32_t i) const { return free_[static_cast<std::size_t>(i)] != 0; }
+    /// The padded cells, row by row: 1 free, 0 blocked (the border included).
+    const std::uint8_t* cells() const { return free_.data(); }
     std::int32_t offset(int dir) const { return offset_[static_cast<std::size_t>(dir)]; }
 
     /// Bit d set when the step from padded index i in direction d is legal under `motion`.
@@ -64,6 +66,9 @@ class PaddedGrid {
     /// the previous tables when grid and motion are unchanged (repeated queries on one map).
     /// False when `poll` fired: the tables are then incomplete and not cached.
     bool assign_cached(const Grid& grid, const MotionModel& motion, WorkPoll* poll = nullptr);
+    /// The padded copy of `grid` alone, without move masks (cached_moves() is then invalid),
+    /// reused while the grid is unchanged: for a search that reads only free().
+    bool assign_cells_cached(const Grid& grid, WorkPoll* poll = nullptr);
     /// Bumped whenever assign() or assign_cached() rebuilds the tables: a user of the grid keeps
     /// tables of its own derived from it while the version is unchanged.
     std::uint64_t version() const { return version_; }
@@ -77,6 +82,7 @@ class PaddedGrid {
     std::vector<std::uint8_t> source_;  // the grid the tables were built from
     std::int32_t source_width_ = -1;
     MotionModel source_motion_{};
+    bool source_moves_ = false;  // masks_ holds the moves of source_motion_
     std::array<std::int32_t, 8> offset_{};
     std::vector<std::uint8_t> free_;
 };

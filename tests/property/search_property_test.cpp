@@ -124,6 +124,39 @@ TEST_P(SearchProperties, JumpPointSearchAgreesWithDijkstraOnWideSparseMaps) {
     EXPECT_GT(solved, 400);
 }
 
+// Long vertical runs across word boundaries (jps scans columns 64 cells a word, transposed from
+// the rows in 64 x 64 blocks): tall, sparse maps, start and goal at opposite ends.
+TEST_P(SearchProperties, JumpPointSearchAgreesWithDijkstraOnTallSparseMaps) {
+    auto dijkstra = make_planner("dijkstra");
+    auto jps = make_planner("jps");
+    int solved = 0;
+    for (std::uint64_t seed = 1; seed <= 120; ++seed) {
+        const int w = 60 + static_cast<int>((seed * 7) % 90);
+        const int h = 120 + static_cast<int>(seed % 80);
+        const Grid g =
+            test::random_grid(w, h, 0.01 + 0.07 * static_cast<double>(seed % 4) / 3, seed);
+        for (std::uint64_t k = 0; k < 6; ++k) {
+            const std::uint64_t r = mix64(seed * 6007 + k);
+            const Cell s{static_cast<std::int32_t>((r >> 20) % w),
+                         static_cast<std::int32_t>(r % 97)};
+            const Cell t{static_cast<std::int32_t>((r >> 8) % w),
+                         h - 1 - static_cast<std::int32_t>((r >> 40) % 97)};
+            if (!g.is_free(s) || !g.is_free(t)) continue;
+            const Problem p{g, k % 2 ? t : s, k % 2 ? s : t,
+                            MotionModel{GetParam().conn, GetParam().corner}};
+            const auto ref = dijkstra->plan(p, {});
+            const auto r2 = jps->plan(p, {});
+            ASSERT_EQ(r2.status, ref.status) << "seed " << seed << " problem " << k;
+            if (!r2.solved()) continue;
+            ASSERT_TRUE(check_path(p, r2.path).ok) << "seed " << seed;
+            ASSERT_NEAR(compute_metrics(std::span<const Cell>(r2.path)).length, ref.cost, 1e-9)
+                << "seed " << seed << " problem " << k;
+            ++solved;
+        }
+    }
+    EXPECT_GT(solved, 400);
+}
+
 TEST_P(SearchProperties, TurnAStarIsNeverWorseOnItsObjective) {
     auto astar = make_planner("astar");
     for (const TurnCostWeights w :
