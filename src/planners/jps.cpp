@@ -4,6 +4,9 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "saco/planners/astar.hpp"
 #include "saco/planners/registry.hpp"
@@ -33,6 +36,14 @@ namespace {
 void pack_bits(const std::uint8_t* cells, std::int32_t n, std::uint64_t* out) {
     const auto byte8 = [](std::uint64_t v) { return (v * 0x0102040810204080ull) >> 56; };
     std::int32_t k = 0;
+#if defined(__SSE2__)
+    // 16 cells an instruction: each byte's low bit shifted to its top bit, which movemask packs.
+    for (; k + 16 <= n; k += 16) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cells + k));
+        const auto bits = static_cast<unsigned>(_mm_movemask_epi8(_mm_slli_epi64(v, 7)));
+        out[k >> 6] |= std::uint64_t{bits} << (k & 63);
+    }
+#endif
     for (; k + 8 <= n; k += 8) {
         std::uint64_t v = 0;
         if constexpr (std::endian::native == std::endian::little) {
