@@ -238,19 +238,19 @@ class Jumper {
     }
 
     // The first position beyond pos along line l (direction kDir, +1 or -1) that is blocked
-    // (then -1), is goal_pos, or has a forced neighbour, 64 positions a word; a and b are the
-    // lines on either side. The same test as forced_straight, in bits (checked against the
-    // cell-by-cell form by the tests).
-    template <int kDir>
-    static std::int32_t scan(const std::uint64_t* l, const std::uint64_t* a, const std::uint64_t* b,
-                             std::int32_t pos, std::int32_t goal_pos) {
+    // (then -1), is goal_pos (kGoal: the goal is on the line), or has a forced neighbour, 64
+    // positions a word; the lines on either side are l -+ stride. The same test as
+    // forced_straight, in bits (checked against the cell-by-cell form by the tests).
+    template <int kDir, bool kGoal>
+    static std::int32_t scan(const std::uint64_t* l, std::ptrdiff_t stride, std::int32_t pos,
+                             std::int32_t goal_pos) {
+        const std::uint64_t* a = l - stride;
+        const std::uint64_t* b = l + stride;
         std::int32_t w = (pos + kDir) >> 6;
         const int edge = (pos + kDir) & 63;
         // Only positions beyond pos count (the first word may be the next one).
         std::uint64_t keep =
             kDir > 0 ? ~std::uint64_t{0} << edge : ~std::uint64_t{0} >> (63 - edge);
-        const std::int32_t goal_w = goal_pos >= 0 ? goal_pos >> 6 : -2;  // -2: no word
-        const std::uint64_t goal_bit = std::uint64_t{1} << (goal_pos & 63);
         for (;; w += kDir, keep = ~std::uint64_t{0}) {
             const std::uint64_t lw = l[w];
             std::uint64_t forced;
@@ -261,24 +261,26 @@ class Jumper {
                 if constexpr (kRule == CornerRule::AllowIfOneSideFree) forced &= ahead<kDir>(l, w);
             }
             std::uint64_t stop = ~lw | forced;
-            if (w == goal_w) stop |= goal_bit;
+            if constexpr (kGoal) {
+                if (w == goal_pos >> 6) stop |= std::uint64_t{1} << (goal_pos & 63);
+            }
             stop &= keep;
             if (stop == 0) continue;
             const int bit = kDir > 0 ? std::countr_zero(stop) : 63 - std::countl_zero(stop);
             return ((lw >> bit) & 1u) ? w * 64 + bit : -1;
         }
     }
-    // Straight scans from (cx, cy) along its row (E +1, W -1) or column (S +1, N -1): the
-    // position of the jump point on the line, or -1.
+    // Straight scans from (cx, cy) along its row (E +1, W -1; l = row cy) or column (S +1,
+    // N -1; l = column cx): the position of the jump point on the line, or -1.
     template <int kDir>
-    std::int32_t scan_row(std::int32_t cx, std::int32_t cy) const {
-        return scan<kDir>(lines_.row(cy), lines_.row(cy - 1), lines_.row(cy + 1), cx,
-                          goal_y_ == cy ? goal_x_ : -1);
+    std::int32_t scan_row(const std::uint64_t* l, std::int32_t cx, std::int32_t cy) const {
+        return goal_y_ == cy ? scan<kDir, true>(l, lines_.row_words, cx, goal_x_)
+                             : scan<kDir, false>(l, lines_.row_words, cx, 0);
     }
     template <int kDir>
-    std::int32_t scan_col(std::int32_t cx, std::int32_t cy) const {
-        return scan<kDir>(lines_.col(cx), lines_.col(cx - 1), lines_.col(cx + 1), cy,
-                          goal_x_ == cx ? goal_y_ : -1);
+    std::int32_t scan_col(const std::uint64_t* l, std::int32_t cx, std::int32_t cy) const {
+        return goal_x_ == cx ? scan<kDir, true>(l, lines_.col_words, cy, goal_y_)
+                             : scan<kDir, false>(l, lines_.col_words, cy, 0);
     }
 
     // The next jump point from x along straight d (x itself excluded), or -1.
@@ -287,13 +289,13 @@ class Jumper {
         std::int32_t j;
         switch (d) {
             case 0:
-                return (j = scan_row<1>(cx, cy)) < 0 ? -1 : cy * pitch_ + j;
+                return (j = scan_row<1>(lines_.row(cy), cx, cy)) < 0 ? -1 : cy * pitch_ + j;
             case 4:
-                return (j = scan_row<-1>(cx, cy)) < 0 ? -1 : cy * pitch_ + j;
+                return (j = scan_row<-1>(lines_.row(cy), cx, cy)) < 0 ? -1 : cy * pitch_ + j;
             case 2:
-                return (j = scan_col<1>(cx, cy)) < 0 ? -1 : j * pitch_ + cx;
+                return (j = scan_col<1>(lines_.col(cx), cx, cy)) < 0 ? -1 : j * pitch_ + cx;
             default:
-                return (j = scan_col<-1>(cx, cy)) < 0 ? -1 : j * pitch_ + cx;
+                return (j = scan_col<-1>(lines_.col(cx), cx, cy)) < 0 ? -1 : j * pitch_ + cx;
         }
     }
 
@@ -305,13 +307,20 @@ class Jumper {
         constexpr int dx = kDx[kD], dy = kDy[kD];
         const std::int32_t step = off_[kD];
         std::int32_t cx = x % pitch_, cy = x / pitch_;
+        // The lines of the current cell, moved along with it.
+        const std::uint64_t* row = lines_.row(cy);
+        const std::uint64_t* col = lines_.col(cx);
+        const std::ptrdiff_t row_step = dy * std::ptrdiff_t{lines_.row_words};
+        const std::ptrdiff_t col_step = dx * std::ptrdiff_t{lines_.col_words};
         for (std::int32_t cur = x;;) {
             if (!diagonal_ok(cur, kD)) return -1;
             cur += step;
             cx += dx;
             cy += dy;
+            row += row_step;
+            col += col_step;
             if (cur == goal_ || forced_diagonal(cur, kD) != 0) return cur;
-            if (scan_row<dx>(cx, cy) >= 0 || scan_col<dy>(cx, cy) >= 0) return cur;
+            if (scan_row<dx>(row, cx, cy) >= 0 || scan_col<dy>(col, cx, cy) >= 0) return cur;
         }
     }
 
