@@ -470,7 +470,7 @@ double JumpPointSearch::memory_estimate(const PlanShape& shape, const PlanContex
     if (needs_fallback(shape.motion, shape.constraints))
         return GridSearch("jps", Heuristic::Octile).memory_estimate(shape, context);
     // g, parent, stamp, arrival, the padded grid's cell byte and the copy of the source it is
-    // cached against per padded cell (the bit lines, 2 bits a cell, fit in the rounding); the
+    // cached against per padded cell (the bit lines add a quarter byte, left out); the
     // open list holds jump points, a small share of the cells (counted at one per 8 cells).
     const double padded =
         (static_cast<double>(shape.width) + 2.0) * (static_cast<double>(shape.height) + 2.0);
