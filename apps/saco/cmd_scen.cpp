@@ -21,6 +21,7 @@ struct ScenArgs {
     long long limit = 0;
     long long bucket = -1;
     bool quiet = false;
+    bool cold = false;
     RequestOptions options;
     long long max_cells = kDefaultMaxCells;
 };
@@ -56,6 +57,8 @@ int run_scen(const ScenArgs& a) {
     options.motion = setup.motion;
     options.constraints = setup.constraints;
     options.context = setup.context(nullptr);
+    // Every problem of a map runs on one planner: a warm map, unless each is asked to run cold.
+    options.context.warm = !a.cold;
     options.time_budget = setup.request.time_budget;
     auto planner = setup.make_planner();
     {
@@ -79,9 +82,15 @@ int run_scen(const ScenArgs& a) {
     const experiment::ScenSummary s = experiment::run_scenario(a.scen, *planner, options, print);
     std::printf(
         "summary\tplanner %s\tseed %llu\tproblems %zu\toptimal %zu\tsuboptimal %zu\tfailed "
-        "%zu\tmean %.4f ms\tmedian %.4f ms\n",
+        "%zu\tmean %.4f ms\tmedian %.4f ms",
         info.name.c_str(), static_cast<unsigned long long>(setup.request.seed), s.problems,
         s.optimal, s.suboptimal, s.failed, s.mean_ms, s.median_ms);
+    // The per-map tables, apart from the per-problem times (printed only when some were built).
+    if (s.precompute_bytes > 0) {
+        std::printf("\tprecompute %.3f ms %.2f MiB", s.precompute_ms,
+                    static_cast<double>(s.precompute_bytes) / (1024.0 * 1024.0));
+    }
+    std::printf("\n");
     flush_stdout();
     if (a.check_optimal && (s.suboptimal > 0 || s.failed > 0)) {
         if (info.traits.optimal) {
@@ -112,6 +121,9 @@ void add_scen_command(CLI::App& app, int& exit_code) {
     cmd->add_option("--bucket", args->bucket, "run only the problems of this bucket (>= 0)")
         ->check(integer_at_least(0));
     cmd->add_flag("--quiet", args->quiet, "print only the summary line");
+    cmd->add_flag("--cold", args->cold,
+                  "plan each problem as a one-shot query, without the per-map tables a planner "
+                  "builds once for repeated queries (jps's jump distances)");
     cmd->add_option("--max-cells", args->max_cells, "refuse maps with more cells than this")
         ->check(integer_at_least(1));
     args->options.add_planner_options(*cmd, "astar");

@@ -31,14 +31,16 @@ const Scenario& scenario(const std::string& name) {
 
 // One benchmark iteration = every problem of the scenario file; the counter gives time per problem.
 void run_scenario(benchmark::State& state, const char* planner_name, const char* scen,
-                  std::size_t stride) {
+                  std::size_t stride, bool warm = false) {
     const Scenario& s = scenario(scen);
     auto planner = saco::make_planner(planner_name);
+    saco::PlanContext context;
+    context.warm = warm;  // a warm map: per-map tables built on the first problem, then reused
     std::size_t problems = 0;
     for (auto _ : state) {
         for (std::size_t i = 0; i < s.problems.size(); i += stride) {
             const auto& p = s.problems[i];
-            auto r = planner->plan(saco::Problem{s.grid, p.start, p.goal}, {});
+            auto r = planner->plan(saco::Problem{s.grid, p.start, p.goal}, context);
             benchmark::DoNotOptimize(r.cost);
             ++problems;
         }
@@ -57,6 +59,12 @@ void SearchTurnAStarArena2(benchmark::State& state) {
     run_scenario(state, "turn-astar", "arena2.map.scen", 1);
 }
 void SearchJpsArena2(benchmark::State& state) { run_scenario(state, "jps", "arena2.map.scen", 1); }
+void SearchJpsWarmArena2(benchmark::State& state) {
+    run_scenario(state, "jps", "arena2.map.scen", 1, true);
+}
+void SearchJpsWarmBerlin(benchmark::State& state) {
+    run_scenario(state, "jps", "Berlin_0_512.map.scen", 1, true);
+}
 void SearchAStarBerlin(benchmark::State& state) {
     run_scenario(state, "astar", "Berlin_0_512.map.scen", 1);
 }
@@ -76,6 +84,8 @@ BENCHMARK(SearchTurnAStarArena2)->Unit(benchmark::kMillisecond);
 BENCHMARK(SearchJpsArena2)->Unit(benchmark::kMillisecond);
 BENCHMARK(SearchAStarBerlin)->Unit(benchmark::kMillisecond);
 BENCHMARK(SearchJpsBerlin)->Unit(benchmark::kMillisecond);
+BENCHMARK(SearchJpsWarmArena2)->Unit(benchmark::kMillisecond);
+BENCHMARK(SearchJpsWarmBerlin)->Unit(benchmark::kMillisecond);
 BENCHMARK(SearchAStarMaze512)->Unit(benchmark::kMillisecond);
 BENCHMARK(SearchTurnAStarMaze512)->Unit(benchmark::kMillisecond);
 

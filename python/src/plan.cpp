@@ -272,7 +272,10 @@ Result plan(Map& m, const py::dict& options) {
     }
     PlanRequest request = to_request(fields);
     request.cost_layer_given = costs.has_value();
-    const PlanSetup setup = check_plan_request(request);
+    PlanSetup setup = check_plan_request(request);
+    // The Map's planner objects are reused over its plans: a warm map (jps's jump table built
+    // once, on the first plan).
+    setup.warm = true;
     const std::string key = config_key(setup.info->name, setup.params);
     std::atomic<bool> cancel{false};
     Result r;

@@ -443,6 +443,7 @@ void parse_maps(const Reader& list, Request& req, const RequestFiles& files,
     PlanContext sizing;
     sizing.threads = req.planner_threads;
     sizing.limits = req.limits;
+    sizing.warm = true;  // the runs plan on warm maps (runner.cpp): their tables count
     double held = 0.0;
     std::set<std::string> labels;
     for (const Reader& e : entries) {
@@ -715,6 +716,7 @@ void check_limits(const Request& req, JsonDocument& doc) {
     PlanContext ctx;
     ctx.threads = req.planner_threads;
     ctx.limits = req.limits;
+    ctx.warm = true;
     for (std::size_t pi = 0; pi < req.planners.size(); ++pi) {
         const PlannerConfig& cfg = req.planners[pi];
         const auto own = find_planner(cfg.planner).make(cfg.params);

@@ -219,6 +219,8 @@ RunRecord run_from_json(const Request& request, const RunSpec& spec, const json&
     // Logs written before these figures existed lack them.
     if (st.has("setup_ms")) r.stats.setup_ms = number(st, "setup_ms");
     if (st.has("region_cells")) r.stats.region_cells = count(st, "region_cells");
+    if (st.has("precompute_ms")) r.stats.precompute_ms = number(st, "precompute_ms");
+    if (st.has("precompute_bytes")) r.stats.precompute_bytes = count(st, "precompute_bytes");
     if (in.at("diagnosis").is_string()) r.diagnosis = *in.at("diagnosis").string();
     if (in.at("cold_runtime_ms").is_number())
         rec.cold_runtime_ms = *in.at("cold_runtime_ms").number();

@@ -41,7 +41,7 @@ Problem make_problem(const Request& request, std::size_t planner, const MapSpec&
 /// obstacles as read, and a start or goal inside the margin escapes it (with a warning) unless
 /// the request refuses it (then it was refused when read). A configuration the planner refuses
 /// (ConfigError) is the record's error.
-RunRecord execute(const Request& request, const RunSpec& spec, Planner& planner,
+RunRecord execute(const Request& request, const RunSpec& spec, Planner& planner, bool warm,
                   const std::atomic<bool>* cancel = nullptr) {
     const MapSpec& map = request.maps[spec.map];
     const Problem problem = make_problem(request, spec.planner, map, map.problems[spec.problem]);
@@ -53,6 +53,7 @@ RunRecord execute(const Request& request, const RunSpec& spec, Planner& planner,
     ctx.threads = request.planner_threads;
     ctx.limits = request.limits;
     ctx.stop = &stop;
+    ctx.warm = warm;
     EndpointHandling endpoints;
     endpoints.in_margin = request.in_margin;
     endpoints.spelling = OptionSpelling::Key;
@@ -217,14 +218,22 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
                 }
                 // The first run of a planner object on a map builds its tables: with warm-up on,
                 // it runs twice and the second is recorded, the first kept as the cold time.
+                // The worker's planner objects repeat queries on each map: warm maps, whose
+                // per-map tables (SearchStats::precompute_ms) are built once per worker.
                 std::optional<double> cold;
+                SearchStats built;  // the warm-up's tables, recorded with the run it preceded
                 if (request.warmup && warmed.insert({spec.planner, spec.map}).second) {
-                    const RunRecord first = execute(request, spec, *planner, options.cancel);
+                    const RunRecord first = execute(request, spec, *planner, true, options.cancel);
                     if (first.error.empty()) cold = first.report.result.stats.runtime_ms;
+                    built = first.report.result.stats;
                     if (cancelled()) return;
                 }
-                RunRecord rec = execute(request, spec, *planner, options.cancel);
+                RunRecord rec = execute(request, spec, *planner, true, options.cancel);
                 rec.cold_runtime_ms = rec.error.empty() ? cold : std::nullopt;
+                if (built.precompute_bytes > 0 && rec.error.empty()) {
+                    rec.report.result.stats.precompute_ms = built.precompute_ms;
+                    rec.report.result.stats.precompute_bytes = built.precompute_bytes;
+                }
                 std::lock_guard lock(report_mutex);
                 // A run that ends once the flag is up may have been cut short by it: it is
                 // dropped, never recorded as completed (runs are deterministic, so running it
@@ -277,7 +286,7 @@ std::vector<RunRecord> run_experiment(const Request& request, const std::vector<
 RunRecord run_one(const Request& request, const RunSpec& spec, std::vector<double>* pheromone) {
     const PlannerConfig& cfg = request.planners[spec.planner];
     auto planner = find_planner(cfg.planner).make(planner_params(request, spec.planner, spec.map));
-    RunRecord rec = execute(request, spec, *planner);
+    RunRecord rec = execute(request, spec, *planner, false);  // one query: a cold map
     if (pheromone) *pheromone = planner->cell_pheromone(request.maps[spec.map].map->grid);
     return rec;
 }

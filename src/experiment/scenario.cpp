@@ -98,6 +98,8 @@ ScenSummary run_scenario(const std::string& scen_path, Planner& planner, const S
                     break;
             }
             times.push_back(out.runtime_ms);
+            summary.precompute_ms += r.stats.precompute_ms;
+            summary.precompute_bytes = std::max(summary.precompute_bytes, r.stats.precompute_bytes);
             if (on_outcome) on_outcome(out);
         }
     }

@@ -165,16 +165,22 @@ json to_json(const PathMetrics& m) {
 }
 
 json to_json(const SearchStats& s) {
-    return {{"runtime_ms", json_number(s.runtime_ms)},
-            {"setup_ms", json_number(s.setup_ms)},
-            {"region_cells", s.region_cells},
-            {"expansions", s.expansions},
-            {"generated", s.generated},
-            {"iterations", s.iterations},
-            {"ant_steps", s.ant_steps},
-            {"dead_end_ants", s.dead_end_ants},
-            {"best_found_at_iteration",
-             s.best_found_at_iteration ? json(*s.best_found_at_iteration) : json(nullptr)}};
+    json out = {{"runtime_ms", json_number(s.runtime_ms)},
+                {"setup_ms", json_number(s.setup_ms)},
+                {"region_cells", s.region_cells},
+                {"expansions", s.expansions},
+                {"generated", s.generated},
+                {"iterations", s.iterations},
+                {"ant_steps", s.ant_steps},
+                {"dead_end_ants", s.dead_end_ants},
+                {"best_found_at_iteration",
+                 s.best_found_at_iteration ? json(*s.best_found_at_iteration) : json(nullptr)}};
+    // Only a query that built per-map tables (a warm map's first) has them.
+    if (s.precompute_bytes > 0) {
+        out["precompute_ms"] = json_number(s.precompute_ms);
+        out["precompute_bytes"] = s.precompute_bytes;
+    }
+    return out;
 }
 
 json to_json(const TracePoint& t) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "jps_plus.hpp"
 #include "saco/planners/astar.hpp"
 #include "saco/planners/registry.hpp"
 #include "saco/planners/turn_astar.hpp"
@@ -270,6 +271,10 @@ bool needs_fallback(const MotionModel& motion, const Constraints& constraints) {
 bool needs_fallback(const Problem& problem) {
     return needs_fallback(problem.motion, problem.constraints);
 }
+// A warm map's jumps come from a table (jps_plus.hpp).
+bool uses_table(const PlanContext& context, std::int64_t width, std::int64_t height) {
+    return context.warm && detail::jump_table_fits(width, height);
+}
 
 }  // namespace
 
@@ -283,7 +288,10 @@ double JumpPointSearch::memory_estimate(const PlanShape& shape, const PlanContex
     // open list holds jump points, a small share of the cells (counted at one per 8 cells).
     const double padded =
         (static_cast<double>(shape.width) + 2.0) * (static_cast<double>(shape.height) + 2.0);
-    return padded * (sizeof(double) + 4 + 4 + 1 + 2 + sizeof(OpenEntry) / 8.0);
+    const double table = uses_table(context, shape.width, shape.height)
+                             ? detail::jump_table_bytes(shape.width, shape.height)
+                             : 0.0;
+    return padded * (sizeof(double) + 4 + 4 + 1 + 2 + sizeof(OpenEntry) / 8.0) + table;
 }
 
 void JumpPointSearch::check_limits(const Problem& problem, const PlanContext& context) const {
@@ -303,6 +311,10 @@ PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& cont
     if (needs_fallback(problem)) {
         if (!fallback_) fallback_ = std::make_unique<GridSearch>("jps", Heuristic::Octile);
         return fallback_->plan(problem, context);
+    }
+    if (uses_table(context, problem.grid.width(), problem.grid.height())) {
+        if (!plus_) plus_ = std::make_unique<detail::JumpPlusSearch>();
+        return plus_->plan(*this, problem, context);
     }
     WorkPoll poll(context.stop);
     Workspace* prepared = detail::prepare_workspace(*this, ws_, problem, context, poll);

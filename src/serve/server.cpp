@@ -299,10 +299,30 @@ struct CachedMap {
         return doc_;
     }
 
+    /// An idle planner object of configuration `key` that planned on this map, or null. Plans on
+    /// a cached map reuse them: a warm map, whose per-map tables (jps's jump distances) are built
+    /// once instead of per request.
+    std::unique_ptr<Planner> take_planner(const std::string& key) const {
+        std::lock_guard<std::mutex> lock(mutex_);
+        const auto it = idle_.find(key);
+        if (it == idle_.end() || it->second.empty()) return nullptr;
+        std::unique_ptr<Planner> p = std::move(it->second.back());
+        it->second.pop_back();
+        return p;
+    }
+    /// Back to the idle ones; a few per configuration (one per concurrent request) are kept.
+    void give_back(const std::string& key, std::unique_ptr<Planner> planner) const {
+        std::lock_guard<std::mutex> lock(mutex_);
+        auto& pool = idle_[key];
+        if (pool.size() < kIdlePlanners) pool.push_back(std::move(planner));
+    }
+
   private:
+    static constexpr std::size_t kIdlePlanners = 2;
     std::string build() const;
     mutable std::mutex mutex_;
     mutable std::shared_ptr<const std::string> doc_;
+    mutable std::map<std::string, std::vector<std::unique_ptr<Planner>>> idle_;
 };
 
 /// `json::dump`, with bytes that are not UTF-8 (a file name) replaced, never thrown on.
@@ -619,7 +639,8 @@ class Server {
                            request.max_memory, server_mib);
             throw ConfigError(text);
         }
-        const PlanSetup setup = check_plan_request(request);
+        PlanSetup setup = check_plan_request(request);
+        setup.warm = true;  // a cached map's planners are reused (CachedMap::take_planner)
         // One budget for the whole request, from when a worker takes it: reading the map (when
         // it is not cached), preparing it and planning.
         Admitted admitted(gate_);
@@ -636,8 +657,17 @@ class Server {
             prep.costmap_image_folder = folder;
         }
         const auto entry = map(request.map, prep, &stop, true, request.costmap.value_or(""));
-        const auto planner = setup.make_planner();
+        std::string key = setup.info->name;  // the configuration: its name and parameters
+        for (const auto& [k, v] : setup.params.values()) {
+            char value[40];
+            saco::format_c(value, sizeof value, "%.17g", v);
+            key += "\n" + k + "=" + value;
+        }
+        std::unique_ptr<Planner> planner = entry->take_planner(key);
+        if (!planner) planner = setup.make_planner();
         const PlanOutcome outcome = run_plan_request(setup, *entry->map, *planner, &stop);
+        // Only after a plan that ended normally: a LimitError or a stop leaves it unreturned.
+        entry->give_back(key, std::move(planner));
         return plan_document(outcome, *entry->map);
     }
 

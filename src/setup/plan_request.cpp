@@ -194,6 +194,7 @@ PlanContext PlanSetup::context(const StopCondition* stop) const {
     c.threads = static_cast<int>(request.threads);
     c.limits = limits;
     c.stop = stop;
+    c.warm = warm;
     return c;
 }
 

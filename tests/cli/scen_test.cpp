@@ -194,3 +194,26 @@ TEST_F(Scen, NumericOptionsAreValidated) {
 
 }  // namespace
 }  // namespace saco
+
+// --- warm maps
+// ---------------------------------------------------------------------------------------
+
+namespace saco {
+namespace {
+
+TEST_F(Scen, JpsPrecomputesItsJumpTableOnceAndReportsItApart) {
+    const std::string s = scen("3");
+    const CliRun warm = saco("scen " + s + " --planner jps --quiet --check-optimal");
+    ASSERT_EQ(warm.code, 0) << warm.err;
+    // 5x5 padded cells x 8 directions x 2 bytes = 400 bytes: 0.00 MiB.
+    EXPECT_NE(warm.out.find("\tprecompute "), std::string::npos) << warm.out;
+    EXPECT_NE(warm.out.find(" ms 0.00 MiB\n"), std::string::npos) << warm.out;
+    const CliRun cold = saco("scen " + s + " --planner jps --quiet --cold --check-optimal");
+    ASSERT_EQ(cold.code, 0) << cold.err;
+    EXPECT_EQ(cold.out.find("precompute"), std::string::npos) << cold.out;
+    // A planner without per-map tables prints none.
+    EXPECT_EQ(saco("scen " + s + " --quiet").out.find("precompute"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace saco

@@ -20,17 +20,19 @@ struct ScenCase {
 
 class MovingAIOptimal : public ::testing::TestWithParam<ScenCase> {};
 
-void check_scenarios(const std::string& planner_name, const ScenCase& c) {
+void check_scenarios(const std::string& planner_name, const ScenCase& c, bool warm = false) {
     const std::string scen = test::map_path("movingai/" + c.scen);
     const auto problems = read_scen(scen);
     ASSERT_FALSE(problems.empty());
     const Grid grid = read_map(resolve_scen_map(scen, problems.front().map)).grid;
     auto planner = make_planner(planner_name);
+    PlanContext context;
+    context.warm = warm;
     int checked = 0;
     for (std::size_t i = 0; i < problems.size(); i += static_cast<std::size_t>(c.stride)) {
         const auto& sp = problems[i];
         const Problem p{grid, sp.start, sp.goal};
-        const auto r = planner->plan(p, {});
+        const auto r = planner->plan(p, context);
         ASSERT_TRUE(r.solved()) << c.scen << ":" << sp.line;
         const double len = compute_metrics(std::span<const Cell>(r.path)).length;
         ASSERT_TRUE(scen_length_matches(len, sp))
@@ -43,6 +45,8 @@ void check_scenarios(const std::string& planner_name, const ScenCase& c) {
 
 TEST_P(MovingAIOptimal, AStar) { check_scenarios("astar", GetParam()); }
 TEST_P(MovingAIOptimal, JumpPointSearch) { check_scenarios("jps", GetParam()); }
+// On a warm map: the jumps read from the pre-computed table.
+TEST_P(MovingAIOptimal, JumpPointSearchWarm) { check_scenarios("jps", GetParam(), true); }
 TEST_P(MovingAIOptimal, Dijkstra) {
     ScenCase c = GetParam();
     if (c.stride > 1) c.stride *= 4;  // Dijkstra explores far more: sample the big maps thinner

@@ -29,6 +29,10 @@ struct ScenOutcome {
 struct ScenSummary {
     std::size_t problems = 0, optimal = 0, suboptimal = 0, failed = 0;
     double mean_ms = 0.0, median_ms = 0.0;
+    /// Per-map tables the planner built for the warm maps (SearchStats::precompute_ms), apart
+    /// from the per-problem times: their total time and the largest one's bytes.
+    double precompute_ms = 0.0;
+    std::uint64_t precompute_bytes = 0;
 };
 
 struct ScenOptions {
@@ -38,7 +42,7 @@ struct ScenOptions {
     MapReadOptions read;
     MotionModel motion;
     Constraints constraints;
-    PlanContext context;
+    PlanContext context;  ///< run_scenario plans on warm maps (PlanContext::warm) when it is set
     double time_budget = 0.0;  ///< per problem, seconds (0 = none)
 };
 

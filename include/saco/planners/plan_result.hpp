@@ -49,6 +49,10 @@ std::string_view to_string(StopReason reason);
 struct SearchStats {
     double runtime_ms = 0.0;
     double setup_ms = 0.0;  ///< part of runtime_ms spent on per-query tables before the search
+    /// Time spent building per-map tables that later queries on the map reuse (a warm map,
+    /// PlanContext::warm: jps's jump distances), NOT part of runtime_ms; 0 when none was built.
+    double precompute_ms = 0.0;
+    std::uint64_t precompute_bytes = 0;  ///< the size of those tables, 0 when none was built
     std::uint64_t region_cells = 0;  ///< cells the search may use (colony: the corridor), 0 = n/a
     std::uint64_t expansions = 0;    ///< nodes expanded (graph search) or cells entered (ants)
     std::uint64_t generated = 0;     ///< successors pushed to the open list

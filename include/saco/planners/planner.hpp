@@ -49,6 +49,12 @@ struct PlanContext {
     const StopCondition* stop = nullptr;  ///< null = no time budget, no cancellation
     ResourceLimits limits;
     const IterationObserver* observer = nullptr;  ///< null = none
+    /// The caller plans many queries on one map with one planner object (`saco scen`, bench, a
+    /// Python Map, the server's cached maps): a planner may build per-map tables on the first
+    /// query and reuse them while the grid is unchanged (jps: its jump distances), reported in
+    /// SearchStats::precompute_ms apart from runtime_ms and counted in memory_estimate. Off for a
+    /// one-shot plan, which would not repay them. Paths never depend on it.
+    bool warm = false;
 };
 
 /// What a planner's working-memory estimate depends on besides its configuration and the

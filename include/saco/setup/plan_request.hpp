@@ -143,10 +143,13 @@ struct PlanSetup {
     InMargin in_margin = InMargin::Escape;
     PlanningMapOptions map_options;  ///< stop and memory are set by prepare_plan_map
     ResourceLimits limits;
+    /// The caller plans repeated queries on one map with reused planner objects (Python's Map,
+    /// the server's cached maps): PlanContext::warm. Off for a one-shot `saco plan`.
+    bool warm = false;
 
     /// The planner object this request runs (a new one each call).
     std::unique_ptr<Planner> make_planner() const { return info->make(params); }
-    /// The context of the run: seed, threads, limits and `stop`.
+    /// The context of the run: seed, threads, limits, `stop` and warm.
     PlanContext context(const StopCondition* stop) const;
 };
 
