@@ -58,9 +58,10 @@ def connected_pair(m):
 
 
 def without_timings(doc):
-    """A result document without what varies from run to run (times)."""
+    """A result document without what varies from run to run (times), nor the size of the
+    per-map tables a Map's first plan builds (a Map is warm; `saco plan` is not)."""
     doc = json.loads(json.dumps(doc))
     for key in list(doc.get("stats", {})):
-        if key.endswith("_ms"):
+        if key.endswith("_ms") or key == "precompute_bytes":
             del doc["stats"][key]
     return doc

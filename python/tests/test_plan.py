@@ -163,3 +163,16 @@ def test_a_typed_result_says_what_its_document_says_and_pickles():
         assert back.path.tolist() == r.path.tolist()
         assert back.waypoints.tolist() == r.waypoints.tolist()
         assert back.metrics == r.metrics and back.status == r.status
+
+
+def test_a_map_builds_the_jps_jump_table_once():
+    # A Map is warm: its first jps plan builds the table of jump distances, reported apart from
+    # runtime_ms; later plans reuse it (the same path as a cold plan).
+    m = saco.load_map(str(PAPER20))
+    first = m.plan((0, 0), (19, 19), planner="jps").to_dict()["stats"]
+    assert first["precompute_bytes"] == 22 * 22 * 8 * 2
+    assert first["precompute_ms"] >= 0
+    again = m.plan((0, 0), (19, 19), planner="jps").to_dict()["stats"]
+    assert "precompute_bytes" not in again and "precompute_ms" not in again
+    other = m.plan((1, 1), (19, 19), planner="jps").to_dict()["stats"]
+    assert "precompute_bytes" not in other

@@ -59,6 +59,9 @@ std::string saco_stdout(const std::string& args, const std::string& cwd,
 json without_timings(json doc) {
     doc["stats"].erase("runtime_ms");
     doc["stats"].erase("setup_ms");
+    // A cached map is warm: the server's first jps plan on it builds the jump table.
+    doc["stats"].erase("precompute_ms");
+    doc["stats"].erase("precompute_bytes");
     return doc;
 }
 
@@ -320,6 +323,13 @@ TEST_F(ServeTest, PlanIsTheCliDocument) {
         EXPECT_EQ(without_timings(got), without_timings(expected));
         EXPECT_EQ(got["status"], "solved");
     }
+    // The cached map's planner objects are reused: jps's table was built by its first plan
+    // there (above), not again.
+    const auto again =
+        post_plan(*c, {{"map", "paper/paper20_recon.txt"}, {"planner", "jps"}, {"start", {1, 1}}});
+    ASSERT_TRUE(again);
+    ASSERT_EQ(again->status, 200) << again->body;
+    EXPECT_FALSE(json::parse(again->body)["stats"].contains("precompute_bytes")) << again->body;
     // The paper's map with saco's defaults: 28.63 cells.
     const auto r = post_plan(*c, {{"map", "paper20_recon.txt"}});  // a unique bare name
     ASSERT_TRUE(r);
