@@ -183,7 +183,7 @@ namespace {
 class TableJumper {
   public:
     TableJumper(const PaddedGrid& pg, const std::int16_t* t, CornerRule rule, Cell goal)
-        : pg_(pg), t_(t), rule_(rule), pitch_(pg.pitch()), gx_(goal.x + 1), gy_(goal.y + 1) {
+        : pg_(pg), t_(t), rule_(rule), gx_(goal.x + 1), gy_(goal.y + 1) {
         for (int d = 0; d < 8; ++d) off_[d] = pg.offset(d);
     }
 
@@ -215,11 +215,10 @@ class TableJumper {
         return m;
     }
 
-    // The steps of the jump from u along d (0: none): the table's jump point, or the goal when
-    // the line reaches it first.
-    std::int32_t jump(std::int32_t u, int d) const {
+    // The steps of the jump from u = (ux, uy) along d (0: none): the table's jump point, or the
+    // goal when the line reaches it first.
+    std::int32_t jump(std::int32_t u, std::int32_t ux, std::int32_t uy, int d) const {
         const std::int32_t t = entry(u, d);
-        const std::int32_t ux = u % pitch_, uy = u / pitch_;
         if (!(d & 1)) {
             std::int32_t gd = 0;  // steps to the goal along the line, 0 when it is not on it
             if (d == 0 || d == 4) {
@@ -259,7 +258,6 @@ class TableJumper {
     const PaddedGrid& pg_;
     const std::int16_t* t_;
     CornerRule rule_;
-    std::int32_t pitch_;
     std::int32_t gx_, gy_;
     std::int32_t off_[8];
 };
@@ -289,10 +287,13 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
     const std::int32_t start = pg.index(problem.start);
     const std::int32_t goal = pg.index(problem.goal);
     const std::int32_t gx = problem.goal.x + 1, gy = problem.goal.y + 1;
-    const auto h = [&](std::int32_t i) {
-        const double ax = std::abs(i % pitch - gx), ay = std::abs(i / pitch - gy);
+    // From coordinates: a query divides an index once per expansion, not per successor.
+    const auto h = [&](std::int32_t x, std::int32_t y) {
+        const double ax = std::abs(x - gx), ay = std::abs(y - gy);
         return ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax;
     };
+    static constexpr std::int32_t kDx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+    static constexpr std::int32_t kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
     const TableJumper jumper(pg, ws.table.data(), problem.motion.corner, problem.goal);
     const std::uint32_t seen = 2 * ws.gen, closed = seen + 1;
 
@@ -300,7 +301,7 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
     ws.parent[start] = -1;
     ws.arrival[start] = kNone;
     ws.stamp[start] = seen;
-    ws.open.push_back({h(start), 0.0, start});
+    ws.open.push_back({h(problem.start.x + 1, problem.start.y + 1), 0.0, start});
     result.stats.generated = 1;
     bool found = false;
     SearchPoll poll_stop(context.stop, kPollEvery);
@@ -322,9 +323,10 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
             break;
         }
         const double gu = ws.g[u];
+        const std::int32_t ux = u % pitch, uy = u / pitch;
         for (unsigned m = jumper.successors(u, ws.arrival[u]); m != 0; m &= m - 1) {
             const int d = std::countr_zero(m);
-            const std::int32_t k = jumper.jump(u, d);
+            const std::int32_t k = jumper.jump(u, ux, uy, d);
             if (k == 0) continue;
             const std::int32_t v = u + k * jumper.offset(d);
             const double gv = gu + static_cast<double>(k) * step_length(d);
@@ -335,7 +337,7 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
             ws.g[v] = gv;
             ws.parent[v] = u;
             ws.arrival[v] = static_cast<std::uint8_t>(d);
-            ws.open.push_back({gv + h(v), gv, v});
+            ws.open.push_back({gv + h(ux + k * kDx[d], uy + k * kDy[d]), gv, v});
             std::push_heap(ws.open.begin(), ws.open.end(), Later{});
             ++result.stats.generated;
         }
