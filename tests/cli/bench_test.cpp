@@ -301,5 +301,28 @@ TEST_F(Bench, ResumeRefusesALinkPlantedInTheFolder) {
     EXPECT_EQ(slurp(outside), "not the bench's\n");
 }
 
+// A worker's planner objects repeat queries on each map: jps builds its jump table once per
+// (worker, map), recorded apart from runtime_ms on the run after the warm-up that built it.
+TEST_F(Bench, JpsRecordsItsJumpTableApartOncePerWorkerAndMap) {
+    const std::string req =
+        file("r.json", request(R"([{"planner": "jps"}])", test::map_path("classic/classic10.txt")));
+    const fs::path out = dir_ / "out";
+    ASSERT_EQ(saco("bench " + req + " --out " + out.string() + " --threads 1 --quiet").code, 0);
+    std::istringstream lines(slurp(out / "runs.jsonl"));
+    std::string line;
+    ASSERT_TRUE(std::getline(lines, line));  // the header
+    int runs = 0, built = 0;
+    while (std::getline(lines, line)) {
+        const auto stats = nlohmann::json::parse(line).at("stats");
+        ++runs;
+        if (!stats.contains("precompute_bytes")) continue;
+        ++built;
+        EXPECT_EQ(stats.at("precompute_bytes"), 12 * 12 * 8 * 2) << line;  // 10x10, padded
+        EXPECT_GE(stats.at("precompute_ms").get<double>(), 0.0);
+    }
+    EXPECT_EQ(runs, 3);
+    EXPECT_EQ(built, 1);
+}
+
 }  // namespace
 }  // namespace saco
