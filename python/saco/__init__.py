@@ -94,7 +94,7 @@ def _max_cells(max_cells):
 
 
 class Map:
-    """A map prepared for planning: its inflated grid, clearance field and planner objects are
+    """A map prepared for planning: its inflated grid and planner objects are
     kept, so repeated queries pay no set-up.
 
     ``Map(array, inflate=None, *, robot_radius=None, ...)`` takes a 2-D array (rows = y,

@@ -119,7 +119,6 @@ std::shared_ptr<Map> map_from_array(const py::object& object, std::optional<doub
         // As load_planning_map does after reading a file.
         map.grid =
             map.inflate > 0.0 ? saco::inflate(map.original, map.inflate, rule) : map.original;
-        map.clearance = DistanceField(map.original);
     }
     return m;
 }
@@ -161,8 +160,7 @@ py::tuple cell_to_world(const Map& m, long long x, long long y) {
 }
 
 // Pickling (a Map sent to Dask workers): the prepared grids, the mask and the frame travel, not
-// the file (a worker may not have it); the clearance field is recomputed from the grid as read
-// (a pure function of it), the planner pool starts empty.
+// the file (a worker may not have it); the planner pool starts empty.
 constexpr int kMapPickleVersion = 1;
 
 py::bytes grid_bytes(const std::vector<std::uint8_t>& cells) {
@@ -224,8 +222,6 @@ std::shared_ptr<Map> map_from_state(const py::tuple& state) {
         throw ConfigError(bad);
     }
     validate(map.frame);
-    py::gil_scoped_release release;
-    map.clearance = DistanceField(map.original);
     return m;
 }
 

@@ -13,7 +13,7 @@
 
 namespace saco::python {
 
-/// A prepared map: its inflated grid and clearance field, and the planner objects that ran on it
+/// A prepared map: its inflated grid, and the planner objects that ran on it
 /// (idle ones per configuration, reused so repeated queries allocate and set up nothing).
 struct Map : std::enable_shared_from_this<Map> {
     PlanningMap map;

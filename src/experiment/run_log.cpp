@@ -218,6 +218,9 @@ RunRecord run_from_json(const Request& request, const RunSpec& spec, const json&
     r.stats.runtime_ms = number(st, "runtime_ms");
     // Logs written before these figures existed lack them.
     if (st.has("setup_ms")) r.stats.setup_ms = number(st, "setup_ms");
+    if (st.has("load_ms")) r.stats.load_ms = number(st, "load_ms");
+    if (st.has("smooth_ms")) r.stats.smooth_ms = number(st, "smooth_ms");
+    if (st.has("metrics_ms")) r.stats.metrics_ms = number(st, "metrics_ms");
     if (st.has("region_cells")) r.stats.region_cells = count(st, "region_cells");
     if (in.at("diagnosis").is_string()) r.diagnosis = *in.at("diagnosis").string();
     if (in.at("cold_runtime_ms").is_number())

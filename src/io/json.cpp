@@ -167,6 +167,9 @@ json to_json(const PathMetrics& m) {
 json to_json(const SearchStats& s) {
     return {{"runtime_ms", json_number(s.runtime_ms)},
             {"setup_ms", json_number(s.setup_ms)},
+            {"load_ms", json_number(s.load_ms)},
+            {"smooth_ms", json_number(s.smooth_ms)},
+            {"metrics_ms", json_number(s.metrics_ms)},
             {"region_cells", s.region_cells},
             {"expansions", s.expansions},
             {"generated", s.generated},

@@ -34,7 +34,7 @@ std::vector<Point> to_points(std::span<const Cell> cells) {
     return pts;
 }
 
-PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* field,
+PathMetrics compute_metrics(std::span<const Point> input, ClearanceSource field,
                             double near_distance) {
     std::vector<Point> pts;
     pts.reserve(input.size());
@@ -53,7 +53,7 @@ PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* f
             m.max_turn_deg = std::max(m.max_turn_deg, theta);
         }
     }
-    if (field != nullptr && field->has_obstacles() && !pts.empty()) {
+    if (field.has_obstacles() && !pts.empty()) {
         // The minimum over samples every 0.1 cells of the cell each falls in. Squared distances
         // are exact integers and sqrt is monotone: the square root of the least one is the least
         // distance, bit for bit, and a sample in the cell just looked at is skipped.
@@ -69,7 +69,7 @@ PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* f
             const Cell c = sample_cell(p);
             if (!(c == last)) {
                 last = c;
-                last_sq = field->squared_at(c);
+                last_sq = field.squared_at(c);
                 if (last_sq >= 0 && (least < 0 || last_sq < least)) least = last_sq;
             }
             // The mean weighs every sample: each stands for 0.1 cell of the path or less.
@@ -100,7 +100,7 @@ PathMetrics compute_metrics(std::span<const Point> input, const DistanceField* f
     return m;
 }
 
-PathMetrics compute_metrics(std::span<const Cell> cells, const DistanceField* field,
+PathMetrics compute_metrics(std::span<const Cell> cells, ClearanceSource field,
                             double near_distance) {
     const auto pts = to_points(cells);
     return compute_metrics(std::span<const Point>(pts), field, near_distance);

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
+
+#include "saco/core/stop_condition.hpp"
 
 namespace saco {
 namespace {
@@ -127,15 +130,27 @@ PlanReport run_planner(Planner& planner, const Problem& problem, const PlanConte
         !plan_with_escapes(planner, problem, context, options, report))
         report.result = planner.plan(problem, context);
     if (!report.result.solved()) return report;
-    report.metrics = compute_metrics(std::span<const Cell>(report.result.path), options.clearance,
+    SearchStats& stats = report.result.stats;
+    // One memo for both paths: the smoothed path runs through many of the raw path's cells.
+    std::optional<LocalClearance> local;
+    ClearanceSource clearance = options.clearance;
+    if (options.clearance == nullptr && options.clearance_from != nullptr)
+        clearance = &local.emplace(*options.clearance_from);
+    double t0 = steady_seconds();
+    report.metrics = compute_metrics(std::span<const Cell>(report.result.path), clearance,
                                      options.near_distance);
     if (problem.costs != nullptr)
         report.metrics->path_cost = path_cost(std::span<const Cell>(report.result.path),
                                               *problem.costs, problem.cost_travel_multiplier);
+    double t1 = steady_seconds();
+    stats.metrics_ms = (t1 - t0) * 1e3;
     if (options.smoothing != SmoothMode::None) {
         report.waypoints = smooth(problem, report.result.path, options.smoothing, {}, options.keep);
+        t0 = steady_seconds();
+        stats.smooth_ms = (t0 - t1) * 1e3;
         report.smoothed_metrics = compute_metrics(std::span<const Point>(report.waypoints),
-                                                  options.clearance, options.near_distance);
+                                                  clearance, options.near_distance);
+        stats.metrics_ms += (steady_seconds() - t0) * 1e3;
     }
     return report;
 }

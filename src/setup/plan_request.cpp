@@ -396,13 +396,15 @@ PlanReport plan_on_map(const PlanningMap& map, Planner& planner, const Problem& 
     } else {
         RunOptions options;
         options.smoothing = smoothing;
-        options.clearance = &map.clearance;
+        // The clearance of the path's cells alone: a query costs what it touches.
+        options.clearance_from = &map.original;
         // The smoothed path keeps the margin from the obstacles as read, in exact distance.
         options.keep = {&map.original, map.inflate};
         options.near_distance = near_distance_cells(map);
         if (endpoints.in_margin == InMargin::Escape) options.escape_through = &map.original;
         report = run_planner(planner, problem, context, options);
     }
+    report.result.stats.load_ms = map.load_ms;
     const EndpointWords words{map, endpoints};
     // Endpoint errors are input errors: reported as such.
     for (const auto& [status, c, goal] :

@@ -1,9 +1,11 @@
 #include "saco/smoothing/smoothing.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "saco/core/error.hpp"
@@ -112,9 +114,48 @@ std::vector<Point> sample_bezier(Point a, Point p, Point b, double step) {
     return out;
 }
 
+/// segment_is_free; when a blocked cell ends the walk, *blocked (given) is that cell.
+bool walk_is_free(const Grid& grid, Point a, Point b, const MotionModel& motion, Cell* blocked);
+
+/// True when the closed segment p-q between cell centres meets the open square of cell c: then
+/// every walk of p-q enters c (a point inside a cell's square is in no other cell), so when c
+/// is blocked, p-q is not free. Exact: in doubled coordinates everything is an integer.
+bool crosses_cell(Cell p, Cell q, Cell c) {
+    const long long px = 2LL * p.x, py = 2LL * p.y;
+    const long long dx = 2LL * (q.x - p.x), dy = 2LL * (q.y - p.y);
+    // t in [0, 1] with lo < t < hi on each axis, lo and hi as fractions num / den (den > 0).
+    struct Frac {
+        long long num, den;
+    };
+    const auto less = [](Frac a, Frac b) { return a.num * b.den < b.num * a.den; };
+    Frac lo{0, 1}, hi{1, 1};
+    for (const auto [o, d, centre] :
+         {std::tuple{px, dx, 2LL * c.x}, std::tuple{py, dy, 2LL * c.y}}) {
+        if (d == 0) {
+            if (!(centre - 1 < o && o < centre + 1)) return false;
+            continue;
+        }
+        // The square's open interval (centre - 1, centre + 1) along the axis, as t.
+        Frac a{centre - 1 - o, d}, b{centre + 1 - o, d};
+        if (d < 0) {
+            a = {o - (centre + 1), -d};
+            b = {o - (centre - 1), -d};
+        }
+        if (!less(a, lo)) lo = a;  // a >= lo: the bound is a (open)
+        if (!less(hi, b)) hi = b;
+    }
+    // Non-empty: lo < hi (lo == hi only with both ends closed, t = 0 = 1: no segment).
+    return less(lo, hi);
+}
+
 }  // namespace
 
 bool segment_is_free(const Grid& grid, Point a, Point b, const MotionModel& motion) {
+    return walk_is_free(grid, a, b, motion, nullptr);
+}
+
+namespace {
+bool walk_is_free(const Grid& grid, Point a, Point b, const MotionModel& motion, Cell* blocked) {
     const double w = grid.width(), h = grid.height();
     const auto inside = [&](Point p) {
         return p.x > -0.5 && p.x < w - 0.5 && p.y > -0.5 && p.y < h - 0.5;  // false for NaN
@@ -135,7 +176,11 @@ bool segment_is_free(const Grid& grid, Point a, Point b, const MotionModel& moti
         const double y0 = std::ceil(std::min(py, qy)) - 1.0, y1 = std::floor(std::max(py, qy));
         for (double y = y0; y <= y1; ++y) {
             for (double x = x0; x <= x1; ++x) {
-                if (!free(x, y)) return false;
+                if (!free(x, y)) {
+                    if (blocked != nullptr)
+                        *blocked = {static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)};
+                    return false;
+                }
             }
         }
         return true;
@@ -148,7 +193,11 @@ bool segment_is_free(const Grid& grid, Point a, Point b, const MotionModel& moti
     const int sx = dx > 0.0 ? 1 : -1, sy = dy > 0.0 ? 1 : -1;
     std::int32_t cx = static_cast<std::int32_t>(dx > 0.0 ? std::ceil(px) - 1.0 : std::floor(px));
     std::int32_t cy = static_cast<std::int32_t>(dy > 0.0 ? std::ceil(py) - 1.0 : std::floor(py));
-    if (!grid.is_free({cx, cy})) return false;
+    const auto stop_at = [blocked](Cell c) {
+        if (blocked != nullptr) *blocked = c;
+        return false;
+    };
+    if (!grid.is_free({cx, cy})) return stop_at({cx, cy});
     const double adx = std::abs(dx), ady = std::abs(dy);
     double nx = dx > 0.0 ? (cx + 1.0) - px : px - cx;
     double ny = dy > 0.0 ? (cy + 1.0) - py : py - cy;
@@ -170,9 +219,10 @@ bool segment_is_free(const Grid& grid, Point a, Point b, const MotionModel& moti
             nx += 1.0;
             ny += 1.0;
         }
-        if (!grid.is_free({cx, cy})) return false;
+        if (!grid.is_free({cx, cy})) return stop_at({cx, cy});
     }
 }
+}  // namespace
 
 std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path,
                               const KeepClearance& keep) {
@@ -196,6 +246,27 @@ std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path
     std::vector<Point> kept{raw[0]};
     std::size_t k = 0;
     std::size_t prev = n;  // none
+    // Blocked cells that ended recent walks. The candidates from one vertex fan out over
+    // neighbouring cells, so most of the refused ones cross a wall cell already found: a
+    // candidate crossing one of these is refused without a walk (the walk would enter it).
+    constexpr std::size_t kWitnesses = 4;
+    std::array<Cell, kWitnesses> witness{};
+    std::size_t witnesses = 0, next_witness = 0;
+    const auto visible = [&](std::size_t from, std::size_t to) {
+        for (std::size_t w = 0; w < witnesses; ++w)
+            if (crosses_cell(path[from], path[to], witness[w])) return false;
+        Cell blocked{-1, -1};
+        if (!walk_is_free(problem.grid, raw[from], raw[to], problem.motion, &blocked)) {
+            if (blocked.x >= 0) {
+                witness[next_witness] = blocked;
+                next_witness = (next_witness + 1) % kWitnesses;
+                witnesses = std::min(witnesses + 1, kWitnesses);
+            }
+            return false;
+        }
+        return !keep.active() ||
+               segment_keeps_clearance(*keep.obstacles, raw[from], raw[to], keep.radius);
+    };
     while (k + 1 < n) {
         std::size_t j = n - 1;
         for (; j > k + 1; --j) {
@@ -207,7 +278,7 @@ std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path
                     continue;
                 }
             }
-            if (segment_ok(problem, raw[k], raw[j], keep)) break;
+            if (visible(k, j)) break;
         }
         kept.push_back(raw[j]);
         prev = k;

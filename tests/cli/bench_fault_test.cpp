@@ -132,6 +132,7 @@ std::map<std::string, json> runs_by_key(const fs::path& file, std::size_t* lines
         json det = j;
         det["stats"].erase("runtime_ms");
         det["stats"].erase("setup_ms");
+        for (const char* phase : {"load_ms", "smooth_ms", "metrics_ms"}) det["stats"].erase(phase);
         det.erase("cold_runtime_ms");  // which runs warm up depends on the workers' order
         EXPECT_TRUE(by_key.emplace(j.at("key").dump(), det).second)
             << file << ":" << i + 1 << ": run listed twice: " << j.at("key").dump();

@@ -101,6 +101,11 @@ TEST_F(Cli, JsonResultFollowsTheSchema) {
          {"runtime_ms", "expansions", "iterations", "ant_steps", "best_found_at_iteration"}) {
         EXPECT_TRUE(doc.at("stats").contains(key)) << key;
     }
+    // The phases around the planner: present, as numbers of milliseconds.
+    for (const char* key : {"setup_ms", "load_ms", "smooth_ms", "metrics_ms"}) {
+        ASSERT_TRUE(doc.at("stats").at(key).is_number()) << key;
+        EXPECT_GE(doc.at("stats").at(key).get<double>(), 0.0) << key;
+    }
     for (const char* key : {"waypoints", "smoothed_metrics", "trace"}) {
         EXPECT_TRUE(doc.contains(key)) << key;
     }

@@ -246,10 +246,9 @@ TEST(TimeBudgetMap, AnExpiredBudgetLeavesTheMapIncomplete) {
     options.stop = &stop;
     const PlanningMap map = load_planning_map(test::map_path("movingai/maze512-1-0.map"), options);
     EXPECT_TRUE(stop.has_fired());
-    EXPECT_EQ(clock.reads, 2u);  // the reader's first poll: nothing inflated, no field
+    EXPECT_EQ(clock.reads, 2u);  // the reader's first poll: nothing inflated
     EXPECT_FALSE(map.complete);
     EXPECT_EQ(map.grid.size(), 0);  // no grid is allocated once the budget has ended
-    EXPECT_EQ(map.clearance.width(), 0);
 }
 
 // Every reader polls as it reads (a large map's file takes longer to read and parse than a

@@ -32,7 +32,7 @@ Figures measure(const std::string& file, double w, int count) {
     const PlanningMap map = load_planning_map(test::map_path(file), options);
     EXPECT_FALSE(map.costs.empty());
     RunOptions run;
-    run.clearance = &map.clearance;
+    run.clearance_from = &map.original;
     run.near_distance = near_distance_cells(map);
     Figures f;
     auto astar = make_planner("astar");

@@ -59,6 +59,7 @@ std::string saco_stdout(const std::string& args, const std::string& cwd,
 json without_timings(json doc) {
     doc["stats"].erase("runtime_ms");
     doc["stats"].erase("setup_ms");
+    for (const char* phase : {"load_ms", "smooth_ms", "metrics_ms"}) doc["stats"].erase(phase);
     return doc;
 }
 

@@ -43,7 +43,7 @@ TEST(SmoothingClearance, TheOfficeKeepsTheRobotRadius) {
         for (const SmoothMode mode : {SmoothMode::Prune, SmoothMode::Curve}) {
             RunOptions before;
             before.smoothing = mode;
-            before.clearance = &map.clearance;
+            before.clearance_from = &map.original;
             RunOptions now = before;
             now.keep = {&map.original, map.inflate};
             const PlanReport old_report = run_planner(*astar, p, {}, before);

@@ -1,6 +1,7 @@
 #pragma once
 // Path metrics, computed outside the planners and the same way for all of them (Eqs. 6-9).
 
+#include <cstddef>
 #include <optional>
 #include <span>
 #include <string>
@@ -10,6 +11,7 @@
 #include "saco/core/cost_layer.hpp"
 #include "saco/core/problem.hpp"
 #include "saco/map/distance_field.hpp"
+#include "saco/map/local_clearance.hpp"
 
 namespace saco {
 
@@ -39,14 +41,40 @@ inline constexpr double kStraightToleranceDeg = 1e-6;
 /// Eq. 8: the angle (degrees, 0..180) between segments a->b and b->c; 0 if either is empty.
 double turn_angle_deg(Point a, Point b, Point c);
 
+/// Where the metrics read the clearance from: a whole DistanceField, a LocalClearance (the
+/// sampled cells only; the same values), or nothing (null).
+class ClearanceSource {
+  public:
+    ClearanceSource() = default;
+    ClearanceSource(std::nullptr_t) {}
+    ClearanceSource(const DistanceField* field) : field_(field) {}
+    ClearanceSource(const LocalClearance* local) : local_(local) {}
+
+    /// A source that is given and whose map has an obstacle.
+    bool has_obstacles() const {
+        return field_ != nullptr ? field_->has_obstacles()
+                                 : local_ != nullptr && local_->has_obstacles();
+    }
+    /// As DistanceField::squared_at; -1 without a source.
+    long long squared_at(Cell c) const {
+        return field_ != nullptr   ? field_->squared_at(c)
+               : local_ != nullptr ? local_->squared_at(c)
+                                   : -1;
+    }
+
+  private:
+    const DistanceField* field_ = nullptr;
+    const LocalClearance* local_ = nullptr;
+};
+
 /// Metrics of a polyline. Repeated points are skipped. `field` may be null (no clearance).
 /// Clearance of a polyline is sampled every 0.1 cell along each segment, using the field value
 /// of the cell that contains the sample.
 /// `near_distance` > 0 (cells) also measures near_length: each 0.1-cell step counts when the
 /// sample that ends it has a field value <= near_distance.
-PathMetrics compute_metrics(std::span<const Point> points, const DistanceField* field = nullptr,
+PathMetrics compute_metrics(std::span<const Point> points, ClearanceSource field = {},
                             double near_distance = 0.0);
-PathMetrics compute_metrics(std::span<const Cell> cells, const DistanceField* field = nullptr,
+PathMetrics compute_metrics(std::span<const Cell> cells, ClearanceSource field = {},
                             double near_distance = 0.0);
 
 std::vector<Point> to_points(std::span<const Cell> cells);

@@ -45,8 +45,12 @@ struct PlanReport {
 /// What run_planner does around the planner.
 struct RunOptions {
     SmoothMode smoothing = SmoothMode::None;
-    /// The field min_clearance is read from; null: no clearance figure.
+    /// The field min_clearance is read from; null: `clearance_from`'s, else no clearance figure.
     const DistanceField* clearance = nullptr;
+    /// The obstacles (the map as read) whose clearance the metrics compute for the path's cells
+    /// only (LocalClearance, the same values as a DistanceField of them), when `clearance` is
+    /// null; null: no clearance figure.
+    const Grid* clearance_from = nullptr;
     /// The clearance the smoothing keeps (the map as read and the margin; KeepClearance).
     KeepClearance keep;
     /// The map as read (before inflation). Given: a start or goal that is free in it but

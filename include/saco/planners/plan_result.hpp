@@ -49,6 +49,14 @@ std::string_view to_string(StopReason reason);
 struct SearchStats {
     double runtime_ms = 0.0;
     double setup_ms = 0.0;  ///< part of runtime_ms spent on per-query tables before the search
+    /// Outside runtime_ms, the phases around the planner (docs/performance.md, "Where a query's
+    /// time goes"): reading and preparing the map (load_planning_map: the read, the inflation,
+    /// the cost layer; for a map loaded once and reused, that one load's time), ...
+    double load_ms = 0.0;
+    /// ... smoothing the path (prune or curve; 0 without smoothing) ...
+    double smooth_ms = 0.0;
+    /// ... and the metrics of the raw and the smoothed path (their clearance included).
+    double metrics_ms = 0.0;
     std::uint64_t region_cells = 0;  ///< cells the search may use (colony: the corridor), 0 = n/a
     std::uint64_t expansions = 0;    ///< nodes expanded (graph search) or cells entered (ants)
     std::uint64_t generated = 0;     ///< successors pushed to the open list

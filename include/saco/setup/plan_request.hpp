@@ -222,7 +222,8 @@ struct EndpointHandling {
 /// smoothing keeps the margin (map.inflate) from the map as read (KeepClearance). An endpoint
 /// inside the margin escapes it (run_planner's RunOptions::escape_through) with a warning in
 /// report.warnings naming the point and the route's length, or, with InMargin::Refuse, is a
-/// ConfigError.
+/// ConfigError. The metrics' clearance is that of the path's cells in the map as read
+/// (LocalClearance); the stats carry map.load_ms.
 PlanReport plan_on_map(const PlanningMap& map, Planner& planner, const Problem& problem,
                        const PlanContext& context, SmoothMode smoothing,
                        const EndpointHandling& endpoints = {});

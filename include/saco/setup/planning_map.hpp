@@ -43,7 +43,7 @@ struct PlanningMapOptions {
     /// Not empty: a ROS yaml costmap's image must lie inside this folder (MapReadOptions::
     /// image_folder's rule, for the costmap: a server's folder of the costmap's yaml).
     std::string costmap_image_folder;
-    /// Polled by the readers, the inflation and the clearance field (null: none). When it is
+    /// Polled by the readers and the inflation (null: none). When it is
     /// reached there, the map comes back incomplete (stop->has_fired()): plan nothing on it.
     const StopCondition* stop = nullptr;
 };
@@ -55,10 +55,9 @@ inline bool has_cost_layer(const PlanningMapOptions& o) {
 
 struct PlanningMap {
     std::string file;
-    std::string format;       ///< "matrix", "movingai", "ros", "pgm", "png" or "scene"
-    Grid original;            ///< obstacles as read (scene: after the first expansion)
-    Grid grid;                ///< what planners see: original inflated by the margin
-    DistanceField clearance;  ///< distance to the original obstacles, for min_clearance
+    std::string format;  ///< "matrix", "movingai", "ros", "pgm", "png" or "scene"
+    Grid original;       ///< obstacles as read (scene: after the first expansion)
+    Grid grid;           ///< what planners see: original inflated by the margin
     /// Per-cell Nav2 costs (empty: none). When present, `grid` also blocks its cells of cost
     /// 253 and 254, and its 255 cells unless the map's unknown cells are free.
     CostLayer costs;
@@ -83,6 +82,8 @@ struct PlanningMap {
     bool complete = true;
     std::int32_t cut_width = 0;
     std::int32_t cut_height = 0;
+    /// The time load_planning_map took (ms): the read, the inflation and the cost layer.
+    double load_ms = 0.0;
     /// The map's size: the grid's, or the declared one of a read cut short.
     std::int32_t width() const { return complete ? grid.width() : cut_width; }
     std::int32_t height() const { return complete ? grid.height() : cut_height; }

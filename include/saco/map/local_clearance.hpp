@@ -1,0 +1,41 @@
+#pragma once
+// Exact clearance of the cells a query asks about, computed on demand: the same squared
+// distances as DistanceField without the transform of the whole map.
+
+#include <cstdint>
+#include <optional>
+#include <unordered_map>
+
+#include "saco/core/grid.hpp"
+
+namespace saco {
+
+/// For a cell, the squared Euclidean distance (in cells) from its centre to the centre of the
+/// nearest blocked cell of `obstacles`, exactly DistanceField::squared_at's value (0 on blocked
+/// cells; -1 outside the map and on a map without obstacles), found by searching the rows
+/// outward from the cell (a row further than the best distance so far is not read) and
+/// remembered per cell. A query costs about the square of the cell's clearance in cells / 8,
+/// so the cells of one path cost what the path touches, not the map's size. Holds a reference
+/// to `obstacles`, which must outlive it; not safe to share between threads (the memo): one per
+/// query.
+class LocalClearance {
+  public:
+    explicit LocalClearance(const Grid& obstacles) : grid_(&obstacles) {}
+
+    std::int32_t width() const { return grid_->width(); }
+    std::int32_t height() const { return grid_->height(); }
+    bool has_obstacles() const;
+    /// Squared distance, exact integer; -1 when the map has no obstacle or c is outside it.
+    long long squared_at(Cell c) const;
+    /// Distance to the nearest blocked cell centre; nullopt as squared_at's -1.
+    std::optional<double> at(Cell c) const;
+
+  private:
+    long long search(Cell c) const;
+
+    const Grid* grid_;
+    mutable std::optional<bool> has_obstacles_;
+    mutable std::unordered_map<CellIndex, long long> memo_;
+};
+
+}  // namespace saco
