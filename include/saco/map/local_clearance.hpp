@@ -31,11 +31,14 @@ class LocalClearance {
     std::optional<double> at(Cell c) const;
 
   private:
-    long long search(Cell c) const;
+    /// The squared distance, known to be in lower..upper (kNone-like LLONG_MAX: no bound).
+    long long search(Cell c, long long lower, long long upper) const;
 
     const Grid* grid_;
     mutable std::optional<bool> has_obstacles_;
     mutable std::unordered_map<CellIndex, long long> memo_;
+    mutable Cell last_{-2, -2};  ///< the cell asked last and its squared distance
+    mutable long long last_sq_ = -1;
 };
 
 }  // namespace saco
