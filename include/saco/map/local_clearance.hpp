@@ -14,8 +14,9 @@ namespace saco {
 /// nearest blocked cell of `obstacles`, exactly DistanceField::squared_at's value (0 on blocked
 /// cells; -1 outside the map and on a map without obstacles), found by searching the rows
 /// outward from the cell (a row further than the best distance so far is not read) and
-/// remembered per cell. A query costs about the square of the cell's clearance in cells / 8,
-/// so the cells of one path cost what the path touches, not the map's size. Holds a reference
+/// remembered per cell. Next to the cell asked before, only the ring of distances its value
+/// allows is read in each row: the cells of a path cost about their clearance each in rows,
+/// not the map's size. Holds a reference
 /// to `obstacles`, which must outlive it; not safe to share between threads (the memo): one per
 /// query.
 class LocalClearance {
