@@ -62,6 +62,7 @@ json without_timings(json doc) {
     // A cached map is warm: the server's first jps plan on it builds the jump table.
     doc["stats"].erase("precompute_ms");
     doc["stats"].erase("precompute_bytes");
+    for (const char* phase : {"load_ms", "smooth_ms", "metrics_ms"}) doc["stats"].erase(phase);
     return doc;
 }
 

@@ -49,6 +49,14 @@ std::string_view to_string(StopReason reason);
 struct SearchStats {
     double runtime_ms = 0.0;
     double setup_ms = 0.0;  ///< part of runtime_ms spent on per-query tables before the search
+    /// Outside runtime_ms, the phases around the planner (docs/performance.md, "Where a query's
+    /// time goes"): reading and preparing the map (load_planning_map: the read, the inflation,
+    /// the cost layer; for a map loaded once and reused, that one load's time), ...
+    double load_ms = 0.0;
+    /// ... smoothing the path (prune or curve; 0 without smoothing) ...
+    double smooth_ms = 0.0;
+    /// ... and the metrics of the raw and the smoothed path (their clearance included).
+    double metrics_ms = 0.0;
     /// Time spent building per-map tables that later queries on the map reuse (a warm map,
     /// PlanContext::warm: jps's jump distances), NOT part of runtime_ms; 0 when none was built.
     double precompute_ms = 0.0;
