@@ -68,10 +68,10 @@ struct BestPath {
     int turn_units = 0;
 };
 
-/// Bytes per row (8 float weights, its cell, its explicit index) and per explicit row (8 tau
-/// and 8 deposits as doubles, its row, its live flag).
+/// Bytes per row (8 float weights, its cell, its explicit index) and per explicit row (8 tau,
+/// 8 deposits and 8 eta^beta as doubles, its row, its live flag).
 inline constexpr double kRowBytes = 8 * sizeof(float) + 4 + 4;
-inline constexpr double kExplicitRowBytes = 8 * 2 * sizeof(double) + 4 + 1;
+inline constexpr double kExplicitRowBytes = 8 * 3 * sizeof(double) + 4 + 1;
 
 struct Engine {
     explicit Engine(const ColonyConfig& c) : cfg(c) {}
@@ -215,6 +215,10 @@ struct Engine {
     std::vector<std::int32_t> explicit_row;  // explicit index -> row
     std::vector<double> tau;                 // explicit x 8
     std::vector<double> dtau;                // explicit x 8: deposits of the current update
+    // explicit x 8: eta_row of the row, computed once at its first deposit. A refresh reads it
+    // instead of recomputing eta^beta: under the local update (saco-paper) every step of every
+    // ant refreshes a row, and eta_row cost more than the walk itself.
+    std::vector<double> eta_ex;
     // The explicit rows the sweep visits: a row whose update left every edge unchanged and that
     // received no deposit is at a fixed point of Eqs. 15 / 20 (the update is a function of tau
     // and dtau alone), so it leaves the list until a deposit brings it back.
@@ -222,7 +226,14 @@ struct Engine {
     std::vector<std::uint8_t> is_live;     // per explicit row
     std::vector<std::uint32_t> live_kept;  // per sweep block: live rows it kept
     void reset_pheromone();
-    double tau_pow(double t) const;
+    double tau_pow(double t) const {
+        const double a = cfg.alpha;
+        if (a == 1.0) return t;
+        if (a == 2.0) return t * t;
+        if (a == 3.0) return t * t * t;
+        if (a == 0.0) return 1.0;
+        return det_pow(t, a);
+    }
     double update_rule(double t, double d) const;  // Eq. 15 or Eq. 20, with its guards
     std::int32_t materialise(std::int32_t row);
     void refresh_weights(std::int32_t ex);

@@ -9,15 +9,6 @@
 
 namespace saco::aco::detail {
 
-double Engine::tau_pow(double t) const {
-    const double a = cfg.alpha;
-    if (a == 1.0) return t;
-    if (a == 2.0) return t * t;
-    if (a == 3.0) return t * t * t;
-    if (a == 0.0) return 1.0;
-    return det_pow(t, a);
-}
-
 // Eq. 15 capped at tau_max, or Eqs. 20-21 clamped to [tau_min, tau_max] (heuristics.hpp).
 // With AdjustWhere::Deposited an edge without a deposit takes Eq. 15 instead: tau* lifts only
 // the edges the ants marked, so the others fall away from them and the trail shows.
@@ -49,6 +40,7 @@ void Engine::reset_pheromone() {
     explicit_row.clear();
     tau.clear();
     dtau.clear();
+    eta_ex.clear();
     live.clear();
     is_live.clear();
 }
@@ -59,6 +51,8 @@ std::int32_t Engine::materialise(std::int32_t row) {
     explicit_of[static_cast<std::size_t>(row)] = ex;
     tau.insert(tau.end(), 8, tau_bg);
     dtau.insert(dtau.end(), 8, 0.0);
+    eta_ex.insert(eta_ex.end(), 8, 0.0);
+    eta_row(row_cell[static_cast<std::size_t>(row)], eta_ex.data() + eta_ex.size() - 8);
     is_live.push_back(0);
     return ex;
 }
@@ -66,16 +60,24 @@ std::int32_t Engine::materialise(std::int32_t row) {
 void Engine::refresh_weights(std::int32_t ex) {
     const auto base = static_cast<std::size_t>(ex) * 8;
     const auto row = static_cast<std::size_t>(explicit_row[static_cast<std::size_t>(ex)]);
-    const std::int32_t u = row_cell[row];
-    // eta^beta is recomputed rather than stored: only rows whose pheromone changed come here.
-    double raw[8] = {};
-    eta_row(u, raw);
-    double top = 0.0;
-    for (unsigned m = mask[static_cast<std::size_t>(u)]; m != 0; m &= m - 1) {
-        const int d = std::countr_zero(m);
-        raw[d] *= tau_pow(tau[base + d]);
-        top = std::max(top, raw[d]);
+    const unsigned moves = mask[static_cast<std::size_t>(row_cell[row])];
+    const double* eta = eta_ex.data() + base;
+    const double* t = tau.data() + base;
+    // All eight edges without branches (the common exponents unrolled): an edge that is no
+    // legal move weighs 0, and 0 changes neither the largest value nor the others' quotients.
+    double raw[8];
+    const auto fill = [&](auto pow) {
+        for (int d = 0; d < 8; ++d) raw[d] = ((moves >> d) & 1u) ? eta[d] * pow(t[d]) : 0.0;
+    };
+    if (cfg.alpha == 2.0) {
+        fill([](double x) { return x * x; });
+    } else if (cfg.alpha == 1.0) {
+        fill([](double x) { return x; });
+    } else {
+        fill([this](double x) { return tau_pow(x); });
     }
+    double top = 0.0;
+    for (int d = 0; d < 8; ++d) top = std::max(top, raw[d]);
     float* w = weight.data() + row * 8;
     for (int d = 0; d < 8; ++d) w[d] = top > 0.0 ? static_cast<float>(raw[d] / top) : 0.0f;
 }
