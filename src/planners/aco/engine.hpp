@@ -234,7 +234,15 @@ struct Engine {
         if (a == 0.0) return 1.0;
         return det_pow(t, a);
     }
-    double update_rule(double t, double d) const;  // Eq. 15 or Eq. 20, with its guards
+    // Eq. 15 capped at tau_max, or Eqs. 20-21 clamped to [tau_min, tau_max] (heuristics.hpp).
+    // With AdjustWhere::Deposited an edge without a deposit takes Eq. 15 instead: tau* lifts
+    // only the edges the ants marked, so the others fall away from them and the trail shows.
+    // Inline: the sweep calls it for every live edge of every iteration.
+    double update_rule(double t, double d) const {
+        if (cfg.rule == PheromoneRule::Adjusted && (cfg.adjust == AdjustWhere::Every || d != 0.0))
+            return adjusted_update(t, d, cfg.rho, cfg.tau_min, cfg.tau_max);
+        return std::min(cfg.tau_max, classic_update(t, d, cfg.rho, cfg.tau_min));
+    }
     std::int32_t materialise(std::int32_t row);
     void refresh_weights(std::int32_t ex);
     void make_live(std::int32_t ex) {

@@ -9,15 +9,6 @@
 
 namespace saco::aco::detail {
 
-// Eq. 15 capped at tau_max, or Eqs. 20-21 clamped to [tau_min, tau_max] (heuristics.hpp).
-// With AdjustWhere::Deposited an edge without a deposit takes Eq. 15 instead: tau* lifts only
-// the edges the ants marked, so the others fall away from them and the trail shows.
-double Engine::update_rule(double t, double d) const {
-    if (cfg.rule == PheromoneRule::Adjusted && (cfg.adjust == AdjustWhere::Every || d != 0.0))
-        return adjusted_update(t, d, cfg.rho, cfg.tau_min, cfg.tau_max);
-    return std::min(cfg.tau_max, classic_update(t, d, cfg.rho, cfg.tau_min));
-}
-
 void Engine::reset_pheromone() {
     const std::size_t rows = row_cell.size();
     tau_bg = cfg.tau0;

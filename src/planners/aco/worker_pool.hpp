@@ -25,14 +25,16 @@ inline void cpu_relax() {
 }
 
 // A fixed set of workers created once per run() (so once per plan() call, not per iteration).
-// run(count, job) runs job(begin, end, thread) over ranges that cover 0..count-1 once. Ranges
-// are claimed guided-style: a claim takes 1/(2 x threads) of what is left, so the first claims
-// are large (few atomic operations per iteration) and the last ones are single items (a core
-// that finishes early waits for at most one ant, not for a block of a dozen: with 100 ants in
-// 8 fixed blocks the tail cost ~10% of a 40x40 iteration). Ranges are claimed from a ticket
-// that carries the dispatch generation: the caller (thread 0) works too and waits only for
-// ranges already claimed, never for a worker that was not scheduled in time (a late worker finds
-// a stale generation and goes back to waiting).
+// run(count, job) runs job(begin, end, thread) over items that cover 0..count-1 once. Each
+// thread owns a contiguous share of the items (thread t the t-th of n equal shares) and claims
+// them one at a time from its share's counter, a cache line of its own, so claiming costs a
+// local atomic and no line moves between the cores while both have work; a thread whose share is
+// done takes single items from the others' shares, so the tail is at most one ant. (Claims from
+// one shared ticket moved its line between the cores at every claim, about twenty a dispatch
+// with the guided sizes it needed for balance.) Each counter carries the dispatch generation:
+// the caller (thread 0) works too and waits only for items already claimed, never for a worker
+// that was not scheduled in time (a late worker finds a stale generation and goes back to
+// waiting; the caller takes its share meanwhile).
 // Waits spin (pause) while they are short, as they are when each thread has a core: the gap
 // between dispatches on the paper's maps is a few microseconds, an iteration ~70 us, and a futex
 // wake-up costs as much. A wait over kCallerSpinSeconds means a thread is not running, usually
@@ -49,7 +51,8 @@ class WorkerPool {
     /// silently takes another shape than asked (its result would be the same at any count).
     explicit WorkerPool(int threads)
         : n_(threads),
-          oversubscribed_(static_cast<unsigned>(threads) > std::thread::hardware_concurrency()) {
+          oversubscribed_(static_cast<unsigned>(threads) > std::thread::hardware_concurrency()),
+          shares_(static_cast<std::size_t>(std::max(1, threads))) {
         try {
             workers_.reserve(static_cast<std::size_t>(std::max(0, n_ - 1)));
             for (int t = 1; t < n_; ++t) workers_.emplace_back([this, t] { loop(t); });
@@ -74,13 +77,19 @@ class WorkerPool {
             return;
         }
         generation_ = (generation_ + 1) & kGenMask;
-        job_ = &job;
-        call_ = [](void* j, std::uint32_t begin, std::uint32_t end, int t) {
+        hand_.job = &job;
+        hand_.call = [](void* j, std::uint32_t begin, std::uint32_t end, int t) {
             (*static_cast<Job*>(j))(begin, end, t);
         };
         done_.store(0, std::memory_order_relaxed);
-        ticket_.store(generation_ << 40 | std::uint64_t{count} << 20, std::memory_order_release);
-        dispatch_.fetch_add(1);  // seq_cst: ordered before the read of sleeping_ below
+        const auto n = static_cast<std::uint64_t>(n_);
+        for (std::uint64_t b = 0; b < n; ++b) {
+            const std::uint64_t begin = count * b / n;
+            const std::uint64_t end = count * (b + 1) / n;
+            shares_[b].state.store(generation_ << 40 | end << 20 | begin,
+                                   std::memory_order_release);
+        }
+        hand_.dispatch.fetch_add(1);  // seq_cst: ordered before the read of sleeping_ below
         if (sleeping_.load() > 0) {
             { std::lock_guard<std::mutex> lock(mutex_); }
             wake_.notify_all();
@@ -111,7 +120,7 @@ class WorkerPool {
   private:
     void stop() {
         quit_.store(true);
-        dispatch_.fetch_add(1);
+        hand_.dispatch.fetch_add(1);
         { std::lock_guard<std::mutex> lock(mutex_); }
         wake_.notify_all();
         for (auto& w : workers_) w.join();
@@ -130,36 +139,39 @@ class WorkerPool {
         }
     }
 
-    // The ticket alone decides: a range is claimed by a successful CAS on an open ticket of this
-    // generation, so job_ and call_ are read only while the caller waits for that range. Returns
-    // the number of items this thread ran; workers publish theirs in done_.
+    // The counters alone decide: an item is claimed by a successful CAS on an open counter of
+    // this generation, so the job is read only while the caller waits for that item. Own share
+    // first, then the others' in turn. Returns the number of items this thread ran; workers
+    // publish theirs in done_.
     std::uint32_t work(std::uint64_t gen, int t) {
         std::uint32_t ran = 0;
-        std::uint64_t cur = ticket_.load(std::memory_order_acquire);
-        const auto share = static_cast<std::uint64_t>(2 * n_);
-        for (;;) {
-            const std::uint64_t begin = cur & kField;
-            const std::uint64_t count = (cur >> 20) & kField;
-            if ((cur >> 40) != gen || begin >= count) break;
-            const std::uint64_t take = std::max<std::uint64_t>(1, (count - begin) / share);
-            if (!ticket_.compare_exchange_weak(cur, cur + take, std::memory_order_acq_rel,
-                                               std::memory_order_acquire))
-                continue;
-            // An exception (std::bad_alloc) must not leave a worker's thread function: it would
-            // end the process. The first is kept for the caller; the ranges left are counted
-            // as done without running, so the caller's wait ends.
-            if (!failed_.load(std::memory_order_relaxed)) {
-                try {
-                    call_(job_, static_cast<std::uint32_t>(begin),
-                          static_cast<std::uint32_t>(begin + take), t);
-                } catch (...) {
-                    std::lock_guard<std::mutex> lock(mutex_);
-                    if (!failed_.load()) error_ = std::current_exception();
-                    failed_.store(true);
+        for (int i = 0; i < n_; ++i) {
+            std::atomic<std::uint64_t>& share =
+                shares_[static_cast<std::size_t>((t + i) % n_)].state;
+            std::uint64_t cur = share.load(std::memory_order_acquire);
+            for (;;) {
+                const std::uint64_t next = cur & kField;
+                const std::uint64_t end = (cur >> 20) & kField;
+                if ((cur >> 40) != gen || next >= end) break;
+                if (!share.compare_exchange_weak(cur, cur + 1, std::memory_order_acq_rel,
+                                                 std::memory_order_acquire))
+                    continue;
+                // An exception (std::bad_alloc) must not leave a worker's thread function: it
+                // would end the process. The first is kept for the caller; the items left are
+                // counted as done without running, so the caller's wait ends.
+                if (!failed_.load(std::memory_order_relaxed)) {
+                    try {
+                        hand_.call(hand_.job, static_cast<std::uint32_t>(next),
+                                   static_cast<std::uint32_t>(next + 1), t);
+                    } catch (...) {
+                        std::lock_guard<std::mutex> lock(mutex_);
+                        if (!failed_.load()) error_ = std::current_exception();
+                        failed_.store(true);
+                    }
                 }
+                ++ran;
+                cur = share.load(std::memory_order_acquire);
             }
-            ran += static_cast<std::uint32_t>(take);
-            cur = ticket_.load(std::memory_order_acquire);
         }
         if (t != 0 && ran > 0) {
             done_.fetch_add(ran);  // seq_cst: ordered before the read of caller_waiting_
@@ -175,7 +187,7 @@ class WorkerPool {
         std::uint64_t seen = 0;
         for (;;) {
             const double t0 = steady_seconds();
-            for (int spins = 1; dispatch_.load(std::memory_order_acquire) == seen; ++spins) {
+            for (int spins = 1; hand_.dispatch.load(std::memory_order_acquire) == seen; ++spins) {
                 pause(spins, 2048);
                 if ((spins & 63) == 0) {
                     const double waited = steady_seconds() - t0;
@@ -183,16 +195,17 @@ class WorkerPool {
                     if (waited > kCallerSpinSeconds) std::this_thread::yield();
                 }
             }
-            if (dispatch_.load(std::memory_order_acquire) == seen) {
+            if (hand_.dispatch.load(std::memory_order_acquire) == seen) {
                 std::unique_lock<std::mutex> lock(mutex_);
                 sleeping_.fetch_add(1);
-                wake_.wait(lock, [&] { return dispatch_.load() != seen; });
+                wake_.wait(lock, [&] { return hand_.dispatch.load() != seen; });
                 sleeping_.fetch_sub(1);
             }
-            seen = dispatch_.load(std::memory_order_acquire);
+            seen = hand_.dispatch.load(std::memory_order_acquire);
             if (quit_.load()) return;
-            // The ticket's generation tells whether this dispatch is still open.
-            const std::uint64_t gen = ticket_.load(std::memory_order_acquire) >> 40;
+            // The own share's generation tells whether this dispatch is still open.
+            const std::uint64_t gen =
+                shares_[static_cast<std::size_t>(t)].state.load(std::memory_order_acquire) >> 40;
             work(gen, t);
         }
     }
@@ -211,19 +224,26 @@ class WorkerPool {
     std::condition_variable wake_;
     std::condition_variable finished_;  // the caller's sleep at the end of a dispatch
     std::uint64_t generation_ = 0;      // written by the caller only
-    // The caller writes the ticket, the workers claim from it and count into done_: separate
-    // cache lines, so claiming does not invalidate the line the caller polls.
-    alignas(64) std::atomic<std::uint64_t> dispatch_{0};
-    alignas(64) std::atomic<std::uint64_t> ticket_{0};  // generation << 40 | count << 20 | next
+    // The line the workers spin on carries the job too: a dispatch moves one line to a waiting
+    // core for the signal and the job, then each thread's share (its own line) and done_.
+    struct alignas(64) Handoff {
+        std::atomic<std::uint64_t> dispatch{0};
+        // Published by the seq_cst increment of dispatch (after the shares' release stores),
+        // read by a thread after claiming an item.
+        void* job = nullptr;
+        void (*call)(void*, std::uint32_t, std::uint32_t, int) = nullptr;
+    };
+    struct alignas(64) Share {
+        std::atomic<std::uint64_t> state{0};  // generation << 40 | end << 20 | next
+    };
+    Handoff hand_;
+    std::vector<Share> shares_;
     alignas(64) std::atomic<std::uint32_t> done_{0};
     alignas(64) std::atomic<int> sleeping_{0};
     std::atomic<bool> caller_waiting_{false};
     std::atomic<bool> quit_{false};
     std::atomic<bool> failed_{false};  // a job threw in this dispatch
     std::exception_ptr error_;         // its exception, written under mutex_
-    // Published by the release store of ticket_, read by workers after claiming a task.
-    void* job_ = nullptr;
-    void (*call_)(void*, std::uint32_t, std::uint32_t, int) = nullptr;
 };
 
 }  // namespace saco::aco::detail
