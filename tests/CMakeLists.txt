@@ -31,8 +31,8 @@ endforeach()
 target_link_libraries(memory_estimate_test PRIVATE PNG::PNG)
 # saco serve's HTTP request parser (src/serve/http_parser.cpp).
 target_link_libraries(http_parser_test PRIVATE saco_http_parser)
-# The private search primitives (src/search).
-foreach(t bucket_queue_test far_apart_test)
+# The private search primitives (src/search; the colony's pool, src/planners/aco).
+foreach(t bucket_queue_test far_apart_test aco_worker_pool_test)
   target_link_libraries(${t} PRIVATE saco_layer_search)
 endforeach()
 foreach(kind contract golden property realmap)
