@@ -27,9 +27,10 @@ inline void cpu_relax() {
 // A fixed set of workers created once per run() (so once per plan() call, not per iteration).
 // run(count, job) runs job(begin, end, thread) over items that cover 0..count-1 once. Each
 // thread owns a contiguous share of the items (thread t the t-th of n equal shares) and claims
-// them one at a time from its share's counter, a cache line of its own, so claiming costs a
-// local atomic and no line moves between the cores while both have work; a thread whose share is
-// done takes single items from the others' shares, so the tail is at most one ant. (Claims from
+// them in shrinking blocks (an eighth of what is left) from its share's counter, a cache line of
+// its own, so claiming costs a local atomic and no line moves between the cores while both have
+// work; a thread whose share is done takes single items from the others' shares, so the tail is
+// at most the owner's last block, itself a few ants. (Claims from
 // one shared ticket moved its line between the cores at every claim, about twenty a dispatch
 // with the guided sizes it needed for balance.) Each counter carries the dispatch generation:
 // the caller (thread 0) works too and waits only for items already claimed, never for a worker
@@ -153,7 +154,11 @@ class WorkerPool {
                 const std::uint64_t next = cur & kField;
                 const std::uint64_t end = (cur >> 20) & kField;
                 if ((cur >> 40) != gen || next >= end) break;
-                if (!share.compare_exchange_weak(cur, cur + 1, std::memory_order_acq_rel,
+                // From the own share an eighth of what is left (a few local claims per share);
+                // from another's one item, so that its owner is never left waiting for a block.
+                const std::uint64_t take =
+                    i == 0 ? std::max<std::uint64_t>(1, (end - next) / 8) : 1;
+                if (!share.compare_exchange_weak(cur, cur + take, std::memory_order_acq_rel,
                                                  std::memory_order_acquire))
                     continue;
                 // An exception (std::bad_alloc) must not leave a worker's thread function: it
@@ -162,14 +167,14 @@ class WorkerPool {
                 if (!failed_.load(std::memory_order_relaxed)) {
                     try {
                         hand_.call(hand_.job, static_cast<std::uint32_t>(next),
-                                   static_cast<std::uint32_t>(next + 1), t);
+                                   static_cast<std::uint32_t>(next + take), t);
                     } catch (...) {
                         std::lock_guard<std::mutex> lock(mutex_);
                         if (!failed_.load()) error_ = std::current_exception();
                         failed_.store(true);
                     }
                 }
-                ++ran;
+                ran += static_cast<std::uint32_t>(take);
                 cur = share.load(std::memory_order_acquire);
             }
         }
