@@ -129,7 +129,7 @@ bool crosses_cell(Cell p, Cell q, Cell c) {
     };
     const auto less = [](Frac a, Frac b) { return a.num * b.den < b.num * a.den; };
     Frac lo{0, 1}, hi{1, 1};
-    for (const auto [o, d, centre] :
+    for (const auto& [o, d, centre] :
          {std::tuple{px, dx, 2LL * c.x}, std::tuple{py, dy, 2LL * c.y}}) {
         if (d == 0) {
             if (!(centre - 1 < o && o < centre + 1)) return false;
