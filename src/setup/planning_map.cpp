@@ -133,10 +133,9 @@ double estimate_run_memory(std::int64_t width, std::int64_t height, std::int64_t
     double peak = read_bytes;
     double held = kGridBytesPerCell * cells;
     if (plan.planning_map) {
-        // The lower envelope of the clearance field's passes: a few arrays of the longer side.
+        // The lower envelope of a distance transform's passes: a few arrays of the longer side.
         const double envelope = 32.0 * (static_cast<double>(width) + static_cast<double>(height));
-        peak = std::max(
-            {peak, kInflationBytesPerCell * cells, kClearanceBytesPerCell * cells + envelope});
+        peak = std::max(peak, kInflationBytesPerCell * cells);
         held = kLoadedMapBytesPerCell * cells;
         if (plan.cost_layer) {
             // The inflation layer's distance transform runs with the loaded map held.

@@ -186,8 +186,10 @@ TEST(RunMemory, GrowsWithTheMapTheReadAndThePlanner) {
             last = e;
         }
     }
-    // A loaded map holds its grids and the clearance field, and the planner comes on top.
-    EXPECT_GE(estimate_run_memory(1000, 1000, 0, 0.0, none), kClearanceBytesPerCell * 1e6);
+    // A loaded map holds its grids, and the planner comes on top; no whole-map clearance field
+    // is counted (the metrics compute the path's cells only).
+    EXPECT_GE(estimate_run_memory(1000, 1000, 0, 0.0, none), kInflationBytesPerCell * 1e6);
+    EXPECT_LT(estimate_run_memory(1000, 1000, 0, 0.0, none), kClearanceBytesPerCell * 1e6);
     EXPECT_GT(estimate_run_memory(1000, 1000, 0, 0.0, with_astar),
               kLoadedMapBytesPerCell * 1e6 + astar->memory_estimate({1000, 1000}, ctx) - 1.0);
     // The colony's rows grow with the free cells.

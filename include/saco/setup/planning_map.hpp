@@ -95,13 +95,13 @@ struct PlanningMap {
 };
 
 /// Working memory per map cell of the stages after the read (docs/hardening.md, "Resource
-/// limits and time budgets"). A loaded PlanningMap: the grid as read, the inflated grid, the
-/// unknown mask and the clearance field's squared distances (8).
-inline constexpr double kLoadedMapBytesPerCell = 11.0;
+/// limits and time budgets"). A loaded PlanningMap: the grid as read, the inflated grid and the
+/// unknown mask (the metrics' clearance is computed for the path's cells only: LocalClearance).
+inline constexpr double kLoadedMapBytesPerCell = 3.0;
 /// inflate(): the grid as read and the unknown mask, the inflated copy, the column distances (4).
 inline constexpr double kInflationBytesPerCell = 7.0;
-/// The clearance field (DistanceField): both grids and the mask, its squared distances (8) and
-/// its column pass (8).
+/// A whole-map distance transform (DistanceField, which Nav2's inflation layer runs over the
+/// lethal cells): both grids and the mask, its squared distances (8) and its column pass (8).
 inline constexpr double kClearanceBytesPerCell = 19.0;
 /// A cost layer (one byte a cell), held beside the loaded map.
 inline constexpr double kCostLayerBytesPerCell = 1.0;
@@ -112,7 +112,7 @@ inline constexpr double kPictureModuleBytes = 16.0 * 1024 * 1024;
 
 /// What a run does once its map is read, for estimate_run_memory.
 struct RunMemoryPlan {
-    /// load_planning_map (the inflated copy, the clearance field); false: read_map alone, the
+    /// load_planning_map (the inflated copy); false: read_map alone, the
     /// grid held while planning (saco scen).
     bool planning_map = true;
     /// The planner's working memory on a width x height map of at least free_cells free cells
@@ -127,8 +127,8 @@ struct RunMemoryPlan {
 
 /// The run's peak working memory, in bytes, on a width x height map of at least free_cells free
 /// cells, given the reader's own peak read_bytes (the file held, the grid, the masks, decode
-/// buffers): held_bytes plus the largest stage of reading, inflation, the clearance field and
-/// planning (the loaded map, the planner's estimate, the picture). Grows with each argument.
+/// buffers): held_bytes plus the largest stage of reading, inflation, a cost layer's distance
+/// transform and planning (the loaded map, the planner's estimate, the picture). Grows with each argument.
 double estimate_run_memory(std::int64_t width, std::int64_t height, std::int64_t free_cells,
                            double read_bytes, const RunMemoryPlan& plan);
 
