@@ -221,18 +221,18 @@ TEST(RunMemory, APlannerOverTheLimitAloneGivesItsOwnMessage) {
         EXPECT_NE(std::string(e.what()).find("astar: needs about"), std::string::npos) << e.what();
     }
     // Under the planner's limit but not the run's: the run's message, naming the map and size.
-    // A* on 1000 x 1000: 34 MB; with the loaded map (11 MB) over 40 MiB.
-    ctx.limits.max_memory_bytes = 40 << 20;
+    // A* on 1000 x 1000: 34 MB; with the loaded map (3 MB) over 34 MiB.
+    ctx.limits.max_memory_bytes = 34 << 20;
     plan.planner = planner_memory(*astar, ctx, {}, {});
     const MemoryBudget run = run_memory_budget(ctx.limits.max_memory_bytes, plan);
-    EXPECT_LT(astar->memory_estimate({1000, 1000}, ctx), 40 * kMiB);
+    EXPECT_LT(astar->memory_estimate({1000, 1000}, ctx), 34 * kMiB);
     try {
         run.check(1000, 1000, 0, 0.0, "m.map");
         FAIL() << "not refused";
     } catch (const LimitError& e) {
         const std::string m = e.what();
         EXPECT_EQ(m.rfind("m.map: a 1000x1000 map needs about", 0), 0u) << m;
-        EXPECT_NE(m.find("over the limit of 40 MiB"), std::string::npos) << m;
+        EXPECT_NE(m.find("over the limit of 34 MiB"), std::string::npos) << m;
     }
 }
 
