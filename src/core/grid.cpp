@@ -1,6 +1,7 @@
 #include "saco/core/grid.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -23,11 +24,17 @@ void check_grid_size(std::int64_t width, std::int64_t height, std::int64_t max_c
     }
 }
 
+std::uint64_t detail::take_revision_block() {
+    static std::atomic<std::uint64_t> blocks{1};  // block 0 would hold revision 0
+    return blocks.fetch_add(1, std::memory_order_relaxed) * kRevisionBlock;
+}
+
 Grid::Grid(std::int32_t width, std::int32_t height) {
     check_grid_size(width, height, kHardMaxCells);
     width_ = width;
     height_ = height;
     blocked_.assign(static_cast<std::size_t>(size()), 0);
+    revision_ = detail::next_revision();
 }
 
 Grid::Grid(std::int32_t width, std::int32_t height, std::vector<std::uint8_t> cells) {
@@ -39,6 +46,7 @@ Grid::Grid(std::int32_t width, std::int32_t height, std::vector<std::uint8_t> ce
                                     std::to_string(width) + "x" + std::to_string(height) + " grid");
     for (auto& c : cells) c = c != 0 ? 1 : 0;
     blocked_ = std::move(cells);
+    revision_ = detail::next_revision();
 }
 
 std::int64_t Grid::blocked_count() const {

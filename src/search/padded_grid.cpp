@@ -9,6 +9,8 @@ bool PaddedGrid::assign(const Grid& grid, WorkPoll* poll) {
     const std::int32_t h = grid.height();
     pitch_ = w + 2;
     ++version_;
+    source_width_ = -1;  // the cache's source is no longer what the tables hold
+    source_moves_ = false;
     const auto rows = static_cast<std::size_t>(h + 2);
     const auto pitch = static_cast<std::size_t>(pitch_);
     for (int d = 0; d < kNumDirections; ++d) offset_[d] = kDy[d] * pitch_ + kDx[d];
@@ -29,10 +31,7 @@ bool PaddedGrid::assign(const Grid& grid, WorkPoll* poll) {
 }
 
 bool PaddedGrid::assign_cached(const Grid& grid, const MotionModel& motion, WorkPoll* poll) {
-    // A byte compare of the source costs far less than rebuilding the tables.
-    if (source_moves_ && source_motion_ == motion && source_width_ == grid.width() &&
-        source_ == grid.data())
-        return true;
+    if (source_moves_ && source_motion_ == motion && same_source(grid)) return true;
     if (!assign_cells_cached(grid, poll)) return false;
     source_moves_ = false;  // not cached until the masks are complete
     if (!compute_moves(motion, masks_, poll)) return false;
@@ -42,12 +41,22 @@ bool PaddedGrid::assign_cached(const Grid& grid, const MotionModel& motion, Work
 }
 
 bool PaddedGrid::assign_cells_cached(const Grid& grid, WorkPoll* poll) {
-    if (source_width_ == grid.width() && source_ == grid.data()) return true;
+    if (same_source(grid)) return true;
     source_width_ = -1;  // not cached until the copy is complete
     source_moves_ = false;
     if (!assign(grid, poll)) return false;
     source_ = grid.data();
     source_width_ = grid.width();
+    source_revision_ = grid.revision();
+    return true;
+}
+
+bool PaddedGrid::same_source(const Grid& grid) {
+    if (source_width_ != grid.width() || source_.size() != grid.data().size()) return false;
+    if (grid.revision() != 0 && grid.revision() == source_revision_) return true;
+    // Another grid, or one changed in place: a byte compare costs far less than a rebuild.
+    if (source_ != grid.data()) return false;
+    source_revision_ = grid.revision();
     return true;
 }
 

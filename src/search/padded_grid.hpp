@@ -76,11 +76,15 @@ class PaddedGrid {
     std::uint8_t cached_moves(std::int32_t i) const { return masks_[static_cast<std::size_t>(i)]; }
 
   private:
+    /// `grid` is the one the cached copy was made from (same revision, else same bytes).
+    bool same_source(const Grid& grid);
+
     std::int32_t pitch_ = 0;
     std::uint64_t version_ = 0;
     std::vector<std::uint8_t> masks_;
     std::vector<std::uint8_t> source_;  // the grid the tables were built from
     std::int32_t source_width_ = -1;
+    std::uint64_t source_revision_ = 0;  // the source's Grid::revision (0: compare the bytes)
     MotionModel source_motion_{};
     bool source_moves_ = false;  // masks_ holds the moves of source_motion_
     std::array<std::int32_t, 8> offset_{};
