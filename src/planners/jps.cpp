@@ -9,6 +9,7 @@
 #endif
 
 #include "jps_plus.hpp"
+#include "jump_path.hpp"
 #include "saco/planners/astar.hpp"
 #include "saco/planners/registry.hpp"
 #include "saco/planners/turn_astar.hpp"
@@ -434,24 +435,7 @@ void search(JumpPointSearch::Workspace& ws, const Problem& problem, const PlanCo
         }
     }
 
-    if (found && ws.g[goal] > problem.constraints.max_length + 1e-9) {
-        result.status = PlanStatus::NoPath;  // Eq. 4: the shortest path is over the range limit
-    } else if (found) {
-        result.status = PlanStatus::Solved;
-        result.cost = ws.g[goal];
-        // Jump points back to the start, each segment expanded to its cells.
-        std::vector<Cell> path;
-        for (std::int32_t v = goal; ws.parent[v] != -1; v = ws.parent[v]) {
-            const std::int32_t step = jumper.offset(ws.arrival[v]);
-            for (std::int32_t c = v; c != ws.parent[v]; c -= step) path.push_back(pg.cell(c));
-        }
-        path.push_back(problem.start);
-        std::reverse(path.begin(), path.end());
-        result.path = std::move(path);
-    } else {
-        result.status =
-            result.stop_reason == StopReason::Completed ? PlanStatus::NoPath : PlanStatus::NotFound;
-    }
+    detail::finish_jump_search(found, ws, pg, jumper, goal, problem, result);
 }
 
 bool needs_fallback(const MotionModel& motion, const Constraints& constraints) {

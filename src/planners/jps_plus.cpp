@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "jump_path.hpp"
 #include "search/lazy_array.hpp"
 #include "search/open_entry.hpp"
 #include "search/padded_grid.hpp"
@@ -343,23 +344,7 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
         }
     }
 
-    if (found && ws.g[goal] > problem.constraints.max_length + 1e-9) {
-        result.status = PlanStatus::NoPath;  // Eq. 4: the shortest path is over the range limit
-    } else if (found) {
-        result.status = PlanStatus::Solved;
-        result.cost = ws.g[goal];
-        std::vector<Cell> path;
-        for (std::int32_t v = goal; ws.parent[v] != -1; v = ws.parent[v]) {
-            const std::int32_t step = jumper.offset(ws.arrival[v]);
-            for (std::int32_t c = v; c != ws.parent[v]; c -= step) path.push_back(pg.cell(c));
-        }
-        path.push_back(problem.start);
-        std::reverse(path.begin(), path.end());
-        result.path = std::move(path);
-    } else {
-        result.status =
-            result.stop_reason == StopReason::Completed ? PlanStatus::NoPath : PlanStatus::NotFound;
-    }
+    detail::finish_jump_search(found, ws, pg, jumper, goal, problem, result);
     result.stats.runtime_ms = (steady_seconds() - t0 - pre_s) * 1000.0;
     return result;
 }
