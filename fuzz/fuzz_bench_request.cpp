@@ -93,7 +93,6 @@ PlanningMap stub_load_map(const std::string& path, const PlanningMapOptions& opt
         throw ConfigError("the fuzz stub reads matrix, movingai and scene files only");
     }
     map.grid = map.inflate > 0.0 ? inflate(map.original, map.inflate, rule) : map.original;
-    map.clearance = DistanceField(map.original);
     return map;
 }
 

@@ -23,7 +23,6 @@ const PlanningMap& small_map() {
         m.original = Grid(12, 10);
         for (std::int32_t y = 0; y < 8; ++y) m.original.set_blocked({6, y});
         m.grid = m.original;
-        m.clearance = DistanceField(m.original);
         return m;
     }();
     return map;
