@@ -304,6 +304,60 @@ TEST(PixelClassTable, AValueAboveMaxvalIsStillRefusedWhereItIs) {
     }
 }
 
+// --- checksums ------------------------------------------------------------------------------
+
+/// The length of the data of `png`'s first IDAT chunk, and where that data starts.
+std::pair<std::size_t, std::size_t> idat_of(const std::string& png) {
+    const std::size_t type = png.find("IDAT");
+    std::size_t size = 0;
+    for (std::size_t i = type - 4; i < type; ++i)
+        size = size << 8 | static_cast<unsigned char>(png[i]);
+    return {type + 4, size};
+}
+
+/// `png` with the byte at `at` of its IDAT chunk's data XOR-ed with `mask`; the chunk's CRC-32
+/// (over its type and data) recomputed when `fix_crc`.
+std::string with_idat_byte(std::string png, std::size_t at, unsigned char mask, bool fix_crc) {
+    const auto [data, size] = idat_of(png);
+    png[data + at] = static_cast<char>(png[data + at] ^ mask);
+    if (fix_crc) {
+        std::string crc;
+        put32(crc,
+              static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(&png[data - 4]),
+                                               static_cast<uInt>(size + 4))));
+        png.replace(data + size, 4, crc);
+    }
+    return png;
+}
+
+TEST(PngChecksums, TheChunkCrcGuardsTheDataAndTheStreamsAdler32IsNotReadTwice) {
+    std::vector<Pixel> pixels;
+    for (std::uint32_t i = 0; i < 64; ++i) pixels.push_back({{i % 3 == 0 ? 0u : 254u}});
+    const std::string png = png_of(8, 8, 0, 8, pixels);
+    const std::size_t size = idat_of(png).second;
+    const OccupancyImage good = decode_png_occupancy(png, "m.png");
+    // A stream whose Adler-32 trailer (its last four bytes) is wrong while the chunk's CRC-32
+    // matches: the pixels are the ones the CRC vouches for.
+    const OccupancyImage adler =
+        decode_png_occupancy(with_idat_byte(png, size - 1, 0x5a, true), "m.png");
+    EXPECT_GT(good.grid.blocked_count(), 0);
+    EXPECT_TRUE(adler.grid == good.grid);
+    // Any byte changed after the CRC was written is refused: by zlib or the row filters when
+    // the stream no longer decodes, by the CRC-32 when it does (the trailer: nothing else reads
+    // it now).
+    for (const std::size_t at : {std::size_t{2}, size / 2, size - 4, size - 1}) {
+        try {
+            decode_png_occupancy(with_idat_byte(png, at, 0x01, false), "m.png");
+            FAIL() << "no error at byte " << at;
+        } catch (const ParseError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind("m.png: corrupt PNG: ", 0), 0u) << e.what();
+            if (at >= size - 4) {
+                EXPECT_STREQ(e.what(), "m.png: corrupt PNG: IDAT: CRC error");
+            }
+        }
+    }
+}
+
 // --- the bundled maps, as the per-pixel readers decoded them ---------------------------------
 
 std::uint64_t digest(const std::vector<std::uint8_t>& v) {
