@@ -17,6 +17,7 @@
 #include "saco/core/stop_condition.hpp"
 #include "saco/experiment/bench_lock.hpp"
 #include "saco/experiment/report.hpp"
+#include "saco/io/atomic_file.hpp"
 
 namespace saco::cli {
 namespace {
@@ -225,7 +226,12 @@ void add_bench_command(CLI::App& app, int& exit_code) {
                   "validate the request and print how many runs it has, run nothing")
         ->excludes(resume);
     cmd->add_flag("--quiet", args->quiet, "no progress bar, no summary on stdout");
-    cmd->callback([args, &exit_code] { exit_code = run_bench_command(*args); });
+    cmd->callback([args, &exit_code] {
+        // A bench's folder holds the results of long runs: each file is synced before it is
+        // renamed into place.
+        set_sync_outputs(true);
+        exit_code = run_bench_command(*args);
+    });
 }
 
 }  // namespace saco::cli

@@ -20,13 +20,19 @@ struct RandomArgs {
     RandomGridSpec spec;
     std::string out;
     std::string format;  // "", "matrix", "movingai"
+    bool fsync = false;
 };
 
 struct DamArgs {
     DamSpec spec;
     std::string scale = "30x20";
     std::string out;
+    bool fsync = false;
 };
+
+constexpr const char* kFsyncHelp =
+    "wait until the file is on the disk before it replaces its target (safe from a system "
+    "crash too; without it the replace is still atomic for any failure of saco)";
 
 bool ends_with(const std::string& s, const std::string& tail) {
     return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
@@ -76,7 +82,9 @@ void add_generate_command(CLI::App& app, int& exit_code) {
                      "draw) or movingai (.map, no header); default: movingai for a .map name, "
                      "else matrix")
         ->check(CLI::IsMember({"matrix", "movingai"}));
+    random->add_flag("--fsync", r->fsync, kFsyncHelp);
     random->callback([r, &exit_code] {
+        set_sync_outputs(r->fsync);
         check_output(r->out);
         const GeneratedGrid g = generate_random_grid(r->spec);
         const bool movingai =
@@ -105,7 +113,9 @@ void add_generate_command(CLI::App& app, int& exit_code) {
     dam->add_option("--rocks", d->spec.rocks, "rocks (default: one per 50 square metres)");
     dam->add_option("--logs", d->spec.logs, "logs (default: one per 150 square metres)");
     dam->add_option("--out", d->out, "the scene file to write ('-': standard output)")->required();
+    dam->add_flag("--fsync", d->fsync, kFsyncHelp);
     dam->callback([d, &exit_code] {
+        set_sync_outputs(d->fsync);
         parse_scale(d->scale, d->spec);
         check_output(d->out);
         const GeneratedScene g = generate_dam_scene(d->spec);

@@ -29,6 +29,7 @@ struct PlanArgs {
     std::string path_out;
     int picture_size = 1600;
     bool print_indices = false;
+    bool fsync = false;
 };
 
 std::string format_metrics(const PathMetrics& m) {
@@ -301,7 +302,14 @@ void add_plan_command(CLI::App& app, int& exit_code) {
                     "without a path, an empty path (no rows, a null geometry, no poses)")
         ->check(output_file());
     cmd->add_flag("--indices", args->print_indices, "print the path as the paper's cell indices");
-    cmd->callback([args, &exit_code] { exit_code = run_plan(*args); });
+    cmd->add_flag("--fsync", args->fsync,
+                  "wait until each output file is on the disk before it replaces its target "
+                  "(safe from a system crash too; without it the replace is still atomic for "
+                  "any failure of saco)");
+    cmd->callback([args, &exit_code] {
+        set_sync_outputs(args->fsync);
+        exit_code = run_plan(*args);
+    });
 }
 
 }  // namespace saco::cli

@@ -439,6 +439,13 @@ bool is_stdout(const std::string& path) {
 
 // --- AtomicOutput -------------------------------------------------------------------------------
 
+namespace {
+std::atomic<bool> g_sync_outputs{false};
+}  // namespace
+
+void set_sync_outputs(bool on) { g_sync_outputs.store(on, std::memory_order_relaxed); }
+bool sync_outputs() { return g_sync_outputs.load(std::memory_order_relaxed); }
+
 struct AtomicOutput::Impl {
     OutputTarget dest;
     std::string temp;  ///< File: the temporary file, until renamed
@@ -462,7 +469,7 @@ struct AtomicOutput::Impl {
         if (!buffer.drain()) fail_errno(dest, buffer.error());
         const int f = fd;
         fd = -1;
-        if (dest.kind == OutputKind::File) {
+        if (dest.kind == OutputKind::File && sync_outputs()) {
             if (::fsync(f) != 0) {
                 const int err = errno;
                 ::close(f);

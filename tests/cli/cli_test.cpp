@@ -122,6 +122,24 @@ TEST_F(Cli, WritesJsonAndPictures) {
     EXPECT_NE(slurp(path("r.svg")).find("<svg"), std::string::npos);
 }
 
+TEST_F(Cli, FsyncWritesTheSameFiles) {
+    const std::string args = "plan " + map("classic/classic20.txt") + " --planner astar --json ";
+    const CliRun plain = saco(args + path("a.json") + " --svg " + path("a.svg"));
+    const CliRun synced = saco(args + path("b.json") + " --svg " + path("b.svg") + " --fsync");
+    ASSERT_EQ(plain.code, 0) << plain.err;
+    ASSERT_EQ(synced.code, 0) << synced.err;
+    auto a = nlohmann::json::parse(slurp(path("a.json")));
+    auto b = nlohmann::json::parse(slurp(path("b.json")));
+    a.erase("stats");
+    b.erase("stats");
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(slurp(path("a.svg")), slurp(path("b.svg")));
+    const CliRun gen = saco("generate random --width 12 --height 9 --density 0.2 --out " +
+                            path("g.map") + " --fsync");
+    ASSERT_EQ(gen.code, 0) << gen.err;
+    EXPECT_EQ(slurp(path("g.map")).rfind("type octile", 0), 0u);
+}
+
 TEST_F(Cli, PictureSizeBoundsTheImageOfABigMap) {
     std::string rows;
     const std::string row = [] {

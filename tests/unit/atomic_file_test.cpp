@@ -152,6 +152,22 @@ TEST_F(OutputFileTest, RegularFileIsReplacedAtomicallyAndKeepsItsPermissions) {
     EXPECT_EQ(listing(), Names{"out.json"});  // no temporary file left
 }
 
+TEST_F(OutputFileTest, SyncedOrNotTheReplaceIsAtomicAndSyncIsAskedFor) {
+    EXPECT_FALSE(sync_outputs()) << "a one-shot query does not wait for the disk by default";
+    const std::string out = file("out.json");
+    for (const bool sync : {true, false}) {
+        set_sync_outputs(sync);
+        EXPECT_EQ(sync_outputs(), sync);
+        std::ofstream(out) << "old\n";
+        const ino_t before = stat_of(out).st_ino;
+        write_text(out, sync ? "synced\n" : "not synced\n");
+        EXPECT_EQ(read_all(out), sync ? "synced\n" : "not synced\n");
+        EXPECT_NE(stat_of(out).st_ino, before) << "not replaced by a rename";
+        EXPECT_EQ(listing(), Names{"out.json"});
+    }
+    set_sync_outputs(false);
+}
+
 TEST_F(OutputFileTest, NewFileGetsTheUmasksPermissions) {
     const mode_t mask = ::umask(022);
     write_text(file("new.txt"), "x");

@@ -76,6 +76,15 @@ void check_distinct_outputs(const std::vector<NamedOutput>& outputs);
 /// True when `path` is "-" or leads to this process's standard output (/dev/stdout).
 bool is_stdout(const std::string& path);
 
+/// Whether AtomicOutput::commit() waits for a File's bytes to reach the disk (fsync) before
+/// the rename, for every output of this process from now on (default: off). Off, the replace
+/// is still atomic for every failure of the process (killed, out of memory, a write error): the
+/// target is the old file or the whole new one; on, it is so after a crash of the system too.
+/// The wait costs a one-shot query more than its planning (8 ms a file on this project's VMs),
+/// so it is asked for (`saco plan --fsync`, `saco generate ... --fsync`; a bench always).
+void set_sync_outputs(bool on);
+bool sync_outputs();
+
 /// One output being written. For a File, a temporary file beside the (resolved) target that
 /// commit() renames over it and the destructor removes if commit() was not reached; otherwise
 /// the destination itself, opened for writing (no O_TRUNC, no O_CREAT). A FIFO's open waits for
@@ -93,8 +102,8 @@ class AtomicOutput {
     std::ostream& stream();
     /// Writes `bytes` now. Throws IoError on failure.
     void write(std::string_view bytes);
-    /// Flushes and closes; a File is synced and renamed over its target. Throws IoError on any
-    /// failure (and the temporary file is removed).
+    /// Flushes and closes; a File is synced (when sync_outputs()) and renamed over its target.
+    /// Throws IoError on any failure (and the temporary file is removed).
     void commit();
 
   private:
