@@ -13,6 +13,7 @@
 #include <iostream>
 #include <new>
 #include <string>
+#include <iterator>
 #include <utility>
 #include <vector>
 
@@ -154,14 +155,19 @@ int run(int argc, char** argv) {
         "limits, 1 error (one 'error: ...' line on stderr); saco bench: 130 / 143 interrupted "
         "by SIGINT / SIGTERM (completed runs kept: saco bench --resume DIR).");
     int exit_code = kExitFound;
-    add_plan_command(app, exit_code);
-    add_scen_command(app, exit_code);
-    add_planners_command(app, exit_code);
-    add_bench_command(app, exit_code);
-    add_serve_command(app, exit_code);
-    add_generate_command(app, exit_code);
+    const std::pair<const char*, void (*)(CLI::App&, int&)> adders[] = {
+        {"plan", add_plan_command},         {"scen", add_scen_command},
+        {"planners", add_planners_command}, {"bench", add_bench_command},
+        {"serve", add_serve_command},       {"generate", add_generate_command}};
+    const std::string first = argc > 1 ? argv[1] : "-";
+    // A command named first is the only one parsed: its options alone are built (building all
+    // six commands' options was a third of a one-shot query's start-up).
+    const bool named = std::any_of(std::begin(adders), std::end(adders),
+                                   [&](const auto& a) { return first == a.first; });
+    for (const auto& [name, add] : adders) {
+        if (!named || first == name) add(app, exit_code);
+    }
     try {
-        const std::string first = argc > 1 ? argv[1] : "-";
         const std::vector<std::string> commands = subcommand_names(app);
         if (first.empty() || (first[0] != '-' && std::find(commands.begin(), commands.end(),
                                                            first) == commands.end())) {
