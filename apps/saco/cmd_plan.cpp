@@ -228,7 +228,9 @@ int run_plan(const PlanArgs& a) {
     const PlanOutcome outcome = run_plan_request(setup, map, *planner, &stop);
     const PlanReport& report = outcome.report;
     for (const std::string& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    const nlohmann::json doc = plan_document(outcome, map);
+    // Its large arrays apart: their text is written straight from the numbers.
+    const PlanDocument parts = plan_document_parts(outcome, map);
+    const nlohmann::json& doc = parts.head;
     const bool drawn = write_pictures(a, request, map, problem, report);
     if (path_out) {
         // Without a path, an empty path: a file from an earlier run must not pass for this one.
@@ -245,7 +247,9 @@ int run_plan(const PlanArgs& a) {
                         props);
     }
     if (!a.json_file.empty()) {
-        write_text_file(a.json_file, [&](std::ostream& o) { o << dump_json(doc, 1) << "\n"; });
+        std::string text = parts.text(1);
+        text.push_back('\n');
+        write_file(a.json_file, text);
     }
     if (!to_stdout) {
         print_summary(a, request, map, problem, report);

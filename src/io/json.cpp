@@ -6,6 +6,7 @@
 #include <iterator>
 #include <type_traits>
 
+#include "saco/io/json_text.hpp"
 #include "saco/io/version.hpp"
 #include "saco/metrics/path_metrics.hpp"
 #include "saco/smoothing/smoothing.hpp"
@@ -313,11 +314,11 @@ json map_size(std::int32_t given, std::int32_t grid) {
 }
 }  // namespace
 
-json plan_json(const RunDescription& run, const Problem& problem, const PlanReport& report) {
+PlanDocument plan_parts(const RunDescription& run, const Problem& problem,
+                        const PlanReport& report) {
     const PlanResult& r = report.result;
-    json path = json::array();
-    for (Cell c : r.path) path.push_back(to_json(c));
-    json doc;
+    PlanDocument out;
+    json& doc = out.head;
     doc["schema_version"] = kJsonSchemaVersion;
     doc["saco_version"] = std::string(version());
     doc["planner"] = run.planner;
@@ -344,42 +345,177 @@ json plan_json(const RunDescription& run, const Problem& problem, const PlanRepo
     doc["stop_reason"] = std::string(to_string(r.stop_reason));
     doc["diagnosis"] = r.diagnosis.empty() ? json(nullptr) : json(r.diagnosis);
     doc["warnings"] = report.warnings;
-    doc["path"] = std::move(path);
+    out.path = r.path;
     const std::int32_t h = problem.grid.height();
-    json path_map = json::array();
-    for (Cell c : r.path) {
-        const Point w = cell_to_world(run.frame, h, c);
-        path_map.push_back({json_number(w.x), json_number(w.y)});
-    }
-    doc["path_map"] = std::move(path_map);
+    out.path_map.reserve(r.path.size());
+    for (Cell c : r.path) out.path_map.push_back(cell_to_world(run.frame, h, c));
     doc["metrics"] =
         report.metrics ? metrics_json(*report.metrics, run.frame.resolution) : json(nullptr);
     doc["cost"] = r.solved() ? json_number(r.cost) : json(nullptr);
     doc["smoothing"] = std::string(to_string(report.smoothing));
-    if (report.smoothing == SmoothMode::None || !r.solved()) {
-        doc["waypoints"] = nullptr;
-    } else {
-        json wp = json::array();
-        for (Point p : report.waypoints) wp.push_back(to_json(p));
-        doc["waypoints"] = std::move(wp);
-    }
-    if (!r.solved() || (report.smoothing == SmoothMode::None && run.waypoint_spacing <= 0.0)) {
-        doc["waypoints_map"] = nullptr;
-    } else {
-        json wm = json::array();
-        for (const MapPose& p : map_poses(run.frame, h, output_waypoints(run, report)))
-            wm.push_back({json_number(p.x), json_number(p.y), json_number(p.yaw)});
-        doc["waypoints_map"] = std::move(wm);
-    }
+    out.has_waypoints = report.smoothing != SmoothMode::None && r.solved();
+    if (out.has_waypoints) out.waypoints = report.waypoints;
+    out.has_waypoints_map =
+        r.solved() && (report.smoothing != SmoothMode::None || run.waypoint_spacing > 0.0);
+    if (out.has_waypoints_map)
+        out.waypoints_map = map_poses(run.frame, h, output_waypoints(run, report));
     if (run.waypoint_spacing > 0.0) doc["waypoint_spacing_m"] = json_number(run.waypoint_spacing);
     doc["smoothed_metrics"] = report.smoothed_metrics
                                   ? metrics_json(*report.smoothed_metrics, run.frame.resolution)
                                   : json(nullptr);
     doc["stats"] = to_json(r.stats);
-    json trace = json::array();
-    for (const auto& t : r.trace) trace.push_back(to_json(t));
-    doc["trace"] = std::move(trace);
+    out.trace = r.trace;
+    return out;
+}
+
+json PlanDocument::tree() const {
+    json doc = head;
+    json p = json::array();
+    for (Cell c : path) p.push_back(to_json(c));
+    doc["path"] = std::move(p);
+    json pm = json::array();
+    for (Point w : path_map) pm.push_back({json_number(w.x), json_number(w.y)});
+    doc["path_map"] = std::move(pm);
+    if (has_waypoints) {
+        json wp = json::array();
+        for (Point q : waypoints) wp.push_back(to_json(q));
+        doc["waypoints"] = std::move(wp);
+    } else {
+        doc["waypoints"] = nullptr;
+    }
+    if (has_waypoints_map) {
+        json wm = json::array();
+        for (const MapPose& q : waypoints_map)
+            wm.push_back({json_number(q.x), json_number(q.y), json_number(q.yaw)});
+        doc["waypoints_map"] = std::move(wm);
+    } else {
+        doc["waypoints_map"] = nullptr;
+    }
+    json t = json::array();
+    for (const auto& tp : trace) t.push_back(to_json(tp));
+    doc["trace"] = std::move(t);
     return doc;
+}
+
+namespace {
+
+/// The large members, in the order of a json object's keys (std::less on the names).
+enum class Large { Path, PathMap, Trace, Waypoints, WaypointsMap };
+struct LargeMember {
+    std::string_view name;
+    Large which;
+};
+constexpr LargeMember kLarge[] = {{"path", Large::Path},
+                                  {"path_map", Large::PathMap},
+                                  {"trace", Large::Trace},
+                                  {"waypoints", Large::Waypoints},
+                                  {"waypoints_map", Large::WaypointsMap}};
+
+/// Two points a row, as to_json(Point) and path_map's rows; three for poses.
+void write_points(JsonTextWriter& w, const std::vector<Point>& points) {
+    w.begin_array();
+    for (const Point p : points) {
+        const double xy[2] = {p.x, p.y};
+        w.row(xy, 2);
+    }
+    w.end_array();
+}
+
+void write_large(JsonTextWriter& w, const PlanDocument& d, Large which) {
+    switch (which) {
+        case Large::Path:
+            w.begin_array();
+            for (const Cell c : d.path) {
+                const std::int32_t xy[2] = {c.x, c.y};
+                w.row(xy, 2);
+            }
+            w.end_array();
+            break;
+        case Large::PathMap:
+            write_points(w, d.path_map);
+            break;
+        case Large::Waypoints:
+            if (d.has_waypoints) {
+                write_points(w, d.waypoints);
+            } else {
+                w.null();
+            }
+            break;
+        case Large::WaypointsMap:
+            if (!d.has_waypoints_map) {
+                w.null();
+                break;
+            }
+            w.begin_array();
+            for (const MapPose& p : d.waypoints_map) {
+                const double pose[3] = {p.x, p.y, p.yaw};
+                w.row(pose, 3);
+            }
+            w.end_array();
+            break;
+        case Large::Trace:
+            // to_json(TracePoint)'s members in key order.
+            w.begin_array();
+            for (const TracePoint& t : d.trace) {
+                w.begin_object();
+                w.key("best_fitness");
+                w.value(t.best_fitness);
+                w.key("best_length");
+                if (t.best_length) {
+                    w.value(*t.best_length);
+                } else {
+                    w.null();
+                }
+                w.key("best_so_far_fitness");
+                w.value(t.best_so_far_fitness);
+                w.key("iteration");
+                w.value(t.iteration);
+                w.key("mean_fitness");
+                w.value(t.mean_fitness);
+                w.key("successful_ants");
+                w.value(t.successful_ants);
+                w.end_object();
+            }
+            w.end_array();
+            break;
+    }
+}
+
+}  // namespace
+
+std::string PlanDocument::text(int indent) const {
+    std::string out;
+    // About 20 bytes a number at indent 1: one reservation for the whole document.
+    const std::size_t numbers = 2 * path.size() + 2 * path_map.size() + 2 * waypoints.size() +
+                                3 * waypoints_map.size() + 6 * trace.size();
+    out.reserve(4096 + 24 * numbers);
+    JsonTextWriter w(out, indent);
+    w.begin_object();
+    // The head's members and the large ones merged in key order, as the tree holds them.
+    std::size_t next = 0;
+    const auto large_before = [&](std::string_view key) {
+        while (next < std::size(kLarge) && kLarge[next].name < key) {
+            w.key(kLarge[next].name);
+            write_large(w, *this, kLarge[next].which);
+            ++next;
+        }
+    };
+    for (const auto& [key, value] : head.items()) {
+        large_before(key);
+        w.key(key);
+        w.value(value);
+    }
+    while (next < std::size(kLarge)) {
+        w.key(kLarge[next].name);
+        write_large(w, *this, kLarge[next].which);
+        ++next;
+    }
+    w.end_object();
+    return out;
+}
+
+json plan_json(const RunDescription& run, const Problem& problem, const PlanReport& report) {
+    return plan_parts(run, problem, report).tree();
 }
 
 }  // namespace saco

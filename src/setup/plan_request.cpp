@@ -498,7 +498,12 @@ PlanOutcome run_plan_request(const PlanSetup& setup, const PlanningMap& map, Pla
 }
 
 json plan_document(const PlanOutcome& outcome, const PlanningMap& map) {
-    json doc = plan_json(outcome.run, outcome.problem(map.grid), outcome.report);
+    return plan_document_parts(outcome, map).tree();
+}
+
+PlanDocument plan_document_parts(const PlanOutcome& outcome, const PlanningMap& map) {
+    PlanDocument parts = plan_parts(outcome.run, outcome.problem(map.grid), outcome.report);
+    json& doc = parts.head;
     if (!outcome.iterations.is_null()) doc["iterations"] = outcome.iterations;
     if (map.costs.empty()) {
         doc["costs"] = nullptr;
@@ -516,7 +521,7 @@ json plan_document(const PlanOutcome& outcome, const PlanningMap& map) {
             {"costmap", map.costmap.empty() ? json(nullptr) : json(printable_path(map.costmap))},
             {"cost_travel_multiplier", json_number(outcome.cost_travel_multiplier)}};
     }
-    return doc;
+    return parts;
 }
 
 PlanRequest plan_request_from_json(const json& body) {

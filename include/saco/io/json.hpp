@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -137,7 +138,29 @@ nlohmann::json to_json(const SearchStats& s);
 nlohmann::json to_json(const TracePoint& t);
 nlohmann::json params_json(const ParamValues& params);
 
-/// The result document of one `saco plan` run.
+/// A result document with its large arrays ("path", "path_map", "waypoints", "waypoints_map",
+/// "trace") kept as numbers: text() writes them straight from the numbers, byte for byte what
+/// dump_json(tree()) writes, at a fraction of the cost of building and dumping their values.
+struct PlanDocument {
+    nlohmann::json head;          ///< every member but the large arrays
+    std::vector<Cell> path;       ///< "path": [x, y] cells
+    std::vector<Point> path_map;  ///< "path_map": the cells' centres in the map frame
+    bool has_waypoints = false;   ///< else "waypoints" is null
+    std::vector<Point> waypoints;
+    bool has_waypoints_map = false;  ///< else "waypoints_map" is null
+    std::vector<MapPose> waypoints_map;
+    std::vector<TracePoint> trace;
+
+    /// The whole document as a tree.
+    nlohmann::json tree() const;
+    /// dump_json(tree(), indent).
+    std::string text(int indent = -1) const;
+};
+
+/// The result document of one `saco plan` run, its large arrays apart.
+PlanDocument plan_parts(const RunDescription& run, const Problem& problem,
+                        const PlanReport& report);
+/// The result document of one `saco plan` run: plan_parts(...).tree().
 nlohmann::json plan_json(const RunDescription& run, const Problem& problem,
                          const PlanReport& report);
 

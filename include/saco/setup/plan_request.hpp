@@ -200,6 +200,9 @@ PlanOutcome run_plan_request(const PlanSetup& setup, const PlanningMap& map, Pla
 /// "inflation_radius", "cost_scaling_factor", "inscribed_radius" (map units; null for a cost
 /// image or an array), "costmap" (its path; null otherwise), "cost_travel_multiplier"}.
 nlohmann::json plan_document(const PlanOutcome& outcome, const PlanningMap& map);
+/// plan_document with its large arrays apart: what the document's text is written from
+/// (PlanDocument::text, byte for byte dump_json of plan_document).
+PlanDocument plan_document_parts(const PlanOutcome& outcome, const PlanningMap& map);
 
 /// The request of a POST /api/plan body (docs/viewer.md): the keys are PlanRequest's field
 /// names; "start" and "goal" are [x, y] (or "start_index", "goal_index"), "origin" [x, y] or
