@@ -621,7 +621,7 @@ class Server {
         return check_plan_request(r).map_options;
     }
 
-    json plan(const std::string& body) {
+    PlanDocument plan(const std::string& body) {
         const json body_json = parse_json(body, "plan request");
         PlanRequest request = plan_request_from_json(body_json);
         // The server's own limits: a request may lower them, not raise them.
@@ -668,7 +668,7 @@ class Server {
         const PlanOutcome outcome = run_plan_request(setup, *entry->map, *planner, &stop);
         // Only after a plan that ended normally: a LimitError or a stop leaves it unreturned.
         entry->give_back(key, std::move(planner));
-        return plan_document(outcome, *entry->map);
+        return plan_document_parts(outcome, *entry->map);
     }
 
     std::shared_ptr<const std::string> upload(const http::Request& req) {
@@ -939,7 +939,10 @@ void serve(const ViewerServerOptions& options) {
                     throw Forbidden(
                         "POST /api/plan takes Content-Type: application/json (the types a web "
                         "page may send to another site without asking are refused)");
-                return json_response(server.plan(req.body));
+                // The document's text straight from its numbers: dump()'s bytes.
+                http::Response r;
+                r.body = server.plan(req.body).text();
+                return r;
             }
             throw NotFound("no such page or API path");
         });
