@@ -43,6 +43,12 @@ struct Result {
         return *doc;
     }
     const PlanResult& result() const { return outcome.report.result; }
+    /// dump_json(document(), indent); without the document built, written straight from the
+    /// outcome's numbers (the same bytes, without building the path's values).
+    std::string text(int indent) const {
+        if (doc || !map) return dump_json(document(), indent);
+        return plan_document_parts(outcome, *planning).text(indent);
+    }
 };
 
 /// One key of the result document, without building the rest of it.
@@ -311,7 +317,7 @@ Result plan(Map& m, const py::dict& options) {
 }
 
 /// The state of a pickled Result: its document.
-std::string result_state(const Result& r) { return dump_json(r.document()); }
+std::string result_state(const Result& r) { return r.text(-1); }
 
 Result result_from_state(const std::string& text) {
     Result r;
@@ -429,7 +435,7 @@ void bind_plan(py::module_& m, MapClass& map_class) {
             "The document of saco plan --json as a dict.")
         // The bytes `saco plan --json FILE` writes.
         .def(
-            "to_json", [](const Result& r) { return dump_json(r.document(), 1) + "\n"; },
+            "to_json", [](const Result& r) { return r.text(1) + "\n"; },
             "The bytes saco plan --json FILE writes.")
         .def(py::pickle([](const Result& r) { return result_state(r); },
                         [](const std::string& state) { return result_from_state(state); }));
