@@ -1,7 +1,8 @@
 // A POST /api/plan body (plan_request_from_json, check_plan_request, run_plan_request): only saco
 // errors; an accepted request has every value in its documented range, and it plans on a small
 // map held in memory (its map name is not opened) within a short time budget, giving a document
-// whose status is one of the three and whose path, when solved, runs from start to goal.
+// whose status is one of the three and whose path, when solved, runs from start to goal; its
+// text, written from the numbers, is its tree's dump.
 
 #include <cmath>
 #include <string>
@@ -51,7 +52,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         small.request.threads = 1;
         const auto planner = small.make_planner();
         const PlanOutcome outcome = run_plan_request(small, small_map(), *planner, &stop);
+        const PlanDocument parts = plan_document_parts(outcome, small_map());
         const nlohmann::json doc = plan_document(outcome, small_map());
+        FUZZ_CHECK(parts.text() == dump_json(doc) && parts.text(1) == dump_json(doc, 1),
+                   "the document's text is not its dump");
         const std::string status = doc.at("status").get<std::string>();
         FUZZ_CHECK(status == "solved" || status == "no_path" || status == "not_found",
                    "unknown status");
