@@ -132,6 +132,7 @@ struct JumpPointSearch::Workspace {
     detail::LazyArray<std::uint8_t> arrival;  // direction a node was reached by (kNone: start)
     detail::LazyArray<std::uint32_t> stamp;   // 2*gen: seen this search; 2*gen+1: closed
     std::vector<OpenEntry> open;              // a binary heap under Later
+    std::vector<Cell> points;                 // the path's jump points (finish_jump_search)
     std::uint32_t gen = 0;
 
     /// False when `poll` fired during the set-up.
@@ -435,7 +436,7 @@ void search(JumpPointSearch::Workspace& ws, const Problem& problem, const PlanCo
         }
     }
 
-    detail::finish_jump_search(found, ws, pg, jumper, goal, problem, result);
+    detail::finish_jump_search(found, ws, pg, goal, problem, ws.points, result);
 }
 
 bool needs_fallback(const MotionModel& motion, const Constraints& constraints) {

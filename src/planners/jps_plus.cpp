@@ -148,6 +148,7 @@ struct JumpPlusSearch::Workspace {
     LazyArray<std::uint8_t> arrival;  // direction a node was reached by (kNone: start)
     LazyArray<std::uint32_t> stamp;   // 2*gen: seen this search; 2*gen+1: closed
     std::vector<OpenEntry> open;
+    std::vector<Cell> points;  // the path's jump points (finish_jump_search)
     std::uint32_t gen = 0;
 
     /// False when `poll` fired. A table built here is reported in `stats`.
@@ -344,7 +345,7 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
         }
     }
 
-    detail::finish_jump_search(found, ws, pg, jumper, goal, problem, result);
+    detail::finish_jump_search(found, ws, pg, goal, problem, ws.points, result);
     result.stats.runtime_ms = (steady_seconds() - t0 - pre_s) * 1000.0;
     return result;
 }

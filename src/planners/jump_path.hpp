@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 #include "saco/core/problem.hpp"
@@ -12,24 +13,43 @@
 
 namespace saco::detail {
 
-/// `ws` holds g, parent and arrival per padded cell; offset(d) is the padded index step of
-/// direction d.
-template <class Workspace, class Jumper>
-void finish_jump_search(bool found, const Workspace& ws, const PaddedGrid& pg, const Jumper& jumper,
-                        std::int32_t goal, const Problem& problem, PlanResult& result) {
+/// `ws` holds g and parent per padded cell; `points` is scratch kept by the caller (its capacity
+/// reused from query to query).
+template <class Workspace>
+void finish_jump_search(bool found, const Workspace& ws, const PaddedGrid& pg, std::int32_t goal,
+                        const Problem& problem, std::vector<Cell>& points, PlanResult& result) {
     if (found && ws.g[goal] > problem.constraints.max_length + 1e-9) {
         result.status = PlanStatus::NoPath;  // Eq. 4: the shortest path is over the range limit
     } else if (found) {
         result.status = PlanStatus::Solved;
         result.cost = ws.g[goal];
-        // Jump points back to the start, each segment expanded to its cells.
-        std::vector<Cell> path;
-        for (std::int32_t v = goal; ws.parent[v] != -1; v = ws.parent[v]) {
-            const std::int32_t step = jumper.offset(ws.arrival[v]);
-            for (std::int32_t c = v; c != ws.parent[v]; c -= step) path.push_back(pg.cell(c));
+        // The jump points from the goal back to the start (one division each), and the cells
+        // they span, so that the path is allocated once at its size and filled in order.
+        points.clear();
+        points.push_back(problem.goal);
+        std::size_t cells = 1;
+        for (std::int32_t v = goal; ws.parent[v] != -1;) {
+            v = ws.parent[v];
+            const Cell c = ws.parent[v] == -1 ? problem.start : pg.cell(v);
+            const Cell& next = points.back();
+            cells +=
+                static_cast<std::size_t>(std::max(std::abs(next.x - c.x), std::abs(next.y - c.y)));
+            points.push_back(c);
         }
-        path.push_back(problem.start);
-        std::reverse(path.begin(), path.end());
+        std::vector<Cell> path(cells);
+        Cell* out = path.data();
+        *out++ = points.back();
+        for (std::size_t i = points.size() - 1; i > 0; --i) {
+            // One straight or diagonal segment a -> b.
+            const Cell a = points[i], b = points[i - 1];
+            const std::int32_t sx = (b.x > a.x) - (b.x < a.x), sy = (b.y > a.y) - (b.y < a.y);
+            Cell c = a;
+            while (c != b) {
+                c.x += sx;
+                c.y += sy;
+                *out++ = c;
+            }
+        }
         result.path = std::move(path);
     } else {
         result.status =
