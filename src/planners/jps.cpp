@@ -436,7 +436,9 @@ void search(JumpPointSearch::Workspace& ws, const Problem& problem, const PlanCo
         }
     }
 
-    detail::finish_jump_search(found, ws, pg, goal, problem, ws.points, result);
+    detail::finish_jump_search(
+        found, found ? ws.g[goal] : 0.0, [&ws](std::int32_t v) { return ws.parent[v]; }, pg, goal,
+        problem, ws.points, result);
 }
 
 bool needs_fallback(const MotionModel& motion, const Constraints& constraints) {

@@ -143,13 +143,9 @@ struct JumpPlusSearch::Workspace {
     std::vector<std::int16_t> table;
     std::uint64_t table_version = ~std::uint64_t{0};
     CornerRule table_rule = CornerRule::NoCornerCutting;
-    LazyArray<double> g;
-    LazyArray<std::int32_t> parent;
-    LazyArray<std::uint8_t> arrival;  // direction a node was reached by (kNone: start)
-    LazyArray<std::uint32_t> stamp;   // 2*gen: seen this search; 2*gen+1: closed
-    std::vector<OpenEntry> open;
+    JumpNodes nodes;
+    JumpOpenList open;
     std::vector<Cell> points;  // the path's jump points (finish_jump_search)
-    std::uint32_t gen = 0;
 
     /// False when `poll` fired. A table built here is reported in `stats`.
     bool prepare(const Grid& map, const MotionModel& motion, WorkPoll& poll, SearchStats& stats) {
@@ -164,15 +160,7 @@ struct JumpPlusSearch::Workspace {
             stats.precompute_ms = (steady_seconds() - t0) * 1000.0;
             stats.precompute_bytes = table.size() * sizeof(std::int16_t);
         }
-        const auto n = static_cast<std::size_t>(grid.size());
-        if (stamp.size() != n || gen >= 0x7ffffff0u) {
-            g.reset_raw(n, true);
-            parent.reset_raw(n, true);
-            arrival.reset_raw(n, true);
-            stamp.reset_zero(n, true);
-            gen = 0;
-        }
-        ++gen;
+        nodes.begin(static_cast<std::size_t>(grid.size()));
         open.clear();
         return true;
     }
@@ -290,32 +278,30 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
     const std::int32_t goal = pg.index(problem.goal);
     const std::int32_t gx = problem.goal.x + 1, gy = problem.goal.y + 1;
     // From coordinates: a query divides an index once per expansion, not per successor.
-    const auto h = [&](std::int32_t x, std::int32_t y) {
-        const double ax = std::abs(x - gx), ay = std::abs(y - gy);
-        return ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax;
+    const auto h = [gx, gy](std::int32_t x, std::int32_t y) {
+        const std::int32_t ax = std::abs(x - gx), ay = std::abs(y - gy);
+        return static_cast<double>(std::max(ax, ay)) +
+               (kSqrt2 - 1.0) * static_cast<double>(std::min(ax, ay));
     };
     static constexpr std::int32_t kDx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
     static constexpr std::int32_t kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
     const TableJumper jumper(pg, ws.table.data(), problem.motion.corner, problem.goal);
-    const std::uint32_t seen = 2 * ws.gen, closed = seen + 1;
+    JumpNode* const nodes = ws.nodes.data();
+    const std::uint32_t open_mark = ws.nodes.open(), closed_mark = ws.nodes.closed();
+    JumpOpenList& open = ws.open;
 
-    ws.g[start] = 0.0;
-    ws.parent[start] = -1;
-    ws.arrival[start] = kNone;
-    ws.stamp[start] = seen;
-    ws.open.push_back({h(problem.start.x + 1, problem.start.y + 1), 0.0, start});
-    result.stats.generated = 1;
+    nodes[start] = {0.0, -1, open_mark << 4 | static_cast<std::uint32_t>(kNone)};
+    open.push({h(problem.start.x + 1, problem.start.y + 1), 0.0, start});
+    std::uint64_t expansions = 0, generated = 1;
     bool found = false;
     SearchPoll poll_stop(context.stop, kPollEvery);
     result.stop_reason = StopReason::Completed;
-    while (!ws.open.empty()) {
-        std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
-        const OpenEntry top = ws.open.back();
-        ws.open.pop_back();
-        const std::int32_t u = top.node();
-        if (ws.stamp[u] == closed) continue;  // a stale entry
-        ws.stamp[u] = closed;
-        ++result.stats.expansions;
+    while (!open.empty()) {
+        const std::int32_t u = open.pop().node();
+        JumpNode& nu = nodes[u];
+        if ((nu.mark >> 4) == closed_mark) continue;  // a stale entry
+        nu.mark |= 1u << 4;
+        ++expansions;
         if (u == goal) {
             found = true;
             break;
@@ -324,28 +310,30 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
             result.stop_reason = *why;
             break;
         }
-        const double gu = ws.g[u];
+        const double gu = nu.g;
         const std::int32_t ux = u % pitch, uy = u / pitch;
-        for (unsigned m = jumper.successors(u, ws.arrival[u]); m != 0; m &= m - 1) {
+        for (unsigned m = jumper.successors(u, static_cast<int>(nu.mark & 15u)); m != 0;
+             m &= m - 1) {
             const int d = std::countr_zero(m);
             const std::int32_t k = jumper.jump(u, ux, uy, d);
             if (k == 0) continue;
             const std::int32_t v = u + k * jumper.offset(d);
             const double gv = gu + static_cast<double>(k) * step_length(d);
-            const std::uint32_t sv = ws.stamp[v];
-            if (sv == closed) continue;
-            if (sv == seen && gv >= ws.g[v]) continue;
-            ws.stamp[v] = seen;
-            ws.g[v] = gv;
-            ws.parent[v] = u;
-            ws.arrival[v] = static_cast<std::uint8_t>(d);
-            ws.open.push_back({gv + h(ux + k * kDx[d], uy + k * kDy[d]), gv, v});
-            std::push_heap(ws.open.begin(), ws.open.end(), Later{});
-            ++result.stats.generated;
+            JumpNode& nv = nodes[v];
+            const std::uint32_t sv = nv.mark >> 4;
+            if (sv == closed_mark) continue;
+            if (sv == open_mark && gv >= nv.g) continue;
+            nv = {gv, u, open_mark << 4 | static_cast<std::uint32_t>(d)};
+            open.push({gv + h(ux + k * kDx[d], uy + k * kDy[d]), gv, v});
+            ++generated;
         }
     }
+    result.stats.expansions = expansions;
+    result.stats.generated = generated;
 
-    detail::finish_jump_search(found, ws, pg, goal, problem, ws.points, result);
+    detail::finish_jump_search(
+        found, found ? nodes[goal].g : 0.0, [nodes](std::int32_t v) { return nodes[v].parent; }, pg,
+        goal, problem, ws.points, result);
     result.stats.runtime_ms = (steady_seconds() - t0 - pre_s) * 1000.0;
     return result;
 }

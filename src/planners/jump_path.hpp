@@ -1,6 +1,7 @@
 #pragma once
-// The end of a jump point search, cold (jps.cpp) or over the jump table (jps_plus.cpp): the
-// result's status, cost and path, each jump expanded back to its grid cells.
+// What the two jump point searches, cold (jps.cpp) and over the jump table (jps_plus.cpp),
+// share: their per-cell records, their open list, and their end (the result's status, cost and
+// path, each jump expanded back to its grid cells).
 
 #include <algorithm>
 #include <cstdint>
@@ -9,28 +10,133 @@
 
 #include "saco/core/problem.hpp"
 #include "saco/planners/plan_result.hpp"
+#include "search/lazy_array.hpp"
+#include "search/open_entry.hpp"
 #include "search/padded_grid.hpp"
 
 namespace saco::detail {
 
-/// `ws` holds g and parent per padded cell; `points` is scratch kept by the caller (its capacity
-/// reused from query to query).
-template <class Workspace>
-void finish_jump_search(bool found, const Workspace& ws, const PaddedGrid& pg, std::int32_t goal,
-                        const Problem& problem, std::vector<Cell>& points, PlanResult& result) {
-    if (found && ws.g[goal] > problem.constraints.max_length + 1e-9) {
+/// One padded cell's search record, 16 bytes: a node's g, parent and state share a cache line,
+/// and a query starts without clearing them (the state names the query that wrote it).
+struct JumpNode {
+    double g;
+    std::int32_t parent;
+    /// query << 5 | closed << 4 | the direction the node was reached by (8: the start). Fields
+    /// other than mark are read only when mark names the current query.
+    std::uint32_t mark;
+};
+
+/// The records of a query's nodes and the query's number: mark >> 4 is open() or closed()
+/// for a node this query has reached, anything else for one it has not.
+class JumpNodes {
+  public:
+    /// Makes the records fit n padded cells and starts a new query. Records are cleared only
+    /// when the size changes or the query numbers run out (every 2^27 queries).
+    void begin(std::size_t n) {
+        if (nodes_.size() != n || query_ >= kLastQuery) {
+            nodes_.reset_zero(n, true);
+            query_ = 0;
+        }
+        ++query_;
+    }
+    JumpNode* data() { return nodes_.data(); }
+    const JumpNode& operator[](std::int32_t i) const { return nodes_[static_cast<std::size_t>(i)]; }
+    std::uint32_t open() const { return query_ << 1; }
+    std::uint32_t closed() const { return query_ << 1 | 1u; }
+
+  private:
+    static constexpr std::uint32_t kLastQuery = (1u << 27) - 1;
+    LazyArray<JumpNode> nodes_;
+    std::uint32_t query_ = 0;
+};
+
+/// The open list: OpenEntry under Later's total order, so it pops what a binary heap would, in
+/// the same order. Most entries a jump point search pushes are better than all it holds (the
+/// successors on the line to the goal have the same f and a higher g), so those wait in a small
+/// sorted front, popped from its end, and only the others go to the heap: every front entry is
+/// better than every heap entry. The storage is kept from query to query.
+class JumpOpenList {
+  public:
+    void clear() {
+        front_n_ = 0;
+        size_ = 0;
+    }
+    bool empty() const { return front_n_ == 0 && size_ == 0; }
+    void push(const OpenEntry& e) {
+        // Worse than some entry of the front, or than the heap's best: into the heap.
+        if (front_n_ > 0 ? Later{}(e, front_[0]) : size_ > 0 && Later{}(e, heap_[0])) {
+            heap_push(e);
+            return;
+        }
+        if (front_n_ == kFront) {
+            heap_push(front_[0]);  // the front's worst becomes the heap's best
+            std::copy(front_ + 1, front_ + kFront, front_);
+            --front_n_;
+        }
+        // Sorted from the worst (index 0) to the best (popped first).
+        std::size_t j = front_n_++;
+        for (; j > 0 && Later{}(e, front_[j - 1]); --j) front_[j] = front_[j - 1];
+        front_[j] = e;
+    }
+    OpenEntry pop() {
+        if (front_n_ > 0) return front_[--front_n_];
+        OpenEntry* h = heap_.data();
+        const OpenEntry top = h[0];
+        const std::size_t n = --size_;
+        if (n == 0) return top;
+        // The hole moves to a leaf, then the last entry is sifted up from there (it is usually
+        // a leaf's, so this compares less than sifting it down from the root).
+        std::size_t i = 0;
+        for (std::size_t c = 1; c < n; c = 2 * i + 1) {
+            if (c + 1 < n && Later{}(h[c], h[c + 1])) ++c;
+            h[i] = h[c];
+            i = c;
+        }
+        sift_up(h, i, h[n]);
+        return top;
+    }
+
+  private:
+    static constexpr std::size_t kFront = 16;
+
+    void heap_push(const OpenEntry& e) {
+        if (size_ == heap_.size()) heap_.resize(std::max<std::size_t>(64, 2 * heap_.size()));
+        sift_up(heap_.data(), size_++, e);
+    }
+    static void sift_up(OpenEntry* h, std::size_t i, const OpenEntry e) {
+        while (i > 0) {
+            const std::size_t p = (i - 1) / 2;
+            if (!Later{}(h[p], e)) break;
+            h[i] = h[p];
+            i = p;
+        }
+        h[i] = e;
+    }
+
+    OpenEntry front_[kFront];
+    std::size_t front_n_ = 0;
+    std::vector<OpenEntry> heap_;  // a binary heap of size_ entries
+    std::size_t size_ = 0;
+};
+
+/// `goal_g` is the goal's g when `found`; parent(v) the jump point before v (-1 at the start);
+/// `points` is scratch kept by the caller (its capacity reused from query to query).
+template <class Parent>
+void finish_jump_search(bool found, double goal_g, const Parent& parent, const PaddedGrid& pg,
+                        std::int32_t goal, const Problem& problem, std::vector<Cell>& points,
+                        PlanResult& result) {
+    if (found && goal_g > problem.constraints.max_length + 1e-9) {
         result.status = PlanStatus::NoPath;  // Eq. 4: the shortest path is over the range limit
     } else if (found) {
         result.status = PlanStatus::Solved;
-        result.cost = ws.g[goal];
+        result.cost = goal_g;
         // The jump points from the goal back to the start (one division each), and the cells
         // they span, so that the path is allocated once at its size and filled in order.
         points.clear();
         points.push_back(problem.goal);
         std::size_t cells = 1;
-        for (std::int32_t v = goal; ws.parent[v] != -1;) {
-            v = ws.parent[v];
-            const Cell c = ws.parent[v] == -1 ? problem.start : pg.cell(v);
+        for (std::int32_t v = parent(goal); v != -1; v = parent(v)) {
+            const Cell c = parent(v) == -1 ? problem.start : pg.cell(v);
             const Cell& next = points.back();
             cells +=
                 static_cast<std::size_t>(std::max(std::abs(next.x - c.x), std::abs(next.y - c.y)));
