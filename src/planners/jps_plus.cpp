@@ -263,7 +263,15 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
     PlanResult result;
     if (!open_plan(problem, context, result)) return result;
     WorkPoll poll(context.stop);
-    owner.check_limits(problem, context);
+    // On this path the owner's limits depend on the map's size and the memory limit alone (the
+    // table's size included): a query that matches the last one checked passes as it did.
+    const Limits checked{problem.grid.width(), problem.grid.height(),
+                         context.limits.max_memory_bytes};
+    if (!(checked == checked_)) {
+        checked_ = {};
+        owner.check_limits(problem, context);
+        checked_ = checked;
+    }
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
     if (!ws.prepare(problem.grid, problem.motion, poll, result.stats)) {

@@ -30,12 +30,18 @@ class JumpPlusSearch {
     JumpPlusSearch(const JumpPlusSearch&) = delete;
     JumpPlusSearch& operator=(const JumpPlusSearch&) = delete;
 
-    /// `owner` checks the limits (its memory estimate counts the table).
+    /// `owner` checks the limits (its memory estimate counts the table), once per map size and
+    /// memory limit.
     PlanResult plan(const Planner& owner, const Problem& problem, const PlanContext& context);
 
     struct Workspace;
 
   private:
+    struct Limits {
+        std::int64_t width = -1, height = -1, max_memory = -1;
+        friend bool operator==(const Limits&, const Limits&) = default;
+    };
+    Limits checked_;  // the last query that passed the owner's check_limits
     std::unique_ptr<Workspace> ws_;
 };
 

@@ -68,11 +68,7 @@ class JumpOpenList {
             heap_push(e);
             return;
         }
-        if (front_n_ == kFront) {
-            heap_push(front_[0]);  // the front's worst becomes the heap's best
-            std::copy(front_ + 1, front_ + kFront, front_);
-            --front_n_;
-        }
+        if (front_n_ == kFront) spill();
         // Sorted from the worst (index 0) to the best (popped first).
         std::size_t j = front_n_++;
         for (; j > 0 && Later{}(e, front_[j - 1]); --j) front_[j] = front_[j - 1];
@@ -99,7 +95,14 @@ class JumpOpenList {
   private:
     static constexpr std::size_t kFront = 16;
 
-    void heap_push(const OpenEntry& e) {
+    // Out of line, so that push() stays small enough to be inlined in the search loop.
+    // The front's worst becomes the heap's best.
+    [[gnu::noinline]] void spill() {
+        heap_push(front_[0]);
+        std::copy(front_ + 1, front_ + kFront, front_);
+        --front_n_;
+    }
+    [[gnu::noinline]] void heap_push(const OpenEntry& e) {
         if (size_ == heap_.size()) heap_.resize(std::max<std::size_t>(64, 2 * heap_.size()));
         sift_up(heap_.data(), size_++, e);
     }
@@ -146,11 +149,11 @@ void finish_jump_search(bool found, double goal_g, const Parent& parent, const P
         Cell* out = path.data();
         *out++ = points.back();
         for (std::size_t i = points.size() - 1; i > 0; --i) {
-            // One straight or diagonal segment a -> b.
+            // One straight or diagonal segment a -> b (a loop on its end cell: the segments are
+            // short, and a counted loop is vectorised at a cost they do not repay).
             const Cell a = points[i], b = points[i - 1];
             const std::int32_t sx = (b.x > a.x) - (b.x < a.x), sy = (b.y > a.y) - (b.y < a.y);
-            Cell c = a;
-            while (c != b) {
+            for (Cell c = a; c != b;) {
                 c.x += sx;
                 c.y += sy;
                 *out++ = c;
