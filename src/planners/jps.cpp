@@ -26,7 +26,6 @@ namespace {
 constexpr std::uint32_t kPollEvery = 256;
 constexpr int kNone = 8;  // the start has no direction of arrival
 
-using detail::Later;
 using detail::OpenEntry;
 
 }  // namespace
@@ -126,14 +125,10 @@ struct JumpPointSearch::Workspace {
     detail::PaddedGrid grid;
     BitLines lines;
     std::uint64_t lines_version = ~std::uint64_t{0};
-    // Read only where stamp says this search wrote them: a query touches what it explores.
-    detail::LazyArray<double> g;
-    detail::LazyArray<std::int32_t> parent;
-    detail::LazyArray<std::uint8_t> arrival;  // direction a node was reached by (kNone: start)
-    detail::LazyArray<std::uint32_t> stamp;   // 2*gen: seen this search; 2*gen+1: closed
-    std::vector<OpenEntry> open;              // a binary heap under Later
-    std::vector<Cell> points;                 // the path's jump points (finish_jump_search)
-    std::uint32_t gen = 0;
+    // Read only where their mark names this query: a query touches what it explores.
+    detail::JumpNodes nodes;
+    detail::JumpOpenList open;
+    std::vector<Cell> points;  // the path's jump points (finish_jump_search)
 
     /// False when `poll` fired during the set-up.
     bool prepare(const Grid& map, const MotionModel& /*motion*/, WorkPoll& poll) {
@@ -143,15 +138,7 @@ struct JumpPointSearch::Workspace {
             if (!lines.build(grid, poll)) return false;
             lines_version = grid.version();
         }
-        const auto n = static_cast<std::size_t>(grid.size());
-        if (stamp.size() != n || gen >= 0x7ffffff0u) {
-            g.reset_raw(n, true);
-            parent.reset_raw(n, true);
-            arrival.reset_raw(n, true);
-            stamp.reset_zero(n, true);
-            gen = 0;
-        }
-        ++gen;
+        nodes.begin(static_cast<std::size_t>(grid.size()));
         open.clear();
         return true;
     }
@@ -387,25 +374,22 @@ void search(JumpPointSearch::Workspace& ws, const Problem& problem, const PlanCo
         return ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax;
     };
     const Jumper<kRule> jumper(pg, ws.lines, goal);
-    const std::uint32_t seen = 2 * ws.gen, closed = seen + 1;
+    detail::JumpNode* const nodes = ws.nodes.data();
+    const std::uint32_t open_mark = ws.nodes.open(), closed_mark = ws.nodes.closed();
+    detail::JumpOpenList& open = ws.open;
 
-    ws.g[start] = 0.0;
-    ws.parent[start] = -1;
-    ws.arrival[start] = kNone;
-    ws.stamp[start] = seen;
-    ws.open.push_back({h(start), 0.0, start});
-    result.stats.generated = 1;
+    nodes[start] = {0.0, -1, open_mark << 4 | static_cast<std::uint32_t>(kNone)};
+    open.push({h(start), 0.0, start});
+    std::uint64_t expansions = 0, generated = 1;
     bool found = false;
     detail::SearchPoll poll_stop(context.stop, kPollEvery);
     result.stop_reason = StopReason::Completed;
-    while (!ws.open.empty()) {
-        std::pop_heap(ws.open.begin(), ws.open.end(), Later{});
-        const OpenEntry top = ws.open.back();
-        ws.open.pop_back();
-        const std::int32_t u = top.node();
-        if (ws.stamp[u] == closed) continue;  // a stale entry
-        ws.stamp[u] = closed;
-        ++result.stats.expansions;
+    while (!open.empty()) {
+        const std::int32_t u = open.pop().node();
+        detail::JumpNode& nu = nodes[u];
+        if ((nu.mark >> 4) == closed_mark) continue;  // a stale entry
+        nu.mark |= 1u << 4;
+        ++expansions;
         if (u == goal) {
             found = true;
             break;
@@ -414,8 +398,9 @@ void search(JumpPointSearch::Workspace& ws, const Problem& problem, const PlanCo
             result.stop_reason = *why;
             break;
         }
-        const double gu = ws.g[u];
-        for (unsigned m = jumper.successors(u, ws.arrival[u]); m != 0; m &= m - 1) {
+        const double gu = nu.g;
+        for (unsigned m = jumper.successors(u, static_cast<int>(nu.mark & 15u)); m != 0;
+             m &= m - 1) {
             const int d = std::countr_zero(m);
             const std::int32_t v = jumper.jump(u, d);
             if (v < 0) continue;
@@ -423,22 +408,21 @@ void search(JumpPointSearch::Workspace& ws, const Problem& problem, const PlanCo
             const std::int32_t dx = std::abs(v % pitch - u % pitch);
             const std::int32_t dy = std::abs(v / pitch - u / pitch);
             const double gv = gu + static_cast<double>(std::max(dx, dy)) * step_length(d);
-            const std::uint32_t sv = ws.stamp[v];
-            if (sv == closed) continue;
-            if (sv == seen && gv >= ws.g[v]) continue;
-            ws.stamp[v] = seen;
-            ws.g[v] = gv;
-            ws.parent[v] = u;
-            ws.arrival[v] = static_cast<std::uint8_t>(d);
-            ws.open.push_back({gv + h(v), gv, v});
-            std::push_heap(ws.open.begin(), ws.open.end(), Later{});
-            ++result.stats.generated;
+            detail::JumpNode& nv = nodes[v];
+            const std::uint32_t sv = nv.mark >> 4;
+            if (sv == closed_mark) continue;
+            if (sv == open_mark && gv >= nv.g) continue;
+            nv = {gv, u, open_mark << 4 | static_cast<std::uint32_t>(d)};
+            open.push({gv + h(v), gv, v});
+            ++generated;
         }
     }
+    result.stats.expansions = expansions;
+    result.stats.generated = generated;
 
     detail::finish_jump_search(
-        found, found ? ws.g[goal] : 0.0, [&ws](std::int32_t v) { return ws.parent[v]; }, pg, goal,
-        problem, ws.points, result);
+        found, found ? nodes[goal].g : 0.0, [nodes](std::int32_t v) { return nodes[v].parent; }, pg,
+        goal, problem, ws.points, result);
 }
 
 bool needs_fallback(const MotionModel& motion, const Constraints& constraints) {
@@ -461,15 +445,16 @@ JumpPointSearch::~JumpPointSearch() = default;
 double JumpPointSearch::memory_estimate(const PlanShape& shape, const PlanContext& context) const {
     if (needs_fallback(shape.motion, shape.constraints))
         return GridSearch("jps", Heuristic::Octile).memory_estimate(shape, context);
-    // g, parent, stamp, arrival, the padded grid's cell byte and the copy of the source it is
-    // cached against per padded cell (the bit lines add a quarter byte, left out); the
-    // open list holds jump points, a small share of the cells (counted at one per 8 cells).
+    // Per padded cell: the node record (g, parent, state), the move mask (read by the warm
+    // search; the cold one needs a byte less), the padded grid's cell byte and the copy of the
+    // source it is cached against (the bit lines add a quarter byte, left out); the open list
+    // holds jump points, a small share of the cells (counted at one per 8 cells).
     const double padded =
         (static_cast<double>(shape.width) + 2.0) * (static_cast<double>(shape.height) + 2.0);
     const double table = uses_table(context, shape.width, shape.height)
                              ? detail::jump_table_bytes(shape.width, shape.height)
                              : 0.0;
-    return padded * (sizeof(double) + 4 + 4 + 1 + 2 + sizeof(OpenEntry) / 8.0) + table;
+    return padded * (sizeof(detail::JumpNode) + 1 + 2 + sizeof(OpenEntry) / 8.0) + table;
 }
 
 void JumpPointSearch::check_limits(const Problem& problem, const PlanContext& context) const {

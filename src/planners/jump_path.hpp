@@ -25,6 +25,7 @@ struct JumpNode {
     /// other than mark are read only when mark names the current query.
     std::uint32_t mark;
 };
+static_assert(sizeof(JumpNode) == 16);
 
 /// The records of a query's nodes and the query's number: mark >> 4 is open() or closed()
 /// for a node this query has reached, anything else for one it has not.
