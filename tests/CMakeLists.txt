@@ -32,9 +32,11 @@ target_link_libraries(memory_estimate_test PRIVATE PNG::PNG)
 target_link_libraries(image_table_test PRIVATE PNG::PNG)
 # saco serve's HTTP request parser (src/serve/http_parser.cpp).
 target_link_libraries(http_parser_test PRIVATE saco_http_parser)
-# The private search primitives (src/search; the colony's pool, src/planners/aco);
+# The private search primitives (src/search; the colony's pool, src/planners/aco; the jump
+# searches' open list, src/planners);
 # inflation_test: inflate()'s two methods.
-foreach(t bucket_queue_test far_apart_test inflation_test aco_worker_pool_test)
+foreach(t bucket_queue_test far_apart_test inflation_test aco_worker_pool_test
+    jump_open_list_test)
   target_link_libraries(${t} PRIVATE saco_layer_search)
 endforeach()
 foreach(kind contract golden property realmap)
