@@ -44,6 +44,9 @@ foreach(kind contract golden property realmap)
     saco_test(${kind} ${kind}_${n} ${src})
   endforeach()
 endforeach()
+# prune's walk between centres (src/smoothing/centre_walk.hpp, private; src/ comes with the search
+# layer).
+target_link_libraries(property_prune_oracle_test PRIVATE saco_layer_search)
 
 if(SACO_BUILD_APP)
   file(GLOB SACO_CLI_TESTS CONFIGURE_DEPENDS cli/*_test.cpp)

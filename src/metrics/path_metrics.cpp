@@ -19,11 +19,14 @@ Cell sample_cell(Point p) {
 double turn_angle_deg(Point a, Point b, Point c) {
     const double ux = b.x - a.x, uy = b.y - a.y;
     const double vx = c.x - b.x, vy = c.y - b.y;
-    const double nu = std::hypot(ux, uy), nv = std::hypot(vx, vy);
-    if (nu == 0.0 || nv == 0.0) return 0.0;
     // Eq. 8; atan2 of cross and dot is the same angle, numerically exact near 0 and 180.
     const double cross = ux * vy - uy * vx;
     const double dot = ux * vx + uy * vy;
+    // Straight on, most vertices of a grid path: atan2(0, dot > 0) is 0 whatever the lengths
+    // (and a zero length, which gives 0 below, has dot 0).
+    if (cross == 0.0 && dot > 0.0) return 0.0;
+    const double nu = std::hypot(ux, uy), nv = std::hypot(vx, vy);
+    if (nu == 0.0 || nv == 0.0) return 0.0;
     return std::atan2(std::abs(cross), dot) * 180.0 / kPi;
 }
 

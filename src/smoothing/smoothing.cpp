@@ -5,9 +5,9 @@
 #include <cmath>
 #include <numeric>
 #include <string>
-#include <tuple>
 #include <utility>
 
+#include "centre_walk.hpp"
 #include "saco/core/error.hpp"
 #include "saco/map/segment_clearance.hpp"
 #include "saco/metrics/path_metrics.hpp"
@@ -114,48 +114,9 @@ std::vector<Point> sample_bezier(Point a, Point p, Point b, double step) {
     return out;
 }
 
-/// segment_is_free; when a blocked cell ends the walk, *blocked (given) is that cell.
-bool walk_is_free(const Grid& grid, Point a, Point b, const MotionModel& motion, Cell* blocked);
-
-/// True when the closed segment p-q between cell centres meets the open square of cell c: then
-/// every walk of p-q enters c (a point inside a cell's square is in no other cell), so when c
-/// is blocked, p-q is not free. Exact: in doubled coordinates everything is an integer.
-bool crosses_cell(Cell p, Cell q, Cell c) {
-    const long long px = 2LL * p.x, py = 2LL * p.y;
-    const long long dx = 2LL * (q.x - p.x), dy = 2LL * (q.y - p.y);
-    // t in [0, 1] with lo < t < hi on each axis, lo and hi as fractions num / den (den > 0).
-    struct Frac {
-        long long num, den;
-    };
-    const auto less = [](Frac a, Frac b) { return a.num * b.den < b.num * a.den; };
-    Frac lo{0, 1}, hi{1, 1};
-    for (const auto& [o, d, centre] :
-         {std::tuple{px, dx, 2LL * c.x}, std::tuple{py, dy, 2LL * c.y}}) {
-        if (d == 0) {
-            if (!(centre - 1 < o && o < centre + 1)) return false;
-            continue;
-        }
-        // The square's open interval (centre - 1, centre + 1) along the axis, as t.
-        Frac a{centre - 1 - o, d}, b{centre + 1 - o, d};
-        if (d < 0) {
-            a = {o - (centre + 1), -d};
-            b = {o - (centre - 1), -d};
-        }
-        if (!less(a, lo)) lo = a;  // a >= lo: the bound is a (open)
-        if (!less(hi, b)) hi = b;
-    }
-    // Non-empty: lo < hi (lo == hi only with both ends closed, t = 0 = 1: no segment).
-    return less(lo, hi);
-}
-
 }  // namespace
 
 bool segment_is_free(const Grid& grid, Point a, Point b, const MotionModel& motion) {
-    return walk_is_free(grid, a, b, motion, nullptr);
-}
-
-namespace {
-bool walk_is_free(const Grid& grid, Point a, Point b, const MotionModel& motion, Cell* blocked) {
     const double w = grid.width(), h = grid.height();
     const auto inside = [&](Point p) {
         return p.x > -0.5 && p.x < w - 0.5 && p.y > -0.5 && p.y < h - 0.5;  // false for NaN
@@ -176,11 +137,7 @@ bool walk_is_free(const Grid& grid, Point a, Point b, const MotionModel& motion,
         const double y0 = std::ceil(std::min(py, qy)) - 1.0, y1 = std::floor(std::max(py, qy));
         for (double y = y0; y <= y1; ++y) {
             for (double x = x0; x <= x1; ++x) {
-                if (!free(x, y)) {
-                    if (blocked != nullptr)
-                        *blocked = {static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)};
-                    return false;
-                }
+                if (!free(x, y)) return false;
             }
         }
         return true;
@@ -193,11 +150,7 @@ bool walk_is_free(const Grid& grid, Point a, Point b, const MotionModel& motion,
     const int sx = dx > 0.0 ? 1 : -1, sy = dy > 0.0 ? 1 : -1;
     std::int32_t cx = static_cast<std::int32_t>(dx > 0.0 ? std::ceil(px) - 1.0 : std::floor(px));
     std::int32_t cy = static_cast<std::int32_t>(dy > 0.0 ? std::ceil(py) - 1.0 : std::floor(py));
-    const auto stop_at = [blocked](Cell c) {
-        if (blocked != nullptr) *blocked = c;
-        return false;
-    };
-    if (!grid.is_free({cx, cy})) return stop_at({cx, cy});
+    if (!grid.is_free({cx, cy})) return false;
     const double adx = std::abs(dx), ady = std::abs(dy);
     double nx = dx > 0.0 ? (cx + 1.0) - px : px - cx;
     double ny = dy > 0.0 ? (cy + 1.0) - py : py - cy;
@@ -219,10 +172,9 @@ bool walk_is_free(const Grid& grid, Point a, Point b, const MotionModel& motion,
             nx += 1.0;
             ny += 1.0;
         }
-        if (!grid.is_free({cx, cy})) return stop_at({cx, cy});
+        if (!grid.is_free({cx, cy})) return false;
     }
 }
-}  // namespace
 
 std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path,
                               const KeepClearance& keep) {
@@ -246,22 +198,68 @@ std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path
     std::vector<Point> kept{raw[0]};
     std::size_t k = 0;
     std::size_t prev = n;  // none
-    // Blocked cells that ended recent walks. The candidates from one vertex fan out over
-    // neighbouring cells, so most of the refused ones cross a wall cell already found: a
-    // candidate crossing one of these is refused without a walk (the walk would enter it).
-    constexpr std::size_t kWitnesses = 4;
-    std::array<Cell, kWitnesses> witness{};
-    std::size_t witnesses = 0, next_witness = 0;
-    const auto visible = [&](std::size_t from, std::size_t to) {
-        for (std::size_t w = 0; w < witnesses; ++w)
-            if (crosses_cell(path[from], path[to], witness[w])) return false;
-        Cell blocked{-1, -1};
-        if (!walk_is_free(problem.grid, raw[from], raw[to], problem.motion, &blocked)) {
-            if (blocked.x >= 0) {
-                witness[next_witness] = blocked;
-                next_witness = (next_witness + 1) % kWitnesses;
-                witnesses = std::min(witnesses + 1, kWitnesses);
+    // Walls found by recent walks: the runs of blocked cells, along the row and along the
+    // column, through the cell that ended a walk. The candidates from one vertex fan out over
+    // neighbouring cells, so most of the refused ones cross a wall already found: a candidate
+    // crossing one of these is refused without a walk (the walk would enter a cell of it), and
+    // so are the candidates before it that the crossing's margins leave inside the wall's
+    // shadow (when the path moves a king's move a step). The wall that refused the last
+    // candidate is asked first.
+    const Grid& grid = problem.grid;
+    const bool exact =
+        grid.width() < detail::kCentreWalkMaxSide && grid.height() < detail::kCentreWalkMaxSide;
+    bool king_steps = true;
+    for (std::size_t i = 1; i < n && king_steps; ++i)
+        king_steps =
+            std::abs(path[i].x - path[i - 1].x) <= 1 && std::abs(path[i].y - path[i - 1].y) <= 1;
+    constexpr std::size_t kWalls = 8;
+    constexpr std::int32_t kWallReach = 512;  // cells each way from the one found
+    std::array<detail::DoubledBlock, kWalls> walls{};
+    std::size_t wall_count = 0;
+    const auto add_wall = [&](const detail::CellBlock& b) {
+        std::copy_backward(
+            walls.begin(),
+            walls.begin() + static_cast<std::ptrdiff_t>(std::min(wall_count, kWalls - 1)),
+            walls.begin() + static_cast<std::ptrdiff_t>(std::min(wall_count + 1, kWalls)));
+        walls[0] = detail::doubled(b);
+        wall_count = std::min(wall_count + 1, kWalls);
+    };
+    const auto add_walls = [&](Cell c) {
+        detail::CellBlock row{c, c}, column{c, c};
+        while (row.lo.x > 0 && c.x - row.lo.x < kWallReach && grid.is_blocked({row.lo.x - 1, c.y}))
+            --row.lo.x;
+        while (row.hi.x + 1 < grid.width() && row.hi.x - c.x < kWallReach &&
+               grid.is_blocked({row.hi.x + 1, c.y}))
+            ++row.hi.x;
+        while (column.lo.y > 0 && c.y - column.lo.y < kWallReach &&
+               grid.is_blocked({c.x, column.lo.y - 1}))
+            --column.lo.y;
+        while (column.hi.y + 1 < grid.height() && column.hi.y - c.y < kWallReach &&
+               grid.is_blocked({c.x, column.hi.y + 1}))
+            ++column.hi.y;
+        // A run of one cell lies in the other run.
+        if (column.lo.y != column.hi.y || row.lo.x == row.hi.x) add_wall(column);
+        if (row.lo.x != row.hi.x) add_wall(row);
+    };
+    // Whether from-to is a shortcut; when not, *skip = how many candidates after `to` (to - 1,
+    // to - 2, ...) are not either.
+    const auto visible = [&](std::size_t from, std::size_t to, std::size_t* skip) {
+        *skip = 0;
+        if (!exact) return segment_ok(problem, raw[from], raw[to], keep);
+        if (!grid.in_bounds(path[from]) || !grid.in_bounds(path[to])) return false;
+        for (std::size_t w = 0; w < wall_count; ++w) {
+            std::int64_t more = 0;
+            if (detail::crosses_block(path[from], path[to], walls[w],
+                                      king_steps ? &more : nullptr)) {
+                if (w > 0) std::swap(walls[0], walls[w]);
+                *skip = static_cast<std::size_t>(
+                    std::min<std::int64_t>(more, static_cast<std::int64_t>(to)));
+                return false;
             }
+        }
+        Cell blocked{-1, -1};
+        if (!detail::centre_walk_is_free(grid, path[from], path[to], problem.motion, &blocked)) {
+            if (blocked.x >= 0) add_walls(blocked);
             return false;
         }
         return !keep.active() ||
@@ -278,7 +276,9 @@ std::vector<Point> prune_path(const Problem& problem, std::span<const Cell> path
                     continue;
                 }
             }
-            if (visible(k, j)) break;
+            std::size_t skip = 0;
+            if (visible(k, j, &skip)) break;
+            j -= std::min(skip, j - (k + 2));  // the loop's step then leaves k + 1 at the least
         }
         kept.push_back(raw[j]);
         prev = k;

@@ -1,11 +1,15 @@
 // prune_path against its first form, kept here as the oracle: a walk (segment_is_free) for every
 // candidate shortcut. The pruning that refuses candidates crossing a wall cell found before must
 // give the same waypoints, bit for bit, on random maps (every corner rule, turn limits, kept
-// clearances) and on the bundled maps.
+// clearances) and on the bundled maps. Its integer parts are checked against their oracles too:
+// the walk between centres against segment_is_free, the wall test against the first form's
+// cell test.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
+#include <tuple>
 
 #include "saco/core/rng.hpp"
 #include "saco/io/map_io.hpp"
@@ -15,6 +19,7 @@
 #include "saco/metrics/path_metrics.hpp"
 #include "saco/planners/registry.hpp"
 #include "saco/smoothing/smoothing.hpp"
+#include "smoothing/centre_walk.hpp"
 #include "support/test_support.hpp"
 
 namespace saco {
@@ -147,6 +152,131 @@ TEST(PruneOracle, BundledMaps) {
                 if (g == &grid) expect_same(problem, r.path, {&read, 1.0}, what + " keeping 1");
             }
         }
+    }
+}
+
+/// The first form's wall test: the closed segment p-q meets the open square of cell c
+/// (Liang-Barsky in doubled coordinates).
+bool oracle_crosses_cell(Cell p, Cell q, Cell c) {
+    const long long px = 2LL * p.x, py = 2LL * p.y;
+    const long long dx = 2LL * (q.x - p.x), dy = 2LL * (q.y - p.y);
+    struct Frac {
+        long long num, den;
+    };
+    const auto less = [](Frac a, Frac b) { return a.num * b.den < b.num * a.den; };
+    Frac lo{0, 1}, hi{1, 1};
+    for (const auto& [o, d, centre] :
+         {std::tuple{px, dx, 2LL * c.x}, std::tuple{py, dy, 2LL * c.y}}) {
+        if (d == 0) {
+            if (!(centre - 1 < o && o < centre + 1)) return false;
+            continue;
+        }
+        Frac a{centre - 1 - o, d}, b{centre + 1 - o, d};
+        if (d < 0) {
+            a = {o - (centre + 1), -d};
+            b = {o - (centre - 1), -d};
+        }
+        if (!less(a, lo)) lo = a;
+        if (!less(hi, b)) hi = b;
+    }
+    return less(lo, hi);
+}
+
+bool oracle_crosses_block(Cell p, Cell q, const detail::CellBlock& b) {
+    for (std::int32_t y = b.lo.y; y <= b.hi.y; ++y)
+        for (std::int32_t x = b.lo.x; x <= b.hi.x; ++x)
+            if (oracle_crosses_cell(p, q, {x, y})) return true;
+    return false;
+}
+
+TEST(PruneOracle, WallTestEqualsTheCellTestAndItsMarginHolds) {
+    Rng rng(2626);
+    const auto coord = [&rng](int span) {
+        return static_cast<std::int32_t>(rng.below(static_cast<std::uint64_t>(span))) - span / 2;
+    };
+    int crossed = 0, moved = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const int span = i % 3 == 0 ? 8 : 40;
+        const Cell p{coord(span), coord(span)}, q{coord(span), coord(span)};
+        detail::CellBlock b{{coord(span), coord(span)}, {}};
+        // A cell, a run along a row or a column, or a rectangle.
+        const int kind = i % 4;
+        b.hi = {b.lo.x + (kind == 1 || kind == 3 ? static_cast<std::int32_t>(rng.below(6)) : 0),
+                b.lo.y + (kind == 2 || kind == 3 ? static_cast<std::int32_t>(rng.below(6)) : 0)};
+        const detail::DoubledBlock d = detail::doubled(b);
+        const bool want = oracle_crosses_block(p, q, b);
+        std::int64_t more = -1;
+        ASSERT_EQ(detail::crosses_block(p, q, d, &more), want)
+            << to_string(p) << "-" << to_string(q) << " block " << to_string(b.lo) << ".."
+            << to_string(b.hi);
+        ASSERT_EQ(detail::crosses_block(p, q, d), want);
+        if (!want) continue;
+        ++crossed;
+        ASSERT_GE(more, 0);
+        // Every end reached by that many king's moves still crosses.
+        Cell r = q;
+        for (std::int64_t s = 0; s < std::min<std::int64_t>(more, 60); ++s) {
+            r = {r.x + static_cast<std::int32_t>(rng.below(3)) - 1,
+                 r.y + static_cast<std::int32_t>(rng.below(3)) - 1};
+            ASSERT_TRUE(oracle_crosses_block(p, r, b))
+                << to_string(p) << "-" << to_string(q) << " moved to " << to_string(r) << " after "
+                << s + 1 << " of " << more;
+            ++moved;
+        }
+    }
+    EXPECT_GT(crossed, 10000);
+    EXPECT_GT(moved, 10000);
+}
+
+TEST(PruneOracle, CentreWalkEqualsSegmentIsFree) {
+    int blocked_walks = 0;
+    for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+        Rng rng(seed);
+        const int w = 1 + static_cast<int>(rng.below(40));
+        const int h = 1 + static_cast<int>(rng.below(40));
+        const Grid g = test::random_grid(w, h, 0.05 + 0.5 * rng.uniform01(), seed);
+        MotionModel motion;
+        motion.corner = static_cast<CornerRule>(seed % 3);
+        if (seed % 5 == 0) motion.connectivity = Connectivity::Four;
+        for (int i = 0; i < 400; ++i) {
+            const Cell a{static_cast<std::int32_t>(rng.below(static_cast<std::uint64_t>(w))),
+                         static_cast<std::int32_t>(rng.below(static_cast<std::uint64_t>(h)))};
+            Cell b{static_cast<std::int32_t>(rng.below(static_cast<std::uint64_t>(w))),
+                   static_cast<std::int32_t>(rng.below(static_cast<std::uint64_t>(h)))};
+            if (i % 4 == 0) {  // through grid corners: a diagonal of equal steps
+                const std::int32_t k =
+                    std::min(w, h) > 1 ? static_cast<std::int32_t>(
+                                             rng.below(static_cast<std::uint64_t>(std::min(w, h))))
+                                       : 0;
+                b = {std::min(a.x + k, w - 1), std::min(a.y + k, h - 1)};
+            }
+            Cell blocked{-1, -1};
+            const bool got = detail::centre_walk_is_free(g, a, b, motion, &blocked);
+            ASSERT_EQ(got, segment_is_free(g, centre(a), centre(b), motion))
+                << "seed " << seed << " " << to_string(a) << "-" << to_string(b);
+            if (!got && blocked.x >= 0) {
+                ++blocked_walks;
+                ASSERT_TRUE(g.is_blocked(blocked));
+                ASSERT_TRUE(oracle_crosses_cell(a, b, blocked));
+            }
+        }
+    }
+    EXPECT_GT(blocked_walks, 10000);
+}
+
+TEST(PruneOracle, PathsWithJumps) {
+    // Cells that are not a king's move apart: no candidate is refused for a neighbour's margin.
+    for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+        Rng rng(seed);
+        const int w = 10 + static_cast<int>(rng.below(40));
+        const int h = 10 + static_cast<int>(rng.below(40));
+        const Grid g = test::random_grid(w, h, 0.05 + 0.3 * rng.uniform01(), seed);
+        std::vector<Cell> path;
+        for (int s = 0; s < 60; ++s)
+            path.push_back({static_cast<std::int32_t>(rng.below(static_cast<std::uint64_t>(w))),
+                            static_cast<std::int32_t>(rng.below(static_cast<std::uint64_t>(h)))});
+        const Problem problem{g, path.front(), path.back()};
+        expect_same(problem, path, {}, "seed " + std::to_string(seed));
     }
 }
 

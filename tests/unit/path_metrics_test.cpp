@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "support/test_support.hpp"
 
 namespace saco {
@@ -14,6 +17,39 @@ TEST(TurnAngle, Eq8OnGridMoves) {
     EXPECT_NEAR(turn_angle_deg({0, 0}, {1, 0}, {0, 1}), 135.0, 1e-12);
     EXPECT_NEAR(turn_angle_deg({0, 0}, {1, 0}, {0, 0}), 180.0, 1e-12);
     EXPECT_EQ(turn_angle_deg({0, 0}, {0, 0}, {1, 0}), 0.0);  // empty segment: no turn
+}
+
+TEST(TurnAngle, StraightOnIsTheFullFormulaBitForBit) {
+    // The straight-on shortcut gives what the lengths and atan2 give, for grid and real points.
+    const auto full = [](Point a, Point b, Point c) {
+        const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
+        const double nu = std::hypot(ux, uy), nv = std::hypot(vx, vy);
+        if (nu == 0.0 || nv == 0.0) return 0.0;
+        return std::atan2(std::abs(ux * vy - uy * vx), ux * vx + uy * vy) * 180.0 / kPi;
+    };
+    std::mt19937_64 rng(8);
+    std::uniform_int_distribution<int> cell(-3, 3);
+    std::uniform_real_distribution<double> real(-1e3, 1e3);
+    int straight = 0;
+    for (int i = 0; i < 200000; ++i) {
+        Point a, b, c;
+        if (i % 2 == 0) {
+            a = {static_cast<double>(cell(rng)), static_cast<double>(cell(rng))};
+            b = {static_cast<double>(cell(rng)), static_cast<double>(cell(rng))};
+            c = {static_cast<double>(cell(rng)), static_cast<double>(cell(rng))};
+        } else {
+            a = {real(rng), real(rng)};
+            b = {real(rng), real(rng)};
+            const double t = i % 4 == 1 ? 0.25 * static_cast<double>(cell(rng)) : real(rng) / 7.0;
+            c = {b.x + t * (b.x - a.x), b.y + t * (b.y - a.y)};  // often on the line a-b
+        }
+        const double want = full(a, b, c), got = turn_angle_deg(a, b, c);
+        ASSERT_EQ(std::signbit(got), std::signbit(want));
+        ASSERT_EQ(got, want) << a.x << "," << a.y << " " << b.x << "," << b.y << " " << c.x << ","
+                             << c.y;
+        if (got == 0.0) ++straight;
+    }
+    EXPECT_GT(straight, 10000);
 }
 
 TEST(PathMetrics, LengthTurnsAndInflections) {
