@@ -1,5 +1,6 @@
 #include "saco/map/local_clearance.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -9,17 +10,15 @@ namespace saco {
 namespace {
 
 constexpr long long kNone = std::numeric_limits<long long>::max();
+/// A row's horizontal distance is capped here, beyond every real distance (width and height
+/// are below 2^31 with width x height below 2^31): a capped square plus any dy^2 still fits,
+/// and is larger than every real squared distance (below (width + height - 2)^2 < 2^62).
+constexpr long long kCap = 1LL << 31;
+constexpr std::int32_t kNoneLeft = std::numeric_limits<std::int32_t>::min();
+constexpr std::int32_t kNoneRight = std::numeric_limits<std::int32_t>::max();
 
-/// The largest d >= 0 with d * d <= v (v >= 0).
-long long isqrt(long long v) {
-    auto d = static_cast<long long>(std::sqrt(static_cast<double>(v)));
-    while (d * d > v) --d;
-    while ((d + 1) * (d + 1) <= v) ++d;
-    return d;
-}
-
-/// Eight cells of a row as one word; the grid stores 0 or 1 a byte, so a non-zero word holds a
-/// blocked cell and its lowest set bit is the first blocked cell in memory order.
+/// Eight cells of a row as one word, the first cell in the lowest byte; the grid stores 0 or 1
+/// a byte, so a non-zero word holds a blocked cell.
 std::uint64_t load8(const std::uint8_t* p) {
     std::uint64_t v;
     std::memcpy(&v, p, sizeof v);
@@ -31,52 +30,18 @@ std::uint64_t load8(const std::uint8_t* p) {
     return v;
 }
 
-/// The smallest d >= 0 with d * d >= v.
-long long isqrt_up(long long v) {
-    if (v <= 0) return 0;
-    const long long d = isqrt(v);
-    return d * d == v ? d : d + 1;
-}
-
-/// The distance from column x to the nearest blocked cell of `row` (w cells) from `from` to
-/// `limit` columns away, or kNone; the cells nearer than `from` are known to be free.
-long long nearest_in_row(const std::uint8_t* row, long long w, long long x, long long from,
-                         long long limit) {
-    if (from > limit) return kNone;
-    long long found = kNone;
-    // Right of x (x included).
-    const long long right_end = std::min(w - 1, x + limit);
-    for (long long i = x + from; i <= right_end;) {
-        if (right_end - i + 1 >= 8) {
-            const std::uint64_t v = load8(row + i);
-            if (v != 0) {
-                found = i + std::countr_zero(v) / 8 - x;
-                break;
-            }
-            i += 8;
-        } else {
-            if (row[i] != 0) {
-                found = i - x;
-                break;
-            }
-            ++i;
-        }
+/// The last blocked column <= from in `row`, or kNoneLeft.
+std::int32_t last_blocked(const std::uint8_t* row, std::int64_t from) {
+    std::int64_t i = from;
+    for (; i >= 15; i -= 16) {
+        const std::uint64_t hi = load8(row + i - 7), lo = load8(row + i - 15);
+        if ((hi | lo) == 0) continue;
+        if (hi != 0) return static_cast<std::int32_t>(i - 7 + (63 - std::countl_zero(hi)) / 8);
+        return static_cast<std::int32_t>(i - 15 + (63 - std::countl_zero(lo)) / 8);
     }
-    if (found == 0) return 0;
-    // Left of x, no further than the right side's find.
-    const long long left_limit = found == kNone ? limit : found - 1;
-    const long long left_end = std::max(0LL, x - left_limit);
-    for (long long i = from == 0 ? x - 1 : x - from; i >= left_end;) {
-        if (i - left_end + 1 >= 8) {
-            const std::uint64_t v = load8(row + i - 7);
-            if (v != 0) return x - (i - 7 + (63 - std::countl_zero(v)) / 8);
-            i -= 8;
-        } else {
-            if (row[i] != 0) return x - i;
-            --i;
-        }
-    }
-    return found;
+    for (; i >= 0; --i)
+        if (row[i] != 0) return static_cast<std::int32_t>(i);
+    return kNoneLeft;
 }
 
 }  // namespace
@@ -89,53 +54,80 @@ bool LocalClearance::has_obstacles() const {
     return *has_obstacles_;
 }
 
-long long LocalClearance::search(Cell c, long long lower, long long upper) const {
-    const long long w = grid_->width(), h = grid_->height();
-    const std::uint8_t* cells = grid_->data().data();
-    // The answer is at most `upper`: only squares below upper + 1 are looked for.
-    long long best = upper == kNone ? kNone : upper + 1;
-    for (long long dy = 0;; ++dy) {
-        if (best != kNone && dy * dy >= best) break;
-        bool row_in = false;
-        for (int side = 0; side < (dy == 0 ? 1 : 2); ++side) {
-            const long long r = side == 0 ? c.y - dy : c.y + dy;
-            if (r < 0 || r >= h) continue;
-            row_in = true;
-            // Only a cell nearer than the best so far can change it: dx^2 < best - dy^2 (the
-            // first row of this dy may have left no room for the second).
-            if (best != kNone && best - dy * dy <= 0) continue;
-            const long long limit = best == kNone ? w : isqrt(best - dy * dy - 1);
-            // Cells nearer than `lower` are free: the row is read from that distance on.
-            const long long from = isqrt_up(lower - dy * dy);
-            const long long dx = nearest_in_row(cells + r * w, w, c.x, from, limit);
-            if (dx != kNone) best = std::min(best, dx * dx + dy * dy);
-        }
-        if (!row_in) break;  // every row read
+LocalClearance::Run LocalClearance::read_run(std::int64_t r, std::int64_t x) const {
+    const std::int64_t w = grid_->width();
+    const std::uint8_t* row = grid_->data().data() + r * w;
+    if (row[x] != 0) return {static_cast<std::int32_t>(x), static_cast<std::int32_t>(x)};
+    const void* right = std::memchr(row + x + 1, 1, static_cast<std::size_t>(w - x - 1));
+    return {last_blocked(row, x - 1),
+            right == nullptr
+                ? kNoneRight
+                : static_cast<std::int32_t>(static_cast<const std::uint8_t*>(right) - row)};
+}
+
+long long LocalClearance::search(Cell c) const {
+    const std::int64_t h = grid_->height(), x = c.x, y = c.y;
+    if (runs_.empty()) runs_.resize(static_cast<std::size_t>(h));
+    // The blocked cell nearest the cell searched before bounds the answer, and is reached: only
+    // rows nearer than it are read, and only a nearer cell replaces it.
+    long long best = kNone;
+    Cell found{};
+    if (near_) {
+        const long long dx = near_->x - x, dy = near_->y - y;
+        best = dx * dx + dy * dy;
+        found = *near_;
     }
-    if (upper != kNone && best == upper + 1) return search(c, 0, kNone);  // not expected
-    return best == kNone ? -1 : best;
+    const auto read = [&](std::int64_t r, long long dy2) {
+        Run& run = runs_[static_cast<std::size_t>(r)];
+        if (!(run.lo <= x && x <= run.hi)) run = read_run(r, x);
+        const long long left = x - run.lo, right = run.hi - x;
+        const long long d = std::min({left, right, kCap});
+        const long long v = d * d + dy2;
+        if (v < best) {
+            best = v;
+            found = {left <= right ? run.lo : run.hi, static_cast<std::int32_t>(r)};
+        }
+    };
+    for (std::int64_t dy = 0;; ++dy) {
+        const long long dy2 = dy * dy;
+        if (dy2 >= best || (y - dy < 0 && y + dy >= h)) break;
+        if (y - dy >= 0) read(y - dy, dy2);
+        if (dy > 0 && y + dy < h) read(y + dy, dy2);
+    }
+    if (best >= kCap * kCap) return -1;  // no blocked cell (has_obstacles says there is one)
+    near_ = found;
+    return best;
+}
+
+LocalClearance::MemoEntry& LocalClearance::slot(std::uint32_t key) const {
+    if ((memo_size_ + 1) * 2 > memo_.size()) {
+        std::vector<MemoEntry> old(std::max<std::size_t>(1024, 2 * memo_.size()));
+        old.swap(memo_);
+        memo_size_ = 0;
+        for (const MemoEntry& e : old) {
+            if (e.key != 0) slot(e.key) = e;
+        }
+    }
+    const std::size_t mask = memo_.size() - 1;
+    for (std::size_t i = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 32) & mask;;
+         i = (i + 1) & mask) {
+        MemoEntry& e = memo_[i];
+        if (e.key == key) return e;
+        if (e.key == 0) {
+            ++memo_size_;
+            return e;
+        }
+    }
 }
 
 long long LocalClearance::squared_at(Cell c) const {
     if (!grid_->in_bounds(c) || !has_obstacles()) return -1;
-    const auto [it, added] = memo_.try_emplace(grid_->index(c), 0);
-    if (added) {
-        // Next to the cell asked before (a path's next sample), whose clearance d is known,
-        // the distance is within d - s .. d + s, s the step (1 or sqrt 2): only that ring of
-        // cells is read. Squares with 2 s d rounded outward keep both bounds safe.
-        long long lower = 0, upper = kNone;
-        const long long ddx = c.x - last_.x, ddy = c.y - last_.y;
-        if (last_sq_ > 0 && ddx * ddx <= 1 && ddy * ddy <= 1) {
-            const long long s2 = ddx * ddx + ddy * ddy;
-            const long long twice = isqrt(4 * last_sq_ * s2) + 1;  // >= 2 s d
-            lower = std::max(0LL, last_sq_ + s2 - twice);
-            upper = last_sq_ + s2 + twice;
-        }
-        it->second = search(c, lower, upper);
+    MemoEntry& e = slot(static_cast<std::uint32_t>(grid_->index(c)) + 1);
+    if (e.key == 0) {
+        e.key = static_cast<std::uint32_t>(grid_->index(c)) + 1;
+        e.squared = search(c);
     }
-    last_ = c;
-    last_sq_ = it->second;
-    return it->second;
+    return e.squared;
 }
 
 std::optional<double> LocalClearance::at(Cell c) const {

@@ -4,7 +4,7 @@
 
 #include <cstdint>
 #include <optional>
-#include <unordered_map>
+#include <vector>
 
 #include "saco/core/grid.hpp"
 
@@ -12,11 +12,13 @@ namespace saco {
 
 /// For a cell, the squared Euclidean distance (in cells) from its centre to the centre of the
 /// nearest blocked cell of `obstacles`, exactly DistanceField::squared_at's value (0 on blocked
-/// cells; -1 outside the map and on a map without obstacles), found by searching the rows
-/// outward from the cell (a row further than the best distance so far is not read) and
-/// remembered per cell. Next to the cell asked before, only the ring of distances its value
-/// allows is read in each row: the cells of a path cost about their clearance each in rows,
-/// not the map's size. Holds a reference
+/// cells; -1 outside the map and on a map without obstacles), found by reading the rows outward
+/// from the cell until a row is further than the best distance so far, and remembered per
+/// cell. The search starts from the distance to the blocked cell nearest the cell asked before,
+/// so next to it (a path's next cell) only the rows within about that distance are read. Each
+/// row keeps the two blocked cells around the column last read in it (its free run), so a
+/// path's cells, which move a column at a time, read a row in O(1) until they leave the run:
+/// a path costs about the sum of its cells' clearances, not the map's size. Holds a reference
 /// to `obstacles`, which must outlive it; not safe to share between threads (the memo): one per
 /// query.
 class LocalClearance {
@@ -32,14 +34,27 @@ class LocalClearance {
     std::optional<double> at(Cell c) const;
 
   private:
-    /// The squared distance, known to be in lower..upper (kNone-like LLONG_MAX: no bound).
-    long long search(Cell c, long long lower, long long upper) const;
+    /// Blocked columns lo <= hi of a row with every cell between them free (lo or hi beyond
+    /// the row's ends when it has no blocked cell on that side); lo > hi: not read yet.
+    struct Run {
+        std::int32_t lo = 1, hi = 0;
+    };
+    struct MemoEntry {
+        std::uint32_t key = 0;  ///< cell index + 1; 0: empty
+        long long squared = 0;
+    };
+
+    long long search(Cell c) const;
+    Run read_run(std::int64_t row, std::int64_t x) const;
+    /// The memo's entry of `key`, or the empty one where it goes (the memo grown first).
+    MemoEntry& slot(std::uint32_t key) const;
 
     const Grid* grid_;
     mutable std::optional<bool> has_obstacles_;
-    mutable std::unordered_map<CellIndex, long long> memo_;
-    mutable Cell last_{-2, -2};  ///< the cell asked last and its squared distance
-    mutable long long last_sq_ = -1;
+    mutable std::vector<Run> runs_;        ///< per row, once a search has run
+    mutable std::vector<MemoEntry> memo_;  ///< open addressing, a power of two
+    mutable std::size_t memo_size_ = 0;
+    mutable std::optional<Cell> near_;  ///< the blocked cell nearest the cell searched last
 };
 
 }  // namespace saco
