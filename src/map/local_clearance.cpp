@@ -99,35 +99,9 @@ long long LocalClearance::search(Cell c) const {
     return best;
 }
 
-LocalClearance::MemoEntry& LocalClearance::slot(std::uint32_t key) const {
-    if ((memo_size_ + 1) * 2 > memo_.size()) {
-        std::vector<MemoEntry> old(std::max<std::size_t>(1024, 2 * memo_.size()));
-        old.swap(memo_);
-        memo_size_ = 0;
-        for (const MemoEntry& e : old) {
-            if (e.key != 0) slot(e.key) = e;
-        }
-    }
-    const std::size_t mask = memo_.size() - 1;
-    for (std::size_t i = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 32) & mask;;
-         i = (i + 1) & mask) {
-        MemoEntry& e = memo_[i];
-        if (e.key == key) return e;
-        if (e.key == 0) {
-            ++memo_size_;
-            return e;
-        }
-    }
-}
-
 long long LocalClearance::squared_at(Cell c) const {
     if (!grid_->in_bounds(c) || !has_obstacles()) return -1;
-    MemoEntry& e = slot(static_cast<std::uint32_t>(grid_->index(c)) + 1);
-    if (e.key == 0) {
-        e.key = static_cast<std::uint32_t>(grid_->index(c)) + 1;
-        e.squared = search(c);
-    }
-    return e.squared;
+    return search(c);
 }
 
 std::optional<double> LocalClearance::at(Cell c) const {

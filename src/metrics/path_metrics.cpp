@@ -10,8 +10,14 @@ namespace {
 
 /// The cell a point on the path falls in (cell centres are at integer coordinates).
 Cell sample_cell(Point p) {
-    return {static_cast<std::int32_t>(std::floor(p.x + 0.5)),
-            static_cast<std::int32_t>(std::floor(p.y + 0.5))};
+    // floor by truncation: std::floor is a libm call or a long sequence without SSE4.1, and a
+    // path's metrics take it twice per 0.1 cell.
+    const auto down = [](double v) {
+        if (!(std::abs(v) < 0x1p62)) return static_cast<std::int32_t>(std::floor(v));
+        const auto t = static_cast<std::int64_t>(v);
+        return static_cast<std::int32_t>(static_cast<double>(t) > v ? t - 1 : t);
+    };
+    return {down(p.x + 0.5), down(p.y + 0.5)};
 }
 
 }  // namespace
@@ -63,6 +69,8 @@ PathMetrics compute_metrics(std::span<const Point> input, ClearanceSource field,
         long long least = -1;
         Cell last{INT32_MIN, INT32_MIN};
         long long last_sq = -1;
+        double last_root = 0.0;  // sqrt(last_sq): the same value for every sample in the cell
+        bool last_near = false;
         double sum = 0.0;
         long long samples_seen = 0;
         const bool near_asked = near_distance > 0.0;
@@ -74,12 +82,14 @@ PathMetrics compute_metrics(std::span<const Point> input, ClearanceSource field,
                 last = c;
                 last_sq = field.squared_at(c);
                 if (last_sq >= 0 && (least < 0 || last_sq < least)) least = last_sq;
+                last_root = last_sq >= 0 ? std::sqrt(static_cast<double>(last_sq)) : 0.0;
+                last_near = static_cast<double>(last_sq) <= near_sq;
             }
             // The mean weighs every sample: each stands for 0.1 cell of the path or less.
             if (last_sq >= 0) {
-                sum += std::sqrt(static_cast<double>(last_sq));
+                sum += last_root;
                 ++samples_seen;
-                if (static_cast<double>(last_sq) <= near_sq) near += step;
+                if (last_near) near += step;
             }
         };
         visit(pts.front(), 0.0);

@@ -33,7 +33,7 @@ void expect_same(const Grid& g, const std::string& what) {
             }
         }
     }
-    // The memo gives the same again.
+    // Asked again, in another order.
     for (std::int32_t y = 0; y < g.height(); y += 3)
         for (std::int32_t x = 0; x < g.width(); x += 5)
             ASSERT_EQ(local.squared_at({x, y}), field.squared_at({x, y})) << what;
@@ -55,6 +55,34 @@ TEST(LocalClearance, EqualsTheDistanceFieldOnRandomMaps) {
         }
         expect_same(g, "random map " + std::to_string(i) + " (" + std::to_string(w) + "x" +
                            std::to_string(h) + ", density " + std::to_string(density) + ")");
+    }
+}
+
+TEST(LocalClearance, EqualsTheDistanceFieldAlongWalksAndInRandomOrder) {
+    // A path's cells (king's moves, the rows' free runs kept from one to the next, the previous
+    // cell's nearest obstacle as the bound) and cells far apart (stale runs and bounds).
+    std::mt19937_64 rng(2627);
+    for (int i = 0; i < 200; ++i) {
+        const auto w = static_cast<std::int32_t>(1 + rng() % 120);
+        const auto h = static_cast<std::int32_t>(1 + rng() % 120);
+        const double density = std::array{0.0005, 0.003, 0.02, 0.1, 0.3}[i % 5];
+        const Grid g = test::random_grid(w, h, density, rng());
+        const DistanceField field(g);
+        const LocalClearance local(g);
+        Cell c{static_cast<std::int32_t>(rng() % static_cast<std::uint64_t>(w)),
+               static_cast<std::int32_t>(rng() % static_cast<std::uint64_t>(h))};
+        for (int s = 0; s < 2000; ++s) {
+            if (s % 50 == 49) {
+                c = {static_cast<std::int32_t>(rng() % static_cast<std::uint64_t>(w)),
+                     static_cast<std::int32_t>(rng() % static_cast<std::uint64_t>(h))};
+            } else {
+                const Cell next{c.x + static_cast<std::int32_t>(rng() % 3) - 1,
+                                c.y + static_cast<std::int32_t>(rng() % 3) - 1};
+                if (g.in_bounds(next)) c = next;
+            }
+            ASSERT_EQ(local.squared_at(c), field.squared_at(c))
+                << "map " << i << " step " << s << " at " << to_string(c);
+        }
     }
 }
 

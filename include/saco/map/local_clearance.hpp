@@ -13,14 +13,14 @@ namespace saco {
 /// For a cell, the squared Euclidean distance (in cells) from its centre to the centre of the
 /// nearest blocked cell of `obstacles`, exactly DistanceField::squared_at's value (0 on blocked
 /// cells; -1 outside the map and on a map without obstacles), found by reading the rows outward
-/// from the cell until a row is further than the best distance so far, and remembered per
-/// cell. The search starts from the distance to the blocked cell nearest the cell asked before,
-/// so next to it (a path's next cell) only the rows within about that distance are read. Each
-/// row keeps the two blocked cells around the column last read in it (its free run), so a
-/// path's cells, which move a column at a time, read a row in O(1) until they leave the run:
-/// a path costs about the sum of its cells' clearances, not the map's size. Holds a reference
-/// to `obstacles`, which must outlive it; not safe to share between threads (the memo): one per
-/// query.
+/// from the cell until a row is further than the best distance so far. The search starts from the
+/// distance to the blocked cell nearest the cell asked before, so next to it (a path's next cell)
+/// only the rows within about that distance are read. Each row keeps the two blocked cells around
+/// the column last read in it (its free run), so a path's cells, which move a column at a time,
+/// read a row in O(1) until they leave the run: a path costs about the sum of its cells'
+/// clearances, not the map's size (a cell asked again is searched again: a path's metrics ask few
+/// cells twice). Holds a reference to `obstacles`, which must outlive it; not safe to share between
+/// threads (the row runs): one per query.
 class LocalClearance {
   public:
     explicit LocalClearance(const Grid& obstacles) : grid_(&obstacles) {}
@@ -39,21 +39,13 @@ class LocalClearance {
     struct Run {
         std::int32_t lo = 1, hi = 0;
     };
-    struct MemoEntry {
-        std::uint32_t key = 0;  ///< cell index + 1; 0: empty
-        long long squared = 0;
-    };
 
     long long search(Cell c) const;
     Run read_run(std::int64_t row, std::int64_t x) const;
-    /// The memo's entry of `key`, or the empty one where it goes (the memo grown first).
-    MemoEntry& slot(std::uint32_t key) const;
 
     const Grid* grid_;
     mutable std::optional<bool> has_obstacles_;
-    mutable std::vector<Run> runs_;        ///< per row, once a search has run
-    mutable std::vector<MemoEntry> memo_;  ///< open addressing, a power of two
-    mutable std::size_t memo_size_ = 0;
+    mutable std::vector<Run> runs_;     ///< per row, once a search has run
     mutable std::optional<Cell> near_;  ///< the blocked cell nearest the cell searched last
 };
 
