@@ -408,11 +408,7 @@ void search(JumpPointSearch::Workspace& ws, const Problem& problem, const PlanCo
             const std::int32_t dx = std::abs(v % pitch - u % pitch);
             const std::int32_t dy = std::abs(v / pitch - u / pitch);
             const double gv = gu + static_cast<double>(std::max(dx, dy)) * step_length(d);
-            detail::JumpNode& nv = nodes[v];
-            const std::uint32_t sv = nv.mark >> 4;
-            if (sv == closed_mark) continue;
-            if (sv == open_mark && gv >= nv.g) continue;
-            nv = {gv, u, open_mark << 4 | static_cast<std::uint32_t>(d)};
+            if (!detail::reach(nodes[v], gv, u, d, open_mark, closed_mark)) continue;
             open.push({gv + h(v), gv, v});
             ++generated;
         }

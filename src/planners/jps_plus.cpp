@@ -327,11 +327,7 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
             if (k == 0) continue;
             const std::int32_t v = u + k * jumper.offset(d);
             const double gv = gu + static_cast<double>(k) * step_length(d);
-            JumpNode& nv = nodes[v];
-            const std::uint32_t sv = nv.mark >> 4;
-            if (sv == closed_mark) continue;
-            if (sv == open_mark && gv >= nv.g) continue;
-            nv = {gv, u, open_mark << 4 | static_cast<std::uint32_t>(d)};
+            if (!reach(nodes[v], gv, u, d, open_mark, closed_mark)) continue;
             open.push({gv + h(ux + k * kDx[d], uy + k * kDy[d]), gv, v});
             ++generated;
         }

@@ -51,6 +51,16 @@ class JumpNodes {
     std::uint32_t query_ = 0;
 };
 
+/// Reaches the node of record `nv` from u by move d at cost gv: false when it is closed or
+/// already open at no higher cost; else its record says so, open, and the caller pushes it.
+inline bool reach(JumpNode& nv, double gv, std::int32_t u, int d, std::uint32_t open_mark,
+                  std::uint32_t closed_mark) {
+    const std::uint32_t sv = nv.mark >> 4;
+    if (sv == closed_mark || (sv == open_mark && gv >= nv.g)) return false;
+    nv = {gv, u, open_mark << 4 | static_cast<std::uint32_t>(d)};
+    return true;
+}
+
 /// The open list: OpenEntry under Later's total order, so it pops what a binary heap would, in
 /// the same order. Most entries a jump point search pushes are better than all it holds (the
 /// successors on the line to the goal have the same f and a higher g), so those wait in a small
