@@ -454,28 +454,9 @@ void write_large(JsonTextWriter& w, const PlanDocument& d, Large which) {
             w.end_array();
             break;
         case Large::Trace:
-            // to_json(TracePoint)'s members in key order.
+            // A point is small and to_json(TracePoint) names its members: one tree each.
             w.begin_array();
-            for (const TracePoint& t : d.trace) {
-                w.begin_object();
-                w.key("best_fitness");
-                w.value(t.best_fitness);
-                w.key("best_length");
-                if (t.best_length) {
-                    w.value(*t.best_length);
-                } else {
-                    w.null();
-                }
-                w.key("best_so_far_fitness");
-                w.value(t.best_so_far_fitness);
-                w.key("iteration");
-                w.value(t.iteration);
-                w.key("mean_fitness");
-                w.value(t.mean_fitness);
-                w.key("successful_ants");
-                w.value(t.successful_ants);
-                w.end_object();
-            }
+            for (const TracePoint& t : d.trace) w.value(to_json(t));
             w.end_array();
             break;
     }
@@ -493,23 +474,20 @@ std::string PlanDocument::text(int indent) const {
     w.begin_object();
     // The head's members and the large ones merged in key order, as the tree holds them.
     std::size_t next = 0;
-    const auto large_before = [&](std::string_view key) {
-        while (next < std::size(kLarge) && kLarge[next].name < key) {
+    // The large members before `key` (all that are left without one).
+    const auto large_before = [&](const std::string_view* key) {
+        for (; next < std::size(kLarge) && (key == nullptr || kLarge[next].name < *key); ++next) {
             w.key(kLarge[next].name);
             write_large(w, *this, kLarge[next].which);
-            ++next;
         }
     };
     for (const auto& [key, value] : head.items()) {
-        large_before(key);
-        w.key(key);
+        const std::string_view k = key;
+        large_before(&k);
+        w.key(k);
         w.value(value);
     }
-    while (next < std::size(kLarge)) {
-        w.key(kLarge[next].name);
-        write_large(w, *this, kLarge[next].which);
-        ++next;
-    }
+    large_before(nullptr);
     w.end_object();
     return out;
 }

@@ -58,34 +58,19 @@ void JsonTextWriter::separate() {
     if (indent_ >= 0) newline_indent();
 }
 
-void JsonTextWriter::begin_array() {
+void JsonTextWriter::open(char bracket) {
     separate();
-    out_.push_back('[');
+    out_.push_back(bracket);
     counts_.push_back(0);
     ++depth_;
 }
 
-void JsonTextWriter::begin_object() {
-    separate();
-    out_.push_back('{');
-    counts_.push_back(0);
-    ++depth_;
-}
-
-void JsonTextWriter::end_array() {
+void JsonTextWriter::close(char bracket) {
     const std::int64_t n = counts_.back();
     counts_.pop_back();
     --depth_;
     if (n > 0 && indent_ >= 0) newline_indent();
-    out_.push_back(']');
-}
-
-void JsonTextWriter::end_object() {
-    const std::int64_t n = counts_.back();
-    counts_.pop_back();
-    --depth_;
-    if (n > 0 && indent_ >= 0) newline_indent();
-    out_.push_back('}');
+    out_.push_back(bracket);
 }
 
 void JsonTextWriter::key(std::string_view k) {

@@ -785,11 +785,16 @@ std::string media_type(const std::string* value) {
 
 // --- answers -----------------------------------------------------------------------------------
 
-http::Response json_response(const json& doc, int status = 200) {
+/// A JSON document already written as text.
+http::Response json_text_response(std::string text, int status = 200) {
     http::Response r;
     r.status = status;
-    r.body = dump(doc);
+    r.body = std::move(text);
     return r;
+}
+
+http::Response json_response(const json& doc, int status = 200) {
+    return json_text_response(dump(doc), status);
 }
 
 http::Response error_response(int status, const std::string& message) {
@@ -940,9 +945,7 @@ void serve(const ViewerServerOptions& options) {
                         "POST /api/plan takes Content-Type: application/json (the types a web "
                         "page may send to another site without asking are refused)");
                 // The document's text straight from its numbers: dump()'s bytes.
-                http::Response r;
-                r.body = server.plan(req.body).text();
-                return r;
+                return json_text_response(server.plan(req.body).text());
             }
             throw NotFound("no such page or API path");
         });

@@ -20,10 +20,10 @@ class JsonTextWriter {
   public:
     JsonTextWriter(std::string& out, int indent, int depth = 0);
 
-    void begin_array();
-    void end_array();
-    void begin_object();
-    void end_object();
+    void begin_array() { open('['); }
+    void end_array() { close(']'); }
+    void begin_object() { open('{'); }
+    void end_object() { close('}'); }
     /// An object's key; the next call writes its value.
     void key(std::string_view k);
 
@@ -43,6 +43,8 @@ class JsonTextWriter {
     static constexpr std::size_t kMaxRow = 4;
 
   private:
+    void open(char bracket);
+    void close(char bracket);
     void separate();  ///< what comes before a value or key: a comma, a new line, the indent
     void newline_indent() { out_.append(newline_.data(), newline_size(depth_)); }
     /// The size of "\n" and the indent of `depth`, which newline_ then holds.
