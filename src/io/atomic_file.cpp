@@ -233,10 +233,12 @@ class FdBuffer : public std::streambuf {
 enum : int { kSlotFree = 0, kSlotClaimed = 1, kSlotLive = 2 };
 struct TempSlot {
     std::atomic<int> state{kSlotFree};
-    char name[PATH_MAX];
+    char name[PATH_MAX]{};
 };
 static_assert(std::atomic<int>::is_always_lock_free);
-TempSlot g_temp_slots[kMaxTrackedOutputs];
+// Constant-initialised (zero pages): a dynamic initialiser wrote each slot's state at start-up,
+// one page fault a slot, 64 in all, for every run of the tool.
+constinit TempSlot g_temp_slots[kMaxTrackedOutputs]{};
 
 /// A claimed slot holding `name`, or -1 when none is free (or the name does not fit).
 int claim_temp_slot(const std::string& name) {

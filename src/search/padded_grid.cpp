@@ -45,17 +45,29 @@ bool PaddedGrid::assign_cells_cached(const Grid& grid, WorkPoll* poll) {
     source_width_ = -1;  // not cached until the copy is complete
     source_moves_ = false;
     if (!assign(grid, poll)) return false;
-    source_ = grid.data();
     source_width_ = grid.width();
     source_revision_ = grid.revision();
     return true;
 }
 
 bool PaddedGrid::same_source(const Grid& grid) {
-    if (source_width_ != grid.width() || source_.size() != grid.data().size()) return false;
+    const std::int32_t w = grid.width();
+    const std::int32_t h = grid.height();
+    if (source_width_ != w || free_.size() != static_cast<std::size_t>(w + 2) * (h + 2))
+        return false;
     if (grid.revision() != 0 && grid.revision() == source_revision_) return true;
-    // Another grid, or one changed in place: a byte compare costs far less than a rebuild.
-    if (source_ != grid.data()) return false;
+    // Another grid with another revision: compared with the padded copy itself, which holds
+    // every cell (a copy of the source's bytes kept for this cost a one-shot query a whole
+    // map's allocation and copy). Still far less than a rebuild.
+    const auto& blocked = grid.data();
+    const auto pitch = static_cast<std::size_t>(pitch_);
+    for (std::int32_t y = 0; y < h; ++y) {
+        const std::uint8_t* src = blocked.data() + static_cast<std::size_t>(y) * w;
+        const std::uint8_t* row = free_.data() + static_cast<std::size_t>(y + 1) * pitch + 1;
+        unsigned differ = 0;
+        for (std::int32_t x = 0; x < w; ++x) differ |= static_cast<unsigned>(src[x] == 0) ^ row[x];
+        if (differ != 0) return false;
+    }
     source_revision_ = grid.revision();
     return true;
 }

@@ -82,7 +82,6 @@ class PaddedGrid {
     std::int32_t pitch_ = 0;
     std::uint64_t version_ = 0;
     std::vector<std::uint8_t> masks_;
-    std::vector<std::uint8_t> source_;  // the grid the tables were built from
     std::int32_t source_width_ = -1;
     std::uint64_t source_revision_ = 0;  // the source's Grid::revision (0: compare the bytes)
     MotionModel source_motion_{};
