@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "saco/core/motion.hpp"
+#include "saco/io/movingai.hpp"
 #include "saco/planners/registry.hpp"
 #include "support/cli_support.hpp"
 #include "support/test_support.hpp"
@@ -138,6 +139,30 @@ TEST_F(Cli, FsyncWritesTheSameFiles) {
                             path("g.map") + " --fsync");
     ASSERT_EQ(gen.code, 0) << gen.err;
     EXPECT_EQ(slurp(path("g.map")).rfind("type octile", 0), 0u);
+}
+
+// The executable maps blocks of 1 MiB and more itself, in whole 2 MiB pages (its own operator
+// new): on a 1.2 M-cell map each per-cell buffer is such a block, and the plan is the library's.
+TEST_F(Cli, ALargeMapPlansAsInTheLibrary) {
+    Grid g = test::random_grid(1200, 1000, 0.2, 5);
+    g.set_blocked({0, 0}, false);
+    g.set_blocked({1199, 999}, false);
+    {
+        std::ofstream out(path("big.map"));
+        write_movingai_map(g, out);
+    }
+    const CliRun r =
+        saco("plan " + path("big.map") +
+             " --planner jps --start 0,0 --goal 1199,999 --smooth none --json " + path("big.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto doc = nlohmann::json::parse(slurp(path("big.json")));
+    const Problem p{g, {0, 0}, {1199, 999}, MotionModel{}};
+    const PlanResult lib = make_planner("jps")->plan(p, {});
+    ASSERT_TRUE(lib.solved());
+    std::vector<Cell> cli;
+    for (const auto& c : doc.at("path")) cli.push_back({c.at(0).get<int>(), c.at(1).get<int>()});
+    EXPECT_EQ(cli, lib.path);
+    EXPECT_NEAR(doc.at("cost").get<double>(), lib.cost, 1e-9);
 }
 
 TEST_F(Cli, PictureSizeBoundsTheImageOfABigMap) {
