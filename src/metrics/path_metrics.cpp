@@ -20,6 +20,24 @@ Cell sample_cell(Point p) {
     return {down(p.x + 0.5), down(p.y + 0.5)};
 }
 
+/// For a move from a cell centre to a neighbouring one sampled at s = 1..n: the last sample in
+/// a's cell when every later one is in b's, else -1 (not such a move, or the check failed).
+template <class At>
+int grid_move_split(Point a, Point b, int n, const At& at) {
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    const auto unit = [](double d) { return d == 0.0 || d == 1.0 || d == -1.0; };
+    if (!unit(dx) || !unit(dy) || (dx == 0.0 && dy == 0.0) || a.x != std::trunc(a.x) ||
+        a.y != std::trunc(a.y) || !(std::abs(a.x) < 0x1p30) || !(std::abs(a.y) < 0x1p30))
+        return -1;
+    const Cell ca = at(0), cb = at(n);
+    int split = (n - 1) / 2;  // t = 0.5 is the border: 4 of 10 samples on an axis, 7 of 15 diagonal
+    while (split > 0 && !(at(split) == ca)) --split;
+    while (split < n && at(split + 1) == ca) ++split;
+    if (split < n && !(at(split + 1) == cb)) return -1;
+    if (split > 0 && !(at(split) == ca)) return -1;
+    return split;
+}
+
 }  // namespace
 
 double turn_angle_deg(Point a, Point b, Point c) {
@@ -76,8 +94,7 @@ PathMetrics compute_metrics(std::span<const Point> input, ClearanceSource field,
         const bool near_asked = near_distance > 0.0;
         const double near_sq = near_distance * near_distance;
         double near = 0.0;
-        const auto visit = [&](Point p, double step) {
-            const Cell c = sample_cell(p);
+        const auto visit_cell = [&](Cell c, double step) {
             if (!(c == last)) {
                 last = c;
                 last_sq = field.squared_at(c);
@@ -92,16 +109,28 @@ PathMetrics compute_metrics(std::span<const Point> input, ClearanceSource field,
                 if (last_near) near += step;
             }
         };
-        visit(pts.front(), 0.0);
+        visit_cell(sample_cell(pts.front()), 0.0);
         for (std::size_t i = 1; i < pts.size(); ++i) {
-            const double len = std::hypot(pts[i].x - pts[i - 1].x, pts[i].y - pts[i - 1].y);
+            const Point a = pts[i - 1], b = pts[i];
+            const double len = std::hypot(b.x - a.x, b.y - a.y);
             const int samples = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
-            for (int s = 1; s <= samples; ++s) {
+            const double step = len / samples;
+            const auto at = [&](int s) {
                 const double t = static_cast<double>(s) / samples;
-                visit({pts[i - 1].x + t * (pts[i].x - pts[i - 1].x),
-                       pts[i - 1].y + t * (pts[i].y - pts[i - 1].y)},
-                      len / samples);
+                return sample_cell({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+            };
+            // A move between neighbouring cell centres (every step of a grid path) passes
+            // through two cells: the samples up to `split` fall in a's, the rest in b's. Each
+            // coordinate of the samples is monotone in s (t = s/n, then a correctly rounded
+            // add and floor), so checking split and split + 1 proves it for all of them, and the
+            // samples are visited as one by one, bit for bit, without computing each.
+            if (const int split = grid_move_split(a, b, samples, at); split >= 0) {
+                const Cell ca = at(0), cb = at(samples);
+                for (int s = 1; s <= split; ++s) visit_cell(ca, step);
+                for (int s = split + 1; s <= samples; ++s) visit_cell(cb, step);
+                continue;
             }
+            for (int s = 1; s <= samples; ++s) visit_cell(at(s), step);
         }
         if (least >= 0) m.min_clearance = std::sqrt(static_cast<double>(least));
         if (samples_seen > 0) m.mean_clearance = sum / static_cast<double>(samples_seen);

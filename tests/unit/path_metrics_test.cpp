@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "support/test_support.hpp"
 
@@ -111,6 +113,78 @@ TEST(PathMetrics, NearLengthCountsTheStepsWithinTheDistance) {
     // Not asked, or no field: absent.
     EXPECT_FALSE(compute_metrics(std::span<const Cell>(path), &field).near_length.has_value());
     EXPECT_FALSE(compute_metrics(std::span<const Cell>(path), nullptr, 2.0).near_length);
+}
+
+// The clearance metrics as defined: every sample every 0.1 cell computed and looked up. The
+// library visits the samples of a move between neighbouring cells without computing each; the
+// sums must be the same bit for bit.
+struct SampledClearance {
+    double min = -1.0, mean = -1.0, near = 0.0;
+};
+SampledClearance sampled_clearance(const std::vector<Point>& input, const DistanceField& field,
+                                   double near_distance) {
+    std::vector<Point> pts;
+    for (Point p : input)
+        if (pts.empty() || !(pts.back() == p)) pts.push_back(p);
+    long long least = -1, seen = 0;
+    double sum = 0.0, near = 0.0;
+    const auto visit = [&](Point p, double step) {
+        const Cell c{static_cast<std::int32_t>(std::floor(p.x + 0.5)),
+                     static_cast<std::int32_t>(std::floor(p.y + 0.5))};
+        const long long sq = field.squared_at(c);
+        if (sq < 0) return;
+        if (least < 0 || sq < least) least = sq;
+        sum += std::sqrt(static_cast<double>(sq));
+        ++seen;
+        if (near_distance > 0.0 && static_cast<double>(sq) <= near_distance * near_distance)
+            near += step;
+    };
+    visit(pts.front(), 0.0);
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+        const double len = std::hypot(pts[i].x - pts[i - 1].x, pts[i].y - pts[i - 1].y);
+        const int n = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
+        for (int s = 1; s <= n; ++s) {
+            const double t = static_cast<double>(s) / n;
+            visit({pts[i - 1].x + t * (pts[i].x - pts[i - 1].x),
+                   pts[i - 1].y + t * (pts[i].y - pts[i - 1].y)},
+                  len / n);
+        }
+    }
+    SampledClearance r;
+    if (least >= 0) r.min = std::sqrt(static_cast<double>(least));
+    if (seen > 0) r.mean = sum / static_cast<double>(seen);
+    r.near = near;
+    return r;
+}
+
+TEST(PathMetrics, ClearanceIsEverySampleBitForBit) {
+    std::mt19937_64 rng(31);
+    for (int round = 0; round < 300; ++round) {
+        const Grid g = test::random_grid(40, 30, 0.15, 100 + static_cast<std::uint64_t>(round));
+        const DistanceField field(g);
+        // A random walk of grid moves (both signs, axis and diagonal, repeats), with now and then
+        // a longer jump or a point off the cell centres, which take the sample-by-sample way.
+        std::vector<Point> pts{{static_cast<double>(rng() % 40), static_cast<double>(rng() % 30)}};
+        for (int k = 0; k < 120; ++k) {
+            Point p = pts.back();
+            const unsigned kind = static_cast<unsigned>(rng() % 20);
+            if (kind == 0) {
+                p = {static_cast<double>(rng() % 40), static_cast<double>(rng() % 30)};
+            } else if (kind == 1) {
+                p = {p.x + 0.25 * static_cast<double>(rng() % 5), p.y + 0.5};
+            } else {
+                p.x += static_cast<double>(static_cast<int>(rng() % 3) - 1);
+                p.y += static_cast<double>(static_cast<int>(rng() % 3) - 1);
+            }
+            pts.push_back({std::clamp(p.x, 0.0, 39.0), std::clamp(p.y, 0.0, 29.0)});
+        }
+        const double near_distance = static_cast<double>(rng() % 4);
+        const SampledClearance want = sampled_clearance(pts, field, near_distance);
+        const PathMetrics got = compute_metrics(std::span<const Point>(pts), &field, near_distance);
+        ASSERT_EQ(got.min_clearance.value_or(-1.0), want.min) << round;
+        ASSERT_EQ(got.mean_clearance.value_or(-1.0), want.mean) << round;
+        ASSERT_EQ(got.near_length.value_or(0.0), want.near) << round;
+    }
 }
 
 TEST(PathMetrics, MinClearanceFromTheDistanceField) {
