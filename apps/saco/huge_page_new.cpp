@@ -14,7 +14,10 @@
 // std::bad_alloc). A block's resident size is rounded up to 2 MiB where huge pages are in use:
 // at most one extra page a block.
 //
-// Not under the sanitizers, whose own operator new tracks every block.
+// Not under the sanitizers, whose own operator new tracks every block. The modules loaded at
+// run time (pictures, the server) keep the C++ runtime's own operator new: the executable
+// exports none, and what passes between them (const references, error strings written by the
+// module) is always freed by the side that allocated it.
 
 #if defined(__linux__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #if defined(__has_feature)
