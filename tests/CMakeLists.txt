@@ -36,7 +36,7 @@ target_link_libraries(http_parser_test PRIVATE saco_http_parser)
 # searches' open list, src/planners);
 # inflation_test: inflate()'s two methods.
 foreach(t bucket_queue_test far_apart_test inflation_test aco_worker_pool_test
-    jump_open_list_test padded_grid_test)
+    jump_open_list_test padded_grid_test jps_sparse_test)
   target_link_libraries(${t} PRIVATE saco_layer_search)
 endforeach()
 foreach(kind contract golden property realmap)

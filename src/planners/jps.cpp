@@ -17,6 +17,7 @@
 #include "search/open_entry.hpp"
 #include "search/padded_grid.hpp"
 #include "search_poll.hpp"
+#include "sparse_jump_nodes.hpp"
 
 namespace saco {
 
@@ -127,6 +128,9 @@ struct JumpPointSearch::Workspace {
     std::uint64_t lines_version = ~std::uint64_t{0};
     // Read only where their mark names this query: a query touches what it explores.
     detail::JumpNodes nodes;
+    // A large map's records in a table of 2 MiB instead (while they fit).
+    detail::SparseJumpNodes sparse;
+    bool sparse_records = false;
     detail::JumpOpenList open;
     std::vector<Cell> points;  // the path's jump points (finish_jump_search)
 
@@ -138,7 +142,13 @@ struct JumpPointSearch::Workspace {
             if (!lines.build(grid, poll)) return false;
             lines_version = grid.version();
         }
-        nodes.begin(static_cast<std::size_t>(grid.size()));
+        sparse_records =
+            static_cast<std::size_t>(grid.size()) >= detail::SparseJumpNodes::kFromCells;
+        if (sparse_records) {
+            sparse.begin();
+        } else {
+            nodes.begin(static_cast<std::size_t>(grid.size()));
+        }
         open.clear();
         return true;
     }
@@ -360,43 +370,63 @@ class Jumper {
     std::int32_t off_[8];
 };
 
-// The search from problem.start to problem.goal on the prepared workspace, into result.
-template <CornerRule kRule>
-void search(JumpPointSearch::Workspace& ws, const Problem& problem, const PlanContext& context,
-            PlanResult& result) {
-    const detail::PaddedGrid& pg = ws.grid;
-    const std::int32_t pitch = pg.pitch();
-    const std::int32_t start = pg.index(problem.start);
-    const std::int32_t goal = pg.index(problem.goal);
-    const std::int32_t gx = problem.goal.x + 1, gy = problem.goal.y + 1;
-    const auto h = [&](std::int32_t i) {
-        const double ax = std::abs(i % pitch - gx), ay = std::abs(i / pitch - gy);
-        return ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax;
-    };
-    const Jumper<kRule> jumper(pg, ws.lines, goal);
-    detail::JumpNode* const nodes = ws.nodes.data();
-    const std::uint32_t open_mark = ws.nodes.open(), closed_mark = ws.nodes.closed();
-    detail::JumpOpenList& open = ws.open;
+// The per-cell records (JumpNodes) as the search reads them.
+struct DenseNodes {
+    detail::JumpNode* p;
+    std::uint32_t open_mark, closed_mark;
+    detail::JumpNode& operator[](std::int32_t i) const { return p[i]; }
+    bool has_room(std::size_t) const { return true; }
+    std::uint32_t open() const { return open_mark; }
+    std::uint32_t closed() const { return closed_mark; }
+};
 
-    nodes[start] = {0.0, -1, open_mark << 4 | static_cast<std::uint32_t>(kNone)};
-    open.push({h(start), 0.0, start});
+// The table's records (SparseJumpNodes) as the search reads them.
+struct SparseNodes {
+    detail::SparseJumpNodes* t;
+    detail::JumpNode& operator[](std::int32_t i) const { return (*t)[i]; }
+    bool has_room(std::size_t more) const { return t->has_room(more); }
+    std::uint32_t open() const { return t->open(); }
+    std::uint32_t closed() const { return t->closed(); }
+};
+
+struct Progress {
     std::uint64_t expansions = 0, generated = 1;
     bool found = false;
-    detail::SearchPoll poll_stop(context.stop, kPollEvery);
-    result.stop_reason = StopReason::Completed;
+    bool outgrown = false;  // the records' table is full: go on with per-cell records
+};
+
+// Expands the open list's nodes until the goal, an empty list, a stop or (table records) a full
+// table, which it leaves before popping, so that the search goes on from the same state.
+// Records and h come by value, so that the loop keeps them in registers (a store to a record
+// could otherwise alias them).
+template <CornerRule kRule, class Records, class H>
+void expand(const Jumper<kRule>& shared_jumper, Records nodes, detail::JumpOpenList& open,
+            std::int32_t goal, std::int32_t pitch, const H h, detail::SearchPoll& poll_stop,
+            PlanResult& result, Progress& progress) {
+    const Jumper<kRule> jumper = shared_jumper;
+    const std::uint32_t open_mark = nodes.open(), closed_mark = nodes.closed();
+    std::uint64_t expansions = progress.expansions, generated = progress.generated;
+    const auto leave = [&] {
+        progress.expansions = expansions;
+        progress.generated = generated;
+    };
     while (!open.empty()) {
+        if (!nodes.has_room(8)) {  // a node has at most 8 successors
+            progress.outgrown = true;
+            return leave();
+        }
         const std::int32_t u = open.pop().node();
         detail::JumpNode& nu = nodes[u];
         if ((nu.mark >> 4) == closed_mark) continue;  // a stale entry
         nu.mark |= 1u << 4;
         ++expansions;
         if (u == goal) {
-            found = true;
-            break;
+            progress.found = true;
+            return leave();
         }
         if (const auto why = poll_stop()) {
             result.stop_reason = *why;
-            break;
+            return leave();
         }
         const double gu = nu.g;
         for (unsigned m = jumper.successors(u, static_cast<int>(nu.mark & 15u)); m != 0;
@@ -413,12 +443,64 @@ void search(JumpPointSearch::Workspace& ws, const Problem& problem, const PlanCo
             ++generated;
         }
     }
-    result.stats.expansions = expansions;
-    result.stats.generated = generated;
+    leave();
+}
 
-    detail::finish_jump_search(
-        found, found ? nodes[goal].g : 0.0, [nodes](std::int32_t v) { return nodes[v].parent; }, pg,
-        goal, problem, ws.points, result);
+// The search from problem.start to problem.goal on the prepared workspace, into result.
+template <CornerRule kRule>
+void search(JumpPointSearch::Workspace& ws, const Problem& problem, const PlanContext& context,
+            PlanResult& result) {
+    const detail::PaddedGrid& pg = ws.grid;
+    const std::int32_t pitch = pg.pitch();
+    const std::int32_t start = pg.index(problem.start);
+    const std::int32_t goal = pg.index(problem.goal);
+    const std::int32_t gx = problem.goal.x + 1, gy = problem.goal.y + 1;
+    const auto h = [pitch, gx, gy](std::int32_t i) {
+        const double ax = std::abs(i % pitch - gx), ay = std::abs(i / pitch - gy);
+        return ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax;
+    };
+    const Jumper<kRule> jumper(pg, ws.lines, goal);
+    detail::JumpOpenList& open = ws.open;
+    detail::SearchPoll poll_stop(context.stop, kPollEvery);
+    result.stop_reason = StopReason::Completed;
+    Progress progress;
+    const auto dense = [&ws] {
+        return DenseNodes{ws.nodes.data(), ws.nodes.open(), ws.nodes.closed()};
+    };
+    const auto first = [&](auto nodes) {
+        nodes[start] = {0.0, -1, nodes.open() << 4 | static_cast<std::uint32_t>(kNone)};
+        open.push({h(start), 0.0, start});
+        expand(jumper, nodes, open, goal, pitch, h, poll_stop, result, progress);
+    };
+    bool on_table = ws.sparse_records;
+    if (on_table) {
+        first(SparseNodes{&ws.sparse});
+        if (progress.outgrown) {
+            // The same records, open list and counts, one record a cell from here on.
+            ws.nodes.begin(static_cast<std::size_t>(pg.size()));
+            ws.sparse.to_dense(ws.nodes);
+            on_table = false;
+            expand(jumper, dense(), open, goal, pitch, h, poll_stop, result, progress);
+        }
+    } else {
+        first(dense());
+    }
+    result.stats.expansions = progress.expansions;
+    result.stats.generated = progress.generated;
+
+    const bool found = progress.found;
+    if (on_table) {
+        const detail::SparseJumpNodes& nodes = ws.sparse;
+        detail::finish_jump_search(
+            found, found ? nodes.at(goal).g : 0.0,
+            [&nodes](std::int32_t v) { return nodes.at(v).parent; }, pg, goal, problem, ws.points,
+            result);
+    } else {
+        const detail::JumpNode* nodes = ws.nodes.data();
+        detail::finish_jump_search(
+            found, found ? nodes[goal].g : 0.0, [nodes](std::int32_t v) { return nodes[v].parent; },
+            pg, goal, problem, ws.points, result);
+    }
 }
 
 bool needs_fallback(const MotionModel& motion, const Constraints& constraints) {
@@ -442,15 +524,15 @@ double JumpPointSearch::memory_estimate(const PlanShape& shape, const PlanContex
     if (needs_fallback(shape.motion, shape.constraints))
         return GridSearch("jps", Heuristic::Octile).memory_estimate(shape, context);
     // Per padded cell: the node record (g, parent, state), the move mask (read by the warm
-    // search; the cold one needs a byte less), the padded grid's cell byte and the copy of the
-    // source it is cached against (the bit lines add a quarter byte, left out); the open list
-    // holds jump points, a small share of the cells (counted at one per 8 cells).
+    // search; the cold one needs a byte less) and the padded grid's cell byte (the bit lines
+    // add a quarter byte, left out); the open list holds jump points, a small share of the
+    // cells (counted at one per 8 cells).
     const double padded =
         (static_cast<double>(shape.width) + 2.0) * (static_cast<double>(shape.height) + 2.0);
     const double table = uses_table(context, shape.width, shape.height)
                              ? detail::jump_table_bytes(shape.width, shape.height)
                              : 0.0;
-    return padded * (sizeof(detail::JumpNode) + 1 + 2 + sizeof(OpenEntry) / 8.0) + table;
+    return padded * (sizeof(detail::JumpNode) + 2 + sizeof(OpenEntry) / 8.0) + table;
 }
 
 void JumpPointSearch::check_limits(const Problem& problem, const PlanContext& context) const {

@@ -6,9 +6,12 @@
 // unspecified ones from malloc. Arrays of 4 MiB and more are mapped directly, and on request
 // marked for transparent huge pages where the system has them (Linux, THP "madvise"): a search
 // that walks across a large map then takes one fault per 2 MiB instead of one per 4 KiB (on a
-// 1.44 M-cell map, a diagonal A* query spent more time faulting pages in than searching).
+// 1.44 M-cell map, a diagonal A* query spent more time faulting pages in than searching). Such
+// an array (from 2 MiB on) is mapped at a 2 MiB boundary in whole 2 MiB pages: a mapping that
+// starts or ends inside one would have those parts in 4 KiB pages.
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <new>
@@ -39,7 +42,34 @@ class LazyArray {
     const T* data() const { return p_.get(); }
 
   private:
+#if defined(__linux__)
+    static std::size_t round_up(std::size_t bytes) {
+        return (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    }
+    static void* map(std::size_t bytes) {
+        void* m = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (m == MAP_FAILED) throw std::bad_alloc();
+        return m;
+    }
+    // Whole 2 MiB pages at a 2 MiB boundary: one page more is mapped, then the unaligned head
+    // and the tail are cut off.
+    static void* map_huge(std::size_t bytes) {
+        const std::size_t size = round_up(bytes);
+        if (size < bytes || size + kHugePage < size) throw std::bad_alloc();
+        auto* raw = static_cast<char*>(map(size + kHugePage));
+        const auto at = reinterpret_cast<std::uintptr_t>(raw);
+        const std::size_t head = (kHugePage - at % kHugePage) % kHugePage;
+        if (head > 0) munmap(raw, head);
+        if (kHugePage - head > 0) munmap(raw + head + size, kHugePage - head);
+        char* m = raw + head;
+#ifdef MADV_HUGEPAGE
+        madvise(m, size, MADV_HUGEPAGE);
+#endif
+        return m;
+    }
+#endif
     static constexpr std::size_t kMapped = std::size_t{4} << 20;
+    static constexpr std::size_t kHugePage = std::size_t{2} << 20;
 
     struct Release {
         std::size_t bytes = 0;  // > 0: mapped, else from malloc
@@ -58,17 +88,11 @@ class LazyArray {
         n_ = 0;
         const std::size_t bytes = (n == 0 ? 1 : n) * sizeof(T);
 #if defined(__linux__)
-        if (bytes >= kMapped) {
+        if (bytes >= kMapped || (huge && bytes >= kHugePage)) {
             // Anonymous mappings are zero pages: both kinds of array come from here.
-            void* m =
-                mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-            if (m == MAP_FAILED) throw std::bad_alloc();
-#ifdef MADV_HUGEPAGE
-            if (huge) madvise(m, bytes, MADV_HUGEPAGE);
-#else
-            (void)huge;
-#endif
-            p_ = std::unique_ptr<T, Release>(static_cast<T*>(m), Release{bytes});
+            void* m = huge ? map_huge(bytes) : map(bytes);
+            p_ = std::unique_ptr<T, Release>(static_cast<T*>(m),
+                                             Release{huge ? round_up(bytes) : bytes});
             n_ = n;
             return;
         }
