@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "saco/core/motion.hpp"
 
@@ -20,22 +21,29 @@ Cell sample_cell(Point p) {
     return {down(p.x + 0.5), down(p.y + 0.5)};
 }
 
-/// For a move from a cell centre to a neighbouring one sampled at s = 1..n: the last sample in
-/// a's cell when every later one is in b's, else -1 (not such a move, or the check failed).
+/// The samples of segment a -> b at s = 1..n (t = s/n) fall in runs of one cell: each
+/// coordinate is monotone in s (a correctly rounded division, add and floor). For the run that
+/// starts at sample s in cell c: its last sample, and the next sample's cell when there is one.
+/// Predicted from where the segment leaves the cell, then checked against at() and moved until
+/// exact, so that two or three samples are computed a run instead of every one.
 template <class At>
-int grid_move_split(Point a, Point b, int n, const At& at) {
+std::pair<int, Cell> run_end(Point a, Point b, int n, int s, Cell c, const At& at) {
     const double dx = b.x - a.x, dy = b.y - a.y;
-    const auto unit = [](double d) { return d == 0.0 || d == 1.0 || d == -1.0; };
-    if (!unit(dx) || !unit(dy) || (dx == 0.0 && dy == 0.0) || a.x != std::trunc(a.x) ||
-        a.y != std::trunc(a.y) || !(std::abs(a.x) < 0x1p30) || !(std::abs(a.y) < 0x1p30))
-        return -1;
-    const Cell ca = at(0), cb = at(n);
-    int split = (n - 1) / 2;  // t = 0.5 is the border: 4 of 10 samples on an axis, 7 of 15 diagonal
-    while (split > 0 && !(at(split) == ca)) --split;
-    while (split < n && at(split + 1) == ca) ++split;
-    if (split < n && !(at(split + 1) == cb)) return -1;
-    if (split > 0 && !(at(split) == ca)) return -1;
-    return split;
+    // x + 0.5 stays in [c.x, c.x + 1) while x < c.x + 0.5 (moving right) or x >= c.x - 0.5.
+    double leave = 2.0;
+    if (dx > 0.0) leave = std::min(leave, (c.x + 0.5 - a.x) / dx);
+    if (dx < 0.0) leave = std::min(leave, (c.x - 0.5 - a.x) / dx);
+    if (dy > 0.0) leave = std::min(leave, (c.y + 0.5 - a.y) / dy);
+    if (dy < 0.0) leave = std::min(leave, (c.y - 0.5 - a.y) / dy);
+    const double guess = leave * n;
+    int e = !(guess < n) ? n : std::max(s, static_cast<int>(guess));
+    while (e > s && !(at(e) == c)) --e;
+    for (;;) {
+        if (e == n) return {e, c};
+        const Cell next = at(e + 1);
+        if (!(next == c)) return {e, next};
+        ++e;
+    }
 }
 
 }  // namespace
@@ -119,18 +127,14 @@ PathMetrics compute_metrics(std::span<const Point> input, ClearanceSource field,
                 const double t = static_cast<double>(s) / samples;
                 return sample_cell({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
             };
-            // A move between neighbouring cell centres (every step of a grid path) passes
-            // through two cells: the samples up to `split` fall in a's, the rest in b's. Each
-            // coordinate of the samples is monotone in s (t = s/n, then a correctly rounded
-            // add and floor), so checking split and split + 1 proves it for all of them, and the
-            // samples are visited as one by one, bit for bit, without computing each.
-            if (const int split = grid_move_split(a, b, samples, at); split >= 0) {
-                const Cell ca = at(0), cb = at(samples);
-                for (int s = 1; s <= split; ++s) visit_cell(ca, step);
-                for (int s = split + 1; s <= samples; ++s) visit_cell(cb, step);
-                continue;
+            // Every sample visited in order, bit for bit as one by one, but computed only at
+            // the ends of its cell's run.
+            Cell c = at(1);
+            for (int s = 1; s <= samples;) {
+                const auto [e, next] = run_end(a, b, samples, s, c, at);
+                for (; s <= e; ++s) visit_cell(c, step);
+                c = next;
             }
-            for (int s = 1; s <= samples; ++s) visit_cell(at(s), step);
         }
         if (least >= 0) m.min_clearance = std::sqrt(static_cast<double>(least));
         if (samples_seen > 0) m.mean_clearance = sum / static_cast<double>(samples_seen);

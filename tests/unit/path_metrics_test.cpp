@@ -162,16 +162,19 @@ TEST(PathMetrics, ClearanceIsEverySampleBitForBit) {
     for (int round = 0; round < 300; ++round) {
         const Grid g = test::random_grid(40, 30, 0.15, 100 + static_cast<std::uint64_t>(round));
         const DistanceField field(g);
-        // A random walk of grid moves (both signs, axis and diagonal, repeats), with now and then
-        // a longer jump or a point off the cell centres, which take the sample-by-sample way.
+        // A random walk of grid moves (both signs, axis and diagonal, repeats) with now and then
+        // a longer jump or a point off the cell centres; in the later rounds mostly those.
         std::vector<Point> pts{{static_cast<double>(rng() % 40), static_cast<double>(rng() % 30)}};
         for (int k = 0; k < 120; ++k) {
             Point p = pts.back();
-            const unsigned kind = static_cast<unsigned>(rng() % 20);
+            const unsigned kind = static_cast<unsigned>(rng() % (round < 150 ? 20 : 3));
             if (kind == 0) {
                 p = {static_cast<double>(rng() % 40), static_cast<double>(rng() % 30)};
             } else if (kind == 1) {
                 p = {p.x + 0.25 * static_cast<double>(rng() % 5), p.y + 0.5};
+            } else if (kind == 2) {  // anywhere, any angle (a smoothed path's segments)
+                p = {static_cast<double>(rng() % 39000) / 1000.0,
+                     static_cast<double>(rng() % 29000) / 1000.0};
             } else {
                 p.x += static_cast<double>(static_cast<int>(rng() % 3) - 1);
                 p.y += static_cast<double>(static_cast<int>(rng() % 3) - 1);
