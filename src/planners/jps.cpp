@@ -142,8 +142,10 @@ struct JumpPointSearch::Workspace {
             if (!lines.build(grid, poll)) return false;
             lines_version = grid.version();
         }
-        sparse_records =
-            static_cast<std::size_t>(grid.size()) >= detail::SparseJumpNodes::kFromCells;
+        // Per-cell records once a query on this map has outgrown the table: their pages are
+        // in place, and the next queries may well outgrow it too.
+        const auto cells = static_cast<std::size_t>(grid.size());
+        sparse_records = cells >= detail::SparseJumpNodes::kFromCells && nodes.size() != cells;
         if (sparse_records) {
             sparse.begin();
         } else {

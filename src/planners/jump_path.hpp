@@ -41,6 +41,8 @@ class JumpNodes {
         ++query_;
     }
     JumpNode* data() { return nodes_.data(); }
+    /// The padded cells the records are for (0 before the first begin()).
+    std::size_t size() const { return nodes_.size(); }
     const JumpNode& operator[](std::int32_t i) const { return nodes_[static_cast<std::size_t>(i)]; }
     std::uint32_t open() const { return query_ << 1; }
     std::uint32_t closed() const { return query_ << 1 | 1u; }

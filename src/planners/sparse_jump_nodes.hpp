@@ -3,7 +3,8 @@
 // a search reaches a few thousand jump points of a map's million cells, and a record a cell
 // (JumpNodes, 16 bytes) would be pages of memory for the system to zero on first touch, 22 MB on
 // a 1.38 M-cell map for a query that writes 100 KB of it. The table is one 2 MiB page; a search
-// that outgrows it goes on with the per-cell records (to_dense).
+// that outgrows it goes on with the per-cell records (to_dense), and so do the map's later
+// queries on the same planner.
 
 #include <cstdint>
 #include <limits>
@@ -15,8 +16,9 @@ namespace saco::detail {
 
 class SparseJumpNodes {
   public:
-    /// Maps of at least this many padded cells take the table on a cold query.
-    static constexpr std::size_t kFromCells = std::size_t{1} << 20;
+    /// Maps of at least this many padded cells (a 512x512 map) take the table on a cold query,
+    /// until one of their queries outgrows it.
+    static constexpr std::size_t kFromCells = std::size_t{1} << 18;
     static constexpr std::size_t kSlots = std::size_t{1} << 16;  // 32 bytes each: 2 MiB
     /// Records a query may hold (the table at most half full, so probes stay short).
     static constexpr std::size_t kLimit = kSlots / 2;

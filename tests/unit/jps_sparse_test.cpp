@@ -98,14 +98,19 @@ TEST(JpsSparseRecords, ColdSearchOnALargeMapIsTheWarmOne) {
             g.set_blocked(a, false);
             g.set_blocked(b, false);
         }
-        auto cold_jps = make_planner("jps");
         auto warm_jps = make_planner("jps");
+        // One planner for all queries too: after a query outgrows the table, the map's later
+        // queries take per-cell records from the start.
+        auto shared_cold = make_planner("jps");
         for (const auto& [a, b] : ends) {
             for (const CornerRule rule : {CornerRule::NoCornerCutting, CornerRule::Allow}) {
                 MotionModel motion;
                 motion.corner = rule;
                 const Problem p{g, a, b, motion};
-                const PlanResult cold = cold_jps->plan(p, {});
+                const PlanResult cold = make_planner("jps")->plan(p, {});
+                const PlanResult again = shared_cold->plan(p, {});
+                EXPECT_EQ(again.path, cold.path);
+                EXPECT_EQ(again.stats.expansions, cold.stats.expansions);
                 const PlanResult ref = warm_jps->plan(p, warm);
                 ASSERT_EQ(cold.status, ref.status);
                 EXPECT_EQ(cold.path, ref.path);
