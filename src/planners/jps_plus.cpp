@@ -4,6 +4,9 @@
 #include <bit>
 #include <cmath>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "jump_path.hpp"
 #include "search/lazy_array.hpp"
@@ -168,87 +171,176 @@ struct JumpPlusSearch::Workspace {
 
 namespace {
 
-// The query side: successors as the cold search prunes them (from the cached move masks), and
-// each jump read from the table, stopped early at the goal.
-class TableJumper {
+// The moves of a free cell from its table line: an entry is 0 exactly where the cell's move
+// mask has no bit (a blocked straight neighbour, a diagonal the corner rule forbids), so a query
+// reads one line per expansion and never the separate masks.
+inline unsigned line_moves(const std::int16_t* line) {
+#if defined(__SSE2__)
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(line));
+    const __m128i zero = _mm_cmpeq_epi16(v, _mm_setzero_si128());
+    return ~static_cast<unsigned>(_mm_movemask_epi8(_mm_packs_epi16(zero, zero))) & 0xffu;
+#else
+    unsigned m = 0;
+    for (int d = 0; d < 8; ++d) m |= static_cast<unsigned>(line[d] != 0) << d;
+    return m;
+#endif
+}
+
+// Masks turned so that direction `by` becomes 0, and back.
+inline unsigned turn(unsigned m, int by) { return ((m | m << 8) >> by) & 0xffu; }
+inline unsigned unturn(unsigned m, int by) {
+    const unsigned w = m << by;
+    return (w | w >> 8) & 0xffu;
+}
+
+// The query side of one corner rule: successors as the cold search prunes them, and each jump
+// read from the table, stopped early at the goal. Open entries carry a node's padded
+// coordinates (y << 16 | x: sides below 2^15, and ordered like the index), so an expansion
+// needs no division.
+template <CornerRule R>
+class TableQuery {
   public:
-    TableJumper(const PaddedGrid& pg, const std::int16_t* t, CornerRule rule, Cell goal)
-        : pg_(pg), t_(t), rule_(rule), gx_(goal.x + 1), gy_(goal.y + 1) {
+    TableQuery(const PaddedGrid& pg, const std::int16_t* t, JumpNode* nodes, JumpOpenList& open,
+               Cell goal, std::uint32_t open_mark, std::uint32_t closed_mark)
+        : t_(t),
+          nodes_(nodes),
+          open_(open),
+          pitch_(pg.pitch()),
+          gx_(goal.x + 1),
+          gy_(goal.y + 1),
+          open_mark_(open_mark),
+          closed_mark_(closed_mark) {
         for (int d = 0; d < 8; ++d) off_[d] = pg.offset(d);
     }
 
-    // The cold search's successors(x, from), from x's move mask (and, for a straight arrival
-    // without corner cutting, its predecessor's).
-    unsigned successors(std::int32_t x, int from) const {
-        const unsigned mx = pg_.cached_moves(x);
+    static std::uint32_t pack(std::int32_t x, std::int32_t y) {
+        return static_cast<std::uint32_t>(y) << 16 | static_cast<std::uint32_t>(x);
+    }
+    double h(std::int32_t x, std::int32_t y) const {
+        const std::int32_t ax = std::abs(x - gx_), ay = std::abs(y - gy_);
+        return static_cast<double>(std::max(ax, ay)) +
+               (kSqrt2 - 1.0) * static_cast<double>(std::min(ax, ay));
+    }
+
+    // The cold search's successors(x, from) from x's moves mx (and, for a straight arrival
+    // without corner cutting, its predecessor's), turned so that `from` is direction 0.
+    unsigned successors(std::int32_t x, unsigned mx, int from) const {
         if (from == kNone) return mx;
+        const unsigned r = turn(mx, from);
+        unsigned m;
         if (from & 1) {
-            unsigned m = mx & (bit(from) | bit(from + 7) | bit(from + 1));
-            if (rule_ != CornerRule::NoCornerCutting) {
+            m = r & 0x83u;  // on, and its two components
+            if constexpr (R != CornerRule::NoCornerCutting) {
                 // A blocked cell behind x on a component: the diagonal turning round it.
-                if (!(mx & bit(from + 3))) m |= mx & bit(from + 2);
-                if (!(mx & bit(from + 5))) m |= mx & bit(from + 6);
+                m |= r & ((~r & 0x08u) >> 1 | (~r & 0x20u) << 1);
             }
-            return m;
+        } else if constexpr (R == CornerRule::NoCornerCutting) {
+            // A side cell free here but not behind: it and the diagonal towards it.
+            const unsigned forced = r & ~turn(line_moves(line(x - off_[from])), from) & 0x44u;
+            m = (r & 0x01u) | forced | (r & ((forced & 0x04u) >> 1 | (forced & 0x40u) << 1));
+        } else {
+            // A blocked side cell: the diagonal past it.
+            m = (r & 0x01u) | (r & ((~r & 0x04u) >> 1 | (~r & 0x40u) << 1));
         }
-        unsigned m = mx & bit(from);
-        const unsigned mp =
-            rule_ == CornerRule::NoCornerCutting ? pg_.cached_moves(x - off_[from]) : 0u;
-        for (const int side : {from + 6, from + 2}) {
-            const unsigned diag = side == from + 6 ? bit(from + 7) : bit(from + 1);
-            if (rule_ == CornerRule::NoCornerCutting) {
-                if ((mx & bit(side)) && !(mp & bit(side))) m |= bit(side) | (mx & diag);
-            } else if (!(mx & bit(side))) {
-                m |= mx & diag;
-            }
-        }
-        return m;
+        return unturn(m, from);
     }
 
-    // The steps of the jump from u = (ux, uy) along d (0: none): the table's jump point, or the
-    // goal when the line reaches it first.
-    std::int32_t jump(std::int32_t u, std::int32_t ux, std::int32_t uy, int d) const {
-        const std::int32_t t = entry(u, d);
-        if (!(d & 1)) {
-            std::int32_t gd = 0;  // steps to the goal along the line, 0 when it is not on it
-            if (d == 0 || d == 4) {
-                if (gy_ == uy) gd = d == 0 ? gx_ - ux : ux - gx_;
-            } else if (gx_ == ux) {
-                gd = d == 2 ? gy_ - uy : uy - gy_;
-            }
-            if (t > 0) return gd > 0 && gd < t ? gd : t;
-            return gd > 0 && gd <= -t ? gd : 0;
-        }
-        std::int32_t k = t > 0 ? t : 0;
+    // Expands node u = (ux, uy) of cost gu along direction D: the jump's end (the table's jump
+    // point, or the goal when the line reaches it first) reached and pushed.
+    template <int D>
+    [[gnu::always_inline]] inline bool step(std::int32_t u, std::int32_t ux, std::int32_t uy,
+                                            double gu, const std::int16_t* lu) {
+        const std::int32_t t = lu[D];
+        const std::int32_t rx = gx_ - ux, ry = gy_ - uy;
         const std::int32_t range = t > 0 ? t : -t;
-        // The goal ahead in d's quadrant: the diagonal meets its row or column after
-        // min(dx, dy) steps, a jump point when the straight line from there reaches it.
-        const std::int32_t sx = (d == 1 || d == 7) ? 1 : -1, sy = d < 4 ? 1 : -1;
-        const std::int32_t dx = (gx_ - ux) * sx, dy = (gy_ - uy) * sy;
-        if (dx > 0 && dy > 0) {
-            const std::int32_t kg = std::min(dx, dy);
-            if (kg <= range && (k == 0 || kg < k)) {
-                if (dx == dy) return kg;  // the goal itself
-                const std::int32_t c = u + kg * off_[d];
-                const int comp = dx > dy ? (sx > 0 ? 0 : 4) : (sy > 0 ? 2 : 6);
-                const std::int32_t s = entry(c, comp);
-                if (std::abs(dx - dy) <= (s > 0 ? s : -s)) return kg;
+        std::int32_t k = t > 0 ? t : 0;
+        if constexpr (D % 2 == 0) {
+            // Steps to the goal along the line, 0 when it is not on it.
+            std::int32_t gd = 0;
+            if constexpr (D == 0) gd = ry == 0 ? rx : 0;
+            if constexpr (D == 4) gd = ry == 0 ? -rx : 0;
+            if constexpr (D == 2) gd = rx == 0 ? ry : 0;
+            if constexpr (D == 6) gd = rx == 0 ? -ry : 0;
+            if (gd > 0 && gd <= range) k = gd;
+        } else {
+            // The goal ahead in D's quadrant: the diagonal meets its row or column after
+            // min(dx, dy) steps, a jump point when the straight line from there reaches it.
+            const std::int32_t dx = rx * kDx[D], dy = ry * kDy[D];
+            if (dx > 0 && dy > 0) {
+                const std::int32_t kg = std::min(dx, dy);
+                if (kg <= range && (k == 0 || kg < k)) {
+                    if (dx == dy) {
+                        k = kg;  // the goal itself
+                    } else {
+                        const int comp = dx > dy ? (kDx[D] > 0 ? 0 : 4) : (kDy[D] > 0 ? 2 : 6);
+                        const std::int32_t s = line(u + kg * off_[D])[comp];
+                        if (std::abs(dx - dy) <= (s > 0 ? s : -s)) k = kg;
+                    }
+                }
             }
         }
-        return k;
+        if (k == 0) return false;
+        const std::int32_t v = u + k * off_[D];
+        const double gv = gu + static_cast<double>(k) * step_length(D);
+        if (!reach(nodes_[v], gv, u, D, open_mark_, closed_mark_)) return false;
+        const std::int32_t vx = ux + k * kDx[D], vy = uy + k * kDy[D];
+        open_.push({gv + h(vx, vy), gv, static_cast<std::int32_t>(pack(vx, vy))});
+        return true;
     }
 
-    std::int32_t offset(int d) const { return off_[d]; }
+    // Runs the search from start; the number of nodes generated (the start included) and
+    // whether the goal was reached.
+    bool run(std::int32_t start, Cell start_cell, SearchPoll& poll_stop, PlanResult& result) {
+        const std::int32_t sx = start_cell.x + 1, sy = start_cell.y + 1;
+        nodes_[start] = {0.0, -1, open_mark_ << 4 | static_cast<std::uint32_t>(kNone)};
+        open_.push({h(sx, sy), 0.0, static_cast<std::int32_t>(pack(sx, sy))});
+        const std::uint32_t goal = pack(gx_, gy_);
+        std::uint64_t expansions = 0, generated = 1;
+        bool found = false;
+        result.stop_reason = StopReason::Completed;
+        while (!open_.empty()) {
+            const auto p = static_cast<std::uint32_t>(open_.pop().node());
+            const auto ux = static_cast<std::int32_t>(p & 0xffffu);
+            const auto uy = static_cast<std::int32_t>(p >> 16);
+            const std::int32_t u = uy * pitch_ + ux;
+            JumpNode& nu = nodes_[u];
+            if ((nu.mark >> 4) == closed_mark_) continue;  // a stale entry
+            nu.mark |= 1u << 4;
+            ++expansions;
+            if (p == goal) {
+                found = true;
+                break;
+            }
+            if (const auto why = poll_stop()) {
+                result.stop_reason = *why;
+                break;
+            }
+            const double gu = nu.g;
+            const std::int16_t* lu = line(u);
+            // Each direction's own code, in the order of the directions (the cold search's).
+            const unsigned m = successors(u, line_moves(lu), static_cast<int>(nu.mark & 15u));
+            if (m & 1u) generated += step<0>(u, ux, uy, gu, lu);
+            if (m & 2u) generated += step<1>(u, ux, uy, gu, lu);
+            if (m & 4u) generated += step<2>(u, ux, uy, gu, lu);
+            if (m & 8u) generated += step<3>(u, ux, uy, gu, lu);
+            if (m & 16u) generated += step<4>(u, ux, uy, gu, lu);
+            if (m & 32u) generated += step<5>(u, ux, uy, gu, lu);
+            if (m & 64u) generated += step<6>(u, ux, uy, gu, lu);
+            if (m & 128u) generated += step<7>(u, ux, uy, gu, lu);
+        }
+        result.stats.expansions = expansions;
+        result.stats.generated = generated;
+        return found;
+    }
 
   private:
-    std::int32_t entry(std::int32_t i, int d) const {
-        return t_[static_cast<std::size_t>(i) * 8 + static_cast<std::size_t>(d)];
-    }
+    const std::int16_t* line(std::int32_t i) const { return t_ + static_cast<std::size_t>(i) * 8; }
 
-    const PaddedGrid& pg_;
     const std::int16_t* t_;
-    CornerRule rule_;
-    std::int32_t gx_, gy_;
+    JumpNode* nodes_;
+    JumpOpenList& open_;
+    std::int32_t pitch_, gx_, gy_;
+    std::uint32_t open_mark_, closed_mark_;
     std::int32_t off_[8];
 };
 
@@ -281,59 +373,27 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
     const double pre_s = result.stats.precompute_ms / 1000.0;
     result.stats.setup_ms = (steady_seconds() - t0 - pre_s) * 1000.0;
     const PaddedGrid& pg = ws.grid;
-    const std::int32_t pitch = pg.pitch();
     const std::int32_t start = pg.index(problem.start);
     const std::int32_t goal = pg.index(problem.goal);
-    const std::int32_t gx = problem.goal.x + 1, gy = problem.goal.y + 1;
-    // From coordinates: a query divides an index once per expansion, not per successor.
-    const auto h = [gx, gy](std::int32_t x, std::int32_t y) {
-        const std::int32_t ax = std::abs(x - gx), ay = std::abs(y - gy);
-        return static_cast<double>(std::max(ax, ay)) +
-               (kSqrt2 - 1.0) * static_cast<double>(std::min(ax, ay));
-    };
-    static constexpr std::int32_t kDx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
-    static constexpr std::int32_t kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-    const TableJumper jumper(pg, ws.table.data(), problem.motion.corner, problem.goal);
     JumpNode* const nodes = ws.nodes.data();
-    const std::uint32_t open_mark = ws.nodes.open(), closed_mark = ws.nodes.closed();
-    JumpOpenList& open = ws.open;
-
-    nodes[start] = {0.0, -1, open_mark << 4 | static_cast<std::uint32_t>(kNone)};
-    open.push({h(problem.start.x + 1, problem.start.y + 1), 0.0, start});
-    std::uint64_t expansions = 0, generated = 1;
-    bool found = false;
     SearchPoll poll_stop(context.stop, kPollEvery);
-    result.stop_reason = StopReason::Completed;
-    while (!open.empty()) {
-        const std::int32_t u = open.pop().node();
-        JumpNode& nu = nodes[u];
-        if ((nu.mark >> 4) == closed_mark) continue;  // a stale entry
-        nu.mark |= 1u << 4;
-        ++expansions;
-        if (u == goal) {
-            found = true;
+    const auto run = [&]<CornerRule R>() {
+        return TableQuery<R>(pg, ws.table.data(), nodes, ws.open, problem.goal, ws.nodes.open(),
+                             ws.nodes.closed())
+            .run(start, problem.start, poll_stop, result);
+    };
+    bool found = false;
+    switch (problem.motion.corner) {
+        case CornerRule::NoCornerCutting:
+            found = run.template operator()<CornerRule::NoCornerCutting>();
             break;
-        }
-        if (const auto why = poll_stop()) {
-            result.stop_reason = *why;
+        case CornerRule::AllowIfOneSideFree:
+            found = run.template operator()<CornerRule::AllowIfOneSideFree>();
             break;
-        }
-        const double gu = nu.g;
-        const std::int32_t ux = u % pitch, uy = u / pitch;
-        for (unsigned m = jumper.successors(u, static_cast<int>(nu.mark & 15u)); m != 0;
-             m &= m - 1) {
-            const int d = std::countr_zero(m);
-            const std::int32_t k = jumper.jump(u, ux, uy, d);
-            if (k == 0) continue;
-            const std::int32_t v = u + k * jumper.offset(d);
-            const double gv = gu + static_cast<double>(k) * step_length(d);
-            if (!reach(nodes[v], gv, u, d, open_mark, closed_mark)) continue;
-            open.push({gv + h(ux + k * kDx[d], uy + k * kDy[d]), gv, v});
-            ++generated;
-        }
+        case CornerRule::Allow:
+            found = run.template operator()<CornerRule::Allow>();
+            break;
     }
-    result.stats.expansions = expansions;
-    result.stats.generated = generated;
 
     detail::finish_jump_search(
         found, found ? nodes[goal].g : 0.0, [nodes](std::int32_t v) { return nodes[v].parent; }, pg,
