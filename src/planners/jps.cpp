@@ -464,16 +464,18 @@ void JumpPointSearch::check_limits(const Problem& problem, const PlanContext& co
 PlanResult JumpPointSearch::plan(const Problem& problem, const PlanContext& context) {
     // Jumps assume every free cell costs the same.
     check_cost_support("jps", false, problem.cost_travel_multiplier);
+    const bool fallback = needs_fallback(problem);
+    if (!fallback && uses_table(context, problem.grid.width(), problem.grid.height())) {
+        // It checks the endpoints and times itself.
+        if (!plus_) plus_ = std::make_unique<detail::JumpPlusSearch>();
+        return plus_->plan(*this, problem, context);
+    }
     const double t0 = steady_seconds();
     PlanResult result;
     if (!open_plan(problem, context, result)) return result;
-    if (needs_fallback(problem)) {
+    if (fallback) {
         if (!fallback_) fallback_ = std::make_unique<GridSearch>("jps", Heuristic::Octile);
         return fallback_->plan(problem, context);
-    }
-    if (uses_table(context, problem.grid.width(), problem.grid.height())) {
-        if (!plus_) plus_ = std::make_unique<detail::JumpPlusSearch>();
-        return plus_->plan(*this, problem, context);
     }
     WorkPoll poll(context.stop);
     Workspace* prepared = detail::prepare_workspace(*this, ws_, problem, context, poll);

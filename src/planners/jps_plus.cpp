@@ -171,19 +171,36 @@ struct JumpPlusSearch::Workspace {
 
 namespace {
 
-// The moves of a free cell from its table line: an entry is 0 exactly where the cell's move
-// mask has no bit (a blocked straight neighbour, a diagonal the corner rule forbids), so a query
-// reads one line per expansion and never the separate masks.
-inline unsigned line_moves(const std::int16_t* line) {
+// The moves of a free cell from its table line (bits 0-7), and the directions with a jump point
+// (bits 8-15): an entry is 0 exactly where the cell's move mask has no bit (a blocked straight
+// neighbour, a diagonal the corner rule forbids), so a query reads one line per expansion and
+// never the separate masks, and > 0 where the jump ends at a jump point.
+inline unsigned line_masks(const std::int16_t* line) {
 #if defined(__SSE2__)
     const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(line));
     const __m128i zero = _mm_cmpeq_epi16(v, _mm_setzero_si128());
-    return ~static_cast<unsigned>(_mm_movemask_epi8(_mm_packs_epi16(zero, zero))) & 0xffu;
+    const __m128i ahead = _mm_cmpgt_epi16(v, _mm_setzero_si128());
+    return static_cast<unsigned>(_mm_movemask_epi8(_mm_packs_epi16(zero, ahead))) ^ 0xffu;
 #else
     unsigned m = 0;
-    for (int d = 0; d < 8; ++d) m |= static_cast<unsigned>(line[d] != 0) << d;
+    for (int d = 0; d < 8; ++d) {
+        m |= static_cast<unsigned>(line[d] != 0) << d | static_cast<unsigned>(line[d] > 0)
+                                                            << (d + 8);
+    }
     return m;
 #endif
+}
+inline unsigned line_moves(const std::int16_t* line) { return line_masks(line) & 0xffu; }
+
+// The one direction whose jump may stop at the goal, as a mask, from the goal's offset (rx, ry)
+// from a node: its line or its diagonal's quadrant (none for the goal itself).
+inline unsigned goal_direction(std::int32_t rx, std::int32_t ry) {
+    // Indexed by rx > 0, rx < 0, ry > 0, ry < 0 (bits 0-3), from the signs without a branch
+    // (|rx|, |ry| < 2^15).
+    static constexpr std::uint8_t kMask[16] = {0, 1, 16, 0, 4, 2, 8, 0, 64, 128, 32, 0, 0, 0, 0, 0};
+    const auto x = static_cast<std::uint32_t>(rx), y = static_cast<std::uint32_t>(ry);
+    const unsigned i = (-x >> 31) | (x >> 30 & 2u) | (-y >> 29 & 4u) | (y >> 28 & 8u);
+    return kMask[i];
 }
 
 // Masks turned so that direction `by` becomes 0, and back.
@@ -245,52 +262,44 @@ class TableQuery {
         return unturn(m, from);
     }
 
-    // Expands node u = (ux, uy) of cost gu along direction D: the jump's end (the table's jump
-    // point, or the goal when the line reaches it first) reached and pushed.
-    template <int D>
-    [[gnu::always_inline]] inline bool step(std::int32_t u, std::int32_t ux, std::int32_t uy,
-                                            double gu, const std::int16_t* lu) {
-        const std::int32_t t = lu[D];
-        const std::int32_t rx = gx_ - ux, ry = gy_ - uy;
+    // The jump from u along d, the goal's direction, when the goal is (rx, ry) away: the goal
+    // when the line reaches it before the table's jump point (or its wall), else the table's.
+    std::int32_t goal_jump(std::int32_t u, int d, std::int32_t rx, std::int32_t ry,
+                           std::int32_t t) const {
         const std::int32_t range = t > 0 ? t : -t;
-        std::int32_t k = t > 0 ? t : 0;
-        if constexpr (D % 2 == 0) {
-            // Steps to the goal along the line, 0 when it is not on it.
-            std::int32_t gd = 0;
-            if constexpr (D == 0) gd = ry == 0 ? rx : 0;
-            if constexpr (D == 4) gd = ry == 0 ? -rx : 0;
-            if constexpr (D == 2) gd = rx == 0 ? ry : 0;
-            if constexpr (D == 6) gd = rx == 0 ? -ry : 0;
-            if (gd > 0 && gd <= range) k = gd;
-        } else {
-            // The goal ahead in D's quadrant: the diagonal meets its row or column after
-            // min(dx, dy) steps, a jump point when the straight line from there reaches it.
-            const std::int32_t dx = rx * kDx[D], dy = ry * kDy[D];
-            if (dx > 0 && dy > 0) {
-                const std::int32_t kg = std::min(dx, dy);
-                if (kg <= range && (k == 0 || kg < k)) {
-                    if (dx == dy) {
-                        k = kg;  // the goal itself
-                    } else {
-                        const int comp = dx > dy ? (kDx[D] > 0 ? 0 : 4) : (kDy[D] > 0 ? 2 : 6);
-                        const std::int32_t s = line(u + kg * off_[D])[comp];
-                        if (std::abs(dx - dy) <= (s > 0 ? s : -s)) k = kg;
-                    }
-                }
-            }
+        const std::int32_t k = t > 0 ? t : 0;
+        if (!(d & 1)) {
+            const std::int32_t gd = std::abs(rx + ry);  // along the line: the other one is 0
+            return gd <= range ? gd : k;
         }
-        if (k == 0) return false;
-        const std::int32_t v = u + k * off_[D];
-        const double gv = gu + static_cast<double>(k) * step_length(D);
-        if (!reach(nodes_[v], gv, u, D, open_mark_, closed_mark_)) return false;
-        const std::int32_t vx = ux + k * kDx[D], vy = uy + k * kDy[D];
+        // The diagonal meets the goal's row or column after min(dx, dy) steps, a jump point
+        // when the straight line from there reaches it.
+        const std::int32_t dx = std::abs(rx), dy = std::abs(ry);
+        const std::int32_t kg = std::min(dx, dy);
+        if (kg > range || (k != 0 && kg >= k)) return k;
+        if (dx == dy) return kg;  // the goal itself
+        const int comp = dx > dy ? (rx > 0 ? 0 : 4) : (ry > 0 ? 2 : 6);
+        const std::int32_t s = line(u + kg * off_[d])[comp];
+        return std::abs(dx - dy) <= (s > 0 ? s : -s) ? kg : k;
+    }
+
+    // Reaches the node k > 0 steps from u = (ux, uy) along d, from cost gu, and pushes it: 1
+    // when it was pushed.
+    [[gnu::always_inline]] inline unsigned jump_to(std::int32_t u, std::int32_t ux, std::int32_t uy,
+                                                   double gu, int d, std::int32_t k) {
+        const std::int32_t v = u + k * off_[d];
+        const double gv = gu + static_cast<double>(k) * step_length(d);
+        if (!reach(nodes_[v], gv, u, d, open_mark_, closed_mark_)) return 0;
+        const std::int32_t vx = ux + k * kDx[static_cast<std::size_t>(d)],
+                           vy = uy + k * kDy[static_cast<std::size_t>(d)];
         open_.push({gv + h(vx, vy), gv, static_cast<std::int32_t>(pack(vx, vy))});
-        return true;
+        return 1;
     }
 
     // Runs the search from start; the number of nodes generated (the start included) and
     // whether the goal was reached.
-    bool run(std::int32_t start, Cell start_cell, SearchPoll& poll_stop, PlanResult& result) {
+    bool run(std::int32_t start, Cell start_cell, const StopCondition* stop, PlanResult& result) {
+        SearchPoll poll_stop(stop, kPollEvery);  // local: its count stays in a register
         const std::int32_t sx = start_cell.x + 1, sy = start_cell.y + 1;
         nodes_[start] = {0.0, -1, open_mark_ << 4 | static_cast<std::uint32_t>(kNone)};
         open_.push({h(sx, sy), 0.0, static_cast<std::int32_t>(pack(sx, sy))});
@@ -317,16 +326,23 @@ class TableQuery {
             }
             const double gu = nu.g;
             const std::int16_t* lu = line(u);
-            // Each direction's own code, in the order of the directions (the cold search's).
-            const unsigned m = successors(u, line_moves(lu), static_cast<int>(nu.mark & 15u));
-            if (m & 1u) generated += step<0>(u, ux, uy, gu, lu);
-            if (m & 2u) generated += step<1>(u, ux, uy, gu, lu);
-            if (m & 4u) generated += step<2>(u, ux, uy, gu, lu);
-            if (m & 8u) generated += step<3>(u, ux, uy, gu, lu);
-            if (m & 16u) generated += step<4>(u, ux, uy, gu, lu);
-            if (m & 32u) generated += step<5>(u, ux, uy, gu, lu);
-            if (m & 64u) generated += step<6>(u, ux, uy, gu, lu);
-            if (m & 128u) generated += step<7>(u, ux, uy, gu, lu);
+            // Only the jumps that end somewhere are taken: those to a jump point, and the one
+            // towards the goal (which may stop there); each direction has its own code. The
+            // order of the pushes does not matter: the open list's order is total.
+            const unsigned masks = line_masks(lu);
+            const unsigned m = successors(u, masks & 0xffu, static_cast<int>(nu.mark & 15u));
+            const std::int32_t rx = gx_ - ux, ry = gy_ - uy;
+            const unsigned mg = m & goal_direction(rx, ry);
+            const unsigned mj = m & (masks >> 8) & ~mg;
+            for (unsigned j = mj; j != 0; j &= j - 1) {
+                const int d = std::countr_zero(j);
+                generated += jump_to(u, ux, uy, gu, d, lu[d]);
+            }
+            if (mg != 0) {
+                const int d = std::countr_zero(mg);
+                const std::int32_t k = goal_jump(u, d, rx, ry, lu[d]);
+                if (k != 0) generated += jump_to(u, ux, uy, gu, d, k);
+            }
         }
         result.stats.expansions = expansions;
         result.stats.generated = generated;
@@ -376,11 +392,10 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
     const std::int32_t start = pg.index(problem.start);
     const std::int32_t goal = pg.index(problem.goal);
     JumpNode* const nodes = ws.nodes.data();
-    SearchPoll poll_stop(context.stop, kPollEvery);
     const auto run = [&]<CornerRule R>() {
         return TableQuery<R>(pg, ws.table.data(), nodes, ws.open, problem.goal, ws.nodes.open(),
                              ws.nodes.closed())
-            .run(start, problem.start, poll_stop, result);
+            .run(start, problem.start, context.stop, result);
     };
     bool found = false;
     switch (problem.motion.corner) {

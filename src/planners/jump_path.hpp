@@ -4,6 +4,7 @@
 // path, each jump expanded back to its grid cells).
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <cstdlib>
 #include <vector>
@@ -93,30 +94,39 @@ class JumpOpenList {
         if (n == 0) return top;
         // The hole moves to a leaf, then the last entry is sifted up from there (it is usually
         // a leaf's, so this compares less than sifting it down from the root).
-        std::size_t i = 0;
-        for (std::size_t c = 1; c < n; c = 2 * i + 1) {
-            if (c + 1 < n && Later{}(h[c], h[c + 1])) ++c;
-            h[i] = h[c];
-            i = c;
+        // Both children there: the better one taken without a branch (the comparison is a coin
+        // toss the predictor loses); then a last single child.
+        OpenEntry* hole = h;
+        OpenEntry* c = h + 1;  // the hole's first child: h + 2 (hole - h) + 1
+        const OpenEntry* const last = h + n;
+        for (; c + 1 < last; c += (c - h) + 1) {
+            c += Later{}(c[0], c[1]) ? 1 : 0;
+            *hole = *c;
+            hole = c;
         }
-        sift_up(h, i, h[n]);
+        if (c < last) {
+            *hole = *c;
+            hole = c;
+        }
+        sift_up(h, static_cast<std::size_t>(hole - h), h[n]);
         return top;
     }
 
   private:
-    static constexpr std::size_t kFront = 16;
+    static constexpr std::size_t kFront = 32;
 
-    // Out of line, so that push() stays small enough to be inlined in the search loop.
-    // The front's worst becomes the heap's best.
+    // Out of line, so that push() stays small where it is inlined. The front's worst becomes
+    // the heap's best.
     [[gnu::noinline]] void spill() {
         heap_push(front_[0]);
         std::copy(front_ + 1, front_ + kFront, front_);
         --front_n_;
     }
-    [[gnu::noinline]] void heap_push(const OpenEntry& e) {
-        if (size_ == heap_.size()) heap_.resize(std::max<std::size_t>(64, 2 * heap_.size()));
+    void heap_push(const OpenEntry& e) {
+        if (size_ == heap_.size()) grow();
         sift_up(heap_.data(), size_++, e);
     }
+    [[gnu::noinline]] void grow() { heap_.resize(std::max<std::size_t>(64, 2 * heap_.size())); }
     static void sift_up(OpenEntry* h, std::size_t i, const OpenEntry e) {
         while (i > 0) {
             const std::size_t p = (i - 1) / 2;
@@ -164,10 +174,25 @@ void finish_jump_search(bool found, double goal_g, const Parent& parent, const P
             // short, and a counted loop is vectorised at a cost they do not repay).
             const Cell a = points[i], b = points[i - 1];
             const std::int32_t sx = (b.x > a.x) - (b.x < a.x), sy = (b.y > a.y) - (b.y < a.y);
-            for (Cell c = a; c != b;) {
-                c.x += sx;
-                c.y += sy;
-                *out++ = c;
+            if constexpr (std::endian::native == std::endian::little && sizeof(Cell) == 8) {
+                // A cell as one word, y above x: a step adds sy * 2^32 + sx, and no borrow
+                // crosses the halves because every cell's x and y are >= 0.
+                const auto word = [](Cell c) {
+                    return std::uint64_t{static_cast<std::uint32_t>(c.y)} << 32 |
+                           static_cast<std::uint32_t>(c.x);
+                };
+                const auto step =
+                    static_cast<std::uint64_t>(std::int64_t{sy} * (std::int64_t{1} << 32) + sx);
+                for (std::uint64_t c = word(a), end = word(b); c != end;) {
+                    c += step;
+                    *out++ = std::bit_cast<Cell>(c);
+                }
+            } else {
+                for (Cell c = a; c != b;) {
+                    c.x += sx;
+                    c.y += sy;
+                    *out++ = c;
+                }
             }
         }
         result.path = std::move(path);
