@@ -288,7 +288,10 @@ class TableQuery {
     [[gnu::always_inline]] inline unsigned jump_to(std::int32_t u, std::int32_t ux, std::int32_t uy,
                                                    double gu, int d, std::int32_t k) {
         const std::int32_t v = u + k * off_[d];
-        const double gv = gu + static_cast<double>(k) * step_length(d);
+        static constexpr double kStep[8] = {step_length(0), step_length(1), step_length(2),
+                                            step_length(3), step_length(4), step_length(5),
+                                            step_length(6), step_length(7)};  // no branch
+        const double gv = gu + static_cast<double>(k) * kStep[d];
         if (!reach(nodes_[v], gv, u, d, open_mark_, closed_mark_)) return 0;
         const std::int32_t vx = ux + k * kDx[static_cast<std::size_t>(d)],
                            vy = uy + k * kDy[static_cast<std::size_t>(d)];
