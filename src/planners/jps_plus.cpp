@@ -150,16 +150,19 @@ struct JumpPlusSearch::Workspace {
     JumpOpenList open;
     std::vector<Cell> points;  // the path's jump points (finish_jump_search)
 
-    /// False when `poll` fired. A table built here is reported in `stats`.
-    bool prepare(const Grid& map, const MotionModel& motion, WorkPoll& poll, SearchStats& stats) {
+    /// False when `poll` fired. A table built here is reported in `stats`, with the rest of
+    /// the set-up of the query that built it (from `t0`: the padded copy of the map and its
+    /// move masks, the node records with their pages in), all made once per map.
+    bool prepare(const Grid& map, const MotionModel& motion, WorkPoll& poll, SearchStats& stats,
+                 double t0) {
         if (!grid.assign_cached(map, motion, &poll)) return false;
         if (table_version != grid.version() || table_rule != motion.corner) {
-            const double t0 = steady_seconds();
             table_version = ~std::uint64_t{0};
             table.assign(static_cast<std::size_t>(grid.size()) * 8, 0);
             if (!TableBuilder(grid, motion.corner, table.data()).build(poll)) return false;
             table_version = grid.version();
             table_rule = motion.corner;
+            nodes.allocate(static_cast<std::size_t>(grid.size()));
             stats.precompute_ms = (steady_seconds() - t0) * 1000.0;
             stats.precompute_bytes = table.size() * sizeof(std::int16_t);
         }
@@ -385,7 +388,7 @@ PlanResult JumpPlusSearch::plan(const Planner& owner, const Problem& problem,
     }
     if (!ws_) ws_ = std::make_unique<Workspace>();
     Workspace& ws = *ws_;
-    if (!ws.prepare(problem.grid, problem.motion, poll, result.stats)) {
+    if (!ws.prepare(problem.grid, problem.motion, poll, result.stats, t0)) {
         return stopped_in_setup(result, context, t0);
     }
     // The table's build is reported apart: the per-query times leave it out.

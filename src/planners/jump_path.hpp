@@ -7,6 +7,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "saco/core/problem.hpp"
@@ -40,6 +41,14 @@ class JumpNodes {
             query_ = 0;
         }
         ++query_;
+    }
+    /// Makes the records fit n padded cells now, written once so that their pages are in
+    /// (a warm map's preparation: its queries then do not fault them in).
+    void allocate(std::size_t n) {
+        if (nodes_.size() == n) return;
+        nodes_.reset_zero(n, true);
+        query_ = 0;
+        std::memset(static_cast<void*>(nodes_.data()), 0, n * sizeof(JumpNode));
     }
     JumpNode* data() { return nodes_.data(); }
     const JumpNode& operator[](std::int32_t i) const { return nodes_[static_cast<std::size_t>(i)]; }
