@@ -74,8 +74,9 @@ inline bool reach(JumpNode& nv, double gv, std::int32_t u, int d, std::uint32_t 
 /// The open list: OpenEntry under Later's total order, so it pops what a binary heap would, in
 /// the same order. Most entries a jump point search pushes are better than all it holds (the
 /// successors on the line to the goal have the same f and a higher g), so those wait in a small
-/// sorted front, popped from its end, and only the others go to the heap: every front entry is
-/// better than every heap entry. The storage is kept from query to query.
+/// sorted front, popped from its end, with any other entry better than the heap's best; only the
+/// rest go to the heap: every front entry is better than every heap entry. The storage is kept
+/// from query to query.
 class JumpOpenList {
   public:
     void clear() {
@@ -84,12 +85,19 @@ class JumpOpenList {
     }
     bool empty() const { return front_n_ == 0 && size_ == 0; }
     void push(const OpenEntry& e) {
-        // Worse than some entry of the front, or than the heap's best: into the heap.
-        if (front_n_ > 0 ? Later{}(e, front_[0]) : size_ > 0 && Later{}(e, heap_[0])) {
+        // Worse than the heap's best: into the heap.
+        if (size_ > 0 && Later{}(e, heap_[0])) {
             heap_push(e);
             return;
         }
-        if (front_n_ == kFront) spill();
+        if (front_n_ == kFront) {
+            // The front's worst becomes the heap's best, which e may be worse than.
+            spill();
+            if (Later{}(e, heap_[0])) {
+                heap_push(e);
+                return;
+            }
+        }
         // Sorted from the worst (index 0) to the best (popped first).
         std::size_t j = front_n_++;
         for (; j > 0 && Later{}(e, front_[j - 1]); --j) front_[j] = front_[j - 1];

@@ -1,6 +1,6 @@
 // The jump point searches' open list (src/planners/jump_path.hpp) pops in the order of a binary
 // heap under Later, through its sorted front and the front's spills into the heap; their node
-// records start each query unseen without being cleared.
+// records start each query unseen without being cleared, also when made ahead of the first.
 #include "planners/jump_path.hpp"
 
 #include <gtest/gtest.h>
@@ -81,6 +81,26 @@ TEST(JumpNodes, ANewQuerySeesNoRecordOfThePrevious) {
     }
     nodes.begin(12);  // another size: fresh records
     for (std::int32_t i = 0; i < 12; ++i) EXPECT_EQ(nodes[i].mark, 0u) << i;
+}
+
+TEST(JumpNodes, RecordsMadeAheadServeTheQueriesUnseen) {
+    JumpNodes nodes;
+    nodes.allocate(10);  // a warm map's preparation
+    JumpNode* made = nodes.data();
+    ASSERT_NE(made, nullptr);
+    for (std::int32_t i = 0; i < 10; ++i) EXPECT_EQ(nodes[i].mark, 0u) << i;
+    nodes.begin(10);  // the first query keeps them
+    EXPECT_EQ(nodes.data(), made);
+    made[5] = {1.0, 4, nodes.closed() << 4 | 2u};
+    nodes.allocate(10);  // the same size again: kept as they are
+    nodes.begin(10);
+    EXPECT_EQ(nodes.data(), made);
+    for (std::int32_t i = 0; i < 10; ++i) {
+        EXPECT_NE(nodes[i].mark >> 4, nodes.open()) << i;
+        EXPECT_NE(nodes[i].mark >> 4, nodes.closed()) << i;
+    }
+    nodes.allocate(3);  // another size: fresh records
+    for (std::int32_t i = 0; i < 3; ++i) EXPECT_EQ(nodes[i].mark, 0u) << i;
 }
 
 }  // namespace
