@@ -22,7 +22,8 @@ double jump_table_bytes(std::int64_t width, std::int64_t height);
 
 /// jps on a warm map, 8-connected and without a turn limit, of a size jump_table_fits. The table
 /// is built on the first query and rebuilt whenever the grid or the corner rule changes; the
-/// build is reported in SearchStats::precompute_ms and precompute_bytes, apart from runtime_ms.
+/// build (with the rest of that query's set-up: the padded copy, the node records) is reported
+/// in SearchStats::precompute_ms and precompute_bytes (the table's), apart from runtime_ms.
 class JumpPlusSearch {
   public:
     JumpPlusSearch();
