@@ -149,7 +149,7 @@ struct JumpPointSearch::Workspace {
         if (sparse_records) {
             sparse.begin();
         } else {
-            nodes.begin(static_cast<std::size_t>(grid.size()));
+            nodes.begin(cells);
         }
         open.clear();
         return true;

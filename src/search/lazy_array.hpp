@@ -60,7 +60,7 @@ class LazyArray {
         const auto at = reinterpret_cast<std::uintptr_t>(raw);
         const std::size_t head = (kHugePage - at % kHugePage) % kHugePage;
         if (head > 0) munmap(raw, head);
-        if (kHugePage - head > 0) munmap(raw + head + size, kHugePage - head);
+        munmap(raw + head + size, kHugePage - head);  // head < kHugePage: a tail is always left
         char* m = raw + head;
 #ifdef MADV_HUGEPAGE
         madvise(m, size, MADV_HUGEPAGE);
