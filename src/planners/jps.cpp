@@ -531,8 +531,11 @@ double JumpPointSearch::memory_estimate(const PlanShape& shape, const PlanContex
     // cells (counted at one per 8 cells).
     const double padded =
         (static_cast<double>(shape.width) + 2.0) * (static_cast<double>(shape.height) + 2.0);
+    // Warm: the jump table; cold on a large map: the records' hash table.
     const double table = uses_table(context, shape.width, shape.height)
                              ? detail::jump_table_bytes(shape.width, shape.height)
+                         : padded >= static_cast<double>(detail::SparseJumpNodes::kFromCells)
+                             ? static_cast<double>(detail::SparseJumpNodes::kBytes)
                              : 0.0;
     return padded * (sizeof(detail::JumpNode) + 2 + sizeof(OpenEntry) / 8.0) + table;
 }

@@ -22,6 +22,8 @@ class SparseJumpNodes {
     static constexpr std::size_t kSlots = std::size_t{1} << 16;  // 32 bytes each: 2 MiB
     /// Records a query may hold (the table at most half full, so probes stay short).
     static constexpr std::size_t kLimit = kSlots / 2;
+    /// The table's size (held beside the per-cell records once a query outgrows it).
+    static constexpr std::size_t kBytes = kSlots * 32;
 
     /// Starts a query: no record of an earlier one is seen again (the slots carry their query).
     void begin() {
@@ -79,7 +81,7 @@ class SparseJumpNodes {
         std::uint32_t query;  // the query that wrote the slot (0: none yet)
         std::uint64_t pad;    // 32 bytes: a slot never straddles a cache line
     };
-    static_assert(sizeof(Slot) == 32);
+    static_assert(sizeof(Slot) * kSlots == kBytes);
     static constexpr std::uint32_t kLastQuery = (1u << 27) - 1;
 
     static std::size_t slot_of(std::int32_t i) {
