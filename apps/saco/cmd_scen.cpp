@@ -73,7 +73,7 @@ int run_scen(const ScenArgs& a) {
     const auto print = [&a](const experiment::ScenOutcome& o) {
         if (a.quiet) return;
         const ScenProblem& p = o.problem;
-        std::printf("%zu\tbucket %d\t%d,%d -> %d,%d\toptimal %.*f\tlength %.*f\t%s\t%.3f ms\t%s\n",
+        std::printf("%zu\tbucket %d\t%d,%d -> %d,%d\toptimal %.*f\tlength %.*f\t%s\t%.6f ms\t%s\n",
                     o.index, p.bucket, p.start.x, p.start.y, p.goal.x, p.goal.y, p.optimal_decimals,
                     p.optimal_length, p.optimal_decimals, o.length.value_or(0.0),
                     std::string(to_string(o.status)).c_str(), o.runtime_ms,
@@ -82,7 +82,7 @@ int run_scen(const ScenArgs& a) {
     const experiment::ScenSummary s = experiment::run_scenario(a.scen, *planner, options, print);
     std::printf(
         "summary\tplanner %s\tseed %llu\tproblems %zu\toptimal %zu\tsuboptimal %zu\tfailed "
-        "%zu\tmean %.4f ms\tmedian %.4f ms",
+        "%zu\tmean %.6f ms\tmedian %.6f ms",
         info.name.c_str(), static_cast<unsigned long long>(setup.request.seed), s.problems,
         s.optimal, s.suboptimal, s.failed, s.mean_ms, s.median_ms);
     // The per-map tables, apart from the per-problem times (printed only when some were built).

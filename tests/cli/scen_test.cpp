@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -213,6 +214,17 @@ TEST_F(Scen, JpsPrecomputesItsJumpTableOnceAndReportsItApart) {
     EXPECT_EQ(cold.out.find("precompute"), std::string::npos) << cold.out;
     // A planner without per-map tables prints none.
     EXPECT_EQ(saco("scen " + s + " --quiet").out.find("precompute"), std::string::npos);
+}
+
+// A warm jps query takes microseconds: the times are printed to the nanosecond, or a mean of
+// 2.1 us would read as anything from 2.05 to 2.15 and a ratio of two means be 5% off.
+TEST_F(Scen, TimesArePrintedToTheNanosecond) {
+    const CliRun r = saco("scen " + scen("2.83") + " --planner jps");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::regex problem(R"(\tsolved\t\d+\.\d{6} ms\toptimal\n)");
+    const std::regex summary(R"(\tmean \d+\.\d{6} ms\tmedian \d+\.\d{6} ms)");
+    EXPECT_TRUE(std::regex_search(r.out, problem)) << r.out;
+    EXPECT_TRUE(std::regex_search(r.out, summary)) << r.out;
 }
 
 }  // namespace
