@@ -100,13 +100,14 @@ class JumpOpenList {
                 return;
             }
         }
-        // Sorted from the worst (index 0) to the best (popped first).
-        std::size_t j = front_n_++;
-        for (; j > 0 && Later{}(e, front_[j - 1]); --j) front_[j] = front_[j - 1];
-        front_[j] = e;
+        // Sorted from the worst (slot 1) to the best (popped first), above the sentinel in slot
+        // 0 that no entry is worse than, which ends the walk.
+        std::size_t j = ++front_n_;
+        for (; Later{}(e, slots_[j - 1]); --j) slots_[j] = slots_[j - 1];
+        slots_[j] = e;
     }
     OpenEntry pop() {
-        if (front_n_ > 0) return front_[--front_n_];
+        if (front_n_ > 0) return slots_[front_n_--];
         OpenEntry* h = heap_.data();
         const OpenEntry top = h[0];
         const std::size_t n = --size_;
@@ -137,8 +138,8 @@ class JumpOpenList {
     // Out of line, so that push() stays small where it is inlined. The front's worst becomes
     // the heap's best.
     [[gnu::noinline]] void spill() {
-        heap_push(front_[0]);
-        std::copy(front_ + 1, front_ + kFront, front_);
+        heap_push(slots_[1]);
+        std::copy(slots_ + 2, slots_ + kFront + 1, slots_ + 1);
         --front_n_;
     }
     void heap_push(const OpenEntry& e) {
@@ -156,7 +157,15 @@ class JumpOpenList {
         h[i] = e;
     }
 
-    OpenEntry front_[kFront];
+    // An entry worse than any: every bit set (its f is a NaN, and Later compares bits).
+    static OpenEntry worst() {
+        OpenEntry w;
+        w.f = std::bit_cast<double>(~std::uint64_t{0});
+        w.tie = ~std::uint64_t{0};
+        return w;
+    }
+
+    OpenEntry slots_[kFront + 1] = {worst()};  // the sentinel, then the front
     std::size_t front_n_ = 0;
     std::vector<OpenEntry> heap_;  // a binary heap of size_ entries
     std::size_t size_ = 0;

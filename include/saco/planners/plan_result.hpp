@@ -49,6 +49,7 @@ std::string_view to_string(StopReason reason);
 struct SearchStats {
     double runtime_ms = 0.0;
     double setup_ms = 0.0;  ///< part of runtime_ms spent on per-query tables before the search
+                            ///< (0 for a query that built none: jps on a warm map)
     /// Outside runtime_ms, the phases around the planner (docs/performance.md, "Where a query's
     /// time goes"): reading and preparing the map (load_planning_map: the read, the inflation,
     /// the cost layer; for a map loaded once and reused, that one load's time), ...
