@@ -157,7 +157,8 @@ class JumpOpenList {
         h[i] = e;
     }
 
-    // An entry worse than any: every bit set (its f is a NaN, and Later compares bits).
+    // An entry worse than any: every bit set. Later compares the bits, so it comes last; where
+    // it compares doubles instead, its f is a NaN and no comparison with it is true.
     static OpenEntry worst() {
         OpenEntry w;
         w.f = std::bit_cast<double>(~std::uint64_t{0});
